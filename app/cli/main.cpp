@@ -1,0 +1,399 @@
+// hbac-cli: headless experiments, sweeps and benchmarks.
+// Exit status: 0 on success, 2 on bad usage or bad input (with a message on stderr), 1 when a
+// file cannot be written.
+
+#include "hbac/CartPole.hpp"
+#include "hbac/Config.hpp"
+#include "hbac/Experiment.hpp"
+#include "hbac/Sweep.hpp"
+#include "hbac/Version.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <unistd.h>
+
+using nlohmann::json;
+
+namespace {
+
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+const char* kUsage =
+    "usage: hbac-cli COMMAND [OPTIONS]\n"
+    "\n"
+    "commands:\n"
+    "  simulate --rate HZ --state x,xdot,theta,thetadot --forces f1,f2,...\n"
+    "           [--integrator rk4|euler] [--cart-mass M] [--pole-mass M] [--pole-length L]\n"
+    "           [--gravity G]\n"
+    "      prints CSV t,x,x_dot,theta,theta_dot: the initial state, then one row per control step\n"
+    "  train --preset FILE [--seed N] [--set key=value]... [--out FILE] [--metrics FILE.csv]\n"
+    "      runs one experiment and prints its result as JSON\n"
+    "  sweep --preset FILE --seeds A-B [--jobs J] [--set key=value]... [--out FILE]\n"
+    "      runs one experiment per seed in parallel and prints the summary as JSON\n"
+    "  bench [--seconds S]\n"
+    "      learning steps per second on one core for the Direct and Indirect BAC\n"
+    "  keys [--markdown]\n"
+    "      lists every preset key with its range, unit and default\n"
+    "  --version, --help\n";
+
+double parseNumber(const std::string& text, const std::string& what)
+{
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+        v = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used == 0 || used != text.size() || !std::isfinite(v))
+        throw UsageError(what + ": '" + text + "' is not a number");
+    return v;
+}
+
+std::vector<double> parseList(const std::string& text, const std::string& what)
+{
+    std::vector<double> out;
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ','))
+        out.push_back(parseNumber(item, what));
+    if (out.empty())
+        throw UsageError(what + ": empty list");
+    return out;
+}
+
+std::uint64_t parseSeed(const std::string& text)
+{
+    const double v = parseNumber(text, "--seed");
+    if (v < 0 || v > 9.007199254740992e15 || std::floor(v) != v)
+        throw UsageError("--seed: '" + text + "' is not a non-negative integer");
+    return static_cast<std::uint64_t>(v);
+}
+
+/// Options of the form --name value; flags listed in `flags` take no value.
+struct Args {
+    std::vector<std::pair<std::string, std::string>> items;
+    Args(int argc, char** argv, int first, const std::vector<std::string>& valued,
+         const std::vector<std::string>& flags)
+    {
+        for (int i = first; i < argc; ++i) {
+            const std::string a = argv[i];
+            bool isFlag = false;
+            for (const auto& f : flags)
+                isFlag = isFlag || f == a;
+            if (isFlag) {
+                items.emplace_back(a, "");
+                continue;
+            }
+            bool known = false;
+            for (const auto& v : valued)
+                known = known || v == a;
+            if (!known) {
+                std::string valid;
+                for (const auto& v : valued)
+                    valid += " " + v;
+                for (const auto& f : flags)
+                    valid += " " + f;
+                throw UsageError("unknown option '" + a + "' (valid:" + valid + ")");
+            }
+            if (i + 1 >= argc)
+                throw UsageError("option " + a + " needs a value");
+            items.emplace_back(a, argv[++i]);
+        }
+    }
+    bool has(const std::string& k) const
+    {
+        for (const auto& [n, v] : items)
+            if (n == k)
+                return true;
+        return false;
+    }
+    std::string get(const std::string& k) const
+    {
+        std::string out;
+        for (const auto& [n, v] : items)
+            if (n == k)
+                out = v;
+        return out;
+    }
+    std::vector<std::string> all(const std::string& k) const
+    {
+        std::vector<std::string> out;
+        for (const auto& [n, v] : items)
+            if (n == k)
+                out.push_back(v);
+        return out;
+    }
+    std::string require(const std::string& k) const
+    {
+        if (!has(k))
+            throw UsageError("missing required option " + k);
+        return get(k);
+    }
+};
+
+/// Writes text to a file atomically (temporary file, then rename).
+void writeFileAtomically(const std::string& path, const std::string& text)
+{
+    const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out)
+            throw std::runtime_error("cannot write '" + path + "'");
+        out << text;
+        out.flush();
+        if (!out) {
+            std::remove(tmp.c_str());
+            throw std::runtime_error("cannot write '" + path + "'");
+        }
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+        std::remove(tmp.c_str());
+        throw std::runtime_error("cannot write '" + path + "': " + ec.message());
+    }
+}
+
+void emit(const json& j, const Args& args)
+{
+    const std::string text = j.dump(2) + "\n";
+    if (args.has("--out"))
+        writeFileAtomically(args.get("--out"), text);
+    std::cout << text;
+}
+
+hbac::Config configFrom(const Args& args)
+{
+    hbac::Config c = hbac::loadPreset(args.require("--preset"));
+    for (const auto& kv : args.all("--set")) {
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw UsageError("--set: '" + kv + "' is not of the form key=value");
+        hbac::setParameter(c, kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    return c;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point t0)
+{
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int cmdSimulate(const Args& args)
+{
+    hbac::CartPoleParams p;
+    p.servo_rate_hz = parseNumber(args.require("--rate"), "--rate");
+    if (!(p.servo_rate_hz >= 1.0 && p.servo_rate_hz <= 1000.0))
+        throw UsageError("--rate: must be in [1, 1000] Hz");
+    if (args.has("--integrator")) {
+        try {
+            p.integrator = hbac::integratorFromString(args.get("--integrator"));
+        } catch (const std::invalid_argument& e) {
+            throw UsageError(std::string("--integrator: ") + e.what());
+        }
+    }
+    auto positive = [&](const char* opt, double& field) {
+        if (!args.has(opt))
+            return;
+        field = parseNumber(args.get(opt), opt);
+        if (!(field > 0.0))
+            throw UsageError(std::string(opt) + ": must be positive");
+    };
+    positive("--cart-mass", p.cart_mass);
+    positive("--pole-mass", p.pole_mass);
+    positive("--pole-length", p.pole_length);
+    if (args.has("--gravity")) {
+        p.gravity = parseNumber(args.get("--gravity"), "--gravity");
+        if (p.gravity < 0.0)
+            throw UsageError("--gravity: must not be negative");
+    }
+    const auto s = parseList(args.require("--state"), "--state");
+    if (s.size() != 4)
+        throw UsageError("--state: expected 4 values x,xdot,theta,thetadot, got "
+                         + std::to_string(s.size()));
+    const auto forces = parseList(args.require("--forces"), "--forces");
+    const hbac::CartPole plant(p);
+    hbac::CartPoleState st{s[0], s[1], s[2], s[3]};
+    std::printf("t,x,x_dot,theta,theta_dot\n");
+    auto row = [](double t, const hbac::CartPoleState& x) {
+        std::printf("%.17g,%.17g,%.17g,%.17g,%.17g\n", t, x.x, x.x_dot, x.theta, x.theta_dot);
+    };
+    row(0.0, st);
+    for (std::size_t k = 0; k < forces.size(); ++k) {
+        st = plant.step(st, forces[k]);
+        row(static_cast<double>(k + 1) * plant.tau(), st);
+    }
+    return 0;
+}
+
+int cmdTrain(const Args& args)
+{
+    const hbac::Config c = configFrom(args);
+    const std::uint64_t seed =
+        args.has("--seed") ? parseSeed(args.get("--seed")) : static_cast<std::uint64_t>(c.experiment.seed);
+    const auto t0 = std::chrono::steady_clock::now();
+    const hbac::ExperimentResult r = hbac::runExperiment(c, seed);
+    if (args.has("--metrics")) {
+        std::string csv = "trial,steps\n";
+        for (std::size_t i = 0; i < r.trialSteps.size(); ++i)
+            csv += std::to_string(i + 1) + "," + std::to_string(r.trialSteps[i]) + "\n";
+        writeFileAtomically(args.get("--metrics"), csv);
+    }
+    emit(hbac::resultToJson(r, args.get("--preset"), secondsSince(t0)), args);
+    return 0;
+}
+
+std::vector<std::uint64_t> parseSeeds(const std::string& text)
+{
+    const auto dash = text.find('-');
+    std::uint64_t a, b;
+    if (dash == std::string::npos) {
+        a = b = parseSeed(text);
+    } else {
+        a = parseSeed(text.substr(0, dash));
+        b = parseSeed(text.substr(dash + 1));
+    }
+    if (b < a)
+        throw UsageError("--seeds: '" + text + "' is an empty range");
+    if (b - a >= 100000)
+        throw UsageError("--seeds: at most 100000 seeds");
+    std::vector<std::uint64_t> out;
+    for (std::uint64_t s = a; s <= b; ++s)
+        out.push_back(s);
+    return out;
+}
+
+int cmdSweep(const Args& args)
+{
+    const hbac::Config c = configFrom(args);
+    const auto seeds = parseSeeds(args.require("--seeds"));
+    int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (args.has("--jobs")) {
+        const double j = parseNumber(args.get("--jobs"), "--jobs");
+        if (j < 1 || j > 1024 || std::floor(j) != j)
+            throw UsageError("--jobs: must be an integer in [1, 1024]");
+        jobs = static_cast<int>(j);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const hbac::SweepResult s = hbac::runSweep(c, seeds, jobs);
+    emit(hbac::sweepToJson(s, args.get("--preset"), secondsSince(t0)), args);
+    return 0;
+}
+
+/// Learning steps per second of one experiment of the given form, on this thread.
+double benchOne(hbac::Architecture arch, double seconds)
+{
+    hbac::Config c;
+    c.architecture = arch;
+    c.experiment.max_trials = 1000000000;
+    std::int64_t steps = 0;
+    std::uint64_t seed = 1;
+    auto exp = std::make_unique<hbac::Experiment>(c, seed);
+    // Warm up, then time whole batches of steps.
+    for (int i = 0; i < 20000 && !exp->finished(); ++i)
+        exp->step();
+    const auto t0 = std::chrono::steady_clock::now();
+    double elapsed = 0.0;
+    while (elapsed < seconds) {
+        for (int i = 0; i < 100000; ++i) {
+            if (exp->finished())
+                exp = std::make_unique<hbac::Experiment>(c, ++seed);
+            exp->step();
+        }
+        steps += 100000;
+        elapsed = secondsSince(t0);
+    }
+    return static_cast<double>(steps) / elapsed;
+}
+
+int cmdBench(const Args& args)
+{
+    double seconds = 2.0;
+    if (args.has("--seconds")) {
+        seconds = parseNumber(args.get("--seconds"), "--seconds");
+        if (!(seconds > 0.0 && seconds <= 600.0))
+            throw UsageError("--seconds: must be in (0, 600]");
+    }
+    json j;
+    j["direct_bac_steps_per_s"] = benchOne(hbac::Architecture::Direct, seconds);
+    j["indirect_bac_steps_per_s"] = benchOne(hbac::Architecture::Indirect, seconds);
+    j["seconds_per_measurement"] = seconds;
+    j["threads"] = 1;
+    j["configuration"] = "defaults (50 Hz, rk4, 7 hidden units per network)";
+    std::cout << j.dump(2) << "\n";
+    return 0;
+}
+
+int cmdKeys(const Args& args)
+{
+    if (args.has("--markdown")) {
+        std::cout << hbac::presetReferenceMarkdown();
+        return 0;
+    }
+    const hbac::Config defaults;
+    for (const auto& p : hbac::parameterTable())
+        std::cout << p.key << " = " << p.get(defaults).dump() << (p.unit.empty() ? "" : " " + p.unit)
+                  << "\n";
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    if (argc < 2) {
+        std::cerr << kUsage;
+        return 2;
+    }
+    const std::string cmd = argv[1];
+    try {
+        if (cmd == "--version") {
+            std::cout << "hbac-cli " << hbac::kVersion << "\n";
+            return 0;
+        }
+        if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+            std::cout << kUsage;
+            return 0;
+        }
+        if (cmd == "simulate")
+            return cmdSimulate(Args(argc, argv, 2,
+                                    {"--rate", "--integrator", "--state", "--forces", "--cart-mass",
+                                     "--pole-mass", "--pole-length", "--gravity"},
+                                    {}));
+        if (cmd == "train")
+            return cmdTrain(
+                Args(argc, argv, 2, {"--preset", "--seed", "--set", "--out", "--metrics"}, {}));
+        if (cmd == "sweep")
+            return cmdSweep(
+                Args(argc, argv, 2, {"--preset", "--seeds", "--jobs", "--set", "--out"}, {}));
+        if (cmd == "bench")
+            return cmdBench(Args(argc, argv, 2, {"--seconds"}, {}));
+        if (cmd == "keys")
+            return cmdKeys(Args(argc, argv, 2, {}, {"--markdown"}));
+        std::cerr << "hbac-cli: unknown command '" << cmd << "'\n" << kUsage;
+        return 2;
+    } catch (const UsageError& e) {
+        std::cerr << "hbac-cli " << cmd << ": " << e.what() << "\n";
+        return 2;
+    } catch (const hbac::ConfigError& e) {
+        std::cerr << "hbac-cli " << cmd << ": " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "hbac-cli " << cmd << ": " << e.what() << "\n";
+        return 1;
+    }
+}

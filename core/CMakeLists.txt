@@ -1,0 +1,19 @@
+# The learning engine: C++20, Eigen and nlohmann-json only (no Qt).
+configure_file(Version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/hbac/Version.hpp @ONLY)
+
+add_library(hbac_core STATIC
+  src/CartPole.cpp
+  src/Config.cpp
+  src/DirectBac.cpp
+  src/Experiment.cpp
+  src/GaussianNet.cpp
+  src/IndirectBac.cpp
+  src/Sweep.cpp
+)
+target_include_directories(hbac_core PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(hbac_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE hbac_warnings)
+target_compile_definitions(hbac_core PUBLIC EIGEN_MPL2_ONLY)

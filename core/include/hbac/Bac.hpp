@@ -1,0 +1,85 @@
+#pragma once
+// Common interface of the two single-level BAC forms (Sec. 2): each control step the caller asks
+// for an action with act(), applies it to the plant, and reports the next input, the
+// reinforcement and whether the trial failed with learn().
+//
+// Inputs are network inputs: the scaled plant state first (`states` entries), then any plan
+// inputs from a higher level (`plans` entries, zero for a single level).
+
+#include "hbac/Config.hpp"
+#include "hbac/GaussianNet.hpp"
+#include "hbac/Rng.hpp"
+
+namespace hbac {
+
+class Bac {
+public:
+    using Vector = GaussianNet::Vector;
+
+    virtual ~Bac() = default;
+
+    /// Weights of every network from the agent's generator.
+    virtual void initialize(Rng& rng) = 0;
+
+    /// The action to apply in `input`: the noise-free action plus N(0, noise^2) per component
+    /// (no noise when explore is false), clipped to [-1, 1]. The noise-free action stays available as cleanAction().
+    virtual const Vector& act(const Vector& input, Rng& rng, bool explore = true) = 0;
+
+    /// Learning after the action of the last act() led to `nextInput` with reinforcement r.
+    virtual void learn(const Vector& nextInput, double r, bool failed) = 0;
+
+    /// The critic's prediction p for an input (for the Direct BAC, with its noise-free action).
+    virtual double value(const Vector& input) = 0;
+
+    const Vector& cleanAction() const { return clean_; }
+
+    /// Which networks learn (phases freeze them).
+    bool actionLearning = true;
+    bool criticLearning = true;
+
+    BacParams& params() { return params_; }
+    const BacParams& params() const { return params_; }
+
+protected:
+    Bac(int states, int plans, int actions, const BacParams& p)
+        : states_(states), plans_(plans), actions_(actions), params_(p),
+          input_(Vector::Zero(states + plans)), clean_(Vector::Zero(actions)),
+          applied_(Vector::Zero(actions)), cleanClipped_(Vector::Zero(actions)), dy_(Vector::Zero(actions))
+    {
+    }
+
+    /// Target value after a failure: the cost of staying at the failing state forever.
+    double failureValue(double r) const
+    {
+        return params_.failure_value * r / (1.0 - params_.gamma);
+    }
+
+    void addNoise(Rng& rng, bool explore)
+    {
+        applied_ = clean_;
+        if (explore && params_.noise > 0.0)
+            for (Eigen::Index k = 0; k < applied_.size(); ++k)
+                applied_(k) += params_.noise * rng.normal();
+        applied_ = applied_.cwiseMax(-1.0).cwiseMin(1.0);
+        cleanClipped_ = clean_.cwiseMax(-1.0).cwiseMin(1.0);
+    }
+
+    /// Adds to dy_ the gradient of the saturation penalty k/2 |a - clip(a)|^2 that keeps the
+    /// noise-free action inside the range the plant accepts ([-1, 1]).
+    void addSaturationPenalty()
+    {
+        dy_ += params_.saturation_penalty * (clean_ - cleanClipped_);
+    }
+
+    int states_;
+    int plans_;
+    int actions_;
+    BacParams params_;
+    Vector input_;   ///< input of the last act()
+    Vector clean_;   ///< noise-free action of the last act()
+    Vector applied_; ///< action actually applied (noisy, clipped to [-1, 1])
+    Vector cleanClipped_; ///< noise-free action clipped to [-1, 1]; learning feedback uses it
+    Vector dy_;      ///< dCost/dy scratch
+};
+
+} // namespace hbac

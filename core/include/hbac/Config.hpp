@@ -1,0 +1,133 @@
+#pragma once
+// Every parameter of an experiment, with its default. Presets (JSON files in presets/) override
+// any subset by key; `hbac-cli train --set key=value` overrides one by its dotted path. The table
+// returned by parameterTable() is the single source of truth for keys, units, ranges and
+// documentation: it validates presets, parses --set, and generates docs/preset-reference.md.
+//
+// Sign convention (stated once, here): the reinforcement r of eq. 22 grows with the distance from
+// the centre, so it is a *cost*. The critic output p predicts the discounted sum of future costs
+// (eq. 1) and the action network is trained to *decrease* it ("increase p" in the paper is read as
+// "improve p").
+
+#include "hbac/CartPole.hpp"
+#include "hbac/GaussianNet.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hbac {
+
+enum class Architecture { Indirect, Direct };
+enum class ReinforcementKind { Distance, Failure };
+
+/// Eq. 22 or the failure-driven alternative.
+struct ReinforcementParams {
+    ReinforcementKind kind = ReinforcementKind::Distance;
+    double theta_range_deg = 12.0; ///< theta_r of eq. 22 [deg]
+    double x_range = 2.4;          ///< x_r of eq. 22 [m]
+};
+
+/// Scales that bring the plant state to network inputs of order one.
+struct InputScaling {
+    double x = 2.4;
+    double x_dot = 1.5;
+    double theta_deg = 12.0;
+    double theta_dot = 1.5;
+};
+
+struct NetParams {
+    int hidden = 7;
+    double learning_rate = 0.01;
+    double momentum = 0.5;
+    NetInit init{};
+};
+
+struct ModelParams {
+    NetParams net{7, 0.1, 0.5, {}};
+    double output_scale = 2.0;  ///< k_m of eq. 19
+    int train_steps = 1000;     ///< plant time steps of random actions used to train the model
+    int epochs = 30;            ///< passes over those samples
+    double random_action = 1.0; ///< random actions are uniform in [-a, a]
+};
+
+struct BacParams {
+    double gamma = 0.95;        ///< discount factor of eq. 1
+    double noise = 0.1;         ///< std. dev. of the Gaussian noise added to the action
+    double failure_value = 1.0; ///< failure target: p after failure = failure_value * r / (1 - gamma)
+ double saturation_penalty = 10.0; ///< k of the penalty k/2 |a - clip(a)|^2 on the action
+    NetParams action{7, 0.01, 0.2, {0.5, 1.0, 0.1}};
+    NetParams critic{7, 0.02, 0.2, {2.0, 1.0, 0.1}};
+    ModelParams model{};
+};
+
+/// Start of each trial: each state variable uniform in [-a, a].
+struct StartParams {
+    double x = 0.5;
+    double x_dot = 0.1;
+    double theta_deg = 3.0;
+    double theta_dot = 0.1;
+};
+
+struct ExperimentParams {
+    int max_trials = 1200;      ///< trial limit (1,200 Indirect, 3,000 Direct in Table 1)
+    int success_steps = 20000;  ///< a trial of this many control steps is a success
+    std::int64_t seed = 1;      ///< default seed when none is given on the command line
+};
+
+struct Config {
+    std::string description;
+    Architecture architecture = Architecture::Indirect;
+    CartPoleParams plant{};
+    ReinforcementParams reinforcement{};
+    InputScaling inputs{};
+    BacParams bac{};
+    StartParams start{};
+    ExperimentParams experiment{};
+};
+
+/// A preset or parameter problem, with a message naming the key and what is valid.
+class ConfigError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// One documented parameter.
+struct ParamInfo {
+    enum class Type { Real, Integer, Choice, Text };
+    std::string key;  ///< dotted path, e.g. "plant.servo_rate_hz"
+    Type type;
+    std::string unit;
+    double min = 0.0; ///< for Real and Integer
+    double max = 0.0;
+    std::vector<std::string> choices; ///< for Choice
+    std::string doc;
+    std::function<nlohmann::json(const Config&)> get;
+    std::function<void(Config&, const nlohmann::json&)> set; // value already validated
+};
+
+const std::vector<ParamInfo>& parameterTable();
+const ParamInfo* findParameter(const std::string& key);
+
+/// Applies a JSON object (nested objects or dotted keys) on top of `base`. Throws ConfigError.
+Config configFromJson(const nlohmann::json& j, Config base = {});
+/// Reads a preset file. Throws ConfigError naming the file and the problem.
+Config loadPreset(const std::string& path);
+/// Sets one key from its text form (as given to --set). Throws ConfigError.
+void setParameter(Config& c, const std::string& key, const std::string& value);
+/// Every parameter as a nested JSON object (round-trips through configFromJson).
+nlohmann::json configToJson(const Config& c);
+/// Checks cross-key constraints that single ranges cannot express. Throws ConfigError.
+void validate(const Config& c);
+
+/// The preset reference in Markdown (docs/preset-reference.md is generated from this).
+std::string presetReferenceMarkdown();
+
+std::string toString(Architecture a);
+std::string toString(ReinforcementKind k);
+
+} // namespace hbac

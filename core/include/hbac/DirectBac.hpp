@@ -1,0 +1,31 @@
+#pragma once
+// The Direct BAC (Sec. 2.3): no model network; the critic's input is the input and the action,
+// so dp/dy is the critic's own input gradient with respect to its action inputs. The TD target
+// uses the next noise-free action.
+
+#include "hbac/ActionNet.hpp"
+#include "hbac/Bac.hpp"
+#include "hbac/Critic.hpp"
+
+namespace hbac {
+
+class DirectBac : public Bac {
+public:
+    DirectBac(int states, int plans, int actions, const BacParams& p);
+
+    void initialize(Rng& rng) override;
+    const Vector& act(const Vector& input, Rng& rng, bool explore = true) override;
+    void learn(const Vector& nextInput, double r, bool failed) override;
+    double value(const Vector& input) override;
+
+    ActionNet& action() { return action_; }
+    Critic& critic() { return critic_; }
+
+private:
+    ActionNet action_;
+    Critic critic_;
+    Vector criticIn_;     ///< (input, action)
+    Vector dInput_;       ///< dp/d(critic input)
+};
+
+} // namespace hbac

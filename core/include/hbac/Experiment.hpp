@@ -1,0 +1,115 @@
+#pragma once
+// One experiment of Table 1: a single-level BAC learns trial after trial until one trial lasts
+// experiment.success_steps control steps (success) or experiment.max_trials trials have been run.
+// For the Indirect BAC the model network is first trained on random actions from random starts
+// (bac.model.train_steps plant steps) and frozen; those steps are reported apart, as Table 1 does.
+//
+// The experiment can be advanced one control step at a time (for a display) or run to the end.
+
+#include "hbac/Bac.hpp"
+#include "hbac/CartPole.hpp"
+#include "hbac/Config.hpp"
+#include "hbac/Rng.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hbac {
+
+struct PhaseResult {
+    std::string name;
+    int trials = 0;
+    std::int64_t steps = 0;
+    bool success = false;
+};
+
+struct ExperimentResult {
+    std::uint64_t seed = 0;
+    bool success = false;
+    int trials = 0;                          ///< trials run, including the successful one
+    std::int64_t steps = 0;                  ///< learning control steps, all trials
+    std::optional<int> trialsToSuccess;      ///< trials before the successful one (N_ave)
+    std::optional<std::int64_t> stepsToSuccess; ///< steps before the successful trial (M_ave)
+    std::int64_t modelTrainingSteps = 0;     ///< plant steps used to train the model
+    double modelError = 0.0;                 ///< mean squared scaled error of the frozen model
+    std::vector<PhaseResult> phases;
+    std::vector<int> trialSteps;             ///< length of every trial
+};
+
+/// One control step as seen from outside.
+struct StepInfo {
+    CartPoleState state;    ///< state after the step
+    double action = 0.0;    ///< applied action y (first component)
+    double force = 0.0;     ///< force on the cart [N]
+    double reinforcement = 0.0;
+    bool trialEnded = false;
+    bool failed = false;
+};
+
+class Experiment {
+public:
+    Experiment(const Config& config, std::uint64_t seed);
+    ~Experiment();
+    Experiment(const Experiment&) = delete;
+    Experiment& operator=(const Experiment&) = delete;
+
+    /// One control step with learning. Must not be called once finished().
+    const StepInfo& step();
+    bool finished() const { return finished_; }
+    /// Runs until finished().
+    void run();
+
+    ExperimentResult result() const;
+
+    const Config& config() const { return config_; }
+    const CartPole& plant() const { return plant_; }
+    const CartPoleState& state() const { return state_; }
+    int trial() const { return trial_; }               ///< index of the current trial
+    int stepInTrial() const { return stepInTrial_; }
+    std::int64_t totalSteps() const { return totalSteps_; }
+    Bac& bac() { return *bac_; }
+
+    /// Network input for a plant state: the scaled state (InputScaling).
+    void scale(const CartPoleState& s, GaussianNet::Vector& out) const;
+
+private:
+    void trainModel();
+    void startTrial();
+
+    Config config_;
+    std::uint64_t seed_;
+    CartPole plant_;
+    std::unique_ptr<Bac> bac_;
+    Rng initRng_;
+    Rng noiseRng_;
+    Rng startRng_;
+    CartPoleState state_;
+    GaussianNet::Vector input_;
+    GaussianNet::Vector nextInput_;
+    StepInfo info_;
+    int trial_ = 0;
+    int stepInTrial_ = 0;
+    std::int64_t totalSteps_ = 0;
+    bool finished_ = false;
+    bool success_ = false;
+    std::int64_t stepsBeforeTrial_ = 0;
+    std::int64_t modelSteps_ = 0;
+    double modelError_ = 0.0;
+    std::vector<int> trialSteps_;
+};
+
+/// Runs one experiment to the end.
+ExperimentResult runExperiment(const Config& config, std::uint64_t seed);
+
+/// The result as the JSON object printed by `hbac-cli train`.
+nlohmann::json resultToJson(const ExperimentResult& r, const std::string& preset, double wallSeconds);
+
+/// Draws a trial start from StartParams.
+CartPoleState randomStart(const StartParams& p, Rng& rng);
+
+} // namespace hbac

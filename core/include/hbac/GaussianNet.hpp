@@ -1,0 +1,85 @@
+#pragma once
+// A feed-forward network with one hidden layer of Gaussian units and linear outputs, the building
+// block of every network in Jameson (1990) ("a single hidden layer with (seven) Gaussian
+// activation functions and an output layer with linear activation functions", Sec. 2.2).
+//
+//   net_j = b_j + sum_i W_ji x_i          h_j = exp(-net_j^2)
+//   o_k   = c_k + sum_j V_kj h_j
+//
+// backward() gives the gradient of a scalar loss with respect to the weights and to the inputs
+// (the BAC chains critic -> model -> action through input gradients). update() applies gradient
+// descent with momentum: Delta_w(t) = -eta * dE/dw + alpha * Delta_w(t-1).
+//
+// All buffers are allocated at construction; forward, backward and update do not allocate.
+
+#include "hbac/Rng.hpp"
+
+#include <Eigen/Core>
+
+namespace hbac {
+
+struct NetInit {
+    double input_weight = 0.5;  ///< W_ji ~ U(-a, a)
+    double bias = 1.0;          ///< b_j ~ U(-a, a)
+    double output_weight = 0.1; ///< V_kj ~ U(-a, a); c_k = 0
+};
+
+class GaussianNet {
+public:
+    using Vector = Eigen::VectorXd;
+    using Matrix = Eigen::MatrixXd;
+
+    /// Weights (or a gradient, or momentum terms) of one network.
+    struct Weights {
+        Matrix W; ///< hidden x inputs
+        Vector b; ///< hidden
+        Matrix V; ///< outputs x hidden
+        Vector c; ///< outputs
+        Weights() = default;
+        Weights(int inputs, int hidden, int outputs);
+        void setZero();
+    };
+
+    /// Activities of one forward pass, plus the backpropagated deltas of one backward pass.
+    struct Activity {
+        Vector input;  ///< x
+        Vector net;    ///< net_j
+        Vector hidden; ///< h_j
+        Vector output; ///< o_k
+        Vector hiddenDelta; ///< dE/dnet_j from the last backward()
+        Activity() = default;
+        explicit Activity(const GaussianNet& n);
+    };
+
+    GaussianNet() = default;
+    GaussianNet(int inputs, int hidden, int outputs);
+
+    int inputs() const { return static_cast<int>(w_.W.cols()); }
+    int hidden() const { return static_cast<int>(w_.W.rows()); }
+    int outputs() const { return static_cast<int>(w_.V.rows()); }
+
+    void initialize(Rng& rng, const NetInit& init);
+
+    /// Forward pass on a.input (which the caller fills); fills net, hidden and output.
+    void forward(Activity& a) const;
+
+    /// Backward pass for dE/do = dOut. Stores dE/dnet in a.hiddenDelta; adds dE/dw to *grad
+    /// when grad is not null; writes dE/dx to *dIn when dIn is not null.
+    void backward(Activity& a, const Vector& dOut, Weights* grad, Vector* dIn) const;
+
+    /// Gradient descent with momentum on a gradient dE/dw.
+    void update(const Weights& grad, double learningRate, double momentum);
+
+    /// Direct access (serialisation, tests, eq. 64 of response induction).
+    Weights& weights() { return w_; }
+    const Weights& weights() const { return w_; }
+    Weights& momentumTerms() { return dw_; }
+    const Weights& momentumTerms() const { return dw_; }
+
+private:
+    Weights w_;
+    Weights dw_; // last weight change, for momentum
+    Vector dHidden_;
+};
+
+} // namespace hbac

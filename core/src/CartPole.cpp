@@ -1,0 +1,104 @@
+#include "hbac/CartPole.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace hbac {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+CartPole::CartPole(const CartPoleParams& p)
+    : p_(p)
+    , tau_(1.0 / p.servo_rate_hz)
+    , substeps_(std::max(1, static_cast<int>(std::ceil(tau_ / p.rk4_max_substep - 1e-9))))
+    , thetaLimit_(p.theta_limit_deg * kPi / 180.0)
+    , totalMass_(p.cart_mass + p.pole_mass)
+{
+}
+
+CartPole::State CartPole::derivative(const State& s, double f) const
+{
+    const double sinT = std::sin(s.theta);
+    const double cosT = std::cos(s.theta);
+    const double mpL = p_.pole_mass * p_.pole_length;
+    const double temp = (f + mpL * s.theta_dot * s.theta_dot * sinT) / totalMass_;
+    const double thetaAcc = (p_.gravity * sinT - cosT * temp)
+        / (p_.pole_length * (4.0 / 3.0 - p_.pole_mass * cosT * cosT / totalMass_));
+    const double xAcc = temp - mpL * thetaAcc * cosT / totalMass_;
+    return State{s.x_dot, xAcc, s.theta_dot, thetaAcc};
+}
+
+CartPole::State CartPole::integrateRk4(const State& s, double f, double dt, int n) const
+{
+    const double h = dt / n;
+    State y = s;
+    auto axpy = [](const State& a, double k, const State& d) {
+        return State{a.x + k * d.x, a.x_dot + k * d.x_dot, a.theta + k * d.theta,
+                     a.theta_dot + k * d.theta_dot};
+    };
+    for (int i = 0; i < n; ++i) {
+        const State k1 = derivative(y, f);
+        const State k2 = derivative(axpy(y, 0.5 * h, k1), f);
+        const State k3 = derivative(axpy(y, 0.5 * h, k2), f);
+        const State k4 = derivative(axpy(y, h, k3), f);
+        const double w = h / 6.0;
+        y.x += w * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x);
+        y.x_dot += w * (k1.x_dot + 2.0 * k2.x_dot + 2.0 * k3.x_dot + k4.x_dot);
+        y.theta += w * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta);
+        y.theta_dot += w * (k1.theta_dot + 2.0 * k2.theta_dot + 2.0 * k3.theta_dot + k4.theta_dot);
+    }
+    return y;
+}
+
+CartPole::State CartPole::step(const State& s, double f) const
+{
+    if (p_.integrator == Integrator::Euler) {
+        // The one-step explicit Euler of pole.c / Gymnasium: positions advance with the old rates.
+        const State d = derivative(s, f);
+        return State{s.x + tau_ * s.x_dot, s.x_dot + tau_ * d.x_dot, s.theta + tau_ * s.theta_dot,
+                     s.theta_dot + tau_ * d.theta_dot};
+    }
+    return integrateRk4(s, f, tau_, substeps_);
+}
+
+double CartPole::force(double y) const
+{
+    return p_.force_max * std::clamp(y, -1.0, 1.0);
+}
+
+bool CartPole::failed(const State& s) const
+{
+    return !(std::abs(s.theta) <= thetaLimit_ && std::abs(s.x) <= p_.x_limit);
+}
+
+double CartPole::energy(const State& s) const
+{
+    // Pole centre of mass at (x + L sin theta, L cos theta); inertia about the centre m_p L^2/3.
+    const double L = p_.pole_length;
+    const double mp = p_.pole_mass;
+    const double vx = s.x_dot + L * std::cos(s.theta) * s.theta_dot;
+    const double vy = -L * std::sin(s.theta) * s.theta_dot;
+    const double kinetic = 0.5 * p_.cart_mass * s.x_dot * s.x_dot + 0.5 * mp * (vx * vx + vy * vy)
+        + 0.5 * (mp * L * L / 3.0) * s.theta_dot * s.theta_dot;
+    const double potential = mp * p_.gravity * L * std::cos(s.theta);
+    return kinetic + potential;
+}
+
+Integrator integratorFromString(const std::string& name)
+{
+    if (name == "rk4")
+        return Integrator::Rk4;
+    if (name == "euler")
+        return Integrator::Euler;
+    throw std::invalid_argument("unknown integrator '" + name + "' (valid: rk4, euler)");
+}
+
+std::string toString(Integrator i)
+{
+    return i == Integrator::Euler ? "euler" : "rk4";
+}
+
+} // namespace hbac

@@ -1,0 +1,477 @@
+#include "hbac/Config.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace hbac {
+
+using nlohmann::json;
+
+namespace {
+
+using Type = ParamInfo::Type;
+
+template <class Access>
+ParamInfo real(std::string key, Access access, std::string unit, double lo, double hi,
+               std::string doc)
+{
+    ParamInfo p{std::move(key), Type::Real, std::move(unit), lo, hi, {}, std::move(doc), {}, {}};
+    p.get = [access](const Config& c) { return json(access(const_cast<Config&>(c))); };
+    p.set = [access](Config& c, const json& v) { access(c) = v.get<double>(); };
+    return p;
+}
+
+template <class Access>
+ParamInfo integer(std::string key, Access access, std::string unit, double lo, double hi,
+                  std::string doc)
+{
+    ParamInfo p{std::move(key), Type::Integer, std::move(unit), lo, hi, {}, std::move(doc), {}, {}};
+    p.get = [access](const Config& c) { return json(access(const_cast<Config&>(c))); };
+    p.set = [access](Config& c, const json& v) {
+        using T = std::remove_reference_t<decltype(access(c))>;
+        access(c) = static_cast<T>(v.get<double>());
+    };
+    return p;
+}
+
+template <class Access, class ToText, class FromText>
+ParamInfo choice(std::string key, Access access, std::vector<std::string> choices, ToText toText,
+                 FromText fromText, std::string doc)
+{
+    ParamInfo p{std::move(key), Type::Choice, "", 0, 0, std::move(choices), std::move(doc), {}, {}};
+    p.get = [access, toText](const Config& c) {
+        return json(toText(access(const_cast<Config&>(c))));
+    };
+    p.set = [access, fromText](Config& c, const json& v) {
+        access(c) = fromText(v.get<std::string>());
+    };
+    return p;
+}
+
+#define FIELD(expr) [](Config & c) -> auto& { return c.expr; }
+
+Architecture architectureFromString(const std::string& s)
+{
+    if (s == "indirect")
+        return Architecture::Indirect;
+    if (s == "direct")
+        return Architecture::Direct;
+    throw ConfigError("unknown architecture '" + s + "'");
+}
+
+ReinforcementKind reinforcementFromString(const std::string& s)
+{
+    if (s == "distance")
+        return ReinforcementKind::Distance;
+    if (s == "failure")
+        return ReinforcementKind::Failure;
+    throw ConfigError("unknown reinforcement kind '" + s + "'");
+}
+
+void addNet(std::vector<ParamInfo>& t, const std::string& prefix, NetParams BacParams::*net,
+            const std::string& what, const std::string& lrDoc)
+{
+    auto acc = [net](Config& c) -> NetParams& { return c.bac.*net; };
+    t.push_back(integer(prefix + ".hidden", [acc](Config& c) -> int& { return acc(c).hidden; }, "",
+                        1, 64,
+                        "Gaussian hidden units of the " + what
+                            + " network (seven in the paper, Sec. 2.2). Applies on reset."));
+    t.push_back(real(prefix + ".learning_rate",
+                     [acc](Config& c) -> double& { return acc(c).learning_rate; }, "", 0.0, 10.0,
+                     lrDoc));
+    t.push_back(real(prefix + ".momentum", [acc](Config& c) -> double& { return acc(c).momentum; },
+                     "", 0.0, 0.99,
+                     "Momentum alpha of the " + what
+                         + " network: Delta_w(t) = -eta dE/dw + alpha Delta_w(t-1) (eq. 30)."));
+    t.push_back(real(prefix + ".init.input_weight",
+                     [acc](Config& c) -> double& { return acc(c).init.input_weight; }, "", 0.0,
+                     100.0, "Initial input-to-hidden weights of the " + what
+                                + " network are uniform in [-a, a]."));
+    t.push_back(real(prefix + ".init.bias", [acc](Config& c) -> double& { return acc(c).init.bias; },
+                     "", 0.0, 100.0,
+                     "Initial hidden biases of the " + what + " network are uniform in [-a, a]."));
+    t.push_back(real(prefix + ".init.output_weight",
+                     [acc](Config& c) -> double& { return acc(c).init.output_weight; }, "", 0.0,
+                     100.0, "Initial hidden-to-output weights of the " + what
+                                + " network are uniform in [-a, a]; output biases start at 0."));
+}
+
+std::vector<ParamInfo> buildTable()
+{
+    std::vector<ParamInfo> t;
+    t.push_back(ParamInfo{"description", Type::Text, "", 0, 0, {},
+                          "What the preset is for, shown to the user.",
+                          [](const Config& c) { return json(c.description); },
+                          [](Config& c, const json& v) { c.description = v.get<std::string>(); }});
+    t.push_back(choice("architecture", FIELD(architecture), {"indirect", "direct"},
+                       [](Architecture a) { return toString(a); }, architectureFromString,
+                       "BAC form: `indirect` (action, model and critic networks, Sec. 2.2) or "
+                       "`direct` (critic input = state + action, no model, Sec. 2.3)."));
+
+    // Plant (Sec. 3.1)
+    t.push_back(real("plant.cart_mass", FIELD(plant.cart_mass), "kg", 1e-3, 1e3,
+                     "m_c, mass of the cart (eqs. cp1-cp2)."));
+    t.push_back(real("plant.pole_mass", FIELD(plant.pole_mass), "kg", 1e-4, 1e3,
+                     "m_p, mass of the pole (eqs. cp1-cp2)."));
+    t.push_back(real("plant.pole_length", FIELD(plant.pole_length), "m", 1e-3, 100.0,
+                     "L of eqs. cp1-cp2, used as written (1.0 m in the paper; pole.c and Gymnasium "
+                     "read it as the half-length 0.5 m)."));
+    t.push_back(real("plant.gravity", FIELD(plant.gravity), "m/s^2", 0.0, 100.0,
+                     "g, acceleration of gravity (eq. cp2)."));
+    t.push_back(real("plant.servo_rate_hz", FIELD(plant.servo_rate_hz), "Hz", 1.0, 1000.0,
+                     "Control (servo) rate; the force is held for tau = 1/rate (50, 25 and 17 Hz in "
+                     "Table 1)."));
+    t.push_back(real("plant.theta_limit_deg", FIELD(plant.theta_limit_deg), "deg", 0.1, 90.0,
+                     "A trial fails when |theta| exceeds this (12 deg, Sec. 3.1)."));
+    t.push_back(real("plant.x_limit", FIELD(plant.x_limit), "m", 0.01, 100.0,
+                     "A trial fails when |x| exceeds this (2.4 m, Sec. 3.1)."));
+    t.push_back(real("plant.force_max", FIELD(plant.force_max), "N", 1e-3, 1e4,
+                     "Force gain: the force on the cart is force_max * clip(y, -1, 1) for action y "
+                     "(\"force proportional to y\", Sec. 3.1)."));
+    t.push_back(choice("plant.integrator", FIELD(plant.integrator), {"rk4", "euler"},
+                       [](Integrator i) { return toString(i); },
+                       [](const std::string& s) { return integratorFromString(s); },
+                       "`rk4`: classic Runge-Kutta with sub-steps of at most rk4_max_substep; "
+                       "`euler`: the one-step explicit Euler of pole.c / Gymnasium."));
+    t.push_back(real("plant.rk4_max_substep", FIELD(plant.rk4_max_substep), "s", 1e-5, 1.0,
+                     "Longest RK4 sub-step; each control interval is split into "
+                     "ceil(tau / rk4_max_substep) equal sub-steps."));
+
+    // Reinforcement (eq. 22)
+    t.push_back(choice("reinforcement.kind", FIELD(reinforcement.kind), {"distance", "failure"},
+                       [](ReinforcementKind k) { return toString(k); }, reinforcementFromString,
+                       "`distance`: r = sqrt((theta/theta_r)^2 + (x/x_r)^2) (eq. 22), a cost; "
+                       "`failure`: r = 1 on failure, 0 otherwise (the failure-driven alternative, "
+                       "Sec. 3.1, with the sign of a cost)."));
+    t.push_back(real("reinforcement.theta_range_deg", FIELD(reinforcement.theta_range_deg), "deg",
+                     1e-3, 180.0, "theta_r of eq. 22."));
+    t.push_back(real("reinforcement.x_range", FIELD(reinforcement.x_range), "m", 1e-3, 100.0,
+                     "x_r of eq. 22."));
+
+    // Input scaling
+    t.push_back(real("inputs.x", FIELD(inputs.x), "m", 1e-6, 1e3,
+                     "Network input for the cart position is x / inputs.x."));
+    t.push_back(real("inputs.x_dot", FIELD(inputs.x_dot), "m/s", 1e-6, 1e3,
+                     "Network input for the cart velocity is x_dot / inputs.x_dot."));
+    t.push_back(real("inputs.theta_deg", FIELD(inputs.theta_deg), "deg", 1e-6, 1e3,
+                     "Network input for the pole angle is theta / inputs.theta_deg."));
+    t.push_back(real("inputs.theta_dot", FIELD(inputs.theta_dot), "rad/s", 1e-6, 1e3,
+                     "Network input for the pole rate is theta_dot / inputs.theta_dot."));
+
+    // BAC
+    t.push_back(real("bac.gamma", FIELD(bac.gamma), "", 0.0, 0.9999,
+                     "Discount factor gamma of eqs. 1 and 20."));
+    t.push_back(real("bac.noise", FIELD(bac.noise), "", 0.0, 10.0,
+                     "Standard deviation of the Gaussian noise added to the action output; learning "
+                     "feedback uses the noise-free activities (Sec. 2.2)."));
+    t.push_back(real("bac.failure_value", FIELD(bac.failure_value), "", 1.0, 100.0,
+                     "Critic target after a failure: the next prediction is replaced by "
+                     "failure_value * r / (1 - gamma), the cost of staying at the failing state "
+                     "forever, so failing early never looks cheap (see docs/preset-reference.md)."));
+    t.push_back(real("bac.saturation_penalty", FIELD(bac.saturation_penalty), "", 0.0, 1e3,
+                     "k of the penalty k/2 (a - clip(a, -1, 1))^2 added to the action network's "
+                     "cost, which keeps the noise-free action inside the range the plant accepts; "
+                     "learning feedback is taken at the clipped action."));
+    addNet(t, "bac.action", &BacParams::action, "action",
+           "Learning rate eta of the action network (.01 in Table 1).");
+    addNet(t, "bac.critic", &BacParams::critic, "critic",
+           "Learning rate eta of the critic network, eq. 30 (.02 in Table 1).");
+    {
+        std::vector<ParamInfo> m;
+        auto modelNet = [](Config& c) -> NetParams& { return c.bac.model.net; };
+        m.push_back(integer("bac.model.hidden", [modelNet](Config& c) -> int& { return modelNet(c).hidden; },
+                            "", 1, 64, "Gaussian hidden units of the model network. Applies on reset."));
+        m.push_back(real("bac.model.learning_rate",
+                         [modelNet](Config& c) -> double& { return modelNet(c).learning_rate; }, "",
+                         0.0, 10.0, "Learning rate of the model network (eq. 19)."));
+        m.push_back(real("bac.model.momentum",
+                         [modelNet](Config& c) -> double& { return modelNet(c).momentum; }, "", 0.0,
+                         0.99, "Momentum of the model network."));
+        m.push_back(real("bac.model.init.input_weight",
+                         [modelNet](Config& c) -> double& { return modelNet(c).init.input_weight; },
+                         "", 0.0, 100.0, "Initial input weights of the model network, U(-a, a)."));
+        m.push_back(real("bac.model.init.bias",
+                         [modelNet](Config& c) -> double& { return modelNet(c).init.bias; }, "",
+                         0.0, 100.0, "Initial hidden biases of the model network, U(-a, a)."));
+        m.push_back(real("bac.model.init.output_weight",
+                         [modelNet](Config& c) -> double& { return modelNet(c).init.output_weight; },
+                         "", 0.0, 100.0, "Initial output weights of the model network, U(-a, a)."));
+        m.push_back(real("bac.model.output_scale", FIELD(bac.model.output_scale), "", 1e-6, 1e6,
+                         "k_m of eq. 19: the model predicts k_m times the change of the scaled "
+                         "state over one step."));
+        m.push_back(integer("bac.model.train_steps", FIELD(bac.model.train_steps), "steps", 1,
+                            1e7, "Plant time steps of random actions from random starts used to "
+                                 "train the model before it is frozen (1,000 in Table 1)."));
+        m.push_back(integer("bac.model.epochs", FIELD(bac.model.epochs), "", 1, 10000,
+                            "Passes of model training over the recorded random-action samples."));
+        m.push_back(real("bac.model.random_action", FIELD(bac.model.random_action), "", 0.0, 10.0,
+                         "Random actions for model training are uniform in [-a, a]."));
+        for (auto& p : m)
+            t.push_back(std::move(p));
+    }
+
+    // Trial starts
+    t.push_back(real("start.x", FIELD(start.x), "m", 0.0, 100.0,
+                     "Each trial starts with x uniform in [-a, a]."));
+    t.push_back(real("start.x_dot", FIELD(start.x_dot), "m/s", 0.0, 100.0,
+                     "Each trial starts with x_dot uniform in [-a, a]."));
+    t.push_back(real("start.theta_deg", FIELD(start.theta_deg), "deg", 0.0, 90.0,
+                     "Each trial starts with theta uniform in [-a, a]."));
+    t.push_back(real("start.theta_dot", FIELD(start.theta_dot), "rad/s", 0.0, 100.0,
+                     "Each trial starts with theta_dot uniform in [-a, a]."));
+
+    // Experiment
+    t.push_back(integer("experiment.max_trials", FIELD(experiment.max_trials), "trials", 1, 1e7,
+                        "Trial limit: the experiment fails when it is reached (1,200 Indirect, "
+                        "3,000 Direct, Table 1)."));
+    t.push_back(integer("experiment.success_steps", FIELD(experiment.success_steps), "steps", 1,
+                        1e9, "A trial that lasts this many control steps is a success (20,000)."));
+    t.push_back(integer("experiment.seed", FIELD(experiment.seed), "", 0, 9.007199254740992e15,
+                        "Seed used when none is given on the command line."));
+    return t;
+}
+
+#undef FIELD
+
+void flatten(const json& j, const std::string& prefix, std::vector<std::pair<std::string, json>>& out)
+{
+    for (auto it = j.begin(); it != j.end(); ++it) {
+        const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+        if (it->is_object())
+            flatten(*it, key, out);
+        else
+            out.emplace_back(key, *it);
+    }
+}
+
+std::string validKeysText()
+{
+    std::string s;
+    for (const auto& p : parameterTable()) {
+        if (!s.empty())
+            s += ", ";
+        s += p.key;
+    }
+    return s;
+}
+
+std::string formatNumber(double v)
+{
+    std::ostringstream os;
+    os.precision(15);
+    os << v;
+    return os.str();
+}
+
+std::string rangeText(const ParamInfo& p)
+{
+    switch (p.type) {
+    case Type::Real:
+        return "a number in [" + formatNumber(p.min) + ", " + formatNumber(p.max) + "]";
+    case Type::Integer:
+        return "an integer in [" + formatNumber(p.min) + ", " + formatNumber(p.max) + "]";
+    case Type::Choice: {
+        std::string s = "one of: ";
+        for (std::size_t i = 0; i < p.choices.size(); ++i)
+            s += (i ? ", " : "") + p.choices[i];
+        return s;
+    }
+    case Type::Text:
+        return "a string";
+    }
+    return "";
+}
+
+void checkAndSet(const ParamInfo& p, Config& c, const json& v)
+{
+    auto fail = [&](const std::string& why) {
+        throw ConfigError("parameter '" + p.key + "': " + why + "; expected " + rangeText(p));
+    };
+    switch (p.type) {
+    case Type::Real:
+    case Type::Integer: {
+        if (!v.is_number())
+            fail("value " + v.dump() + " is not a number");
+        const double d = v.get<double>();
+        if (!std::isfinite(d))
+            fail("value is not finite");
+        if (p.type == Type::Integer && std::floor(d) != d)
+            fail("value " + v.dump() + " is not an integer");
+        if (d < p.min || d > p.max)
+            fail("value " + v.dump() + " is out of range");
+        break;
+    }
+    case Type::Choice: {
+        if (!v.is_string())
+            fail("value " + v.dump() + " is not a string");
+        const auto s = v.get<std::string>();
+        bool ok = false;
+        for (const auto& ch : p.choices)
+            ok = ok || ch == s;
+        if (!ok)
+            fail("value '" + s + "' is not valid");
+        break;
+    }
+    case Type::Text:
+        if (!v.is_string())
+            fail("value " + v.dump() + " is not a string");
+        break;
+    }
+    p.set(c, v);
+}
+
+} // namespace
+
+const std::vector<ParamInfo>& parameterTable()
+{
+    static const std::vector<ParamInfo> table = buildTable();
+    return table;
+}
+
+const ParamInfo* findParameter(const std::string& key)
+{
+    for (const auto& p : parameterTable())
+        if (p.key == key)
+            return &p;
+    return nullptr;
+}
+
+Config configFromJson(const json& j, Config base)
+{
+    if (!j.is_object())
+        throw ConfigError("a preset must be a JSON object, not " + std::string(j.type_name()));
+    std::vector<std::pair<std::string, json>> leaves;
+    flatten(j, "", leaves);
+    for (const auto& [key, value] : leaves) {
+        const ParamInfo* p = findParameter(key);
+        if (!p)
+            throw ConfigError("unknown key '" + key + "'; valid keys: " + validKeysText());
+        checkAndSet(*p, base, value);
+    }
+    validate(base);
+    return base;
+}
+
+Config loadPreset(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw ConfigError("cannot open preset '" + path + "'");
+    json j;
+    try {
+        j = json::parse(in);
+    } catch (const json::exception& e) {
+        throw ConfigError("preset '" + path + "' is not valid JSON: " + e.what());
+    }
+    try {
+        return configFromJson(j);
+    } catch (const ConfigError& e) {
+        throw ConfigError("preset '" + path + "': " + e.what());
+    }
+}
+
+void setParameter(Config& c, const std::string& key, const std::string& value)
+{
+    const ParamInfo* p = findParameter(key);
+    if (!p)
+        throw ConfigError("unknown key '" + key + "'; valid keys: " + validKeysText());
+    json v;
+    if (p->type == Type::Real || p->type == Type::Integer) {
+        std::size_t used = 0;
+        double d = 0.0;
+        try {
+            d = std::stod(value, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used == 0 || used != value.size())
+            throw ConfigError("parameter '" + key + "': '" + value + "' is not a number; expected "
+                              + rangeText(*p));
+        v = d;
+    } else {
+        v = value;
+    }
+    checkAndSet(*p, c, v);
+    validate(c);
+}
+
+json configToJson(const Config& c)
+{
+    json out = json::object();
+    for (const auto& p : parameterTable()) {
+        json* node = &out;
+        std::string key = p.key;
+        std::size_t dot;
+        while ((dot = key.find('.')) != std::string::npos) {
+            node = &(*node)[key.substr(0, dot)];
+            key = key.substr(dot + 1);
+        }
+        (*node)[key] = p.get(c);
+    }
+    return out;
+}
+
+void validate(const Config& c)
+{
+    if (c.reinforcement.kind == ReinforcementKind::Distance && c.bac.gamma >= 1.0)
+        throw ConfigError("bac.gamma must be below 1");
+    (void)c;
+}
+
+std::string presetReferenceMarkdown()
+{
+    std::ostringstream os;
+    os << "# Preset reference\n\n"
+          "<!-- Generated by `hbac-cli keys --markdown`; a test checks that it is current. -->\n\n"
+          "A preset is a JSON object. Keys may be nested objects (`{\"plant\": {\"servo_rate_hz\": "
+          "25}}`) or dotted (`\"plant.servo_rate_hz\": 25`); a preset names only what it changes "
+          "from the defaults below. An unknown key, a value of the wrong type or out of range is "
+          "an error naming the key. `hbac-cli train --set key=value` overrides any key.\n\n"
+          "## Conventions\n\n"
+          "- **Sign.** The reinforcement r of eq. 22 grows with the distance from the centre, so "
+          "it is a cost. The critic output p predicts the discounted sum of future costs (eq. 1) "
+          "and the action network is trained to *decrease* p; the paper's \"increase p\" is read "
+          "as \"improve p\". The failure-driven alternative uses the same sign: r = 1 on failure, "
+          "0 otherwise.\n"
+          "- **Failure target.** When a trial fails at step t+1 the critic target is "
+          "r_{t+1} + gamma * p_fail with p_fail = failure_value * r_{t+1} / (1 - gamma): the "
+          "cost of staying at the failing state forever. With eq. 22, r >= 1 at any failure, so "
+          "failing is never cheaper than staying near the bounds; a target of 0 would make early "
+          "failure look attractive.\n"
+          "- **Pole length.** L of eqs. cp1-cp2 is used as written (1.0 m). The classic pole.c "
+          "uses the half-length 0.5 m; set `plant.pole_length` to 0.5 to match it.\n"
+          "- **Force.** The action y is a scalar; the force is force_max * clip(y, -1, 1), held "
+          "for one control interval. Exploration noise of std. dev. `bac.noise` is added to y; "
+          "the learning feedback uses the noise-free action.\n"
+          "- **Critic.** TD(0) (eqs. 20, 30). The Direct BAC's critic sees the state and the "
+          "action; its target uses the next noise-free action.\n"
+          "- **Indirect action update.** dp/dy is the critic's input gradient at the model's "
+          "predicted next state for the noise-free action, chained through the model's "
+          "input gradient with respect to the action.\n\n"
+          "## Keys\n\n"
+          "| key | type and range | unit | default | meaning |\n"
+          "|---|---|---|---|---|\n";
+    const Config defaults;
+    for (const auto& p : parameterTable()) {
+        std::string def = p.get(defaults).dump();
+        os << "| `" << p.key << "` | " << rangeText(p) << " | " << (p.unit.empty() ? "-" : p.unit)
+           << " | `" << def << "` | " << p.doc << " |\n";
+    }
+    return os.str();
+}
+
+std::string toString(Architecture a)
+{
+    return a == Architecture::Direct ? "direct" : "indirect";
+}
+
+std::string toString(ReinforcementKind k)
+{
+    return k == ReinforcementKind::Failure ? "failure" : "distance";
+}
+
+} // namespace hbac

@@ -1,0 +1,192 @@
+#include "hbac/Experiment.hpp"
+
+#include "hbac/DirectBac.hpp"
+#include "hbac/IndirectBac.hpp"
+#include "hbac/Reinforcement.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace hbac {
+
+namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr int kStates = 4;
+} // namespace
+
+CartPoleState randomStart(const StartParams& p, Rng& rng)
+{
+    CartPoleState s;
+    s.x = rng.uniform(-p.x, p.x);
+    s.x_dot = rng.uniform(-p.x_dot, p.x_dot);
+    s.theta = rng.uniform(-p.theta_deg, p.theta_deg) * kDeg;
+    s.theta_dot = rng.uniform(-p.theta_dot, p.theta_dot);
+    return s;
+}
+
+Experiment::Experiment(const Config& config, std::uint64_t seed)
+    : config_(config)
+    , seed_(seed)
+    , plant_(config.plant)
+    , initRng_(Rng::mix(seed, 1))
+    , noiseRng_(Rng::mix(seed, 2))
+    , startRng_(Rng::mix(seed, 3))
+    , input_(GaussianNet::Vector::Zero(kStates))
+    , nextInput_(GaussianNet::Vector::Zero(kStates))
+{
+    validate(config_);
+    if (config_.architecture == Architecture::Indirect)
+        bac_ = std::make_unique<IndirectBac>(kStates, 0, 1, config_.bac);
+    else
+        bac_ = std::make_unique<DirectBac>(kStates, 0, 1, config_.bac);
+    bac_->initialize(initRng_);
+    if (config_.architecture == Architecture::Indirect)
+        trainModel();
+    trialSteps_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
+    startTrial();
+}
+
+Experiment::~Experiment() = default;
+
+void Experiment::scale(const CartPoleState& s, GaussianNet::Vector& out) const
+{
+    const InputScaling& k = config_.inputs;
+    out(0) = s.x / k.x;
+    out(1) = s.x_dot / k.x_dot;
+    out(2) = s.theta / (k.theta_deg * kDeg);
+    out(3) = s.theta_dot / k.theta_dot;
+}
+
+void Experiment::trainModel()
+{
+    // Eq. 19: random actions from random starts, then several passes over the samples.
+    auto& model = static_cast<IndirectBac&>(*bac_).model();
+    const ModelParams& mp = config_.bac.model;
+    Rng rng(Rng::mix(seed_, 4));
+    const int n = mp.train_steps;
+    Eigen::MatrixXd inputs(kStates, n), actions(1, n), deltas(kStates, n);
+    GaussianNet::Vector s(kStates), s1(kStates);
+    CartPoleState x = randomStart(config_.start, rng);
+    for (int t = 0; t < n; ++t) {
+        const double y = rng.uniform(-mp.random_action, mp.random_action);
+        const CartPoleState next = plant_.step(x, plant_.force(y));
+        scale(x, s);
+        scale(next, s1);
+        inputs.col(t) = s;
+        actions(0, t) = y;
+        deltas.col(t) = s1 - s;
+        x = plant_.failed(next) ? randomStart(config_.start, rng) : next;
+    }
+    std::vector<int> order(static_cast<std::size_t>(n));
+    for (int t = 0; t < n; ++t)
+        order[static_cast<std::size_t>(t)] = t;
+    for (int e = 0; e < mp.epochs; ++e) {
+        for (int t = n - 1; t > 0; --t) { // Fisher-Yates shuffle per epoch
+            const int u = static_cast<int>(rng.uniform() * (t + 1));
+            std::swap(order[static_cast<std::size_t>(t)], order[static_cast<std::size_t>(u)]);
+        }
+        for (int t : order)
+            model.learn(inputs.col(t), actions.col(t), deltas.col(t));
+    }
+    double err = 0.0;
+    for (int t = 0; t < n; ++t)
+        err += model.error(inputs.col(t), actions.col(t), deltas.col(t));
+    modelError_ = err / n;
+    modelSteps_ = n;
+}
+
+void Experiment::startTrial()
+{
+    state_ = randomStart(config_.start, startRng_);
+    stepInTrial_ = 0;
+    stepsBeforeTrial_ = totalSteps_;
+}
+
+const StepInfo& Experiment::step()
+{
+    scale(state_, input_);
+    const auto& y = bac_->act(input_, noiseRng_);
+    const double force = plant_.force(y(0));
+    const CartPoleState next = plant_.step(state_, force);
+    const bool failed = plant_.failed(next);
+    const double r = reinforcement(config_.reinforcement, next, failed);
+    scale(next, nextInput_);
+    bac_->learn(nextInput_, r, failed);
+
+    ++stepInTrial_;
+    ++totalSteps_;
+    info_.state = next;
+    info_.action = y(0);
+    info_.force = force;
+    info_.reinforcement = r;
+    info_.failed = failed;
+    info_.trialEnded = failed || stepInTrial_ >= config_.experiment.success_steps;
+    state_ = next;
+    if (info_.trialEnded) {
+        trialSteps_.push_back(stepInTrial_);
+        ++trial_;
+        if (!failed) {
+            success_ = true;
+            finished_ = true;
+        } else if (trial_ >= config_.experiment.max_trials) {
+            finished_ = true;
+        } else {
+            startTrial();
+        }
+    }
+    return info_;
+}
+
+void Experiment::run()
+{
+    while (!finished_)
+        step();
+}
+
+ExperimentResult Experiment::result() const
+{
+    ExperimentResult r;
+    r.seed = seed_;
+    r.success = success_;
+    r.trials = trial_;
+    r.steps = totalSteps_;
+    if (success_) {
+        r.trialsToSuccess = trial_ - 1;
+        r.stepsToSuccess = stepsBeforeTrial_;
+    }
+    r.modelTrainingSteps = modelSteps_;
+    r.modelError = modelError_;
+    r.phases.push_back(PhaseResult{"learning", r.trials, r.steps, r.success});
+    r.trialSteps = trialSteps_;
+    return r;
+}
+
+ExperimentResult runExperiment(const Config& config, std::uint64_t seed)
+{
+    Experiment e(config, seed);
+    e.run();
+    return e.result();
+}
+
+nlohmann::json resultToJson(const ExperimentResult& r, const std::string& preset, double wallSeconds)
+{
+    using nlohmann::json;
+    json j;
+    j["preset"] = preset;
+    j["seed"] = r.seed;
+    j["success"] = r.success;
+    j["trials"] = r.trials;
+    j["steps"] = r.steps;
+    j["trials_to_success"] = r.trialsToSuccess ? json(*r.trialsToSuccess) : json(nullptr);
+    j["steps_to_success"] = r.stepsToSuccess ? json(*r.stepsToSuccess) : json(nullptr);
+    j["model_training_steps"] = r.modelTrainingSteps;
+    j["model_error"] = r.modelError;
+    json phases = json::array();
+    for (const auto& p : r.phases)
+        phases.push_back({{"name", p.name}, {"trials", p.trials}, {"steps", p.steps},
+                          {"success", p.success}});
+    j["phases"] = phases;
+    j["wall_seconds"] = wallSeconds;
+    return j;
+}
+
+} // namespace hbac

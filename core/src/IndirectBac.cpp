@@ -1,0 +1,48 @@
+#include "hbac/IndirectBac.hpp"
+
+namespace hbac {
+
+IndirectBac::IndirectBac(int states, int plans, int actions, const BacParams& p)
+    : Bac(states, plans, actions, p)
+    , action_(states + plans, actions, p.action)
+    , critic_(states + plans, p.critic)
+    , model_(states, actions, p.model)
+    , predicted_(Vector::Zero(states + plans))
+    , dInput_(Vector::Zero(states + plans))
+{
+}
+
+void IndirectBac::initialize(Rng& rng)
+{
+    action_.initialize(rng);
+    critic_.initialize(rng);
+    model_.initialize(rng);
+}
+
+const IndirectBac::Vector& IndirectBac::act(const Vector& input, Rng& rng, bool explore)
+{
+    input_ = input;
+    clean_ = action_.compute(input);
+    addNoise(rng, explore);
+    return applied_;
+}
+
+void IndirectBac::learn(const Vector& nextInput, double r, bool failed)
+{
+    if (actionLearning) {
+        // Feedback along the model pathway with the noise-free action (Sec. 2.2).
+        const Vector& delta = model_.predict(input_.head(states_), cleanClipped_);
+        predicted_ = input_;
+        predicted_.head(states_) += delta;
+        critic_.inputGradient(predicted_, dInput_);
+        model_.actionGradient(dInput_.head(states_), dy_);
+        addSaturationPenalty();
+        action_.learn(dy_);
+    }
+    if (criticLearning) {
+        const double next = failed ? failureValue(r) : critic_.predict(nextInput);
+        critic_.learn(input_, Critic::target(r, params_.gamma, next));
+    }
+}
+
+} // namespace hbac

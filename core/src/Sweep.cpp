@@ -1,0 +1,86 @@
+#include "hbac/Sweep.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+namespace hbac {
+
+int SweepResult::successes() const
+{
+    int n = 0;
+    for (const auto& r : runs)
+        n += r.success ? 1 : 0;
+    return n;
+}
+
+double SweepResult::meanTrialsToSuccess() const
+{
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& r : runs)
+        if (r.trialsToSuccess) {
+            sum += *r.trialsToSuccess;
+            ++n;
+        }
+    return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+double SweepResult::meanStepsToSuccess() const
+{
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& r : runs)
+        if (r.stepsToSuccess) {
+            sum += static_cast<double>(*r.stepsToSuccess);
+            ++n;
+        }
+    return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+SweepResult runSweep(const Config& config, const std::vector<std::uint64_t>& seeds, int jobs)
+{
+    SweepResult out;
+    out.runs.resize(seeds.size());
+    std::atomic<std::size_t> next{0};
+    auto worker = [&] {
+        for (std::size_t i = next.fetch_add(1); i < seeds.size(); i = next.fetch_add(1))
+            out.runs[i] = runExperiment(config, seeds[i]);
+    };
+    const int n = std::max(1, std::min<int>(jobs, static_cast<int>(seeds.size())));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < n; ++t)
+        pool.emplace_back(worker);
+    worker();
+    for (auto& th : pool)
+        th.join();
+    return out;
+}
+
+nlohmann::json sweepToJson(const SweepResult& s, const std::string& preset, double wallSeconds)
+{
+    using nlohmann::json;
+    json j;
+    j["preset"] = preset;
+    j["experiments"] = s.runs.size();
+    j["successes"] = s.successes();
+    auto num = [](double v) { return std::isnan(v) ? json(nullptr) : json(v); };
+    j["mean_trials_to_success"] = num(s.meanTrialsToSuccess());
+    j["mean_steps_to_success"] = num(s.meanStepsToSuccess());
+    json runs = json::array();
+    for (const auto& r : s.runs) {
+        json rj = resultToJson(r, preset, 0.0);
+        rj.erase("wall_seconds");
+        rj.erase("preset");
+        runs.push_back(rj);
+    }
+    j["runs"] = runs;
+    j["wall_seconds"] = wallSeconds;
+    return j;
+}
+
+} // namespace hbac
