@@ -1,1 +1,22 @@
+set(CMAKE_AUTOMOC ON)
+# One QtTest executable per concept; each is one CTest test run on the offscreen platform.
+function(hbac_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE hbac_core Qt6::Test hbac_warnings ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    HBAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HBAC_CLI="$<TARGET_FILE:hbac-cli>")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endfunction()
 
+hbac_add_test(tst_cartpole SOURCES core/tst_cartpole.cpp)
+hbac_add_test(tst_gaussiannet SOURCES core/tst_gaussiannet.cpp)
+hbac_add_test(tst_bac SOURCES core/tst_bac.cpp)
+hbac_add_test(tst_config SOURCES core/tst_config.cpp)
+hbac_add_test(tst_experiment SOURCES core/tst_experiment.cpp)
+hbac_add_test(tst_noalloc SOURCES core/tst_noalloc.cpp)
+hbac_add_test(tst_table1 SOURCES core/tst_table1.cpp)
+hbac_add_test(tst_cli SOURCES cli/tst_cli.cpp)
+add_dependencies(tst_cli hbac-cli)

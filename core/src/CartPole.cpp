@@ -8,7 +8,45 @@ namespace hbac {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+/// sin and cos together. Within |a| <= 0.5 rad (where a balancing pole spends its life) the
+/// Taylor series to the a^17 / a^18 terms is exact to double rounding (the first omitted term is
+/// below 2e-20); elsewhere the library functions are used.
+inline void sinCos(double a, double& s, double& c)
+{
+    if (a > 0.5 || a < -0.5) {
+        s = std::sin(a);
+        c = std::cos(a);
+        return;
+    }
+    const double a2 = a * a;
+    // Horner form of sum (-1)^k a^(2k+1) / (2k+1)!  and  sum (-1)^k a^(2k) / (2k)!
+    s = a * (1.0 + a2 * (-1.0 / 6 + a2 * (1.0 / 120 + a2 * (-1.0 / 5040 + a2 * (1.0 / 362880
+        + a2 * (-1.0 / 39916800 + a2 * (1.0 / 6227020800 + a2 * (-1.0 / 1307674368000
+        + a2 * (1.0 / 355687428096000)))))))));
+    c = 1.0 + a2 * (-0.5 + a2 * (1.0 / 24 + a2 * (-1.0 / 720 + a2 * (1.0 / 40320
+        + a2 * (-1.0 / 3628800 + a2 * (1.0 / 479001600 + a2 * (-1.0 / 87178291200
+        + a2 * (1.0 / 20922789888000 + a2 * (-1.0 / 6402373705728000)))))))));
 }
+
+/// sin and cos of theta + d from those of theta, for a small offset d (an RK4 stage inside one
+/// sub-step). For |d| <= 0.05 the series of sin d to d^9 and cos d to d^10 are exact to double
+/// rounding (first omitted term below 1e-19 relative); larger offsets use sinCos directly.
+inline void sinCosOffset(double theta, double sinT, double cosT, double d, double& s, double& c)
+{
+    if (d > 0.05 || d < -0.05) {
+        sinCos(theta + d, s, c);
+        return;
+    }
+    const double d2 = d * d;
+    const double sd = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040
+        + d2 * (1.0 / 362880)))));
+    const double cd = 1.0 + d2 * (-0.5 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320
+        + d2 * (-1.0 / 3628800)))));
+    s = sinT * cd + cosT * sd;
+    c = cosT * cd - sinT * sd;
+}
+} // namespace
 
 CartPole::CartPole(const CartPoleParams& p)
     : p_(p)
@@ -21,8 +59,13 @@ CartPole::CartPole(const CartPoleParams& p)
 
 CartPole::State CartPole::derivative(const State& s, double f) const
 {
-    const double sinT = std::sin(s.theta);
-    const double cosT = std::cos(s.theta);
+    double sinT, cosT;
+    sinCos(s.theta, sinT, cosT);
+    return derivative(s, f, sinT, cosT);
+}
+
+CartPole::State CartPole::derivative(const State& s, double f, double sinT, double cosT) const
+{
     const double mpL = p_.pole_mass * p_.pole_length;
     const double temp = (f + mpL * s.theta_dot * s.theta_dot * sinT) / totalMass_;
     const double thetaAcc = (p_.gravity * sinT - cosT * temp)
@@ -40,10 +83,20 @@ CartPole::State CartPole::integrateRk4(const State& s, double f, double dt, int 
                      a.theta_dot + k * d.theta_dot};
     };
     for (int i = 0; i < n; ++i) {
-        const State k1 = derivative(y, f);
-        const State k2 = derivative(axpy(y, 0.5 * h, k1), f);
-        const State k3 = derivative(axpy(y, 0.5 * h, k2), f);
-        const State k4 = derivative(axpy(y, h, k3), f);
+        // The stages differ from y.theta by small offsets; their sines and cosines follow from
+        // those of y.theta by the angle-addition formulas.
+        double s0, c0, s1, c1;
+        sinCos(y.theta, s0, c0);
+        const State k1 = derivative(y, f, s0, c0);
+        const State y2 = axpy(y, 0.5 * h, k1);
+        sinCosOffset(y.theta, s0, c0, y2.theta - y.theta, s1, c1);
+        const State k2 = derivative(y2, f, s1, c1);
+        const State y3 = axpy(y, 0.5 * h, k2);
+        sinCosOffset(y.theta, s0, c0, y3.theta - y.theta, s1, c1);
+        const State k3 = derivative(y3, f, s1, c1);
+        const State y4 = axpy(y, h, k3);
+        sinCosOffset(y.theta, s0, c0, y4.theta - y.theta, s1, c1);
+        const State k4 = derivative(y4, f, s1, c1);
         const double w = h / 6.0;
         y.x += w * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x);
         y.x_dot += w * (k1.x_dot + 2.0 * k2.x_dot + 2.0 * k3.x_dot + k4.x_dot);

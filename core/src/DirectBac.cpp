@@ -19,8 +19,12 @@ void DirectBac::initialize(Rng& rng)
 
 const DirectBac::Vector& DirectBac::act(const Vector& input, Rng& rng, bool explore)
 {
+    // learn() leaves the action network's activity at the next input with the current weights;
+    // when that is this input, the forward pass is already done.
+    const bool cached = nextActionValid_ && action_.activity().input == input;
+    nextActionValid_ = false;
     input_ = input;
-    clean_ = action_.compute(input);
+    clean_ = cached ? action_.activity().output : action_.compute(input);
     addNoise(rng, explore);
     return applied_;
 }
@@ -29,6 +33,7 @@ double DirectBac::value(const Vector& input)
 {
     const int n = states_ + plans_;
     criticIn_.head(n) = input;
+    nextActionValid_ = false;
     criticIn_.tail(actions_) = action_.compute(input).cwiseMax(-1.0).cwiseMin(1.0);
     return critic_.predict(criticIn_);
 }
@@ -52,6 +57,7 @@ void DirectBac::learn(const Vector& nextInput, double r, bool failed)
         } else {
             criticIn_.head(n) = nextInput;
             criticIn_.tail(actions_) = action_.compute(nextInput).cwiseMax(-1.0).cwiseMin(1.0);
+            nextActionValid_ = true;
             next = critic_.predict(criticIn_);
         }
         criticIn_.head(n) = input_;

@@ -1,6 +1,6 @@
 #include "hbac/GaussianNet.hpp"
 
-#include <cmath>
+#include <Eigen/Core>
 
 namespace hbac {
 
@@ -52,57 +52,26 @@ void GaussianNet::initialize(Rng& rng, const NetInit& init)
 
 void GaussianNet::forward(Activity& a) const
 {
-    const Eigen::Index nh = w_.W.rows();
-    const Eigen::Index ni = w_.W.cols();
-    for (Eigen::Index j = 0; j < nh; ++j) {
-        double s = w_.b(j);
-        for (Eigen::Index i = 0; i < ni; ++i)
-            s += w_.W(j, i) * a.input(i);
-        a.net(j) = s;
-        a.hidden(j) = std::exp(-s * s);
-    }
-    const Eigen::Index no = w_.V.rows();
-    for (Eigen::Index k = 0; k < no; ++k) {
-        double s = w_.c(k);
-        for (Eigen::Index j = 0; j < nh; ++j)
-            s += w_.V(k, j) * a.hidden(j);
-        a.output(k) = s;
-    }
+    // Coefficient-based products (lazyProduct) avoid the general matrix-vector kernel, whose
+    // set-up costs more than the arithmetic at these sizes; the exponentials are vectorised.
+    a.net.noalias() = w_.W.lazyProduct(a.input) + w_.b;
+    a.hidden = (-a.net.array().square()).exp().matrix();
+    a.output.noalias() = w_.V.lazyProduct(a.hidden) + w_.c;
 }
 
 void GaussianNet::backward(Activity& a, const Vector& dOut, Weights* grad, Vector* dIn) const
 {
-    const Eigen::Index nh = w_.W.rows();
-    const Eigen::Index ni = w_.W.cols();
-    const Eigen::Index no = w_.V.rows();
-    for (Eigen::Index j = 0; j < nh; ++j) {
-        double dh = 0.0;
-        for (Eigen::Index k = 0; k < no; ++k)
-            dh += w_.V(k, j) * dOut(k);
-        // d exp(-n^2) / dn = -2 n exp(-n^2)
-        a.hiddenDelta(j) = dh * (-2.0 * a.net(j) * a.hidden(j));
-    }
+    // d exp(-n^2) / dn = -2 n exp(-n^2)
+    a.hiddenDelta.noalias() = w_.V.transpose().lazyProduct(dOut);
+    a.hiddenDelta.array() *= -2.0 * a.net.array() * a.hidden.array();
     if (grad) {
-        for (Eigen::Index k = 0; k < no; ++k) {
-            for (Eigen::Index j = 0; j < nh; ++j)
-                grad->V(k, j) += dOut(k) * a.hidden(j);
-            grad->c(k) += dOut(k);
-        }
-        for (Eigen::Index j = 0; j < nh; ++j) {
-            const double d = a.hiddenDelta(j);
-            for (Eigen::Index i = 0; i < ni; ++i)
-                grad->W(j, i) += d * a.input(i);
-            grad->b(j) += d;
-        }
+        grad->V.noalias() += dOut.lazyProduct(a.hidden.transpose());
+        grad->c += dOut;
+        grad->W.noalias() += a.hiddenDelta.lazyProduct(a.input.transpose());
+        grad->b += a.hiddenDelta;
     }
-    if (dIn) {
-        for (Eigen::Index i = 0; i < ni; ++i) {
-            double s = 0.0;
-            for (Eigen::Index j = 0; j < nh; ++j)
-                s += w_.W(j, i) * a.hiddenDelta(j);
-            (*dIn)(i) = s;
-        }
-    }
+    if (dIn)
+        dIn->noalias() = w_.W.transpose().lazyProduct(a.hiddenDelta);
 }
 
 void GaussianNet::update(const Weights& g, double lr, double momentum)

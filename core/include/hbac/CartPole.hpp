@@ -25,7 +25,7 @@ struct CartPoleParams {
     double x_limit = 2.4;        ///< failure when |x| exceeds this [m]
     double force_max = 10.0;     ///< force for action y = 1; |y| is clipped to 1 [N]
     Integrator integrator = Integrator::Rk4;
-    double rk4_max_substep = 0.0025; ///< longest RK4 sub-step inside one control interval [s]
+    double rk4_max_substep = 0.005;  ///< longest RK4 sub-step inside one control interval [s]
 };
 
 struct CartPoleState {
@@ -47,6 +47,8 @@ public:
 
     /// Time derivative of the state under a constant force [N] (eqs. cp1-cp2).
     State derivative(const State& s, double force) const;
+    /// The same with sin(theta) and cos(theta) given.
+    State derivative(const State& s, double force, double sinTheta, double cosTheta) const;
 
     /// Advances one control interval with the force held constant.
     State step(const State& s, double force) const;

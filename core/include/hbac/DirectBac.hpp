@@ -18,7 +18,9 @@ public:
     void learn(const Vector& nextInput, double r, bool failed) override;
     double value(const Vector& input) override;
 
+    /// The action network; a caller that changes its weights must call invalidate().
     ActionNet& action() { return action_; }
+    void invalidate() { nextActionValid_ = false; }
     Critic& critic() { return critic_; }
 
 private:
@@ -26,6 +28,7 @@ private:
     Critic critic_;
     Vector criticIn_;     ///< (input, action)
     Vector dInput_;       ///< dp/d(critic input)
+    bool nextActionValid_ = false; ///< the action activity holds the next input's action
 };
 
 } // namespace hbac

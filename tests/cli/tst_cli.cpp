@@ -1,0 +1,246 @@
+// hbac-cli end to end: output formats, error handling (exit 2 with a message), determinism.
+#include <QtTest>
+
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+
+namespace {
+
+struct Run {
+    int code = -1;
+    QString out;
+    QString err;
+};
+
+Run cli(const QStringList& args)
+{
+    QProcess p;
+    p.start(QStringLiteral(HBAC_CLI), args);
+    if (!p.waitForFinished(300000))
+        qFatal("hbac-cli did not finish");
+    Run r;
+    r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
+    r.out = QString::fromUtf8(p.readAllStandardOutput());
+    r.err = QString::fromUtf8(p.readAllStandardError());
+    return r;
+}
+
+QString presetPath(const char* name)
+{
+    return QStringLiteral(HBAC_SOURCE_DIR "/presets/") + QString::fromLatin1(name);
+}
+
+QJsonObject json(const QString& text)
+{
+    QJsonParseError e;
+    const auto d = QJsonDocument::fromJson(text.toUtf8(), &e);
+    if (e.error != QJsonParseError::NoError)
+        qWarning("not JSON: %s", qPrintable(text.left(400)));
+    return d.object();
+}
+
+} // namespace
+
+class TestCli : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() { QLocale::setDefault(QLocale::c()); }
+
+    void simulatePrintsCsv()
+    {
+        const Run r = cli({"simulate", "--rate", "50", "--state", "0,0,0.1,0", "--forces",
+                           "0,10,-10"});
+        QCOMPARE(r.code, 0);
+        const QStringList lines = r.out.trimmed().split('\n');
+        QCOMPARE(lines.size(), 5);
+        QCOMPARE(lines[0], QString("t,x,x_dot,theta,theta_dot"));
+        QCOMPARE(lines[1], QString("0,0,0,0.10000000000000001,0"));
+        const QStringList last = lines[4].split(',');
+        QCOMPARE(last.size(), 5);
+        QVERIFY(std::abs(last[0].toDouble() - 0.06) < 1e-15);
+        // 17 significant digits.
+        QString theta = lines[2].split(',')[3];
+        QVERIFY2(theta.remove('.').remove('-').size() >= 17, qPrintable(theta));
+    }
+
+    void simulateEulerAndParameters()
+    {
+        const Run a = cli({"simulate", "--rate", "50", "--integrator", "euler", "--state",
+                           "0,1,0,0", "--forces", "0"});
+        QCOMPARE(a.code, 0);
+        // Euler: x advances by tau * x_dot exactly.
+        QCOMPARE(a.out.trimmed().split('\n')[2].split(',')[1], QString("0.02"));
+        const Run b = cli({"simulate", "--rate", "50", "--state", "0,0,0.1,0", "--forces", "0",
+                           "--pole-length", "0.5"});
+        const Run c = cli({"simulate", "--rate", "50", "--state", "0,0,0.1,0", "--forces", "0"});
+        QCOMPARE(b.code, 0);
+        QVERIFY(b.out != c.out); // a shorter pole falls faster
+        QVERIFY(b.out.split('\n')[2].split(',')[4].toDouble()
+                > c.out.split('\n')[2].split(',')[4].toDouble());
+    }
+
+    void simulateRejectsBadInput_data()
+    {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("no rate") << QStringList{"simulate", "--state", "0,0,0,0", "--forces", "0"}
+                                 << "--rate";
+        QTest::newRow("bad state") << QStringList{"simulate", "--rate", "50", "--state", "0,0,0",
+                                                  "--forces", "0"}
+                                   << "expected 4 values";
+        QTest::newRow("bad number") << QStringList{"simulate", "--rate", "fast", "--state",
+                                                   "0,0,0,0", "--forces", "0"}
+                                    << "not a number";
+        QTest::newRow("bad integrator") << QStringList{"simulate", "--rate", "50", "--integrator",
+                                                       "leapfrog", "--state", "0,0,0,0",
+                                                       "--forces", "0"}
+                                        << "rk4, euler";
+        QTest::newRow("unknown option") << QStringList{"simulate", "--speed", "3"}
+                                        << "unknown option";
+        QTest::newRow("unknown command") << QStringList{"fly"} << "unknown command";
+    }
+
+    void simulateRejectsBadInput()
+    {
+        QFETCH(QStringList, args);
+        QFETCH(QString, message);
+        const Run r = cli(args);
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains(message), qPrintable(r.err));
+    }
+
+    void trainPrintsResult()
+    {
+        QTemporaryDir dir;
+        const QString out = dir.filePath("r.json");
+        const QString metrics = dir.filePath("m.csv");
+        const Run r = cli({"train", "--preset", presetPath("table1-case2-indirect-25hz.json"),
+                           "--seed", "3", "--set", "experiment.max_trials=40", "--out", out,
+                           "--metrics", metrics});
+        QCOMPARE(r.code, 0);
+        const QJsonObject j = json(r.out);
+        for (const char* key : {"preset", "seed", "success", "trials", "steps",
+                                "trials_to_success", "steps_to_success", "phases",
+                                "wall_seconds"})
+            QVERIFY2(j.contains(key), key);
+        QCOMPARE(j["seed"].toInt(), 3);
+        QVERIFY(j["trials"].toInt() <= 40);
+        QCOMPARE(j["phases"].toArray().size(), 1);
+        const auto phase = j["phases"].toArray()[0].toObject();
+        for (const char* key : {"name", "trials", "steps", "success"})
+            QVERIFY2(phase.contains(key), key);
+        QFile f(out);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QCOMPARE(json(QString::fromUtf8(f.readAll()))["steps"].toInt(), j["steps"].toInt());
+        QFile m(metrics);
+        QVERIFY(m.open(QIODevice::ReadOnly));
+        const QStringList rows = QString::fromUtf8(m.readAll()).trimmed().split('\n');
+        QCOMPARE(rows[0], QString("trial,steps"));
+        QCOMPARE(rows.size() - 1, j["trials"].toInt());
+    }
+
+    void trainRejectsBadInput_data()
+    {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<QString>("message");
+        const QString p = presetPath("table1-case2-indirect-25hz.json");
+        QTest::newRow("unknown key") << QStringList{"train", "--preset", p, "--set", "bac.gama=0.9"}
+                                     << "unknown key 'bac.gama'";
+        QTest::newRow("out of range")
+            << QStringList{"train", "--preset", p, "--set", "plant.servo_rate_hz=0"}
+            << "out of range";
+        QTest::newRow("not key=value") << QStringList{"train", "--preset", p, "--set", "gamma"}
+                                       << "key=value";
+        QTest::newRow("missing preset") << QStringList{"train", "--preset", "/no/such.json"}
+                                        << "cannot open";
+        QTest::newRow("bad seed") << QStringList{"train", "--preset", p, "--seed", "-4"}
+                                  << "--seed";
+        QTest::newRow("no preset") << QStringList{"train"} << "--preset";
+    }
+
+    void trainRejectsBadInput()
+    {
+        QFETCH(QStringList, args);
+        QFETCH(QString, message);
+        const Run r = cli(args);
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains(message), qPrintable(r.err));
+        QVERIFY(r.out.isEmpty());
+    }
+
+    void malformedPresetIsAnError()
+    {
+        QTemporaryDir dir;
+        QFile f(dir.filePath("bad.json"));
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("{\"plant\": {\"servo_rate_hz\": 50,}");
+        f.close();
+        const Run r = cli({"train", "--preset", f.fileName()});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("not valid JSON"), qPrintable(r.err));
+    }
+
+    void failedWriteKeepsOldFile()
+    {
+        QTemporaryDir dir;
+        const Run r = cli({"train", "--preset", presetPath("table1-case2-indirect-25hz.json"),
+                           "--set", "experiment.max_trials=5", "--out",
+                           dir.filePath("missing-dir/r.json")});
+        QCOMPARE(r.code, 1);
+        QVERIFY(r.err.contains("cannot write"));
+    }
+
+    void sweepIsIndependentOfJobs()
+    {
+        const QString p = presetPath("table1-case6-direct-17hz.json");
+        const QStringList base{"sweep", "--preset", p, "--seeds", "1-4", "--set",
+                               "experiment.max_trials=200"};
+        const Run one = cli(base + QStringList{"--jobs", "1"});
+        const Run two = cli(base + QStringList{"--jobs", "2"});
+        QCOMPARE(one.code, 0);
+        QCOMPARE(two.code, 0);
+        QJsonObject a = json(one.out), b = json(two.out);
+        for (const char* key : {"experiments", "successes", "mean_trials_to_success",
+                                "mean_steps_to_success", "runs"})
+            QVERIFY2(a.contains(key), key);
+        QCOMPARE(a["experiments"].toInt(), 4);
+        QCOMPARE(a["runs"].toArray().size(), 4);
+        a.remove("wall_seconds");
+        b.remove("wall_seconds");
+        QCOMPARE(QJsonDocument(a).toJson(), QJsonDocument(b).toJson());
+    }
+
+    void trainIsDeterministic()
+    {
+        const QStringList args{"train", "--preset", presetPath("table1-case4-direct-50hz.json"),
+                               "--seed", "8", "--set", "experiment.max_trials=100"};
+        QJsonObject a = json(cli(args).out), b = json(cli(args).out);
+        a.remove("wall_seconds");
+        b.remove("wall_seconds");
+        QCOMPARE(QJsonDocument(a).toJson(), QJsonDocument(b).toJson());
+    }
+
+    void benchPrintsRates()
+    {
+        const Run r = cli({"bench", "--seconds", "0.2"});
+        QCOMPARE(r.code, 0);
+        const QJsonObject j = json(r.out);
+        QVERIFY(j["direct_bac_steps_per_s"].toDouble() > 0.0);
+        QVERIFY(j["indirect_bac_steps_per_s"].toDouble() > 0.0);
+    }
+
+    void keysAndVersion()
+    {
+        const Run k = cli({"keys"});
+        QCOMPARE(k.code, 0);
+        QVERIFY(k.out.contains("plant.servo_rate_hz = 50"));
+        const Run v = cli({"--version"});
+        QCOMPARE(v.code, 0);
+        QVERIFY(v.out.startsWith("hbac-cli "));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCli)
+#include "tst_cli.moc"

@@ -1,0 +1,166 @@
+// Presets and parameters: loading, validation with clear messages, --set, and the reference doc.
+#include "hbac/Config.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <QtTest>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace hbac;
+using nlohmann::json;
+
+namespace {
+std::string errorOf(const std::function<void()>& f)
+{
+    try {
+        f();
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+std::string writeTemp(const std::string& name, const std::string& text)
+{
+    const auto path = std::filesystem::temp_directory_path() / ("hbac-tst-config-" + name);
+    std::ofstream(path, std::ios::binary) << text;
+    return path.string();
+}
+} // namespace
+
+class TestConfig : public QObject {
+    Q_OBJECT
+private slots:
+    void defaultsMatchThePaper()
+    {
+        const Config c;
+        QCOMPARE(c.plant.cart_mass, 1.0);
+        QCOMPARE(c.plant.pole_mass, 0.1);
+        QCOMPARE(c.plant.pole_length, 1.0);
+        QCOMPARE(c.plant.gravity, 9.8);
+        QCOMPARE(c.plant.theta_limit_deg, 12.0);
+        QCOMPARE(c.plant.x_limit, 2.4);
+        QCOMPARE(c.bac.action.learning_rate, 0.01);
+        QCOMPARE(c.bac.critic.learning_rate, 0.02);
+        QCOMPARE(c.bac.action.hidden, 7);
+        QCOMPARE(c.bac.model.train_steps, 1000);
+        QCOMPARE(c.experiment.success_steps, 20000);
+    }
+
+    void nestedAndDottedKeys()
+    {
+        const Config a = configFromJson(json::parse(R"({"plant": {"servo_rate_hz": 25}})"));
+        const Config b = configFromJson(json::parse(R"({"plant.servo_rate_hz": 25})"));
+        QCOMPARE(a.plant.servo_rate_hz, 25.0);
+        QCOMPARE(b.plant.servo_rate_hz, 25.0);
+        const Config d = configFromJson(json::parse(R"({"architecture": "direct",
+            "bac": {"critic": {"hidden": 9}}, "plant": {"integrator": "euler"}})"));
+        QVERIFY(d.architecture == Architecture::Direct);
+        QCOMPARE(d.bac.critic.hidden, 9);
+        QVERIFY(d.plant.integrator == Integrator::Euler);
+    }
+
+    void unknownKeyListsValidKeys()
+    {
+        const auto msg = errorOf([] { configFromJson(json::parse(R"({"plant": {"mass": 2}})")); });
+        QVERIFY2(msg.find("unknown key 'plant.mass'") != std::string::npos, msg.c_str());
+        QVERIFY(msg.find("plant.cart_mass") != std::string::npos);
+    }
+
+    void badValuesNameTheKeyAndTheRange()
+    {
+        auto msg = errorOf([] { configFromJson(json::parse(R"({"plant": {"cart_mass": -1}})")); });
+        QVERIFY2(msg.find("plant.cart_mass") != std::string::npos, msg.c_str());
+        QVERIFY(msg.find("out of range") != std::string::npos);
+        msg = errorOf([] { configFromJson(json::parse(R"({"bac": {"action": {"hidden": 2.5}}})")); });
+        QVERIFY2(msg.find("not an integer") != std::string::npos, msg.c_str());
+        msg = errorOf([] { configFromJson(json::parse(R"({"architecture": "fancy"})")); });
+        QVERIFY2(msg.find("indirect, direct") != std::string::npos, msg.c_str());
+        msg = errorOf([] { configFromJson(json::parse(R"({"bac": {"gamma": "high"}})")); });
+        QVERIFY2(msg.find("not a number") != std::string::npos, msg.c_str());
+        msg = errorOf([] { configFromJson(json::parse(R"([1, 2])")); });
+        QVERIFY2(msg.find("JSON object") != std::string::npos, msg.c_str());
+    }
+
+    void setParameterParsesText()
+    {
+        Config c;
+        setParameter(c, "bac.gamma", "0.9");
+        QCOMPARE(c.bac.gamma, 0.9);
+        setParameter(c, "architecture", "direct");
+        QVERIFY(c.architecture == Architecture::Direct);
+        auto msg = errorOf([&] { setParameter(c, "bac.gamma", "0.9x"); });
+        QVERIFY2(msg.find("not a number") != std::string::npos, msg.c_str());
+        msg = errorOf([&] { setParameter(c, "bac.gamma", "1.5"); });
+        QVERIFY2(msg.find("[0, 0.9999]") != std::string::npos, msg.c_str());
+        msg = errorOf([&] { setParameter(c, "nope", "1"); });
+        QVERIFY2(msg.find("unknown key 'nope'") != std::string::npos, msg.c_str());
+        QCOMPARE(c.bac.gamma, 0.9); // failed edits leave the value alone
+    }
+
+    void roundTripThroughJson()
+    {
+        Config c;
+        c.description = "round trip";
+        c.architecture = Architecture::Direct;
+        c.plant.servo_rate_hz = 17.0;
+        c.bac.model.epochs = 3;
+        c.experiment.seed = 123456789;
+        const Config d = configFromJson(configToJson(c));
+        QCOMPARE(configToJson(d).dump(), configToJson(c).dump());
+        QCOMPARE(d.experiment.seed, std::int64_t(123456789));
+    }
+
+    void presetFilesLoadWithDescriptions()
+    {
+        const std::filesystem::path dir = std::filesystem::path(HBAC_SOURCE_DIR) / "presets";
+        int n = 0;
+        for (const auto& e : std::filesystem::directory_iterator(dir)) {
+            if (e.path().extension() != ".json")
+                continue;
+            const Config c = loadPreset(e.path().string());
+            QVERIFY2(!c.description.empty(), e.path().string().c_str());
+            ++n;
+        }
+        QVERIFY(n >= 6);
+        const Config c6 = loadPreset((dir / "table1-case6-direct-17hz.json").string());
+        QVERIFY(c6.architecture == Architecture::Direct);
+        QCOMPARE(c6.plant.servo_rate_hz, 17.0);
+        QCOMPARE(c6.experiment.max_trials, 3000);
+    }
+
+    void malformedFilesGiveClearErrors()
+    {
+        auto msg = errorOf([] { loadPreset("/nonexistent/preset.json"); });
+        QVERIFY2(msg.find("cannot open") != std::string::npos, msg.c_str());
+        const auto truncated = writeTemp("truncated.json", R"({"plant": {"servo_rate_hz": )");
+        msg = errorOf([&] { loadPreset(truncated); });
+        QVERIFY2(msg.find("not valid JSON") != std::string::npos, msg.c_str());
+        const auto nan = writeTemp("nan.json", R"({"bac": {"gamma": NaN}})");
+        msg = errorOf([&] { loadPreset(nan); });
+        QVERIFY2(msg.find("not valid JSON") != std::string::npos, msg.c_str());
+        const auto huge = writeTemp("huge.json", R"({"bac": {"critic": {"hidden": 1e12}}})");
+        msg = errorOf([&] { loadPreset(huge); });
+        QVERIFY2(msg.find("bac.critic.hidden") != std::string::npos, msg.c_str());
+    }
+
+    void referenceDocIsCurrent()
+    {
+        std::ifstream in(std::string(HBAC_SOURCE_DIR) + "/docs/preset-reference.md");
+        std::stringstream ss;
+        ss << in.rdbuf();
+        QVERIFY2(ss.str() == presetReferenceMarkdown(),
+                 "docs/preset-reference.md is stale: regenerate with "
+                 "`hbac-cli keys --markdown > docs/preset-reference.md`");
+        for (const auto& p : parameterTable()) {
+            QVERIFY2(!p.doc.empty(), p.key.c_str());
+            QVERIFY(ss.str().find("`" + p.key + "`") != std::string::npos);
+        }
+    }
+};
+
+QTEST_GUILESS_MAIN(TestConfig)
+#include "tst_config.moc"

@@ -1,0 +1,135 @@
+// Experiments and sweeps: determinism, counting, model training, and learning on fixed seeds.
+#include "hbac/Experiment.hpp"
+#include "hbac/IndirectBac.hpp"
+#include "hbac/Sweep.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <QtTest>
+
+using namespace hbac;
+
+namespace {
+Config preset(const char* name)
+{
+    return loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + name);
+}
+} // namespace
+
+class TestExperiment : public QObject {
+    Q_OBJECT
+private slots:
+    void sameSeedSameResult()
+    {
+        Config c = preset("table1-case2-indirect-25hz.json");
+        c.experiment.max_trials = 200;
+        const auto a = runExperiment(c, 5);
+        const auto b = runExperiment(c, 5);
+        QCOMPARE(resultToJson(a, "p", 0).dump(), resultToJson(b, "p", 0).dump());
+        QVERIFY(a.trialSteps == b.trialSteps);
+        const auto d = runExperiment(c, 6);
+        QVERIFY(d.trialSteps != a.trialSteps);
+    }
+
+    void sweepDoesNotDependOnThreads()
+    {
+        Config c = preset("table1-case6-direct-17hz.json");
+        c.experiment.max_trials = 150;
+        const std::vector<std::uint64_t> seeds{1, 2, 3, 4, 5};
+        const auto one = sweepToJson(runSweep(c, seeds, 1), "p", 0);
+        const auto two = sweepToJson(runSweep(c, seeds, 2), "p", 0);
+        const auto four = sweepToJson(runSweep(c, seeds, 4), "p", 0);
+        QCOMPARE(one.dump(), two.dump());
+        QCOMPARE(one.dump(), four.dump());
+    }
+
+    void countsAreConsistent()
+    {
+        Config c = preset("table1-case3-indirect-17hz.json");
+        c.experiment.max_trials = 50;
+        c.experiment.success_steps = 300;
+        const auto r = runExperiment(c, 2);
+        QCOMPARE(static_cast<int>(r.trialSteps.size()), r.trials);
+        std::int64_t sum = 0;
+        for (int s : r.trialSteps)
+            sum += s;
+        QCOMPARE(sum, r.steps);
+        QCOMPARE(r.phases.size(), std::size_t(1));
+        QCOMPARE(r.phases[0].steps, r.steps);
+        if (r.success) {
+            QCOMPARE(r.trialSteps.back(), 300);
+            QCOMPARE(*r.trialsToSuccess, r.trials - 1);
+            QCOMPARE(*r.stepsToSuccess, r.steps - 300);
+        } else {
+            QCOMPARE(r.trials, 50);
+        }
+        QCOMPARE(r.modelTrainingSteps, std::int64_t(1000));
+    }
+
+    void modelLearnsTheOneStepChange()
+    {
+        Config c = preset("table1-case1-indirect-50hz.json");
+        Experiment e(c, 3);
+        auto& model = static_cast<IndirectBac&>(e.bac()).model();
+        // Compare the frozen model with the plant on fresh states: a push must change the cart
+        // and pole rates in the right directions, and the error must be small.
+        Rng rng(99);
+        double err = 0.0, var = 0.0;
+        GaussianNet::Vector s(4), s1(4), y(1);
+        for (int i = 0; i < 200; ++i) {
+            const CartPoleState x = randomStart(c.start, rng);
+            y(0) = rng.uniform(-1.0, 1.0);
+            const CartPoleState n = e.plant().step(x, e.plant().force(y(0)));
+            e.scale(x, s);
+            e.scale(n, s1);
+            const GaussianNet::Vector pred = model.predict(s, y);
+            err += (pred - (s1 - s)).squaredNorm();
+            var += (s1 - s).squaredNorm();
+        }
+        QVERIFY2(err < 0.05 * var, qPrintable(QString("relative error %1").arg(err / var)));
+        s.setZero();
+        y(0) = 1.0;
+        const GaussianNet::Vector push = model.predict(s, y);
+        y(0) = -1.0;
+        const GaussianNet::Vector pull = model.predict(s, y);
+        QVERIFY(push(1) > pull(1)); // x_dot grows with the force
+        QVERIFY(push(3) < pull(3)); // theta_dot falls with it
+    }
+
+    void indirectLearnsToBalance()
+    {
+        // Case 2 (25 Hz) on fixed seeds: trials get much longer than a random controller's, and
+        // most seeds succeed.
+        const Config c = preset("table1-case2-indirect-25hz.json");
+        const auto s = runSweep(c, {1, 2, 3, 4, 5, 6}, 2);
+        QVERIFY2(s.successes() >= 5, qPrintable(QString("%1 of 6").arg(s.successes())));
+        for (const auto& r : s.runs)
+            if (r.success)
+                QCOMPARE(r.trialSteps.back(), 20000);
+    }
+
+    void directLearnsToBalance()
+    {
+        const Config c = preset("table1-case6-direct-17hz.json");
+        const auto s = runSweep(c, {1, 2, 3, 4, 5, 6}, 2);
+        QVERIFY2(s.successes() >= 3, qPrintable(QString("%1 of 6").arg(s.successes())));
+    }
+
+    void frozenNetworksDoNotLearn()
+    {
+        Config c = preset("table1-case2-indirect-25hz.json");
+        Experiment e(c, 4);
+        e.bac().actionLearning = false;
+        e.bac().criticLearning = false;
+        auto& bac = static_cast<IndirectBac&>(e.bac());
+        const auto w = bac.action().net().weights().W;
+        const auto v = bac.critic().net().weights().V;
+        for (int i = 0; i < 500; ++i)
+            e.step();
+        QVERIFY(bac.action().net().weights().W == w);
+        QVERIFY(bac.critic().net().weights().V == v);
+    }
+};
+
+QTEST_GUILESS_MAIN(TestExperiment)
+#include "tst_experiment.moc"

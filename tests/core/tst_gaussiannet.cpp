@@ -1,0 +1,183 @@
+// The Gaussian-unit network: forward pass, gradients against finite differences, momentum.
+#include "hbac/GaussianNet.hpp"
+
+#include <QtTest>
+
+#include <cmath>
+#include <functional>
+
+using hbac::GaussianNet;
+using Vector = GaussianNet::Vector;
+
+namespace {
+
+/// Loss used for the checks: E = sum_k u_k o_k + 0.5 * sum_k o_k^2, so dE/do = u + o.
+double loss(const Vector& o, const Vector& u)
+{
+    return u.dot(o) + 0.5 * o.squaredNorm();
+}
+
+GaussianNet makeNet(int in, int hid, int out, std::uint64_t seed)
+{
+    GaussianNet n(in, hid, out);
+    hbac::Rng rng(seed);
+    n.initialize(rng, hbac::NetInit{1.5, 1.0, 0.8});
+    for (Eigen::Index k = 0; k < n.weights().c.size(); ++k)
+        n.weights().c(k) = 0.1 * static_cast<double>(k + 1);
+    return n;
+}
+
+double relErr(double a, double b)
+{
+    return std::abs(a - b) / std::max(1e-6, std::abs(a) + std::abs(b));
+}
+
+} // namespace
+
+class TestGaussianNet : public QObject {
+    Q_OBJECT
+private slots:
+    void forwardIsGaussianThenLinear()
+    {
+        GaussianNet n = makeNet(3, 4, 2, 7);
+        GaussianNet::Activity a(n);
+        a.input << 0.3, -0.7, 1.1;
+        n.forward(a);
+        const auto& w = n.weights();
+        for (int k = 0; k < 2; ++k) {
+            double o = w.c(k);
+            for (int j = 0; j < 4; ++j) {
+                double net = w.b(j);
+                for (int i = 0; i < 3; ++i)
+                    net += w.W(j, i) * a.input(i);
+                o += w.V(k, j) * std::exp(-net * net);
+            }
+            QVERIFY(std::abs(a.output(k) - o) < 1e-14);
+        }
+    }
+
+    void gradientsMatchFiniteDifferences_data()
+    {
+        QTest::addColumn<int>("inputs");
+        QTest::addColumn<int>("hidden");
+        QTest::addColumn<int>("outputs");
+        QTest::newRow("critic 4-7-1") << 4 << 7 << 1;
+        QTest::newRow("direct critic 5-7-1") << 5 << 7 << 1;
+        QTest::newRow("model 5-7-4") << 5 << 7 << 4;
+        QTest::newRow("wide 6-12-3") << 6 << 12 << 3;
+    }
+
+    void gradientsMatchFiniteDifferences()
+    {
+        QFETCH(int, inputs);
+        QFETCH(int, hidden);
+        QFETCH(int, outputs);
+        GaussianNet n = makeNet(inputs, hidden, outputs, 11);
+        GaussianNet::Activity a(n);
+        hbac::Rng rng(5);
+        for (int i = 0; i < inputs; ++i)
+            a.input(i) = rng.uniform(-1.0, 1.0);
+        Vector u(outputs);
+        for (int k = 0; k < outputs; ++k)
+            u(k) = rng.uniform(-1.0, 1.0);
+        const Vector x0 = a.input;
+
+        n.forward(a);
+        const Vector dOut = u + a.output;
+        GaussianNet::Weights g(inputs, hidden, outputs);
+        Vector dIn(inputs);
+        n.backward(a, dOut, &g, &dIn);
+
+        auto evalLoss = [&]() {
+            GaussianNet::Activity b(n);
+            b.input = a.input;
+            n.forward(b);
+            return loss(b.output, u);
+        };
+        const double h = 1e-6;
+        auto check = [&](double& param, double analytic, const char* what) {
+            const double keep = param;
+            param = keep + h;
+            const double lp = evalLoss();
+            param = keep - h;
+            const double lm = evalLoss();
+            param = keep;
+            const double numeric = (lp - lm) / (2 * h);
+            QVERIFY2(relErr(numeric, analytic) < 1e-6 || std::abs(numeric - analytic) < 1e-9,
+                     qPrintable(QString("%1: numeric %2 analytic %3").arg(what).arg(numeric).arg(analytic)));
+        };
+        auto& w = n.weights();
+        for (int j = 0; j < hidden; ++j) {
+            for (int i = 0; i < inputs; ++i)
+                check(w.W(j, i), g.W(j, i), "W");
+            check(w.b(j), g.b(j), "b");
+            for (int k = 0; k < outputs; ++k)
+                check(w.V(k, j), g.V(k, j), "V");
+        }
+        for (int k = 0; k < outputs; ++k)
+            check(w.c(k), g.c(k), "c");
+        for (int i = 0; i < inputs; ++i)
+            check(a.input(i), dIn(i), "input");
+        QVERIFY(a.input == x0);
+        QVERIFY(g.W.norm() > 1e-3); // the check exercised non-trivial gradients
+        QVERIFY(dIn.norm() > 1e-3);
+    }
+
+    void backwardAccumulatesIntoGradient()
+    {
+        GaussianNet n = makeNet(2, 3, 1, 3);
+        GaussianNet::Activity a(n);
+        a.input << 0.2, 0.4;
+        n.forward(a);
+        Vector d = Vector::Ones(1);
+        GaussianNet::Weights once(2, 3, 1), twice(2, 3, 1);
+        n.backward(a, d, &once, nullptr);
+        n.backward(a, d, &twice, nullptr);
+        n.backward(a, d, &twice, nullptr);
+        QVERIFY((twice.W - 2 * once.W).norm() < 1e-15);
+        QVERIFY((twice.c - 2 * once.c).norm() < 1e-15);
+    }
+
+    void updateIsMomentumDescent()
+    {
+        GaussianNet n = makeNet(2, 3, 1, 9);
+        const auto w0 = n.weights();
+        GaussianNet::Weights g(2, 3, 1);
+        g.W.setConstant(1.0);
+        g.b.setConstant(2.0);
+        g.V.setConstant(-1.0);
+        g.c.setConstant(0.5);
+        n.update(g, 0.1, 0.5);
+        QVERIFY((n.weights().W - (w0.W.array() - 0.1).matrix()).norm() < 1e-15);
+        QVERIFY((n.weights().c - (w0.c.array() - 0.05).matrix()).norm() < 1e-15);
+        n.update(g, 0.1, 0.5); // second step: -0.1 g + 0.5 * (previous change)
+        QVERIFY((n.weights().W - (w0.W.array() - 0.1 - 0.15).matrix()).norm() < 1e-14);
+        QVERIFY((n.weights().V - (w0.V.array() + 0.1 + 0.15).matrix()).norm() < 1e-14);
+        QVERIFY((n.momentumTerms().b.array() + 0.3).abs().maxCoeff() < 1e-14);
+    }
+
+    void descentLowersTheLoss()
+    {
+        GaussianNet n = makeNet(4, 7, 1, 21);
+        GaussianNet::Activity a(n);
+        a.input << 0.1, -0.2, 0.3, 0.4;
+        Vector target = Vector::Constant(1, 2.0);
+        double first = 0.0, last = 0.0;
+        GaussianNet::Weights g(4, 7, 1);
+        for (int it = 0; it < 200; ++it) {
+            n.forward(a);
+            const double e = 0.5 * (a.output - target).squaredNorm();
+            if (it == 0)
+                first = e;
+            last = e;
+            g.setZero();
+            n.backward(a, a.output - target, &g, nullptr);
+            n.update(g, 0.05, 0.5);
+        }
+        QVERIFY(first > 0.1);
+        QVERIFY(last < 1e-6 * first);
+    }
+};
+
+QTEST_GUILESS_MAIN(TestGaussianNet)
+#include "tst_gaussiannet.moc"
