@@ -17,3 +17,8 @@ target_link_libraries(hbac_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE hbac_warnings)
 target_compile_definitions(hbac_core PUBLIC EIGEN_MPL2_ONLY)
+
+# The network loops call a branch-free exponential; with trapping math off (which changes no
+# result, it only lets the compiler assume no floating-point traps are enabled) the clamp in it
+# becomes a vector max and the loop over hidden units vectorises.
+set_source_files_properties(src/GaussianNet.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -44,7 +45,8 @@ const char* kUsage =
     "  sweep --preset FILE --seeds A-B [--jobs J] [--set key=value]... [--out FILE]\n"
     "      runs one experiment per seed in parallel and prints the summary as JSON\n"
     "  bench [--seconds S]\n"
-    "      learning steps per second on one core for the Direct and Indirect BAC\n"
+    "      learning steps per second on one core for the Direct and Indirect BAC (best and\n"
+    "      median of 5 timed stretches; S seconds in all, 5 by default)\n"
     "  keys [--markdown]\n"
     "      lists every preset key with its range, unit and default\n"
     "  --version, --help\n";
@@ -294,46 +296,62 @@ int cmdSweep(const Args& args)
     return 0;
 }
 
-/// Learning steps per second of one experiment of the given form, on this thread.
-double benchOne(hbac::Architecture arch, double seconds)
+struct BenchFigure {
+    double best = 0.0;   ///< fastest of the repetitions
+    double median = 0.0; ///< median of the repetitions
+};
+
+/// Learning steps per second of one experiment of the given form, on this thread: `repeats`
+/// timed stretches of `seconds / repeats` each, after a warm-up. On a shared machine the fastest
+/// stretch is the best estimate of what the code does; the median shows the spread.
+BenchFigure benchOne(hbac::Architecture arch, double seconds, int repeats)
 {
     hbac::Config c;
     c.architecture = arch;
+    // Learning never stops during the measurement: no trial limit and no success criterion, so
+    // the time is spent in learning steps, not in setting up new experiments.
     c.experiment.max_trials = 1000000000;
-    std::int64_t steps = 0;
-    std::uint64_t seed = 1;
-    auto exp = std::make_unique<hbac::Experiment>(c, seed);
-    // Warm up, then time whole batches of steps.
-    for (int i = 0; i < 20000 && !exp->finished(); ++i)
-        exp->step();
-    const auto t0 = std::chrono::steady_clock::now();
-    double elapsed = 0.0;
-    while (elapsed < seconds) {
-        for (int i = 0; i < 100000; ++i) {
-            if (exp->finished())
-                exp = std::make_unique<hbac::Experiment>(c, ++seed);
-            exp->step();
+    c.experiment.success_steps = 1000000000;
+    hbac::Experiment exp(c, 1);
+    for (int i = 0; i < 20000; ++i)
+        exp.step();
+    std::vector<double> rates;
+    for (int r = 0; r < repeats; ++r) {
+        std::int64_t steps = 0;
+        const auto t0 = std::chrono::steady_clock::now();
+        double elapsed = 0.0;
+        while (elapsed < seconds / repeats) {
+            for (int i = 0; i < 20000; ++i)
+                exp.step();
+            steps += 20000;
+            elapsed = secondsSince(t0);
         }
-        steps += 100000;
-        elapsed = secondsSince(t0);
+        rates.push_back(static_cast<double>(steps) / elapsed);
     }
-    return static_cast<double>(steps) / elapsed;
+    std::sort(rates.begin(), rates.end());
+    return BenchFigure{rates.back(), rates[rates.size() / 2]};
 }
 
 int cmdBench(const Args& args)
 {
-    double seconds = 2.0;
+    double seconds = 5.0;
     if (args.has("--seconds")) {
         seconds = parseNumber(args.get("--seconds"), "--seconds");
         if (!(seconds > 0.0 && seconds <= 600.0))
             throw UsageError("--seconds: must be in (0, 600]");
     }
+    const int repeats = 5;
+    const BenchFigure d = benchOne(hbac::Architecture::Direct, seconds / 2, repeats);
+    const BenchFigure i = benchOne(hbac::Architecture::Indirect, seconds / 2, repeats);
     json j;
-    j["direct_bac_steps_per_s"] = benchOne(hbac::Architecture::Direct, seconds);
-    j["indirect_bac_steps_per_s"] = benchOne(hbac::Architecture::Indirect, seconds);
-    j["seconds_per_measurement"] = seconds;
+    j["direct_bac_steps_per_s"] = d.best;
+    j["indirect_bac_steps_per_s"] = i.best;
+    j["direct_bac_median_steps_per_s"] = d.median;
+    j["indirect_bac_median_steps_per_s"] = i.median;
+    j["repetitions"] = repeats;
+    j["seconds"] = seconds;
     j["threads"] = 1;
-    j["configuration"] = "defaults (50 Hz, rk4, 7 hidden units per network)";
+    j["configuration"] = "defaults (50 Hz, rk4 with 4 sub-steps, 7 hidden units per network)";
     std::cout << j.dump(2) << "\n";
     return 0;
 }

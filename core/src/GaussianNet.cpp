@@ -1,6 +1,9 @@
 #include "hbac/GaussianNet.hpp"
 
-#include <Eigen/Core>
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
 
 namespace hbac {
 
@@ -50,40 +53,133 @@ void GaussianNet::initialize(Rng& rng, const NetInit& init)
     dw_.setZero();
 }
 
+namespace {
+
+/// exp(x) for x <= 0, to within a few units in the last place: x = k ln 2 + r with
+/// |r| <= ln 2 / 2, e^r from its Taylor series to r^13 (first omitted term below 5e-18), and the
+/// factor 2^k built in the exponent bits. Arguments below -700 are treated as -700 (e^-700 is
+/// about 1e-304). Branch-free plain arithmetic, so the loops that call it vectorise, and the
+/// results are the same on every IEEE-754 machine.
+inline double expNonPositive(double x)
+{
+    constexpr double kLog2e = 1.4426950408889634;
+    constexpr double kLn2Hi = 6.93147180369123816490e-01; // ln 2 split so that k * kLn2Hi is exact
+    constexpr double kLn2Lo = 1.90821492927058770002e-10;
+    constexpr double kRound = 6755399441055744.0; // 1.5 * 2^52: adding it rounds to an integer
+    x = std::max(x, -700.0);
+    const double t = x * kLog2e + kRound;
+    const double k = t - kRound;
+    const double r = (x - k * kLn2Hi) - k * kLn2Lo;
+    double p = 1.0 / 6227020800.0;
+    p = p * r + 1.0 / 479001600.0;
+    p = p * r + 1.0 / 39916800.0;
+    p = p * r + 1.0 / 3628800.0;
+    p = p * r + 1.0 / 362880.0;
+    p = p * r + 1.0 / 40320.0;
+    p = p * r + 1.0 / 5040.0;
+    p = p * r + 1.0 / 720.0;
+    p = p * r + 1.0 / 120.0;
+    p = p * r + 1.0 / 24.0;
+    p = p * r + 1.0 / 6.0;
+    p = p * r + 0.5;
+    p = p * r + 1.0;
+    p = p * r + 1.0;
+    // The low bits of t hold k; 2^k has the biased exponent k + 1023 (>= 13 here).
+    const std::int64_t ki = std::bit_cast<std::int64_t>(t) - std::bit_cast<std::int64_t>(kRound);
+    return p * std::bit_cast<double>(static_cast<std::uint64_t>(ki + 1023) << 52);
+}
+
+} // namespace
+
+double GaussianNet::gaussian(double net)
+{
+    return expNonPositive(-net * net);
+}
+
 void GaussianNet::forward(Activity& a) const
 {
-    // Coefficient-based products (lazyProduct) avoid the general matrix-vector kernel, whose
-    // set-up costs more than the arithmetic at these sizes; the exponentials are vectorised.
-    a.net.noalias() = w_.W.lazyProduct(a.input) + w_.b;
-    a.hidden = (-a.net.array().square()).exp().matrix();
-    a.output.noalias() = w_.V.lazyProduct(a.hidden) + w_.c;
+    // Plain loops over contiguous column-major storage: at these sizes they beat general matrix
+    // kernels, and the inner loops over hidden units vectorise.
+    const Eigen::Index nh = w_.W.rows(), ni = w_.W.cols(), no = w_.V.rows();
+    const double* W = w_.W.data();
+    const double* x = a.input.data();
+    double* net = a.net.data();
+    double* h = a.hidden.data();
+    for (Eigen::Index j = 0; j < nh; ++j)
+        net[j] = w_.b(j);
+    for (Eigen::Index i = 0; i < ni; ++i) {
+        const double xi = x[i];
+        const double* col = W + i * nh;
+        for (Eigen::Index j = 0; j < nh; ++j)
+            net[j] += col[j] * xi;
+    }
+    for (Eigen::Index j = 0; j < nh; ++j)
+        h[j] = expNonPositive(-net[j] * net[j]);
+    const double* V = w_.V.data();
+    for (Eigen::Index k = 0; k < no; ++k) {
+        double o = w_.c(k);
+        for (Eigen::Index j = 0; j < nh; ++j)
+            o += V[k + j * no] * h[j];
+        a.output(k) = o;
+    }
 }
 
 void GaussianNet::backward(Activity& a, const Vector& dOut, Weights* grad, Vector* dIn) const
 {
+    const Eigen::Index nh = w_.W.rows(), ni = w_.W.cols(), no = w_.V.rows();
+    const double* V = w_.V.data();
+    const double* net = a.net.data();
+    const double* h = a.hidden.data();
+    double* delta = a.hiddenDelta.data();
     // d exp(-n^2) / dn = -2 n exp(-n^2)
-    a.hiddenDelta.noalias() = w_.V.transpose().lazyProduct(dOut);
-    a.hiddenDelta.array() *= -2.0 * a.net.array() * a.hidden.array();
-    if (grad) {
-        grad->V.noalias() += dOut.lazyProduct(a.hidden.transpose());
-        grad->c += dOut;
-        grad->W.noalias() += a.hiddenDelta.lazyProduct(a.input.transpose());
-        grad->b += a.hiddenDelta;
+    for (Eigen::Index j = 0; j < nh; ++j) {
+        double dh = 0.0;
+        for (Eigen::Index k = 0; k < no; ++k)
+            dh += V[k + j * no] * dOut(k);
+        delta[j] = dh * (-2.0 * net[j] * h[j]);
     }
-    if (dIn)
-        dIn->noalias() = w_.W.transpose().lazyProduct(a.hiddenDelta);
+    if (grad) {
+        double* gV = grad->V.data();
+        for (Eigen::Index j = 0; j < nh; ++j)
+            for (Eigen::Index k = 0; k < no; ++k)
+                gV[k + j * no] += dOut(k) * h[j];
+        for (Eigen::Index k = 0; k < no; ++k)
+            grad->c(k) += dOut(k);
+        double* gW = grad->W.data();
+        const double* x = a.input.data();
+        for (Eigen::Index i = 0; i < ni; ++i) {
+            const double xi = x[i];
+            double* col = gW + i * nh;
+            for (Eigen::Index j = 0; j < nh; ++j)
+                col[j] += delta[j] * xi;
+        }
+        for (Eigen::Index j = 0; j < nh; ++j)
+            grad->b(j) += delta[j];
+    }
+    if (dIn) {
+        const double* W = w_.W.data();
+        for (Eigen::Index i = 0; i < ni; ++i) {
+            const double* col = W + i * nh;
+            double s = 0.0;
+            for (Eigen::Index j = 0; j < nh; ++j)
+                s += col[j] * delta[j];
+            (*dIn)(i) = s;
+        }
+    }
 }
 
 void GaussianNet::update(const Weights& g, double lr, double momentum)
 {
-    dw_.W = momentum * dw_.W - lr * g.W;
-    dw_.b = momentum * dw_.b - lr * g.b;
-    dw_.V = momentum * dw_.V - lr * g.V;
-    dw_.c = momentum * dw_.c - lr * g.c;
-    w_.W += dw_.W;
-    w_.b += dw_.b;
-    w_.V += dw_.V;
-    w_.c += dw_.c;
+    auto step = [lr, momentum](double* w, double* dw, const double* grad, Eigen::Index n) {
+        for (Eigen::Index i = 0; i < n; ++i) {
+            dw[i] = momentum * dw[i] - lr * grad[i];
+            w[i] += dw[i];
+        }
+    };
+    step(w_.W.data(), dw_.W.data(), g.W.data(), w_.W.size());
+    step(w_.b.data(), dw_.b.data(), g.b.data(), w_.b.size());
+    step(w_.V.data(), dw_.V.data(), g.V.data(), w_.V.size());
+    step(w_.c.data(), dw_.c.data(), g.c.data(), w_.c.size());
 }
 
 } // namespace hbac

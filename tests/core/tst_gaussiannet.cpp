@@ -56,6 +56,21 @@ private slots:
         }
     }
 
+    void gaussianIsAccurate()
+    {
+        double worst = 0.0;
+        for (double n = -30.0; n <= 30.0; n += 0.001) {
+            const double ref = std::exp(-n * n);
+            const double got = GaussianNet::gaussian(n);
+            if (ref > 1e-300)
+                worst = std::max(worst, std::abs(got - ref) / ref);
+            else
+                QVERIFY(got < 1e-300);
+        }
+        QVERIFY2(worst < 1e-14, qPrintable(QString::number(worst)));
+        QCOMPARE(GaussianNet::gaussian(0.0), 1.0);
+    }
+
     void gradientsMatchFiniteDifferences_data()
     {
         QTest::addColumn<int>("inputs");

@@ -57,11 +57,11 @@ struct ModelParams {
 
 struct BacParams {
     double gamma = 0.95;        ///< discount factor of eq. 1
-    double noise = 0.1;         ///< std. dev. of the Gaussian noise added to the action
+    double noise = 0.2;         ///< std. dev. of the Gaussian noise added to the action
     double failure_value = 1.0; ///< failure target: p after failure = failure_value * r / (1 - gamma)
  double saturation_penalty = 10.0; ///< k of the penalty k/2 |a - clip(a)|^2 on the action
     NetParams action{7, 0.01, 0.2, {0.5, 1.0, 0.1}};
-    NetParams critic{7, 0.02, 0.2, {2.0, 1.0, 0.1}};
+    NetParams critic{7, 0.02, 0.2, {3.0, 1.0, 0.1}};
     ModelParams model{};
 };
 

@@ -60,6 +60,9 @@ public:
 
     void initialize(Rng& rng, const NetInit& init);
 
+    /// The hidden-unit activation exp(-net^2), as forward() computes it.
+    static double gaussian(double net);
+
     /// Forward pass on a.input (which the caller fills); fills net, hidden and output.
     void forward(Activity& a) const;
 
