@@ -395,8 +395,10 @@ void setParameter(Config& c, const std::string& key, const std::string& value)
     } else {
         v = value;
     }
-    checkAndSet(*p, c, v);
-    validate(c);
+    Config edited = c; // a rejected edit leaves c unchanged
+    checkAndSet(*p, edited, v);
+    validate(edited);
+    c = std::move(edited);
 }
 
 json configToJson(const Config& c)
@@ -417,9 +419,14 @@ json configToJson(const Config& c)
 
 void validate(const Config& c)
 {
-    if (c.reinforcement.kind == ReinforcementKind::Distance && c.bac.gamma >= 1.0)
-        throw ConfigError("bac.gamma must be below 1");
-    (void)c;
+    // A trial must be able to start inside the bounds.
+    if (c.start.x >= c.plant.x_limit)
+        throw ConfigError("start.x (" + formatNumber(c.start.x) + ") must be below plant.x_limit ("
+                          + formatNumber(c.plant.x_limit) + ")");
+    if (c.start.theta_deg >= c.plant.theta_limit_deg)
+        throw ConfigError("start.theta_deg (" + formatNumber(c.start.theta_deg)
+                          + ") must be below plant.theta_limit_deg ("
+                          + formatNumber(c.plant.theta_limit_deg) + ")");
 }
 
 std::string presetReferenceMarkdown()

@@ -1,5 +1,6 @@
 // The plant: eqs. cp1-cp2, the integrators, energy, failure and force limits.
 #include "hbac/CartPole.hpp"
+#include "hbac/Reinforcement.hpp"
 
 #include <QtTest>
 
@@ -165,6 +166,18 @@ private slots:
         QCOMPARE(plant.force(0.25), 2.5);
         QCOMPARE(plant.force(-3.0), -10.0);
         QCOMPARE(plant.force(7.0), 10.0);
+    }
+
+    void reinforcementIsEq22OrFailureDriven()
+    {
+        hbac::ReinforcementParams p;
+        const double th = 6.0 * M_PI / 180.0;
+        QVERIFY(std::abs(hbac::reinforcement(p, State{1.2, 0, th, 0}, false) - std::sqrt(0.5)) < 1e-15);
+        QCOMPARE(hbac::reinforcement(p, State{}, false), 0.0);
+        QVERIFY(hbac::reinforcement(p, State{0, 0, 12.5 * M_PI / 180.0, 0}, true) > 1.0);
+        p.kind = hbac::ReinforcementKind::Failure;
+        QCOMPARE(hbac::reinforcement(p, State{1.2, 0, th, 0}, false), 0.0);
+        QCOMPARE(hbac::reinforcement(p, State{2.5, 0, 0, 0}, true), 1.0);
     }
 
     void integratorNames()

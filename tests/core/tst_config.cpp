@@ -85,6 +85,17 @@ private slots:
         QVERIFY2(msg.find("JSON object") != std::string::npos, msg.c_str());
     }
 
+    void startMustLieInsideTheBounds()
+    {
+        const auto msg = errorOf([] {
+            configFromJson(json::parse(R"({"start": {"theta_deg": 15}})"));
+        });
+        QVERIFY2(msg.find("start.theta_deg") != std::string::npos, msg.c_str());
+        Config c;
+        QVERIFY(!errorOf([&] { setParameter(c, "plant.x_limit", "0.4"); }).empty());
+        QCOMPARE(c.plant.x_limit, 2.4); // the rejected edit left the configuration unchanged
+    }
+
     void setParameterParsesText()
     {
         Config c;
