@@ -7,6 +7,7 @@ add_library(hbac_core STATIC
   src/DirectBac.cpp
   src/Experiment.cpp
   src/GaussianNet.cpp
+  src/HierarchicalBac.cpp
   src/IndirectBac.cpp
   src/Sweep.cpp
 )

@@ -5,6 +5,7 @@
 #include "hbac/CartPole.hpp"
 #include "hbac/Config.hpp"
 #include "hbac/Experiment.hpp"
+#include "hbac/HierarchicalBac.hpp"
 #include "hbac/Sweep.hpp"
 #include "hbac/Version.hpp"
 
@@ -248,7 +249,7 @@ int cmdTrain(const Args& args)
     const std::uint64_t seed =
         args.has("--seed") ? parseSeed(args.get("--seed")) : static_cast<std::uint64_t>(c.experiment.seed);
     const auto t0 = std::chrono::steady_clock::now();
-    const hbac::ExperimentResult r = hbac::runExperiment(c, seed);
+    const hbac::ExperimentResult r = hbac::runAnyExperiment(c, seed);
     if (args.has("--metrics")) {
         std::string csv = "trial,steps\n";
         for (std::size_t i = 0; i < r.trialSteps.size(); ++i)

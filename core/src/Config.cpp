@@ -72,10 +72,12 @@ ReinforcementKind reinforcementFromString(const std::string& s)
     throw ConfigError("unknown reinforcement kind '" + s + "'");
 }
 
-void addNet(std::vector<ParamInfo>& t, const std::string& prefix, NetParams BacParams::*net,
-            const std::string& what, const std::string& lrDoc)
+using BacAccess = std::function<BacParams&(Config&)>;
+
+void addNet(std::vector<ParamInfo>& t, const std::string& prefix,
+            std::function<NetParams&(Config&)> acc, const std::string& what,
+            const std::string& lrDoc)
 {
-    auto acc = [net](Config& c) -> NetParams& { return c.bac.*net; };
     t.push_back(integer(prefix + ".hidden", [acc](Config& c) -> int& { return acc(c).hidden; }, "",
                         1, 64,
                         "Gaussian hidden units of the " + what
@@ -98,6 +100,76 @@ void addNet(std::vector<ParamInfo>& t, const std::string& prefix, NetParams BacP
                      [acc](Config& c) -> double& { return acc(c).init.output_weight; }, "", 0.0,
                      100.0, "Initial hidden-to-output weights of the " + what
                                 + " network are uniform in [-a, a]; output biases start at 0."));
+}
+
+LevelRole roleFromString(const std::string& s)
+{
+    if (s == "auto")
+        return LevelRole::Auto;
+    if (s == "external")
+        return LevelRole::External;
+    if (s == "track_theta")
+        return LevelRole::TrackTheta;
+    if (s == "track_x_dot")
+        return LevelRole::TrackXDot;
+    throw ConfigError("unknown role '" + s + "'");
+}
+
+/// Every key of one level's BAC, under `prefix` ("bac" for level 1, "bac2", "bac3" above it).
+void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
+            const std::string& level)
+{
+    auto R = [bac](double BacParams::*m) {
+        return [bac, m](Config& c) -> double& { return bac(c).*m; };
+    };
+    t.push_back(choice(prefix + ".role", [bac](Config& c) -> LevelRole& { return bac(c).role; },
+                       {"auto", "external", "track_theta", "track_x_dot"},
+                       [](LevelRole r) { return toString(r); }, roleFromString,
+                       "Reinforcement of " + level + ": `external` is eq. 22; `track_theta` is the "
+                       "explicit low-level role r' = ((theta - theta_plan) / theta_r)^2 of eq. 40 "
+                       "with theta_plan = Y * hierarchy.plan_angle_deg; `track_x_dot` tracks a cart "
+                       "velocity Y * hierarchy.plan_speed (a middle level of a three-level stack); "
+                       "`auto` is external for the top level, track_theta for level 1 and "
+                       "track_x_dot for level 2 below a third."));
+    t.push_back(real(prefix + ".gamma", R(&BacParams::gamma), "", 0.0, 0.9999,
+                     "Discount factor gamma of eqs. 1 and 20 for " + level + " (per step of its own)."));
+    t.push_back(real(prefix + ".noise", R(&BacParams::noise), "", 0.0, 10.0,
+                     "Standard deviation of the Gaussian noise added to the action of " + level
+                         + "; learning feedback uses the noise-free activities (Sec. 2.2)."));
+    t.push_back(real(prefix + ".failure_value", R(&BacParams::failure_value), "", 1.0, 100.0,
+                     "Critic target after a failure: the next prediction is replaced by "
+                     "failure_value * max(r, 1) / (1 - gamma), the cost of staying at the failing "
+                     "state forever, so failing early never looks cheap."));
+    t.push_back(real(prefix + ".saturation_penalty", R(&BacParams::saturation_penalty), "", 0.0,
+                     1e3,
+                     "k of the penalty k/2 (a - clip(a, -1, 1))^2 added to the action network's "
+                     "cost, which keeps the noise-free action inside [-1, 1]; learning feedback is "
+                     "taken at the clipped action."));
+    addNet(t, prefix + ".action", [bac](Config& c) -> NetParams& { return bac(c).action; },
+           "action", "Learning rate eta of the action network (.01 in Table 1).");
+    addNet(t, prefix + ".critic", [bac](Config& c) -> NetParams& { return bac(c).critic; },
+           "critic", "Learning rate eta of the critic network, eq. 30 (.02 in Table 1).");
+    addNet(t, prefix + ".model", [bac](Config& c) -> NetParams& { return bac(c).model.net; },
+           "model", "Learning rate of the model network (eq. 19).");
+    auto M = [bac](auto ModelParams::*m) {
+        return [bac, m](Config& c) -> auto& { return bac(c).model.*m; };
+    };
+    t.push_back(real(prefix + ".model.output_scale", M(&ModelParams::output_scale), "", 1e-6, 1e6,
+                     "k_m of eq. 19: the model predicts k_m times the change of the scaled state "
+                     "over one step of " + level + "."));
+    t.push_back(integer(prefix + ".model.train_steps", M(&ModelParams::train_steps), "steps", 1,
+                        1e7, "Plant time steps of random actions from random starts used to train "
+                             "this level's model before it is frozen: 1,000 for the single level of "
+                             "Table 1; in a hierarchy, the budget of the level's model phase (Table "
+                             "2: 10,000 for phase I, 150,000 for phase III)."));
+    t.push_back(integer(prefix + ".model.epochs", M(&ModelParams::epochs), "", 1, 10000,
+                        "Single level: passes of model training over the recorded samples."));
+    t.push_back(real(prefix + ".model.random_action", M(&ModelParams::random_action), "", 0.0, 1.0,
+                     "Random actions for model training are uniform in [-a, a] (for a high level: "
+                     "the random plans of its model phase, e.g. [-.7, .7] in Sec. 5.1)."));
+    t.push_back(integer(prefix + ".model.replay_updates", M(&ModelParams::replay_updates), "", 1,
+                        1000, "Hierarchy model phases: training updates on stored samples per new "
+                              "sample."));
 }
 
 std::vector<ParamInfo> buildTable()
@@ -162,58 +234,73 @@ std::vector<ParamInfo> buildTable()
     t.push_back(real("inputs.theta_dot", FIELD(inputs.theta_dot), "rad/s", 1e-6, 1e3,
                      "Network input for the pole rate is theta_dot / inputs.theta_dot."));
 
-    // BAC
-    t.push_back(real("bac.gamma", FIELD(bac.gamma), "", 0.0, 0.9999,
-                     "Discount factor gamma of eqs. 1 and 20."));
-    t.push_back(real("bac.noise", FIELD(bac.noise), "", 0.0, 10.0,
-                     "Standard deviation of the Gaussian noise added to the action output; learning "
-                     "feedback uses the noise-free activities (Sec. 2.2)."));
-    t.push_back(real("bac.failure_value", FIELD(bac.failure_value), "", 1.0, 100.0,
-                     "Critic target after a failure: the next prediction is replaced by "
-                     "failure_value * r / (1 - gamma), the cost of staying at the failing state "
-                     "forever, so failing early never looks cheap (see docs/preset-reference.md)."));
-    t.push_back(real("bac.saturation_penalty", FIELD(bac.saturation_penalty), "", 0.0, 1e3,
-                     "k of the penalty k/2 (a - clip(a, -1, 1))^2 added to the action network's "
-                     "cost, which keeps the noise-free action inside the range the plant accepts; "
-                     "learning feedback is taken at the clipped action."));
-    addNet(t, "bac.action", &BacParams::action, "action",
-           "Learning rate eta of the action network (.01 in Table 1).");
-    addNet(t, "bac.critic", &BacParams::critic, "critic",
-           "Learning rate eta of the critic network, eq. 30 (.02 in Table 1).");
-    {
-        std::vector<ParamInfo> m;
-        auto modelNet = [](Config& c) -> NetParams& { return c.bac.model.net; };
-        m.push_back(integer("bac.model.hidden", [modelNet](Config& c) -> int& { return modelNet(c).hidden; },
-                            "", 1, 64, "Gaussian hidden units of the model network. Applies on reset."));
-        m.push_back(real("bac.model.learning_rate",
-                         [modelNet](Config& c) -> double& { return modelNet(c).learning_rate; }, "",
-                         0.0, 10.0, "Learning rate of the model network (eq. 19)."));
-        m.push_back(real("bac.model.momentum",
-                         [modelNet](Config& c) -> double& { return modelNet(c).momentum; }, "", 0.0,
-                         0.99, "Momentum of the model network."));
-        m.push_back(real("bac.model.init.input_weight",
-                         [modelNet](Config& c) -> double& { return modelNet(c).init.input_weight; },
-                         "", 0.0, 100.0, "Initial input weights of the model network, U(-a, a)."));
-        m.push_back(real("bac.model.init.bias",
-                         [modelNet](Config& c) -> double& { return modelNet(c).init.bias; }, "",
-                         0.0, 100.0, "Initial hidden biases of the model network, U(-a, a)."));
-        m.push_back(real("bac.model.init.output_weight",
-                         [modelNet](Config& c) -> double& { return modelNet(c).init.output_weight; },
-                         "", 0.0, 100.0, "Initial output weights of the model network, U(-a, a)."));
-        m.push_back(real("bac.model.output_scale", FIELD(bac.model.output_scale), "", 1e-6, 1e6,
-                         "k_m of eq. 19: the model predicts k_m times the change of the scaled "
-                         "state over one step."));
-        m.push_back(integer("bac.model.train_steps", FIELD(bac.model.train_steps), "steps", 1,
-                            1e7, "Plant time steps of random actions from random starts used to "
-                                 "train the model before it is frozen (1,000 in Table 1)."));
-        m.push_back(integer("bac.model.epochs", FIELD(bac.model.epochs), "", 1, 10000,
-                            "Passes of model training over the recorded random-action samples."));
-        m.push_back(real("bac.model.random_action", FIELD(bac.model.random_action), "", 0.0, 10.0,
-                         "Random actions for model training are uniform in [-a, a]."));
-        for (auto& p : m)
-            t.push_back(std::move(p));
-    }
+    // BAC of each level
+    addBac(t, "bac", [](Config& c) -> BacParams& { return c.bac; }, "level 1 (the only level of a "
+           "single-level BAC, the low level of a hierarchy)");
+    addBac(t, "bac2", [](Config& c) -> BacParams& { return c.bac2; }, "level 2 (the high level of "
+           "a two-level BAC)");
+    addBac(t, "bac3", [](Config& c) -> BacParams& { return c.bac3; }, "level 3");
 
+    // Hierarchy (Sec. 4)
+    t.push_back(integer("hierarchy.levels", FIELD(hierarchy.levels), "", 1, 3,
+                        "Levels of BAC: 1 is the single-level BAC of Table 1; 2 the two-level BAC of "
+                        "Sec. 4; 3 stacks one more level on top. Applies on reset."));
+    t.push_back(integer("hierarchy.period", FIELD(hierarchy.period), "steps", 1, 1000,
+                        "N: a level updates once every N steps of the level below (N = 40 in "
+                        "Sec. 4; 10-50 work)."));
+    t.push_back(real("hierarchy.plan_angle_deg", FIELD(hierarchy.plan_angle_deg), "deg", 0.01,
+                     45.0, "Pole angle asked for by the plan Y = 1 (explicit role track_theta, eq. "
+                           "40): theta_plan = Y * plan_angle_deg."));
+    t.push_back(real("hierarchy.plan_speed", FIELD(hierarchy.plan_speed), "m/s", 0.001, 100.0,
+                     "Cart velocity asked for by the plan Y = 1 (role track_x_dot)."));
+    t.push_back(choice("hierarchy.cart_limit", FIELD(hierarchy.cart_limit),
+                       {"failure", "truncation"},
+                       [](CartLimit l) { return l == CartLimit::Failure ? "failure" : "truncation"; },
+                       [](const std::string& v) {
+                           return v == "failure" ? CartLimit::Failure : CartLimit::Truncation;
+                       },
+                       "While a lower level learns to follow random plans, hitting the end of the "
+                       "track is not its fault: `truncation` ends the trial without the failure "
+                       "target for that level; `failure` treats it as a failure."));
+
+    // Phases (Sec. 4, Conclusion)
+    t.push_back(choice("phases.switching", FIELD(phases.switching), {"auto", "budget"},
+                       [](PhaseSwitching w) { return w == PhaseSwitching::Auto ? "auto" : "budget"; },
+                       [](const std::string& v) {
+                           return v == "auto" ? PhaseSwitching::Auto : PhaseSwitching::Budget;
+                       },
+                       "How a phase other than the last ends: `budget` after its budget of steps "
+                       "or trials, as the paper's experimenter did; `auto` when the engine detects "
+                       "that it is done (criteria below), or at its budget at the latest."));
+    t.push_back(integer("phases.model_check_steps", FIELD(phases.model_check_steps), "samples",
+                        1, 1e7, "Auto: the model's validation error is measured every this many "
+                                "new samples."));
+    t.push_back(integer("phases.model_patience", FIELD(phases.model_patience), "checks", 1, 1000,
+                        "Auto: a model phase ends when the validation error has not improved by "
+                        "model_min_improvement for this many checks in a row."));
+    t.push_back(real("phases.model_min_improvement", FIELD(phases.model_min_improvement), "", 0.0,
+                     1.0, "Auto: relative improvement of the validation error that counts."));
+    t.push_back(integer("phases.model_validation_samples", FIELD(phases.model_validation_samples),
+                        "samples", 10, 1e6,
+                        "Samples held out (not trained on) to measure a model's validation error."));
+    t.push_back(integer("phases.control_budget_trials", FIELD(phases.control_budget_trials),
+                        "trials", 1, 1e7,
+                        "Budget of a lower level's control phase (II) in trials (Table 2: 900)."));
+    t.push_back(real("phases.track_tolerance", FIELD(phases.track_tolerance), "", 0.0, 10.0,
+                     "Auto: a trial of phase II tracks its plans when the RMS of the tracking "
+                     "error (theta - theta_plan, or x_dot - x_dot_plan) over the trial is below "
+                     "this fraction of the plan scale (plan_angle_deg or plan_speed)."));
+    t.push_back(integer("phases.track_min_steps", FIELD(phases.track_min_steps), "steps", 1, 1e7,
+                        "Auto: ... and the trial lasted at least this many plant steps without "
+                        "the pole failing."));
+    t.push_back(integer("phases.track_trials", FIELD(phases.track_trials), "trials", 1, 10000,
+                        "Auto: phase II ends after this many consecutive tracking trials (K)."));
+    t.push_back(real("phases.plan_range", FIELD(phases.plan_range), "", 0.0, 1.0,
+                     "Random plans for a lower level's control phase are uniform in [-a, a] "
+                     "(Sec. 5.1: [-.3, .3] for RI learning)."));
+    t.push_back(integer("phases.top_max_trials", FIELD(phases.top_max_trials), "trials", 1, 1e7,
+                        "Trial limit of the last phase (the top level learning to centre the cart; "
+                        "Sec. 5.1 halts at 700)."));
     // Trial starts
     t.push_back(real("start.x", FIELD(start.x), "m", 0.0, 100.0,
                      "Each trial starts with x uniform in [-a, a]."));
@@ -474,6 +561,21 @@ std::string presetReferenceMarkdown()
 std::string toString(Architecture a)
 {
     return a == Architecture::Direct ? "direct" : "indirect";
+}
+
+std::string toString(LevelRole r)
+{
+    switch (r) {
+    case LevelRole::External:
+        return "external";
+    case LevelRole::TrackTheta:
+        return "track_theta";
+    case LevelRole::TrackXDot:
+        return "track_x_dot";
+    case LevelRole::Auto:
+        break;
+    }
+    return "auto";
 }
 
 std::string toString(ReinforcementKind k)

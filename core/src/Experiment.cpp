@@ -47,13 +47,17 @@ Experiment::Experiment(const Config& config, std::uint64_t seed)
 
 Experiment::~Experiment() = default;
 
-void Experiment::scale(const CartPoleState& s, GaussianNet::Vector& out) const
+void scaleState(const InputScaling& k, const CartPoleState& s, GaussianNet::Vector& out)
 {
-    const InputScaling& k = config_.inputs;
     out(0) = s.x / k.x;
     out(1) = s.x_dot / k.x_dot;
     out(2) = s.theta / (k.theta_deg * kDeg);
     out(3) = s.theta_dot / k.theta_dot;
+}
+
+void Experiment::scale(const CartPoleState& s, GaussianNet::Vector& out) const
+{
+    scaleState(config_.inputs, s, out);
 }
 
 void Experiment::trainModel()
@@ -155,7 +159,13 @@ ExperimentResult Experiment::result() const
     }
     r.modelTrainingSteps = modelSteps_;
     r.modelError = modelError_;
-    r.phases.push_back(PhaseResult{"learning", r.trials, r.steps, r.success});
+    PhaseResult learning;
+    learning.name = "learning";
+    learning.trials = r.trials;
+    learning.steps = r.steps;
+    learning.success = r.success;
+    learning.endedBy = success_ ? "success" : (finished_ ? "trial limit" : "");
+    r.phases.push_back(learning);
     r.trialSteps = trialSteps_;
     return r;
 }
@@ -181,9 +191,14 @@ nlohmann::json resultToJson(const ExperimentResult& r, const std::string& preset
     j["model_training_steps"] = r.modelTrainingSteps;
     j["model_error"] = r.modelError;
     json phases = json::array();
-    for (const auto& p : r.phases)
-        phases.push_back({{"name", p.name}, {"trials", p.trials}, {"steps", p.steps},
-                          {"success", p.success}});
+    for (const auto& p : r.phases) {
+        json pj = {{"name", p.name},   {"trials", p.trials}, {"steps", p.steps},
+                   {"success", p.success}, {"level", p.level}, {"kind", p.kind},
+                   {"ended_by", p.endedBy}};
+        if (p.modelError >= 0.0)
+            pj["model_error"] = p.modelError;
+        phases.push_back(pj);
+    }
     j["phases"] = phases;
     j["wall_seconds"] = wallSeconds;
     return j;

@@ -1,5 +1,7 @@
 #include "hbac/Sweep.hpp"
 
+#include "hbac/HierarchicalBac.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <atomic>
@@ -49,7 +51,7 @@ SweepResult runSweep(const Config& config, const std::vector<std::uint64_t>& see
     std::atomic<std::size_t> next{0};
     auto worker = [&] {
         for (std::size_t i = next.fetch_add(1); i < seeds.size(); i = next.fetch_add(1))
-            out.runs[i] = runExperiment(config, seeds[i]);
+            out.runs[i] = runAnyExperiment(config, seeds[i]);
     };
     const int n = std::max(1, std::min<int>(jobs, static_cast<int>(seeds.size())));
     std::vector<std::thread> pool;

@@ -10,6 +10,8 @@
 #include "hbac/GaussianNet.hpp"
 #include "hbac/Rng.hpp"
 
+#include <algorithm>
+
 namespace hbac {
 
 class Bac {
@@ -48,10 +50,12 @@ protected:
     {
     }
 
-    /// Target value after a failure: the cost of staying at the failing state forever.
+    /// Target value after a failure: the cost of staying at the failing state forever, and at
+    /// least that of a unit cost forever (eq. 22 is at least 1 at any failure; a tracking role's
+    /// cost need not be).
     double failureValue(double r) const
     {
-        return params_.failure_value * r / (1.0 - params_.gamma);
+        return params_.failure_value * std::max(r, 1.0) / (1.0 - params_.gamma);
     }
 
     void addNoise(Rng& rng, bool explore)

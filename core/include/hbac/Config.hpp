@@ -24,6 +24,11 @@ namespace hbac {
 
 enum class Architecture { Indirect, Direct };
 enum class ReinforcementKind { Distance, Failure };
+/// What a level's reinforcement is (Sec. 4): the external one, or an explicit role set by the
+/// plan of the level above.
+enum class LevelRole { Auto, External, TrackTheta, TrackXDot };
+enum class CartLimit { Failure, Truncation };
+enum class PhaseSwitching { Auto, Budget };
 
 /// Eq. 22 or the failure-driven alternative.
 struct ReinforcementParams {
@@ -53,9 +58,11 @@ struct ModelParams {
     int train_steps = 1000;     ///< plant time steps of random actions used to train the model
     int epochs = 30;            ///< passes over those samples
     double random_action = 1.0; ///< random actions are uniform in [-a, a]
+    int replay_updates = 10;    ///< hierarchy model phases: updates per new sample
 };
 
 struct BacParams {
+    LevelRole role = LevelRole::Auto;
     double gamma = 0.95;        ///< discount factor of eq. 1
     double noise = 0.2;         ///< std. dev. of the Gaussian noise added to the action
     double failure_value = 1.0; ///< failure target: p after failure = failure_value * r / (1 - gamma)
@@ -65,12 +72,50 @@ struct BacParams {
     ModelParams model{};
 };
 
+/// Defaults for a level above the lowest: it steps every N plant steps, so it discounts faster
+/// per step of its own, and its model learns from random plans over a longer phase.
+inline BacParams upperLevelDefaults()
+{
+    BacParams p;
+    p.gamma = 0.9;
+    p.noise = 0.1;
+    p.action.learning_rate = 0.1;
+    p.critic.learning_rate = 0.06;
+    p.model.train_steps = 150000;
+    p.model.random_action = 0.7;
+    return p;
+}
+
 /// Start of each trial: each state variable uniform in [-a, a].
 struct StartParams {
     double x = 0.5;
     double x_dot = 0.1;
     double theta_deg = 3.0;
     double theta_dot = 0.1;
+};
+
+/// The hierarchy of Sec. 4.
+struct HierarchyParams {
+    int levels = 1;              ///< 1: single-level BAC (Table 1); 2: two-level BAC (Table 2)
+    int period = 40;             ///< N: steps of the level below per step of a level
+    double plan_angle_deg = 4.0; ///< theta_plan for Y = 1 (role track_theta)
+    double plan_speed = 0.5;     ///< cart velocity for Y = 1 (role track_x_dot)
+    CartLimit cart_limit = CartLimit::Truncation;
+};
+
+/// Phases I-IV (Sec. 4) and how they end.
+struct PhaseParams {
+    PhaseSwitching switching = PhaseSwitching::Auto;
+    int model_check_steps = 200;
+    int model_patience = 3;
+    double model_min_improvement = 0.05;
+    int model_validation_samples = 300;
+    int control_budget_trials = 900;
+    double track_tolerance = 0.5;
+    int track_min_steps = 200;
+    int track_trials = 10;
+    double plan_range = 1.0;
+    int top_max_trials = 1000;
 };
 
 struct ExperimentParams {
@@ -85,7 +130,11 @@ struct Config {
     CartPoleParams plant{};
     ReinforcementParams reinforcement{};
     InputScaling inputs{};
-    BacParams bac{};
+    BacParams bac{};  ///< level 1 (the only level of a single-level BAC)
+    BacParams bac2 = upperLevelDefaults(); ///< level 2
+    BacParams bac3 = upperLevelDefaults(); ///< level 3
+    HierarchyParams hierarchy{};
+    PhaseParams phases{};
     StartParams start{};
     ExperimentParams experiment{};
 };
@@ -129,5 +178,6 @@ std::string presetReferenceMarkdown();
 
 std::string toString(Architecture a);
 std::string toString(ReinforcementKind k);
+std::string toString(LevelRole r);
 
 } // namespace hbac

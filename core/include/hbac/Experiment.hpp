@@ -26,6 +26,10 @@ struct PhaseResult {
     int trials = 0;
     std::int64_t steps = 0;
     bool success = false;
+    int level = 1;              ///< 1-based level that learned in the phase
+    std::string kind = "control"; ///< "model" or "control"
+    std::string endedBy;        ///< what ended it ("criterion", "budget", "success", ...)
+    double modelError = -1.0;   ///< model phases: relative validation error
 };
 
 struct ExperimentResult {
@@ -108,6 +112,9 @@ ExperimentResult runExperiment(const Config& config, std::uint64_t seed);
 
 /// The result as the JSON object printed by `hbac-cli train`.
 nlohmann::json resultToJson(const ExperimentResult& r, const std::string& preset, double wallSeconds);
+
+/// Network input for a plant state: the scaled state (InputScaling), in out(0..3).
+void scaleState(const InputScaling& k, const CartPoleState& s, GaussianNet::Vector& out);
 
 /// Draws a trial start from StartParams.
 CartPoleState randomStart(const StartParams& p, Rng& rng);

@@ -1,0 +1,226 @@
+// The two-level BAC (Sec. 4): plan wiring, the explicit role (eq. 40), phases and their freezing,
+// automatic switching, the period N, and a three-level stack.
+#include "hbac/DirectBac.hpp"
+#include "hbac/HierarchicalBac.hpp"
+#include "hbac/IndirectBac.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <QtTest>
+
+#include <cmath>
+
+using namespace hbac;
+
+namespace {
+Config preset(const char* name)
+{
+    return loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + name);
+}
+
+/// Runs until the phase index reaches `phase` (or the run finishes).
+void runToPhase(HierarchicalBac& h, int phase)
+{
+    while (!h.finished() && h.phaseIndex() < phase)
+        h.step();
+}
+} // namespace
+
+class TestHierarchy : public QObject {
+    Q_OBJECT
+private slots:
+    void planIsWiredToActionAndCriticNotModel()
+    {
+        HierarchicalBac h(preset("table2-indirect-erl.json"), 1);
+        QCOMPARE(h.levelCount(), 2);
+        auto& ll = static_cast<IndirectBac&>(*h.level(0).bac);
+        auto& hl = static_cast<IndirectBac&>(*h.level(1).bac);
+        QCOMPARE(ll.action().net().inputs(), 5); // state + plan
+        QCOMPARE(ll.critic().net().inputs(), 5);
+        QCOMPARE(ll.model().states(), 4); // state + own action, no plan
+        QCOMPARE(ll.model().actions(), 1);
+        QCOMPARE(ll.model().net().inputs(), 5);
+        QCOMPARE(hl.action().net().inputs(), 4);
+        QCOMPARE(hl.critic().net().inputs(), 4);
+        // The plan input really changes what the low level does.
+        GaussianNet::Vector in = GaussianNet::Vector::Zero(5);
+        const double a0 = ll.action().compute(in)(0);
+        in(4) = 0.8;
+        QVERIFY(std::abs(ll.action().compute(in)(0) - a0) > 1e-6);
+
+        Config d = preset("table2-direct-erl.json");
+        HierarchicalBac hd(d, 1);
+        auto& lld = static_cast<DirectBac&>(*hd.level(0).bac);
+        QCOMPARE(lld.action().net().inputs(), 5);
+        QCOMPARE(lld.critic().net().inputs(), 6); // state + plan + action
+        QVERIFY(hd.level(0).model == nullptr);
+    }
+
+    void lowLevelCostIsEq40WithThePlanInForce()
+    {
+        HierarchicalBac h(preset("table2-indirect-erl.json"), 2);
+        QVERIFY(h.level(0).role == LevelRole::TrackTheta);
+        QVERIFY(h.level(1).role == LevelRole::External);
+        const double deg = M_PI / 180.0;
+        h.level(1).action(0) = 0.5; // the plan asks for 0.5 * 4 deg
+        QVERIFY(std::abs(h.planTarget(0) - 2.0 * deg) < 1e-15);
+        CartPoleState s;
+        s.theta = 2.0 * deg;
+        QVERIFY(std::abs(h.roleCost(0, s)) < 1e-30);
+        s.theta = 0.0;
+        QVERIFY(std::abs(h.roleCost(0, s) - (2.0 / 12.0) * (2.0 / 12.0)) < 1e-15);
+        s.x = 1.2; // the explicit role ignores the cart; the high level pays eq. 22
+        QVERIFY(std::abs(h.roleCost(0, s) - (2.0 / 12.0) * (2.0 / 12.0)) < 1e-15);
+        QVERIFY(std::abs(h.roleCost(1, s) - 0.5) < 1e-15);
+    }
+
+    void periodNIsRespected()
+    {
+        Config c = preset("table2-indirect-erl.json");
+        c.hierarchy.period = 10;
+        HierarchicalBac h(c, 3);
+        QCOMPARE(h.level(1).period, 10);
+        runToPhase(h, 1); // phase II: random plans from above, every N steps
+        int changes = 0, boundaries = 0;
+        double plan = h.level(1).action(0);
+        for (int k = 0; k < 3000 && h.phaseIndex() == 1; ++k) {
+            const int t = h.stepInTrial();
+            h.step();
+            const double now = h.level(1).action(0);
+            if (t % 10 == 0)
+                ++boundaries;
+            if (now != plan) {
+                ++changes;
+                QVERIFY2(t % 10 == 0, qPrintable(QString("plan changed at step %1").arg(t)));
+            }
+            plan = now;
+        }
+        QVERIFY(boundaries > 50);
+        QVERIFY(changes > boundaries * 9 / 10);
+    }
+
+    void phasesFreezeWhatTheyTrained()
+    {
+        Config c = preset("table2-indirect-erl.json");
+        HierarchicalBac h(c, 4);
+        auto& ll = static_cast<IndirectBac&>(*h.level(0).bac);
+        auto& hl = static_cast<IndirectBac&>(*h.level(1).bac);
+        QCOMPARE(h.currentPhase().name, std::string("I"));
+        const auto llModel0 = ll.model().net().weights().W;
+        for (int i = 0; i < 2000; ++i)
+            h.step();
+        QVERIFY(ll.model().net().weights().W != llModel0); // phase I trains the LL model
+        h.advancePhase();
+        QCOMPARE(h.currentPhase().name, std::string("II"));
+        QCOMPARE(h.phases()[0].endedBy, std::string("caller"));
+        const auto llModel = ll.model().net().weights().W;
+        const auto llAction0 = ll.action().net().weights().W;
+        for (int i = 0; i < 3000; ++i)
+            h.step();
+        QVERIFY(ll.model().net().weights().W == llModel);
+        QVERIFY(ll.action().net().weights().W != llAction0); // phase II trains the LL action
+        runToPhase(h, 2); // let the low level learn to track before its weights are frozen
+        QCOMPARE(h.currentPhase().name, std::string("III"));
+        const auto llAction = ll.action().net().weights().W;
+        const auto llCritic = ll.critic().net().weights().V;
+        const auto hlModel0 = hl.model().net().weights().W;
+        const auto hlAction0 = hl.action().net().weights().W;
+        for (int i = 0; i < 30000; ++i)
+            h.step();
+        QVERIFY(hl.model().net().weights().W != hlModel0);
+        QVERIFY(hl.action().net().weights().W == hlAction0);
+        h.advancePhase();
+        QCOMPARE(h.currentPhase().name, std::string("IV"));
+        const auto hlModel = hl.model().net().weights().W;
+        for (int i = 0; i < 5000 && !h.finished(); ++i)
+            h.step();
+        QVERIFY(hl.model().net().weights().W == hlModel);
+        QVERIFY(hl.action().net().weights().W != hlAction0);
+        QVERIFY(ll.action().net().weights().W == llAction);
+        QVERIFY(ll.critic().net().weights().V == llCritic);
+        QVERIFY(h.phases()[3].steps > 0);
+    }
+
+    void automaticSwitchingOnASeededRun()
+    {
+        const Config c = preset("table2-indirect-erl.json");
+        QVERIFY(c.phases.switching == PhaseSwitching::Auto);
+        HierarchicalBac h(c, 1);
+        runToPhase(h, 2);
+        const auto& p = h.phases();
+        QCOMPARE(p[0].endedBy, std::string("criterion")); // validation error stopped improving
+        QVERIFY(p[0].steps < c.bac.model.train_steps);
+        QVERIFY(p[0].modelError < 0.05);
+        QCOMPARE(p[1].endedBy, std::string("criterion")); // K tracking trials in a row
+        QVERIFY(p[1].success);
+        QVERIFY(p[1].trials < c.phases.control_budget_trials);
+    }
+
+    void budgetSwitchingStopsAtTheBudget()
+    {
+        Config c = preset("table2-indirect-erl.json");
+        c.phases.switching = PhaseSwitching::Budget;
+        c.bac.model.train_steps = 3000;
+        c.phases.control_budget_trials = 25;
+        HierarchicalBac h(c, 5);
+        runToPhase(h, 2);
+        QCOMPARE(h.phases()[0].steps, std::int64_t(3000));
+        QCOMPARE(h.phases()[0].endedBy, std::string("budget"));
+        QCOMPARE(h.phases()[1].trials, 25);
+        QCOMPARE(h.phases()[1].endedBy, std::string("budget"));
+    }
+
+    void resultListsEveryPhase()
+    {
+        Config c = preset("table2-direct-erl.json");
+        c.phases.control_budget_trials = 5;
+        c.phases.top_max_trials = 5;
+        HierarchicalBac h(c, 6);
+        h.run();
+        const auto r = h.result();
+        QCOMPARE(r.phases.size(), std::size_t(2));
+        QCOMPARE(r.phases[0].name, std::string("I"));
+        QCOMPARE(r.phases[1].name, std::string("II"));
+        QCOMPARE(r.phases[1].trials, 5);
+        QCOMPARE(r.success, r.phases.back().success);
+        QCOMPARE(r.steps, r.phases[0].steps + r.phases[1].steps);
+        QCOMPARE(r.trials, r.phases[0].trials + r.phases[1].trials);
+    }
+
+    void threeLevelsAreAConfigurationChange()
+    {
+        Config c = preset("table2-indirect-erl.json");
+        c.hierarchy.levels = 3;
+        c.hierarchy.period = 5;
+        HierarchicalBac h(c, 7);
+        QCOMPARE(h.levelCount(), 3);
+        QCOMPARE(h.phases().size(), std::size_t(6));
+        QCOMPARE(h.phases()[5].name, std::string("VI"));
+        QCOMPARE(h.level(2).period, 25);
+        QVERIFY(h.level(1).role == LevelRole::TrackXDot);
+        QVERIFY(h.level(2).role == LevelRole::External);
+        QCOMPARE(static_cast<IndirectBac&>(*h.level(1).bac).action().net().inputs(), 5);
+        QCOMPARE(static_cast<IndirectBac&>(*h.level(2).bac).action().net().inputs(), 4);
+        for (int p = 0; p < 5; ++p) {
+            for (int i = 0; i < 2000 && !h.finished(); ++i)
+                h.step();
+            h.advancePhase();
+        }
+        QCOMPARE(h.currentPhase().name, std::string("VI"));
+        for (int i = 0; i < 2000 && !h.finished(); ++i)
+            h.step();
+        QVERIFY(h.phases()[5].steps > 0);
+    }
+
+    void sameSeedSameRun()
+    {
+        Config c = preset("table2-indirect-erl.json");
+        c.phases.top_max_trials = 20;
+        const auto a = runAnyExperiment(c, 9);
+        const auto b = runAnyExperiment(c, 9);
+        QCOMPARE(resultToJson(a, "p", 0).dump(), resultToJson(b, "p", 0).dump());
+    }
+};
+
+QTEST_GUILESS_MAIN(TestHierarchy)
+#include "tst_hierarchy.moc"
