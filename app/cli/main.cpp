@@ -333,6 +333,38 @@ BenchFigure benchOne(hbac::Architecture arch, double seconds, int repeats)
     return BenchFigure{rates.back(), rates[rates.size() / 2]};
 }
 
+/// Plant (low-level) steps per second of the two-level Indirect BAC in phase IV: the earlier
+/// phases are run briefly and advanced past, then the high level learns while it is timed.
+BenchFigure benchTwoLevel(double seconds, int repeats)
+{
+    hbac::Config c = hbac::configFromJson(json{{"hierarchy", {{"levels", 2}}}});
+    c.experiment.success_steps = 1000000000;
+    c.phases.top_max_trials = 1000000000;
+    hbac::HierarchicalBac h(c, 1);
+    for (int p = 0; p < 3; ++p) {
+        for (int i = 0; i < 5000; ++i)
+            h.step();
+        h.advancePhase();
+    }
+    for (int i = 0; i < 20000; ++i)
+        h.step();
+    std::vector<double> rates;
+    for (int r = 0; r < repeats; ++r) {
+        std::int64_t steps = 0;
+        const auto t0 = std::chrono::steady_clock::now();
+        double elapsed = 0.0;
+        while (elapsed < seconds / repeats) {
+            for (int i = 0; i < 20000; ++i)
+                h.step();
+            steps += 20000;
+            elapsed = secondsSince(t0);
+        }
+        rates.push_back(static_cast<double>(steps) / elapsed);
+    }
+    std::sort(rates.begin(), rates.end());
+    return BenchFigure{rates.back(), rates[rates.size() / 2]};
+}
+
 int cmdBench(const Args& args)
 {
     double seconds = 5.0;
@@ -342,17 +374,21 @@ int cmdBench(const Args& args)
             throw UsageError("--seconds: must be in (0, 600]");
     }
     const int repeats = 5;
-    const BenchFigure d = benchOne(hbac::Architecture::Direct, seconds / 2, repeats);
-    const BenchFigure i = benchOne(hbac::Architecture::Indirect, seconds / 2, repeats);
+    const BenchFigure d = benchOne(hbac::Architecture::Direct, seconds / 3, repeats);
+    const BenchFigure i = benchOne(hbac::Architecture::Indirect, seconds / 3, repeats);
+    const BenchFigure t = benchTwoLevel(seconds / 3, repeats);
     json j;
     j["direct_bac_steps_per_s"] = d.best;
     j["indirect_bac_steps_per_s"] = i.best;
     j["direct_bac_median_steps_per_s"] = d.median;
     j["indirect_bac_median_steps_per_s"] = i.median;
+    j["two_level_steps_per_s"] = t.best;
+    j["two_level_median_steps_per_s"] = t.median;
     j["repetitions"] = repeats;
     j["seconds"] = seconds;
     j["threads"] = 1;
-    j["configuration"] = "defaults (50 Hz, rk4 with 4 sub-steps, 7 hidden units per network)";
+    j["configuration"] = "defaults (50 Hz, rk4 with 4 sub-steps, 7 hidden units per network); "
+                         "two-level: Indirect, N = 40, phase IV, low-level steps";
     std::cout << j.dump(2) << "\n";
     return 0;
 }

@@ -73,6 +73,26 @@ nlohmann::json sweepToJson(const SweepResult& s, const std::string& preset, doub
     auto num = [](double v) { return std::isnan(v) ? json(nullptr) : json(v); };
     j["mean_trials_to_success"] = num(s.meanTrialsToSuccess());
     j["mean_steps_to_success"] = num(s.meanStepsToSuccess());
+    // Phase-wise means (Table 2 reports trials and steps per phase).
+    json phases = json::array();
+    if (!s.runs.empty()) {
+        const auto& first = s.runs.front().phases;
+        for (std::size_t k = 0; k < first.size(); ++k) {
+            double trials = 0.0, steps = 0.0;
+            int successes = 0;
+            for (const auto& r : s.runs) {
+                trials += r.phases[k].trials;
+                steps += static_cast<double>(r.phases[k].steps);
+                successes += r.phases[k].success ? 1 : 0;
+            }
+            const double n = static_cast<double>(s.runs.size());
+            phases.push_back({{"name", first[k].name},
+                              {"mean_trials", trials / n},
+                              {"mean_steps", steps / n},
+                              {"successes", successes}});
+        }
+    }
+    j["phases"] = phases;
     json runs = json::array();
     for (const auto& r : s.runs) {
         json rj = resultToJson(r, preset, 0.0);

@@ -1,6 +1,7 @@
 // hbac-cli end to end: output formats, error handling (exit 2 with a message), determinism.
 #include <QtTest>
 
+#include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
@@ -139,6 +140,43 @@ private slots:
         const QStringList rows = QString::fromUtf8(m.readAll()).trimmed().split('\n');
         QCOMPARE(rows[0], QString("trial,steps"));
         QCOMPARE(rows.size() - 1, j["trials"].toInt());
+    }
+
+    void trainTwoLevelListsPhases()
+    {
+        const Run r = cli({"train", "--preset", presetPath("table2-indirect-erl.json"), "--seed",
+                           "2", "--set", "phases.switching=budget", "--set",
+                           "bac.model.train_steps=2000", "--set", "phases.control_budget_trials=20",
+                           "--set", "bac2.model.train_steps=4000", "--set",
+                           "phases.top_max_trials=5"});
+        QCOMPARE(r.code, 0);
+        const QJsonObject j = json(r.out);
+        const QJsonArray phases = j["phases"].toArray();
+        QCOMPARE(phases.size(), 4);
+        const QStringList names{"I", "II", "III", "IV"};
+        qint64 steps = 0;
+        for (int k = 0; k < 4; ++k) {
+            const QJsonObject p = phases[k].toObject();
+            QCOMPARE(p["name"].toString(), names[k]);
+            for (const char* key : {"trials", "steps", "success"})
+                QVERIFY2(p.contains(key), key);
+            steps += p["steps"].toInteger();
+        }
+        QCOMPARE(phases[0].toObject()["steps"].toInt(), 2000);
+        QCOMPARE(phases[1].toObject()["trials"].toInt(), 20);
+        QCOMPARE(phases[3].toObject()["trials"].toInt(), 5);
+        QCOMPARE(j["success"].toBool(), phases[3].toObject()["success"].toBool());
+        QCOMPARE(j["steps"].toInteger(), steps);
+
+        const Run s = cli({"sweep", "--preset", presetPath("table2-direct-erl.json"), "--seeds",
+                           "1-2", "--set", "phases.control_budget_trials=10", "--set",
+                           "phases.top_max_trials=3"});
+        QCOMPARE(s.code, 0);
+        const QJsonArray sp = json(s.out)["phases"].toArray();
+        QCOMPARE(sp.size(), 2);
+        QCOMPARE(sp[0].toObject()["name"].toString(), QString("I"));
+        QVERIFY(sp[0].toObject().contains("mean_trials"));
+        QVERIFY(sp[1].toObject().contains("mean_steps"));
     }
 
     void trainRejectsBadInput_data()
