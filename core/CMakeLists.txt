@@ -9,6 +9,7 @@ add_library(hbac_core STATIC
   src/GaussianNet.cpp
   src/HierarchicalBac.cpp
   src/IndirectBac.cpp
+  src/ResponseInduction.cpp
   src/Sweep.cpp
 )
 target_include_directories(hbac_core PUBLIC

@@ -42,7 +42,9 @@ const char* kUsage =
     "           [--gravity G]\n"
     "      prints CSV t,x,x_dot,theta,theta_dot: the initial state, then one row per control step\n"
     "  train --preset FILE [--seed N] [--set key=value]... [--out FILE] [--metrics FILE.csv]\n"
-    "      runs one experiment and prints its result as JSON\n"
+    "        [--binned FILE.csv [--bin-size 50]]\n"
+    "      runs one experiment and prints its result as JSON; --metrics writes one row per\n"
+    "      trial (phase,trial,steps,delta_1,...), --binned the same in bins of trials\n"
     "  sweep --preset FILE --seeds A-B [--jobs J] [--set key=value]... [--out FILE]\n"
     "      runs one experiment per seed in parallel and prints the summary as JSON\n"
     "  bench [--seconds S]\n"
@@ -250,11 +252,17 @@ int cmdTrain(const Args& args)
         args.has("--seed") ? parseSeed(args.get("--seed")) : static_cast<std::uint64_t>(c.experiment.seed);
     const auto t0 = std::chrono::steady_clock::now();
     const hbac::ExperimentResult r = hbac::runAnyExperiment(c, seed);
-    if (args.has("--metrics")) {
-        std::string csv = "trial,steps\n";
-        for (std::size_t i = 0; i < r.trialSteps.size(); ++i)
-            csv += std::to_string(i + 1) + "," + std::to_string(r.trialSteps[i]) + "\n";
-        writeFileAtomically(args.get("--metrics"), csv);
+    if (args.has("--metrics"))
+        writeFileAtomically(args.get("--metrics"), hbac::metricsCsv(r));
+    if (args.has("--binned")) {
+        int bin = 50;
+        if (args.has("--bin-size")) {
+            const double b = parseNumber(args.get("--bin-size"), "--bin-size");
+            if (b < 1 || b > 1e6 || std::floor(b) != b)
+                throw UsageError("--bin-size: must be a positive integer");
+            bin = static_cast<int>(b);
+        }
+        writeFileAtomically(args.get("--binned"), hbac::binnedMetricsCsv(r, bin));
     }
     emit(hbac::resultToJson(r, args.get("--preset"), secondsSince(t0)), args);
     return 0;
@@ -431,7 +439,8 @@ int main(int argc, char** argv)
                                     {}));
         if (cmd == "train")
             return cmdTrain(
-                Args(argc, argv, 2, {"--preset", "--seed", "--set", "--out", "--metrics"}, {}));
+                Args(argc, argv, 2, {"--preset", "--seed", "--set", "--out", "--metrics", "--binned",
+                                     "--bin-size"}, {}));
         if (cmd == "sweep")
             return cmdSweep(
                 Args(argc, argv, 2, {"--preset", "--seeds", "--jobs", "--set", "--out"}, {}));

@@ -248,6 +248,9 @@ std::vector<ParamInfo> buildTable()
     t.push_back(integer("hierarchy.period", FIELD(hierarchy.period), "steps", 1, 1000,
                         "N: a level updates once every N steps of the level below (N = 40 in "
                         "Sec. 4; 10-50 work)."));
+    t.push_back(integer("hierarchy.plans", FIELD(hierarchy.plans), "", 1, 8,
+                        "n_p: components of a plan Y (one in the paper). Role track_theta follows "
+                        "the first; response induction acts on all. Applies on reset."));
     t.push_back(real("hierarchy.plan_angle_deg", FIELD(hierarchy.plan_angle_deg), "deg", 0.01,
                      45.0, "Pole angle asked for by the plan Y = 1 (explicit role track_theta, eq. "
                            "40): theta_plan = Y * plan_angle_deg."));
@@ -286,6 +289,10 @@ std::vector<ParamInfo> buildTable()
     t.push_back(integer("phases.control_budget_trials", FIELD(phases.control_budget_trials),
                         "trials", 1, 1e7,
                         "Budget of a lower level's control phase (II) in trials (Table 2: 900)."));
+    t.push_back(integer("phases.control_budget_steps", FIELD(phases.control_budget_steps),
+                        "steps", 1, 1e9,
+                        "... or in plant steps, whichever comes first (it bounds the time a phase "
+                        "whose trials have grown long can take)."));
     t.push_back(real("phases.track_tolerance", FIELD(phases.track_tolerance), "", 0.0, 10.0,
                      "Auto: a trial of phase II tracks its plans when the RMS of the tracking "
                      "error (theta - theta_plan, or x_dot - x_dot_plan) over the trial is below "
@@ -301,6 +308,40 @@ std::vector<ParamInfo> buildTable()
     t.push_back(integer("phases.top_max_trials", FIELD(phases.top_max_trials), "trials", 1, 1e7,
                         "Trial limit of the last phase (the top level learning to centre the cart; "
                         "Sec. 5.1 halts at 700)."));
+    // Response induction (Sec. 5)
+    t.push_back(choice("ri.mode", FIELD(ri.induction.mode), {"off", "critic", "action"},
+                       [](InductionMode m) {
+                           return m == InductionMode::Critic ? "critic"
+                               : m == InductionMode::Action  ? "action"
+                                                             : "off";
+                       },
+                       [](const std::string& v) {
+                           return v == "critic" ? InductionMode::Critic
+                               : v == "action"  ? InductionMode::Action
+                                                : InductionMode::Off;
+                       },
+                       "Response induction on level 1's action network (eqs. 53-64): `critic` "
+                       "induces on delta_i = dp/dY_i as the paper does, `action` on dy/dY_i (the "
+                       "variant the paper found much less effective), `off` not at all. Use with "
+                       "bac.role = external (the low level then receives the external "
+                       "reinforcement)."));
+    t.push_back(real("ri.k1", FIELD(ri.induction.k1), "", 0.0, 100.0,
+                     "k1 of eqs. 64 and 70: the maximal degree of the plan's influence (.35 in "
+                     "Sec. 5.1). With k1 = 0 the induction term vanishes."));
+    t.push_back(real("ri.k2", FIELD(ri.induction.k2), "", 1e-6, 100.0,
+                     "k2 of eqs. 64 and 70: the rate at which the influence is induced (.14 in "
+                     "Sec. 5.1; k2 = k1/2 also works)."));
+    t.push_back(real("ri.exploration", FIELD(ri.exploration), "", 0.0, 10.0,
+                     "Weight of a state-space exploration term in level 1's cost while it learns "
+                     "(Sec. 5.2): cost = r - w / sqrt(1 + n), n the visits so far to the cell of "
+                     "the (x, x_dot) grid the cart is in. 0 turns it off."));
+    t.push_back(integer("ri.exploration_cells", FIELD(ri.exploration_cells), "", 1, 100,
+                        "Cells per axis of that grid, over [-x_limit, x_limit] and "
+                        "[-2 inputs.x_dot, 2 inputs.x_dot]."));
+    t.push_back(real("ri.induced_delta", FIELD(ri.induced_delta), "", 0.0, 1e6,
+                     "Auto switching with induction on: a phase-II trial counts only when the "
+                     "mean |delta_i| over it reaches this (the plan has come to matter)."));
+
     // Trial starts
     t.push_back(real("start.x", FIELD(start.x), "m", 0.0, 100.0,
                      "Each trial starts with x uniform in [-a, a]."));

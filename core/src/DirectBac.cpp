@@ -4,7 +4,7 @@ namespace hbac {
 
 DirectBac::DirectBac(int states, int plans, int actions, const BacParams& p)
     : Bac(states, plans, actions, p)
-    , action_(states + plans, actions, p.action)
+    , action_(states + plans, actions, p.action, states, plans)
     , critic_(states + plans + actions, p.critic)
     , criticIn_(Vector::Zero(states + plans + actions))
     , dInput_(Vector::Zero(states + plans + actions))

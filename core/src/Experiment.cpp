@@ -6,6 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <cstdio>
+
 namespace hbac {
 
 namespace {
@@ -167,7 +170,85 @@ ExperimentResult Experiment::result() const
     learning.endedBy = success_ ? "success" : (finished_ ? "trial limit" : "");
     r.phases.push_back(learning);
     r.trialSteps = trialSteps_;
+    r.trialPhase.assign(trialSteps_.size(), 0);
     return r;
+}
+
+namespace {
+std::string number(double v)
+{
+    if (std::isnan(v))
+        return "";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return buf;
+}
+
+std::string metricsHeader(const ExperimentResult& r, const char* trialColumns)
+{
+    std::string h = std::string("phase,") + trialColumns + ",steps";
+    for (int i = 0; i < r.plans; ++i)
+        h += ",delta_" + std::to_string(i + 1);
+    return h + "\n";
+}
+
+std::string phaseName(const ExperimentResult& r, std::size_t t)
+{
+    const auto k = static_cast<std::size_t>(t < r.trialPhase.size() ? r.trialPhase[t] : 0);
+    return k < r.phases.size() ? r.phases[k].name : "learning";
+}
+} // namespace
+
+std::string metricsCsv(const ExperimentResult& r)
+{
+    std::string out = metricsHeader(r, "trial");
+    int inPhase = 0;
+    for (std::size_t t = 0; t < r.trialSteps.size(); ++t) {
+        inPhase = (t > 0 && r.trialPhase[t] == r.trialPhase[t - 1]) ? inPhase + 1 : 1;
+        out += phaseName(r, t) + "," + std::to_string(inPhase) + "," + std::to_string(r.trialSteps[t]);
+        for (int i = 0; i < r.plans; ++i)
+            out.append(",").append(number(r.trialDelta[t * static_cast<std::size_t>(r.plans) + static_cast<std::size_t>(i)]));
+        out += "\n";
+    }
+    return out;
+}
+
+std::string binnedMetricsCsv(const ExperimentResult& r, int bin)
+{
+    std::string out = metricsHeader(r, "first_trial,last_trial");
+    const std::size_t n = r.trialSteps.size();
+    std::size_t t = 0;
+    while (t < n) {
+        // One phase at a time, in bins of `bin` trials.
+        std::size_t end = t;
+        while (end < n && r.trialPhase[end] == r.trialPhase[t])
+            ++end;
+        for (std::size_t b = t; b < end; b += static_cast<std::size_t>(bin)) {
+            const std::size_t e = std::min(end, b + static_cast<std::size_t>(bin));
+            double steps = 0.0;
+            std::vector<double> sum(static_cast<std::size_t>(r.plans), 0.0);
+            std::vector<int> cnt(static_cast<std::size_t>(r.plans), 0);
+            for (std::size_t k = b; k < e; ++k) {
+                steps += r.trialSteps[k];
+                for (int i = 0; i < r.plans; ++i) {
+                    const double d = r.trialDelta[k * static_cast<std::size_t>(r.plans) + static_cast<std::size_t>(i)];
+                    if (!std::isnan(d)) {
+                        sum[static_cast<std::size_t>(i)] += d;
+                        ++cnt[static_cast<std::size_t>(i)];
+                    }
+                }
+            }
+            out += phaseName(r, b) + "," + std::to_string(b - t + 1) + "," + std::to_string(e - t) + ","
+                + number(steps / static_cast<double>(e - b));
+            for (int i = 0; i < r.plans; ++i) {
+                const auto ii = static_cast<std::size_t>(i);
+                out.append(",").append(number(cnt[ii] ? sum[ii] / cnt[ii] : std::nan("")));
+            }
+            out += "\n";
+        }
+        t = end;
+    }
+    return out;
 }
 
 ExperimentResult runExperiment(const Config& config, std::uint64_t seed)

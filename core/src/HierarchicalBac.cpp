@@ -4,6 +4,7 @@
 #include "hbac/IndirectBac.hpp"
 #include "hbac/Reinforcement.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -52,7 +53,9 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
     for (int i = 0; i < n; ++i) {
         Level& L = levels_[static_cast<std::size_t>(i)];
         const BacParams& p = levelParams(config_, i);
-        L.plans = i < n - 1 ? 1 : 0;
+        const int np = config_.hierarchy.plans;
+        L.plans = i < n - 1 ? np : 0;
+        L.actions = i == 0 ? 1 : np;
         L.period = period;
         period *= config_.hierarchy.period;
         L.role = p.role;
@@ -60,17 +63,22 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
             L.role = i == n - 1 ? LevelRole::External
                                 : (i == 0 ? LevelRole::TrackTheta : LevelRole::TrackXDot);
         if (config_.architecture == Architecture::Indirect) {
-            auto b = std::make_unique<IndirectBac>(kStates, L.plans, 1, p);
+            auto b = std::make_unique<IndirectBac>(kStates, L.plans, L.actions, p);
             L.model = &b->model();
             L.bac = std::move(b);
         } else {
-            L.bac = std::make_unique<DirectBac>(kStates, L.plans, 1, p);
+            L.bac = std::make_unique<DirectBac>(kStates, L.plans, L.actions, p);
         }
+        if (i == 0)
+            L.bac->actionNetwork().inductionParams = config_.ri.induction;
         L.bac->initialize(initRng_);
         L.input = GaussianNet::Vector::Zero(kStates + L.plans);
         L.nextInput = GaussianNet::Vector::Zero(kStates + L.plans);
-        L.action = GaussianNet::Vector::Zero(1);
+        L.action = GaussianNet::Vector::Zero(L.actions);
     }
+    deltaSum_ = GaussianNet::Vector::Zero(levels_[0].plans);
+    const int cells = config_.ri.exploration_cells;
+    visits_.assign(static_cast<std::size_t>(cells * cells), 0);
     buildPhases();
     startPhase();
     startTrial();
@@ -112,6 +120,7 @@ void HierarchicalBac::startPhase()
         levels_[static_cast<std::size_t>(ph.level)].bac->criticLearning = true;
     }
     trackedInRow_ = 0;
+    std::fill(visits_.begin(), visits_.end(), 0);
     train_.clear();
     validation_.clear();
     samplesSinceCheck_ = 0;
@@ -130,6 +139,8 @@ void HierarchicalBac::startTrial()
     state_ = randomStart(config_.start, startRng_);
     stepInTrial_ = 0;
     trackSq_ = 0.0;
+    deltaSum_.setZero();
+    deltaCount_ = 0;
     for (auto& L : levels_) {
         L.deciding = false;
         L.costSum = 0.0;
@@ -147,6 +158,26 @@ double HierarchicalBac::planTarget(int i) const
     if (L.role == LevelRole::TrackXDot)
         return y * config_.hierarchy.plan_speed;
     return y * config_.hierarchy.plan_angle_deg * kDeg;
+}
+
+double HierarchicalBac::currentDelta(int component) const
+{
+    if (deltaCount_ == 0 || component >= deltaSum_.size())
+        return std::numeric_limits<double>::quiet_NaN();
+    return deltaSum_(component) / deltaCount_;
+}
+
+double HierarchicalBac::explorationBonus(const CartPoleState& s)
+{
+    // Count-based novelty over a grid of (x, x_dot): rarely visited cells cost less.
+    const int cells = config_.ri.exploration_cells;
+    auto cell = [cells](double v, double range) {
+        const int c = static_cast<int>((v / range + 1.0) * 0.5 * cells);
+        return std::clamp(c, 0, cells - 1);
+    };
+    const int k = cell(s.x, config_.plant.x_limit) * cells + cell(s.x_dot, 2.0 * config_.inputs.x_dot);
+    const int n = visits_[static_cast<std::size_t>(k)]++;
+    return config_.ri.exploration / std::sqrt(1.0 + n);
 }
 
 double HierarchicalBac::roleCost(int i, const CartPoleState& s) const
@@ -175,14 +206,16 @@ void HierarchicalBac::decide(int i)
     const Phase& ph = currentPhase();
     scaleState(config_.inputs, state_, L.input);
     if (L.plans)
-        L.input(kStates) = levels_[static_cast<std::size_t>(i + 1)].action(0);
+        L.input.tail(L.plans) = levels_[static_cast<std::size_t>(i + 1)].action;
     if (i > ph.level) {
         // Levels above the learning one are replaced by random plans.
         const double a = config_.phases.plan_range;
-        L.action(0) = planRng_.uniform(-a, a);
+        for (Eigen::Index k = 0; k < L.action.size(); ++k)
+            L.action(k) = planRng_.uniform(-a, a);
     } else if (i == ph.level && ph.kind == PhaseKind::Model) {
         const double a = levelParams(config_, i).model.random_action;
-        L.action(0) = modelRng_.uniform(-a, a);
+        for (Eigen::Index k = 0; k < L.action.size(); ++k)
+            L.action(k) = modelRng_.uniform(-a, a);
     } else {
         // The learning level explores; frozen levels below act noise-free.
         L.action = L.bac->act(L.input, noiseRng_, i == ph.level);
@@ -209,8 +242,12 @@ void HierarchicalBac::closeInterval(int i, bool failedForLevel, bool truncated)
         const double r = L.costSum / L.intervalSteps;
         scaleState(config_.inputs, state_, L.nextInput);
         if (L.plans)
-            L.nextInput(kStates) = levels_[static_cast<std::size_t>(i + 1)].action(0);
+            L.nextInput.tail(L.plans) = levels_[static_cast<std::size_t>(i + 1)].action;
         L.bac->learn(L.nextInput, r, failedForLevel);
+        if (i == 0 && L.plans && L.bac->actionLearning) {
+            deltaSum_ += L.bac->actionNetwork().planDeltas().cwiseAbs();
+            ++deltaCount_;
+        }
     } else if (L.intervalSteps == L.period && !failedForLevel) {
         addModelSample(i);
     }
@@ -325,6 +362,9 @@ void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
     ++ph.trials;
     ++totalTrials_;
     trialSteps_.push_back(stepInTrial_);
+    trialPhase_.push_back(phase_);
+    for (int k = 0; k < levels_[0].plans; ++k)
+        trialDelta_.push_back(currentDelta(k));
     const bool top = ph.level == levelCount() - 1;
     if (ph.kind == PhaseKind::Control && top) {
         if (!poleFailed && !cartFailed && stepInTrial_ >= config_.experiment.success_steps)
@@ -332,14 +372,24 @@ void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
         else if (ph.trials >= config_.phases.top_max_trials)
             endPhase("trial limit", false);
     } else if (ph.kind == PhaseKind::Control) {
-        const double rms = std::sqrt(trackSq_ / std::max(1, stepInTrial_));
-        const bool tracked = !poleFailed && stepInTrial_ >= config_.phases.track_min_steps
-            && rms <= config_.phases.track_tolerance;
+        // An explicit role must be tracked; under response induction (external reinforcement)
+        // the trial must be stable and the plan must have come to influence the critic.
+        bool tracked = !poleFailed && stepInTrial_ >= config_.phases.track_min_steps;
+        const Level& L = levels_[static_cast<std::size_t>(ph.level)];
+        if (L.role == LevelRole::External) {
+            if (ph.level == 0 && config_.ri.induction.mode != InductionMode::Off)
+                for (int k = 0; k < L.plans; ++k)
+                    tracked = tracked && currentDelta(k) >= config_.ri.induced_delta;
+        } else {
+            tracked = tracked
+                && std::sqrt(trackSq_ / std::max(1, stepInTrial_)) <= config_.phases.track_tolerance;
+        }
         trackedInRow_ = tracked ? trackedInRow_ + 1 : 0;
         const bool met = trackedInRow_ >= config_.phases.track_trials;
         if (config_.phases.switching == PhaseSwitching::Auto && met)
             endPhase("criterion", true);
-        else if (ph.trials >= config_.phases.control_budget_trials)
+        else if (ph.trials >= config_.phases.control_budget_trials
+                 || ph.steps >= config_.phases.control_budget_steps)
             endPhase("budget", met);
     }
     if (!finished_)
@@ -366,7 +416,10 @@ const StepInfo& HierarchicalBac::step()
         L.costSum += roleCost(i, next);
         ++L.intervalSteps;
     }
-    if (ph.kind == PhaseKind::Control && ph.level < n - 1) {
+    if (config_.ri.exploration > 0.0 && ph.kind == PhaseKind::Control && ph.level == 0)
+        levels_[0].costSum -= explorationBonus(next);
+    if (ph.kind == PhaseKind::Control && ph.level < n - 1
+        && levels_[static_cast<std::size_t>(ph.level)].role != LevelRole::External) {
         const Level& L = levels_[static_cast<std::size_t>(ph.level)];
         const double scaleOf = L.role == LevelRole::TrackXDot
             ? config_.hierarchy.plan_speed
@@ -434,6 +487,9 @@ ExperimentResult HierarchicalBac::result() const
         r.phases.push_back(p);
     }
     r.trialSteps = trialSteps_;
+    r.trialPhase = trialPhase_;
+    r.plans = levels_[0].plans;
+    r.trialDelta = trialDelta_;
     return r;
 }
 

@@ -4,7 +4,7 @@ namespace hbac {
 
 IndirectBac::IndirectBac(int states, int plans, int actions, const BacParams& p)
     : Bac(states, plans, actions, p)
-    , action_(states + plans, actions, p.action)
+    , action_(states + plans, actions, p.action, states, plans)
     , critic_(states + plans, p.critic)
     , model_(states, actions, p.model)
     , predicted_(Vector::Zero(states + plans))

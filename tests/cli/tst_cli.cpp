@@ -138,7 +138,8 @@ private slots:
         QFile m(metrics);
         QVERIFY(m.open(QIODevice::ReadOnly));
         const QStringList rows = QString::fromUtf8(m.readAll()).trimmed().split('\n');
-        QCOMPARE(rows[0], QString("trial,steps"));
+        QCOMPARE(rows[0], QString("phase,trial,steps"));
+        QVERIFY(rows[1].startsWith("learning,1,"));
         QCOMPARE(rows.size() - 1, j["trials"].toInt());
     }
 

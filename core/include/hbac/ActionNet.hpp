@@ -6,6 +6,7 @@
 
 #include "hbac/Config.hpp"
 #include "hbac/GaussianNet.hpp"
+#include "hbac/ResponseInduction.hpp"
 
 namespace hbac {
 
@@ -14,9 +15,11 @@ public:
     using Vector = GaussianNet::Vector;
 
     ActionNet() = default;
-    ActionNet(int inputs, int actions, const NetParams& p)
+    /// `plans` of the inputs, starting at `planOffset`, come from the level above.
+    ActionNet(int inputs, int actions, const NetParams& p, int planOffset = 0, int plans = 0)
         : net_(inputs, p.hidden, actions), act_(net_), grad_(inputs, p.hidden, actions),
-          params_(p)
+          dIn_(Vector::Zero(inputs)), delta_(Vector::Zero(plans)),
+          induction_(net_, planOffset, plans), plans_(plans), params_(p)
     {
     }
 
@@ -34,9 +37,22 @@ public:
     void learn(const Vector& dCostDy)
     {
         grad_.setZero();
-        net_.backward(act_, dCostDy, &grad_, nullptr);
+        if (plans_ == 0) {
+            net_.backward(act_, dCostDy, &grad_, nullptr);
+        } else {
+            // With plan inputs, also measure delta_i = dp/dY_i and apply response induction
+            // (eq. 64) when it is on.
+            net_.backward(act_, dCostDy, &grad_, &dIn_);
+            induction_.apply(net_, act_, dIn_, inductionParams, grad_, delta_);
+        }
         net_.update(grad_, params_.learning_rate, params_.momentum);
     }
+
+    /// delta_i of the last learn() (eq. 53; dy/dY_i for the Action variant).
+    const Vector& planDeltas() const { return delta_; }
+    int plans() const { return plans_; }
+
+    InductionParams inductionParams{};
 
     GaussianNet& net() { return net_; }
     const GaussianNet& net() const { return net_; }
@@ -48,6 +64,10 @@ private:
     GaussianNet net_;
     GaussianNet::Activity act_;
     GaussianNet::Weights grad_;
+    Vector dIn_;
+    Vector delta_;
+    ResponseInduction induction_;
+    int plans_ = 0;
     NetParams params_;
 };
 

@@ -6,6 +6,7 @@
 // Inputs are network inputs: the scaled plant state first (`states` entries), then any plan
 // inputs from a higher level (`plans` entries, zero for a single level).
 
+#include "hbac/ActionNet.hpp"
 #include "hbac/Config.hpp"
 #include "hbac/GaussianNet.hpp"
 #include "hbac/Rng.hpp"
@@ -34,6 +35,9 @@ public:
     virtual double value(const Vector& input) = 0;
 
     const Vector& cleanAction() const { return clean_; }
+
+    /// The action network (both forms have one).
+    virtual ActionNet& actionNetwork() = 0;
 
     /// Which networks learn (phases freeze them).
     bool actionLearning = true;

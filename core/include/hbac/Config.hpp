@@ -11,6 +11,7 @@
 
 #include "hbac/CartPole.hpp"
 #include "hbac/GaussianNet.hpp"
+#include "hbac/ResponseInduction.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -98,6 +99,7 @@ struct StartParams {
 struct HierarchyParams {
     int levels = 1;              ///< 1: single-level BAC (Table 1); 2: two-level BAC (Table 2)
     int period = 40;             ///< N: steps of the level below per step of a level
+    int plans = 1;               ///< n_p: components of a plan
     double plan_angle_deg = 4.0; ///< theta_plan for Y = 1 (role track_theta)
     double plan_speed = 0.5;     ///< cart velocity for Y = 1 (role track_x_dot)
     CartLimit cart_limit = CartLimit::Truncation;
@@ -111,11 +113,20 @@ struct PhaseParams {
     double model_min_improvement = 0.05;
     int model_validation_samples = 300;
     int control_budget_trials = 900;
+    int control_budget_steps = 2000000;
     double track_tolerance = 0.5;
     int track_min_steps = 200;
     int track_trials = 10;
     double plan_range = 1.0;
     int top_max_trials = 1000;
+};
+
+/// Response Induction learning (Sec. 5) for level 1.
+struct RiParams {
+    InductionParams induction{};
+    double exploration = 0.0;   ///< weight of the state-space exploration bonus in level 1's cost
+    int exploration_cells = 8;  ///< cells per axis of the (x, x_dot) grid that counts visits
+    double induced_delta = 0.1; ///< auto: phase II needs mean |delta_i| of at least this
 };
 
 struct ExperimentParams {
@@ -135,6 +146,7 @@ struct Config {
     BacParams bac3 = upperLevelDefaults(); ///< level 3
     HierarchyParams hierarchy{};
     PhaseParams phases{};
+    RiParams ri{};
     StartParams start{};
     ExperimentParams experiment{};
 };

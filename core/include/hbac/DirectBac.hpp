@@ -20,6 +20,7 @@ public:
 
     /// The action network; a caller that changes its weights must call invalidate().
     ActionNet& action() { return action_; }
+    ActionNet& actionNetwork() override { return action_; }
     void invalidate() { nextActionValid_ = false; }
     Critic& critic() { return critic_; }
 

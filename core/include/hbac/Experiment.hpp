@@ -43,7 +43,16 @@ struct ExperimentResult {
     double modelError = 0.0;                 ///< mean squared scaled error of the frozen model
     std::vector<PhaseResult> phases;
     std::vector<int> trialSteps;             ///< length of every trial
+    std::vector<int> trialPhase;             ///< index into phases of every trial
+    int plans = 0;                           ///< plan components measured per trial
+    std::vector<double> trialDelta;          ///< trials x plans: mean |delta_i| (NaN: not measured)
 };
+
+/// Per-trial metrics as CSV: phase,trial,steps[,delta_1,...]; trial counts within its phase.
+std::string metricsCsv(const ExperimentResult& r);
+/// The same in bins of `bin` trials within each phase (Figure 5 uses 50):
+/// phase,first_trial,last_trial,steps[,delta_1,...] with bin means.
+std::string binnedMetricsCsv(const ExperimentResult& r, int bin);
 
 /// One control step as seen from outside.
 struct StepInfo {

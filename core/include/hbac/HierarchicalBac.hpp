@@ -56,6 +56,7 @@ struct Level {
     LevelRole role = LevelRole::External;
     int period = 1;            ///< plant steps per decision
     int plans = 0;             ///< plan inputs (actions of the level above)
+    int actions = 1;           ///< 1 for level 1 (the force), n_p above
     GaussianNet::Vector input;     ///< input at the last decision
     GaussianNet::Vector nextInput; ///< scratch
     GaussianNet::Vector action;    ///< action in force (applied)
@@ -96,6 +97,10 @@ public:
     /// The plan in force for level `i` as the quantity it asks for (rad for track_theta, m/s
     /// for track_x_dot); 0 for the top level.
     double planTarget(int i) const;
+    /// Mean |delta_i| of level 1 over the current trial so far (NaN when not measured).
+    double currentDelta(int component) const;
+    /// Exploration bonus for level 1 at a state, and the visit count it adds.
+    double explorationBonus(const CartPoleState& s);
     /// Per-step cost of level i's role at a state (eq. 22 or eq. 40).
     double roleCost(int i, const CartPoleState& s) const;
 
@@ -142,8 +147,13 @@ private:
     int stalledChecks_ = 0;
     double targetVariance_ = 1.0;
 
-    // Control phase of a lower level: tracking statistics
+    // Control phase of a lower level: tracking and induction statistics
     double trackSq_ = 0.0;
+    GaussianNet::Vector deltaSum_;
+    int deltaCount_ = 0;
+    std::vector<int> visits_; ///< exploration counts over the (x, x_dot) grid
+    std::vector<int> trialPhase_;
+    std::vector<double> trialDelta_;
     int trackedInRow_ = 0;
     std::vector<int> trialSteps_;
 };

@@ -22,6 +22,7 @@ public:
     double value(const Vector& input) override { return critic_.predict(input); }
 
     ActionNet& action() { return action_; }
+    ActionNet& actionNetwork() override { return action_; }
     Critic& critic() { return critic_; }
     ModelNet& model() { return model_; }
 

@@ -1,0 +1,206 @@
+// Response Induction (Sec. 5): delta_i = dp/dY_i (eq. 53), the induction term of eq. 64, the
+// dy/dY variant, external reinforcement for the low level, several plan components, metrics.
+#include "hbac/DirectBac.hpp"
+#include "hbac/HierarchicalBac.hpp"
+#include "hbac/IndirectBac.hpp"
+#include "hbac/Reinforcement.hpp"
+
+#include <QtTest>
+
+#include <cmath>
+#include <sstream>
+
+using namespace hbac;
+using Vector = GaussianNet::Vector;
+
+namespace {
+BacParams params()
+{
+    BacParams p;
+    p.action.momentum = 0.0;
+    p.critic.momentum = 0.0;
+    p.action.learning_rate = 1e-3;
+    p.action.init = NetInit{1.0, 1.0, 0.5};
+    p.critic.init = NetInit{1.5, 1.0, 0.8};
+    p.model.net.init = NetInit{1.0, 1.0, 0.5};
+    p.noise = 0.0;
+    return p;
+}
+
+Vector input(double y)
+{
+    Vector v(5);
+    v << 0.2, -0.3, 0.1, 0.4, y;
+    return v;
+}
+
+Config riPreset()
+{
+    return loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/ri-indirect.json");
+}
+} // namespace
+
+class TestInduction : public QObject {
+    Q_OBJECT
+private slots:
+    void deltaIsDpDyThroughModelAndAction()
+    {
+        IndirectBac bac(4, 1, 1, params());
+        Rng rng(3);
+        bac.initialize(rng);
+        bac.criticLearning = false;
+        bac.actionNetwork().inductionParams = InductionParams{InductionMode::Critic, 0.35, 0.14};
+        const Vector in = input(0.2);
+        // p at the model's prediction, with Y entering through the action network only.
+        auto p = [&](double y) {
+            Vector a = bac.action().compute(input(y));
+            Vector pred = in;
+            pred.head(4) += bac.model().predict(in.head(4), a);
+            return bac.critic().predict(pred);
+        };
+        const double h = 1e-6;
+        const double numeric = (p(0.2 + h) - p(0.2 - h)) / (2 * h);
+        bac.act(in, rng, false);
+        bac.learn(input(0.2), 0.3, false);
+        const double delta = bac.actionNetwork().planDeltas()(0);
+        QVERIFY2(std::abs(delta - numeric) < 1e-7 * (1 + std::abs(numeric)),
+                 qPrintable(QString("delta %1, finite difference %2").arg(delta).arg(numeric)));
+        QVERIFY(std::abs(numeric) > 1e-6);
+    }
+
+    void deltaIsDpDyThroughTheDirectCritic()
+    {
+        DirectBac bac(4, 1, 1, params());
+        Rng rng(5);
+        bac.initialize(rng);
+        bac.criticLearning = false;
+        const Vector in = input(-0.1);
+        auto p = [&](double y) {
+            Vector c(6);
+            c.head(5) = in;
+            c(5) = bac.action().compute(input(y))(0);
+            return bac.critic().predict(c);
+        };
+        const double h = 1e-6;
+        const double numeric = (p(-0.1 + h) - p(-0.1 - h)) / (2 * h);
+        bac.act(in, rng, false);
+        bac.learn(input(-0.1), 0.3, false);
+        QVERIFY(std::abs(bac.actionNetwork().planDeltas()(0) - numeric) < 1e-7 * (1 + std::abs(numeric)));
+    }
+
+    void actionVariantInducesOnDyDY()
+    {
+        IndirectBac bac(4, 1, 1, params());
+        Rng rng(7);
+        bac.initialize(rng);
+        bac.criticLearning = false;
+        bac.actionNetwork().inductionParams = InductionParams{InductionMode::Action, 0.35, 0.14};
+        const double h = 1e-6;
+        const double numeric = (bac.action().compute(input(0.3 + h))(0)
+                                - bac.action().compute(input(0.3 - h))(0)) / (2 * h);
+        bac.act(input(0.3), rng, false);
+        bac.learn(input(0.3), 0.3, false);
+        QVERIFY(std::abs(bac.actionNetwork().planDeltas()(0) - numeric) < 1e-7 * (1 + std::abs(numeric)));
+    }
+
+    void eq64TermActsOnPlanWeightsOnlyAndVanishesWithK1Zero()
+    {
+        auto run = [](InductionMode mode, double k1) {
+            IndirectBac bac(4, 1, 1, params());
+            Rng rng(11);
+            bac.initialize(rng);
+            bac.criticLearning = false;
+            bac.actionNetwork().inductionParams = InductionParams{mode, k1, 0.14};
+            const auto w0 = bac.action().net().weights();
+            bac.act(input(0.25), rng, false);
+            bac.learn(input(0.25), 0.2, false);
+            const auto& w = bac.action().net().weights();
+            struct Out {
+                GaussianNet::Matrix dW, dV;
+                Vector delta, hiddenDelta;
+            };
+            return Out{w.W - w0.W, w.V - w0.V, bac.actionNetwork().planDeltas(),
+                       bac.action().activity().hiddenDelta};
+        };
+        const auto off = run(InductionMode::Off, 0.35);
+        const auto zero = run(InductionMode::Critic, 0.0);
+        QVERIFY(off.dW == zero.dW); // k1 = 0: exactly the usual update
+        QVERIFY(off.dV == zero.dV);
+        const auto on = run(InductionMode::Critic, 0.35);
+        QVERIFY(on.dW.leftCols(4) == off.dW.leftCols(4)); // state weights update as usual
+        QVERIFY(on.dV == off.dV);
+        const double lr = 1e-3;
+        double biggest = 0.0;
+        for (Eigen::Index j = 0; j < on.dW.rows(); ++j) {
+            const double extra = on.dW(j, 4) - off.dW(j, 4);
+            const double expected = lr * ResponseInduction::term(on.delta(0), on.hiddenDelta(j), 0.35, 0.14, 1);
+            QVERIFY(std::abs(extra - expected) < 1e-15 + 1e-9 * std::abs(expected));
+            biggest = std::max(biggest, std::abs(extra));
+        }
+        QVERIFY(biggest > 0.0);
+        QCOMPARE(ResponseInduction::term(0.1, 0.2, 0.0, 0.14, 1), 0.0);
+        // The term pushes |delta_i| up: its change of delta_i = sum_j delta_j dw_ji has delta_i's sign.
+        double change = 0.0;
+        for (Eigen::Index j = 0; j < on.dW.rows(); ++j)
+            change += on.hiddenDelta(j) * ResponseInduction::term(on.delta(0), on.hiddenDelta(j), 0.35, 0.14, 1);
+        QVERIFY(change * on.delta(0) > 0.0);
+    }
+
+    void riModeFeedsTheExternalReinforcementToTheLowLevel()
+    {
+        const Config c = riPreset();
+        HierarchicalBac h(c, 1);
+        QVERIFY(h.level(0).role == LevelRole::External);
+        QVERIFY(h.level(0).bac->actionNetwork().inductionParams.mode == InductionMode::Critic);
+        QCOMPARE(h.level(0).bac->actionNetwork().inductionParams.k1, 0.35);
+        CartPoleState s{1.2, 0.0, 6.0 * M_PI / 180.0, 0.0};
+        h.level(1).action(0) = 0.3;
+        const double withPlan = h.roleCost(0, s);
+        h.level(1).action(0) = -0.3;
+        QCOMPARE(h.roleCost(0, s), withPlan); // the plan does not enter the reinforcement
+        QCOMPARE(withPlan, reinforcement(c.reinforcement, s, false));
+        QCOMPARE(c.phases.plan_range, 0.3);
+        QCOMPARE(c.bac2.model.random_action, 0.7);
+        QCOMPARE(c.phases.top_max_trials, 700);
+    }
+
+    void severalPlanComponentsAreTracked()
+    {
+        Config c = riPreset();
+        c.hierarchy.plans = 2;
+        c.bac.model.train_steps = 2000;
+        c.phases.control_budget_trials = 60;
+        c.bac2.model.train_steps = 4000;
+        c.phases.top_max_trials = 5;
+        HierarchicalBac h(c, 2);
+        QCOMPARE(h.level(0).plans, 2);
+        QCOMPARE(h.level(1).actions, 2);
+        QCOMPARE(h.level(0).bac->actionNetwork().net().inputs(), 6);
+        h.run();
+        const auto r = h.result();
+        QCOMPARE(r.plans, 2);
+        QCOMPARE(r.trialDelta.size(), r.trialSteps.size() * 2);
+        const std::string csv = metricsCsv(r);
+        QVERIFY(csv.rfind("phase,trial,steps,delta_1,delta_2\n", 0) == 0);
+        // Phase II trials have both deltas measured; phase I trials none.
+        std::istringstream lines(csv);
+        std::string line;
+        int phase2 = 0;
+        while (std::getline(lines, line)) {
+            if (line.rfind("II,", 0) == 0) {
+                ++phase2;
+                QVERIFY2(line.find(",,") == std::string::npos && line.back() != ',', line.c_str());
+            }
+            if (line.rfind("I,", 0) == 0)
+                QVERIFY(line.size() >= 2 && line.substr(line.size() - 2) == ",,");
+        }
+        QCOMPARE(phase2, 60);
+        const std::string bins = binnedMetricsCsv(r, 50);
+        QVERIFY(bins.rfind("phase,first_trial,last_trial,steps,delta_1,delta_2\n", 0) == 0);
+        QVERIFY(bins.find("\nII,1,50,") != std::string::npos);
+        QVERIFY(bins.find("\nII,51,60,") != std::string::npos);
+    }
+};
+
+QTEST_GUILESS_MAIN(TestInduction)
+#include "tst_induction.moc"
