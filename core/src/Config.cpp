@@ -545,6 +545,15 @@ json configToJson(const Config& c)
     return out;
 }
 
+bool appliesLive(const std::string& key)
+{
+    auto has = [&](const char* part) { return key.find(part) != std::string::npos; };
+    return !(has(".hidden") || has(".init.") || key == "architecture" || key == "hierarchy.levels"
+             || key == "hierarchy.plans" || key == "hierarchy.period" || key == "experiment.seed"
+             || key == "description" || has(".role") || key == "ri.exploration_cells"
+             || key == "phases.model_validation_samples");
+}
+
 void validate(const Config& c)
 {
     // A trial must be able to start inside the bounds.
@@ -606,6 +615,9 @@ std::string presetReferenceMarkdown()
           "`model.replay_updates` - 1 stored ones; their first `phases.model_validation_samples` "
           "samples are held out to measure the validation error (relative to the variance of the "
           "targets) that the automatic criterion watches.\n\n"
+          "- **Live edits.** A running experiment takes edits of most keys at the next step "
+          "boundary, without a reset; keys marked *(applies on reset)* change the shape of what "
+          "was built and take effect when the experiment is reset.\n\n"
           "## Keys\n\n"
           "| key | type and range | unit | default | meaning |\n"
           "|---|---|---|---|---|\n";
@@ -613,7 +625,8 @@ std::string presetReferenceMarkdown()
     for (const auto& p : parameterTable()) {
         std::string def = p.get(defaults).dump();
         os << "| `" << p.key << "` | " << rangeText(p) << " | " << (p.unit.empty() ? "-" : p.unit)
-           << " | `" << def << "` | " << p.doc << " |\n";
+           << " | `" << def << "` | " << p.doc << (appliesLive(p.key) ? "" : " *(applies on reset)*")
+           << " |\n";
     }
     return os.str();
 }

@@ -143,6 +143,18 @@ const StepInfo& Experiment::step()
     return info_;
 }
 
+bool Experiment::setParameter(const std::string& key, const std::string& value)
+{
+    Config edited = config_;
+    hbac::setParameter(edited, key, value);
+    if (!appliesLive(key))
+        return false;
+    config_ = edited;
+    plant_ = CartPole(config_.plant);
+    bac_->applyParams(config_.bac);
+    return true;
+}
+
 void Experiment::run()
 {
     while (!finished_)

@@ -342,6 +342,25 @@ void HierarchicalBac::endPhase(const std::string& endedBy, bool success)
     startPhase();
 }
 
+bool HierarchicalBac::setParameter(const std::string& key, const std::string& value)
+{
+    Config edited = config_;
+    hbac::setParameter(edited, key, value);
+    if (!appliesLive(key)) {
+        pendingReset_ = edited;
+        return false;
+    }
+    config_ = edited;
+    plant_ = CartPole(config_.plant);
+    for (int i = 0; i < levelCount(); ++i) {
+        Level& L = levels_[static_cast<std::size_t>(i)];
+        L.bac->applyParams(levelParams(config_, i));
+        if (i == 0)
+            L.bac->actionNetwork().inductionParams = config_.ri.induction;
+    }
+    return true;
+}
+
 void HierarchicalBac::advancePhase()
 {
     if (finished_)

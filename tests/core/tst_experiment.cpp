@@ -115,6 +115,23 @@ private slots:
         QVERIFY2(s.successes() >= 3, qPrintable(QString("%1 of 6").arg(s.successes())));
     }
 
+    void liveEditsReachTheRunningBac()
+    {
+        Experiment e(preset("table1-case5-direct-25hz.json"), 2);
+        for (int i = 0; i < 500; ++i)
+            e.step();
+        QVERIFY(e.setParameter("bac.critic.learning_rate", "0.04"));
+        QVERIFY(e.setParameter("bac.noise", "0.05"));
+        QVERIFY(e.setParameter("plant.servo_rate_hz", "17"));
+        QCOMPARE(e.bac().params().noise, 0.05);
+        QVERIFY(std::abs(e.plant().tau() - 1.0 / 17.0) < 1e-15);
+        QVERIFY(!e.setParameter("bac.critic.hidden", "3"));
+        QVERIFY(!e.setParameter("architecture", "indirect"));
+        QCOMPARE(e.config().bac.critic.hidden, 7);
+        for (int i = 0; i < 500 && !e.finished(); ++i)
+            e.step();
+    }
+
     void frozenNetworksDoNotLearn()
     {
         Config c = preset("table1-case2-indirect-25hz.json");

@@ -164,6 +164,34 @@ private slots:
         QCOMPARE(c.phases.top_max_trials, 700);
     }
 
+    void parametersChangeWhileTrainingRuns()
+    {
+        HierarchicalBac h(riPreset(), 4);
+        for (int i = 0; i < 3000; ++i)
+            h.step();
+        QVERIFY(h.setParameter("ri.k1", "0.7"));
+        QVERIFY(h.setParameter("ri.k2", "0.35"));
+        QVERIFY(h.setParameter("phases.plan_range", "0.5"));
+        QVERIFY(h.setParameter("bac2.model.random_action", "0.6"));
+        QVERIFY(h.setParameter("bac.action.learning_rate", "0.005"));
+        QVERIFY(h.setParameter("ri.mode", "action"));
+        const auto& ind = h.level(0).bac->actionNetwork().inductionParams;
+        QCOMPARE(ind.k1, 0.7);
+        QCOMPARE(ind.k2, 0.35);
+        QVERIFY(ind.mode == InductionMode::Action);
+        QCOMPARE(h.level(0).bac->actionNetwork().params().learning_rate, 0.005);
+        QCOMPARE(h.config().phases.plan_range, 0.5);
+        // Sizes apply on reset: the running networks keep theirs.
+        QVERIFY(!h.setParameter("bac.action.hidden", "9"));
+        QCOMPARE(h.level(0).bac->actionNetwork().net().hidden(), 7);
+        QCOMPARE(h.configForReset().bac.action.hidden, 9);
+        QVERIFY_THROWS_EXCEPTION(ConfigError, h.setParameter("ri.k1", "-1"));
+        QCOMPARE(h.level(0).bac->actionNetwork().inductionParams.k1, 0.7);
+        for (int i = 0; i < 3000 && !h.finished(); ++i)
+            h.step(); // keeps running with the edits
+        QVERIFY(h.totalSteps() > 3000);
+    }
+
     void severalPlanComponentsAreTracked()
     {
         Config c = riPreset();

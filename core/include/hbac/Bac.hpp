@@ -39,6 +39,16 @@ public:
     /// The action network (both forms have one).
     virtual ActionNet& actionNetwork() = 0;
 
+    /// Takes new learning parameters while learning goes on (rates, momentum, gamma, noise, ...);
+    /// the sizes of the networks stay as they were built.
+    virtual void applyParams(const BacParams& p)
+    {
+        const LevelRole role = params_.role;
+        params_ = p;
+        params_.role = role;
+        keepSizes(actionNetwork().params(), p.action);
+    }
+
     /// Which networks learn (phases freeze them).
     bool actionLearning = true;
     bool criticLearning = true;
@@ -52,6 +62,14 @@ protected:
           input_(Vector::Zero(states + plans)), clean_(Vector::Zero(actions)),
           applied_(Vector::Zero(actions)), cleanClipped_(Vector::Zero(actions)), dy_(Vector::Zero(actions))
     {
+    }
+
+    /// Copies a network's parameters but its size.
+    static void keepSizes(NetParams& live, const NetParams& edited)
+    {
+        const int hidden = live.hidden;
+        live = edited;
+        live.hidden = hidden;
     }
 
     /// Target value after a failure: the cost of staying at the failing state forever, and at

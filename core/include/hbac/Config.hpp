@@ -182,6 +182,11 @@ Config loadPreset(const std::string& path);
 void setParameter(Config& c, const std::string& key, const std::string& value);
 /// Every parameter as a nested JSON object (round-trips through configFromJson).
 nlohmann::json configToJson(const Config& c);
+/// Whether an edit of this key can apply to a running experiment at the next step boundary;
+/// others (network sizes, architecture, the shape of the hierarchy, initial weights, seeds) apply
+/// on reset.
+bool appliesLive(const std::string& key);
+
 /// Checks cross-key constraints that single ranges cannot express. Throws ConfigError.
 void validate(const Config& c);
 

@@ -21,6 +21,12 @@ public:
     /// The action network; a caller that changes its weights must call invalidate().
     ActionNet& action() { return action_; }
     ActionNet& actionNetwork() override { return action_; }
+    void applyParams(const BacParams& p) override
+    {
+        Bac::applyParams(p);
+        keepSizes(critic_.params(), p.critic);
+    }
+
     void invalidate() { nextActionValid_ = false; }
     Critic& critic() { return critic_; }
 

@@ -77,6 +77,9 @@ public:
     /// Runs until finished().
     void run();
 
+    /// Edits a parameter while the experiment runs (see HierarchicalBac::setParameter).
+    bool setParameter(const std::string& key, const std::string& value);
+
     ExperimentResult result() const;
 
     const Config& config() const { return config_; }

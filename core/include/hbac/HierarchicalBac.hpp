@@ -28,6 +28,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -81,6 +82,11 @@ public:
     /// Ends the current phase now (as the caller's decision) and starts the next one.
     void advancePhase();
 
+    /// Edits a parameter of the running experiment (throws ConfigError for a bad key or value).
+    /// Returns false when the key applies only on reset (the edit is then kept in config() for
+    /// the caller to rebuild with, but the running experiment is unchanged).
+    bool setParameter(const std::string& key, const std::string& value);
+
     int phaseIndex() const { return phase_; }
     const std::vector<Phase>& phases() const { return phases_; }
     const Phase& currentPhase() const { return phases_[static_cast<std::size_t>(phase_)]; }
@@ -90,6 +96,8 @@ public:
     const CartPole& plant() const { return plant_; }
     const CartPoleState& state() const { return state_; }
     const Config& config() const { return config_; }
+    /// The configuration with every edit, including those that apply on reset.
+    const Config& configForReset() const { return pendingReset_ ? *pendingReset_ : config_; }
     int stepInTrial() const { return stepInTrial_; }
     std::int64_t totalSteps() const { return totalSteps_; }
     int totalTrials() const { return totalTrials_; }
@@ -124,6 +132,7 @@ private:
     double validationError(int i);
 
     Config config_;
+    std::optional<Config> pendingReset_;
     std::uint64_t seed_;
     CartPole plant_;
     std::vector<Level> levels_;

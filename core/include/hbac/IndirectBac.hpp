@@ -23,6 +23,15 @@ public:
 
     ActionNet& action() { return action_; }
     ActionNet& actionNetwork() override { return action_; }
+    void applyParams(const BacParams& p) override
+    {
+        Bac::applyParams(p);
+        keepSizes(critic_.params(), p.critic);
+        const int hidden = model_.params().net.hidden;
+        model_.params() = p.model;
+        model_.params().net.hidden = hidden;
+    }
+
     Critic& critic() { return critic_; }
     ModelNet& model() { return model_; }
 
