@@ -15,9 +15,9 @@ include(CTest)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(Threads REQUIRED)
-if(BUILD_TESTING)
-  find_package(Qt6 6.2 REQUIRED COMPONENTS Core Test)
-endif()
+find_package(Qt6 6.2 REQUIRED COMPONENTS Core Gui Widgets PrintSupport Svg Test)
+find_package(QCustomPlotQt6 REQUIRED)
+qt_standard_project_setup()
 
 # Warnings for every target of this project.
 add_library(hbac_warnings INTERFACE)
@@ -25,6 +25,7 @@ target_compile_options(hbac_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wno-sign-conversion)
 
 add_subdirectory(core)
+add_subdirectory(widgets)
 add_subdirectory(app)
 if(BUILD_TESTING)
   add_subdirectory(tests)

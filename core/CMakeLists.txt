@@ -11,6 +11,7 @@ add_library(hbac_core STATIC
   src/IndirectBac.cpp
   src/ResponseInduction.cpp
   src/Sweep.cpp
+  src/Trainer.cpp
 )
 target_include_directories(hbac_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include

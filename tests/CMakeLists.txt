@@ -6,7 +6,8 @@ function(hbac_add_test name)
   target_link_libraries(${name} PRIVATE hbac_core Qt6::Test hbac_warnings ${T_LIBS})
   target_compile_definitions(${name} PRIVATE
     HBAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    HBAC_CLI="$<TARGET_FILE:hbac-cli>")
+    HBAC_CLI="$<TARGET_FILE:hbac-cli>"
+    HBAC_GUI="$<TARGET_FILE:hbac>")
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endfunction()
@@ -21,5 +22,6 @@ hbac_add_test(tst_table1 SOURCES core/tst_table1.cpp)
 hbac_add_test(tst_hierarchy SOURCES core/tst_hierarchy.cpp)
 hbac_add_test(tst_table2 SOURCES core/tst_table2.cpp)
 hbac_add_test(tst_induction SOURCES core/tst_induction.cpp)
-hbac_add_test(tst_cli SOURCES cli/tst_cli.cpp)
-add_dependencies(tst_cli hbac-cli)
+hbac_add_test(tst_cli SOURCES cli/tst_cli.cpp LIBS Qt6::Gui)
+hbac_add_test(tst_mainwindow SOURCES app/tst_mainwindow.cpp LIBS hbac_gui)
+add_dependencies(tst_cli hbac-cli hbac)

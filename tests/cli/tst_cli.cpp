@@ -5,6 +5,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
+#include <QImage>
 #include <QTemporaryDir>
 
 namespace {
@@ -270,6 +271,42 @@ private slots:
         QVERIFY(j["indirect_bac_steps_per_s"].toDouble() > 0.0);
     }
 
+    void guiScriptedRunSavesAScreenshot()
+    {
+        QTemporaryDir dir;
+        const QString png = dir.filePath("shot.png");
+        QProcess p;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("QT_QPA_PLATFORM", "offscreen");
+        p.setProcessEnvironment(env);
+        p.start(QStringLiteral(HBAC_GUI), {"--preset", "table1-case2-indirect-25hz", "--seed", "2",
+                                           "--autostart", "--speed", "max", "--screenshot", png,
+                                           "--after", "1.5", "--quit-after", "2.5"});
+        QVERIFY(p.waitForFinished(30000));
+        QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+        QCOMPARE(p.exitCode(), 0);
+        QImage img(png);
+        QVERIFY2(!img.isNull(), qPrintable(QString::fromUtf8(p.readAllStandardError())));
+        QVERIFY(img.width() >= 800 && img.height() >= 600);
+    }
+
+    void guiWithoutDisplayRunsHeadless()
+    {
+        QProcess p;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.remove("DISPLAY");
+        env.remove("WAYLAND_DISPLAY");
+        env.remove("QT_QPA_PLATFORM");
+        p.setProcessEnvironment(env);
+        p.start(QStringLiteral(HBAC_GUI), {"--preset", "table1-case3-indirect-17hz", "--seed", "4"});
+        QVERIFY(p.waitForFinished(60000));
+        QCOMPARE(p.exitCode(), 0);
+        const QJsonObject j = json(QString::fromUtf8(p.readAllStandardOutput()));
+        QCOMPARE(j["seed"].toInt(), 4);
+        QVERIFY(j.contains("success"));
+        QVERIFY(j["preset"].toString().endsWith("table1-case3-indirect-17hz.json"));
+    }
+
     void keysAndVersion()
     {
         const Run k = cli({"keys"});
@@ -278,6 +315,10 @@ private slots:
         const Run v = cli({"--version"});
         QCOMPARE(v.code, 0);
         QVERIFY(v.out.startsWith("hbac-cli "));
+        QProcess g;
+        g.start(QStringLiteral(HBAC_GUI), {"--version"});
+        QVERIFY(g.waitForFinished(10000));
+        QVERIFY(QString::fromUtf8(g.readAllStandardOutput()).startsWith("hbac "));
     }
 };
 

@@ -101,6 +101,9 @@ public:
     int stepInTrial() const { return stepInTrial_; }
     std::int64_t totalSteps() const { return totalSteps_; }
     int totalTrials() const { return totalTrials_; }
+    const std::vector<int>& trialSteps() const { return trialSteps_; }
+    const std::vector<int>& trialPhases() const { return trialPhase_; }
+    const std::vector<double>& trialDeltas() const { return trialDelta_; }
 
     /// The plan in force for level `i` as the quantity it asks for (rad for track_theta, m/s
     /// for track_x_dot); 0 for the top level.

@@ -1,0 +1,122 @@
+#include "GuiBench.h"
+
+#include "MainWindow.h"
+#include "TrainingPlots.h"
+#include "TrainingWorker.h"
+
+#include "hbac/Trainer.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QEventLoop>
+#include <QTimer>
+
+#include <algorithm>
+#include <iostream>
+#include <vector>
+
+namespace {
+hbac::Config benchConfig()
+{
+    hbac::Config c; // the configuration of `hbac-cli bench`: Direct BAC, 50 Hz
+    c.architecture = hbac::Architecture::Direct;
+    c.experiment.max_trials = 1000000000;
+    c.experiment.success_steps = 1000000000;
+    return c;
+}
+} // namespace
+
+int runGuiBench(double seconds)
+{
+    if (!(seconds > 0.0 && seconds <= 600.0))
+        seconds = 6.0;
+    const hbac::Config c = benchConfig();
+
+    // Headless, on this thread.
+    double headless = 0.0;
+    {
+        hbac::Trainer t(c, 1);
+        for (int i = 0; i < 20000; ++i)
+            t.step();
+        QElapsedTimer clock;
+        clock.start();
+        qint64 steps = 0;
+        while (clock.nsecsElapsed() < static_cast<qint64>(seconds / 3 * 1e9)) {
+            for (int i = 0; i < 20000; ++i)
+                t.step();
+            steps += 20000;
+        }
+        headless = static_cast<double>(steps) / (static_cast<double>(clock.nsecsElapsed()) * 1e-9);
+    }
+
+    // With the window open, at maximum speed, and 100,000 trials already in the plots.
+    MainWindow w;
+    QMetaObject::invokeMethod(w.worker(), "load", Qt::BlockingQueuedConnection,
+                              Q_ARG(hbac::Config, c), Q_ARG(quint64, 1));
+    QApplication::processEvents(); // deliver the first snapshot before the synthetic trials
+    constexpr int kTrials = 100000;
+    QVector<double> trial(kTrials), steps(kTrials);
+    for (int i = 0; i < kTrials; ++i) {
+        trial[i] = -kTrials + i + 1;
+        steps[i] = 20.0 + (i * 7919 % 1000);
+    }
+    w.plots()->addTrials(trial, steps, {});
+    w.setSpeedText("max");
+    w.show();
+
+    std::vector<double> latencies;
+    QElapsedTimer tick;
+    QTimer probe;
+    probe.setTimerType(Qt::PreciseTimer);
+    probe.setInterval(10);
+    QObject::connect(&probe, &QTimer::timeout, [&] {
+        if (tick.isValid())
+            latencies.push_back(std::max(0.0, static_cast<double>(tick.nsecsElapsed()) * 1e-6 - 10.0));
+        tick.restart();
+    });
+    QEventLoop loop;
+    QTimer warm, done;
+    qint64 startSteps = 0;
+    QElapsedTimer clock;
+    warm.setSingleShot(true);
+    done.setSingleShot(true);
+    QObject::connect(&warm, &QTimer::timeout, [&] {
+        startSteps = w.worker()->stepsDone();
+        clock.start();
+        latencies.clear();
+        tick.invalidate();
+        probe.start();
+        done.start(static_cast<int>(seconds / 3 * 2 * 1000));
+    });
+    QObject::connect(&done, &QTimer::timeout, &loop, &QEventLoop::quit);
+    QMetaObject::invokeMethod(w.worker(), "start", Qt::QueuedConnection);
+    warm.start(500);
+    loop.exec();
+    probe.stop();
+    const double gui = static_cast<double>(w.worker()->stepsDone() - startSteps)
+        / (static_cast<double>(clock.nsecsElapsed()) * 1e-9);
+    const int plotted = w.plots()->trialPoints();
+    w.close();
+
+    std::sort(latencies.begin(), latencies.end());
+    auto pct = [&](double q) {
+        if (latencies.empty())
+            return 0.0;
+        return latencies[std::min(latencies.size() - 1,
+                                  static_cast<std::size_t>(q * static_cast<double>(latencies.size())))];
+    };
+    nlohmann::json j;
+    j["headless_steps_per_s"] = headless;
+    j["gui_steps_per_s"] = gui;
+    j["gui_over_headless"] = headless > 0 ? gui / headless : 0.0;
+    j["timer_latency_p50_ms"] = pct(0.5);
+    j["timer_latency_p99_ms"] = pct(0.99);
+    j["timer_latency_max_ms"] = latencies.empty() ? 0.0 : latencies.back();
+    j["timer_samples"] = latencies.size();
+    j["trials_plotted"] = plotted;
+    j["configuration"] = "Direct BAC, 50 Hz, maximum speed; 100,000 trials preloaded in the plot";
+    std::cout << j.dump(2) << "\n";
+    return 0;
+}

@@ -1,0 +1,386 @@
+#include "MainWindow.h"
+
+#include "CartPoleView.h"
+#include "ParameterPanel.h"
+#include "PhaseStepper.h"
+#include "TrainingPlots.h"
+#include "TrainingWorker.h"
+
+#include <nlohmann/json.hpp>
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QCoreApplication>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QScrollArea>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+namespace {
+/// The parameters a user changes while a run goes on.
+QStringList liveKeys(const hbac::Config& c)
+{
+    QStringList keys{"bac.action.learning_rate", "bac.critic.learning_rate",
+                     "bac.model.learning_rate",  "bac.action.momentum",
+                     "bac.critic.momentum",      "bac.gamma",
+                     "bac.noise"};
+    if (c.hierarchy.levels > 1) {
+        keys += {"ri.k1", "ri.k2", "hierarchy.period", "phases.plan_range",
+                 "bac2.action.learning_rate", "bac2.critic.learning_rate",
+                 "bac2.model.learning_rate", "bac2.action.momentum", "bac2.critic.momentum",
+                 "bac2.gamma", "bac2.noise", "bac2.model.random_action"};
+    }
+    keys += {"plant.servo_rate_hz", "plant.force_max", "experiment.success_steps"};
+    return keys;
+}
+} // namespace
+
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent)
+    , worker_(new TrainingWorker)
+{
+    qRegisterMetaType<Snapshot>();
+    qRegisterMetaType<hbac::Config>("hbac::Config");
+    setWindowTitle(tr("HBAC Workbench"));
+    view_ = new CartPoleView(this);
+    setCentralWidget(view_);
+    buildDocks();
+    buildActions();
+
+    worker_->moveToThread(&thread_);
+    connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
+    connect(worker_, &TrainingWorker::snapshotReady, this, &MainWindow::showSnapshot);
+    connect(worker_, &TrainingWorker::loaded, this, &MainWindow::onLoaded);
+    connect(worker_, &TrainingWorker::parameterApplied, this, &MainWindow::onParameterApplied);
+    connect(worker_, &TrainingWorker::configChanged, this,
+            [this](const hbac::Config& c) { config_ = c; });
+    connect(worker_, &TrainingWorker::runningChanged, this, [this](bool on) {
+        start_->setEnabled(!on);
+        pause_->setEnabled(on);
+    });
+    thread_.setObjectName("training");
+    thread_.start();
+    resize(1500, 950);
+}
+
+MainWindow::~MainWindow()
+{
+    if (thread_.isRunning()) {
+        QMetaObject::invokeMethod(worker_, &TrainingWorker::shutdown, Qt::BlockingQueuedConnection);
+        thread_.quit();
+        thread_.wait();
+    }
+}
+
+void MainWindow::closeEvent(QCloseEvent* e)
+{
+    // Stop the worker cleanly before the window goes.
+    if (thread_.isRunning()) {
+        QMetaObject::invokeMethod(worker_, &TrainingWorker::shutdown, Qt::BlockingQueuedConnection);
+        thread_.quit();
+        thread_.wait();
+    }
+    e->accept();
+}
+
+void MainWindow::buildDocks()
+{
+    plots_ = new TrainingPlots(this);
+    auto* plotDock = new QDockWidget(tr("Plots"), this);
+    plotDock->setObjectName("plotsDock");
+    plotDock->setWidget(plots_);
+    addDockWidget(Qt::BottomDockWidgetArea, plotDock);
+
+    phases_ = new PhaseStepper(this);
+    auto* phaseDock = new QDockWidget(tr("Phases"), this);
+    phaseDock->setObjectName("phasesDock");
+    auto* phaseScroll = new QScrollArea;
+    phaseScroll->setWidget(phases_);
+    phaseScroll->setWidgetResizable(true);
+    phaseDock->setWidget(phaseScroll);
+    addDockWidget(Qt::RightDockWidgetArea, phaseDock);
+    connect(phases_, &PhaseStepper::advanceRequested, worker_, &TrainingWorker::advancePhase);
+    connect(phases_, &PhaseStepper::automaticChanged, this, [this](bool on) {
+        QMetaObject::invokeMethod(worker_, "setParameter", Q_ARG(QString, "phases.switching"),
+                                  Q_ARG(QString, on ? "auto" : "budget"));
+    });
+
+    params_ = new ParameterPanel(this);
+    auto* paramDock = new QDockWidget(tr("Parameters"), this);
+    paramDock->setObjectName("parametersDock");
+    auto* scroll = new QScrollArea;
+    scroll->setWidget(params_);
+    scroll->setWidgetResizable(true);
+    paramDock->setWidget(scroll);
+    addDockWidget(Qt::RightDockWidgetArea, paramDock);
+    connect(params_, &ParameterPanel::edited, this, [this](const QString& k, const QString& v) {
+        QMetaObject::invokeMethod(worker_, "setParameter", Q_ARG(QString, k), Q_ARG(QString, v));
+    });
+
+    description_ = new QLabel(this);
+    description_->setWordWrap(true);
+    description_->setMargin(6);
+    description_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+    auto* descScroll = new QScrollArea;
+    descScroll->setWidget(description_);
+    descScroll->setWidgetResizable(true);
+    auto* descDock = new QDockWidget(tr("Preset"), this);
+    descDock->setObjectName("presetDock");
+    descDock->setWidget(descScroll);
+    addDockWidget(Qt::RightDockWidgetArea, descDock);
+    splitDockWidget(descDock, phaseDock, Qt::Vertical);
+    tabifyDockWidget(phaseDock, paramDock);
+    phaseDock->raise();
+    resizeDocks({descDock, phaseDock}, {170, 560}, Qt::Vertical);
+    resizeDocks({phaseDock}, {460}, Qt::Horizontal);
+    resizeDocks({plotDock}, {420}, Qt::Vertical);
+
+    statusPhase_ = new QLabel(this);
+    statusTrial_ = new QLabel(this);
+    statusStep_ = new QLabel(this);
+    statusRate_ = new QLabel(this);
+    for (auto* l : {statusPhase_, statusTrial_, statusStep_, statusRate_})
+        statusBar()->addPermanentWidget(l);
+}
+
+void MainWindow::buildActions()
+{
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    QAction* open = file->addAction(tr("&Open preset…"), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Open preset"),
+                                                          presetsDirectory(), tr("Presets (*.json)"));
+        if (!path.isEmpty())
+            openPreset(path, 1, true);
+    });
+    open->setShortcut(QKeySequence::Open);
+    presetsMenu_ = file->addMenu(tr("&Presets"));
+    fillPresetsMenu();
+    file->addSeparator();
+    QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
+    quit->setShortcut(QKeySequence::Quit);
+
+    QMenu* run = menuBar()->addMenu(tr("&Run"));
+    QToolBar* bar = addToolBar(tr("Run"));
+    bar->setObjectName("runToolBar");
+    bar->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    auto add = [&](const QString& text, const QKeySequence& key, const QString& tip, auto slot) {
+        QAction* a = new QAction(text, this);
+        a->setShortcut(key);
+        a->setToolTip(QString("%1 (%2)").arg(tip, key.toString(QKeySequence::NativeText)));
+        connect(a, &QAction::triggered, worker_, slot);
+        run->addAction(a);
+        bar->addAction(a);
+        return a;
+    };
+    start_ = add(tr("Start"), QKeySequence(Qt::Key_F5), tr("Start or resume training"),
+                 &TrainingWorker::start);
+    start_->setObjectName("start");
+    pause_ = add(tr("Pause"), QKeySequence(Qt::Key_F6), tr("Pause training"), &TrainingWorker::pause);
+    pause_->setObjectName("pause");
+    pause_->setEnabled(false);
+    step_ = add(tr("Step"), QKeySequence(Qt::Key_F7), tr("Advance one control step"),
+                &TrainingWorker::stepOnce);
+    step_->setObjectName("step");
+    stepTrial_ = add(tr("Step trial"), QKeySequence(Qt::Key_F8), tr("Run to the end of the trial"),
+                     &TrainingWorker::stepTrial);
+    stepTrial_->setObjectName("stepTrial");
+    reset_ = add(tr("Reset"), QKeySequence(Qt::CTRL | Qt::Key_R),
+                 tr("Start the run again with the current parameters"), &TrainingWorker::reset);
+    reset_->setObjectName("reset");
+    QAction* advance = new QAction(tr("Advance phase"), this);
+    advance->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_N));
+    connect(advance, &QAction::triggered, worker_, &TrainingWorker::advancePhase);
+    run->addAction(advance);
+
+    bar->addSeparator();
+    bar->addWidget(new QLabel(tr(" Speed: "), this));
+    speed_ = new QComboBox(this);
+    speed_->setObjectName("speed");
+    speed_->setToolTip(tr("Real-time playback (the animation runs at the plant's own clock) or "
+                          "maximum speed (training as fast as it goes). Ctrl++ / Ctrl+- change it."));
+    for (const char* s : {"0.1×", "0.25×", "0.5×", "1×", "2×", "4×", "maximum"})
+        speed_->addItem(QString::fromUtf8(s));
+    speed_->setCurrentIndex(3);
+    connect(speed_, &QComboBox::currentIndexChanged, this, &MainWindow::applySpeed);
+    bar->addWidget(speed_);
+    QAction* faster = new QAction(tr("Faster"), this);
+    faster->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Plus));
+    connect(faster, &QAction::triggered, this, [this] {
+        speed_->setCurrentIndex(std::min(speed_->currentIndex() + 1, speed_->count() - 1));
+    });
+    QAction* slower = new QAction(tr("Slower"), this);
+    slower->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Minus));
+    connect(slower, &QAction::triggered, this, [this] {
+        speed_->setCurrentIndex(std::max(speed_->currentIndex() - 1, 0));
+    });
+    run->addAction(faster);
+    run->addAction(slower);
+    addAction(faster);
+    addAction(slower);
+}
+
+void MainWindow::applySpeed()
+{
+    const QString t = speed_->currentText();
+    const bool max = speed_->currentIndex() == speed_->count() - 1;
+    double factor = 1.0;
+    if (!max) {
+        QString n = t;
+        n.remove(QChar(0x00D7));
+        factor = n.toDouble();
+    }
+    QMetaObject::invokeMethod(worker_, "setSpeed", Q_ARG(double, factor), Q_ARG(bool, max));
+}
+
+void MainWindow::setSpeedText(const QString& text)
+{
+    if (text == "max" || text == "maximum") {
+        speed_->setCurrentIndex(speed_->count() - 1);
+    } else {
+        const double f = text.toDouble();
+        int best = 3;
+        double bestErr = 1e9;
+        for (int i = 0; i + 1 < speed_->count(); ++i) {
+            QString n = speed_->itemText(i);
+            n.remove(QChar(0x00D7));
+            const double err = std::abs(n.toDouble() - f);
+            if (err < bestErr) {
+                bestErr = err;
+                best = i;
+            }
+        }
+        speed_->setCurrentIndex(best);
+    }
+    applySpeed();
+}
+
+QString MainWindow::presetsDirectory()
+{
+    const QByteArray env = qgetenv("HBAC_PRESETS");
+    if (!env.isEmpty())
+        return QString::fromLocal8Bit(env);
+    const QDir app(QCoreApplication::applicationDirPath());
+    for (const QString& rel : {QStringLiteral("../../presets"), QStringLiteral("../share/hbac-workbench/presets"),
+                               QStringLiteral("../presets")}) {
+        const QString p = app.absoluteFilePath(rel);
+        if (QDir(p).exists())
+            return QDir(p).canonicalPath();
+    }
+    return QStringLiteral(HBAC_SOURCE_PRESETS);
+}
+
+void MainWindow::fillPresetsMenu()
+{
+    presetsMenu_->clear();
+    const QDir dir(presetsDirectory());
+    for (const QFileInfo& f : dir.entryInfoList({"*.json"}, QDir::Files, QDir::Name)) {
+        const QString path = f.absoluteFilePath();
+        presetsMenu_->addAction(f.completeBaseName(), this, [this, path] { openPreset(path, 1, true); });
+    }
+}
+
+bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive)
+{
+    try {
+        const hbac::Config c = hbac::loadPreset(path.toStdString());
+        presetPath_ = path;
+        QMetaObject::invokeMethod(worker_, "load", Q_ARG(hbac::Config, c), Q_ARG(quint64, seed));
+        return true;
+    } catch (const std::exception& e) {
+        const QString msg = QString::fromUtf8(e.what());
+        statusBar()->showMessage(tr("Preset not loaded: %1").arg(msg), 10000);
+        emit presetRejected(msg);
+        if (interactive)
+            QMessageBox::warning(this, tr("Cannot open preset"), msg);
+        return false;
+    }
+}
+
+void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
+{
+    config_ = c;
+    const nlohmann::json j = hbac::configToJson(c);
+    params_->setKeys(liveKeys(c), j);
+    view_->setLimits(c.plant.x_limit, c.plant.theta_limit_deg * M_PI / 180.0, c.plant.force_max,
+                     c.plant.pole_length);
+    description_->setText(QString("<b>%1</b> (seed %2)<br>%3")
+                              .arg(QFileInfo(presetPath_).fileName().toHtmlEscaped())
+                              .arg(seed)
+                              .arg(QString::fromStdString(c.description).toHtmlEscaped()));
+    setWindowTitle(tr("HBAC Workbench — %1").arg(QFileInfo(presetPath_).completeBaseName()));
+}
+
+void MainWindow::onParameterApplied(const QString& key, bool live, const QString& error)
+{
+    if (!error.isEmpty()) {
+        statusBar()->showMessage(tr("Not applied: %1").arg(error), 10000);
+        params_->setValues(hbac::configToJson(config_)); // show the values in force again
+        return;
+    }
+    statusBar()->showMessage(live ? tr("%1 applied at the next step").arg(key)
+                                  : tr("%1 will apply when the run is reset (Ctrl+R)").arg(key),
+                             6000);
+}
+
+void MainWindow::showSnapshot(const Snapshot& s)
+{
+    if (s.generation != shownGeneration_) {
+        shownGeneration_ = s.generation;
+        plots_->reset(s.plans);
+    }
+    if (!s.trialSteps.isEmpty()) {
+        QVector<double> trial(s.trialSteps.size());
+        for (int i = 0; i < trial.size(); ++i)
+            trial[i] = s.firstTrial + i + 1;
+        plots_->addTrials(trial, s.trialSteps, s.trialDeltas);
+    }
+    plots_->setTraces(s.t, s.p, s.r, s.theta, s.plan);
+    plots_->replot();
+
+    const QString phaseName = s.phases.empty() ? QString()
+                                               : QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name);
+    CartPoleView::Frame f;
+    f.x = s.state.x;
+    f.theta = s.state.theta;
+    f.force = s.force;
+    f.planAngle = s.planAngle;
+    f.trial = s.trials + (s.finished ? 0 : 1);
+    f.step = s.stepInTrial;
+    f.phase = s.hierarchical ? phaseName : QString();
+    view_->setFrame(f);
+
+    QVector<PhaseStepper::Row> rows;
+    for (const auto& p : s.phases) {
+        PhaseStepper::Row r;
+        r.name = QString::fromStdString(p.name);
+        r.description = QString::fromStdString(p.description);
+        r.criterion = QString::fromStdString(p.criterion);
+        r.trials = p.trials;
+        r.steps = p.steps;
+        r.finished = p.finished;
+        r.success = p.success;
+        r.endedBy = QString::fromStdString(p.endedBy);
+        rows.push_back(r);
+    }
+    phases_->setPhases(rows, s.phaseIndex, s.automatic, s.hierarchical && !s.finished);
+
+    statusPhase_->setText(tr("phase %1").arg(phaseName));
+    statusTrial_->setText(tr("trial %1").arg(f.trial));
+    statusStep_->setText(tr("step %1 (total %2)").arg(s.stepInTrial).arg(s.totalSteps));
+    statusRate_->setText(tr("%1 steps/s").arg(s.stepsPerSecond, 0, 'f', 0));
+    if (s.finished)
+        statusBar()->showMessage(s.success ? tr("Finished: success") : tr("Finished: no success"));
+    last_ = s;
+    emit snapshotShown(s);
+}

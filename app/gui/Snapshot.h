@@ -1,0 +1,39 @@
+#pragma once
+// What the training worker publishes to the GUI, at a bounded rate: the latest plant state, the
+// trials finished since the last snapshot, and the recent per-step traces.
+
+#include "hbac/CartPole.hpp"
+#include "hbac/Trainer.hpp"
+
+#include <QMetaType>
+#include <QString>
+#include <QVector>
+
+#include <vector>
+
+struct Snapshot {
+    quint64 generation = 0; ///< changes on every reset or load: the receiver starts afresh
+    hbac::CartPoleState state;
+    double force = 0.0;
+    double planAngle = 0.0; ///< rad, NaN without an explicit role
+    int plans = 0;
+    int phaseIndex = 0;
+    std::vector<hbac::PhaseView> phases;
+    bool automatic = true;
+    bool hierarchical = false;
+    int trials = 0;
+    int stepInTrial = 0;
+    qint64 totalSteps = 0;
+    double stepsPerSecond = 0.0;
+    bool running = false;
+    bool finished = false;
+    bool success = false;
+    // Trials [firstTrial, firstTrial + trialSteps.size()) finished since the last snapshot.
+    int firstTrial = 0;
+    QVector<double> trialSteps;
+    QVector<QVector<double>> trialDeltas; ///< [component][trial]
+    // Recent steps: simulated time [s], critic p, reinforcement r, theta [deg], plan [deg].
+    QVector<double> t, p, r, theta, plan;
+};
+
+Q_DECLARE_METATYPE(Snapshot)

@@ -1,0 +1,153 @@
+// hbac: the HBAC Workbench desktop program.
+//   hbac [FILE] [--preset NAME] [--seed N] [--autostart] [--speed max|X]
+//        [--screenshot PNG --after SECONDS] [--quit-after SECONDS] [--bench [--seconds S]]
+// Without a display (no DISPLAY, WAYLAND_DISPLAY or QT_QPA_PLATFORM) it runs the preset headless
+// and prints its result as JSON, as `hbac-cli train` does.
+
+#include "GuiBench.h"
+#include "MainWindow.h"
+#include "TrainingWorker.h"
+
+#include "hbac/HierarchicalBac.hpp"
+#include "hbac/Version.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
+#include <QScreen>
+#include <QTimer>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+namespace {
+constexpr const char* kDefaultPreset = "table2-indirect-erl.json";
+
+bool haveDisplay()
+{
+    return !qEnvironmentVariableIsEmpty("DISPLAY") || !qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY")
+        || !qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM");
+}
+
+/// A preset given by name (in the presets folder) or by path.
+QString resolvePreset(const QString& name, const QString& dir)
+{
+    if (QFileInfo::exists(name))
+        return name;
+    QString n = name;
+    if (!n.endsWith(".json"))
+        n += ".json";
+    return QDir(dir).filePath(n);
+}
+
+int runHeadless(const QString& preset, quint64 seed)
+{
+    try {
+        const hbac::Config c = hbac::loadPreset(preset.toStdString());
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto r = hbac::runAnyExperiment(c, seed);
+        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::cerr << "hbac: no display; ran " << preset.toStdString() << " headless\n";
+        std::cout << hbac::resultToJson(r, preset.toStdString(), secs).dump(2) << "\n";
+        return 0;
+    } catch (const std::exception& e) {
+        std::cerr << "hbac: " << e.what() << "\n";
+        return 2;
+    }
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+    // Options that decide whether a GUI starts at all are read before QApplication exists.
+    bool wantsVersion = false, wantsHelp = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        wantsVersion = wantsVersion || a == "--version";
+        wantsHelp = wantsHelp || a == "--help" || a == "-h";
+    }
+    if (wantsVersion) {
+        std::cout << "hbac " << hbac::kVersion << "\n";
+        return 0;
+    }
+    const bool display = haveDisplay() || wantsHelp;
+    if (!display) {
+        // Parse the few options that matter headless without a QApplication.
+        QString preset = QString::fromLatin1(kDefaultPreset), file;
+        quint64 seed = 1;
+        for (int i = 1; i < argc; ++i) {
+            const std::string a = argv[i];
+            if (a == "--preset" && i + 1 < argc)
+                preset = QString::fromLocal8Bit(argv[++i]);
+            else if (a == "--seed" && i + 1 < argc)
+                seed = std::strtoull(argv[++i], nullptr, 10);
+            else if (a.rfind("--", 0) != 0)
+                file = QString::fromLocal8Bit(argv[i]);
+        }
+        QCoreApplication app(argc, argv);
+        return runHeadless(file.isEmpty() ? resolvePreset(preset, MainWindow::presetsDirectory()) : file,
+                           seed);
+    }
+
+    QApplication app(argc, argv);
+    QApplication::setApplicationName("HBAC Workbench");
+    QApplication::setOrganizationName("hbac-workbench");
+    QApplication::setApplicationVersion(hbac::kVersion);
+    QCommandLineParser cli;
+    cli.setApplicationDescription("HBAC Workbench: hierarchical backpropagated adaptive critics");
+    cli.addHelpOption();
+    cli.addPositionalArgument("file", "a preset (JSON) to open");
+    QCommandLineOption presetOpt("preset", "open the bundled preset NAME", "NAME");
+    QCommandLineOption seedOpt("seed", "seed of the run", "N", "1");
+    QCommandLineOption autostartOpt("autostart", "start training at once");
+    QCommandLineOption speedOpt("speed", "playback speed: max or a factor in [0.1, 4]", "SPEED", "1");
+    QCommandLineOption shotOpt("screenshot", "save a screenshot of the window", "PNG");
+    QCommandLineOption afterOpt("after", "seconds before the screenshot", "SECONDS", "3");
+    QCommandLineOption quitOpt("quit-after", "quit after this many seconds", "SECONDS");
+    QCommandLineOption benchOpt("bench", "measure training speed with the window open and the GUI "
+                                         "thread's responsiveness; prints JSON");
+    QCommandLineOption secondsOpt("seconds", "length of the bench", "S", "6");
+    QCommandLineOption versionOpt("version", "print the version");
+    cli.addOptions({presetOpt, seedOpt, autostartOpt, speedOpt, shotOpt, afterOpt, quitOpt,
+                    benchOpt, secondsOpt, versionOpt});
+    cli.process(app);
+
+    bool ok = true;
+    const quint64 seed = cli.value(seedOpt).toULongLong(&ok);
+    if (!ok) {
+        std::cerr << "hbac: --seed: '" << cli.value(seedOpt).toStdString() << "' is not a number\n";
+        return 2;
+    }
+    if (cli.isSet(benchOpt))
+        return runGuiBench(cli.value(secondsOpt).toDouble());
+
+    MainWindow w;
+    QString preset = resolvePreset(QString::fromLatin1(kDefaultPreset), MainWindow::presetsDirectory());
+    if (cli.isSet(presetOpt))
+        preset = resolvePreset(cli.value(presetOpt), MainWindow::presetsDirectory());
+    if (!cli.positionalArguments().isEmpty())
+        preset = cli.positionalArguments().first();
+    if (!w.openPreset(preset, seed) && (cli.isSet(shotOpt) || cli.isSet(quitOpt)))
+        return 2;
+    w.setSpeedText(cli.value(speedOpt));
+    w.show();
+    if (cli.isSet(autostartOpt))
+        QMetaObject::invokeMethod(w.worker(), "start", Qt::QueuedConnection);
+    if (cli.isSet(shotOpt)) {
+        const QString png = cli.value(shotOpt);
+        const int ms = static_cast<int>(cli.value(afterOpt).toDouble() * 1000);
+        QTimer::singleShot(ms, &w, [&w, png, &cli, &quitOpt] {
+            const bool saved = w.grab().save(png, "PNG");
+            std::cerr << (saved ? "hbac: saved " : "hbac: could not save ") << png.toStdString() << "\n";
+            if (!cli.isSet(quitOpt))
+                w.close();
+        });
+    }
+    if (cli.isSet(quitOpt))
+        QTimer::singleShot(static_cast<int>(cli.value(quitOpt).toDouble() * 1000), &w, &QWidget::close);
+    return app.exec();
+}

@@ -1,0 +1,73 @@
+#pragma once
+// One interactive run of any experiment: a single-level BAC (Experiment) or a hierarchy
+// (HierarchicalBac) behind one interface, for a display that steps it and shows what it does.
+
+#include "hbac/Config.hpp"
+#include "hbac/Experiment.hpp"
+#include "hbac/HierarchicalBac.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hbac {
+
+struct PhaseView {
+    std::string name;
+    std::string description;
+    std::string criterion; ///< how it ends
+    int trials = 0;
+    std::int64_t steps = 0;
+    bool finished = false;
+    bool success = false;
+    std::string endedBy;
+};
+
+class Trainer {
+public:
+    Trainer(const Config& config, std::uint64_t seed);
+
+    const StepInfo& step();
+    bool finished() const;
+    /// Ends the current phase and starts the next (hierarchies only; false otherwise).
+    bool advancePhase();
+    /// See HierarchicalBac::setParameter.
+    bool setParameter(const std::string& key, const std::string& value);
+
+    const Config& config() const;
+    std::uint64_t seed() const { return seed_; }
+    const CartPoleState& state() const;
+    int levels() const;
+    int plans() const; ///< plan components seen by level 1
+    int phaseIndex() const;
+    std::vector<PhaseView> phases() const;
+    int trials() const;       ///< finished trials, all phases
+    int stepInTrial() const;
+    std::int64_t totalSteps() const;
+
+    /// Level 1's critic prediction p at the current state (with its plan input).
+    double criticValue();
+    /// Level 1's last per-step reinforcement.
+    double reinforcement() const { return lastReinforcement_; }
+    /// The angle level 1 is asked to hold [rad] (explicit role), or NaN.
+    double planAngle() const;
+    /// Plan component k in force for level 1 (0 without a level above).
+    double plan(int k) const;
+
+    /// Per-trial records (index < trials()).
+    int trialSteps(int i) const;
+    int trialPhase(int i) const;
+    double trialDelta(int i, int k) const; ///< NaN when not measured
+
+    ExperimentResult result() const;
+
+private:
+    std::uint64_t seed_;
+    std::unique_ptr<Experiment> single_;
+    std::unique_ptr<HierarchicalBac> multi_;
+    GaussianNet::Vector probe_;
+    double lastReinforcement_ = 0.0;
+};
+
+} // namespace hbac

@@ -1,0 +1,188 @@
+#include "hbac/Trainer.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace hbac {
+
+namespace {
+std::string criterionText(const Config& c, const Phase& ph, bool top)
+{
+    const bool autoSwitch = c.phases.switching == PhaseSwitching::Auto;
+    if (ph.kind == PhaseKind::Model) {
+        const BacParams& p = ph.level == 0 ? c.bac : ph.level == 1 ? c.bac2 : c.bac3;
+        std::string s = "budget " + std::to_string(p.model.train_steps) + " steps";
+        if (autoSwitch)
+            s = "validation error stops improving (" + std::to_string(c.phases.model_patience)
+                + " checks), or " + s;
+        return s;
+    }
+    if (top)
+        return "a trial of " + std::to_string(c.experiment.success_steps) + " steps, at most "
+            + std::to_string(c.phases.top_max_trials) + " trials";
+    std::string s = "budget " + std::to_string(c.phases.control_budget_trials) + " trials";
+    if (autoSwitch)
+        s = std::to_string(c.phases.track_trials) + " good trials in a row, or " + s;
+    return s;
+}
+} // namespace
+
+Trainer::Trainer(const Config& config, std::uint64_t seed)
+    : seed_(seed)
+    , probe_(GaussianNet::Vector::Zero(4 + (config.hierarchy.levels > 1 ? config.hierarchy.plans : 0)))
+{
+    if (config.hierarchy.levels > 1)
+        multi_ = std::make_unique<HierarchicalBac>(config, seed);
+    else
+        single_ = std::make_unique<Experiment>(config, seed);
+}
+
+const StepInfo& Trainer::step()
+{
+    const StepInfo& info = multi_ ? multi_->step() : single_->step();
+    lastReinforcement_ = info.reinforcement;
+    return info;
+}
+
+bool Trainer::finished() const
+{
+    return multi_ ? multi_->finished() : single_->finished();
+}
+
+bool Trainer::advancePhase()
+{
+    if (!multi_ || multi_->finished())
+        return false;
+    multi_->advancePhase();
+    return true;
+}
+
+bool Trainer::setParameter(const std::string& key, const std::string& value)
+{
+    return multi_ ? multi_->setParameter(key, value) : single_->setParameter(key, value);
+}
+
+const Config& Trainer::config() const
+{
+    return multi_ ? multi_->config() : single_->config();
+}
+
+const CartPoleState& Trainer::state() const
+{
+    return multi_ ? multi_->state() : single_->state();
+}
+
+int Trainer::levels() const
+{
+    return multi_ ? multi_->levelCount() : 1;
+}
+
+int Trainer::plans() const
+{
+    return multi_ ? multi_->level(0).plans : 0;
+}
+
+int Trainer::phaseIndex() const
+{
+    return multi_ ? multi_->phaseIndex() : 0;
+}
+
+std::vector<PhaseView> Trainer::phases() const
+{
+    std::vector<PhaseView> out;
+    const Config& c = config();
+    if (!multi_) {
+        const ExperimentResult r = single_->result();
+        PhaseView v;
+        v.name = "learning";
+        v.description = std::string("single-level ") + toString(c.architecture)
+            + " BAC learns to balance the pole and centre the cart";
+        v.criterion = criterionText(c, Phase{}, true);
+        v.trials = r.trials;
+        v.steps = r.steps;
+        v.finished = single_->finished();
+        v.success = r.success;
+        v.endedBy = r.phases.front().endedBy;
+        out.push_back(v);
+        return out;
+    }
+    const auto& ph = multi_->phases();
+    for (const auto& p : ph) {
+        PhaseView v;
+        v.name = p.name;
+        v.description = p.description();
+        v.criterion = criterionText(c, p, p.level == multi_->levelCount() - 1);
+        v.trials = p.trials;
+        v.steps = p.steps;
+        v.finished = p.finished;
+        v.success = p.success;
+        v.endedBy = p.endedBy;
+        out.push_back(v);
+    }
+    return out;
+}
+
+int Trainer::trials() const
+{
+    return multi_ ? multi_->totalTrials() : static_cast<int>(single_->trialSteps().size());
+}
+
+int Trainer::stepInTrial() const
+{
+    return multi_ ? multi_->stepInTrial() : single_->stepInTrial();
+}
+
+std::int64_t Trainer::totalSteps() const
+{
+    return multi_ ? multi_->totalSteps() : single_->totalSteps();
+}
+
+double Trainer::criticValue()
+{
+    scaleState(config().inputs, state(), probe_);
+    if (!multi_)
+        return single_->bac().value(probe_);
+    Level& L = multi_->level(0);
+    if (L.plans)
+        probe_.tail(L.plans) = multi_->level(1).action;
+    return L.bac->value(probe_);
+}
+
+double Trainer::planAngle() const
+{
+    if (!multi_ || multi_->level(0).role != LevelRole::TrackTheta)
+        return std::numeric_limits<double>::quiet_NaN();
+    return multi_->planTarget(0);
+}
+
+double Trainer::plan(int k) const
+{
+    if (!multi_ || k >= multi_->level(0).plans)
+        return 0.0;
+    return multi_->level(1).action(k);
+}
+
+int Trainer::trialSteps(int i) const
+{
+    const auto& v = multi_ ? multi_->trialSteps() : single_->trialSteps();
+    return v[static_cast<std::size_t>(i)];
+}
+
+int Trainer::trialPhase(int i) const
+{
+    return multi_ ? multi_->trialPhases()[static_cast<std::size_t>(i)] : 0;
+}
+
+double Trainer::trialDelta(int i, int k) const
+{
+    if (!multi_ || k >= plans())
+        return std::numeric_limits<double>::quiet_NaN();
+    return multi_->trialDeltas()[static_cast<std::size_t>(i * plans() + k)];
+}
+
+ExperimentResult Trainer::result() const
+{
+    return multi_ ? multi_->result() : single_->result();
+}
+
+} // namespace hbac

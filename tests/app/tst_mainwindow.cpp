@@ -1,0 +1,232 @@
+// The workbench through its real widgets: run controls, live parameters, the phase stepper, the
+// plots, closing while training, and the cart-pole drawing.
+#include "CartPoleView.h"
+#include "MainWindow.h"
+#include "ParameterPanel.h"
+#include "PhaseStepper.h"
+#include "TrainingPlots.h"
+#include "TrainingWorker.h"
+
+#include <qcustomplot.h>
+
+#include <QtTest>
+
+#include <QDoubleSpinBox>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QToolBar>
+#include <QToolButton>
+
+#include <cmath>
+#include <functional>
+
+namespace {
+QString preset(const char* name)
+{
+    return QStringLiteral(HBAC_SOURCE_DIR "/presets/") + QString::fromLatin1(name);
+}
+
+QToolButton* buttonFor(MainWindow& w, const char* action)
+{
+    auto* a = w.findChild<QAction*>(action);
+    auto* bar = w.findChild<QToolBar*>("runToolBar");
+    return a && bar ? qobject_cast<QToolButton*>(bar->widgetForAction(a)) : nullptr;
+}
+
+/// Waits until the window has shown a snapshot satisfying `pred`.
+bool waitFor(MainWindow& w, const std::function<bool(const Snapshot&)>& pred, int ms = 10000)
+{
+    QElapsedTimer t;
+    t.start();
+    while (t.elapsed() < ms) {
+        if (pred(w.lastSnapshot()))
+            return true;
+        QTest::qWait(10);
+    }
+    return pred(w.lastSnapshot());
+}
+} // namespace
+
+class TestMainWindow : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() { QLocale::setDefault(QLocale::c()); }
+
+    void runControlsDriveTheWorker()
+    {
+        MainWindow w;
+        QSignalSpy snapshots(w.worker(), &TrainingWorker::snapshotReady);
+        QSignalSpy running(w.worker(), &TrainingWorker::runningChanged);
+        QVERIFY(w.openPreset(preset("table2-indirect-erl.json"), 3));
+        w.show();
+        QTRY_VERIFY_WITH_TIMEOUT(snapshots.count() > 0, 5000);
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps == 0 && s.phases.size() == 4; }));
+
+        QToolButton* step = buttonFor(w, "step");
+        QVERIFY(step);
+        QTest::mouseClick(step, Qt::LeftButton);
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps == 1; }));
+        QTest::mouseClick(step, Qt::LeftButton);
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps == 2; }));
+
+        QTest::mouseClick(buttonFor(w, "stepTrial"), Qt::LeftButton);
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials == 1 && s.stepInTrial == 0; }));
+
+        w.setSpeedText("max");
+        QTest::mouseClick(buttonFor(w, "start"), Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(running.count() > 0, 5000);
+        QCOMPARE(running.first().at(0).toBool(), true);
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.running && s.totalSteps > 5000; }));
+        QTest::mouseClick(buttonFor(w, "pause"), Qt::LeftButton);
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.running; }));
+        const qint64 paused = w.lastSnapshot().totalSteps;
+        QTest::qWait(200);
+        QCOMPARE(w.worker()->stepsDone(), paused);
+
+        QTest::mouseClick(buttonFor(w, "reset"), Qt::LeftButton);
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps == 0 && s.trials == 0; }));
+    }
+
+    void realTimePlaybackFollowsThePlantClock()
+    {
+        MainWindow w;
+        QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
+        w.setSpeedText("1");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QMetaObject::invokeMethod(w.worker(), "start");
+        QTest::qWait(1000);
+        QMetaObject::invokeMethod(w.worker(), "pause");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.running; }));
+        // About one second of a 25 Hz plant.
+        const qint64 n = w.lastSnapshot().totalSteps;
+        QVERIFY2(n >= 15 && n <= 40, qPrintable(QString::number(n)));
+    }
+
+    void parameterEditReachesTheRunningEngine()
+    {
+        MainWindow w;
+        QVERIFY(w.openPreset(preset("ri-indirect.json"), 2));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        w.setSpeedText("max");
+        QMetaObject::invokeMethod(w.worker(), "start");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.running && s.totalSteps > 1000; }));
+        QSignalSpy applied(w.worker(), &TrainingWorker::parameterApplied);
+        auto* k1 = qobject_cast<QDoubleSpinBox*>(w.parameters()->editor("ri.k1"));
+        QVERIFY(k1);
+        k1->setValue(0.5);
+        QTRY_VERIFY_WITH_TIMEOUT(applied.count() > 0, 5000);
+        QCOMPARE(applied.last().at(0).toString(), QString("ri.k1"));
+        QCOMPARE(applied.last().at(1).toBool(), true);
+        QVERIFY(applied.last().at(2).toString().isEmpty());
+        QString value;
+        QMetaObject::invokeMethod(w.worker(), "engineParameter", Qt::BlockingQueuedConnection,
+                                  Q_RETURN_ARG(QString, value), Q_ARG(QString, "ri.k1"));
+        QCOMPARE(value.toDouble(), 0.5);
+        QVERIFY(w.lastSnapshot().running); // no reset happened
+        // An edit that cannot apply live says so.
+        auto* period = w.parameters()->editor("hierarchy.period");
+        QVERIFY(period);
+        QVERIFY(period->toolTip().contains("reset"));
+    }
+
+    void phaseStepperAdvancesTheEngine()
+    {
+        MainWindow w;
+        QVERIFY(w.openPreset(preset("table2-indirect-erl.json"), 4));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.phases.size() == 4 && s.phaseIndex == 0; }));
+        QPushButton* advance = w.phaseStepper()->advanceButton();
+        QVERIFY(advance->isEnabled());
+        QTest::mouseClick(advance, Qt::LeftButton);
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.phaseIndex == 1; }));
+        QCOMPARE(w.lastSnapshot().phases[0].endedBy, std::string("caller"));
+        QTest::mouseClick(advance, Qt::LeftButton);
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.phaseIndex == 2; }));
+        QCOMPARE(w.phaseStepper()->current(), 2);
+    }
+
+    void plotsReceivePoints()
+    {
+        MainWindow w;
+        QVERIFY(w.openPreset(preset("ri-indirect.json"), 5));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QMetaObject::invokeMethod(w.worker(), "advancePhase"); // to phase II, where deltas exist
+        w.setSpeedText("max");
+        QMetaObject::invokeMethod(w.worker(), "start");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials > 100; }));
+        QMetaObject::invokeMethod(w.worker(), "pause");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.running; }));
+        QVERIFY(w.plots()->trialPoints() > 100);
+        QCOMPARE(w.plots()->trialPoints(), w.lastSnapshot().trials);
+        QVERIFY(w.plots()->deltaPlot()->graph(0)->dataCount() > 50);
+        QVERIFY(w.plots()->valuePlot()->graph(0)->dataCount() > 10);
+        QVERIFY(w.plots()->anglePlot()->graph(0)->dataCount() > 10);
+        QVERIFY(w.plots()->stepsPlot()->graph(1)->dataCount() >= 2); // 50-trial bins
+    }
+
+    void badPresetKeepsTheCurrentRun()
+    {
+        MainWindow w;
+        QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QTemporaryDir dir;
+        QFile f(dir.filePath("bad.json"));
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(R"({"plant": {"servo_rate_hz": -5}})");
+        f.close();
+        QSignalSpy rejected(&w, &MainWindow::presetRejected);
+        QVERIFY(!w.openPreset(f.fileName()));
+        QCOMPARE(rejected.count(), 1);
+        QVERIFY(rejected.first().at(0).toString().contains("plant.servo_rate_hz"));
+        QVERIFY(w.presetPath().endsWith("table1-case2-indirect-25hz.json"));
+    }
+
+    void closingWhileTrainingStopsTheWorker()
+    {
+        auto* w = new MainWindow;
+        QVERIFY(w->openPreset(preset("table1-case4-direct-50hz.json"), 1));
+        w->setSpeedText("max");
+        w->show();
+        QMetaObject::invokeMethod(w->worker(), "start");
+        QVERIFY(waitFor(*w, [](const Snapshot& s) { return s.running && s.totalSteps > 2000; }));
+        QPointer<TrainingWorker> worker = w->worker();
+        QElapsedTimer t;
+        t.start();
+        QVERIFY(w->close());
+        delete w;
+        QVERIFY(t.elapsed() < 3000);
+        QTest::qWait(50);
+        QVERIFY(worker.isNull()); // deleted with its thread
+    }
+
+    void cartPoleViewDrawsThePoleAtItsAngle()
+    {
+        CartPoleView v;
+        v.resize(800, 400);
+        CartPoleView::Frame f;
+        f.x = 0.5;
+        f.theta = 0.2;
+        f.force = 5.0;
+        f.planAngle = -0.15;
+        v.setFrame(f);
+        const QImage img = v.grab().toImage();
+        const QPointF p = v.pivot(), tip = v.poleTip();
+        // The tip leans right by sin(0.2) of the pole's length.
+        QVERIFY(tip.x() > p.x());
+        QVERIFY(std::abs(std::atan2(tip.x() - p.x(), p.y() - tip.y()) - 0.2) < 1e-9);
+        auto isPole = [](QColor c) { return c.red() > 180 && c.green() > 110 && c.green() < 190 && c.blue() < 100; };
+        const QPointF mid = p + 0.6 * (tip - p);
+        QVERIFY2(isPole(img.pixelColor(mid.toPoint())), "no pole pixel along the pole");
+        const QPointF mirror(2 * p.x() - mid.x(), mid.y()); // where a pole at -0.2 would be
+        QVERIFY(!isPole(img.pixelColor(mirror.toPoint())));
+        // Upright, the pole pixels are straight above the pivot.
+        f.theta = 0.0;
+        v.setFrame(f);
+        const QImage up = v.grab().toImage();
+        const QPointF above = v.pivot() + QPointF(0, -0.5 * (v.pivot().y() - v.poleTip().y()));
+        QVERIFY(isPole(up.pixelColor(above.toPoint())));
+    }
+};
+
+QTEST_MAIN(TestMainWindow)
+#include "tst_mainwindow.moc"

@@ -1,0 +1,13 @@
+# Qt Widgets that draw and edit; no learning logic (the parameter panel reads the core's table of
+# documented parameters for units, ranges and tooltips).
+add_library(hbac_widgets STATIC
+  CartPoleView.cpp CartPoleView.h
+  ParameterPanel.cpp ParameterPanel.h
+  PhaseStepper.cpp PhaseStepper.h
+  TrainingPlots.cpp TrainingPlots.h
+)
+set_target_properties(hbac_widgets PROPERTIES AUTOMOC ON)
+target_include_directories(hbac_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hbac_widgets
+  PUBLIC Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6 hbac_core
+  PRIVATE hbac_warnings)

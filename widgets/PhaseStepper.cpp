@@ -1,0 +1,69 @@
+#include "PhaseStepper.h"
+
+#include <QCheckBox>
+#include <QLabel>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+PhaseStepper::PhaseStepper(QWidget* parent)
+    : QWidget(parent)
+{
+    auto* v = new QVBoxLayout(this);
+    list_ = new QVBoxLayout;
+    v->addLayout(list_);
+    advance_ = new QPushButton(tr("Advance to next phase"), this);
+    advance_->setObjectName("advancePhase");
+    advance_->setToolTip(tr("End the running phase now, freeze what it trained, and start the "
+                            "next one (Ctrl+N)"));
+    auto_ = new QCheckBox(tr("Switch phases automatically"), this);
+    auto_->setObjectName("autoSwitch");
+    auto_->setToolTip(tr("Let the engine end a phase when its criterion is met (the model's "
+                         "validation error has stopped improving; the low level tracks random "
+                         "plans for K trials in a row). Otherwise phases end at their budgets."));
+    v->addWidget(advance_);
+    v->addWidget(auto_);
+    v->addStretch(1);
+    connect(advance_, &QPushButton::clicked, this, &PhaseStepper::advanceRequested);
+    connect(auto_, &QCheckBox::toggled, this, &PhaseStepper::automaticChanged);
+}
+
+void PhaseStepper::setPhases(const QVector<Row>& rows, int current, bool automatic, bool canAdvance)
+{
+    while (labels_.size() < rows.size()) {
+        auto* l = new QLabel(this);
+        l->setWordWrap(true);
+        l->setTextFormat(Qt::RichText);
+        l->setFrameShape(QFrame::StyledPanel);
+        l->setMargin(6);
+        list_->addWidget(l);
+        labels_.push_back(l);
+    }
+    while (labels_.size() > rows.size())
+        delete labels_.takeLast();
+    for (int i = 0; i < rows.size(); ++i) {
+        const Row& r = rows[i];
+        QString status;
+        if (r.finished)
+            status = tr("done (%1): %2 trials, %3 steps%4")
+                         .arg(r.endedBy)
+                         .arg(r.trials)
+                         .arg(r.steps)
+                         .arg(r.success ? QString() : tr(", criterion not met"));
+        else if (i == current)
+            status = tr("<b>running</b>: %1 trials, %2 steps").arg(r.trials).arg(r.steps);
+        else
+            status = tr("waiting");
+        labels_[i]->setText(QString("<b>Phase %1</b> — %2<br><small>ends: %3</small><br>%4")
+                                .arg(r.name.toHtmlEscaped(), r.description.toHtmlEscaped(),
+                                     r.criterion.toHtmlEscaped(), status));
+        labels_[i]->setAutoFillBackground(true);
+        QPalette pal = palette();
+        if (i == current && !r.finished)
+            pal.setColor(QPalette::Window, pal.color(QPalette::Highlight).lighter(170));
+        labels_[i]->setPalette(pal);
+    }
+    current_ = current;
+    advance_->setEnabled(canAdvance);
+    const QSignalBlocker block(auto_);
+    auto_->setChecked(automatic);
+}

@@ -1,0 +1,45 @@
+#pragma once
+// Phases I-IV (I-II for the Direct form) of the hierarchical BAC: what each does, which one runs,
+// its progress and how it ends; a button advances to the next phase now, a check box lets the
+// engine switch by itself. A finished phase shows its trials and steps.
+
+#include <QVector>
+#include <QWidget>
+
+class QCheckBox;
+class QLabel;
+class QPushButton;
+class QVBoxLayout;
+
+class PhaseStepper : public QWidget {
+    Q_OBJECT
+public:
+    struct Row {
+        QString name;
+        QString description;
+        QString criterion;
+        int trials = 0;
+        qint64 steps = 0;
+        bool finished = false;
+        bool success = false;
+        QString endedBy;
+    };
+
+    explicit PhaseStepper(QWidget* parent = nullptr);
+
+    void setPhases(const QVector<Row>& rows, int current, bool automatic, bool canAdvance);
+    QPushButton* advanceButton() const { return advance_; }
+    QCheckBox* automaticBox() const { return auto_; }
+    int current() const { return current_; }
+
+signals:
+    void advanceRequested();
+    void automaticChanged(bool on);
+
+private:
+    QVBoxLayout* list_;
+    QVector<QLabel*> labels_;
+    QPushButton* advance_;
+    QCheckBox* auto_;
+    int current_ = -1;
+};

@@ -1,0 +1,60 @@
+#pragma once
+// The live plots of a run (QCustomPlot): steps per trial (each trial and 50-trial bin means),
+// the response-induction delta_i per plan component against trials (Figure 5), the critic's
+// prediction p and the reinforcement over the recent steps, and the plan and theta over the recent
+// steps. Per-trial curves keep every trial; per-step traces show a bounded window. Holds no
+// learning logic: it is fed by the main window.
+
+#include <QVector>
+#include <QWidget>
+
+class QCheckBox;
+class QCustomPlot;
+class QCPGraph;
+
+class TrainingPlots : public QWidget {
+    Q_OBJECT
+public:
+    explicit TrainingPlots(QWidget* parent = nullptr);
+
+    /// Forgets every point; `plans` delta curves follow.
+    void reset(int plans);
+    /// Appends trials: their 1-based numbers, lengths and mean |delta_i| (NaN when unmeasured;
+    /// deltas[k][i] is component k of trial i).
+    void addTrials(const QVector<double>& trial, const QVector<double>& steps,
+                   const QVector<QVector<double>>& deltas);
+    /// Replaces the per-step traces (time [s], p, r, theta [deg], plan angle [deg] or NaN).
+    void setTraces(const QVector<double>& t, const QVector<double>& p, const QVector<double>& r,
+                   const QVector<double>& theta, const QVector<double>& plan);
+    void setLogSteps(bool on);
+    /// Schedules one coalesced replot of every plot.
+    void replot();
+
+    int trialPoints() const;
+    QCustomPlot* stepsPlot() const { return steps_; }
+    QCustomPlot* deltaPlot() const { return delta_; }
+    QCustomPlot* valuePlot() const { return value_; }
+    QCustomPlot* anglePlot() const { return angle_; }
+    QList<QCustomPlot*> plots() const { return {steps_, delta_, value_, angle_}; }
+
+private:
+    QCustomPlot* makePlot(const QString& title);
+    void flushBin(bool partial);
+
+    QCustomPlot* steps_;
+    QCustomPlot* delta_;
+    QCustomPlot* value_;
+    QCustomPlot* angle_;
+    QCheckBox* log_;
+    QCPGraph* stepsEach_ = nullptr;
+    QCPGraph* stepsBins_ = nullptr;
+    QVector<QCPGraph*> deltaGraphs_;
+    bool follow_ = true; ///< axes follow the data until the user pans or zooms
+    double maxSteps_ = 1.0;
+    double maxTrial_ = 1.0;
+    double maxDelta_ = 1e-3;
+    // Current 50-trial bin.
+    int binCount_ = 0;
+    double binSum_ = 0.0;
+    double binLast_ = 0.0;
+};
