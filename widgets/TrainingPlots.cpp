@@ -4,6 +4,7 @@
 
 #include <QCheckBox>
 #include <QGridLayout>
+#include <QTimer>
 #include <QVBoxLayout>
 
 #include <cmath>
@@ -17,7 +18,11 @@ const QColor kColors[] = {QColor(31, 119, 180), QColor(214, 39, 40), QColor(44, 
 
 TrainingPlots::TrainingPlots(QWidget* parent)
     : QWidget(parent)
+    , replotTimer_(new QTimer(this))
 {
+    replotTimer_->setSingleShot(true);
+    replotTimer_->setInterval(40);
+    connect(replotTimer_, &QTimer::timeout, this, &TrainingPlots::replotNow);
     steps_ = makePlot(tr("Steps per trial"));
     steps_->xAxis->setLabel(tr("trial"));
     steps_->yAxis->setLabel(tr("steps per trial [control steps]"));
@@ -45,6 +50,11 @@ TrainingPlots::TrainingPlots(QWidget* parent)
     g = angle_->addGraph();
     g->setName(tr("θ asked for by the plan"));
     g->setPen(QPen(kColors[2], 1.5, Qt::DashLine));
+    g = angle_->addGraph(angle_->xAxis, angle_->yAxis2);
+    g->setName(tr("plan Y_1"));
+    g->setPen(QPen(kColors[3], 1.2));
+    angle_->yAxis2->setLabel(tr("plan Y_1"));
+    angle_->yAxis2->setRange(-1.05, 1.05);
     for (auto* p : {value_, angle_})
         p->legend->setVisible(true);
 
@@ -86,6 +96,7 @@ QCustomPlot* TrainingPlots::makePlot(const QString& title)
             steps_->yAxis->setRange(log_->isChecked() ? 1 : 0, maxSteps_ * 1.1);
             delta_->xAxis->setRange(0, maxTrial_ * 1.02 + 1);
             delta_->yAxis->setRange(0, maxDelta_ * 1.1);
+            trialsChanged_ = true;
             replot();
         });
     }
@@ -121,12 +132,14 @@ void TrainingPlots::reset(int plans)
         value_->graph(i)->data()->clear();
     for (int i = 0; i < angle_->graphCount(); ++i)
         angle_->graph(i)->data()->clear();
+    angle_->yAxis2->setVisible(false);
     follow_ = true;
     maxSteps_ = 10.0;
     maxTrial_ = 10.0;
     maxDelta_ = 1e-3;
     binCount_ = 0;
     binSum_ = 0.0;
+    trialsChanged_ = tracesChanged_ = true;
     steps_->xAxis->setRange(0, maxTrial_);
     steps_->yAxis->setRange(log_->isChecked() ? 1 : 0, maxSteps_);
     delta_->xAxis->setRange(0, maxTrial_);
@@ -148,6 +161,7 @@ void TrainingPlots::addTrials(const QVector<double>& trial, const QVector<double
 {
     if (trial.isEmpty())
         return;
+    trialsChanged_ = true;
     stepsEach_->addData(trial, steps, true);
     for (int i = 0; i < trial.size(); ++i) {
         maxSteps_ = std::max(maxSteps_, steps[i]);
@@ -178,8 +192,9 @@ void TrainingPlots::addTrials(const QVector<double>& trial, const QVector<double
 
 void TrainingPlots::setTraces(const QVector<double>& t, const QVector<double>& p,
                               const QVector<double>& r, const QVector<double>& theta,
-                              const QVector<double>& plan)
+                              const QVector<double>& plan, const QVector<double>& planY)
 {
+    tracesChanged_ = true;
     value_->graph(0)->setData(t, p, true);
     value_->graph(1)->setData(t, r, true);
     angle_->graph(0)->setData(t, theta, true);
@@ -190,6 +205,8 @@ void TrainingPlots::setTraces(const QVector<double>& t, const QVector<double>& p
             pv.push_back(plan[i]);
         }
     angle_->graph(1)->setData(pt, pv, true);
+    angle_->graph(2)->setData(planY.isEmpty() ? QVector<double>() : t, planY, true);
+    angle_->yAxis2->setVisible(!planY.isEmpty());
     if (!t.isEmpty()) {
         value_->xAxis->setRange(t.first(), std::max(t.last(), t.first() + 0.1));
         angle_->xAxis->setRange(t.first(), std::max(t.last(), t.first() + 0.1));
@@ -201,6 +218,7 @@ void TrainingPlots::setTraces(const QVector<double>& t, const QVector<double>& p
 
 void TrainingPlots::setLogSteps(bool on)
 {
+    trialsChanged_ = true;
     if (log_->isChecked() != on)
         log_->setChecked(on);
     steps_->yAxis->setScaleType(on ? QCPAxis::stLogarithmic : QCPAxis::stLinear);
@@ -216,8 +234,21 @@ void TrainingPlots::setLogSteps(bool on)
 
 void TrainingPlots::replot()
 {
-    for (auto* p : plots())
-        p->replot(QCustomPlot::rpQueuedReplot);
+    if (!replotTimer_->isActive())
+        replotTimer_->start();
+}
+
+void TrainingPlots::replotNow()
+{
+    if (trialsChanged_) {
+        steps_->replot(QCustomPlot::rpQueuedReplot);
+        delta_->replot(QCustomPlot::rpQueuedReplot);
+    }
+    if (tracesChanged_) {
+        value_->replot(QCustomPlot::rpQueuedReplot);
+        angle_->replot(QCustomPlot::rpQueuedReplot);
+    }
+    trialsChanged_ = tracesChanged_ = false;
 }
 
 int TrainingPlots::trialPoints() const

@@ -9,6 +9,7 @@
 #include <QWidget>
 
 class QCheckBox;
+class QTimer;
 class QCustomPlot;
 class QCPGraph;
 
@@ -23,11 +24,14 @@ public:
     /// deltas[k][i] is component k of trial i).
     void addTrials(const QVector<double>& trial, const QVector<double>& steps,
                    const QVector<QVector<double>>& deltas);
-    /// Replaces the per-step traces (time [s], p, r, theta [deg], plan angle [deg] or NaN).
+    /// Replaces the per-step traces (time [s], p, r, theta [deg], plan angle [deg] or NaN, and
+    /// the plan Y_1 itself, empty without a level above).
     void setTraces(const QVector<double>& t, const QVector<double>& p, const QVector<double>& r,
-                   const QVector<double>& theta, const QVector<double>& plan);
+                   const QVector<double>& theta, const QVector<double>& plan,
+                   const QVector<double>& planY = {});
     void setLogSteps(bool on);
-    /// Schedules one coalesced replot of every plot.
+    /// Schedules one coalesced replot of every plot whose data changed: at most one every 40 ms
+    /// however often it is called.
     void replot();
 
     int trialPoints() const;
@@ -46,6 +50,10 @@ private:
     QCustomPlot* value_;
     QCustomPlot* angle_;
     QCheckBox* log_;
+    QTimer* replotTimer_;
+    bool trialsChanged_ = true;
+    bool tracesChanged_ = true;
+    void replotNow();
     QCPGraph* stepsEach_ = nullptr;
     QCPGraph* stepsBins_ = nullptr;
     QVector<QCPGraph*> deltaGraphs_;

@@ -33,12 +33,13 @@ QStringList liveKeys(const hbac::Config& c)
 {
     QStringList keys{"bac.action.learning_rate", "bac.critic.learning_rate",
                      "bac.model.learning_rate",  "bac.action.momentum",
-                     "bac.critic.momentum",      "bac.gamma",
+                     "bac.critic.momentum",      "bac.model.momentum", "bac.gamma",
                      "bac.noise"};
     if (c.hierarchy.levels > 1) {
         keys += {"ri.k1", "ri.k2", "hierarchy.period", "phases.plan_range",
                  "bac2.action.learning_rate", "bac2.critic.learning_rate",
                  "bac2.model.learning_rate", "bac2.action.momentum", "bac2.critic.momentum",
+                 "bac2.model.momentum",
                  "bac2.gamma", "bac2.noise", "bac2.model.random_action"};
     }
     keys += {"plant.servo_rate_hz", "plant.force_max", "experiment.success_steps"};
@@ -345,7 +346,7 @@ void MainWindow::showSnapshot(const Snapshot& s)
             trial[i] = s.firstTrial + i + 1;
         plots_->addTrials(trial, s.trialSteps, s.trialDeltas);
     }
-    plots_->setTraces(s.t, s.p, s.r, s.theta, s.plan);
+    plots_->setTraces(s.t, s.p, s.r, s.theta, s.plan, s.hierarchical ? s.planY : QVector<double>());
     plots_->replot();
 
     const QString phaseName = s.phases.empty() ? QString()

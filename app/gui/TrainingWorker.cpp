@@ -157,7 +157,7 @@ void TrainingWorker::recordTrace()
     trace_.push_back(TracePoint{static_cast<double>(trainer_->totalSteps()) * tau,
                                 trainer_->criticValue(), trainer_->reinforcement(),
                                 trainer_->state().theta * kDeg,
-                                std::isnan(angle) ? angle : angle * kDeg});
+                                std::isnan(angle) ? angle : angle * kDeg, trainer_->plan(0)});
     while (trace_.size() > static_cast<std::size_t>(kTraceWindow))
         trace_.pop_front();
 }
@@ -187,7 +187,7 @@ void TrainingWorker::tick()
     lastTickNs_ = now;
     rateSteps_ += trainer_->totalSteps() - before;
     const qint64 span = clock_.nsecsElapsed() - rateStart_;
-    if (span > 500'000'000) {
+    if (span > 250'000'000) {
         rate_ = static_cast<double>(rateSteps_) / (static_cast<double>(span) * 1e-9);
         rateSteps_ = 0;
         rateStart_ = clock_.nsecsElapsed();
@@ -236,6 +236,7 @@ void TrainingWorker::publish()
         s.r.push_back(p.r);
         s.theta.push_back(p.theta);
         s.plan.push_back(p.plan);
+        s.planY.push_back(p.planY);
     }
     emit snapshotReady(s);
 }

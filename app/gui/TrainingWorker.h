@@ -81,7 +81,7 @@ private:
     double rate_ = 0.0;
     // Ring of recent steps for the traces.
     struct TracePoint {
-        double t, p, r, theta, plan;
+        double t, p, r, theta, plan, planY;
     };
     std::deque<TracePoint> trace_;
 };

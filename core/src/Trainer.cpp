@@ -107,10 +107,23 @@ std::vector<PhaseView> Trainer::phases() const
         return out;
     }
     const auto& ph = multi_->phases();
+    const int top = multi_->levelCount() - 1;
     for (const auto& p : ph) {
         PhaseView v;
         v.name = p.name;
-        v.description = p.description();
+        const std::string lv = "level " + std::to_string(p.level + 1);
+        if (p.kind == PhaseKind::Model)
+            v.description = lv + (p.level == 0 ? " model learns the one-step change of state for random actions"
+                                               : " model learns the change of state over its interval for random plans, the levels below frozen");
+        else if (p.level == top)
+            v.description = lv + " action and critic learn to keep the cart centred (eq. 22)";
+        else if (multi_->level(p.level).role == LevelRole::External)
+            v.description = lv + " action and critic learn under random plans with the external "
+                                 "reinforcement" + (c.ri.induction.mode != InductionMode::Off
+                                                        ? std::string(", induced to respond to them (eqs. 53-64)")
+                                                        : std::string());
+        else
+            v.description = lv + " action and critic learn to follow random plans (explicit role, eq. 40)";
         v.criterion = criterionText(c, p, p.level == multi_->levelCount() - 1);
         v.trials = p.trials;
         v.steps = p.steps;
