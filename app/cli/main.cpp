@@ -310,6 +310,27 @@ struct BenchFigure {
     double median = 0.0; ///< median of the repetitions
 };
 
+/// Steps per second of `step` over `repeats` timed stretches of `seconds / repeats` each.
+template <class Step>
+BenchFigure timeStretches(Step step, double seconds, int repeats)
+{
+    std::vector<double> rates;
+    for (int r = 0; r < repeats; ++r) {
+        std::int64_t steps = 0;
+        const auto t0 = std::chrono::steady_clock::now();
+        double elapsed = 0.0;
+        while (elapsed < seconds / repeats) {
+            for (int i = 0; i < 20000; ++i)
+                step();
+            steps += 20000;
+            elapsed = secondsSince(t0);
+        }
+        rates.push_back(static_cast<double>(steps) / elapsed);
+    }
+    std::sort(rates.begin(), rates.end());
+    return BenchFigure{rates.back(), rates[rates.size() / 2]};
+}
+
 /// Learning steps per second of one experiment of the given form, on this thread: `repeats`
 /// timed stretches of `seconds / repeats` each, after a warm-up. On a shared machine the fastest
 /// stretch is the best estimate of what the code does; the median shows the spread.
@@ -324,21 +345,7 @@ BenchFigure benchOne(hbac::Architecture arch, double seconds, int repeats)
     hbac::Experiment exp(c, 1);
     for (int i = 0; i < 20000; ++i)
         exp.step();
-    std::vector<double> rates;
-    for (int r = 0; r < repeats; ++r) {
-        std::int64_t steps = 0;
-        const auto t0 = std::chrono::steady_clock::now();
-        double elapsed = 0.0;
-        while (elapsed < seconds / repeats) {
-            for (int i = 0; i < 20000; ++i)
-                exp.step();
-            steps += 20000;
-            elapsed = secondsSince(t0);
-        }
-        rates.push_back(static_cast<double>(steps) / elapsed);
-    }
-    std::sort(rates.begin(), rates.end());
-    return BenchFigure{rates.back(), rates[rates.size() / 2]};
+    return timeStretches([&exp] { exp.step(); }, seconds, repeats);
 }
 
 /// Plant (low-level) steps per second of the two-level Indirect BAC in phase IV: the earlier
@@ -356,21 +363,7 @@ BenchFigure benchTwoLevel(double seconds, int repeats)
     }
     for (int i = 0; i < 20000; ++i)
         h.step();
-    std::vector<double> rates;
-    for (int r = 0; r < repeats; ++r) {
-        std::int64_t steps = 0;
-        const auto t0 = std::chrono::steady_clock::now();
-        double elapsed = 0.0;
-        while (elapsed < seconds / repeats) {
-            for (int i = 0; i < 20000; ++i)
-                h.step();
-            steps += 20000;
-            elapsed = secondsSince(t0);
-        }
-        rates.push_back(static_cast<double>(steps) / elapsed);
-    }
-    std::sort(rates.begin(), rates.end());
-    return BenchFigure{rates.back(), rates[rates.size() / 2]};
+    return timeStretches([&h] { h.step(); }, seconds, repeats);
 }
 
 int cmdBench(const Args& args)

@@ -34,21 +34,26 @@ int runGuiBench(double seconds)
         seconds = 6.0;
     const hbac::Config c = benchConfig();
 
-    // Headless, on this thread.
+    // Headless, on this thread: the fastest of three stretches (this machine has slow spells;
+    // the window's run below is measured the same way).
+    constexpr int kStretches = 3;
     double headless = 0.0;
     {
         hbac::Trainer t(c, 1);
         for (int i = 0; i < 20000; ++i)
             t.step();
-        QElapsedTimer clock;
-        clock.start();
-        qint64 steps = 0;
-        while (clock.nsecsElapsed() < static_cast<qint64>(seconds / 3 * 1e9)) {
-            for (int i = 0; i < 20000; ++i)
-                t.step();
-            steps += 20000;
+        for (int k = 0; k < kStretches; ++k) {
+            QElapsedTimer clock;
+            clock.start();
+            qint64 steps = 0;
+            while (clock.nsecsElapsed() < static_cast<qint64>(seconds / 3 / kStretches * 1e9)) {
+                for (int i = 0; i < 20000; ++i)
+                    t.step();
+                steps += 20000;
+            }
+            headless = std::max(headless, static_cast<double>(steps)
+                                              / (static_cast<double>(clock.nsecsElapsed()) * 1e-9));
         }
-        headless = static_cast<double>(steps) / (static_cast<double>(clock.nsecsElapsed()) * 1e-9);
     }
 
     // With the window open, at maximum speed, and 100,000 trials already in the plots.
@@ -77,14 +82,25 @@ int runGuiBench(double seconds)
         tick.restart();
     });
     QEventLoop loop;
-    QTimer warm, done;
-    qint64 startSteps = 0;
-    QElapsedTimer clock;
+    QTimer warm, done, stretch;
+    qint64 startSteps = 0, stretchSteps = 0;
+    double gui = 0.0;
+    QElapsedTimer clock, stretchClock;
+    QObject::connect(&stretch, &QTimer::timeout, [&] {
+        const qint64 n = w.worker()->stepsDone();
+        gui = std::max(gui, static_cast<double>(n - stretchSteps)
+                                / (static_cast<double>(stretchClock.nsecsElapsed()) * 1e-9));
+        stretchSteps = n;
+        stretchClock.restart();
+    });
     warm.setSingleShot(true);
     done.setSingleShot(true);
     QObject::connect(&warm, &QTimer::timeout, [&] {
         startSteps = w.worker()->stepsDone();
+        stretchSteps = startSteps;
         clock.start();
+        stretchClock.start();
+        stretch.start(static_cast<int>(seconds / 3 * 2 / kStretches * 1000));
         latencies.clear();
         tick.invalidate();
         probe.start();
@@ -95,7 +111,8 @@ int runGuiBench(double seconds)
     warm.start(500);
     loop.exec();
     probe.stop();
-    const double gui = static_cast<double>(w.worker()->stepsDone() - startSteps)
+    stretch.stop();
+    const double guiMean = static_cast<double>(w.worker()->stepsDone() - startSteps)
         / (static_cast<double>(clock.nsecsElapsed()) * 1e-9);
     const int plotted = w.plots()->trialPoints();
     w.close();
@@ -110,13 +127,15 @@ int runGuiBench(double seconds)
     nlohmann::json j;
     j["headless_steps_per_s"] = headless;
     j["gui_steps_per_s"] = gui;
+    j["gui_mean_steps_per_s"] = guiMean;
     j["gui_over_headless"] = headless > 0 ? gui / headless : 0.0;
     j["timer_latency_p50_ms"] = pct(0.5);
     j["timer_latency_p99_ms"] = pct(0.99);
     j["timer_latency_max_ms"] = latencies.empty() ? 0.0 : latencies.back();
     j["timer_samples"] = latencies.size();
     j["trials_plotted"] = plotted;
-    j["configuration"] = "Direct BAC, 50 Hz, maximum speed; 100,000 trials preloaded in the plot";
+    j["configuration"] = "Direct BAC, 50 Hz, maximum speed; 100,000 trials preloaded in the plot; "
+                         "steps/s are the fastest of three stretches each";
     std::cout << j.dump(2) << "\n";
     return 0;
 }
