@@ -2,6 +2,7 @@
 configure_file(Version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/hbac/Version.hpp @ONLY)
 
 add_library(hbac_core STATIC
+  src/AgentFile.cpp
   src/CartPole.cpp
   src/Config.cpp
   src/DirectBac.cpp

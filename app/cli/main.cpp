@@ -2,6 +2,7 @@
 // Exit status: 0 on success, 2 on bad usage or bad input (with a message on stderr), 1 when a
 // file cannot be written.
 
+#include "hbac/AgentFile.hpp"
 #include "hbac/CartPole.hpp"
 #include "hbac/Config.hpp"
 #include "hbac/Experiment.hpp"
@@ -45,6 +46,11 @@ const char* kUsage =
     "        [--binned FILE.csv [--bin-size 50]]\n"
     "      runs one experiment and prints its result as JSON; --metrics writes one row per\n"
     "      trial (phase,trial,steps,delta_1,...), --binned the same in bins of trials\n"
+    "  train --resume AGENT.json [--steps K] [--save-agent FILE] ...\n"
+    "      continues a saved agent exactly where it stopped (K more steps, or to the end);\n"
+    "      --save-agent FILE saves the agent at the end of any train run\n"
+    "  evaluate --agent FILE [--steps K] [--seed N] [--out FILE]\n"
+    "      runs the saved agent frozen and prints steps_balanced and failed as JSON\n"
     "  sweep --preset FILE --seeds A-B [--jobs J] [--set key=value]... [--out FILE]\n"
     "      runs one experiment per seed in parallel and prints the summary as JSON\n"
     "  bench [--seconds S]\n"
@@ -150,28 +156,7 @@ struct Args {
     }
 };
 
-/// Writes text to a file atomically (temporary file, then rename).
-void writeFileAtomically(const std::string& path, const std::string& text)
-{
-    const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out)
-            throw std::runtime_error("cannot write '" + path + "'");
-        out << text;
-        out.flush();
-        if (!out) {
-            std::remove(tmp.c_str());
-            throw std::runtime_error("cannot write '" + path + "'");
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::remove(tmp.c_str());
-        throw std::runtime_error("cannot write '" + path + "': " + ec.message());
-    }
-}
+using hbac::writeFileAtomically;
 
 void emit(const json& j, const Args& args)
 {
@@ -245,13 +230,8 @@ int cmdSimulate(const Args& args)
     return 0;
 }
 
-int cmdTrain(const Args& args)
+void writeMetrics(const Args& args, const hbac::ExperimentResult& r)
 {
-    const hbac::Config c = configFrom(args);
-    const std::uint64_t seed =
-        args.has("--seed") ? parseSeed(args.get("--seed")) : static_cast<std::uint64_t>(c.experiment.seed);
-    const auto t0 = std::chrono::steady_clock::now();
-    const hbac::ExperimentResult r = hbac::runAnyExperiment(c, seed);
     if (args.has("--metrics"))
         writeFileAtomically(args.get("--metrics"), hbac::metricsCsv(r));
     if (args.has("--binned")) {
@@ -264,7 +244,80 @@ int cmdTrain(const Args& args)
         }
         writeFileAtomically(args.get("--binned"), hbac::binnedMetricsCsv(r, bin));
     }
-    emit(hbac::resultToJson(r, args.get("--preset"), secondsSince(t0)), args);
+}
+
+int cmdTrain(const Args& args)
+{
+    std::unique_ptr<hbac::Trainer> t;
+    std::string preset;
+    if (args.has("--resume")) {
+        if (args.has("--preset") || args.has("--set") || args.has("--seed"))
+            throw UsageError("--resume continues an agent as it was saved; it takes no --preset, "
+                             "--set or --seed");
+        try {
+            t = hbac::loadAgent(args.get("--resume"));
+        } catch (const hbac::AgentError& e) {
+            throw UsageError(e.what());
+        }
+        preset = args.get("--resume");
+    } else {
+        const hbac::Config c = configFrom(args);
+        const std::uint64_t seed = args.has("--seed") ? parseSeed(args.get("--seed"))
+                                                      : static_cast<std::uint64_t>(c.experiment.seed);
+        t = std::make_unique<hbac::Trainer>(c, seed);
+        preset = args.get("--preset");
+    }
+    std::int64_t limit = -1;
+    if (args.has("--steps")) {
+        const double k = parseNumber(args.get("--steps"), "--steps");
+        if (k < 0 || k > 9e15 || std::floor(k) != k)
+            throw UsageError("--steps: must be a non-negative integer");
+        limit = static_cast<std::int64_t>(k);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::int64_t k = 0; !t->finished() && (limit < 0 || k < limit); ++k)
+        t->step();
+    const hbac::ExperimentResult r = t->result();
+    writeMetrics(args, r);
+    if (args.has("--save-agent")) {
+        try {
+            hbac::saveAgent(*t, args.get("--save-agent"));
+        } catch (const hbac::AgentError& e) {
+            throw std::runtime_error(e.what());
+        }
+    }
+    json j = hbac::resultToJson(r, preset, secondsSince(t0));
+    j["finished"] = t->finished();
+    emit(j, args);
+    return 0;
+}
+
+int cmdEvaluate(const Args& args)
+{
+    std::unique_ptr<hbac::Trainer> t;
+    try {
+        t = hbac::loadAgent(args.require("--agent"));
+    } catch (const hbac::AgentError& e) {
+        throw UsageError(e.what());
+    }
+    int steps = t->config().experiment.success_steps;
+    if (args.has("--steps")) {
+        const double k = parseNumber(args.get("--steps"), "--steps");
+        if (k < 1 || k > 1e9 || std::floor(k) != k)
+            throw UsageError("--steps: must be an integer in [1, 1e9]");
+        steps = static_cast<int>(k);
+    }
+    const std::uint64_t seed = args.has("--seed") ? parseSeed(args.get("--seed")) : 1;
+    const hbac::Evaluation ev = t->evaluate(steps, seed);
+    json j;
+    j["agent"] = args.get("--agent");
+    j["seed"] = seed;
+    j["steps"] = steps;
+    j["steps_balanced"] = ev.stepsBalanced;
+    j["failed"] = ev.failed;
+    j["mean_abs_x"] = ev.meanAbsX;
+    j["mean_abs_theta_deg"] = ev.meanAbsThetaDeg;
+    emit(j, args);
     return 0;
 }
 
@@ -433,10 +486,12 @@ int main(int argc, char** argv)
         if (cmd == "train")
             return cmdTrain(
                 Args(argc, argv, 2, {"--preset", "--seed", "--set", "--out", "--metrics", "--binned",
-                                     "--bin-size"}, {}));
+                                     "--bin-size", "--save-agent", "--resume", "--steps"}, {}));
         if (cmd == "sweep")
             return cmdSweep(
                 Args(argc, argv, 2, {"--preset", "--seeds", "--jobs", "--set", "--out"}, {}));
+        if (cmd == "evaluate")
+            return cmdEvaluate(Args(argc, argv, 2, {"--agent", "--steps", "--seed", "--out"}, {}));
         if (cmd == "bench")
             return cmdBench(Args(argc, argv, 2, {"--seconds"}, {}));
         if (cmd == "keys")

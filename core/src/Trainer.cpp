@@ -1,5 +1,10 @@
 #include "hbac/Trainer.hpp"
 
+#include "hbac/AgentFile.hpp"
+#include "hbac/DirectBac.hpp"
+
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <limits>
 
@@ -191,6 +196,58 @@ double Trainer::trialDelta(int i, int k) const
     if (!multi_ || k >= plans())
         return std::numeric_limits<double>::quiet_NaN();
     return multi_->trialDeltas()[static_cast<std::size_t>(i * plans() + k)];
+}
+
+Evaluation Trainer::evaluate(int steps, std::uint64_t seed)
+{
+    // On an exact copy, so that the BACs' state of the step in progress is left alone.
+    auto copy = agentFromJson(agentToJson(*this));
+    return copy->evaluateInPlace(steps, seed);
+}
+
+Evaluation Trainer::evaluateInPlace(int steps, std::uint64_t seed)
+{
+    const Config& c = config();
+    const CartPole plant(c.plant);
+    Rng rng(Rng::mix(seed, 6));
+    CartPoleState s = randomStart(c.start, rng);
+    Evaluation ev;
+    const int n = levels();
+    std::vector<GaussianNet::Vector> inputs, actions;
+    std::vector<int> periods;
+    for (int i = 0; i < n; ++i) {
+        const int plans = multi_ ? multi_->level(i).plans : 0;
+        const int acts = multi_ ? multi_->level(i).actions : 1;
+        inputs.push_back(GaussianNet::Vector::Zero(4 + plans));
+        actions.push_back(GaussianNet::Vector::Zero(acts));
+        periods.push_back(multi_ ? multi_->level(i).period : 1);
+    }
+    double sumX = 0.0, sumTheta = 0.0;
+    for (int k = 0; k < steps; ++k) {
+        for (int i = n - 1; i >= 0; --i) {
+            if (k % periods[static_cast<std::size_t>(i)] != 0)
+                continue;
+            auto& in = inputs[static_cast<std::size_t>(i)];
+            scaleState(c.inputs, s, in);
+            if (i + 1 < n)
+                in.tail(in.size() - 4) = actions[static_cast<std::size_t>(i + 1)];
+            Bac& b = multi_ ? *multi_->level(i).bac : single_->bac();
+            actions[static_cast<std::size_t>(i)] = b.act(in, rng, false);
+        }
+        s = plant.step(s, plant.force(actions[0](0)));
+        if (plant.failed(s)) {
+            ev.failed = true;
+            break;
+        }
+        ++ev.stepsBalanced;
+        sumX += std::abs(s.x);
+        sumTheta += std::abs(s.theta) * 180.0 / 3.14159265358979323846;
+    }
+    if (ev.stepsBalanced > 0) {
+        ev.meanAbsX = sumX / ev.stepsBalanced;
+        ev.meanAbsThetaDeg = sumTheta / ev.stepsBalanced;
+    }
+    return ev;
 }
 
 ExperimentResult Trainer::result() const

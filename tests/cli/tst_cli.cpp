@@ -307,6 +307,52 @@ private slots:
         QVERIFY(j["preset"].toString().endsWith("table1-case3-indirect-17hz.json"));
     }
 
+    void saveResumeAndEvaluate()
+    {
+        QTemporaryDir dir;
+        const QString a = dir.filePath("a.json"), b = dir.filePath("b.json"), c = dir.filePath("c.json");
+        const QString p = presetPath("table2-indirect-erl.json");
+        QCOMPARE(cli({"train", "--preset", p, "--seed", "6", "--steps", "40000", "--save-agent", a}).code, 0);
+        const Run resumed = cli({"train", "--resume", a, "--steps", "30000", "--save-agent", b});
+        QCOMPARE(resumed.code, 0);
+        const Run straight = cli({"train", "--preset", p, "--seed", "6", "--steps", "70000",
+                                  "--save-agent", c});
+        QJsonObject r1 = json(resumed.out), r2 = json(straight.out);
+        for (const char* k : {"wall_seconds", "preset"}) {
+            r1.remove(k);
+            r2.remove(k);
+        }
+        QCOMPARE(QJsonDocument(r1).toJson(), QJsonDocument(r2).toJson());
+        QFile fb(b), fc(c);
+        QVERIFY(fb.open(QIODevice::ReadOnly) && fc.open(QIODevice::ReadOnly));
+        QCOMPARE(fb.readAll(), fc.readAll()); // the saved agents are the same, byte for byte
+
+        const Run e = cli({"evaluate", "--agent", c, "--steps", "2000", "--seed", "3"});
+        QCOMPARE(e.code, 0);
+        const QJsonObject ej = json(e.out);
+        QVERIFY(ej.contains("steps_balanced"));
+        QVERIFY(ej.contains("failed"));
+        QVERIFY(ej["steps_balanced"].toInt() <= 2000);
+        QCOMPARE(cli({"evaluate", "--agent", c, "--steps", "2000", "--seed", "3"}).out, e.out);
+    }
+
+    void badAgentFilesExitTwo()
+    {
+        QTemporaryDir dir;
+        QFile f(dir.filePath("bad.json"));
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(R"({"format": "hbac-agent", "format_version": 99})");
+        f.close();
+        Run r = cli({"evaluate", "--agent", f.fileName()});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("newer"), qPrintable(r.err));
+        r = cli({"train", "--resume", dir.filePath("missing.json")});
+        QCOMPARE(r.code, 2);
+        QVERIFY(r.err.contains("cannot open"));
+        r = cli({"train", "--resume", f.fileName(), "--seed", "3"});
+        QCOMPARE(r.code, 2);
+    }
+
     void keysAndVersion()
     {
         const Run k = cli({"keys"});

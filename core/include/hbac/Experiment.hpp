@@ -95,6 +95,7 @@ public:
     void scale(const CartPoleState& s, GaussianNet::Vector& out) const;
 
 private:
+    friend struct AgentCodec; // agent files (AgentFile.cpp)
     void trainModel();
     void startTrial();
 

@@ -119,6 +119,7 @@ public:
     void scale(const CartPoleState& s, GaussianNet::Vector& out) const;
 
 private:
+    friend struct AgentCodec; // agent files (AgentFile.cpp)
     struct ModelSample {
         GaussianNet::Vector s, y, delta;
     };

@@ -24,6 +24,14 @@ struct PhaseView {
     std::string endedBy;
 };
 
+/// A frozen agent's run: how long it balanced, and how well.
+struct Evaluation {
+    int stepsBalanced = 0;
+    bool failed = false;
+    double meanAbsX = 0.0;        ///< [m]
+    double meanAbsThetaDeg = 0.0; ///< [deg]
+};
+
 class Trainer {
 public:
     Trainer(const Config& config, std::uint64_t seed);
@@ -62,7 +70,14 @@ public:
 
     ExperimentResult result() const;
 
+    /// Runs the agent as it is, frozen (no learning, no exploration noise, every level acting),
+    /// from a start drawn with `seed`, for up to `steps` control steps. The training run itself
+    /// (its state, counters and generators) is left untouched.
+    Evaluation evaluate(int steps, std::uint64_t seed);
+
 private:
+    friend struct AgentCodec; // agent files (AgentFile.cpp)
+    Evaluation evaluateInPlace(int steps, std::uint64_t seed);
     std::uint64_t seed_;
     std::unique_ptr<Experiment> single_;
     std::unique_ptr<HierarchicalBac> multi_;

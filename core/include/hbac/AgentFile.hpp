@@ -1,0 +1,46 @@
+#pragma once
+// Agent files: a trained agent — every network of every level (weights and momentum terms), the
+// phase and what is frozen, all parameters, the random-number state, the trial and step counters
+// and the metric history — in one versioned JSON file. Loading it and continuing gives, bit for
+// bit, the agent and metrics that running on without the save would have given.
+//
+// Loading validates everything (format version, the size of every matrix against the declared
+// architecture, finite numbers, parameter ranges, sane sizes) and throws AgentError naming the
+// field. Saving is atomic: the file is written beside the target and renamed over it, so a failed
+// or interrupted save leaves the previous file intact.
+
+#include "hbac/Trainer.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace hbac {
+
+inline constexpr int kAgentFormatVersion = 1;
+
+class AgentError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// The whole agent as JSON.
+nlohmann::json agentToJson(const Trainer& t);
+/// A trainer restored from JSON. Throws AgentError.
+std::unique_ptr<Trainer> agentFromJson(const nlohmann::json& j);
+
+/// Writes the agent atomically. Throws AgentError when the file cannot be written.
+void saveAgent(const Trainer& t, const std::string& path);
+/// Reads an agent file. Throws AgentError (not JSON, wrong version, bad field, ...).
+std::unique_ptr<Trainer> loadAgent(const std::string& path);
+
+/// Writes text to a file atomically (temporary file in the same folder, then rename).
+/// Throws std::runtime_error when it cannot.
+void writeFileAtomically(const std::string& path, const std::string& text);
+
+/// Runs the agent frozen (see Trainer::evaluate).
+Evaluation evaluateAgent(Trainer& t, int steps, std::uint64_t seed);
+
+} // namespace hbac

@@ -1,0 +1,243 @@
+// Agent files: round trips of every kind, exact resume, atomic saves, and every class of bad file.
+#include "hbac/AgentFile.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <QtTest>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <sys/resource.h>
+
+using namespace hbac;
+using nlohmann::json;
+
+namespace {
+Config preset(const char* name)
+{
+    return loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + name);
+}
+
+std::string tempPath(const std::string& name)
+{
+    return (std::filesystem::temp_directory_path() / ("hbac-tst-agent-" + name)).string();
+}
+
+std::string readAll(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+std::string errorOf(const json& j)
+{
+    try {
+        agentFromJson(j);
+    } catch (const AgentError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+json sampleAgent()
+{
+    Config c = preset("ri-indirect.json");
+    Trainer t(c, 3);
+    for (int i = 0; i < 3000; ++i)
+        t.step();
+    return agentToJson(t);
+}
+} // namespace
+
+class TestAgentFile : public QObject {
+    Q_OBJECT
+private slots:
+    void roundTripEveryKind_data()
+    {
+        QTest::addColumn<QString>("preset");
+        QTest::addColumn<int>("steps");
+        QTest::addColumn<int>("levels");
+        QTest::newRow("single indirect") << "table1-case2-indirect-25hz.json" << 5000 << 1;
+        QTest::newRow("single direct") << "table1-case6-direct-17hz.json" << 5000 << 1;
+        QTest::newRow("two-level indirect ERL") << "table2-indirect-erl.json" << 60000 << 2;
+        QTest::newRow("two-level direct ERL") << "table2-direct-erl.json" << 60000 << 2;
+        QTest::newRow("two-level RI") << "ri-indirect.json" << 30000 << 2;
+        QTest::newRow("three levels") << "table2-indirect-erl.json" << 20000 << 3;
+    }
+
+    void roundTripEveryKind()
+    {
+        QFETCH(QString, preset);
+        QFETCH(int, steps);
+        QFETCH(int, levels);
+        Config c = ::preset(preset.toLatin1().constData());
+        c.hierarchy.levels = levels;
+        if (levels == 3)
+            c.hierarchy.period = 5;
+        Trainer t(c, 11);
+        for (int i = 0; i < steps && !t.finished(); ++i)
+            t.step();
+        const json a = agentToJson(t);
+        QCOMPARE(a["format_version"].get<int>(), kAgentFormatVersion);
+        QVERIFY(a.contains("program_version"));
+        const auto back = agentFromJson(a);
+        QCOMPARE(agentToJson(*back).dump(), a.dump());
+        QCOMPARE(back->levels(), levels);
+        QCOMPARE(back->totalSteps(), t.totalSteps());
+    }
+
+    void resumeIsExact_data()
+    {
+        QTest::addColumn<QString>("preset");
+        QTest::addColumn<int>("n");
+        QTest::addColumn<int>("m");
+        QTest::newRow("single level") << "table1-case1-indirect-50hz.json" << 7000 << 9000;
+        QTest::newRow("direct") << "table1-case5-direct-25hz.json" << 4000 << 6000;
+        QTest::newRow("two-level RI, inside phase II") << "ri-indirect.json" << 50000 << 60000;
+        QTest::newRow("two-level ERL, across phases") << "table2-indirect-erl.json" << 9000 << 300000;
+    }
+
+    void resumeIsExact()
+    {
+        QFETCH(QString, preset);
+        QFETCH(int, n);
+        QFETCH(int, m);
+        const Config c = ::preset(preset.toLatin1().constData());
+        Trainer straight(c, 5);
+        for (int i = 0; i < n + m && !straight.finished(); ++i)
+            straight.step();
+
+        Trainer first(c, 5);
+        for (int i = 0; i < n && !first.finished(); ++i)
+            first.step();
+        const std::string path = tempPath("resume.json");
+        saveAgent(first, path);
+        auto resumed = loadAgent(path);
+        for (int i = 0; i < m && !resumed->finished(); ++i)
+            resumed->step();
+        QCOMPARE(resumed->totalSteps(), straight.totalSteps());
+        QCOMPARE(resultToJson(resumed->result(), "p", 0).dump(), resultToJson(straight.result(), "p", 0).dump());
+        QCOMPARE(metricsCsv(resumed->result()), metricsCsv(straight.result()));
+        QCOMPARE(agentToJson(*resumed).dump(), agentToJson(straight).dump());
+    }
+
+    void evaluationLeavesTheRunAlone()
+    {
+        Trainer t(preset("table2-indirect-erl.json"), 2);
+        for (int i = 0; i < 20000; ++i)
+            t.step();
+        const std::string before = agentToJson(t).dump();
+        const Evaluation e = t.evaluate(3000, 9);
+        QVERIFY(e.stepsBalanced > 0);
+        QCOMPARE(agentToJson(t).dump(), before);
+        const Evaluation again = t.evaluate(3000, 9);
+        QCOMPARE(again.stepsBalanced, e.stepsBalanced);
+    }
+
+    void failedSaveLeavesTheOldFile()
+    {
+        Trainer t(preset("table1-case2-indirect-25hz.json"), 1);
+        const std::string path = tempPath("atomic.json");
+        saveAgent(t, path);
+        const std::string old = readAll(path);
+        QVERIFY(old.size() > 2000);
+        for (int i = 0; i < 1000; ++i)
+            t.step();
+        // Fail in the middle of the write: the file size limit stops it after 1,000 bytes.
+        std::signal(SIGXFSZ, SIG_IGN);
+        rlimit saved{};
+        getrlimit(RLIMIT_FSIZE, &saved);
+        rlimit small = saved;
+        small.rlim_cur = 1000;
+        setrlimit(RLIMIT_FSIZE, &small);
+        bool threw = false;
+        try {
+            saveAgent(t, path);
+        } catch (const AgentError& e) {
+            threw = std::string(e.what()).find("cannot write") != std::string::npos;
+        }
+        setrlimit(RLIMIT_FSIZE, &saved);
+        QVERIFY(threw);
+        QCOMPARE(readAll(path), old);
+        const auto dir = std::filesystem::path(path).parent_path();
+        for (const auto& e : std::filesystem::directory_iterator(dir))
+            QVERIFY2(e.path().filename().string().find(".hbac-tst-agent-atomic.json.tmp") == std::string::npos,
+                     "the temporary file was left behind");
+        // And a save into a missing folder fails without creating anything.
+        QVERIFY_THROWS_EXCEPTION(AgentError, saveAgent(t, tempPath("no-such-dir/agent.json")));
+    }
+
+    void badFilesNameTheProblem_data()
+    {
+        QTest::addColumn<QString>("what");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("not an object") << "array" << "JSON object";
+        QTest::newRow("not an agent") << "format" << "not an HBAC agent";
+        QTest::newRow("newer version") << "version" << "newer";
+        QTest::newRow("wrong type") << "type" << "engine.total_steps";
+        QTest::newRow("wrong size") << "size" << "engine.levels[0].bac.action.W";
+        QTest::newRow("NaN weight") << "nan" << "engine.levels[1].bac.critic.V.data[2]";
+        QTest::newRow("huge size") << "huge" << "engine.levels[0].bac.model.W";
+        QTest::newRow("bad parameter") << "param" << "bac.gamma";
+        QTest::newRow("missing field") << "missing" << "engine.rng.noise";
+        QTest::newRow("inconsistent counts") << "counts" << "engine.trial_steps";
+        QTest::newRow("phase out of range") << "phase" << "engine.phase";
+    }
+
+    void badFilesNameTheProblem()
+    {
+        QFETCH(QString, what);
+        QFETCH(QString, message);
+        json j = sampleAgent();
+        const std::string w = what.toStdString();
+        if (w == "array")
+            j = json::array({1, 2});
+        else if (w == "format")
+            j["format"] = "something else";
+        else if (w == "version")
+            j["format_version"] = kAgentFormatVersion + 1;
+        else if (w == "type")
+            j["engine"]["total_steps"] = "many";
+        else if (w == "size")
+            j["engine"]["levels"][0]["bac"]["action"]["W"]["cols"] = 4;
+        else if (w == "nan")
+            j["engine"]["levels"][1]["bac"]["critic"]["V"]["data"][2] = nullptr;
+        else if (w == "huge")
+            j["engine"]["levels"][0]["bac"]["model"]["W"]["rows"] = 1e12;
+        else if (w == "param")
+            j["config"]["bac"]["gamma"] = 7.0;
+        else if (w == "missing")
+            j["engine"]["rng"].erase("noise");
+        else if (w == "counts")
+            j["engine"]["total_trials"] = j["engine"]["total_trials"].get<int>() + 1;
+        else if (w == "phase")
+            j["engine"]["phase"] = 9;
+        const std::string msg = errorOf(j);
+        QVERIFY2(msg.find(message.toStdString()) != std::string::npos, msg.c_str());
+    }
+
+    void unreadableFilesAreErrors()
+    {
+        const std::string truncated = tempPath("truncated.json");
+        const std::string text = sampleAgent().dump();
+        std::ofstream(truncated, std::ios::binary) << text.substr(0, text.size() / 2);
+        try {
+            loadAgent(truncated);
+            QFAIL("a truncated file loaded");
+        } catch (const AgentError& e) {
+            QVERIFY(std::string(e.what()).find("not valid JSON") != std::string::npos);
+        }
+        const std::string garbage = tempPath("garbage.json");
+        std::ofstream(garbage, std::ios::binary) << "\x89PNG\r\n not json at all";
+        QVERIFY_THROWS_EXCEPTION(AgentError, loadAgent(garbage));
+        QVERIFY_THROWS_EXCEPTION(AgentError, loadAgent(tempPath("does-not-exist.json")));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestAgentFile)
+#include "tst_agentfile.moc"
