@@ -9,5 +9,5 @@ add_library(hbac_widgets STATIC
 set_target_properties(hbac_widgets PROPERTIES AUTOMOC ON)
 target_include_directories(hbac_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hbac_widgets
-  PUBLIC Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6 hbac_core
+  PUBLIC Qt6::Widgets Qt6::PrintSupport Qt6::Svg QCustomPlotQt6::QCustomPlotQt6 hbac_core
   PRIVATE hbac_warnings)

@@ -3,8 +3,20 @@
 #include <qcustomplot.h>
 
 #include <QCheckBox>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QMenu>
+#include <QSaveFile>
+#include <QSpinBox>
+#include <QSvgGenerator>
+#include <QTextStream>
 #include <QGridLayout>
 #include <QTimer>
+#include <QRegularExpression>
 #include <QVBoxLayout>
 
 #include <cmath>
@@ -85,7 +97,12 @@ QCustomPlot* TrainingPlots::makePlot(const QString& title)
     p->plotLayout()->addElement(0, 0, t);
     p->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
     p->setNoAntialiasingOnDrag(true);
-    p->setToolTip(tr("Drag to pan, wheel to zoom, double-click to follow the data again"));
+    p->setToolTip(tr("Drag to pan, wheel to zoom, double-click to follow the data again, "
+                     "right-click to export"));
+    p->setObjectName(title);
+    p->setContextMenuPolicy(Qt::CustomContextMenu);
+    connect(p, &QWidget::customContextMenuRequested, this,
+            [this, p](const QPoint& at) { showExportMenu(p, at); });
     if (title.startsWith(tr("Steps")) || title.startsWith(tr("Response"))) {
         connect(p, &QCustomPlot::mousePress, this, [this] { follow_ = false; });
         connect(p, &QCustomPlot::mouseWheel, this, [this] { follow_ = false; });
@@ -254,4 +271,151 @@ void TrainingPlots::replotNow()
 int TrainingPlots::trialPoints() const
 {
     return stepsEach_ ? stepsEach_->dataCount() : 0;
+}
+
+QString TrainingPlots::plotName(QCustomPlot* plot)
+{
+    QString n = plot->objectName().toLower();
+    n.replace(QRegularExpression("[^a-z0-9]+"), "-");
+    n.remove(QRegularExpression("^-+|-+$"));
+    return n.isEmpty() ? QStringLiteral("plot") : n;
+}
+
+bool TrainingPlots::exportPlot(QCustomPlot* plot, const QString& path, int width, int height,
+                               QString* error)
+{
+    const QString ext = QFileInfo(path).suffix().toLower();
+    bool ok = false;
+    if (ext == "png") {
+        ok = plot->savePng(path, width, height);
+    } else if (ext == "pdf") {
+        ok = plot->savePdf(path, width, height);
+    } else if (ext == "svg") {
+        QSvgGenerator svg;
+        svg.setFileName(path);
+        svg.setSize(QSize(width, height));
+        svg.setViewBox(QRect(0, 0, width, height));
+        svg.setTitle(plot->objectName());
+        QCPPainter painter;
+        ok = painter.begin(&svg);
+        if (ok) {
+            plot->toPainter(&painter, width, height);
+            ok = painter.end();
+        }
+    } else {
+        if (error)
+            *error = tr("unknown image type '%1' (png, pdf or svg)").arg(ext);
+        return false;
+    }
+    if (!ok && error)
+        *error = tr("cannot write '%1'").arg(path);
+    return ok;
+}
+
+bool TrainingPlots::exportCsv(QCustomPlot* plot, const QString& path, QString* error)
+{
+    QSaveFile f(path);
+    if (!f.open(QIODevice::WriteOnly | QIODevice::Text)) {
+        if (error)
+            *error = tr("cannot write '%1'").arg(path);
+        return false;
+    }
+    QTextStream out(&f);
+    auto quote = [](QString s) { return "\"" + s.replace('"', "\"\"") + "\""; };
+    out << "series," << quote(plot->xAxis->label()) << "," << quote(plot->yAxis->label());
+    if (plot->yAxis2->visible())
+        out << "," << quote(plot->yAxis2->label());
+    out << "\n";
+    for (int g = 0; g < plot->graphCount(); ++g) {
+        QCPGraph* graph = plot->graph(g);
+        const bool second = graph->valueAxis() == plot->yAxis2;
+        for (auto it = graph->data()->constBegin(); it != graph->data()->constEnd(); ++it) {
+            out << quote(graph->name()) << "," << QString::number(it->key, 'g', 12) << ",";
+            if (second)
+                out << "," << QString::number(it->value, 'g', 12);
+            else
+                out << QString::number(it->value, 'g', 12) << (plot->yAxis2->visible() ? "," : "");
+            out << "\n";
+        }
+    }
+    out.flush();
+    if (!f.commit()) {
+        if (error)
+            *error = tr("cannot write '%1'").arg(path);
+        return false;
+    }
+    return true;
+}
+
+QStringList TrainingPlots::exportAll(const QString& folder, int width, int height, QString* error)
+{
+    QStringList written;
+    if (!QDir().mkpath(folder)) {
+        if (error)
+            *error = tr("cannot create '%1'").arg(folder);
+        return {};
+    }
+    const QDir dir(folder);
+    for (QCustomPlot* p : plots()) {
+        const QString stem = dir.filePath(plotName(p));
+        for (const char* ext : {"png", "pdf", "svg"}) {
+            const QString f = stem + "." + ext;
+            if (!exportPlot(p, f, width, height, error))
+                return {};
+            written << f;
+        }
+        if (!exportCsv(p, stem + ".csv", error))
+            return {};
+        written << stem + ".csv";
+    }
+    return written;
+}
+
+void TrainingPlots::showExportMenu(QCustomPlot* plot, const QPoint& at)
+{
+    QMenu menu(this);
+    auto askSize = [this](int& w, int& h) {
+        QDialog d(this);
+        d.setWindowTitle(tr("Image size"));
+        auto* form = new QFormLayout(&d);
+        auto* ws = new QSpinBox(&d);
+        auto* hs = new QSpinBox(&d);
+        ws->setRange(100, 8000);
+        hs->setRange(100, 8000);
+        ws->setValue(w);
+        hs->setValue(h);
+        ws->setSuffix(" px");
+        hs->setSuffix(" px");
+        form->addRow(tr("Width"), ws);
+        form->addRow(tr("Height"), hs);
+        auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &d);
+        form->addRow(buttons);
+        connect(buttons, &QDialogButtonBox::accepted, &d, &QDialog::accept);
+        connect(buttons, &QDialogButtonBox::rejected, &d, &QDialog::reject);
+        if (d.exec() != QDialog::Accepted)
+            return false;
+        w = ws->value();
+        h = hs->value();
+        return true;
+    };
+    for (const char* ext : {"png", "pdf", "svg"}) {
+        menu.addAction(tr("Export as %1…").arg(QString(ext).toUpper()), this, [=, this] {
+            int w = 1200, h = 700;
+            if (!askSize(w, h))
+                return;
+            const QString path = QFileDialog::getSaveFileName(
+                this, tr("Export plot"), plotName(plot) + "." + ext, QString("*.%1").arg(ext));
+            if (!path.isEmpty())
+                exportPlot(plot, path, w, h);
+        });
+    }
+    menu.addAction(tr("Export data as CSV…"), this, [=, this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export data"),
+                                                          plotName(plot) + ".csv", "*.csv");
+        if (!path.isEmpty())
+            exportCsv(plot, path);
+    });
+    menu.addSeparator();
+    menu.addAction(tr("Export all…"), this, &TrainingPlots::exportAllRequested);
+    menu.exec(plot->mapToGlobal(at));
 }

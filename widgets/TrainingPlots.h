@@ -35,14 +35,30 @@ public:
     void replot();
 
     int trialPoints() const;
+
+    /// Writes a plot as PNG, PDF or SVG (by the file's extension) at width x height pixels.
+    static bool exportPlot(QCustomPlot* plot, const QString& path, int width, int height,
+                           QString* error = nullptr);
+    /// Writes a plot's data as CSV: series, x and y, the header naming the axes with units.
+    static bool exportCsv(QCustomPlot* plot, const QString& path, QString* error = nullptr);
+    /// Writes every plot as PNG, PDF and SVG and its data as CSV into `folder`; returns the
+    /// files written, or an empty list (and the error) on failure.
+    QStringList exportAll(const QString& folder, int width, int height, QString* error = nullptr);
+    /// File-name stem of each plot ("steps-per-trial", ...).
+    static QString plotName(QCustomPlot* plot);
     QCustomPlot* stepsPlot() const { return steps_; }
     QCustomPlot* deltaPlot() const { return delta_; }
     QCustomPlot* valuePlot() const { return value_; }
     QCustomPlot* anglePlot() const { return angle_; }
     QList<QCustomPlot*> plots() const { return {steps_, delta_, value_, angle_}; }
 
+signals:
+    /// A plot's context menu asks for "Export all".
+    void exportAllRequested();
+
 private:
     QCustomPlot* makePlot(const QString& title);
+    void showExportMenu(QCustomPlot* plot, const QPoint& at);
     void flushBin(bool partial);
 
     QCustomPlot* steps_;

@@ -6,9 +6,18 @@
 #include "TrainingPlots.h"
 #include "TrainingWorker.h"
 
+#include "hbac/AgentFile.hpp"
+
+#include <QFile>
+
 #include <nlohmann/json.hpp>
 
 #include <QAction>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QMimeData>
+#include <QSettings>
+#include <QUrl>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
@@ -70,29 +79,158 @@ MainWindow::MainWindow(QWidget* parent)
         start_->setEnabled(!on);
         pause_->setEnabled(on);
     });
+    connect(worker_, &TrainingWorker::agentSaved, this, [this](const QString& path, const QString& err) {
+        if (err.isEmpty()) {
+            savedAtStep_ = last_.totalSteps;
+            savedGeneration_ = last_.generation;
+            addRecent(path);
+            statusBar()->showMessage(tr("Agent saved to %1").arg(path), 6000);
+        } else {
+            statusBar()->showMessage(tr("Agent not saved: %1").arg(err), 10000);
+        }
+        emit agentSaved(path, err);
+    });
+    connect(worker_, &TrainingWorker::agentRejected, this, [this](const QString& path, const QString& err) {
+        Q_UNUSED(path);
+        statusBar()->showMessage(tr("Agent not loaded: %1").arg(err), 10000);
+        emit agentRejected(err);
+    });
     thread_.setObjectName("training");
     thread_.start();
+    setAcceptDrops(true);
+    confirmDiscard = [this](const QString& what) {
+        return QMessageBox::question(this, tr("Unsaved training"),
+                                     tr("The agent has unsaved training. %1 anyway?").arg(what),
+                                     QMessageBox::Yes | QMessageBox::No, QMessageBox::No)
+            == QMessageBox::Yes;
+    };
     resize(1500, 950);
+    QSettings settings;
+    restoreGeometry(settings.value("window/geometry").toByteArray());
+    restoreState(settings.value("window/state").toByteArray());
+}
+
+bool MainWindow::hasUnsavedTraining() const
+{
+    return last_.generation != savedGeneration_ ? last_.totalSteps > 0 : last_.totalSteps != savedAtStep_;
+}
+
+void MainWindow::stopWorker()
+{
+    if (workerStopped_ || !thread_.isRunning())
+        return;
+    workerStopped_ = true;
+    QMetaObject::invokeMethod(worker_, &TrainingWorker::shutdown, Qt::BlockingQueuedConnection);
+    thread_.quit();
+    thread_.wait();
 }
 
 MainWindow::~MainWindow()
 {
-    if (thread_.isRunning()) {
-        QMetaObject::invokeMethod(worker_, &TrainingWorker::shutdown, Qt::BlockingQueuedConnection);
-        thread_.quit();
-        thread_.wait();
-    }
+    stopWorker();
 }
 
 void MainWindow::closeEvent(QCloseEvent* e)
 {
-    // Stop the worker cleanly before the window goes.
-    if (thread_.isRunning()) {
-        QMetaObject::invokeMethod(worker_, &TrainingWorker::shutdown, Qt::BlockingQueuedConnection);
-        thread_.quit();
-        thread_.wait();
+    if (!workerStopped_ && hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Quit"))) {
+        e->ignore();
+        return;
     }
+    QSettings settings;
+    settings.setValue("window/geometry", saveGeometry());
+    settings.setValue("window/state", saveState());
+    // Stop the worker cleanly before the window goes.
+    stopWorker();
     e->accept();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* e)
+{
+    if (e->mimeData()->hasUrls())
+        for (const QUrl& u : e->mimeData()->urls())
+            if (u.isLocalFile() && u.toLocalFile().endsWith(".json", Qt::CaseInsensitive)) {
+                e->acceptProposedAction();
+                return;
+            }
+}
+
+void MainWindow::dropEvent(QDropEvent* e)
+{
+    for (const QUrl& u : e->mimeData()->urls())
+        if (u.isLocalFile()) {
+            openFile(u.toLocalFile(), true);
+            break;
+        }
+}
+
+void MainWindow::openFile(const QString& path, bool interactive)
+{
+    QFile f(path);
+    bool agent = false;
+    if (f.open(QIODevice::ReadOnly)) {
+        const nlohmann::json j = nlohmann::json::parse(f.readAll().toStdString(), nullptr, false);
+        agent = j.is_object() && j.contains("format") && j["format"] == "hbac-agent";
+    }
+    if (agent)
+        openAgent(path, interactive);
+    else
+        openPreset(path, 1, interactive);
+}
+
+void MainWindow::openAgent(const QString& path, bool interactive)
+{
+    if (interactive && hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Open another agent")))
+        return;
+    presetPath_ = path;
+    QMetaObject::invokeMethod(worker_, "loadAgent", Q_ARG(QString, path));
+}
+
+void MainWindow::saveAgent(const QString& path)
+{
+    QMetaObject::invokeMethod(worker_, "saveAgent", Q_ARG(QString, path));
+}
+
+QStringList MainWindow::exportAll(const QString& folder, int width, int height)
+{
+    QString error;
+    QStringList files = plots_->exportAll(folder, width, height, &error);
+    if (files.isEmpty()) {
+        statusBar()->showMessage(tr("Export failed: %1").arg(error), 10000);
+        return {};
+    }
+    const QString frame = QDir(folder).filePath("cart-pole.png");
+    if (view_->grab().save(frame, "PNG"))
+        files << frame;
+    const QString metrics = QDir(folder).filePath("metrics.csv");
+    QMetaObject::invokeMethod(worker_, "exportMetrics", Qt::BlockingQueuedConnection,
+                              Q_ARG(QString, metrics));
+    if (QFile::exists(metrics))
+        files << metrics;
+    QSettings().setValue("export/folder", folder);
+    statusBar()->showMessage(tr("Exported %1 files to %2").arg(files.size()).arg(folder), 6000);
+    return files;
+}
+
+void MainWindow::addRecent(const QString& path)
+{
+    QSettings settings;
+    QStringList recent = settings.value("recent/files").toStringList();
+    recent.removeAll(path);
+    recent.prepend(path);
+    while (recent.size() > 8)
+        recent.removeLast();
+    settings.setValue("recent/files", recent);
+    fillRecentMenu();
+}
+
+void MainWindow::fillRecentMenu()
+{
+    recentMenu_->clear();
+    const QStringList recent = QSettings().value("recent/files").toStringList();
+    for (const QString& f : recent)
+        recentMenu_->addAction(QFileInfo(f).fileName(), this, [this, f] { openFile(f, true); })
+            ->setToolTip(f);
+    recentMenu_->setEnabled(!recent.isEmpty());
 }
 
 void MainWindow::buildDocks()
@@ -158,15 +296,44 @@ void MainWindow::buildDocks()
 void MainWindow::buildActions()
 {
     QMenu* file = menuBar()->addMenu(tr("&File"));
-    QAction* open = file->addAction(tr("&Open preset…"), this, [this] {
-        const QString path = QFileDialog::getOpenFileName(this, tr("Open preset"),
-                                                          presetsDirectory(), tr("Presets (*.json)"));
-        if (!path.isEmpty())
-            openPreset(path, 1, true);
+    QAction* open = file->addAction(tr("&Open preset or agent…"), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(
+            this, tr("Open preset or agent"), QSettings().value("files/last", presetsDirectory()).toString(),
+            tr("Presets and agents (*.json)"));
+        if (!path.isEmpty()) {
+            QSettings().setValue("files/last", QFileInfo(path).absolutePath());
+            openFile(path, true);
+        }
     });
     open->setShortcut(QKeySequence::Open);
     presetsMenu_ = file->addMenu(tr("&Presets"));
     fillPresetsMenu();
+    recentMenu_ = file->addMenu(tr("&Recent files"));
+    fillRecentMenu();
+    file->addSeparator();
+    QAction* save = file->addAction(tr("&Save agent as…"), this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Save agent"),
+                                                          QSettings().value("files/last").toString(),
+                                                          tr("Agents (*.json)"));
+        if (!path.isEmpty())
+            saveAgent(path);
+    });
+    save->setShortcut(QKeySequence::Save);
+    file->addSeparator();
+    QAction* exportAllAction = file->addAction(tr("&Export all…"), this, [this] {
+        const QString dir = QFileDialog::getExistingDirectory(
+            this, tr("Export plots and data into"), QSettings().value("export/folder").toString());
+        if (!dir.isEmpty())
+            exportAll(dir);
+    });
+    exportAllAction->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
+    connect(plots_, &TrainingPlots::exportAllRequested, exportAllAction, &QAction::trigger);
+    file->addAction(tr("Export cart-pole &frame…"), this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export frame"), "cart-pole.png",
+                                                          "*.png");
+        if (!path.isEmpty())
+            view_->grab().save(path, "PNG");
+    });
     file->addSeparator();
     QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
     quit->setShortcut(QKeySequence::Quit);
@@ -196,9 +363,17 @@ void MainWindow::buildActions()
     stepTrial_ = add(tr("Step trial"), QKeySequence(Qt::Key_F8), tr("Run to the end of the trial"),
                      &TrainingWorker::stepTrial);
     stepTrial_->setObjectName("stepTrial");
-    reset_ = add(tr("Reset"), QKeySequence(Qt::CTRL | Qt::Key_R),
-                 tr("Start the run again with the current parameters"), &TrainingWorker::reset);
+    reset_ = new QAction(tr("Reset"), this);
+    reset_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+    reset_->setToolTip(tr("Start the run again with the current parameters (Ctrl+R)"));
     reset_->setObjectName("reset");
+    connect(reset_, &QAction::triggered, this, [this] {
+        if (hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Reset")))
+            return;
+        QMetaObject::invokeMethod(worker_, "reset");
+    });
+    run->addAction(reset_);
+    bar->addAction(reset_);
     QAction* advance = new QAction(tr("Advance phase"), this);
     advance->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_N));
     connect(advance, &QAction::triggered, worker_, &TrainingWorker::advancePhase);
@@ -311,6 +486,11 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive)
 void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
 {
     config_ = c;
+    // A freshly loaded preset or agent has nothing unsaved.
+    savedGeneration_ = last_.generation + 1;
+    savedAtStep_ = -1;
+    QSettings().setValue("files/lastPreset", presetPath_);
+    addRecent(presetPath_);
     const nlohmann::json j = hbac::configToJson(c);
     params_->setKeys(liveKeys(c), j);
     view_->setLimits(c.plant.x_limit, c.plant.theta_limit_deg * M_PI / 180.0, c.plant.force_max,
@@ -382,6 +562,8 @@ void MainWindow::showSnapshot(const Snapshot& s)
     statusRate_->setText(tr("%1 steps/s").arg(s.stepsPerSecond, 0, 'f', 0));
     if (s.finished)
         statusBar()->showMessage(s.success ? tr("Finished: success") : tr("Finished: no success"));
+    if (s.generation == savedGeneration_ && savedAtStep_ < 0)
+        savedAtStep_ = s.totalSteps; // the first snapshot of a loaded run
     last_ = s;
     emit snapshotShown(s);
 }

@@ -10,6 +10,8 @@
 #include <QMainWindow>
 #include <QThread>
 
+#include <functional>
+
 class CartPoleView;
 class PhaseStepper;
 class ParameterPanel;
@@ -29,6 +31,19 @@ public:
     /// Loads a preset file; false (and a message in the status bar, and in a dialog when
     /// `interactive`) when it cannot be read. The current run then goes on untouched.
     bool openPreset(const QString& path, quint64 seed = 1, bool interactive = false);
+    /// Opens a preset or a saved agent, whichever the file is.
+    void openFile(const QString& path, bool interactive = false);
+    /// Loads a saved agent (asynchronously; agentLoaded or agentRejected follows).
+    void openAgent(const QString& path, bool interactive = false);
+    /// Saves the agent (asynchronously; agentSaved follows).
+    void saveAgent(const QString& path);
+    /// Writes every plot (PNG, PDF, SVG), its data (CSV), the per-trial metrics (metrics.csv)
+    /// and a frame of the cart-pole view (cart-pole.png) into a folder.
+    QStringList exportAll(const QString& folder, int width = 1200, int height = 700);
+    /// Asked before unsaved training is discarded; returns whether to go on. Replaceable for
+    /// tests and scripted runs.
+    std::function<bool(const QString& what)> confirmDiscard;
+    bool hasUnsavedTraining() const;
     void setSpeedText(const QString& text); ///< "max" or a factor such as "1" or "0.5"
 
     TrainingWorker* worker() const { return worker_; }
@@ -45,9 +60,14 @@ public:
 signals:
     void snapshotShown(const Snapshot& s);
     void presetRejected(const QString& message);
+    void agentLoaded(const QString& path);
+    void agentRejected(const QString& message);
+    void agentSaved(const QString& path, const QString& error);
 
 protected:
     void closeEvent(QCloseEvent* e) override;
+    void dragEnterEvent(QDragEnterEvent* e) override;
+    void dropEvent(QDropEvent* e) override;
 
 private:
     void buildActions();
@@ -57,6 +77,9 @@ private:
     void onLoaded(const hbac::Config& c, quint64 seed);
     void onParameterApplied(const QString& key, bool live, const QString& error);
     void applySpeed();
+    void addRecent(const QString& path);
+    void fillRecentMenu();
+    void stopWorker();
 
     QThread thread_;
     TrainingWorker* worker_;
@@ -71,6 +94,10 @@ private:
     QLabel* statusRate_;
     QComboBox* speed_;
     QMenu* presetsMenu_;
+    QMenu* recentMenu_;
+    qint64 savedAtStep_ = 0; ///< steps of the run when it was last saved or loaded
+    quint64 savedGeneration_ = 0;
+    bool workerStopped_ = false;
     QAction* start_;
     QAction* pause_;
     QAction* step_;

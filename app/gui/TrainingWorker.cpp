@@ -1,5 +1,7 @@
 #include "TrainingWorker.h"
 
+#include "hbac/AgentFile.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <QTimer>
@@ -42,6 +44,52 @@ void TrainingWorker::load(const hbac::Config& config, quint64 seed)
 void TrainingWorker::reset()
 {
     load(resetConfig_, seed_);
+}
+
+void TrainingWorker::saveAgent(const QString& path)
+{
+    if (!trainer_)
+        return;
+    try {
+        hbac::saveAgent(*trainer_, path.toStdString());
+        emit agentSaved(path, QString());
+    } catch (const std::exception& e) {
+        emit agentSaved(path, QString::fromUtf8(e.what()));
+    }
+}
+
+void TrainingWorker::loadAgent(const QString& path)
+{
+    std::unique_ptr<hbac::Trainer> t;
+    try {
+        t = hbac::loadAgent(path.toStdString());
+    } catch (const std::exception& e) {
+        emit agentRejected(path, QString::fromUtf8(e.what()));
+        return;
+    }
+    setRunning(false);
+    trainer_ = std::move(t);
+    resetConfig_ = trainer_->config();
+    seed_ = trainer_->seed();
+    ++generation_;
+    sentTrials_ = 0;
+    steps_ = trainer_->totalSteps();
+    trace_.clear();
+    rate_ = 0.0;
+    emit loaded(resetConfig_, seed_);
+    publish();
+}
+
+void TrainingWorker::exportMetrics(const QString& path)
+{
+    if (!trainer_)
+        return;
+    try {
+        hbac::writeFileAtomically(path.toStdString(), hbac::metricsCsv(trainer_->result()));
+        emit metricsExported(path, QString());
+    } catch (const std::exception& e) {
+        emit metricsExported(path, QString::fromUtf8(e.what()));
+    }
 }
 
 void TrainingWorker::setRunning(bool on)

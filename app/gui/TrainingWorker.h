@@ -44,6 +44,13 @@ public slots:
     void advancePhase();
     /// Stops the timer; called before the thread quits.
     void shutdown();
+    /// Saves the agent atomically; answers with agentSaved.
+    void saveAgent(const QString& path);
+    /// Replaces the run by a saved agent; answers with loaded, or agentRejected (the current
+    /// run is then untouched).
+    void loadAgent(const QString& path);
+    /// Writes the per-trial metrics as CSV; answers with metricsExported.
+    void exportMetrics(const QString& path);
 
 signals:
     void snapshotReady(const Snapshot& s);
@@ -52,6 +59,9 @@ signals:
     void loaded(const hbac::Config& config, quint64 seed);
     /// The configuration the next reset will use, after an accepted edit.
     void configChanged(const hbac::Config& config);
+    void agentSaved(const QString& path, const QString& error);
+    void agentRejected(const QString& path, const QString& error);
+    void metricsExported(const QString& path, const QString& error);
 
 private:
     void tick();

@@ -18,6 +18,7 @@
 #include <QDir>
 #include <QFileInfo>
 #include <QScreen>
+#include <QSettings>
 #include <QTimer>
 
 #include <chrono>
@@ -129,10 +130,18 @@ int main(int argc, char** argv)
     QString preset = resolvePreset(QString::fromLatin1(kDefaultPreset), MainWindow::presetsDirectory());
     if (cli.isSet(presetOpt))
         preset = resolvePreset(cli.value(presetOpt), MainWindow::presetsDirectory());
-    if (!cli.positionalArguments().isEmpty())
-        preset = cli.positionalArguments().first();
-    if (!w.openPreset(preset, seed) && (cli.isSet(shotOpt) || cli.isSet(quitOpt)))
-        return 2;
+    if (cli.isSet(shotOpt) || cli.isSet(quitOpt))
+        w.confirmDiscard = nullptr; // scripted runs never ask
+    if (!cli.positionalArguments().isEmpty()) {
+        w.openFile(cli.positionalArguments().first());
+    } else {
+        const QString last = QSettings().value("files/lastPreset").toString();
+        if (!cli.isSet(presetOpt) && !last.isEmpty() && QFileInfo::exists(last)
+            && !cli.isSet(shotOpt) && !cli.isSet(quitOpt))
+            preset = last; // the session's last preset, when none is asked for
+        if (!w.openPreset(preset, seed) && (cli.isSet(shotOpt) || cli.isSet(quitOpt)))
+            return 2;
+    }
     w.setSpeedText(cli.value(speedOpt));
     w.show();
     if (cli.isSet(autostartOpt))

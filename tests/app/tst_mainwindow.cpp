@@ -12,6 +12,7 @@
 #include <QtTest>
 
 #include <QDoubleSpinBox>
+#include <QSettings>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTemporaryDir>
@@ -51,11 +52,18 @@ bool waitFor(MainWindow& w, const std::function<bool(const Snapshot&)>& pred, in
 class TestMainWindow : public QObject {
     Q_OBJECT
 private slots:
-    void initTestCase() { QLocale::setDefault(QLocale::c()); }
+    void initTestCase()
+    {
+        QLocale::setDefault(QLocale::c());
+        // Settings of this test run stay out of the user's.
+        QCoreApplication::setOrganizationName("hbac-workbench-tests");
+        QSettings().clear();
+    }
 
     void runControlsDriveTheWorker()
     {
         MainWindow w;
+        w.confirmDiscard = nullptr;
         QSignalSpy snapshots(w.worker(), &TrainingWorker::snapshotReady);
         QSignalSpy running(w.worker(), &TrainingWorker::runningChanged);
         QVERIFY(w.openPreset(preset("table2-indirect-erl.json"), 3));
@@ -91,6 +99,7 @@ private slots:
     void realTimePlaybackFollowsThePlantClock()
     {
         MainWindow w;
+        w.confirmDiscard = nullptr;
         QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
         w.setSpeedText("1");
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
@@ -106,6 +115,7 @@ private slots:
     void parameterEditReachesTheRunningEngine()
     {
         MainWindow w;
+        w.confirmDiscard = nullptr;
         QVERIFY(w.openPreset(preset("ri-indirect.json"), 2));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         w.setSpeedText("max");
@@ -184,6 +194,7 @@ private slots:
     void closingWhileTrainingStopsTheWorker()
     {
         auto* w = new MainWindow;
+        w->confirmDiscard = nullptr;
         QVERIFY(w->openPreset(preset("table1-case4-direct-50hz.json"), 1));
         w->setSpeedText("max");
         w->show();
@@ -197,6 +208,111 @@ private slots:
         QVERIFY(t.elapsed() < 3000);
         QTest::qWait(50);
         QVERIFY(worker.isNull()); // deleted with its thread
+    }
+
+    void unsavedTrainingAsksBeforeReset()
+    {
+        MainWindow w;
+        int asked = 0;
+        w.confirmDiscard = [&asked](const QString&) {
+            ++asked;
+            return false; // the user says no
+        };
+        QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QVERIFY(!w.hasUnsavedTraining());
+        QMetaObject::invokeMethod(w.worker(), "stepTrial");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials == 1; }));
+        QVERIFY(w.hasUnsavedTraining());
+        w.findChild<QAction*>("reset")->trigger();
+        QCOMPARE(asked, 1);
+        QTest::qWait(100);
+        QCOMPARE(w.lastSnapshot().trials, 1); // not reset
+        QTemporaryDir dir;
+        QSignalSpy saved(&w, &MainWindow::agentSaved);
+        w.saveAgent(dir.filePath("agent.json"));
+        QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 5000);
+        QVERIFY(saved.first().at(1).toString().isEmpty());
+        QVERIFY(!w.hasUnsavedTraining());
+        QVERIFY(w.close()); // nothing unsaved: no question
+        QCOMPARE(asked, 1);
+    }
+
+    void saveAndLoadAgentsInTheWindow()
+    {
+        QTemporaryDir dir;
+        const QString path = dir.filePath("agent.json");
+        qint64 steps = 0;
+        {
+            MainWindow w;
+            w.confirmDiscard = nullptr;
+            QVERIFY(w.openPreset(preset("ri-indirect.json"), 7));
+            QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+            w.setSpeedText("max");
+            QMetaObject::invokeMethod(w.worker(), "start");
+            QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps > 30000; }));
+            QMetaObject::invokeMethod(w.worker(), "pause");
+            QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.running; }));
+            steps = w.lastSnapshot().totalSteps;
+            QSignalSpy saved(&w, &MainWindow::agentSaved);
+            w.saveAgent(path);
+            QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 5000);
+        }
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        w.openFile(path);
+        QVERIFY(waitFor(w, [steps](const Snapshot& s) { return s.totalSteps == steps && s.phases.size() == 4; }));
+        QVERIFY(w.plots()->trialPoints() > 0); // the metric history came back
+        QCOMPARE(w.plots()->trialPoints(), w.lastSnapshot().trials);
+        // A broken agent file leaves the loaded agent in place.
+        QFile bad(dir.filePath("bad.json"));
+        QVERIFY(bad.open(QIODevice::WriteOnly));
+        bad.write(R"({"format": "hbac-agent", "format_version": 1, "seed": 1, "config": {}})");
+        bad.close();
+        QSignalSpy rejected(&w, &MainWindow::agentRejected);
+        w.openFile(bad.fileName());
+        QTRY_VERIFY_WITH_TIMEOUT(rejected.count() == 1, 5000);
+        QVERIFY(rejected.first().at(0).toString().contains("engine"));
+        QTest::qWait(50);
+        QCOMPARE(w.lastSnapshot().totalSteps, steps);
+    }
+
+    void exportsWriteEveryFormat()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table2-indirect-erl.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        w.setSpeedText("max");
+        QMetaObject::invokeMethod(w.worker(), "start");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials > 60; }));
+        QMetaObject::invokeMethod(w.worker(), "pause");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.running; }));
+        QTemporaryDir dir;
+        const QStringList files = w.exportAll(dir.path(), 900, 500);
+        QCOMPARE(files.size(), 4 * 4 + 2);
+        for (const QString& f : files)
+            QVERIFY2(QFileInfo(f).size() > 100, qPrintable(f));
+        const QString stem = dir.filePath("steps-per-trial");
+        QImage png(stem + ".png");
+        QCOMPARE(png.size(), QSize(900, 500));
+        QFile pdf(stem + ".pdf"), svg(stem + ".svg"), csv(stem + ".csv");
+        QVERIFY(pdf.open(QIODevice::ReadOnly) && pdf.read(5) == "%PDF-");
+        QVERIFY(svg.open(QIODevice::ReadOnly));
+        const QByteArray svgText = svg.readAll();
+        QVERIFY(svgText.contains("<svg") && svgText.contains("width=\"900"));
+        QVERIFY(csv.open(QIODevice::ReadOnly));
+        const QByteArray header = csv.readLine();
+        QVERIFY2(header.contains("trial") && header.contains("[control steps]"), header.constData());
+        QFile metrics(dir.filePath("metrics.csv"));
+        QVERIFY(metrics.open(QIODevice::ReadOnly));
+        QCOMPARE(metrics.readLine().trimmed(), QByteArray("phase,trial,steps,delta_1"));
+        QVERIFY(QImage(dir.filePath("cart-pole.png")).width() > 100);
+        QString error;
+        QVERIFY(!TrainingPlots::exportPlot(w.plots()->stepsPlot(), dir.filePath("x.gif"), 10, 10, &error));
+        QVERIFY(error.contains("png, pdf or svg"));
     }
 
     void cartPoleViewDrawsThePoleAtItsAngle()
