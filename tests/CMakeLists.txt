@@ -26,3 +26,9 @@ hbac_add_test(tst_agentfile SOURCES core/tst_agentfile.cpp)
 hbac_add_test(tst_cli SOURCES cli/tst_cli.cpp LIBS Qt6::Gui)
 hbac_add_test(tst_mainwindow SOURCES app/tst_mainwindow.cpp LIBS hbac_gui)
 add_dependencies(tst_cli hbac-cli hbac)
+
+# The fuzz target of the loaders, replayed with seeded mutations (the coverage-guided libFuzzer
+# run is in .ci/run).
+add_executable(fuzz_replay fuzz/replay_main.cpp fuzz/fuzz_loaders.cpp)
+target_link_libraries(fuzz_replay PRIVATE hbac_core hbac_warnings)
+add_test(NAME tst_fuzz_replay COMMAND fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus 20000)

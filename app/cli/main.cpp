@@ -10,6 +10,8 @@
 #include "hbac/Sweep.hpp"
 #include "hbac/Version.hpp"
 
+#include "ResultPlot.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -45,7 +47,8 @@ const char* kUsage =
     "  train --preset FILE [--seed N] [--set key=value]... [--out FILE] [--metrics FILE.csv]\n"
     "        [--binned FILE.csv [--bin-size 50]]\n"
     "      runs one experiment and prints its result as JSON; --metrics writes one row per\n"
-    "      trial (phase,trial,steps,delta_1,...), --binned the same in bins of trials\n"
+    "      trial (phase,trial,steps,delta_1,...), --binned the same in bins of trials;\n"
+    "      --plot FILE.png|pdf|svg [--plot-size 1200x700] draws steps per trial (and delta_i)\n"
     "  train --resume AGENT.json [--steps K] [--save-agent FILE] ...\n"
     "      continues a saved agent exactly where it stopped (K more steps, or to the end);\n"
     "      --save-agent FILE saves the agent at the end of any train run\n"
@@ -279,6 +282,29 @@ int cmdTrain(const Args& args)
         t->step();
     const hbac::ExperimentResult r = t->result();
     writeMetrics(args, r);
+    if (args.has("--plot")) {
+        int w = 1200, h = 700;
+        if (args.has("--plot-size")) {
+            const std::string sz = args.get("--plot-size");
+            const auto x = sz.find('x');
+            if (x == std::string::npos)
+                throw UsageError("--plot-size: expected WIDTHxHEIGHT, e.g. 1200x700");
+            const double pw = parseNumber(sz.substr(0, x), "--plot-size");
+            const double ph = parseNumber(sz.substr(x + 1), "--plot-size");
+            if (pw < 100 || pw > 8000 || ph < 100 || ph > 8000)
+                throw UsageError("--plot-size: width and height must be in [100, 8000]");
+            w = static_cast<int>(pw);
+            h = static_cast<int>(ph);
+        }
+        const std::string plot = args.get("--plot");
+        const auto dot = plot.rfind('.');
+        const std::string ext = dot == std::string::npos ? "" : plot.substr(dot + 1);
+        if (ext != "png" && ext != "pdf" && ext != "svg")
+            throw UsageError("--plot: '" + plot + "' must end in .png, .pdf or .svg");
+        const std::string err = plotResult(r, plot, w, h);
+        if (!err.empty())
+            throw std::runtime_error(err);
+    }
     if (args.has("--save-agent")) {
         try {
             hbac::saveAgent(*t, args.get("--save-agent"));
@@ -486,7 +512,8 @@ int main(int argc, char** argv)
         if (cmd == "train")
             return cmdTrain(
                 Args(argc, argv, 2, {"--preset", "--seed", "--set", "--out", "--metrics", "--binned",
-                                     "--bin-size", "--save-agent", "--resume", "--steps"}, {}));
+                                     "--bin-size", "--save-agent", "--resume", "--steps", "--plot",
+                                     "--plot-size"}, {}));
         if (cmd == "sweep")
             return cmdSweep(
                 Args(argc, argv, 2, {"--preset", "--seeds", "--jobs", "--set", "--out"}, {}));

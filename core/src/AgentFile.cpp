@@ -544,7 +544,7 @@ std::unique_ptr<Trainer> agentFromJsonUnchecked(const json& j)
     } catch (const ConfigError& e) {
         throw AgentError(std::string("agent field 'config': ") + e.what());
     }
-    auto t = std::make_unique<Trainer>(c, seed.get<std::uint64_t>());
+    auto t = std::make_unique<Trainer>(c, seed.get<std::uint64_t>(), true);
     AgentCodec::trainer(*t, field(j, "engine", ""));
     return t;
 }

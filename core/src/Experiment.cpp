@@ -26,7 +26,7 @@ CartPoleState randomStart(const StartParams& p, Rng& rng)
     return s;
 }
 
-Experiment::Experiment(const Config& config, std::uint64_t seed)
+Experiment::Experiment(const Config& config, std::uint64_t seed, bool pretrain)
     : config_(config)
     , seed_(seed)
     , plant_(config.plant)
@@ -42,7 +42,7 @@ Experiment::Experiment(const Config& config, std::uint64_t seed)
     else
         bac_ = std::make_unique<DirectBac>(kStates, 0, 1, config_.bac);
     bac_->initialize(initRng_);
-    if (config_.architecture == Architecture::Indirect)
+    if (config_.architecture == Architecture::Indirect && pretrain)
         trainModel();
     trialSteps_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
     startTrial();

@@ -129,7 +129,7 @@ void HierarchicalBac::startPhase()
     if (ph.kind == PhaseKind::Model) {
         const Level& L = levels_[static_cast<std::size_t>(ph.level)];
         const auto budget = levelParams(config_, ph.level).model.train_steps;
-        train_.reserve(static_cast<std::size_t>(budget / L.period + 1));
+        train_.reserve(static_cast<std::size_t>(std::min(budget / L.period + 1, 200000)));
         validation_.reserve(static_cast<std::size_t>(config_.phases.model_validation_samples));
     }
 }

@@ -32,14 +32,14 @@ std::string criterionText(const Config& c, const Phase& ph, bool top)
 }
 } // namespace
 
-Trainer::Trainer(const Config& config, std::uint64_t seed)
+Trainer::Trainer(const Config& config, std::uint64_t seed, bool restoring)
     : seed_(seed)
     , probe_(GaussianNet::Vector::Zero(4 + (config.hierarchy.levels > 1 ? config.hierarchy.plans : 0)))
 {
     if (config.hierarchy.levels > 1)
         multi_ = std::make_unique<HierarchicalBac>(config, seed);
     else
-        single_ = std::make_unique<Experiment>(config, seed);
+        single_ = std::make_unique<Experiment>(config, seed, !restoring);
 }
 
 const StepInfo& Trainer::step()

@@ -307,6 +307,38 @@ private slots:
         QVERIFY(j["preset"].toString().endsWith("table1-case3-indirect-17hz.json"));
     }
 
+    void plotsHeadless_data()
+    {
+        QTest::addColumn<QString>("ext");
+        QTest::newRow("png") << "png";
+        QTest::newRow("pdf") << "pdf";
+        QTest::newRow("svg") << "svg";
+    }
+
+    void plotsHeadless()
+    {
+        QFETCH(QString, ext);
+        QTemporaryDir dir;
+        const QString file = dir.filePath("steps." + ext);
+        const Run r = cli({"train", "--preset", presetPath("ri-indirect.json"), "--steps", "60000",
+                           "--plot", file, "--plot-size", "800x450"});
+        QCOMPARE(r.code, 0);
+        QFile f(file), d(dir.filePath("steps-delta." + ext));
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QVERIFY(d.open(QIODevice::ReadOnly));
+        const QByteArray head = f.read(8);
+        if (ext == "png")
+            QCOMPARE(QImage(file).size(), QSize(800, 450));
+        else if (ext == "pdf")
+            QVERIFY(head.startsWith("%PDF-"));
+        else
+            QVERIFY(f.readAll().contains("<svg"));
+        QVERIFY(d.size() > 500);
+        const Run bad = cli({"train", "--preset", presetPath("ri-indirect.json"), "--steps", "10",
+                             "--plot", dir.filePath("x.bmp")});
+        QCOMPARE(bad.code, 2);
+    }
+
     void saveResumeAndEvaluate()
     {
         QTemporaryDir dir;

@@ -66,7 +66,9 @@ struct StepInfo {
 
 class Experiment {
 public:
-    Experiment(const Config& config, std::uint64_t seed);
+    /// With `pretrain` false the Indirect BAC's model is not trained at construction (for an
+    /// experiment about to be restored from an agent file, which holds the trained model).
+    Experiment(const Config& config, std::uint64_t seed, bool pretrain = true);
     ~Experiment();
     Experiment(const Experiment&) = delete;
     Experiment& operator=(const Experiment&) = delete;

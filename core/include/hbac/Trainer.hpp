@@ -34,7 +34,9 @@ struct Evaluation {
 
 class Trainer {
 public:
-    Trainer(const Config& config, std::uint64_t seed);
+    /// `restoring`: the state will be overwritten from an agent file, so skip work that only
+    /// a fresh start needs (the single-level model's pretraining).
+    Trainer(const Config& config, std::uint64_t seed, bool restoring = false);
 
     const StepInfo& step();
     bool finished() const;
