@@ -78,6 +78,7 @@ MainWindow::MainWindow(QWidget* parent)
     connect(worker_, &TrainingWorker::runningChanged, this, [this](bool on) {
         start_->setEnabled(!on);
         pause_->setEnabled(on);
+        emit runningChanged(on);
     });
     connect(worker_, &TrainingWorker::agentSaved, this, [this](const QString& path, const QString& err) {
         if (err.isEmpty()) {
@@ -504,6 +505,7 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
 
 void MainWindow::onParameterApplied(const QString& key, bool live, const QString& error)
 {
+    emit parameterApplied(key, live, error);
     if (!error.isEmpty()) {
         statusBar()->showMessage(tr("Not applied: %1").arg(error), 10000);
         params_->setValues(hbac::configToJson(config_)); // show the values in force again

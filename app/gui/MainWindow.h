@@ -63,6 +63,9 @@ signals:
     void agentLoaded(const QString& path);
     void agentRejected(const QString& message);
     void agentSaved(const QString& path, const QString& error);
+    /// The worker's answers, re-emitted on the GUI thread.
+    void runningChanged(bool running);
+    void parameterApplied(const QString& key, bool live, const QString& error);
 
 protected:
     void closeEvent(QCloseEvent* e) override;

@@ -64,8 +64,10 @@ private slots:
     {
         MainWindow w;
         w.confirmDiscard = nullptr;
-        QSignalSpy snapshots(w.worker(), &TrainingWorker::snapshotReady);
-        QSignalSpy running(w.worker(), &TrainingWorker::runningChanged);
+        // Spies listen on the window, whose signals come on this thread (the worker's signals
+        // arrive on its own thread).
+        QSignalSpy snapshots(&w, &MainWindow::snapshotShown);
+        QSignalSpy running(&w, &MainWindow::runningChanged);
         QVERIFY(w.openPreset(preset("table2-indirect-erl.json"), 3));
         w.show();
         QTRY_VERIFY_WITH_TIMEOUT(snapshots.count() > 0, 5000);
@@ -121,7 +123,7 @@ private slots:
         w.setSpeedText("max");
         QMetaObject::invokeMethod(w.worker(), "start");
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.running && s.totalSteps > 1000; }));
-        QSignalSpy applied(w.worker(), &TrainingWorker::parameterApplied);
+        QSignalSpy applied(&w, &MainWindow::parameterApplied);
         auto* k1 = qobject_cast<QDoubleSpinBox*>(w.parameters()->editor("ri.k1"));
         QVERIFY(k1);
         k1->setValue(0.5);
