@@ -1,5 +1,6 @@
 add_executable(hbac-cli cli/main.cpp cli/ResultPlot.cpp cli/ResultPlot.h)
 target_link_libraries(hbac-cli PRIVATE hbac_core hbac_widgets hbac_warnings)
+target_compile_definitions(hbac-cli PRIVATE HBAC_SOURCE_PRESETS="${PROJECT_SOURCE_DIR}/presets")
 install(TARGETS hbac-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The desktop workbench: its window and worker are a library so that tests drive the real thing.

@@ -8,6 +8,7 @@ add_library(hbac_core STATIC
   src/DirectBac.cpp
   src/Experiment.cpp
   src/GaussianNet.cpp
+  src/GridSweep.cpp
   src/HierarchicalBac.cpp
   src/IndirectBac.cpp
   src/ResponseInduction.cpp
@@ -21,6 +22,7 @@ target_link_libraries(hbac_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE hbac_warnings)
 target_compile_definitions(hbac_core PUBLIC EIGEN_MPL2_ONLY)
+set_target_properties(hbac_core PROPERTIES AUTOMOC OFF) # no Qt here
 
 # The network loops call a branch-free exponential; with trapping math off (which changes no
 # result, it only lets the compiler assume no floating-point traps are enabled) the clamp in it

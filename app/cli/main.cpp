@@ -6,6 +6,7 @@
 #include "hbac/CartPole.hpp"
 #include "hbac/Config.hpp"
 #include "hbac/Experiment.hpp"
+#include "hbac/GridSweep.hpp"
 #include "hbac/HierarchicalBac.hpp"
 #include "hbac/Sweep.hpp"
 #include "hbac/Version.hpp"
@@ -17,6 +18,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -55,7 +57,13 @@ const char* kUsage =
     "  evaluate --agent FILE [--steps K] [--seed N] [--out FILE]\n"
     "      runs the saved agent frozen and prints steps_balanced and failed as JSON\n"
     "  sweep --preset FILE --seeds A-B [--jobs J] [--set key=value]... [--out FILE]\n"
-    "      runs one experiment per seed in parallel and prints the summary as JSON\n"
+    "        [--grid key=v1,v2,...]... [--shard I/N]\n"
+    "      runs one experiment per seed (and grid cell) in parallel and prints the summary as\n"
+    "      JSON; --shard runs only every Nth experiment, for merging\n"
+    "  merge SHARD.json... [--out FILE]\n"
+    "      combines the outputs of sweep --shard 1/N ... N/N into the unsharded result\n"
+    "  reproduce [--table 1|2|ri|all] [--jobs J]\n"
+    "      runs the paper's experiments and prints ours beside the paper's, as Markdown\n"
     "  bench [--seconds S]\n"
     "      learning steps per second on one core for the Direct and Indirect BAC (best and\n"
     "      median of 5 timed stretches; S seconds in all, 5 by default)\n"
@@ -367,10 +375,8 @@ std::vector<std::uint64_t> parseSeeds(const std::string& text)
     return out;
 }
 
-int cmdSweep(const Args& args)
+int parseJobs(const Args& args)
 {
-    const hbac::Config c = configFrom(args);
-    const auto seeds = parseSeeds(args.require("--seeds"));
     int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (args.has("--jobs")) {
         const double j = parseNumber(args.get("--jobs"), "--jobs");
@@ -378,9 +384,142 @@ int cmdSweep(const Args& args)
             throw UsageError("--jobs: must be an integer in [1, 1024]");
         jobs = static_cast<int>(j);
     }
+    return jobs;
+}
+
+int cmdSweep(const Args& args)
+{
+    hbac::GridSweepSpec spec;
+    spec.base = configFrom(args);
+    spec.preset = args.get("--preset");
+    const auto seeds = parseSeeds(args.require("--seeds"));
+    spec.firstSeed = seeds.front();
+    spec.lastSeed = seeds.back();
+    for (const auto& g : args.all("--grid"))
+        spec.grid.push_back(hbac::parseGridAxis(g));
+    if (args.has("--shard")) {
+        const std::string sh = args.get("--shard");
+        const auto slash = sh.find('/');
+        if (slash == std::string::npos)
+            throw UsageError("--shard: expected I/N, e.g. 2/3");
+        const double i = parseNumber(sh.substr(0, slash), "--shard");
+        const double n = parseNumber(sh.substr(slash + 1), "--shard");
+        if (std::floor(i) != i || std::floor(n) != n || n < 1 || n > 100000 || i < 1 || i > n)
+            throw UsageError("--shard: expected I/N with 1 <= I <= N");
+        spec.shardIndex = static_cast<int>(i);
+        spec.shardCount = static_cast<int>(n);
+    }
     const auto t0 = std::chrono::steady_clock::now();
-    const hbac::SweepResult s = hbac::runSweep(c, seeds, jobs);
-    emit(hbac::sweepToJson(s, args.get("--preset"), secondsSince(t0)), args);
+    const json out = hbac::runGridSweep(spec, parseJobs(args));
+    std::cerr << "hbac-cli sweep: " << secondsSince(t0) << " s\n";
+    emit(out, args);
+    return 0;
+}
+
+int cmdMerge(int argc, char** argv)
+{
+    std::vector<json> shards;
+    std::string outPath;
+    for (int i = 2; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--out") {
+            if (i + 1 >= argc)
+                throw UsageError("option --out needs a value");
+            outPath = argv[++i];
+            continue;
+        }
+        std::ifstream in(a, std::ios::binary);
+        if (!in)
+            throw UsageError("cannot open '" + a + "'");
+        json j = json::parse(in, nullptr, false);
+        if (j.is_discarded() || !j.is_object())
+            throw UsageError("'" + a + "' is not a sweep output (not a JSON object)");
+        shards.push_back(std::move(j));
+    }
+    if (shards.empty())
+        throw UsageError("merge needs the output files of `sweep --shard I/N`");
+    json merged;
+    try {
+        merged = hbac::mergeSweeps(shards);
+    } catch (const std::exception& e) {
+        throw UsageError(e.what());
+    }
+    const std::string text = merged.dump(2) + "\n";
+    if (!outPath.empty())
+        writeFileAtomically(outPath, text);
+    std::cout << text;
+    return 0;
+}
+
+std::string presetsDirectory(const char* argv0)
+{
+    if (const char* env = std::getenv("HBAC_PRESETS"))
+        return env;
+    const std::filesystem::path exe = std::filesystem::weakly_canonical(std::filesystem::path(argv0));
+    for (const char* rel : {"../../presets", "../share/hbac-workbench/presets", "../presets"}) {
+        const auto p = exe.parent_path() / rel;
+        if (std::filesystem::is_directory(p))
+            return std::filesystem::weakly_canonical(p).string();
+    }
+    return HBAC_SOURCE_PRESETS;
+}
+
+int cmdReproduce(const Args& args, const char* argv0)
+{
+    const std::string table = args.has("--table") ? args.get("--table") : "all";
+    if (table != "1" && table != "2" && table != "ri" && table != "all")
+        throw UsageError("--table: expected 1, 2, ri or all");
+    struct Row {
+        const char* table;
+        const char* label;
+        const char* preset;
+        int seeds;
+        const char* paperSr;
+        const char* paperN;
+        const char* paperM;
+    };
+    const Row rows[] = {
+        {"1", "Table 1, case 1: Indirect, 50 Hz", "table1-case1-indirect-50hz.json", 30, "6/30", "860", "110,000"},
+        {"1", "Table 1, case 2: Indirect, 25 Hz", "table1-case2-indirect-25hz.json", 30, "15/30", "686", "47,500"},
+        {"1", "Table 1, case 3: Indirect, 17 Hz", "table1-case3-indirect-17hz.json", 30, "14/30", "760", "35,500"},
+        {"1", "Table 1, case 4: Direct, 50 Hz", "table1-case4-direct-50hz.json", 30, "18/20", "≈20,000", "NA"},
+        {"1", "Table 1, case 5: Direct, 25 Hz", "table1-case5-direct-25hz.json", 30, "3/10", "2,300", "380,000"},
+        {"1", "Table 1, case 6: Direct, 17 Hz", "table1-case6-direct-17hz.json", 30, "11/30", "1,100", "120,000"},
+        {"2", "Table 2: two-level Indirect (ERL)", "table2-indirect-erl.json", 10, "9/10", "160 (IV)", "≈300,000"},
+        {"2", "Table 2: two-level Direct (ERL)", "table2-direct-erl.json", 10, "—", "450 (II)", "≈700,000"},
+        {"ri", "Sec. 5.1: RI, two-level Indirect", "ri-indirect.json", 15, "5/15", "470 (IV)", "≈355,000"},
+    };
+    const std::string dir = presetsDirectory(argv0);
+    const int jobs = parseJobs(args);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::ostringstream md;
+    md << "| experiment | seeds | paper SR | paper N_ave | paper M_ave | our SR | our N_ave | our M_ave |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
+    for (const Row& row : rows) {
+        if (table != "all" && table != row.table)
+            continue;
+        hbac::GridSweepSpec spec;
+        spec.preset = dir + "/" + row.preset;
+        spec.base = hbac::loadPreset(spec.preset);
+        spec.firstSeed = 1;
+        spec.lastSeed = static_cast<std::uint64_t>(row.seeds);
+        const json r = hbac::runGridSweep(spec, jobs);
+        auto fmt = [](const json& v) {
+            if (v.is_null())
+                return std::string("—");
+            std::ostringstream os;
+            os.imbue(std::locale::classic());
+            os << static_cast<long long>(std::llround(v.get<double>()));
+            return os.str();
+        };
+        md << "| " << row.label << " | " << row.seeds << " | " << row.paperSr << " | " << row.paperN
+           << " | " << row.paperM << " | " << r["successes"].get<int>() << "/" << row.seeds << " | "
+           << fmt(r["mean_trials_to_success"]) << " | " << fmt(r["mean_steps_to_success"]) << " |\n";
+    }
+    md << "\nN_ave: trials before the successful one (last phase for hierarchies); M_ave: steps "
+          "before the successful trial (all phases for hierarchies). Took "
+       << std::llround(secondsSince(t0)) << " s with " << jobs << " jobs.\n";
+    std::cout << md.str();
     return 0;
 }
 
@@ -515,8 +654,13 @@ int main(int argc, char** argv)
                                      "--bin-size", "--save-agent", "--resume", "--steps", "--plot",
                                      "--plot-size"}, {}));
         if (cmd == "sweep")
-            return cmdSweep(
-                Args(argc, argv, 2, {"--preset", "--seeds", "--jobs", "--set", "--out"}, {}));
+            return cmdSweep(Args(argc, argv, 2,
+                                 {"--preset", "--seeds", "--jobs", "--set", "--out", "--grid", "--shard"},
+                                 {}));
+        if (cmd == "merge")
+            return cmdMerge(argc, argv);
+        if (cmd == "reproduce")
+            return cmdReproduce(Args(argc, argv, 2, {"--table", "--jobs"}, {}), argv[0]);
         if (cmd == "evaluate")
             return cmdEvaluate(Args(argc, argv, 2, {"--agent", "--steps", "--seed", "--out"}, {}));
         if (cmd == "bench")

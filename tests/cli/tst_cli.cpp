@@ -385,6 +385,64 @@ private slots:
         QCOMPARE(r.code, 2);
     }
 
+    void shardsMergeToTheUnshardedSweep()
+    {
+        QTemporaryDir dir;
+        const QStringList base{"sweep", "--preset", presetPath("table1-case6-direct-17hz.json"),
+                               "--seeds", "1-7", "--set", "experiment.max_trials=120",
+                               "--grid", "bac.noise=0.1,0.2", "--jobs", "2"};
+        const Run whole = cli(base);
+        QCOMPARE(whole.code, 0);
+        QStringList files;
+        for (int i = 1; i <= 3; ++i) {
+            const QString f = dir.filePath(QString("shard%1.json").arg(i));
+            const Run r = cli(base + QStringList{"--shard", QString("%1/3").arg(i), "--out", f});
+            QCOMPARE(r.code, 0);
+            QVERIFY(json(r.out)["shard"].toString() == QString("%1/3").arg(i));
+            files << f;
+        }
+        const Run merged = cli(QStringList{"merge"} + QStringList{files[2], files[0], files[1]});
+        QCOMPARE(merged.code, 0);
+        QCOMPARE(merged.out, whole.out); // bit for bit
+        const QJsonObject j = json(whole.out);
+        QCOMPARE(j["cells"].toArray().size(), 2);
+        QCOMPARE(j["cells"].toArray()[1].toObject()["params"].toObject()["bac.noise"].toString(), QString("0.2"));
+        QCOMPARE(j["cells"].toArray()[0].toObject()["experiments"].toInt(), 7);
+        // A missing shard, or one from another sweep, is an error.
+        Run bad = cli({"merge", files[0], files[1]});
+        QCOMPARE(bad.code, 2);
+        QVERIFY2(bad.err.contains("3/3 is missing"), qPrintable(bad.err));
+        bad = cli({"merge", files[0], files[0], files[1]});
+        QCOMPARE(bad.code, 2);
+        QVERIFY(bad.err.contains("twice"));
+    }
+
+    void gridExpandsEveryCombination()
+    {
+        const Run r = cli({"sweep", "--preset", presetPath("table1-case2-indirect-25hz.json"), "--seeds",
+                           "1-2", "--set", "experiment.max_trials=20", "--grid", "bac.gamma=0.9,0.95,0.97",
+                           "--grid", "plant.servo_rate_hz=25,17"});
+        QCOMPARE(r.code, 0);
+        const QJsonArray cells = json(r.out)["cells"].toArray();
+        QCOMPARE(cells.size(), 6);
+        QCOMPARE(cells[0].toObject()["params"].toObject()["bac.gamma"].toString(), QString("0.9"));
+        QCOMPARE(cells[1].toObject()["params"].toObject()["plant.servo_rate_hz"].toString(), QString("17"));
+        QCOMPARE(cells[5].toObject()["params"].toObject()["bac.gamma"].toString(), QString("0.97"));
+        const Run bad = cli({"sweep", "--preset", presetPath("table1-case2-indirect-25hz.json"),
+                             "--seeds", "1-2", "--grid", "bac.gama=0.9"});
+        QCOMPARE(bad.code, 2);
+        QVERIFY(bad.err.contains("unknown key 'bac.gama'"));
+    }
+
+    void reproducePrintsPaperBesideOurs()
+    {
+        const Run r = cli({"reproduce", "--table", "2", "--jobs", "2"});
+        QCOMPARE(r.code, 0);
+        QVERIFY(r.out.startsWith("| experiment | seeds | paper SR"));
+        QVERIFY(r.out.contains("| Table 2: two-level Indirect (ERL) | 10 | 9/10 |"));
+        QCOMPARE(r.out.count("\n| Table 2"), 2);
+    }
+
     void keysAndVersion()
     {
         const Run k = cli({"keys"});

@@ -1,0 +1,42 @@
+#pragma once
+// Sweeps over seeds and a grid of parameter values, in shards that separate machines can run:
+// the work is the list of (grid cell, seed) pairs in a fixed order, shard I of N takes every Nth
+// pair starting at I - 1, and merging the shards' outputs gives exactly the unsharded result.
+
+#include "hbac/Config.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hbac {
+
+struct GridAxis {
+    std::string key;
+    std::vector<std::string> values;
+};
+
+struct GridSweepSpec {
+    std::string preset;                 ///< path, as given
+    Config base;
+    std::vector<GridAxis> grid;         ///< empty: one cell, the preset itself
+    std::uint64_t firstSeed = 1, lastSeed = 1;
+    int shardIndex = 1, shardCount = 1; ///< 1-based
+};
+
+/// Parses "key=v1,v2,..." (the key and every value are checked against the parameter table).
+GridAxis parseGridAxis(const std::string& text);
+/// Every combination of the axes' values, the last axis varying fastest.
+std::vector<std::vector<std::pair<std::string, std::string>>> expandGrid(const std::vector<GridAxis>& grid);
+
+/// Runs this shard's experiments on `jobs` threads and returns the sweep's JSON (see
+/// docs/results.md): the summary of each cell and its runs. Deterministic for any `jobs`.
+nlohmann::json runGridSweep(const GridSweepSpec& spec, int jobs);
+
+/// Combines the outputs of the shards 1..N of one sweep into the unsharded output.
+/// Throws std::runtime_error naming the problem (different sweeps, a missing or repeated shard).
+nlohmann::json mergeSweeps(const std::vector<nlohmann::json>& shards);
+
+} // namespace hbac
