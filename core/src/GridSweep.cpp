@@ -2,14 +2,13 @@
 
 #include "hbac/Experiment.hpp"
 #include "hbac/HierarchicalBac.hpp"
+#include "hbac/Sweep.hpp"
 
 #include <nlohmann/json.hpp>
 
-#include <atomic>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 namespace hbac {
 
@@ -158,22 +157,12 @@ json runGridSweep(const GridSweepSpec& spec, int jobs)
         for (std::uint64_t s = spec.firstSeed; s <= spec.lastSeed; ++s, ++k)
             if (static_cast<int>(k % static_cast<std::size_t>(spec.shardCount)) == spec.shardIndex - 1)
                 units.push_back(Unit{c, s, {}});
-    std::atomic<std::size_t> next{0};
-    auto worker = [&] {
-        for (std::size_t i = next.fetch_add(1); i < units.size(); i = next.fetch_add(1)) {
-            json r = resultToJson(runAnyExperiment(configs[units[i].cell], units[i].seed), spec.preset, 0.0);
-            r.erase("wall_seconds");
-            r.erase("preset");
-            units[i].result = std::move(r);
-        }
-    };
-    const int n = std::max(1, std::min<int>(jobs, static_cast<int>(units.size())));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < n; ++t)
-        pool.emplace_back(worker);
-    worker();
-    for (auto& th : pool)
-        th.join();
+    parallelFor(units.size(), jobs, [&](std::size_t i) {
+        json r = resultToJson(runAnyExperiment(configs[units[i].cell], units[i].seed), spec.preset, 0.0);
+        r.erase("wall_seconds");
+        r.erase("preset");
+        units[i].result = std::move(r);
+    });
     std::vector<json> runsPerCell(cells.size(), json::array());
     for (auto& u : units)
         runsPerCell[u.cell].push_back(std::move(u.result));

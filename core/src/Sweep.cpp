@@ -48,19 +48,25 @@ SweepResult runSweep(const Config& config, const std::vector<std::uint64_t>& see
 {
     SweepResult out;
     out.runs.resize(seeds.size());
+    parallelFor(seeds.size(), jobs,
+                [&](std::size_t i) { out.runs[i] = runAnyExperiment(config, seeds[i]); });
+    return out;
+}
+
+void parallelFor(std::size_t n, int jobs, const std::function<void(std::size_t)>& task)
+{
     std::atomic<std::size_t> next{0};
     auto worker = [&] {
-        for (std::size_t i = next.fetch_add(1); i < seeds.size(); i = next.fetch_add(1))
-            out.runs[i] = runAnyExperiment(config, seeds[i]);
+        for (std::size_t i = next.fetch_add(1); i < n; i = next.fetch_add(1))
+            task(i);
     };
-    const int n = std::max(1, std::min<int>(jobs, static_cast<int>(seeds.size())));
+    const int threads = std::max(1, std::min<int>(jobs, static_cast<int>(n)));
     std::vector<std::thread> pool;
-    for (int t = 1; t < n; ++t)
+    for (int t = 1; t < threads; ++t)
         pool.emplace_back(worker);
     worker();
     for (auto& th : pool)
         th.join();
-    return out;
 }
 
 nlohmann::json sweepToJson(const SweepResult& s, const std::string& preset, double wallSeconds)

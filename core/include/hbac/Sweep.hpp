@@ -8,6 +8,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace hbac {
@@ -20,6 +21,10 @@ struct SweepResult {
 };
 
 SweepResult runSweep(const Config& config, const std::vector<std::uint64_t>& seeds, int jobs);
+
+/// Calls task(i) for every i in [0, n) on up to `jobs` threads (this one included), each index
+/// exactly once; returns when all are done.
+void parallelFor(std::size_t n, int jobs, const std::function<void(std::size_t)>& task);
 
 /// The JSON printed by `hbac-cli sweep` (runs without their per-trial lengths).
 nlohmann::json sweepToJson(const SweepResult& s, const std::string& preset, double wallSeconds);
