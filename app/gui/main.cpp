@@ -75,7 +75,9 @@ int main(int argc, char** argv)
         std::cout << "hbac " << hbac::kVersion << "\n";
         return 0;
     }
-    const bool display = haveDisplay() || wantsHelp;
+    if (wantsHelp && !haveDisplay())
+        qputenv("QT_QPA_PLATFORM", "offscreen"); // --help needs no display
+    const bool display = haveDisplay();
     if (!display) {
         // Parse the few options that matter headless without a QApplication.
         QString preset = QString::fromLatin1(kDefaultPreset), file;
