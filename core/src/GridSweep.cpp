@@ -3,6 +3,7 @@
 #include "hbac/Experiment.hpp"
 #include "hbac/HierarchicalBac.hpp"
 #include "hbac/Sweep.hpp"
+#include "hbac/Trainer.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -133,7 +134,7 @@ json assemble(const json& spec, const std::vector<std::vector<std::pair<std::str
 
 } // namespace
 
-json runGridSweep(const GridSweepSpec& spec, int jobs)
+json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
 {
     if (spec.shardCount < 1 || spec.shardIndex < 1 || spec.shardIndex > spec.shardCount)
         throw ConfigError("--shard: expected I/N with 1 <= I <= N");
@@ -157,16 +158,32 @@ json runGridSweep(const GridSweepSpec& spec, int jobs)
         for (std::uint64_t s = spec.firstSeed; s <= spec.lastSeed; ++s, ++k)
             if (static_cast<int>(k % static_cast<std::size_t>(spec.shardCount)) == spec.shardIndex - 1)
                 units.push_back(Unit{c, s, {}});
+    if (control)
+        control->total = static_cast<int>(units.size());
     parallelFor(units.size(), jobs, [&](std::size_t i) {
-        json r = resultToJson(runAnyExperiment(configs[units[i].cell], units[i].seed), spec.preset, 0.0);
+        if (control && control->cancel)
+            return;
+        Trainer t(configs[units[i].cell], units[i].seed);
+        while (!t.finished()) {
+            for (int step = 0; step < 4096 && !t.finished(); ++step)
+                t.step();
+            if (control && control->cancel)
+                return; // unfinished: left out
+        }
+        json r = resultToJson(t.result(), spec.preset, 0.0);
         r.erase("wall_seconds");
         r.erase("preset");
         units[i].result = std::move(r);
+        if (control)
+            ++control->finished;
     });
     std::vector<json> runsPerCell(cells.size(), json::array());
     for (auto& u : units)
-        runsPerCell[u.cell].push_back(std::move(u.result));
+        if (!u.result.is_null())
+            runsPerCell[u.cell].push_back(std::move(u.result));
     json out = assemble(specJson(spec), cells, runsPerCell);
+    if (control && control->cancel)
+        out["cancelled"] = true;
     if (spec.shardCount > 1)
         out["shard"] = std::to_string(spec.shardIndex) + "/" + std::to_string(spec.shardCount);
     return out;

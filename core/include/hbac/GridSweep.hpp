@@ -7,6 +7,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -31,9 +32,18 @@ GridAxis parseGridAxis(const std::string& text);
 /// Every combination of the axes' values, the last axis varying fastest.
 std::vector<std::vector<std::pair<std::string, std::string>>> expandGrid(const std::vector<GridAxis>& grid);
 
+/// Shared with a caller on another thread: progress, and a request to stop.
+struct SweepControl {
+    std::atomic<bool> cancel{false};  ///< set to stop: running experiments stop within ~4,096 steps
+    std::atomic<int> finished{0};     ///< experiments finished so far
+    std::atomic<int> total{0};        ///< experiments in this shard
+};
+
 /// Runs this shard's experiments on `jobs` threads and returns the sweep's JSON (see
 /// docs/results.md): the summary of each cell and its runs. Deterministic for any `jobs`.
-nlohmann::json runGridSweep(const GridSweepSpec& spec, int jobs);
+/// Cancelled through `control`, it returns the experiments that finished (a cell's runs keep
+/// seed order) and "cancelled": true.
+nlohmann::json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control = nullptr);
 
 /// Combines the outputs of the shards 1..N of one sweep into the unsharded output.
 /// Throws std::runtime_error naming the problem (different sweeps, a missing or repeated shard).
