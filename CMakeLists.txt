@@ -15,7 +15,7 @@ include(CTest)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(Threads REQUIRED)
-find_package(Qt6 6.2 REQUIRED COMPONENTS Core Gui Widgets PrintSupport Svg Test)
+find_package(Qt6 6.2 REQUIRED COMPONENTS Core Concurrent Gui Widgets PrintSupport Svg Test)
 find_package(QCustomPlotQt6 REQUIRED)
 qt_standard_project_setup()
 

@@ -5,6 +5,7 @@ install(TARGETS hbac-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The desktop workbench: its window and worker are a library so that tests drive the real thing.
 add_library(hbac_gui STATIC
+  gui/ExperimentsPanel.cpp gui/ExperimentsPanel.h
   gui/GuiBench.cpp gui/GuiBench.h
   gui/MainWindow.cpp gui/MainWindow.h
   gui/Snapshot.h
@@ -13,7 +14,7 @@ add_library(hbac_gui STATIC
 set_target_properties(hbac_gui PROPERTIES AUTOMOC ON)
 target_include_directories(hbac_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)
 target_compile_definitions(hbac_gui PRIVATE HBAC_SOURCE_PRESETS="${PROJECT_SOURCE_DIR}/presets")
-target_link_libraries(hbac_gui PUBLIC hbac_widgets hbac_core Qt6::Widgets PRIVATE hbac_warnings)
+target_link_libraries(hbac_gui PUBLIC hbac_widgets hbac_core Qt6::Widgets Qt6::Concurrent PRIVATE hbac_warnings)
 
 qt_add_executable(hbac gui/main.cpp)
 target_link_libraries(hbac PRIVATE hbac_gui hbac_warnings)

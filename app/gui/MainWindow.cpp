@@ -1,6 +1,7 @@
 #include "MainWindow.h"
 
 #include "CartPoleView.h"
+#include "ExperimentsPanel.h"
 #include "ParameterPanel.h"
 #include "PhaseStepper.h"
 #include "TrainingPlots.h"
@@ -241,6 +242,13 @@ void MainWindow::buildDocks()
     plotDock->setObjectName("plotsDock");
     plotDock->setWidget(plots_);
     addDockWidget(Qt::BottomDockWidgetArea, plotDock);
+    experiments_ = new ExperimentsPanel(this);
+    auto* expDock = new QDockWidget(tr("Experiments"), this);
+    expDock->setObjectName("experimentsDock");
+    expDock->setWidget(experiments_);
+    addDockWidget(Qt::BottomDockWidgetArea, expDock);
+    tabifyDockWidget(plotDock, expDock);
+    plotDock->raise();
 
     phases_ = new PhaseStepper(this);
     auto* phaseDock = new QDockWidget(tr("Phases"), this);
@@ -472,6 +480,7 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive)
     try {
         const hbac::Config c = hbac::loadPreset(path.toStdString());
         presetPath_ = path;
+        experiments_->setPreset(path);
         QMetaObject::invokeMethod(worker_, "load", Q_ARG(hbac::Config, c), Q_ARG(quint64, seed));
         return true;
     } catch (const std::exception& e) {

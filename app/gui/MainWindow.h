@@ -13,6 +13,7 @@
 #include <functional>
 
 class CartPoleView;
+class ExperimentsPanel;
 class PhaseStepper;
 class ParameterPanel;
 class QAction;
@@ -51,6 +52,7 @@ public:
     TrainingPlots* plots() const { return plots_; }
     PhaseStepper* phaseStepper() const { return phases_; }
     ParameterPanel* parameters() const { return params_; }
+    ExperimentsPanel* experiments() const { return experiments_; }
     const Snapshot& lastSnapshot() const { return last_; }
     QString presetPath() const { return presetPath_; }
 
@@ -90,6 +92,7 @@ private:
     TrainingPlots* plots_;
     PhaseStepper* phases_;
     ParameterPanel* params_;
+    ExperimentsPanel* experiments_;
     QLabel* description_;
     QLabel* statusPhase_;
     QLabel* statusTrial_;

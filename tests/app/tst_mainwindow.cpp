@@ -1,6 +1,7 @@
 // The workbench through its real widgets: run controls, live parameters, the phase stepper, the
 // plots, closing while training, and the cart-pole drawing.
 #include "CartPoleView.h"
+#include "ExperimentsPanel.h"
 #include "MainWindow.h"
 #include "ParameterPanel.h"
 #include "PhaseStepper.h"
@@ -12,7 +13,9 @@
 #include <QtTest>
 
 #include <QDoubleSpinBox>
+#include <QDockWidget>
 #include <QSettings>
+#include <QTableWidget>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTemporaryDir>
@@ -315,6 +318,53 @@ private slots:
         QString error;
         QVERIFY(!TrainingPlots::exportPlot(w.plots()->stepsPlot(), dir.filePath("x.gif"), 10, 10, &error));
         QVERIFY(error.contains("png, pdf or svg"));
+    }
+
+    void experimentsPanelRunsASweep()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case6-direct-17hz.json"), 1));
+        ExperimentsPanel* e = w.experiments();
+        QSignalSpy done(e, &ExperimentsPanel::finished);
+        QVERIFY(e->runSweep(1, 4, "experiment.max_trials=150 bac.noise=0.1,0.2"));
+        QVERIFY(e->running());
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
+        QCOMPARE(done.first().at(0).toBool(), false);
+        QCOMPARE(e->table()->rowCount(), 2); // one row per grid cell
+        const auto& cells = e->results().at(0)["cells"];
+        for (int row = 0; row < 2; ++row) {
+            const auto& c = cells[static_cast<std::size_t>(row)];
+            QCOMPARE(e->table()->item(row, 2)->text(),
+                     QString("%1/%2").arg(c["successes"].get<int>()).arg(c["experiments"].get<int>()));
+            QVERIFY(e->table()->item(row, 1)->text().contains("bac.noise="));
+        }
+    }
+
+    void experimentsPanelCancelsPromptly()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("ri-indirect.json"), 1));
+        w.show();
+        w.findChild<QDockWidget*>("experimentsDock")->raise();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        ExperimentsPanel* e = w.experiments();
+        QVERIFY(e->cancelButton()->isVisible());
+        QSignalSpy done(e, &ExperimentsPanel::finished);
+        QVERIFY(e->runSweep(1, 30));
+        QTest::qWait(300);
+        QElapsedTimer t;
+        t.start();
+        QTest::mouseClick(e->cancelButton(), Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 5000);
+        QVERIFY(t.elapsed() < 2000);
+        QCOMPARE(done.first().at(0).toBool(), true);
+        const auto& r = e->results().at(0);
+        QVERIFY(r["cancelled"].get<bool>());
+        QVERIFY(r["experiments"].get<int>() < 30);
+        QCOMPARE(e->table()->rowCount(), 1);
+        QVERIFY(e->runButton()->isEnabled());
     }
 
     void cartPoleViewDrawsThePoleAtItsAngle()
