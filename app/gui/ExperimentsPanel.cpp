@@ -224,6 +224,7 @@ void ExperimentsPanel::onJobDone()
     const nlohmann::json result = watcher_.result();
     results_.push_back(result);
     doneBefore_ += control_ ? control_->finished.load() : 0;
+    control_.reset(); // its count is in doneBefore_ now
     addRows(current_, result);
     if (cancelled_)
         queue_.clear();
@@ -286,7 +287,7 @@ void ExperimentsPanel::updateProgress()
 
 void ExperimentsPanel::cancel()
 {
-    if (!running())
+    if (!running() || !control_)
         return;
     cancelled_ = true;
     if (control_)
