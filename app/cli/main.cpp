@@ -8,6 +8,7 @@
 #include "hbac/Experiment.hpp"
 #include "hbac/GridSweep.hpp"
 #include "hbac/HierarchicalBac.hpp"
+#include "hbac/PaperTables.hpp"
 #include "hbac/Sweep.hpp"
 #include "hbac/Version.hpp"
 
@@ -469,33 +470,13 @@ int cmdReproduce(const Args& args, const char* argv0)
     const std::string table = args.has("--table") ? args.get("--table") : "all";
     if (table != "1" && table != "2" && table != "ri" && table != "all")
         throw UsageError("--table: expected 1, 2, ri or all");
-    struct Row {
-        const char* table;
-        const char* label;
-        const char* preset;
-        int seeds;
-        const char* paperSr;
-        const char* paperN;
-        const char* paperM;
-    };
-    const Row rows[] = {
-        {"1", "Table 1, case 1: Indirect, 50 Hz", "table1-case1-indirect-50hz.json", 30, "6/30", "860", "110,000"},
-        {"1", "Table 1, case 2: Indirect, 25 Hz", "table1-case2-indirect-25hz.json", 30, "15/30", "686", "47,500"},
-        {"1", "Table 1, case 3: Indirect, 17 Hz", "table1-case3-indirect-17hz.json", 30, "14/30", "760", "35,500"},
-        {"1", "Table 1, case 4: Direct, 50 Hz", "table1-case4-direct-50hz.json", 30, "18/20", "≈20,000", "NA"},
-        {"1", "Table 1, case 5: Direct, 25 Hz", "table1-case5-direct-25hz.json", 30, "3/10", "2,300", "380,000"},
-        {"1", "Table 1, case 6: Direct, 17 Hz", "table1-case6-direct-17hz.json", 30, "11/30", "1,100", "120,000"},
-        {"2", "Table 2: two-level Indirect (ERL)", "table2-indirect-erl.json", 10, "9/10", "160 (IV)", "≈300,000"},
-        {"2", "Table 2: two-level Direct (ERL)", "table2-direct-erl.json", 10, "—", "450 (II)", "≈700,000"},
-        {"ri", "Sec. 5.1: RI, two-level Indirect", "ri-indirect.json", 15, "5/15", "470 (IV)", "≈355,000"},
-    };
     const std::string dir = presetsDirectory(argv0);
     const int jobs = parseJobs(args);
     const auto t0 = std::chrono::steady_clock::now();
     std::ostringstream md;
     md << "| experiment | seeds | paper SR | paper N_ave | paper M_ave | our SR | our N_ave | our M_ave |\n"
        << "|---|---|---|---|---|---|---|---|\n";
-    for (const Row& row : rows) {
+    for (const hbac::PaperRow& row : hbac::paperRows()) {
         if (table != "all" && table != row.table)
             continue;
         hbac::GridSweepSpec spec;
@@ -512,8 +493,8 @@ int cmdReproduce(const Args& args, const char* argv0)
             os << static_cast<long long>(std::llround(v.get<double>()));
             return os.str();
         };
-        md << "| " << row.label << " | " << row.seeds << " | " << row.paperSr << " | " << row.paperN
-           << " | " << row.paperM << " | " << r["successes"].get<int>() << "/" << row.seeds << " | "
+        md << "| " << row.label << " | " << row.seeds << " | " << row.successRatio << " | "
+           << row.meanTrials << " | " << row.meanSteps << " | " << r["successes"].get<int>() << "/" << row.seeds << " | "
            << fmt(r["mean_trials_to_success"]) << " | " << fmt(r["mean_steps_to_success"]) << " |\n";
     }
     md << "\nN_ave: trials before the successful one (last phase for hierarchies); M_ave: steps "

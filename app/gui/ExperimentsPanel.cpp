@@ -1,5 +1,7 @@
 #include "ExperimentsPanel.h"
 
+#include "hbac/PaperTables.hpp"
+
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -144,34 +146,15 @@ void ExperimentsPanel::reproducePaper()
 {
     if (running())
         return;
-    struct Row {
-        const char* label;
-        const char* preset;
-        int seeds;
-        const char* sr;
-        const char* n;
-        const char* m;
-    };
-    const Row rows[] = {
-        {"Table 1, case 1", "table1-case1-indirect-50hz.json", 30, "6/30", "860", "110,000"},
-        {"Table 1, case 2", "table1-case2-indirect-25hz.json", 30, "15/30", "686", "47,500"},
-        {"Table 1, case 3", "table1-case3-indirect-17hz.json", 30, "14/30", "760", "35,500"},
-        {"Table 1, case 4", "table1-case4-direct-50hz.json", 30, "18/20", "≈20,000", "NA"},
-        {"Table 1, case 5", "table1-case5-direct-25hz.json", 30, "3/10", "2,300", "380,000"},
-        {"Table 1, case 6", "table1-case6-direct-17hz.json", 30, "11/30", "1,100", "120,000"},
-        {"Table 2, Indirect", "table2-indirect-erl.json", 10, "9/10", "160 (IV)", "≈300,000"},
-        {"Table 2, Direct", "table2-direct-erl.json", 10, "—", "450 (II)", "≈700,000"},
-        {"RI (Sec. 5.1)", "ri-indirect.json", 15, "5/15", "470 (IV)", "≈355,000"},
-    };
     const QString dir = QFileInfo(preset_).absolutePath();
     queue_.clear();
     totalAll_ = 0;
-    for (const Row& r : rows) {
+    for (const hbac::PaperRow& r : hbac::paperRows()) {
         Job job;
         job.label = QString::fromUtf8(r.label);
-        job.paperSr = QString::fromUtf8(r.sr);
-        job.paperN = QString::fromUtf8(r.n);
-        job.paperM = QString::fromUtf8(r.m);
+        job.paperSr = QString::fromUtf8(r.successRatio);
+        job.paperN = QString::fromUtf8(r.meanTrials);
+        job.paperM = QString::fromUtf8(r.meanSteps);
         try {
             job.spec.preset = (dir + "/" + r.preset).toStdString();
             job.spec.base = hbac::loadPreset(job.spec.preset);
