@@ -58,9 +58,10 @@ const char* kUsage =
     "  evaluate --agent FILE [--steps K] [--seed N] [--out FILE]\n"
     "      runs the saved agent frozen and prints steps_balanced and failed as JSON\n"
     "  sweep --preset FILE --seeds A-B [--jobs J] [--set key=value]... [--out FILE]\n"
-    "        [--grid key=v1,v2,...]... [--shard I/N]\n"
+    "        [--grid key=v1,v2,...]... [--shard I/N] [--curves]\n"
     "      runs one experiment per seed (and grid cell) in parallel and prints the summary as\n"
-    "      JSON; --shard runs only every Nth experiment, for merging\n"
+    "      JSON; --shard runs only every Nth experiment, for merging; --curves keeps every\n"
+    "      run's trial lengths (trial_steps), for learning curves across seeds\n"
     "  merge SHARD.json... [--out FILE]\n"
     "      combines the outputs of sweep --shard 1/N ... N/N into the unsharded result\n"
     "  reproduce [--table 1|2|ri|all] [--jobs J]\n"
@@ -410,6 +411,7 @@ int cmdSweep(const Args& args)
         spec.shardIndex = static_cast<int>(i);
         spec.shardCount = static_cast<int>(n);
     }
+    spec.curves = args.has("--curves");
     const auto t0 = std::chrono::steady_clock::now();
     const json out = hbac::runGridSweep(spec, parseJobs(args));
     std::cerr << "hbac-cli sweep: " << secondsSince(t0) << " s\n";
@@ -637,7 +639,7 @@ int main(int argc, char** argv)
         if (cmd == "sweep")
             return cmdSweep(Args(argc, argv, 2,
                                  {"--preset", "--seeds", "--jobs", "--set", "--out", "--grid", "--shard"},
-                                 {}));
+                                 {"--curves"}));
         if (cmd == "merge")
             return cmdMerge(argc, argv);
         if (cmd == "reproduce")

@@ -1,15 +1,27 @@
 #include "ExperimentsPanel.h"
 
+#include "SweepCharts.h"
+#include "TrainingPlots.h"
+
+#include "hbac/LearningCurve.hpp"
 #include "hbac/PaperTables.hpp"
 
+#include <qcustomplot.h>
+
+#include <QCheckBox>
+#include <QDir>
+#include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMenu>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QSaveFile>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QThread>
 #include <QTimer>
@@ -21,6 +33,9 @@
 namespace {
 const QStringList kColumns{"experiment", "cell", "SR", "paper SR", "N_ave ± sd", "paper N_ave",
                            "M_ave ± sd", "paper M_ave", "phases: mean trials / steps"};
+
+/// Points per learning curve at most; longer runs are drawn in bins of trials.
+constexpr std::size_t kCurvePoints = 400;
 
 QString meanSd(const std::vector<double>& v)
 {
@@ -35,6 +50,26 @@ QString meanSd(const std::vector<double>& v)
         s += (x - m) * (x - m);
     s = v.size() > 1 ? std::sqrt(s / static_cast<double>(v.size() - 1)) : 0.0;
     return QString("%1 ± %2").arg(std::llround(m)).arg(std::llround(s));
+}
+
+QString cellLabel(const nlohmann::json& cell)
+{
+    QString text;
+    if (cell.contains("params"))
+        for (auto it = cell["params"].begin(); it != cell["params"].end(); ++it)
+            text += QString("%1=%2 ").arg(QString::fromStdString(it.key()),
+                                          QString::fromStdString(it.value().get<std::string>()));
+    return text.trimmed();
+}
+
+bool writeText(const QString& path, const QString& text, QString* error)
+{
+    QSaveFile f(path);
+    if (f.open(QIODevice::WriteOnly | QIODevice::Text) && f.write(text.toUtf8()) >= 0 && f.commit())
+        return true;
+    if (error)
+        *error = QObject::tr("cannot write '%1': %2").arg(path, f.errorString());
+    return false;
 }
 } // namespace
 
@@ -57,8 +92,22 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     cancel_ = new QPushButton(tr("Cancel"), this);
     cancel_->setObjectName("cancelSweep");
     cancel_->setEnabled(false);
+    tune_ = new QPushButton(tr("k1 × k2 grid"), this);
+    tune_->setObjectName("riTuning");
+    tune_->setToolTip(tr("Fill in a grid for Response Induction tuning: %1, 5 seeds per cell. "
+                         "Run it on an RI preset (ri-indirect).").arg(riTuningGrid()));
+    export_ = new QPushButton(tr("Export"), this);
+    export_->setObjectName("exportSweep");
+    export_->setToolTip(tr("The table as CSV or Markdown, the curves and heatmaps as PNG, PDF or SVG"));
+    overlay_ = new QCheckBox(tr("Overlay curves of earlier sweeps"), this);
+    overlay_->setObjectName("overlay");
+    overlay_->setToolTip(tr("Keep the learning curves already drawn when a new sweep starts, to "
+                            "compare presets"));
     progress_ = new QProgressBar(this);
     eta_ = new QLabel(this);
+    views_ = new QTabWidget(this);
+    curves_ = new CurveBandPlot(this);
+    heatmap_ = new SweepHeatmap(this);
     table_ = new QTableWidget(0, static_cast<int>(kColumns.size()), this);
     table_->setHorizontalHeaderLabels(kColumns);
     table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
@@ -66,11 +115,17 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
 
     auto* form = new QFormLayout;
     form->addRow(tr("Seeds"), seeds_);
-    form->addRow(tr("Grid"), grid_);
+    auto* gridRow = new QHBoxLayout;
+    gridRow->addWidget(grid_, 1);
+    gridRow->addWidget(tune_);
+    form->addRow(tr("Grid"), gridRow);
     auto* buttons = new QHBoxLayout;
     buttons->addWidget(run_);
     buttons->addWidget(reproduce_);
     buttons->addWidget(cancel_);
+    buttons->addStretch(1);
+    buttons->addWidget(overlay_);
+    buttons->addWidget(export_);
     auto* status = new QHBoxLayout;
     status->addWidget(progress_, 1);
     status->addWidget(eta_);
@@ -78,7 +133,17 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     v->addLayout(form);
     v->addLayout(buttons);
     v->addLayout(status);
-    v->addWidget(table_, 1);
+    views_->addTab(table_, tr("Table"));
+    views_->addTab(curves_, tr("Learning curves"));
+    views_->addTab(heatmap_, tr("Heatmap"));
+    v->addWidget(views_, 1);
+
+    connect(tune_, &QPushButton::clicked, this, [this] {
+        grid_->setText(riTuningGrid());
+        seeds_->setText("1-5");
+    });
+    connect(export_, &QPushButton::clicked, this, &ExperimentsPanel::showExportMenu);
+    connect(heatmap_, &SweepHeatmap::cellClicked, this, &ExperimentsPanel::onCellClicked);
 
     connect(run_, &QPushButton::clicked, this, [this] {
         const QString t = seeds_->text().trimmed();
@@ -104,9 +169,10 @@ ExperimentsPanel::~ExperimentsPanel()
     watcher_.waitForFinished();
 }
 
-void ExperimentsPanel::setPreset(const QString& path)
+void ExperimentsPanel::setPreset(const QString& path, const QStringList& overrides)
 {
     preset_ = path;
+    overrides_ = overrides;
 }
 
 bool ExperimentsPanel::running() const
@@ -123,6 +189,12 @@ bool ExperimentsPanel::runSweep(quint64 first, quint64 last, const QString& grid
     try {
         job.spec.preset = preset_.toStdString();
         job.spec.base = hbac::loadPreset(job.spec.preset);
+        for (const QString& o : overrides_) {
+            const auto eq = o.indexOf('=');
+            hbac::setParameter(job.spec.base, o.left(eq).toStdString(), o.mid(eq + 1).toStdString());
+        }
+        if (!overrides_.isEmpty())
+            job.label += " " + overrides_.join(' ');
         job.spec.firstSeed = first;
         job.spec.lastSeed = last;
         for (const QString& axis : grid.split(' ', Qt::SkipEmptyParts))
@@ -131,14 +203,12 @@ bool ExperimentsPanel::runSweep(quint64 first, quint64 last, const QString& grid
         eta_->setText(QString::fromUtf8(e.what()));
         return false;
     }
+    job.spec.curves = true;
+    seeds_->setText(first == last ? QString::number(first) : QString("%1-%2").arg(first).arg(last));
+    grid_->setText(grid);
     queue_ = {job};
-    table_->setRowCount(0);
-    results_.clear();
-    doneBefore_ = 0;
     totalAll_ = static_cast<int>(hbac::expandGrid(job.spec.grid).size() * (last - first + 1));
-    cancelled_ = false;
-    clock_.start();
-    startNext();
+    startBatch();
     return true;
 }
 
@@ -164,15 +234,30 @@ void ExperimentsPanel::reproducePaper()
         }
         job.spec.firstSeed = 1;
         job.spec.lastSeed = static_cast<std::uint64_t>(r.seeds);
+        job.spec.curves = true;
         totalAll_ += r.seeds;
         queue_.push_back(job);
     }
+    startBatch();
+}
+
+void ExperimentsPanel::startBatch()
+{
     table_->setRowCount(0);
     results_.clear();
+    if (!overlay_->isChecked())
+        curves_->clear();
+    heatmap_->clear(tr("Run a sweep with a grid over one or two keys (for RI tuning: ri.k1 × ri.k2)"));
+    heatmapCell_.clear();
     doneBefore_ = 0;
     cancelled_ = false;
     clock_.start();
     startNext();
+}
+
+QString ExperimentsPanel::riTuningGrid()
+{
+    return QStringLiteral("ri.k1=0.2,0.35,0.5 ri.k2=0.07,0.14,0.28");
 }
 
 void ExperimentsPanel::startNext()
@@ -209,6 +294,7 @@ void ExperimentsPanel::onJobDone()
     doneBefore_ += control_ ? control_->finished.load() : 0;
     control_.reset(); // its count is in doneBefore_ now
     addRows(current_, result);
+    showHeatmap(current_, result);
     if (cancelled_)
         queue_.clear();
     startNext();
@@ -225,11 +311,17 @@ void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
     for (const auto& c : cells) {
         const int row = table_->rowCount();
         table_->insertRow(row);
-        QString cellText;
-        if (c.contains("params"))
-            for (auto it = c["params"].begin(); it != c["params"].end(); ++it)
-                cellText += QString("%1=%2 ").arg(QString::fromStdString(it.key()),
-                                                  QString::fromStdString(it.value().get<std::string>()));
+        const QString cellText = cellLabel(c);
+        std::vector<std::vector<double>> lengths;
+        std::size_t longest = 0;
+        for (const auto& r : c["runs"])
+            if (r.contains("trial_steps")) {
+                lengths.push_back(r["trial_steps"].get<std::vector<double>>());
+                longest = std::max(longest, lengths.back().size());
+            }
+        const hbac::CurveBand band = hbac::learningCurve(lengths, hbac::binFor(longest, kCurvePoints));
+        if (band.runs > 0)
+            curves_->addBand(cellText.isEmpty() ? job.label : job.label + " " + cellText, band);
         std::vector<double> n, m;
         for (const auto& r : c["runs"])
             if (r["success"].get<bool>()) {
@@ -243,7 +335,7 @@ void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
                           .arg(std::llround(p["mean_trials"].get<double>()))
                           .arg(std::llround(p["mean_steps"].get<double>()));
         const QStringList values{job.label,
-                                 cellText.trimmed(),
+                                 cellText,
                                  QString("%1/%2").arg(c["successes"].get<int>()).arg(c["experiments"].get<int>()),
                                  job.paperSr,
                                  meanSd(n),
@@ -275,4 +367,202 @@ void ExperimentsPanel::cancel()
     cancelled_ = true;
     if (control_)
         control_->cancel = true;
+}
+
+void ExperimentsPanel::showHeatmap(const Job& job, const nlohmann::json& result)
+{
+    const auto& grid = job.spec.grid;
+    if (grid.empty() || !result.contains("cells"))
+        return;
+    if (grid.size() > 2) {
+        heatmap_->clear(tr("A heatmap needs a grid over one or two keys; this one has %1").arg(grid.size()));
+        return;
+    }
+    const auto nx = grid[0].values.size();
+    const auto ny = grid.size() == 2 ? grid[1].values.size() : std::size_t(1);
+    QStringList xs, ys;
+    for (const auto& v : grid[0].values)
+        xs << QString::fromStdString(v);
+    if (grid.size() == 2)
+        for (const auto& v : grid[1].values)
+            ys << QString::fromStdString(v);
+    else
+        ys << QString();
+    // Cells come with the last axis varying fastest: cell (ix, iy) is ix * ny + iy.
+    QVector<double> ratio(static_cast<qsizetype>(nx * ny), std::nan("")), trials(ratio);
+    QStringList text;
+    for (std::size_t k = 0; k < nx * ny; ++k)
+        text << QStringLiteral("—");
+    heatmapCell_.assign(nx, std::vector<int>(ny, -1));
+    const auto& cells = result["cells"];
+    for (std::size_t ix = 0; ix < nx; ++ix)
+        for (std::size_t iy = 0; iy < ny; ++iy) {
+            const std::size_t c = ix * ny + iy;
+            if (c >= cells.size())
+                continue;
+            const auto& cell = cells[c];
+            const auto at = static_cast<qsizetype>(iy * nx + ix);
+            const int n = cell["experiments"].get<int>();
+            const int ok = cell["successes"].get<int>();
+            if (n > 0)
+                ratio[at] = static_cast<double>(ok) / n;
+            if (!cell["mean_trials_to_success"].is_null())
+                trials[at] = cell["mean_trials_to_success"].get<double>();
+            text[at] = QString("%1/%2").arg(ok).arg(n);
+            heatmapCell_[ix][iy] = static_cast<int>(c);
+        }
+    heatmapJob_ = job;
+    heatmapResult_ = result;
+    heatmap_->setGrid(QString::fromStdString(grid[0].key), xs,
+                      grid.size() == 2 ? QString::fromStdString(grid[1].key) : QString(), ys, ratio,
+                      trials, text);
+}
+
+void ExperimentsPanel::onCellClicked(int ix, int iy)
+{
+    if (ix < 0 || iy < 0 || static_cast<std::size_t>(ix) >= heatmapCell_.size()
+        || static_cast<std::size_t>(iy) >= heatmapCell_[static_cast<std::size_t>(ix)].size())
+        return;
+    const int c = heatmapCell_[static_cast<std::size_t>(ix)][static_cast<std::size_t>(iy)];
+    if (c < 0)
+        return;
+    QStringList overrides;
+    const auto& params = heatmapResult_["cells"][static_cast<std::size_t>(c)]["params"];
+    for (const auto& axis : heatmapJob_.spec.grid) // in the grid's order
+        overrides << QString("%1=%2").arg(QString::fromStdString(axis.key),
+                                          QString::fromStdString(params[axis.key].get<std::string>()));
+    emit configurationRequested(QString::fromStdString(heatmapJob_.spec.preset), overrides,
+                                heatmapJob_.spec.firstSeed);
+}
+
+QString ExperimentsPanel::tableCsv() const
+{
+    auto quote = [](QString s) {
+        if (s.contains(',') || s.contains('"') || s.contains('\n'))
+            s = "\"" + s.replace('"', "\"\"") + "\"";
+        return s;
+    };
+    QString out;
+    QStringList header;
+    for (const QString& c : kColumns)
+        header << quote(c);
+    out += header.join(',') + "\n";
+    for (int r = 0; r < table_->rowCount(); ++r) {
+        QStringList row;
+        for (int c = 0; c < table_->columnCount(); ++c)
+            row << quote(table_->item(r, c) ? table_->item(r, c)->text() : QString());
+        out += row.join(',') + "\n";
+    }
+    return out;
+}
+
+QString ExperimentsPanel::tableMarkdown() const
+{
+    auto cell = [](QString s) { return s.replace('|', "\\|"); };
+    QStringList header, rule;
+    for (const QString& c : kColumns) {
+        header << cell(c);
+        rule << "---";
+    }
+    QString out = "| " + header.join(" | ") + " |\n|" + rule.join("|") + "|\n";
+    for (int r = 0; r < table_->rowCount(); ++r) {
+        QStringList row;
+        for (int c = 0; c < table_->columnCount(); ++c) {
+            const QString t = table_->item(r, c) ? table_->item(r, c)->text() : QString();
+            row << (t.isEmpty() ? QStringLiteral(" ") : cell(t));
+        }
+        out += "| " + row.join(" | ") + " |\n";
+    }
+    return out;
+}
+
+bool ExperimentsPanel::exportTable(const QString& path, QString* error) const
+{
+    const QString ext = QFileInfo(path).suffix().toLower();
+    if (ext == "csv")
+        return writeText(path, tableCsv(), error);
+    if (ext == "md" || ext == "markdown")
+        return writeText(path, tableMarkdown(), error);
+    if (error)
+        *error = tr("unknown table type '%1' (csv or md)").arg(ext);
+    return false;
+}
+
+QStringList ExperimentsPanel::exportAll(const QString& folder, QString* error, int width, int height) const
+{
+    if (!QDir().mkpath(folder)) {
+        if (error)
+            *error = tr("cannot create '%1'").arg(folder);
+        return {};
+    }
+    const QDir dir(folder);
+    QStringList written;
+    for (const char* name : {"table.csv", "table.md"}) {
+        if (!exportTable(dir.filePath(name), error))
+            return {};
+        written << dir.filePath(name);
+    }
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& r : results_)
+        all.push_back(r);
+    if (!writeText(dir.filePath("results.json"), QString::fromStdString(all.dump(1)), error))
+        return {};
+    written << dir.filePath("results.json");
+    QList<QCustomPlot*> plots{curves_->plot()};
+    if (heatmap_->hasGrid())
+        plots << heatmap_->plots();
+    for (QCustomPlot* p : plots) {
+        const QString stem = dir.filePath(p->objectName());
+        for (const char* ext : {"png", "pdf", "svg"}) {
+            const QString f = stem + "." + ext;
+            if (!TrainingPlots::exportPlot(p, f, width, height, error))
+                return {};
+            written << f;
+        }
+    }
+    if (!TrainingPlots::exportCsv(curves_->plot(), dir.filePath("learning-curves.csv"), error))
+        return {};
+    written << dir.filePath("learning-curves.csv");
+    return written;
+}
+
+void ExperimentsPanel::showExportMenu()
+{
+    QMenu menu(this);
+    auto report = [this](bool ok, const QString& error) {
+        eta_->setText(ok ? tr("exported") : tr("export failed: %1").arg(error));
+    };
+    menu.addAction(tr("Table as CSV…"), this, [=, this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export table"), "table.csv", "*.csv");
+        QString error;
+        if (!path.isEmpty())
+            report(exportTable(path, &error), error);
+    });
+    menu.addAction(tr("Table as Markdown…"), this, [=, this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export table"), "table.md", "*.md");
+        QString error;
+        if (!path.isEmpty())
+            report(exportTable(path, &error), error);
+    });
+    menu.addSeparator();
+    QList<QCustomPlot*> plots{curves_->plot()};
+    if (heatmap_->hasGrid())
+        plots << heatmap_->plots();
+    for (QCustomPlot* p : plots)
+        for (const char* ext : {"png", "pdf", "svg"})
+            menu.addAction(tr("%1 as %2…").arg(p->objectName(), QString(ext).toUpper()), this, [=, this] {
+                const QString path = QFileDialog::getSaveFileName(
+                    this, tr("Export plot"), p->objectName() + "." + ext, QString("*.%1").arg(ext));
+                QString error;
+                if (!path.isEmpty())
+                    report(TrainingPlots::exportPlot(p, path, 1200, 700, &error), error);
+            });
+    menu.addSeparator();
+    menu.addAction(tr("Everything into a folder…"), this, [=, this] {
+        const QString folder = QFileDialog::getExistingDirectory(this, tr("Export into folder"));
+        QString error;
+        if (!folder.isEmpty())
+            report(!exportAll(folder, &error).isEmpty(), error);
+    });
+    menu.exec(export_->mapToGlobal(QPoint(0, export_->height())));
 }

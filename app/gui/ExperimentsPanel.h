@@ -1,9 +1,12 @@
 #pragma once
 // The Experiments dock: runs a preset over a range of seeds (and optionally a grid) on a pool of
 // threads separate from the interactive run, with progress, an estimate of the time left and
-// cancel, and shows the results as a table with the columns of the paper's Tables 1 and 2.
-// "Reproduce the paper" runs Table 1, Table 2 and the RI experiment and shows ours beside the
-// paper's.
+// cancel, and shows the results as a table with the columns of the paper's Tables 1 and 2, as
+// learning curves across seeds (median and interquartile band, overlaid), and, for a grid over
+// one or two keys, as heatmaps of the success ratio and the mean trials to success whose cells
+// open their configuration in the interactive run. "Reproduce the paper" runs Table 1, Table 2 and
+// the RI experiment and shows ours beside the paper's. Everything exports (CSV, Markdown, PNG,
+// PDF, SVG).
 
 #include "hbac/GridSweep.hpp"
 
@@ -15,13 +18,17 @@
 
 #include <memory>
 
+class CurveBandPlot;
+class QCheckBox;
 class QLabel;
 class QLineEdit;
 class QProgressBar;
 class QPushButton;
 class QSpinBox;
+class QTabWidget;
 class QTableWidget;
 class QTimer;
+class SweepHeatmap;
 
 class ExperimentsPanel : public QWidget {
     Q_OBJECT
@@ -29,8 +36,8 @@ public:
     explicit ExperimentsPanel(QWidget* parent = nullptr);
     ~ExperimentsPanel() override;
 
-    /// The preset the next sweep runs.
-    void setPreset(const QString& path);
+    /// The preset the next sweep runs, with `overrides` ("key=value") applied.
+    void setPreset(const QString& path, const QStringList& overrides = {});
     /// Starts a sweep of seeds first..last (and the grid, "key=v1,v2 key2=..." or empty).
     bool runSweep(quint64 first, quint64 last, const QString& grid = {});
     /// Runs the paper's experiments (Table 1, Table 2, RI), one after the other.
@@ -38,7 +45,25 @@ public:
     void cancel();
     bool running() const;
 
+    /// The grid for RI parameter tuning (k1 x k2), filled into the grid field.
+    static QString riTuningGrid();
+    /// The table as CSV (a header of the columns, then one line per row) or as Markdown.
+    QString tableCsv() const;
+    QString tableMarkdown() const;
+    /// Writes the table as CSV or Markdown (by the extension: .csv, .md); the old file is kept
+    /// on failure. False and the error on failure.
+    bool exportTable(const QString& path, QString* error = nullptr) const;
+    /// Writes into `folder`: the table (table.csv, table.md), the results (results.json), the
+    /// learning curves (PNG, PDF, SVG, CSV) and, after a grid sweep, both heatmaps (PNG, PDF,
+    /// SVG). Returns the files written, or nothing and the error.
+    QStringList exportAll(const QString& folder, QString* error = nullptr, int width = 1200,
+                          int height = 700) const;
+
     QTableWidget* table() const { return table_; }
+    CurveBandPlot* curves() const { return curves_; }
+    SweepHeatmap* heatmap() const { return heatmap_; }
+    QTabWidget* views() const { return views_; }
+    QCheckBox* overlayBox() const { return overlay_; }
     QPushButton* runButton() const { return run_; }
     QPushButton* cancelButton() const { return cancel_; }
     /// The JSON results shown in the table, one per sweep (a reproduction makes several).
@@ -46,6 +71,8 @@ public:
 
 signals:
     void finished(bool cancelled);
+    /// A heatmap cell was clicked: open `preset` with `overrides` ("key=value") at `seed`.
+    void configurationRequested(const QString& preset, const QStringList& overrides, quint64 seed);
 
 private:
     struct Job {
@@ -56,8 +83,13 @@ private:
     void onJobDone();
     void addRows(const Job& job, const nlohmann::json& result);
     void updateProgress();
+    void showHeatmap(const Job& job, const nlohmann::json& result);
+    void onCellClicked(int ix, int iy);
+    void showExportMenu();
+    void startBatch();
 
     QString preset_;
+    QStringList overrides_;
     QLineEdit* seeds_;
     QLineEdit* grid_;
     QPushButton* run_;
@@ -65,7 +97,16 @@ private:
     QPushButton* cancel_;
     QProgressBar* progress_;
     QLabel* eta_;
+    QPushButton* tune_;
+    QPushButton* export_;
+    QCheckBox* overlay_;
+    QTabWidget* views_;
     QTableWidget* table_;
+    CurveBandPlot* curves_;
+    SweepHeatmap* heatmap_;
+    Job heatmapJob_;                          ///< the sweep the heatmap shows
+    std::vector<std::vector<int>> heatmapCell_; ///< [ix][iy] -> index of the cell in its result
+    nlohmann::json heatmapResult_;
     QTimer* tick_;
     QElapsedTimer clock_;
     std::vector<Job> queue_;

@@ -25,6 +25,7 @@
 #include <QCoreApplication>
 #include <QDir>
 #include <QDockWidget>
+#include <QTabWidget>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
@@ -184,6 +185,7 @@ void MainWindow::openAgent(const QString& path, bool interactive)
     if (interactive && hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Open another agent")))
         return;
     presetPath_ = path;
+    overrides_.clear();
     QMetaObject::invokeMethod(worker_, "loadAgent", Q_ARG(QString, path));
 }
 
@@ -249,6 +251,15 @@ void MainWindow::buildDocks()
     addDockWidget(Qt::BottomDockWidgetArea, expDock);
     tabifyDockWidget(plotDock, expDock);
     plotDock->raise();
+    connect(experiments_, &ExperimentsPanel::configurationRequested, this,
+            [this, plotDock](const QString& preset, const QStringList& overrides, quint64 seed) {
+                if (openPreset(preset, seed, true, overrides)) {
+                    plotDock->raise();
+                    statusBar()->showMessage(tr("Opened %1 with %2 — press Start")
+                                                 .arg(QFileInfo(preset).completeBaseName(), overrides.join(", ")),
+                                             10000);
+                }
+            });
 
     phases_ = new PhaseStepper(this);
     auto* phaseDock = new QDockWidget(tr("Phases"), this);
@@ -475,12 +486,22 @@ void MainWindow::fillPresetsMenu()
     }
 }
 
-bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive)
+bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
+                            const QStringList& overrides)
 {
     try {
-        const hbac::Config c = hbac::loadPreset(path.toStdString());
+        hbac::Config c = hbac::loadPreset(path.toStdString());
+        for (const QString& o : overrides) {
+            const auto eq = o.indexOf('=');
+            if (eq <= 0)
+                throw hbac::ConfigError("'" + o.toStdString() + "' is not of the form key=value");
+            hbac::setParameter(c, o.left(eq).toStdString(), o.mid(eq + 1).toStdString());
+        }
+        if (interactive && hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Open a preset")))
+            return false;
         presetPath_ = path;
-        experiments_->setPreset(path);
+        overrides_ = overrides;
+        experiments_->setPreset(path, overrides);
         QMetaObject::invokeMethod(worker_, "load", Q_ARG(hbac::Config, c), Q_ARG(quint64, seed));
         return true;
     } catch (const std::exception& e) {
@@ -491,6 +512,27 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive)
             QMessageBox::warning(this, tr("Cannot open preset"), msg);
         return false;
     }
+}
+
+QStringList MainWindow::panelNames()
+{
+    return {"plots", "experiments", "table", "curves", "heatmap", "phases", "parameters"};
+}
+
+bool MainWindow::showPanel(const QString& name)
+{
+    const auto view = static_cast<int>(QStringList{"table", "curves", "heatmap"}.indexOf(name));
+    const QString dock = view >= 0 ? QStringLiteral("experiments") : name;
+    if (!panelNames().contains(name))
+        return false;
+    auto* d = findChild<QDockWidget*>(dock + "Dock");
+    if (!d)
+        return false;
+    d->show();
+    d->raise();
+    if (view >= 0)
+        experiments_->views()->setCurrentIndex(view);
+    return true;
 }
 
 void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
@@ -505,9 +547,12 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
     params_->setKeys(liveKeys(c), j);
     view_->setLimits(c.plant.x_limit, c.plant.theta_limit_deg * M_PI / 180.0, c.plant.force_max,
                      c.plant.pole_length);
-    description_->setText(QString("<b>%1</b> (seed %2)<br>%3")
+    description_->setText(QString("<b>%1</b> (seed %2)%3<br>%4")
                               .arg(QFileInfo(presetPath_).fileName().toHtmlEscaped())
                               .arg(seed)
+                              .arg(overrides_.isEmpty()
+                                       ? QString()
+                                       : QString(" with <b>%1</b>").arg(overrides_.join(", ").toHtmlEscaped()))
                               .arg(QString::fromStdString(c.description).toHtmlEscaped()));
     setWindowTitle(tr("HBAC Workbench — %1").arg(QFileInfo(presetPath_).completeBaseName()));
 }

@@ -29,9 +29,12 @@ public:
     explicit MainWindow(QWidget* parent = nullptr);
     ~MainWindow() override;
 
-    /// Loads a preset file; false (and a message in the status bar, and in a dialog when
-    /// `interactive`) when it cannot be read. The current run then goes on untouched.
-    bool openPreset(const QString& path, quint64 seed = 1, bool interactive = false);
+    /// Loads a preset file, with `overrides` ("key=value", as `hbac-cli --set`) applied; false
+    /// (and a message in the status bar, and in a dialog when `interactive`) when it cannot be
+    /// read or an override is invalid. The current run then goes on untouched. Interactive, it
+    /// asks before discarding unsaved training.
+    bool openPreset(const QString& path, quint64 seed = 1, bool interactive = false,
+                    const QStringList& overrides = {});
     /// Opens a preset or a saved agent, whichever the file is.
     void openFile(const QString& path, bool interactive = false);
     /// Loads a saved agent (asynchronously; agentLoaded or agentRejected follows).
@@ -55,6 +58,11 @@ public:
     ExperimentsPanel* experiments() const { return experiments_; }
     const Snapshot& lastSnapshot() const { return last_; }
     QString presetPath() const { return presetPath_; }
+
+    /// Brings a panel to the front: a dock ("plots", "experiments", "phases", "parameters") or a
+    /// view of the Experiments dock ("table", "curves", "heatmap"). False for an unknown name.
+    bool showPanel(const QString& name);
+    static QStringList panelNames();
 
     /// The folder the bundled presets are read from.
     static QString presetsDirectory();
@@ -113,4 +121,5 @@ private:
     quint64 shownGeneration_ = ~0ULL;
     hbac::Config config_;
     QString presetPath_;
+    QStringList overrides_; ///< applied on top of the preset of the run
 };

@@ -5,6 +5,7 @@
 // and prints its result as JSON, as `hbac-cli train` does.
 
 #include "GuiBench.h"
+#include "ExperimentsPanel.h"
 #include "MainWindow.h"
 #include "TrainingWorker.h"
 
@@ -115,8 +116,13 @@ int main(int argc, char** argv)
                                          "thread's responsiveness; prints JSON");
     QCommandLineOption secondsOpt("seconds", "length of the bench", "S", "6");
     QCommandLineOption versionOpt("version", "print the version");
+    QCommandLineOption panelOpt("panel", "bring a panel to the front: " + MainWindow::panelNames().join(", "),
+                                "NAME");
+    QCommandLineOption sweepOpt("sweep", "run the preset over seeds A-B in the Experiments panel", "A-B");
+    QCommandLineOption gridOpt("grid", "with --sweep: a grid, e.g. \"ri.k1=0.2,0.35 ri.k2=0.07,0.14\"",
+                               "AXES");
     cli.addOptions({presetOpt, seedOpt, autostartOpt, speedOpt, shotOpt, afterOpt, quitOpt,
-                    benchOpt, secondsOpt, versionOpt});
+                    benchOpt, secondsOpt, versionOpt, panelOpt, sweepOpt, gridOpt});
     cli.process(app);
 
     bool ok = true;
@@ -146,6 +152,23 @@ int main(int argc, char** argv)
     }
     w.setSpeedText(cli.value(speedOpt));
     w.show();
+    if (cli.isSet(panelOpt) && !w.showPanel(cli.value(panelOpt))) {
+        std::cerr << "hbac: --panel: unknown panel '" << cli.value(panelOpt).toStdString()
+                  << "' (one of " << MainWindow::panelNames().join(", ").toStdString() << ")\n";
+        return 2;
+    }
+    if (cli.isSet(sweepOpt)) {
+        const QStringList ab = cli.value(sweepOpt).split('-');
+        bool okA = false, okB = false;
+        const quint64 a = ab.value(0).toULongLong(&okA);
+        const quint64 b = ab.size() == 2 ? ab.value(1).toULongLong(&okB) : a;
+        if (!okA || (ab.size() == 2 && !okB) || ab.size() > 2 || b < a
+            || !w.experiments()->runSweep(a, b, cli.value(gridOpt))) {
+            std::cerr << "hbac: --sweep: cannot run seeds '" << cli.value(sweepOpt).toStdString()
+                      << "' with grid '" << cli.value(gridOpt).toStdString() << "'\n";
+            return 2;
+        }
+    }
     if (cli.isSet(autostartOpt))
         QMetaObject::invokeMethod(w.worker(), "start", Qt::QueuedConnection);
     if (cli.isSet(shotOpt)) {

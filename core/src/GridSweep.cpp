@@ -170,9 +170,12 @@ json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
             if (control && control->cancel)
                 return; // unfinished: left out
         }
-        json r = resultToJson(t.result(), spec.preset, 0.0);
+        const ExperimentResult result = t.result();
+        json r = resultToJson(result, spec.preset, 0.0);
         r.erase("wall_seconds");
         r.erase("preset");
+        if (spec.curves)
+            r["trial_steps"] = result.trialSteps;
         units[i].result = std::move(r);
         if (control)
             ++control->finished;

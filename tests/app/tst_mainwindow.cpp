@@ -2,6 +2,7 @@
 // plots, closing while training, and the cart-pole drawing.
 #include "CartPoleView.h"
 #include "ExperimentsPanel.h"
+#include "SweepCharts.h"
 #include "MainWindow.h"
 #include "ParameterPanel.h"
 #include "PhaseStepper.h"
@@ -14,6 +15,9 @@
 
 #include <QDoubleSpinBox>
 #include <QDockWidget>
+#include <QCheckBox>
+#include <QLineEdit>
+#include <QTabWidget>
 #include <QSettings>
 #include <QTableWidget>
 #include <QPushButton>
@@ -21,6 +25,8 @@
 #include <QTemporaryDir>
 #include <QToolBar>
 #include <QToolButton>
+
+#include "hbac/LearningCurve.hpp"
 
 #include <cmath>
 #include <functional>
@@ -339,6 +345,126 @@ private slots:
                      QString("%1/%2").arg(c["successes"].get<int>()).arg(c["experiments"].get<int>()));
             QVERIFY(e->table()->item(row, 1)->text().contains("bac.noise="));
         }
+    }
+
+    void experimentsPanelDrawsCurvesAndAHeatmapThatOpensCells()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case6-direct-17hz.json"), 1));
+        w.resize(1400, 900);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        ExperimentsPanel* e = w.experiments();
+        QSignalSpy done(e, &ExperimentsPanel::finished);
+        QVERIFY(e->runSweep(1, 3, "experiment.max_trials=150,200 bac.noise=0.1,0.2,0.3"));
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
+        const auto& cells = e->results().at(0)["cells"];
+        QCOMPARE(cells.size(), std::size_t(6));
+
+        // One curve per cell, its median at each trial the median over the cell's runs.
+        QCOMPARE(e->curves()->bandCount(), 6);
+        QCustomPlot* cp = e->curves()->plot();
+        QCOMPARE(cp->graphCount(), 18); // third quartile, first quartile, median per cell
+        for (int c = 0; c < 6; ++c) {
+            std::vector<std::vector<double>> runs;
+            for (const auto& r : cells[static_cast<std::size_t>(c)]["runs"])
+                runs.push_back(r["trial_steps"].get<std::vector<double>>());
+            QCOMPARE(static_cast<int>(runs.size()), 3);
+            std::vector<double> first{runs[0][0], runs[1][0], runs[2][0]};
+            std::sort(first.begin(), first.end());
+            QCPGraph* median = cp->graph(3 * c + 2);
+            QVERIFY(median->name().contains(QString::fromStdString(cells[static_cast<std::size_t>(c)]["params"]["bac.noise"].get<std::string>())));
+            QCOMPARE(median->data()->at(0)->value, first[1]);
+            const hbac::CurveBand band = hbac::learningCurve(runs);
+            QCOMPARE(median->data()->size(), static_cast<int>(band.median.size()));
+            QCOMPARE(cp->graph(3 * c + 1)->data()->at(0)->value, band.lower[0]);
+            QCOMPARE(cp->graph(3 * c)->data()->at(0)->value, band.upper[0]);
+        }
+
+        // The heatmap: x the first key, y the second; cell (ix, iy) is result cell ix * 3 + iy.
+        SweepHeatmap* h = e->heatmap();
+        QVERIFY(h->hasGrid());
+        auto* map = qobject_cast<QCPColorMap*>(h->successPlot()->plottable(0));
+        auto* trialsMap = qobject_cast<QCPColorMap*>(h->trialsPlot()->plottable(0));
+        QVERIFY(map && trialsMap);
+        QCOMPARE(map->data()->keySize(), 2);
+        QCOMPARE(map->data()->valueSize(), 3);
+        for (int ix = 0; ix < 2; ++ix)
+            for (int iy = 0; iy < 3; ++iy) {
+                const auto& c = cells[static_cast<std::size_t>(ix * 3 + iy)];
+                QCOMPARE(map->data()->cell(ix, iy),
+                         c["successes"].get<double>() / c["experiments"].get<double>());
+                if (c["mean_trials_to_success"].is_null())
+                    QVERIFY(std::isnan(trialsMap->data()->cell(ix, iy)));
+                else
+                    QCOMPARE(trialsMap->data()->cell(ix, iy), c["mean_trials_to_success"].get<double>());
+            }
+
+        // Clicking a cell opens its configuration in the interactive run.
+        QVERIFY(w.showPanel("heatmap"));
+        QCOMPARE(e->views()->currentWidget(), static_cast<QWidget*>(h));
+        QTest::qWait(50);
+        h->successPlot()->replot();
+        QSignalSpy opened(e, &ExperimentsPanel::configurationRequested);
+        QTest::mouseClick(h->successPlot(), Qt::LeftButton, {}, h->cellCentre(1, 2));
+        QCOMPARE(opened.count(), 1);
+        QCOMPARE(opened.first().at(1).toStringList(),
+                 (QStringList{"experiment.max_trials=200", "bac.noise=0.3"}));
+        auto noise = [&w] { // the panel's editors are made anew for each loaded preset
+            auto* box = qobject_cast<QDoubleSpinBox*>(w.parameters()->editor("bac.noise"));
+            return box ? box->value() : -1.0;
+        };
+        QTRY_COMPARE_WITH_TIMEOUT(noise(), 0.3, 5000);
+        QCOMPARE(w.presetPath(), preset("table1-case6-direct-17hz.json"));
+
+        // Exports: the table as CSV and Markdown, matching the table; the plots in every format.
+        QTemporaryDir dir;
+        QString error;
+        const QStringList files = e->exportAll(dir.path(), &error, 800, 500);
+        QVERIFY2(!files.isEmpty(), qPrintable(error));
+        QCOMPARE(files.size(), 3 + 3 * 3 + 1);
+        QFile csv(dir.filePath("table.csv"));
+        QVERIFY(csv.open(QIODevice::ReadOnly | QIODevice::Text));
+        const QStringList lines = QString::fromUtf8(csv.readAll()).split('\n', Qt::SkipEmptyParts);
+        QCOMPARE(lines.size(), 1 + e->table()->rowCount());
+        QVERIFY(lines[0].startsWith("experiment,cell,SR,"));
+        QVERIFY(lines[2].contains(e->table()->item(1, 1)->text()));
+        QVERIFY(lines[2].contains("," + e->table()->item(1, 2)->text() + ","));
+        QFile md(dir.filePath("table.md"));
+        QVERIFY(md.open(QIODevice::ReadOnly | QIODevice::Text));
+        const QStringList mdLines = QString::fromUtf8(md.readAll()).split('\n', Qt::SkipEmptyParts);
+        QCOMPARE(mdLines.size(), 2 + e->table()->rowCount());
+        QVERIFY(mdLines[1].startsWith("|---|"));
+        QVERIFY(mdLines[3].contains("| " + e->table()->item(1, 2)->text() + " |"));
+        QCOMPARE(QImage(dir.filePath("heatmap-success-ratio.png")).size(), QSize(800, 500));
+        QFile svg(dir.filePath("learning-curves.svg"));
+        QVERIFY(svg.open(QIODevice::ReadOnly) && svg.readAll().contains("<svg"));
+        QFile pdf(dir.filePath("heatmap-mean-trials.pdf"));
+        QVERIFY(pdf.open(QIODevice::ReadOnly) && pdf.read(5) == "%PDF-");
+        QFile results(dir.filePath("results.json"));
+        QVERIFY(results.open(QIODevice::ReadOnly));
+        QCOMPARE(nlohmann::json::parse(results.readAll().toStdString())[0]["cells"].size(), std::size_t(6));
+        QVERIFY(!e->exportTable(dir.filePath("table.txt"), &error));
+        QVERIFY(error.contains("csv or md"));
+
+        // A second sweep replaces the curves, or overlays them when asked.
+        done.clear();
+        QVERIFY(e->runSweep(1, 2, "experiment.max_trials=100"));
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
+        QCOMPARE(e->curves()->bandCount(), 1);
+        e->overlayBox()->setChecked(true);
+        done.clear();
+        QVERIFY(e->runSweep(1, 2, "bac.noise=0.1,0.2"));
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
+        QCOMPARE(e->curves()->bandCount(), 3);
+        // A one-key grid is a one-row heatmap.
+        map = qobject_cast<QCPColorMap*>(h->successPlot()->plottable(0));
+        QCOMPARE(map->data()->keySize(), 2);
+        QCOMPARE(map->data()->valueSize(), 1);
+        // The k1 x k2 button fills in the RI tuning grid.
+        QTest::mouseClick(e->findChild<QPushButton*>("riTuning"), Qt::LeftButton);
+        QCOMPARE(e->findChild<QLineEdit*>("grid")->text(), ExperimentsPanel::riTuningGrid());
     }
 
     void experimentsPanelCancelsPromptly()

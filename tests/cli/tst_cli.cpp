@@ -390,9 +390,12 @@ private slots:
         QTemporaryDir dir;
         const QStringList base{"sweep", "--preset", presetPath("table1-case6-direct-17hz.json"),
                                "--seeds", "1-7", "--set", "experiment.max_trials=120",
-                               "--grid", "bac.noise=0.1,0.2", "--jobs", "2"};
+                               "--grid", "bac.noise=0.1,0.2", "--jobs", "2", "--curves"};
         const Run whole = cli(base);
         QCOMPARE(whole.code, 0);
+        // --curves keeps every run's trial lengths, one per trial.
+        const QJsonObject run = json(whole.out)["cells"].toArray()[1].toObject()["runs"].toArray()[3].toObject();
+        QCOMPARE(run["trial_steps"].toArray().size(), run["trials"].toInt());
         QStringList files;
         for (int i = 1; i <= 3; ++i) {
             const QString f = dir.filePath(QString("shard%1.json").arg(i));

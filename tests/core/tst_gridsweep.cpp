@@ -1,5 +1,6 @@
 // Sweeps over seeds and grid cells: grid expansion, shards, and cancelling a running sweep.
 #include "hbac/GridSweep.hpp"
+#include "hbac/LearningCurve.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -56,6 +57,56 @@ private slots:
         QCOMPARE(runs, 10); // every (cell, seed) once
         QCOMPARE(mergeSweeps(parts).dump(), whole.dump());
         QCOMPARE(whole["cells"][1]["runs"][4]["seed"].get<int>(), 5);
+    }
+
+    void quantilesInterpolate()
+    {
+        std::vector<double> v{4, 1, 3, 2};
+        QCOMPARE(quantile(v, 0.0), 1.0);
+        QCOMPARE(quantile(v, 0.5), 2.5);
+        QCOMPARE(quantile(v, 0.25), 1.75); // 1 + 0.75 * (2 - 1)
+        QCOMPARE(quantile(v, 1.0), 4.0);
+        std::vector<double> one{7};
+        QCOMPARE(quantile(one, 0.75), 7.0);
+        std::vector<double> none;
+        QVERIFY(std::isnan(quantile(none, 0.5)));
+    }
+
+    void learningCurveHoldsEndedRunsAtTheirLastTrial()
+    {
+        // Three runs of 2, 4 and 3 trials; from its last trial on a run counts with that length.
+        const std::vector<std::vector<double>> runs{{10, 100}, {20, 30, 40, 50}, {}, {5, 60, 1000}};
+        const CurveBand b = learningCurve(runs);
+        QCOMPARE(b.runs, std::size_t(3));
+        QCOMPARE(b.trial, (std::vector<double>{1, 2, 3, 4}));
+        QCOMPARE(b.median, (std::vector<double>{10, 60, 100, 100}));
+        QCOMPARE(b.lower[0], 7.5);   // of 5, 10, 20
+        QCOMPARE(b.upper[3], 550.0); // of 50, 100, 1000: 100 + 0.5 * 900
+        // Bins of 2 trials average each run first: {55}, {25, 45}, {32.5, 1000}.
+        const CurveBand binned = learningCurve(runs, 2);
+        QCOMPARE(binned.bin, 2);
+        QCOMPARE(binned.trial, (std::vector<double>{1.5, 3.5}));
+        QCOMPARE(binned.median, (std::vector<double>{32.5, 100}));
+        QCOMPARE(binFor(1000, 400), 3);
+        QCOMPARE(binFor(400, 400), 1);
+        QCOMPARE(learningCurve({}).trial.size(), std::size_t(0));
+    }
+
+    void curvesKeepEveryTrialLength()
+    {
+        GridSweepSpec s = spec("table1-case6-direct-17hz.json", 3);
+        s.base.experiment.max_trials = 80;
+        QVERIFY(!runGridSweep(s, 2)["runs"][0].contains("trial_steps"));
+        s.curves = true;
+        const json out = runGridSweep(s, 2);
+        for (const auto& r : out["runs"]) {
+            const auto lengths = r["trial_steps"].get<std::vector<int>>();
+            QCOMPARE(static_cast<int>(lengths.size()), r["trials"].get<int>());
+            long long sum = 0;
+            for (int n : lengths)
+                sum += n;
+            QCOMPARE(sum, r["steps"].get<long long>());
+        }
     }
 
     void cancelStopsPromptlyAndKeepsFinishedRuns()

@@ -25,6 +25,7 @@ struct GridSweepSpec {
     std::vector<GridAxis> grid;         ///< empty: one cell, the preset itself
     std::uint64_t firstSeed = 1, lastSeed = 1;
     int shardIndex = 1, shardCount = 1; ///< 1-based
+    bool curves = false;                ///< keep every run's trial lengths ("trial_steps")
 };
 
 /// Parses "key=v1,v2,..." (the key and every value are checked against the parameter table).
