@@ -121,7 +121,7 @@ SweepHeatmap::SweepHeatmap(QWidget* parent)
     h->setContentsMargins(0, 0, 0, 0);
     h->addWidget(success_, 1);
     h->addWidget(trials_, 1);
-    clear(tr("Run a sweep with a grid over one or two keys (for RI tuning: ri.k1 × ri.k2)"));
+    clear(tr("Run a sweep with a grid\nover one or two keys\n(for RI tuning: ri.k1 × ri.k2)"));
 }
 
 QCustomPlot* SweepHeatmap::makeMap(const QString& title, QCPColorMap** map)
@@ -168,10 +168,12 @@ void SweepHeatmap::clear(const QString& message)
         t->position->setCoords(0.5, 0.5);
         t->setText(message);
         t->setColor(QColor(90, 90, 90));
-        p->xAxis->setTicker(QSharedPointer<QCPAxisTicker>(new QCPAxisTicker));
-        p->yAxis->setTicker(QSharedPointer<QCPAxisTicker>(new QCPAxisTicker));
-        p->xAxis->setLabel({});
-        p->yAxis->setLabel({});
+        t->setTextAlignment(Qt::AlignCenter);
+        for (QCPAxis* a : {p->xAxis, p->yAxis}) {
+            a->setVisible(false);
+            a->grid()->setVisible(false);
+            a->setLabel({});
+        }
         p->replot();
     }
 }
@@ -189,6 +191,10 @@ void SweepHeatmap::setGrid(const QString& xKey, const QStringList& xValues, cons
         auto yt = QSharedPointer<QCPAxisTickerText>(new QCPAxisTickerText);
         for (int i = 0; i < ny_; ++i)
             yt->addTick(i, yValues[i]);
+        for (QCPAxis* a : {p->xAxis, p->yAxis}) {
+            a->setVisible(true);
+            a->grid()->setVisible(false);
+        }
         p->xAxis->setTicker(xt);
         p->yAxis->setTicker(yt);
         p->xAxis->setLabel(xKey);

@@ -241,13 +241,19 @@ void ExperimentsPanel::reproducePaper()
     startBatch();
 }
 
+bool ExperimentsPanel::job0HasGrid() const
+{
+    return queue_.size() == 1 && !queue_.front().spec.grid.empty();
+}
+
 void ExperimentsPanel::startBatch()
 {
     table_->setRowCount(0);
     results_.clear();
     if (!overlay_->isChecked())
         curves_->clear();
-    heatmap_->clear(tr("Run a sweep with a grid over one or two keys (for RI tuning: ri.k1 × ri.k2)"));
+    heatmap_->clear(job0HasGrid() ? tr("The heatmap follows\nwhen the sweep ends")
+                                  : tr("Run a sweep with a grid\nover one or two keys\n(for RI tuning: ri.k1 × ri.k2)"));
     heatmapCell_.clear();
     doneBefore_ = 0;
     cancelled_ = false;
@@ -375,7 +381,7 @@ void ExperimentsPanel::showHeatmap(const Job& job, const nlohmann::json& result)
     if (grid.empty() || !result.contains("cells"))
         return;
     if (grid.size() > 2) {
-        heatmap_->clear(tr("A heatmap needs a grid over one or two keys; this one has %1").arg(grid.size()));
+        heatmap_->clear(tr("A heatmap needs a grid\nover one or two keys;\nthis one has %1").arg(grid.size()));
         return;
     }
     const auto nx = grid[0].values.size();

@@ -87,6 +87,7 @@ private:
     void onCellClicked(int ix, int iy);
     void showExportMenu();
     void startBatch();
+    bool job0HasGrid() const;
 
     QString preset_;
     QStringList overrides_;
