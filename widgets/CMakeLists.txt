@@ -4,6 +4,7 @@ add_library(hbac_widgets STATIC
   CartPoleView.cpp CartPoleView.h
   ParameterPanel.cpp ParameterPanel.h
   PhaseStepper.cpp PhaseStepper.h
+  PlotStyle.cpp PlotStyle.h
   SweepCharts.cpp SweepCharts.h
   TrainingPlots.cpp TrainingPlots.h
 )

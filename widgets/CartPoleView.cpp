@@ -1,5 +1,6 @@
 #include "CartPoleView.h"
 
+#include <QFontMetricsF>
 #include <QPainter>
 #include <QPainterPath>
 
@@ -80,18 +81,19 @@ void CartPoleView::paintEvent(QPaintEvent*)
     for (double side : {-1.0, 1.0})
         g.drawLine(QPointF(cx + side * xLimit_ * k, ty - 0.35 * k),
                    QPointF(cx + side * xLimit_ * k, ty + 0.08 * k));
-    QFont f = font();
-    f.setPointSizeF(f.pointSizeF() * scale_);
+    // Text takes the widget's font, which the window scales (zoom, presenter mode).
+    const QFont f = font();
+    const double lineH = QFontMetricsF(f).height();
     g.setFont(f);
     g.setPen(ink);
     for (double m = -std::floor(xLimit_); m <= std::floor(xLimit_) + 1e-9; m += 1.0) {
         g.drawLine(QPointF(cx + m * k, ty), QPointF(cx + m * k, ty + 0.05 * k));
-        g.drawText(QRectF(cx + m * k - 30, ty + 0.06 * k, 60, 20 * scale_), Qt::AlignCenter,
-                   QString("%1 m").arg(m, 0, 'f', 0));
+        g.drawText(QRectF(cx + m * k - 4 * lineH, ty + 0.06 * k, 8 * lineH, lineH), Qt::AlignCenter,
+                   QString("%1 m").arg(m, 0, 'f', 0).replace('-', QChar(0x2212)));
     }
-    g.drawText(QRectF(cx - xLimit_ * k - 60, ty - 0.6 * k, 120, 20 * scale_), Qt::AlignCenter,
+    g.drawText(QRectF(cx - xLimit_ * k - 4 * lineH, ty - 0.6 * k, 8 * lineH, lineH), Qt::AlignCenter,
                QString("−%1 m").arg(xLimit_));
-    g.drawText(QRectF(cx + xLimit_ * k - 60, ty - 0.6 * k, 120, 20 * scale_), Qt::AlignCenter,
+    g.drawText(QRectF(cx + xLimit_ * k - 4 * lineH, ty - 0.6 * k, 8 * lineH, lineH), Qt::AlignCenter,
                QString("+%1 m").arg(xLimit_));
 
     // Cart.
@@ -149,20 +151,25 @@ void CartPoleView::paintEvent(QPaintEvent*)
 
     // Counters.
     QFont big = font();
-    big.setPointSizeF(big.pointSizeF() * 1.5 * scale_);
+    big.setPointSizeF(big.pointSizeF() * 1.5);
     big.setBold(true);
     g.setFont(big);
     g.setPen(ink);
     QString text = tr("trial %1   step %2").arg(frame_.trial).arg(frame_.step);
     if (!frame_.phase.isEmpty())
         text = tr("phase %1   ").arg(frame_.phase) + text;
-    g.drawText(QRectF(12, 8, width() - 24, 40 * scale_), Qt::AlignLeft | Qt::AlignTop, text);
+    const QFontMetricsF bigMetrics(big);
+    g.drawText(QRectF(12, 8, width() - 24, bigMetrics.height()), Qt::AlignLeft | Qt::AlignTop, text);
     QFont small = font();
-    small.setPointSizeF(small.pointSizeF() * 1.1 * scale_);
+    small.setPointSizeF(small.pointSizeF() * 1.1);
     g.setFont(small);
-    g.drawText(QRectF(12, 8, width() - 24, 40 * scale_), Qt::AlignRight | Qt::AlignTop,
-               tr("θ = %1°   x = %2 m   F = %3 N")
-                   .arg(frame_.theta * 180.0 / M_PI, 0, 'f', 2)
-                   .arg(frame_.x, 0, 'f', 2)
-                   .arg(frame_.force, 0, 'f', 1));
+    const QString state = tr("θ = %1°   x = %2 m   F = %3 N")
+                              .arg(frame_.theta * 180.0 / M_PI, 0, 'f', 2)
+                              .arg(frame_.x, 0, 'f', 2)
+                              .arg(frame_.force, 0, 'f', 1)
+                              .replace('-', QChar(0x2212));
+    // Beside the counters when there is room, else on the line below them.
+    const bool room = bigMetrics.horizontalAdvance(text) + QFontMetricsF(small).horizontalAdvance(state) + 60 < width();
+    g.drawText(QRectF(12, room ? 8 : 8 + bigMetrics.height(), width() - 24, bigMetrics.height()),
+               Qt::AlignRight | Qt::AlignTop, state);
 }

@@ -2,12 +2,17 @@
 
 #include "CartPoleView.h"
 #include "ExperimentsPanel.h"
+#include "LessonPanel.h"
 #include "ParameterPanel.h"
+#include "PlotStyle.h"
 #include "PhaseStepper.h"
 #include "TrainingPlots.h"
 #include "TrainingWorker.h"
 
 #include "hbac/AgentFile.hpp"
+#include "hbac/Version.hpp"
+
+#include <qcustomplot.h>
 
 #include <QFile>
 
@@ -23,8 +28,16 @@
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QCoreApplication>
+#include <QActionGroup>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDir>
 #include <QDockWidget>
+#include <QHeaderView>
+#include <QStyle>
+#include <QStyleFactory>
+#include <QTableWidget>
+#include <QTextBrowser>
 #include <QTabWidget>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -65,6 +78,8 @@ MainWindow::MainWindow(QWidget* parent)
     qRegisterMetaType<Snapshot>();
     qRegisterMetaType<hbac::Config>("hbac::Config");
     setWindowTitle(tr("HBAC Workbench"));
+    baseFont_ = QApplication::font();
+    systemPalette_ = QApplication::palette();
     view_ = new CartPoleView(this);
     setCentralWidget(view_);
     buildDocks();
@@ -110,7 +125,135 @@ MainWindow::MainWindow(QWidget* parent)
     resize(1500, 950);
     QSettings settings;
     restoreGeometry(settings.value("window/geometry").toByteArray());
-    restoreState(settings.value("window/state").toByteArray());
+    if (!restoreState(settings.value("window/state").toByteArray()))
+        if (auto* plots = findChild<QDockWidget*>("plotsDock"))
+            plots->raise();
+    zoom_ = std::clamp(settings.value("view/zoom", 1.0).toDouble(), 0.5, 3.0);
+    presenter_ = settings.value("view/presenter", false).toBool();
+    presenterAction_->setChecked(presenter_);
+    const QString theme = settings.value("view/theme", "system").toString();
+    if (!setTheme(theme))
+        setTheme("system");
+    applyLook();
+}
+
+double MainWindow::scale() const
+{
+    return zoom_ * (presenter_ ? 1.6 : 1.0);
+}
+
+void MainWindow::setPresenterMode(bool on)
+{
+    presenter_ = on;
+    if (presenterAction_ && presenterAction_->isChecked() != on)
+        presenterAction_->setChecked(on);
+    QSettings().setValue("view/presenter", on);
+    applyLook();
+}
+
+void MainWindow::setZoom(double zoom)
+{
+    zoom_ = std::clamp(zoom, 0.5, 3.0);
+    QSettings().setValue("view/zoom", zoom_);
+    applyLook();
+}
+
+bool MainWindow::setTheme(const QString& theme)
+{
+    QPalette pal;
+    if (theme == "system") {
+        pal = systemPalette_;
+    } else if (theme == "light" || theme == "dark") {
+        if (QStyle* fusion = QStyleFactory::create("Fusion"))
+            QApplication::setStyle(fusion);
+        pal = QApplication::style()->standardPalette();
+        if (theme == "dark") {
+            const QColor window(45, 45, 48), base(30, 30, 32), text(225, 225, 225);
+            pal.setColor(QPalette::Window, window);
+            pal.setColor(QPalette::WindowText, text);
+            pal.setColor(QPalette::Base, base);
+            pal.setColor(QPalette::AlternateBase, window);
+            pal.setColor(QPalette::Text, text);
+            pal.setColor(QPalette::Button, window);
+            pal.setColor(QPalette::ButtonText, text);
+            pal.setColor(QPalette::ToolTipBase, window);
+            pal.setColor(QPalette::ToolTipText, text);
+            pal.setColor(QPalette::PlaceholderText, QColor(140, 140, 140));
+            pal.setColor(QPalette::Highlight, QColor(60, 120, 200));
+            pal.setColor(QPalette::HighlightedText, Qt::white);
+            pal.setColor(QPalette::Mid, QColor(90, 90, 95));
+            pal.setColor(QPalette::Light, QColor(70, 70, 75));
+            pal.setColor(QPalette::Dark, QColor(20, 20, 22));
+            pal.setColor(QPalette::Link, QColor(110, 170, 255));
+            pal.setColor(QPalette::Disabled, QPalette::Text, QColor(120, 120, 120));
+            pal.setColor(QPalette::Disabled, QPalette::ButtonText, QColor(120, 120, 120));
+            pal.setColor(QPalette::Disabled, QPalette::WindowText, QColor(120, 120, 120));
+        }
+    } else {
+        return false;
+    }
+    theme_ = theme;
+    QSettings().setValue("view/theme", theme);
+    for (QAction* a : findChildren<QAction*>())
+        if (a->property("theme").isValid())
+            a->setChecked(a->property("theme").toString() == theme);
+    applyingLook_ = true;
+    QApplication::setPalette(pal);
+    applyingLook_ = false;
+    applyLook();
+    return true;
+}
+
+void MainWindow::applyLook()
+{
+    const double s = scale();
+    QFont f = baseFont_;
+    if (f.pointSizeF() > 0)
+        f.setPointSizeF(baseFont_.pointSizeF() * s);
+    else
+        f.setPixelSize(std::max(6, static_cast<int>(std::lround(baseFont_.pixelSize() * s))));
+    applyingLook_ = true;
+    QApplication::setFont(f);
+    applyingLook_ = false;
+    view_->setScale(presenter_ ? 1.8 * zoom_ : zoom_); // lines; its text follows the font
+    const QPalette pal = QApplication::palette();
+    for (QCustomPlot* p : findChildren<QCustomPlot*>())
+        stylePlot(p, f, presenter_ ? 1.8 * zoom_ : zoom_, pal);
+    if (lesson_)
+        lesson_->setPhase(lesson_->phase()); // keeps its text; colours follow the palette
+}
+
+void MainWindow::changeEvent(QEvent* e)
+{
+    QMainWindow::changeEvent(e);
+    // A desktop switching between light and dark while "system" is chosen.
+    if (e->type() == QEvent::ApplicationPaletteChange && !applyingLook_ && theme_ == "system") {
+        systemPalette_ = QApplication::palette();
+        applyLook();
+    }
+}
+
+QList<QPair<QString, QString>> MainWindow::shortcuts() const
+{
+    QList<QPair<QString, QString>> rows;
+    std::function<void(QMenu*, const QString&)> walk = [&](QMenu* m, const QString& path) {
+        for (QAction* a : m->actions()) {
+            QString text = a->text();
+            text.remove('&');
+            text.remove(QString::fromUtf8("…"));
+            if (a->menu())
+                walk(a->menu(), path + text + " → ");
+            else if (!a->shortcut().isEmpty())
+                rows.append({path + text, a->shortcut().toString(QKeySequence::NativeText)});
+        }
+    };
+    for (QAction* top : menuBar()->actions())
+        if (top->menu()) {
+            QString t = top->text();
+            t.remove('&');
+            walk(top->menu(), t + " → ");
+        }
+    return rows;
 }
 
 bool MainWindow::hasUnsavedTraining() const
@@ -298,10 +441,16 @@ void MainWindow::buildDocks()
     descDock->setObjectName("presetDock");
     descDock->setWidget(descScroll);
     addDockWidget(Qt::RightDockWidgetArea, descDock);
-    splitDockWidget(descDock, phaseDock, Qt::Vertical);
+    lesson_ = new LessonPanel(this);
+    lessonDock_ = new QDockWidget(tr("Lesson"), this);
+    lessonDock_->setObjectName("lessonDock");
+    lessonDock_->setWidget(lesson_);
+    addDockWidget(Qt::RightDockWidgetArea, lessonDock_);
+    splitDockWidget(descDock, lessonDock_, Qt::Vertical);
+    splitDockWidget(lessonDock_, phaseDock, Qt::Vertical);
     tabifyDockWidget(phaseDock, paramDock);
     phaseDock->raise();
-    resizeDocks({descDock, phaseDock}, {170, 560}, Qt::Vertical);
+    resizeDocks({descDock, lessonDock_, phaseDock}, {120, 200, 420}, Qt::Vertical);
     resizeDocks({phaseDock}, {460}, Qt::Horizontal);
     resizeDocks({plotDock}, {420}, Qt::Vertical);
 
@@ -404,19 +553,19 @@ void MainWindow::buildActions()
     speed_ = new QComboBox(this);
     speed_->setObjectName("speed");
     speed_->setToolTip(tr("Real-time playback (the animation runs at the plant's own clock) or "
-                          "maximum speed (training as fast as it goes). Ctrl++ / Ctrl+- change it."));
+                          "maximum speed (training as fast as it goes). Ctrl+] / Ctrl+[ change it."));
     for (const char* s : {"0.1×", "0.25×", "0.5×", "1×", "2×", "4×", "maximum"})
         speed_->addItem(QString::fromUtf8(s));
     speed_->setCurrentIndex(3);
     connect(speed_, &QComboBox::currentIndexChanged, this, &MainWindow::applySpeed);
     bar->addWidget(speed_);
     QAction* faster = new QAction(tr("Faster"), this);
-    faster->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Plus));
+    faster->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_BracketRight));
     connect(faster, &QAction::triggered, this, [this] {
         speed_->setCurrentIndex(std::min(speed_->currentIndex() + 1, speed_->count() - 1));
     });
     QAction* slower = new QAction(tr("Slower"), this);
-    slower->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Minus));
+    slower->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_BracketLeft));
     connect(slower, &QAction::triggered, this, [this] {
         speed_->setCurrentIndex(std::max(speed_->currentIndex() - 1, 0));
     });
@@ -424,6 +573,139 @@ void MainWindow::buildActions()
     run->addAction(slower);
     addAction(faster);
     addAction(slower);
+
+    lessonsMenu_ = menuBar()->addMenu(tr("&Lessons"));
+    fillLessonsMenu();
+    buildViewMenu();
+    buildHelpMenu();
+}
+
+void MainWindow::fillLessonsMenu()
+{
+    lessonsMenu_->clear();
+    const QDir dir(presetsDirectory() + "/lessons");
+    for (const QFileInfo& f : dir.entryInfoList({"*.json"}, QDir::Files, QDir::Name)) {
+        const QString path = f.absoluteFilePath();
+        QString title = f.completeBaseName();
+        try {
+            const hbac::Config c = hbac::loadPreset(path.toStdString());
+            if (!c.lesson.title.empty())
+                title = QString::fromStdString(c.lesson.title);
+        } catch (const std::exception&) {
+            title += tr(" (does not load)");
+        }
+        QAction* a = lessonsMenu_->addAction(title, this, [this, path] { openPreset(path, 0, true); });
+        a->setToolTip(path);
+    }
+    if (lessonsMenu_->isEmpty())
+        lessonsMenu_->addAction(tr("No lessons found in %1").arg(dir.path()))->setEnabled(false);
+}
+
+void MainWindow::buildViewMenu()
+{
+    QMenu* view = menuBar()->addMenu(tr("&View"));
+    presenterAction_ = view->addAction(tr("&Presenter mode"));
+    presenterAction_->setObjectName("presenterMode");
+    presenterAction_->setCheckable(true);
+    presenterAction_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P));
+    presenterAction_->setToolTip(tr("Large text, thick lines and a large cart-pole, for a projector"));
+    connect(presenterAction_, &QAction::toggled, this, &MainWindow::setPresenterMode);
+    QAction* in = view->addAction(tr("Zoom &in"), this, [this] { setZoom(zoom_ * 1.15); });
+    in->setObjectName("zoomIn");
+    in->setShortcuts({QKeySequence::ZoomIn, QKeySequence(Qt::CTRL | Qt::Key_Equal)});
+    QAction* out = view->addAction(tr("Zoom &out"), this, [this] { setZoom(zoom_ / 1.15); });
+    out->setObjectName("zoomOut");
+    out->setShortcut(QKeySequence::ZoomOut);
+    QAction* actual = view->addAction(tr("&Actual size"), this, [this] { setZoom(1.0); });
+    actual->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
+    QMenu* theme = view->addMenu(tr("&Theme"));
+    auto* group = new QActionGroup(this);
+    for (const auto& [key, label] : {std::pair{"system", tr("Follow the &system")},
+                                     std::pair{"light", tr("&Light")}, std::pair{"dark", tr("&Dark")}}) {
+        QAction* a = theme->addAction(label);
+        a->setCheckable(true);
+        a->setProperty("theme", QString(key));
+        a->setObjectName(QString("theme-%1").arg(key));
+        a->setChecked(theme_ == key);
+        group->addAction(a);
+        const QString k = key;
+        connect(a, &QAction::triggered, this, [this, k] { setTheme(k); });
+    }
+    view->addSeparator();
+    QMenu* panels = view->addMenu(tr("&Panels"));
+    for (QDockWidget* d : findChildren<QDockWidget*>())
+        panels->addAction(d->toggleViewAction());
+}
+
+void MainWindow::buildHelpMenu()
+{
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    QAction* keys = help->addAction(tr("&Keyboard shortcuts"), this, [this] {
+        QDialog d(this);
+        d.setWindowTitle(tr("Keyboard shortcuts"));
+        auto* table = new QTableWidget(0, 2, &d);
+        table->setObjectName("shortcutTable");
+        table->setHorizontalHeaderLabels({tr("Command"), tr("Shortcut")});
+        table->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+        table->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+        table->verticalHeader()->hide();
+        table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+        for (const auto& [what, key] : shortcuts()) {
+            const int r = table->rowCount();
+            table->insertRow(r);
+            table->setItem(r, 0, new QTableWidgetItem(what));
+            table->setItem(r, 1, new QTableWidgetItem(key));
+        }
+        auto* box = new QDialogButtonBox(QDialogButtonBox::Close, &d);
+        connect(box, &QDialogButtonBox::rejected, &d, &QDialog::reject);
+        auto* v = new QVBoxLayout(&d);
+        v->addWidget(table);
+        v->addWidget(box);
+        d.resize(560, 520);
+        d.exec();
+    });
+    keys->setObjectName("helpShortcuts");
+    keys->setShortcut(QKeySequence::HelpContents);
+    QAction* paper = help->addAction(tr("The &paper"), this, [this] {
+        QMessageBox box(this);
+        box.setWindowTitle(tr("The paper"));
+        box.setTextFormat(Qt::RichText);
+        box.setText(paperReference());
+        box.exec();
+    });
+    paper->setObjectName("helpPaper");
+    help->addSeparator();
+    QAction* about = help->addAction(tr("&About HBAC Workbench"), this, [this] {
+        QMessageBox::about(this, tr("About HBAC Workbench"), aboutText());
+    });
+    about->setObjectName("helpAbout");
+    help->addAction(tr("About &Qt"), qApp, &QApplication::aboutQt);
+}
+
+QString MainWindow::paperReference()
+{
+    return tr("<p>J. W. Jameson, <i>Reinforcement Control with Hierarchical Backpropagated Adaptive "
+              "Critics</i>, 1990.</p>"
+              "<p><b>Where to find what</b><br>"
+              "Sec. 2: the BAC — action, model and critic networks (Indirect BAC), and the Direct BAC; "
+              "eq. 10 (what the critic predicts), eqs. 19, 20, 30 (how the networks learn).<br>"
+              "Sec. 3: the cart-pole (eqs. cp1–cp2), the reinforcement (eq. 22), Table 1.<br>"
+              "Sec. 4: the two-level BAC with an explicit low-level role (eq. 40, N = 40), "
+              "phases I–IV, Table 2.<br>"
+              "Sec. 5: Response Induction (eqs. 53–64, k1 = .35, k2 = .14), Figure 5.<br>"
+              "Sec. 6–7: role identification, automatic phase switching, more levels.</p>"
+              "<p>Every parameter's tooltip names the equation or section it comes from; "
+              "<b>Lessons</b> walks through the paper.</p>");
+}
+
+QString MainWindow::aboutText()
+{
+    return tr("<h3>HBAC Workbench %1</h3>"
+              "<p>Learn and explore hierarchical backpropagated adaptive critics: the single-level "
+              "BAC, the two-level BAC with its phases I–IV, and Response Induction, on the "
+              "cart-pole of J. W. Jameson's 1990 paper.</p>"
+              "<p>Built with Qt %2.</p>")
+        .arg(QString::fromLatin1(hbac::kVersion), QString::fromLatin1(qVersion()));
 }
 
 void MainWindow::applySpeed()
@@ -482,7 +764,7 @@ void MainWindow::fillPresetsMenu()
     const QDir dir(presetsDirectory());
     for (const QFileInfo& f : dir.entryInfoList({"*.json"}, QDir::Files, QDir::Name)) {
         const QString path = f.absoluteFilePath();
-        presetsMenu_->addAction(f.completeBaseName(), this, [this, path] { openPreset(path, 1, true); });
+        presetsMenu_->addAction(f.completeBaseName(), this, [this, path] { openPreset(path, 0, true); });
     }
 }
 
@@ -499,6 +781,8 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
         }
         if (interactive && hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Open a preset")))
             return false;
+        if (seed == 0)
+            seed = static_cast<quint64>(c.experiment.seed);
         presetPath_ = path;
         overrides_ = overrides;
         experiments_->setPreset(path, overrides);
@@ -545,6 +829,14 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
     addRecent(presetPath_);
     const nlohmann::json j = hbac::configToJson(c);
     params_->setKeys(liveKeys(c), j);
+    lesson_->setLesson(c.lesson);
+    shownPhase_.clear();
+    if (!c.lesson.empty()) {
+        lessonDock_->show();
+        lessonDock_->raise();
+        if (auto* desc = findChild<QDockWidget*>("presetDock"); desc && !lessonDock_->isFloating())
+            resizeDocks({desc, lessonDock_}, {110, 460}, Qt::Vertical);
+    }
     view_->setLimits(c.plant.x_limit, c.plant.theta_limit_deg * M_PI / 180.0, c.plant.force_max,
                      c.plant.pole_length);
     description_->setText(QString("<b>%1</b> (seed %2)%3<br>%4")
@@ -587,6 +879,10 @@ void MainWindow::showSnapshot(const Snapshot& s)
 
     const QString phaseName = s.phases.empty() ? QString()
                                                : QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name);
+    if (phaseName != shownPhase_) {
+        shownPhase_ = phaseName;
+        lesson_->setPhase(phaseName);
+    }
     CartPoleView::Frame f;
     f.x = s.state.x;
     f.theta = s.state.theta;

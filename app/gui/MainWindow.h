@@ -14,10 +14,12 @@
 
 class CartPoleView;
 class ExperimentsPanel;
+class LessonPanel;
 class PhaseStepper;
 class ParameterPanel;
 class QAction;
 class QComboBox;
+class QDockWidget;
 class QLabel;
 class QMenu;
 class TrainingPlots;
@@ -32,7 +34,7 @@ public:
     /// Loads a preset file, with `overrides` ("key=value", as `hbac-cli --set`) applied; false
     /// (and a message in the status bar, and in a dialog when `interactive`) when it cannot be
     /// read or an override is invalid. The current run then goes on untouched. Interactive, it
-    /// asks before discarding unsaved training.
+    /// asks before discarding unsaved training. Seed 0: the preset's own (experiment.seed).
     bool openPreset(const QString& path, quint64 seed = 1, bool interactive = false,
                     const QStringList& overrides = {});
     /// Opens a preset or a saved agent, whichever the file is.
@@ -64,6 +66,23 @@ public:
     bool showPanel(const QString& name);
     static QStringList panelNames();
 
+    /// Presenter mode: fonts, lines and the cart-pole view scaled up for a projector.
+    void setPresenterMode(bool on);
+    bool presenterMode() const { return presenter_; }
+    /// Zoom of the whole window's text and lines (Ctrl +/-), 1 = the system's size.
+    void setZoom(double zoom);
+    double zoom() const { return zoom_; }
+    /// The effective scale: zoom times the presenter factor.
+    double scale() const;
+    /// "system" (follow the desktop's palette), "light" or "dark".
+    bool setTheme(const QString& theme);
+    QString theme() const { return theme_; }
+    /// Every action that has a keyboard shortcut, as (menu path, shortcut) rows.
+    QList<QPair<QString, QString>> shortcuts() const;
+    LessonPanel* lesson() const { return lesson_; }
+    static QString paperReference();
+    static QString aboutText();
+
     /// The folder the bundled presets are read from.
     static QString presetsDirectory();
 
@@ -79,6 +98,7 @@ signals:
 
 protected:
     void closeEvent(QCloseEvent* e) override;
+    void changeEvent(QEvent* e) override;
     void dragEnterEvent(QDragEnterEvent* e) override;
     void dropEvent(QDropEvent* e) override;
 
@@ -86,6 +106,10 @@ private:
     void buildActions();
     void buildDocks();
     void fillPresetsMenu();
+    void fillLessonsMenu();
+    void buildViewMenu();
+    void buildHelpMenu();
+    void applyLook();
     void showSnapshot(const Snapshot& s);
     void onLoaded(const hbac::Config& c, quint64 seed);
     void onParameterApplied(const QString& key, bool live, const QString& error);
@@ -108,6 +132,17 @@ private:
     QLabel* statusRate_;
     QComboBox* speed_;
     QMenu* presetsMenu_;
+    QMenu* lessonsMenu_ = nullptr;
+    LessonPanel* lesson_ = nullptr;
+    QDockWidget* lessonDock_ = nullptr;
+    QAction* presenterAction_ = nullptr;
+    QFont baseFont_;
+    double zoom_ = 1.0;
+    bool presenter_ = false;
+    QString theme_ = "system";
+    QPalette systemPalette_;
+    bool applyingLook_ = false;
+    QString shownPhase_;
     QMenu* recentMenu_;
     qint64 savedAtStep_ = 0; ///< steps of the run when it was last saved or loaded
     quint64 savedGeneration_ = 0;

@@ -50,6 +50,8 @@ int runHeadless(const QString& preset, quint64 seed)
 {
     try {
         const hbac::Config c = hbac::loadPreset(preset.toStdString());
+        if (seed == 0)
+            seed = static_cast<quint64>(c.experiment.seed);
         const auto t0 = std::chrono::steady_clock::now();
         const auto r = hbac::runAnyExperiment(c, seed);
         const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -82,7 +84,7 @@ int main(int argc, char** argv)
     if (!display) {
         // Parse the few options that matter headless without a QApplication.
         QString preset = QString::fromLatin1(kDefaultPreset), file;
-        quint64 seed = 1;
+        quint64 seed = 0; // the preset's own
         for (int i = 1; i < argc; ++i) {
             const std::string a = argv[i];
             if (a == "--preset" && i + 1 < argc)
@@ -106,11 +108,12 @@ int main(int argc, char** argv)
     cli.addHelpOption();
     cli.addPositionalArgument("file", "a preset (JSON) to open");
     QCommandLineOption presetOpt("preset", "open the bundled preset NAME", "NAME");
-    QCommandLineOption seedOpt("seed", "seed of the run", "N", "1");
+    QCommandLineOption seedOpt("seed", "seed of the run (default: the preset's experiment.seed)", "N", "0");
     QCommandLineOption autostartOpt("autostart", "start training at once");
     QCommandLineOption speedOpt("speed", "playback speed: max or a factor in [0.1, 4]", "SPEED", "1");
     QCommandLineOption shotOpt("screenshot", "save a screenshot of the window", "PNG");
-    QCommandLineOption afterOpt("after", "seconds before the screenshot", "SECONDS", "3");
+    QCommandLineOption afterOpt("after", "seconds before the screenshot (with --sweep: after it ends)",
+                                "SECONDS", "3");
     QCommandLineOption quitOpt("quit-after", "quit after this many seconds", "SECONDS");
     QCommandLineOption benchOpt("bench", "measure training speed with the window open and the GUI "
                                          "thread's responsiveness; prints JSON");
@@ -121,8 +124,12 @@ int main(int argc, char** argv)
     QCommandLineOption sweepOpt("sweep", "run the preset over seeds A-B in the Experiments panel", "A-B");
     QCommandLineOption gridOpt("grid", "with --sweep: a grid, e.g. \"ri.k1=0.2,0.35 ri.k2=0.07,0.14\"",
                                "AXES");
+    QCommandLineOption presenterOpt("presenter", "start in presenter mode (large text and lines)");
+    QCommandLineOption themeOpt("theme", "system, light or dark", "THEME");
+    QCommandLineOption zoomOpt("zoom", "zoom factor of text and lines, 0.5 to 3", "FACTOR");
     cli.addOptions({presetOpt, seedOpt, autostartOpt, speedOpt, shotOpt, afterOpt, quitOpt,
-                    benchOpt, secondsOpt, versionOpt, panelOpt, sweepOpt, gridOpt});
+                    benchOpt, secondsOpt, versionOpt, panelOpt, sweepOpt, gridOpt, presenterOpt,
+                    themeOpt, zoomOpt});
     cli.process(app);
 
     bool ok = true;
@@ -151,6 +158,21 @@ int main(int argc, char** argv)
             return 2;
     }
     w.setSpeedText(cli.value(speedOpt));
+    if (cli.isSet(themeOpt) && !w.setTheme(cli.value(themeOpt))) {
+        std::cerr << "hbac: --theme: expected system, light or dark, not '" << cli.value(themeOpt).toStdString() << "'\n";
+        return 2;
+    }
+    if (cli.isSet(zoomOpt)) {
+        bool zok = false;
+        const double z = cli.value(zoomOpt).toDouble(&zok);
+        if (!zok || z < 0.5 || z > 3.0) {
+            std::cerr << "hbac: --zoom: expected a factor in [0.5, 3], not '" << cli.value(zoomOpt).toStdString() << "'\n";
+            return 2;
+        }
+        w.setZoom(z);
+    }
+    if (cli.isSet(presenterOpt) || cli.isSet(shotOpt) || cli.isSet(quitOpt))
+        w.setPresenterMode(cli.isSet(presenterOpt)); // scripted runs do not inherit the session's
     w.show();
     if (cli.isSet(panelOpt) && !w.showPanel(cli.value(panelOpt))) {
         std::cerr << "hbac: --panel: unknown panel '" << cli.value(panelOpt).toStdString()
@@ -172,14 +194,21 @@ int main(int argc, char** argv)
     if (cli.isSet(autostartOpt))
         QMetaObject::invokeMethod(w.worker(), "start", Qt::QueuedConnection);
     if (cli.isSet(shotOpt)) {
+        // With --sweep the wait starts when the sweep has finished.
         const QString png = cli.value(shotOpt);
         const int ms = static_cast<int>(cli.value(afterOpt).toDouble() * 1000);
-        QTimer::singleShot(ms, &w, [&w, png, &cli, &quitOpt] {
+        const bool quitSet = cli.isSet(quitOpt);
+        auto shoot = [&w, png, quitSet] {
             const bool saved = w.grab().save(png, "PNG");
             std::cerr << (saved ? "hbac: saved " : "hbac: could not save ") << png.toStdString() << "\n";
-            if (!cli.isSet(quitOpt))
+            if (!quitSet)
                 w.close();
-        });
+        };
+        if (cli.isSet(sweepOpt))
+            QObject::connect(w.experiments(), &ExperimentsPanel::finished, &w,
+                             [ms, shoot] { QTimer::singleShot(ms, shoot); });
+        else
+            QTimer::singleShot(ms, &w, shoot);
     }
     if (cli.isSet(quitOpt))
         QTimer::singleShot(static_cast<int>(cli.value(quitOpt).toDouble() * 1000), &w, &QWidget::close);

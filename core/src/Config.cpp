@@ -357,7 +357,7 @@ std::vector<ParamInfo> buildTable()
                         "Trial limit: the experiment fails when it is reached (1,200 Indirect, "
                         "3,000 Direct, Table 1)."));
     t.push_back(integer("experiment.success_steps", FIELD(experiment.success_steps), "steps", 1,
-                        1e9, "A trial that lasts this many control steps is a success (20,000)."));
+                        1e9, "A trial that lasts this many control steps is a success (20,000 in Sec. 3.2 and Table 1)."));
     t.push_back(integer("experiment.seed", FIELD(experiment.seed), "", 0, 9.007199254740992e15,
                         "Seed used when none is given on the command line."));
     return t;
@@ -468,10 +468,88 @@ const ParamInfo* findParameter(const std::string& key)
     return nullptr;
 }
 
-Config configFromJson(const json& j, Config base)
+const LessonStep* Lesson::forPhase(const std::string& phase) const
 {
+    for (const auto& s : steps)
+        if (s.phase == phase)
+            return &s;
+    return nullptr;
+}
+
+namespace {
+
+Lesson lessonFromJson(const json& j)
+{
+    auto fail = [](const std::string& what) { throw ConfigError("lesson: " + what); };
     if (!j.is_object())
-        throw ConfigError("a preset must be a JSON object, not " + std::string(j.type_name()));
+        fail("must be an object with \"title\" and \"steps\"");
+    Lesson l;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+        if (it.key() == "title") {
+            if (!it->is_string() || it->get<std::string>().empty())
+                fail("\"title\" must be a non-empty string");
+            l.title = it->get<std::string>();
+        } else if (it.key() == "steps") {
+            if (!it->is_array() || it->empty())
+                fail("\"steps\" must be a non-empty array");
+            for (std::size_t k = 0; k < it->size(); ++k) {
+                const json& s = (*it)[k];
+                const std::string where = "steps[" + std::to_string(k) + "]";
+                if (!s.is_object())
+                    fail(where + " must be an object");
+                LessonStep step;
+                for (auto f = s.begin(); f != s.end(); ++f) {
+                    if (!f->is_string())
+                        fail(where + "." + f.key() + " must be a string");
+                    const std::string v = f->get<std::string>();
+                    if (f.key() == "phase")
+                        step.phase = v;
+                    else if (f.key() == "watch")
+                        step.watch = v;
+                    else if (f.key() == "equation")
+                        step.equation = v;
+                    else if (f.key() == "try")
+                        step.next = v;
+                    else
+                        fail("unknown key '" + f.key() + "' in " + where
+                             + " (valid: phase, watch, equation, try)");
+                }
+                if (step.phase.empty())
+                    fail(where + " needs a \"phase\" (\"learning\", \"I\", \"II\", ...)");
+                if (l.forPhase(step.phase))
+                    fail(where + ": phase '" + step.phase + "' given twice");
+                l.steps.push_back(std::move(step));
+            }
+        } else {
+            fail("unknown key '" + it.key() + "' (valid: title, steps)");
+        }
+    }
+    if (l.title.empty())
+        fail("\"title\" is missing");
+    if (l.steps.empty())
+        fail("\"steps\" is missing");
+    return l;
+}
+
+json lessonToJson(const Lesson& l)
+{
+    json steps = json::array();
+    for (const auto& s : l.steps)
+        steps.push_back({{"phase", s.phase}, {"watch", s.watch}, {"equation", s.equation}, {"try", s.next}});
+    return {{"title", l.title}, {"steps", steps}};
+}
+
+} // namespace
+
+Config configFromJson(const json& input, Config base)
+{
+    if (!input.is_object())
+        throw ConfigError("a preset must be a JSON object, not " + std::string(input.type_name()));
+    json j = input;
+    if (j.contains("lesson")) {
+        base.lesson = lessonFromJson(j["lesson"]);
+        j.erase("lesson");
+    }
     std::vector<std::pair<std::string, json>> leaves;
     flatten(j, "", leaves);
     for (const auto& [key, value] : leaves) {
@@ -542,6 +620,8 @@ json configToJson(const Config& c)
         }
         (*node)[key] = p.get(c);
     }
+    if (!c.lesson.empty())
+        out["lesson"] = lessonToJson(c.lesson);
     return out;
 }
 
@@ -575,6 +655,11 @@ std::string presetReferenceMarkdown()
           "25}}`) or dotted (`\"plant.servo_rate_hz\": 25`); a preset names only what it changes "
           "from the defaults below. An unknown key, a value of the wrong type or out of range is "
           "an error naming the key. `hbac-cli train --set key=value` overrides any key.\n\n"
+          "A preset may also carry a `lesson`, which the engine ignores and the workbench shows "
+          "beside the run (the presets in `presets/lessons/`): `{\"title\": ..., \"steps\": "
+          "[{\"phase\": \"I\", \"watch\": ..., \"equation\": ..., \"try\": ...}, ...]}`, one step "
+          "per phase (`learning` for a single level, `I`, `II`, ... for a hierarchy). The seed a "
+          "lesson runs with is its `experiment.seed`.\n\n"
           "## Conventions\n\n"
           "- **Sign.** The reinforcement r of eq. 22 grows with the distance from the centre, so "
           "it is a cost. The critic output p predicts the discounted sum of future costs (eq. 1) "

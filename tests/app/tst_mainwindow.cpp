@@ -2,6 +2,7 @@
 // plots, closing while training, and the cart-pole drawing.
 #include "CartPoleView.h"
 #include "ExperimentsPanel.h"
+#include "LessonPanel.h"
 #include "SweepCharts.h"
 #include "MainWindow.h"
 #include "ParameterPanel.h"
@@ -15,6 +16,10 @@
 
 #include <QDoubleSpinBox>
 #include <QDockWidget>
+#include <QApplication>
+#include <QMenuBar>
+#include <QRegularExpression>
+#include <QTextBrowser>
 #include <QCheckBox>
 #include <QLineEdit>
 #include <QTabWidget>
@@ -27,6 +32,7 @@
 #include <QToolButton>
 
 #include "hbac/LearningCurve.hpp"
+#include "hbac/Version.hpp"
 
 #include <cmath>
 #include <functional>
@@ -465,6 +471,127 @@ private slots:
         // The k1 x k2 button fills in the RI tuning grid.
         QTest::mouseClick(e->findChild<QPushButton*>("riTuning"), Qt::LeftButton);
         QCOMPARE(e->findChild<QLineEdit*>("grid")->text(), ExperimentsPanel::riTuningGrid());
+    }
+
+    void lessonsShowTheTextOfTheRunningPhase()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        // The Lessons menu lists the lessons by title.
+        QMenu* lessons = nullptr;
+        for (QAction* a : w.menuBar()->actions())
+            if (a->text().remove('&') == "Lessons")
+                lessons = a->menu();
+        QVERIFY(lessons);
+        QCOMPARE(lessons->actions().size(), 4);
+        QVERIFY(lessons->actions()[2]->text().startsWith("Two levels"));
+        lessons->actions()[2]->trigger(); // opens at the lesson's own seed
+        QTRY_VERIFY_WITH_TIMEOUT(w.lesson()->hasLesson(), 5000);
+        QVERIFY(w.presetPath().endsWith("lessons/3-two-level-phases.json"));
+        w.show();
+        w.activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(&w));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QTRY_COMPARE_WITH_TIMEOUT(w.lesson()->phase(), QString("I"), 5000);
+        const hbac::Config c = hbac::loadPreset(w.presetPath().toStdString());
+        QCOMPARE(w.lesson()->currentStepText(),
+                 QString::fromStdString(c.lesson.steps[0].watch + "\n" + c.lesson.steps[0].equation + "\n"
+                                        + c.lesson.steps[0].next));
+        QVERIFY(w.lesson()->browser()->toPlainText().contains("Phase I — running now"));
+        QVERIFY(w.findChild<QLabel*>() != nullptr);
+        // Advancing the phase moves the lesson on.
+        QTest::keyClick(&w, Qt::Key_N, Qt::ControlModifier);
+        QTRY_COMPARE_WITH_TIMEOUT(w.lesson()->phase(), QString("II"), 5000);
+        QVERIFY(w.lesson()->currentStepText().contains("eq. 40"));
+        QVERIFY(w.lesson()->browser()->toPlainText().contains("Phase II — running now"));
+        // A preset without a lesson says so.
+        QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 1));
+        QTRY_VERIFY_WITH_TIMEOUT(!w.lesson()->hasLesson(), 5000);
+        QVERIFY(w.lesson()->browser()->toPlainText().contains("no lesson"));
+    }
+
+    void presenterModeZoomAndThemeScaleAndRecolourEverything()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        w.setZoom(1.0);
+        w.setPresenterMode(false);
+        QVERIFY(w.setTheme("light"));
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        const double base = QApplication::font().pointSizeF();
+        const double axis = w.plots()->stepsPlot()->xAxis->labelFont().pointSizeF();
+        QVERIFY(base > 0 && axis > 0);
+        // The toggle scales the text of the window and of every plot.
+        w.findChild<QAction*>("presenterMode")->trigger();
+        QVERIFY(w.presenterMode());
+        QCOMPARE(QApplication::font().pointSizeF(), base * 1.6);
+        QCOMPARE(w.plots()->stepsPlot()->xAxis->labelFont().pointSizeF(), base * 1.6);
+        QCOMPARE(w.experiments()->curves()->plot()->yAxis->tickLabelFont().pointSizeF(), base * 1.6);
+        QVERIFY(w.plots()->valuePlot()->graph(0)->pen().widthF() > 2.0); // 1.5 wide, times 1.8
+        w.findChild<QAction*>("presenterMode")->trigger();
+        QCOMPARE(QApplication::font().pointSizeF(), base);
+        QCOMPARE(w.plots()->valuePlot()->graph(0)->pen().widthF(), 1.5);
+        // Ctrl + and Ctrl - zoom, Ctrl 0 goes back.
+        QTest::keyClick(&w, Qt::Key_Equal, Qt::ControlModifier);
+        QCOMPARE(w.zoom(), 1.15);
+        QVERIFY(QApplication::font().pointSizeF() > base);
+        QTest::keyClick(&w, Qt::Key_Minus, Qt::ControlModifier);
+        QTest::keyClick(&w, Qt::Key_Minus, Qt::ControlModifier);
+        QVERIFY(w.zoom() < 1.0);
+        QTest::keyClick(&w, Qt::Key_0, Qt::ControlModifier);
+        QCOMPARE(w.zoom(), 1.0);
+        QCOMPARE(QApplication::font().pointSizeF(), base);
+        // Dark: the cart-pole view and the plots take the palette's colours.
+        auto lightness = [](QWidget* widget) { return widget->grab().toImage().pixelColor(3, 3).lightness(); };
+        QVERIFY(lightness(w.view()) > 200);
+        QVERIFY(w.setTheme("dark"));
+        QTest::qWait(50);
+        QVERIFY(lightness(w.view()) < 60);
+        w.plots()->stepsPlot()->replot();
+        QVERIFY(lightness(w.plots()->stepsPlot()) < 60);
+        QVERIFY(w.plots()->stepsPlot()->xAxis->labelColor().lightness() > 180);
+        QVERIFY(!w.setTheme("purple"));
+        QCOMPARE(w.theme(), QString("dark"));
+        QVERIFY(w.setTheme("light"));
+        QTest::qWait(50);
+        QVERIFY(lightness(w.view()) > 200);
+        QVERIFY(w.setTheme("system"));
+    }
+
+    void helpListsShortcutsWithoutClashes()
+    {
+        MainWindow w;
+        const auto rows = w.shortcuts();
+        QSet<QString> keys;
+        bool start = false, zoom = false, presenter = false;
+        for (const auto& [what, key] : rows) {
+            QVERIFY2(!keys.contains(key), qPrintable("two commands on " + key));
+            keys.insert(key);
+            start = start || (what == "Run → Start" && key == "F5");
+            zoom = zoom || what == "View → Zoom in";
+            presenter = presenter || what == "View → Presenter mode";
+        }
+        QVERIFY(start && zoom && presenter);
+        QVERIFY(rows.size() >= 15);
+        QVERIFY(MainWindow::aboutText().contains(QString::fromLatin1(hbac::kVersion)));
+        QVERIFY(MainWindow::paperReference().contains("Jameson"));
+        QVERIFY(w.findChild<QAction*>("helpShortcuts") && w.findChild<QAction*>("helpAbout")
+                && w.findChild<QAction*>("helpPaper"));
+    }
+
+    void everyParameterTooltipCitesThePaper()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        const QRegularExpression cite("(eqs?\\. ?[0-9c]|Sec\\. ?[0-9]|Table [12]|Fig)");
+        for (const char* p : {"table1-case1-indirect-50hz.json", "ri-indirect.json"}) {
+            QVERIFY(w.openPreset(preset(p), 1));
+            QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("bac.noise") != nullptr, 5000);
+            QTRY_VERIFY_WITH_TIMEOUT((w.parameters()->editor("ri.k1") != nullptr) == (QString(p) == "ri-indirect.json"), 5000);
+            for (const QString& key : w.parameters()->keys())
+                QVERIFY2(cite.match(w.parameters()->editor(key)->toolTip()).hasMatch(), qPrintable(key));
+        }
     }
 
     void experimentsPanelCancelsPromptly()

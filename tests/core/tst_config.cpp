@@ -1,10 +1,13 @@
 // Presets and parameters: loading, validation with clear messages, --set, and the reference doc.
 #include "hbac/Config.hpp"
+#include "hbac/Trainer.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <QtTest>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -141,6 +144,63 @@ private slots:
         QVERIFY(c6.architecture == Architecture::Direct);
         QCOMPARE(c6.plant.servo_rate_hz, 17.0);
         QCOMPARE(c6.experiment.max_trials, 3000);
+    }
+
+    void lessonsCoverEveryPhaseOfTheirRun()
+    {
+        const std::filesystem::path dir = std::filesystem::path(HBAC_SOURCE_DIR) / "presets" / "lessons";
+        int n = 0;
+        for (const auto& e : std::filesystem::directory_iterator(dir)) {
+            if (e.path().extension() != ".json")
+                continue;
+            const Config c = loadPreset(e.path().string());
+            const std::string file = e.path().filename().string();
+            QVERIFY2(!c.lesson.title.empty(), file.c_str());
+            // One step per phase of the run, in the run's order, each with all three texts.
+            Trainer t(c, static_cast<std::uint64_t>(c.experiment.seed), true);
+            const auto phases = t.phases();
+            QCOMPARE(c.lesson.steps.size(), phases.size());
+            for (std::size_t k = 0; k < phases.size(); ++k) {
+                QCOMPARE(c.lesson.steps[k].phase, phases[k].name);
+                QVERIFY2(!c.lesson.steps[k].watch.empty() && !c.lesson.steps[k].equation.empty()
+                             && !c.lesson.steps[k].next.empty(),
+                         (file + " " + phases[k].name).c_str());
+                std::string eq = c.lesson.steps[k].equation;
+                std::transform(eq.begin(), eq.end(), eq.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+                QVERIFY2(eq.find("eq") != std::string::npos,
+                         (file + ": the equation text cites no equation").c_str());
+            }
+            // The lesson survives the JSON an agent file stores.
+            const Config back = configFromJson(configToJson(c));
+            QCOMPARE(back.lesson.title, c.lesson.title);
+            QCOMPARE(back.lesson.steps.back().next, c.lesson.steps.back().next);
+            ++n;
+        }
+        QCOMPARE(n, 4);
+        const Config l1 = loadPreset((dir / "1-single-level-50hz.json").string());
+        const Config l2 = loadPreset((dir / "2-single-level-25hz.json").string());
+        QCOMPARE(l1.plant.servo_rate_hz, 50.0);
+        QCOMPARE(l2.plant.servo_rate_hz, 25.0);
+        QCOMPARE(l1.experiment.seed, l2.experiment.seed); // the same seed at two rates
+        QVERIFY(loadPreset((dir / "4-response-induction.json").string()).ri.induction.mode != InductionMode::Off);
+    }
+
+    void malformedLessonsNameTheProblem()
+    {
+        auto lesson = [](const std::string& body) {
+            return errorOf([&] { configFromJson(json::parse("{\"lesson\": " + body + "}")); });
+        };
+        QVERIFY(lesson("3").find("lesson: must be an object") != std::string::npos);
+        QVERIFY(lesson(R"({"steps": [{"phase": "I"}]})").find("\"title\" is missing") != std::string::npos);
+        QVERIFY(lesson(R"({"title": "t"})").find("\"steps\" is missing") != std::string::npos);
+        QVERIFY(lesson(R"({"title": "t", "steps": [{"phase": "I", "wach": "x"}]})")
+                    .find("unknown key 'wach' in steps[0]") != std::string::npos);
+        QVERIFY(lesson(R"({"title": "t", "steps": [{"phase": "I"}, {"phase": "I"}]})")
+                    .find("phase 'I' given twice") != std::string::npos);
+        QVERIFY(lesson(R"({"title": "t", "steps": [{"watch": "x"}]})").find("needs a \"phase\"") != std::string::npos);
+        QVERIFY(lesson(R"({"title": "t", "steps": [{"phase": 2}]})").find("steps[0].phase must be a string") != std::string::npos);
+        QVERIFY(lesson(R"({"title": "t", "level": 1, "steps": []})").find("lesson:") != std::string::npos);
+        QVERIFY(errorOf([] { configFromJson(json::parse(R"({"title": "t"})")); }).find("unknown key 'title'") != std::string::npos);
     }
 
     void malformedFilesGiveClearErrors()

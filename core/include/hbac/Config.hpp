@@ -135,8 +135,28 @@ struct ExperimentParams {
     std::int64_t seed = 1;      ///< default seed when none is given on the command line
 };
 
+/// What a lesson says during one phase of its run (presets/lessons/): what to watch, the
+/// equation at work, and what to try next. Plain text; the workbench shows it beside the run.
+struct LessonStep {
+    std::string phase; ///< the phase's name: "learning" (single level) or "I", "II", ...
+    std::string watch;
+    std::string equation;
+    std::string next;
+};
+
+/// A preset's optional "lesson": {"title": ..., "steps": [{"phase", "watch", "equation",
+/// "try"}, ...]}. The engine ignores it.
+struct Lesson {
+    std::string title;
+    std::vector<LessonStep> steps;
+    bool empty() const { return title.empty() && steps.empty(); }
+    /// The step for a phase, or nullptr.
+    const LessonStep* forPhase(const std::string& phase) const;
+};
+
 struct Config {
     std::string description;
+    Lesson lesson;
     Architecture architecture = Architecture::Indirect;
     CartPoleParams plant{};
     ReinforcementParams reinforcement{};

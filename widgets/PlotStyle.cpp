@@ -1,0 +1,94 @@
+#include "PlotStyle.h"
+
+#include <qcustomplot.h>
+
+namespace {
+constexpr const char* kBaseWidth = "hbacBaseWidth";
+constexpr const char* kLineScale = "hbacLineScale";
+constexpr const char* kStyled = "hbacStyled";
+
+/// Scales a pen from its original width, which it remembers in `owner`'s property `name`.
+QPen scaledPen(QObject* owner, const char* name, QPen pen, double scale)
+{
+    QVariant base = owner->property(name);
+    if (!base.isValid()) {
+        base = pen.widthF();
+        owner->setProperty(name, base);
+    }
+    pen.setWidthF(std::max(0.0, base.toDouble()) * scale);
+    return pen;
+}
+
+void scalePlottables(QCustomPlot* plot)
+{
+    const double s = plot->property(kLineScale).toDouble();
+    for (int i = 0; i < plot->plottableCount(); ++i) {
+        QCPAbstractPlottable* p = plot->plottable(i);
+        if (p->pen().style() != Qt::NoPen)
+            p->setPen(scaledPen(p, kBaseWidth, p->pen(), s));
+    }
+}
+
+void styleAxis(QCPAxis* a, const QFont& font, const QColor& ink, const QColor& grid, double s)
+{
+    a->setLabelFont(font);
+    a->setTickLabelFont(font);
+    a->setLabelColor(ink);
+    a->setTickLabelColor(ink);
+    a->setBasePen(scaledPen(a, "hbacBaseAxis", QPen(ink, a->basePen().widthF()), s));
+    a->setTickPen(scaledPen(a, "hbacBaseTick", QPen(ink, a->tickPen().widthF()), s));
+    a->setSubTickPen(scaledPen(a, "hbacBaseSubTick", QPen(ink, a->subTickPen().widthF()), s));
+    QPen g = a->grid()->pen();
+    g.setColor(grid);
+    a->grid()->setPen(g);
+    QPen z = a->grid()->zeroLinePen();
+    if (z.style() != Qt::NoPen) {
+        z.setColor(grid);
+        a->grid()->setZeroLinePen(z);
+    }
+}
+} // namespace
+
+void stylePlot(QCustomPlot* plot, const QFont& font, double lineScale, const QPalette& palette)
+{
+    const QColor base = palette.color(QPalette::Base);
+    const QColor ink = palette.color(QPalette::Text);
+    QColor grid = palette.color(QPalette::Mid);
+    grid.setAlpha(140);
+    QFont bold = font;
+    bold.setBold(true);
+    plot->setProperty(kLineScale, lineScale);
+    plot->setBackground(base);
+    for (QCPLayoutElement* e : plot->plotLayout()->elements(true)) {
+        if (auto* t = qobject_cast<QCPTextElement*>(e)) {
+            t->setFont(bold);
+            t->setTextColor(ink);
+        } else if (auto* r = qobject_cast<QCPAxisRect*>(e)) {
+            for (QCPAxis* a : r->axes())
+                styleAxis(a, font, ink, grid, lineScale);
+        } else if (auto* c = qobject_cast<QCPColorScale*>(e)) {
+            styleAxis(c->axis(), font, ink, grid, lineScale);
+        }
+    }
+    if (plot->legend) {
+        plot->legend->setFont(font);
+        plot->legend->setTextColor(ink);
+        QColor fill = base;
+        fill.setAlpha(215);
+        plot->legend->setBrush(fill);
+        plot->legend->setBorderPen(QPen(grid));
+    }
+    for (int i = 0; i < plot->itemCount(); ++i)
+        if (auto* t = qobject_cast<QCPItemText*>(plot->item(i))) {
+            QFont f = font;
+            f.setBold(t->font().bold());
+            t->setFont(f);
+        }
+    scalePlottables(plot);
+    if (!plot->property(kStyled).toBool()) {
+        // Plottables added later get the current line scale when the plot is next drawn.
+        QObject::connect(plot, &QCustomPlot::beforeReplot, plot, [plot] { scalePlottables(plot); });
+        plot->setProperty(kStyled, true);
+    }
+    plot->replot(QCustomPlot::rpQueuedReplot);
+}
