@@ -30,3 +30,6 @@ add_subdirectory(app)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+# cpack (and its check in the suite) packages what is built instead of building everything first.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+add_subdirectory(packaging)

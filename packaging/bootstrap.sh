@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make pkg-config qt6-base-dev qt6-base-dev-tools qt6-svg-dev libqcustomplot-dev
-          libeigen3-dev nlohmann-json3-dev libgl-dev fonts-dejavu-core)
+          libeigen3-dev nlohmann-json3-dev libgl-dev fonts-dejavu-core
+          desktop-file-utils appstream libxml2-utils) # the last three for the package check
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
