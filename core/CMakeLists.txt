@@ -11,6 +11,7 @@ add_library(hbac_core STATIC
   src/GridSweep.cpp
   src/HierarchicalBac.cpp
   src/IndirectBac.cpp
+  src/Inspect.cpp
   src/LearningCurve.cpp
   src/ResponseInduction.cpp
   src/Sweep.cpp

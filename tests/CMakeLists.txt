@@ -26,6 +26,7 @@ hbac_add_test(tst_agentfile SOURCES core/tst_agentfile.cpp)
 hbac_add_test(tst_gridsweep SOURCES core/tst_gridsweep.cpp)
 hbac_add_test(tst_cli SOURCES cli/tst_cli.cpp LIBS Qt6::Gui)
 hbac_add_test(tst_mainwindow SOURCES app/tst_mainwindow.cpp LIBS hbac_gui)
+hbac_add_test(tst_inspector SOURCES app/tst_inspector.cpp LIBS hbac_gui)
 add_dependencies(tst_cli hbac-cli hbac)
 
 # The fuzz target of the loaders, replayed with seeded mutations (the coverage-guided libFuzzer

@@ -2,6 +2,7 @@
 # documented parameters for units, ranges and tooltips).
 add_library(hbac_widgets STATIC
   CartPoleView.cpp CartPoleView.h
+  NetworkInspector.cpp NetworkInspector.h
   ParameterPanel.cpp ParameterPanel.h
   PhaseStepper.cpp PhaseStepper.h
   PlotStyle.cpp PlotStyle.h

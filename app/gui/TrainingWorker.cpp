@@ -6,6 +6,7 @@
 
 #include <QTimer>
 
+#include <algorithm>
 #include <cmath>
 
 namespace {
@@ -19,6 +20,7 @@ TrainingWorker::TrainingWorker(QObject* parent)
     : QObject(parent)
     , timer_(new QTimer(this))
 {
+    qRegisterMetaType<hbac::NetworkView>("hbac::NetworkView");
     connect(timer_, &QTimer::timeout, this, &TrainingWorker::tick);
     clock_.start();
     sincePublish_.start();
@@ -90,6 +92,32 @@ void TrainingWorker::exportMetrics(const QString& path)
     } catch (const std::exception& e) {
         emit metricsExported(path, QString::fromUtf8(e.what()));
     }
+}
+
+void TrainingWorker::inspect(int level, const QString& kind, const QString& sliceAxes, int gridSize)
+{
+    hbac::InspectRequest r;
+    r.level = level;
+    const auto k = hbac::networkKindFromString(kind.toStdString());
+    const auto axes = hbac::sliceAxesFromString(sliceAxes.toStdString());
+    r.kind = k.value_or(hbac::NetworkKind::Critic);
+    r.axes = axes.value_or(hbac::SliceAxes::ThetaX);
+    r.grid = std::clamp(gridSize, 0, 200);
+    hbac::NetworkView v;
+    if (!trainer_) {
+        v.level = level;
+        v.kind = r.kind;
+        v.unavailable = "No run is loaded.";
+    } else if (!k) {
+        v.level = level;
+        v.unavailable = "Unknown network \"" + kind.toStdString() + "\" (action, model or critic).";
+    } else {
+        // A few microseconds for a network, about 0.15 ms (Indirect) to 0.3 ms (Direct) with a
+        // 41 x 41 critic slice: cheap enough to answer several times a second between chunks of
+        // training at full speed.
+        v = hbac::inspect(*trainer_, r);
+    }
+    emit networkInspected(v);
 }
 
 void TrainingWorker::setRunning(bool on)

@@ -7,6 +7,7 @@
 #include "Snapshot.h"
 
 #include "hbac/Config.hpp"
+#include "hbac/Inspect.hpp"
 #include "hbac/Trainer.hpp"
 
 #include <QElapsedTimer>
@@ -51,6 +52,11 @@ public slots:
     void loadAgent(const QString& path);
     /// Writes the per-trial metrics as CSV; answers with metricsExported.
     void exportMetrics(const QString& path);
+    /// Looks inside one network of the run at its current state (see hbac::inspect): level is
+    /// 1-based, kind "action", "model" or "critic", sliceAxes "theta-x" or "theta-theta_dot",
+    /// gridSize the critic slice's points per axis (0: none). Answers with networkInspected,
+    /// between two chunks of training; reads the run without changing it.
+    void inspect(int level, const QString& kind, const QString& sliceAxes, int gridSize);
 
 signals:
     void snapshotReady(const Snapshot& s);
@@ -62,6 +68,9 @@ signals:
     void agentSaved(const QString& path, const QString& error);
     void agentRejected(const QString& path, const QString& error);
     void metricsExported(const QString& path, const QString& error);
+    /// The answer to inspect(); view.available is false (with the reason) for a network the run
+    /// does not have.
+    void networkInspected(const hbac::NetworkView& view);
 
 private:
     void tick();
@@ -95,3 +104,5 @@ private:
     };
     std::deque<TracePoint> trace_;
 };
+
+Q_DECLARE_METATYPE(hbac::NetworkView)

@@ -29,6 +29,8 @@ public:
 
     void invalidate() { nextActionValid_ = false; }
     Critic& critic() { return critic_; }
+    const ActionNet& action() const { return action_; }
+    const Critic& critic() const { return critic_; }
 
 private:
     ActionNet action_;

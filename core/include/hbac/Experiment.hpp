@@ -91,6 +91,7 @@ public:
     int stepInTrial() const { return stepInTrial_; }
     std::int64_t totalSteps() const { return totalSteps_; }
     Bac& bac() { return *bac_; }
+    const Bac& bac() const { return *bac_; }
     const std::vector<int>& trialSteps() const { return trialSteps_; }
 
     /// Network input for a plant state: the scaled state (InputScaling).

@@ -93,6 +93,7 @@ public:
 
     int levelCount() const { return static_cast<int>(levels_.size()); }
     Level& level(int i) { return levels_[static_cast<std::size_t>(i)]; }
+    const Level& level(int i) const { return levels_[static_cast<std::size_t>(i)]; }
     const CartPole& plant() const { return plant_; }
     const CartPoleState& state() const { return state_; }
     const Config& config() const { return config_; }

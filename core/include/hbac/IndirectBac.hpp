@@ -34,6 +34,9 @@ public:
 
     Critic& critic() { return critic_; }
     ModelNet& model() { return model_; }
+    const ActionNet& action() const { return action_; }
+    const Critic& critic() const { return critic_; }
+    const ModelNet& model() const { return model_; }
 
 private:
     ActionNet action_;

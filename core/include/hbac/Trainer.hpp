@@ -72,6 +72,10 @@ public:
 
     ExperimentResult result() const;
 
+    /// The run itself, read-only (network inspection): exactly one of the two is non-null.
+    const Experiment* experiment() const { return single_.get(); }
+    const HierarchicalBac* hierarchy() const { return multi_.get(); }
+
     /// Runs the agent as it is, frozen (no learning, no exploration noise, every level acting),
     /// from a start drawn with `seed`, for up to `steps` control steps. The training run itself
     /// (its state, counters and generators) is left untouched.
