@@ -18,5 +18,8 @@ target_compile_definitions(hbac_gui PRIVATE HBAC_SOURCE_PRESETS="${PROJECT_SOURC
 target_link_libraries(hbac_gui PUBLIC hbac_widgets hbac_core Qt6::Widgets Qt6::Concurrent PRIVATE hbac_warnings)
 
 qt_add_executable(hbac gui/main.cpp)
+# The application icon, for the window when the desktop's icon theme does not have it installed.
+qt_add_resources(hbac "hbac_icon" PREFIX "/" BASE "${PROJECT_SOURCE_DIR}/resources"
+                 FILES "${PROJECT_SOURCE_DIR}/resources/org.hbacworkbench.HbacWorkbench.svg")
 target_link_libraries(hbac PRIVATE hbac_gui hbac_warnings)
 install(TARGETS hbac RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

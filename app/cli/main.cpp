@@ -42,7 +42,8 @@ struct UsageError : std::runtime_error {
 const char* kUsage =
     "usage: hbac-cli COMMAND [OPTIONS]\n"
     "\n"
-    "commands:\n"
+    "commands (a preset is a FILE, or the name of a bundled one such as\n"
+    "table1-case3-indirect-17hz or lessons/1-single-level-50hz):\n"
     "  simulate --rate HZ --state x,xdot,theta,thetadot --forces f1,f2,...\n"
     "           [--integrator rk4|euler] [--cart-mass M] [--pole-mass M] [--pole-length L]\n"
     "           [--gravity G]\n"
@@ -179,9 +180,40 @@ void emit(const json& j, const Args& args)
     std::cout << text;
 }
 
+std::string presetsDirectory(const char* argv0)
+{
+    if (const char* env = std::getenv("HBAC_PRESETS"))
+        return env;
+    // The executable itself, also when it was started through PATH (argv[0] is then a bare name).
+    std::error_code ec;
+    std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (ec)
+        exe = std::filesystem::weakly_canonical(std::filesystem::path(argv0));
+    for (const char* rel : {"../../presets", "../share/hbac-workbench/presets", "../presets"}) {
+        const auto p = exe.parent_path() / rel;
+        if (std::filesystem::is_directory(p))
+            return std::filesystem::weakly_canonical(p).string();
+    }
+    return HBAC_SOURCE_PRESETS;
+}
+
+const char* g_argv0 = "hbac-cli";
+
+/// A preset file as given, or else one of the bundled presets by name ("table1-case3-indirect-17hz"
+/// or "lessons/1-single-level-50hz", with or without .json), wherever the program is installed.
+std::string resolvePreset(const std::string& name)
+{
+    if (std::filesystem::exists(name))
+        return name;
+    std::filesystem::path bundled = std::filesystem::path(presetsDirectory(g_argv0)) / name;
+    if (bundled.extension() != ".json")
+        bundled += ".json";
+    return std::filesystem::exists(bundled) ? bundled.string() : name;
+}
+
 hbac::Config configFrom(const Args& args)
 {
-    hbac::Config c = hbac::loadPreset(args.require("--preset"));
+    hbac::Config c = hbac::loadPreset(resolvePreset(args.require("--preset")));
     for (const auto& kv : args.all("--set")) {
         const auto eq = kv.find('=');
         if (eq == std::string::npos || eq == 0)
@@ -393,7 +425,7 @@ int cmdSweep(const Args& args)
 {
     hbac::GridSweepSpec spec;
     spec.base = configFrom(args);
-    spec.preset = args.get("--preset");
+    spec.preset = resolvePreset(args.get("--preset"));
     const auto seeds = parseSeeds(args.require("--seeds"));
     spec.firstSeed = seeds.front();
     spec.lastSeed = seeds.back();
@@ -452,19 +484,6 @@ int cmdMerge(int argc, char** argv)
         writeFileAtomically(outPath, text);
     std::cout << text;
     return 0;
-}
-
-std::string presetsDirectory(const char* argv0)
-{
-    if (const char* env = std::getenv("HBAC_PRESETS"))
-        return env;
-    const std::filesystem::path exe = std::filesystem::weakly_canonical(std::filesystem::path(argv0));
-    for (const char* rel : {"../../presets", "../share/hbac-workbench/presets", "../presets"}) {
-        const auto p = exe.parent_path() / rel;
-        if (std::filesystem::is_directory(p))
-            return std::filesystem::weakly_canonical(p).string();
-    }
-    return HBAC_SOURCE_PRESETS;
 }
 
 int cmdReproduce(const Args& args, const char* argv0)
@@ -612,6 +631,7 @@ int cmdKeys(const Args& args)
 
 int main(int argc, char** argv)
 {
+    g_argv0 = argv[0];
     if (argc < 2) {
         std::cerr << kUsage;
         return 2;

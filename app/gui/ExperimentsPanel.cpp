@@ -216,7 +216,7 @@ void ExperimentsPanel::reproducePaper()
 {
     if (running())
         return;
-    const QString dir = QFileInfo(preset_).absolutePath();
+    const QString dir = presetsDir_.isEmpty() ? QFileInfo(preset_).absolutePath() : presetsDir_;
     queue_.clear();
     totalAll_ = 0;
     for (const hbac::PaperRow& r : hbac::paperRows()) {

@@ -40,6 +40,8 @@ public:
     void setPreset(const QString& path, const QStringList& overrides = {});
     /// Starts a sweep of seeds first..last (and the grid, "key=v1,v2 key2=..." or empty).
     bool runSweep(quint64 first, quint64 last, const QString& grid = {});
+    /// Where the paper's presets are read from (by default, the folder of the open preset).
+    void setPresetsDirectory(const QString& dir) { presetsDir_ = dir; }
     /// Runs the paper's experiments (Table 1, Table 2, RI), one after the other.
     void reproducePaper();
     void cancel();
@@ -90,6 +92,7 @@ private:
     bool job0HasGrid() const;
 
     QString preset_;
+    QString presetsDir_;
     QStringList overrides_;
     QLineEdit* seeds_;
     QLineEdit* grid_;

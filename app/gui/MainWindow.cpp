@@ -3,6 +3,7 @@
 #include "CartPoleView.h"
 #include "ExperimentsPanel.h"
 #include "LessonPanel.h"
+#include "NetworkInspector.h"
 #include "ParameterPanel.h"
 #include "PlotStyle.h"
 #include "PhaseStepper.h"
@@ -388,11 +389,20 @@ void MainWindow::buildDocks()
     plotDock->setWidget(plots_);
     addDockWidget(Qt::BottomDockWidgetArea, plotDock);
     experiments_ = new ExperimentsPanel(this);
+    experiments_->setPresetsDirectory(presetsDirectory());
     auto* expDock = new QDockWidget(tr("Experiments"), this);
     expDock->setObjectName("experimentsDock");
     expDock->setWidget(experiments_);
     addDockWidget(Qt::BottomDockWidgetArea, expDock);
     tabifyDockWidget(plotDock, expDock);
+    inspector_ = new NetworkInspector(this);
+    auto* inspectorDock = new QDockWidget(tr("Network inspector"), this);
+    inspectorDock->setObjectName("inspectorDock");
+    inspectorDock->setWidget(inspector_);
+    addDockWidget(Qt::BottomDockWidgetArea, inspectorDock);
+    tabifyDockWidget(expDock, inspectorDock);
+    connect(inspector_, &NetworkInspector::inspectionRequested, worker_, &TrainingWorker::inspect);
+    connect(worker_, &TrainingWorker::networkInspected, inspector_, &NetworkInspector::setView);
     plotDock->raise();
     connect(experiments_, &ExperimentsPanel::configurationRequested, this,
             [this, plotDock](const QString& preset, const QStringList& overrides, quint64 seed) {
@@ -800,7 +810,7 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
 
 QStringList MainWindow::panelNames()
 {
-    return {"plots", "experiments", "table", "curves", "heatmap", "phases", "parameters"};
+    return {"plots", "experiments", "table", "curves", "heatmap", "inspector", "phases", "parameters", "lesson"};
 }
 
 bool MainWindow::showPanel(const QString& name)

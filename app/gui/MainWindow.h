@@ -15,6 +15,7 @@
 class CartPoleView;
 class ExperimentsPanel;
 class LessonPanel;
+class NetworkInspector;
 class PhaseStepper;
 class ParameterPanel;
 class QAction;
@@ -61,7 +62,8 @@ public:
     const Snapshot& lastSnapshot() const { return last_; }
     QString presetPath() const { return presetPath_; }
 
-    /// Brings a panel to the front: a dock ("plots", "experiments", "phases", "parameters") or a
+    /// Brings a panel to the front: a dock ("plots", "experiments", "inspector", "phases",
+    /// "parameters", "lesson") or a
     /// view of the Experiments dock ("table", "curves", "heatmap"). False for an unknown name.
     bool showPanel(const QString& name);
     static QStringList panelNames();
@@ -80,6 +82,7 @@ public:
     /// Every action that has a keyboard shortcut, as (menu path, shortcut) rows.
     QList<QPair<QString, QString>> shortcuts() const;
     LessonPanel* lesson() const { return lesson_; }
+    NetworkInspector* inspector() const { return inspector_; }
     static QString paperReference();
     static QString aboutText();
 
@@ -134,6 +137,7 @@ private:
     QMenu* presetsMenu_;
     QMenu* lessonsMenu_ = nullptr;
     LessonPanel* lesson_ = nullptr;
+    NetworkInspector* inspector_ = nullptr;
     QDockWidget* lessonDock_ = nullptr;
     QAction* presenterAction_ = nullptr;
     QFont baseFont_;

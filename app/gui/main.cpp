@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include <QApplication>
+#include <QIcon>
 #include <QCommandLineParser>
 #include <QDir>
 #include <QFileInfo>
@@ -100,6 +101,9 @@ int main(int argc, char** argv)
     }
 
     QApplication app(argc, argv);
+    QGuiApplication::setDesktopFileName(QStringLiteral("org.hbacworkbench.HbacWorkbench"));
+    QApplication::setWindowIcon(QIcon::fromTheme(QStringLiteral("org.hbacworkbench.HbacWorkbench"),
+                                                 QIcon(QStringLiteral(":/org.hbacworkbench.HbacWorkbench.svg"))));
     QApplication::setApplicationName("HBAC Workbench");
     QApplication::setOrganizationName("hbac-workbench");
     QApplication::setApplicationVersion(hbac::kVersion);
@@ -112,7 +116,7 @@ int main(int argc, char** argv)
     QCommandLineOption autostartOpt("autostart", "start training at once");
     QCommandLineOption speedOpt("speed", "playback speed: max or a factor in [0.1, 4]", "SPEED", "1");
     QCommandLineOption shotOpt("screenshot", "save a screenshot of the window", "PNG");
-    QCommandLineOption afterOpt("after", "seconds before the screenshot (with --sweep: after it ends)",
+    QCommandLineOption afterOpt("after", "seconds before the screenshot (with --sweep or --reproduce: after it ends)",
                                 "SECONDS", "3");
     QCommandLineOption quitOpt("quit-after", "quit after this many seconds", "SECONDS");
     QCommandLineOption benchOpt("bench", "measure training speed with the window open and the GUI "
@@ -124,11 +128,12 @@ int main(int argc, char** argv)
     QCommandLineOption sweepOpt("sweep", "run the preset over seeds A-B in the Experiments panel", "A-B");
     QCommandLineOption gridOpt("grid", "with --sweep: a grid, e.g. \"ri.k1=0.2,0.35 ri.k2=0.07,0.14\"",
                                "AXES");
+    QCommandLineOption reproduceOpt("reproduce", "run the paper's experiments in the Experiments panel");
     QCommandLineOption presenterOpt("presenter", "start in presenter mode (large text and lines)");
     QCommandLineOption themeOpt("theme", "system, light or dark", "THEME");
     QCommandLineOption zoomOpt("zoom", "zoom factor of text and lines, 0.5 to 3", "FACTOR");
     cli.addOptions({presetOpt, seedOpt, autostartOpt, speedOpt, shotOpt, afterOpt, quitOpt,
-                    benchOpt, secondsOpt, versionOpt, panelOpt, sweepOpt, gridOpt, presenterOpt,
+                    benchOpt, secondsOpt, versionOpt, panelOpt, sweepOpt, gridOpt, reproduceOpt, presenterOpt,
                     themeOpt, zoomOpt});
     cli.process(app);
 
@@ -179,6 +184,8 @@ int main(int argc, char** argv)
                   << "' (one of " << MainWindow::panelNames().join(", ").toStdString() << ")\n";
         return 2;
     }
+    if (cli.isSet(reproduceOpt))
+        w.experiments()->reproducePaper();
     if (cli.isSet(sweepOpt)) {
         const QStringList ab = cli.value(sweepOpt).split('-');
         bool okA = false, okB = false;
@@ -204,7 +211,7 @@ int main(int argc, char** argv)
             if (!quitSet)
                 w.close();
         };
-        if (cli.isSet(sweepOpt))
+        if (cli.isSet(sweepOpt) || cli.isSet(reproduceOpt))
             QObject::connect(w.experiments(), &ExperimentsPanel::finished, &w,
                              [ms, shoot] { QTimer::singleShot(ms, shoot); });
         else

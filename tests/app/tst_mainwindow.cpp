@@ -3,6 +3,7 @@
 #include "CartPoleView.h"
 #include "ExperimentsPanel.h"
 #include "LessonPanel.h"
+#include "NetworkInspector.h"
 #include "SweepCharts.h"
 #include "MainWindow.h"
 #include "ParameterPanel.h"
@@ -592,6 +593,28 @@ private slots:
             for (const QString& key : w.parameters()->keys())
                 QVERIFY2(cite.match(w.parameters()->editor(key)->toolTip()).hasMatch(), qPrintable(key));
         }
+    }
+
+    void inspectorDockFollowsTheRunningEngine()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table2-indirect-erl.json"), 2));
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.showPanel("inspector"));
+        NetworkInspector* n = w.inspector();
+        n->setSelection(2, "critic");
+        QMetaObject::invokeMethod(w.worker(), "start");
+        // The dock asks the worker on its own and shows level 2's critic with its slice.
+        QTRY_VERIFY_WITH_TIMEOUT(n->currentView().available && n->currentView().level == 2, 5000);
+        QVERIFY(n->sliceShown());
+        const double first = n->currentView().output.size() ? n->currentView().output[0] : 0.0;
+        n->setSelection(1, "action");
+        QTRY_VERIFY_WITH_TIMEOUT(n->currentView().available && n->currentView().level == 1
+                                     && !n->sliceShown(), 5000);
+        QVERIFY(std::isfinite(first));
+        QMetaObject::invokeMethod(w.worker(), "pause");
     }
 
     void experimentsPanelCancelsPromptly()

@@ -385,6 +385,45 @@ private slots:
         QCOMPARE(r.code, 2);
     }
 
+    void bundledPresetsByName()
+    {
+        // The tests run in the build tree; the bundled presets are found from the executable.
+        const Run byName = cli({"train", "--preset", "lessons/2-single-level-25hz", "--set",
+                                "experiment.max_trials=3"});
+        QCOMPARE(byName.code, 0);
+        const Run byPath = cli({"train", "--preset", presetPath("lessons/2-single-level-25hz.json"),
+                                "--set", "experiment.max_trials=3"});
+        QCOMPARE(json(byName.out)["trials"], json(byPath.out)["trials"]);
+        QCOMPARE(json(byName.out)["steps"], json(byPath.out)["steps"]);
+        const Run missing = cli({"train", "--preset", "no-such-preset"});
+        QCOMPARE(missing.code, 2);
+        QVERIFY2(missing.err.contains("cannot open preset 'no-such-preset'"), qPrintable(missing.err));
+    }
+
+    void highDpiScreenshotsHaveTwiceThePixels()
+    {
+        QTemporaryDir dir;
+        QSize sizes[2];
+        for (int k = 0; k < 2; ++k) {
+            const QString png = dir.filePath(QString("shot%1.png").arg(k));
+            QProcess p;
+            QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+            env.insert("QT_QPA_PLATFORM", "offscreen");
+            env.insert("HOME", dir.path());
+            env.insert("XDG_CONFIG_HOME", dir.filePath("config"));
+            if (k == 1)
+                env.insert("QT_SCALE_FACTOR", "2");
+            p.setProcessEnvironment(env);
+            p.start(QStringLiteral(HBAC_GUI), {"--preset", "table1-case3-indirect-17hz", "--screenshot",
+                                               png, "--after", "0.3"});
+            QVERIFY(p.waitForFinished(60000));
+            QCOMPARE(p.exitCode(), 0);
+            sizes[k] = QImage(png).size();
+        }
+        QVERIFY(sizes[0].width() > 600);
+        QCOMPARE(sizes[1], sizes[0] * 2);
+    }
+
     void shardsMergeToTheUnshardedSweep()
     {
         QTemporaryDir dir;
