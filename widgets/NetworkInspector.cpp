@@ -135,7 +135,7 @@ QSize NetworkDiagram::sizeHint() const
 QSize NetworkDiagram::minimumSizeHint() const
 {
     const int em = fontMetrics().height();
-    return {18 * em, 10 * em};
+    return {16 * em, 7 * em};
 }
 
 namespace {
@@ -809,7 +809,7 @@ void NetworkInspector::applyFonts()
     }
     const int em = QFontMetrics(f).height();
     scale_->setBarWidth(std::max(8, em * 3 / 4));
-    plot_->setMinimumSize(14 * em, 11 * em);
+    plot_->setMinimumSize(12 * em, 7 * em);
     QFont big = f;
     big.setPointSizeF(f.pointSizeF() * 1.15);
     unavailable_->setFont(big);

@@ -43,7 +43,7 @@ CurveBandPlot::CurveBandPlot(QWidget* parent)
     , log_(new QCheckBox(tr("Log scale"), this))
 {
     plot_->setObjectName("learning-curves");
-    plot_->setMinimumSize(300, 200);
+    plot_->setMinimumSize(300, 140);
     addTitle(plot_, tr("Learning curves across seeds: median, shaded between the quartiles"), font());
     plot_->xAxis->setLabel(tr("trial"));
     plot_->yAxis->setLabel(tr("steps per trial [control steps]"));
@@ -127,7 +127,7 @@ SweepHeatmap::SweepHeatmap(QWidget* parent)
 QCustomPlot* SweepHeatmap::makeMap(const QString& title, QCPColorMap** map)
 {
     auto* p = new QCustomPlot(this);
-    p->setMinimumSize(260, 200);
+    p->setMinimumSize(220, 140);
     addTitle(p, title, font());
     *map = new QCPColorMap(p->xAxis, p->yAxis);
     (*map)->setInterpolate(false);

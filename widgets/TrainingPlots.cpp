@@ -91,7 +91,7 @@ TrainingPlots::TrainingPlots(QWidget* parent)
 QCustomPlot* TrainingPlots::makePlot(const QString& title)
 {
     auto* p = new QCustomPlot(this);
-    p->setMinimumSize(260, 170);
+    p->setMinimumSize(220, 110);
     p->plotLayout()->insertRow(0);
     auto* t = new QCPTextElement(p, title, QFont(font().family(), font().pointSize(), QFont::Bold));
     p->plotLayout()->addElement(0, 0, t);

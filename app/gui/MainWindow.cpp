@@ -47,6 +47,7 @@
 #include <QMessageBox>
 #include <QScrollArea>
 #include <QStatusBar>
+#include <QTimer>
 #include <QToolBar>
 #include <QVBoxLayout>
 
@@ -150,6 +151,25 @@ void MainWindow::setPresenterMode(bool on)
         presenterAction_->setChecked(on);
     QSettings().setValue("view/presenter", on);
     applyLook();
+    if (on)
+        QTimer::singleShot(0, this, &MainWindow::arrangeForPresenter); // once laid out and shown
+}
+
+void MainWindow::arrangeForPresenter()
+{
+    {
+        // For a projector: most of the height to the cart-pole, and room to read the lesson.
+        auto* plots = findChild<QDockWidget*>("plotsDock");
+        auto* desc = findChild<QDockWidget*>("presetDock");
+        auto* phases = findChild<QDockWidget*>("phasesDock");
+        if (plots && !plots->isFloating())
+            resizeDocks({plots}, {static_cast<int>(height() * 0.4)}, Qt::Vertical);
+        if (desc && !desc->isFloating())
+            resizeDocks({desc}, {static_cast<int>(width() * 0.34)}, Qt::Horizontal);
+        if (desc && phases && !desc->isFloating() && !lessonDock_->isFloating() && !phases->isFloating())
+            resizeDocks({desc, lessonDock_, phases},
+                        {height() / 10, height() * 2 / 5, height() / 5}, Qt::Vertical);
+    }
 }
 
 void MainWindow::setZoom(double zoom)
@@ -841,8 +861,9 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
     params_->setKeys(liveKeys(c), j);
     lesson_->setLesson(c.lesson);
     shownPhase_.clear();
+    // The Lesson dock is there for lessons; View → Panels shows it for any preset.
+    lessonDock_->setVisible(!c.lesson.empty());
     if (!c.lesson.empty()) {
-        lessonDock_->show();
         lessonDock_->raise();
         if (auto* desc = findChild<QDockWidget*>("presetDock"); desc && !lessonDock_->isFloating())
             resizeDocks({desc, lessonDock_}, {110, 460}, Qt::Vertical);

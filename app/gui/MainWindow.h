@@ -113,6 +113,7 @@ private:
     void buildViewMenu();
     void buildHelpMenu();
     void applyLook();
+    void arrangeForPresenter();
     void showSnapshot(const Snapshot& s);
     void onLoaded(const hbac::Config& c, quint64 seed);
     void onParameterApplied(const QString& key, bool live, const QString& error);
