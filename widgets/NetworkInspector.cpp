@@ -592,7 +592,7 @@ NetworkInspector::NetworkInspector(QWidget* parent)
     network_->addItem(tr("Critic"), QStringLiteral("critic"));
     network_->setCurrentIndex(2);
     network_->setToolTip(tr("Action network (the controller), model network (Indirect BAC only, "
-                            "eq. 19) or critic network (p, eq. 1)"));
+                            "eq. 19) or critic network (p, eq. 10)"));
     auto* header = new QHBoxLayout;
     header->addWidget(new QLabel(tr("Level"), this));
     header->addWidget(level_);
@@ -635,7 +635,7 @@ NetworkInspector::NetworkInspector(QWidget* parent)
     scale_->setType(QCPAxis::atRight);
     map_->setColorScale(scale_); // the map takes the scale's gradient: set it afterwards
     map_->setGradient(costGradient());
-    scale_->axis()->setLabel(tr("critic p [discounted cost, eq. 1]"));
+    scale_->axis()->setLabel(tr("critic p [discounted cost, eq. 10]"));
     auto* group = new QCPMarginGroup(plot_);
     plot_->axisRect()->setMarginGroup(QCP::msBottom | QCP::msTop, group);
     scale_->setMarginGroup(QCP::msBottom | QCP::msTop, group);

@@ -3,6 +3,7 @@
 #include <qcustomplot.h>
 
 #include <QCheckBox>
+#include <QCoreApplication>
 #include <QDialog>
 #include <QDialogButtonBox>
 #include <QDir>
@@ -20,6 +21,7 @@
 #include <QVBoxLayout>
 
 #include <cmath>
+#include <cstdio>
 
 namespace {
 constexpr int kBin = 50;
@@ -285,14 +287,17 @@ bool TrainingPlots::exportPlot(QCustomPlot* plot, const QString& path, int width
                                QString* error)
 {
     const QString ext = QFileInfo(path).suffix().toLower();
+    // Written beside the target and renamed over it at the end: a failed export leaves an
+    // existing file as it was.
+    const QString part = path + ".tmp-" + QString::number(QCoreApplication::applicationPid());
     bool ok = false;
     if (ext == "png") {
-        ok = plot->savePng(path, width, height);
+        ok = plot->savePng(part, width, height, 1.0, -1, 96, QCP::ruDotsPerInch);
     } else if (ext == "pdf") {
-        ok = plot->savePdf(path, width, height);
+        ok = plot->savePdf(part, width, height);
     } else if (ext == "svg") {
         QSvgGenerator svg;
-        svg.setFileName(path);
+        svg.setFileName(part);
         svg.setSize(QSize(width, height));
         svg.setViewBox(QRect(0, 0, width, height));
         svg.setTitle(plot->objectName());
@@ -307,8 +312,13 @@ bool TrainingPlots::exportPlot(QCustomPlot* plot, const QString& path, int width
             *error = tr("unknown image type '%1' (png, pdf or svg)").arg(ext);
         return false;
     }
-    if (!ok && error)
-        *error = tr("cannot write '%1'").arg(path);
+    ok = ok && QFileInfo(part).size() > 0
+         && std::rename(QFile::encodeName(part).constData(), QFile::encodeName(path).constData()) == 0;
+    if (!ok) {
+        QFile::remove(part);
+        if (error)
+            *error = tr("cannot write '%1'").arg(path);
+    }
     return ok;
 }
 

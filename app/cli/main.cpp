@@ -189,7 +189,7 @@ std::string presetsDirectory(const char* argv0)
     std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
     if (ec)
         exe = std::filesystem::weakly_canonical(std::filesystem::path(argv0));
-    for (const char* rel : {"../../presets", "../share/hbac-workbench/presets", "../presets"}) {
+    for (const char* rel : {"../share/hbac-workbench/presets", "../../presets", "../presets"}) {
         const auto p = exe.parent_path() / rel;
         if (std::filesystem::is_directory(p))
             return std::filesystem::weakly_canonical(p).string();

@@ -182,8 +182,11 @@ bool ExperimentsPanel::running() const
 
 bool ExperimentsPanel::runSweep(quint64 first, quint64 last, const QString& grid)
 {
-    if (running() || preset_.isEmpty())
+    lastError_.clear();
+    if (running() || preset_.isEmpty()) {
+        lastError_ = running() ? tr("a sweep is running") : tr("no preset is open");
         return false;
+    }
     Job job;
     job.label = QFileInfo(preset_).completeBaseName();
     try {
@@ -195,12 +198,15 @@ bool ExperimentsPanel::runSweep(quint64 first, quint64 last, const QString& grid
         }
         if (!overrides_.isEmpty())
             job.label += " " + overrides_.join(' ');
+        job.overrides = overrides_;
         job.spec.firstSeed = first;
         job.spec.lastSeed = last;
         for (const QString& axis : grid.split(' ', Qt::SkipEmptyParts))
             job.spec.grid.push_back(hbac::parseGridAxis(axis.toStdString()));
+        hbac::checkGrid(job.spec.grid);
     } catch (const std::exception& e) {
-        eta_->setText(QString::fromUtf8(e.what()));
+        lastError_ = QString::fromUtf8(e.what());
+        eta_->setText(lastError_);
         return false;
     }
     job.spec.curves = true;
@@ -214,8 +220,11 @@ bool ExperimentsPanel::runSweep(quint64 first, quint64 last, const QString& grid
 
 void ExperimentsPanel::reproducePaper()
 {
-    if (running())
+    lastError_.clear();
+    if (running()) {
+        lastError_ = tr("a sweep is running");
         return;
+    }
     const QString dir = presetsDir_.isEmpty() ? QFileInfo(preset_).absolutePath() : presetsDir_;
     queue_.clear();
     totalAll_ = 0;
@@ -229,7 +238,8 @@ void ExperimentsPanel::reproducePaper()
             job.spec.preset = (dir + "/" + r.preset).toStdString();
             job.spec.base = hbac::loadPreset(job.spec.preset);
         } catch (const std::exception& e) {
-            eta_->setText(QString::fromUtf8(e.what()));
+            lastError_ = QString::fromUtf8(e.what());
+            eta_->setText(lastError_);
             return;
         }
         job.spec.firstSeed = 1;
@@ -318,16 +328,31 @@ void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
         const int row = table_->rowCount();
         table_->insertRow(row);
         const QString cellText = cellLabel(c);
+        // The curve of a hierarchy is that of its last phase (the one that must succeed, as in
+        // Table 2): its earlier phases end after different numbers of trials in different runs,
+        // so trial n of one run and of another would not be in the same phase.
         std::vector<std::vector<double>> lengths;
         std::size_t longest = 0;
-        for (const auto& r : c["runs"])
-            if (r.contains("trial_steps")) {
-                lengths.push_back(r["trial_steps"].get<std::vector<double>>());
-                longest = std::max(longest, lengths.back().size());
+        QString lastPhase;
+        for (const auto& r : c["runs"]) {
+            if (!r.contains("trial_steps"))
+                continue;
+            std::vector<double> all = r["trial_steps"].get<std::vector<double>>();
+            const auto& phases = r["phases"];
+            if (phases.size() > 1) {
+                const auto last = std::min(all.size(), phases.back()["trials"].get<std::size_t>());
+                all.erase(all.begin(), all.end() - static_cast<std::ptrdiff_t>(last));
+                lastPhase = QString::fromStdString(phases.back()["name"].get<std::string>());
             }
+            longest = std::max(longest, all.size());
+            lengths.push_back(std::move(all));
+        }
         const hbac::CurveBand band = hbac::learningCurve(lengths, hbac::binFor(longest, kCurvePoints));
+        QString curveName = cellText.isEmpty() ? job.label : job.label + " " + cellText;
+        if (!lastPhase.isEmpty())
+            curveName += tr(", phase %1").arg(lastPhase);
         if (band.runs > 0)
-            curves_->addBand(cellText.isEmpty() ? job.label : job.label + " " + cellText, band);
+            curves_->addBand(curveName, band);
         std::vector<double> n, m;
         for (const auto& r : c["runs"])
             if (r["success"].get<bool>()) {
@@ -432,7 +457,16 @@ void ExperimentsPanel::onCellClicked(int ix, int iy)
     const int c = heatmapCell_[static_cast<std::size_t>(ix)][static_cast<std::size_t>(iy)];
     if (c < 0)
         return;
+    // What the sweep ran: the panel's overrides of the preset, then the cell's grid values.
     QStringList overrides;
+    for (const QString& o : heatmapJob_.overrides) {
+        const QString key = o.left(o.indexOf('='));
+        bool onGrid = false;
+        for (const auto& axis : heatmapJob_.spec.grid)
+            onGrid = onGrid || axis.key == key.toStdString();
+        if (!onGrid)
+            overrides << o;
+    }
     const auto& params = heatmapResult_["cells"][static_cast<std::size_t>(c)]["params"];
     for (const auto& axis : heatmapJob_.spec.grid) // in the grid's order
         overrides << QString("%1=%2").arg(QString::fromStdString(axis.key),

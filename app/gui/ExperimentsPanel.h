@@ -46,6 +46,8 @@ public:
     void reproducePaper();
     void cancel();
     bool running() const;
+    /// Why the last runSweep() or reproducePaper() did not start (empty when it did).
+    QString lastError() const { return lastError_; }
 
     /// The grid for RI parameter tuning (k1 x k2), filled into the grid field.
     static QString riTuningGrid();
@@ -79,6 +81,7 @@ signals:
 private:
     struct Job {
         QString label, paperSr, paperN, paperM;
+        QStringList overrides; ///< applied to the preset before the grid ("key=value")
         hbac::GridSweepSpec spec;
     };
     void startNext();
@@ -93,6 +96,7 @@ private:
 
     QString preset_;
     QString presetsDir_;
+    QString lastError_;
     QStringList overrides_;
     QLineEdit* seeds_;
     QLineEdit* grid_;

@@ -16,6 +16,8 @@ public:
     /// The phase running now, by name ("learning", "I", ...).
     void setPhase(const QString& phase);
     bool hasLesson() const { return !lesson_.empty(); }
+    /// Draws the text again (after a change of palette or font).
+    void refresh() { render(); }
     QString phase() const { return phase_; }
     /// The text of the step shown for the running phase (empty when none).
     QString currentStepText() const;

@@ -149,7 +149,8 @@ void MainWindow::setPresenterMode(bool on)
     presenter_ = on;
     if (presenterAction_ && presenterAction_->isChecked() != on)
         presenterAction_->setChecked(on);
-    QSettings().setValue("view/presenter", on);
+    if (persistView_)
+        QSettings().setValue("view/presenter", on);
     applyLook();
     if (on)
         QTimer::singleShot(0, this, &MainWindow::arrangeForPresenter); // once laid out and shown
@@ -175,7 +176,8 @@ void MainWindow::arrangeForPresenter()
 void MainWindow::setZoom(double zoom)
 {
     zoom_ = std::clamp(zoom, 0.5, 3.0);
-    QSettings().setValue("view/zoom", zoom_);
+    if (persistView_)
+        QSettings().setValue("view/zoom", zoom_);
     applyLook();
 }
 
@@ -214,7 +216,8 @@ bool MainWindow::setTheme(const QString& theme)
         return false;
     }
     theme_ = theme;
-    QSettings().setValue("view/theme", theme);
+    if (persistView_)
+        QSettings().setValue("view/theme", theme);
     for (QAction* a : findChildren<QAction*>())
         if (a->property("theme").isValid())
             a->setChecked(a->property("theme").toString() == theme);
@@ -241,7 +244,7 @@ void MainWindow::applyLook()
     for (QCustomPlot* p : findChildren<QCustomPlot*>())
         stylePlot(p, f, presenter_ ? 1.8 * zoom_ : zoom_, pal);
     if (lesson_)
-        lesson_->setPhase(lesson_->phase()); // keeps its text; colours follow the palette
+        lesson_->refresh(); // its highlight follows the palette
 }
 
 void MainWindow::changeEvent(QEvent* e)
@@ -330,7 +333,7 @@ void MainWindow::dropEvent(QDropEvent* e)
         }
 }
 
-void MainWindow::openFile(const QString& path, bool interactive)
+void MainWindow::openFile(const QString& path, bool interactive, quint64 seed)
 {
     QFile f(path);
     bool agent = false;
@@ -341,7 +344,7 @@ void MainWindow::openFile(const QString& path, bool interactive)
     if (agent)
         openAgent(path, interactive);
     else
-        openPreset(path, 1, interactive);
+        openPreset(path, seed, interactive);
 }
 
 void MainWindow::openAgent(const QString& path, bool interactive)
@@ -722,7 +725,7 @@ QString MainWindow::paperReference()
               "Sec. 3: the cart-pole (eqs. cp1–cp2), the reinforcement (eq. 22), Table 1.<br>"
               "Sec. 4: the two-level BAC with an explicit low-level role (eq. 40, N = 40), "
               "phases I–IV, Table 2.<br>"
-              "Sec. 5: Response Induction (eqs. 53–64, k1 = .35, k2 = .14), Figure 5.<br>"
+              "Sec. 5: Response Induction (eqs. 53, 60, 64 and 70, k1 = .35, k2 = .14), Figure 5.<br>"
               "Sec. 6–7: role identification, automatic phase switching, more levels.</p>"
               "<p>Every parameter's tooltip names the equation or section it comes from; "
               "<b>Lessons</b> walks through the paper.</p>");
@@ -779,7 +782,7 @@ QString MainWindow::presetsDirectory()
     if (!env.isEmpty())
         return QString::fromLocal8Bit(env);
     const QDir app(QCoreApplication::applicationDirPath());
-    for (const QString& rel : {QStringLiteral("../../presets"), QStringLiteral("../share/hbac-workbench/presets"),
+    for (const QString& rel : {QStringLiteral("../share/hbac-workbench/presets"), QStringLiteral("../../presets"),
                                QStringLiteral("../presets")}) {
         const QString p = app.absoluteFilePath(rel);
         if (QDir(p).exists())

@@ -38,8 +38,9 @@ public:
     /// asks before discarding unsaved training. Seed 0: the preset's own (experiment.seed).
     bool openPreset(const QString& path, quint64 seed = 1, bool interactive = false,
                     const QStringList& overrides = {});
-    /// Opens a preset or a saved agent, whichever the file is.
-    void openFile(const QString& path, bool interactive = false);
+    /// Opens a preset (at `seed`; 0: its own experiment.seed) or a saved agent, whichever the
+    /// file is.
+    void openFile(const QString& path, bool interactive = false, quint64 seed = 0);
     /// Loads a saved agent (asynchronously; agentLoaded or agentRejected follows).
     void openAgent(const QString& path, bool interactive = false);
     /// Saves the agent (asynchronously; agentSaved follows).
@@ -79,6 +80,9 @@ public:
     /// "system" (follow the desktop's palette), "light" or "dark".
     bool setTheme(const QString& theme);
     QString theme() const { return theme_; }
+    /// Whether zoom, presenter mode and theme are remembered for the next session (scripted
+    /// runs switch it off).
+    void setPersistView(bool on) { persistView_ = on; }
     /// Every action that has a keyboard shortcut, as (menu path, shortcut) rows.
     QList<QPair<QString, QString>> shortcuts() const;
     LessonPanel* lesson() const { return lesson_; }
@@ -147,6 +151,7 @@ private:
     QString theme_ = "system";
     QPalette systemPalette_;
     bool applyingLook_ = false;
+    bool persistView_ = true;
     QString shownPhase_;
     QMenu* recentMenu_;
     qint64 savedAtStep_ = 0; ///< steps of the run when it was last saved or loaded

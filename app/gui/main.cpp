@@ -153,7 +153,7 @@ int main(int argc, char** argv)
     if (cli.isSet(shotOpt) || cli.isSet(quitOpt))
         w.confirmDiscard = nullptr; // scripted runs never ask
     if (!cli.positionalArguments().isEmpty()) {
-        w.openFile(cli.positionalArguments().first());
+        w.openFile(cli.positionalArguments().first(), false, seed);
     } else {
         const QString last = QSettings().value("files/lastPreset").toString();
         if (!cli.isSet(presetOpt) && !last.isEmpty() && QFileInfo::exists(last)
@@ -163,6 +163,8 @@ int main(int argc, char** argv)
             return 2;
     }
     w.setSpeedText(cli.value(speedOpt));
+    if (cli.isSet(shotOpt) || cli.isSet(quitOpt))
+        w.setPersistView(false); // a scripted run leaves the user's session as it was
     if (cli.isSet(themeOpt) && !w.setTheme(cli.value(themeOpt))) {
         std::cerr << "hbac: --theme: expected system, light or dark, not '" << cli.value(themeOpt).toStdString() << "'\n";
         return 2;
@@ -184,8 +186,13 @@ int main(int argc, char** argv)
                   << "' (one of " << MainWindow::panelNames().join(", ").toStdString() << ")\n";
         return 2;
     }
-    if (cli.isSet(reproduceOpt))
+    if (cli.isSet(reproduceOpt)) {
         w.experiments()->reproducePaper();
+        if (!w.experiments()->running()) {
+            std::cerr << "hbac: --reproduce: " << w.experiments()->lastError().toStdString() << "\n";
+            return 2;
+        }
+    }
     if (cli.isSet(sweepOpt)) {
         const QStringList ab = cli.value(sweepOpt).split('-');
         bool okA = false, okB = false;
@@ -193,8 +200,10 @@ int main(int argc, char** argv)
         const quint64 b = ab.size() == 2 ? ab.value(1).toULongLong(&okB) : a;
         if (!okA || (ab.size() == 2 && !okB) || ab.size() > 2 || b < a
             || !w.experiments()->runSweep(a, b, cli.value(gridOpt))) {
+            const QString why = w.experiments()->lastError();
             std::cerr << "hbac: --sweep: cannot run seeds '" << cli.value(sweepOpt).toStdString()
-                      << "' with grid '" << cli.value(gridOpt).toStdString() << "'\n";
+                      << "' with grid '" << cli.value(gridOpt).toStdString() << "'"
+                      << (why.isEmpty() ? std::string(" (expected A-B)") : ": " + why.toStdString()) << "\n";
             return 2;
         }
     }

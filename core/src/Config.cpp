@@ -132,7 +132,7 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                        "`auto` is external for the top level, track_theta for level 1 and "
                        "track_x_dot for level 2 below a third."));
     t.push_back(real(prefix + ".gamma", R(&BacParams::gamma), "", 0.0, 0.9999,
-                     "Discount factor gamma of eqs. 1 and 20 for " + level + " (per step of its own)."));
+                     "Discount factor gamma of eqs. 10 and 20 for " + level + " (per step of its own)."));
     t.push_back(real(prefix + ".noise", R(&BacParams::noise), "", 0.0, 10.0,
                      "Standard deviation of the Gaussian noise added to the action of " + level
                          + "; learning feedback uses the noise-free activities (Sec. 2.2)."));
@@ -146,11 +146,11 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                      "cost, which keeps the noise-free action inside [-1, 1]; learning feedback is "
                      "taken at the clipped action."));
     addNet(t, prefix + ".action", [bac](Config& c) -> NetParams& { return bac(c).action; },
-           "action", "Learning rate eta of the action network (.01 in Table 1).");
+           "action", "Learning rate eta of the action network, which descends the critic's p fed back through the model (Sec. 2.2; .01 for Table 1, Sec. 3.2).");
     addNet(t, prefix + ".critic", [bac](Config& c) -> NetParams& { return bac(c).critic; },
-           "critic", "Learning rate eta of the critic network, eq. 30 (.02 in Table 1).");
+           "critic", "Learning rate eta of the critic network, eq. 30 (.02 for Table 1, Sec. 3.2).");
     addNet(t, prefix + ".model", [bac](Config& c) -> NetParams& { return bac(c).model.net; },
-           "model", "Learning rate of the model network (eq. 19).");
+           "model", "Learning rate of the model network, which minimises eq. 19.");
     auto M = [bac](auto ModelParams::*m) {
         return [bac, m](Config& c) -> auto& { return bac(c).model.*m; };
     };
@@ -662,7 +662,7 @@ std::string presetReferenceMarkdown()
           "lesson runs with is its `experiment.seed`.\n\n"
           "## Conventions\n\n"
           "- **Sign.** The reinforcement r of eq. 22 grows with the distance from the centre, so "
-          "it is a cost. The critic output p predicts the discounted sum of future costs (eq. 1) "
+          "it is a cost. The critic output p predicts the discounted sum of future costs (eq. 10) "
           "and the action network is trained to *decrease* p; the paper's \"increase p\" is read "
           "as \"improve p\". The failure-driven alternative uses the same sign: r = 1 on failure, "
           "0 otherwise.\n"

@@ -34,6 +34,14 @@ GridAxis parseGridAxis(const std::string& text)
     return a;
 }
 
+void checkGrid(const std::vector<GridAxis>& grid)
+{
+    for (std::size_t i = 0; i < grid.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            if (grid[i].key == grid[j].key)
+                throw ConfigError("--grid: key '" + grid[i].key + "' is on two axes");
+}
+
 std::vector<std::vector<std::pair<std::string, std::string>>> expandGrid(const std::vector<GridAxis>& grid)
 {
     std::vector<std::vector<std::pair<std::string, std::string>>> cells{{}};
@@ -138,6 +146,7 @@ json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
 {
     if (spec.shardCount < 1 || spec.shardIndex < 1 || spec.shardIndex > spec.shardCount)
         throw ConfigError("--shard: expected I/N with 1 <= I <= N");
+    checkGrid(spec.grid);
     const auto cells = expandGrid(spec.grid);
     std::vector<Config> configs;
     for (const auto& cell : cells) {

@@ -372,7 +372,7 @@ NetworkView inspect(const Trainer& trainer, const InspectRequest& r)
                 v.inputs.push_back(p);
             }
         v.outputs = {{"p", "the critic's prediction of the discounted future cost, "
-                           "p_t = Σ_k γ^k r_{t+k+1} (eq. 1)", "", 0.0}};
+                           "p_t = Σ_k γ^k r_{t+k+1} (eq. 10)", "", 0.0}};
         v.learning = n.criticLearning;
         if (r.grid > 0)
             v.slice = makeSlice(c, n, v.state, r);

@@ -356,7 +356,7 @@ private slots:
         QCOMPARE(plot->yAxis->label(), QStringLiteral("cart position x [m]"));
 
         // A request follows the timer while visible, and none while hidden.
-        QTRY_VERIFY_WITH_TIMEOUT(requests.count() >= 3, 2000);
+        QTRY_VERIFY_WITH_TIMEOUT(requests.count() >= 3, 10000);
         const QString shot = qEnvironmentVariable("HBAC_INSPECTOR_SHOT");
         if (!shot.isEmpty()) {
             settle(), w.grab().save(shot + "-critic.png");

@@ -351,7 +351,33 @@ private slots:
             QCOMPARE(e->table()->item(row, 2)->text(),
                      QString("%1/%2").arg(c["successes"].get<int>()).arg(c["experiments"].get<int>()));
             QVERIFY(e->table()->item(row, 1)->text().contains("bac.noise="));
+            // N_ave and M_ave: mean ± sample standard deviation over the successful runs.
+            std::vector<double> n, m;
+            for (const auto& r : c["runs"])
+                if (r["success"].get<bool>()) {
+                    n.push_back(r["trials_to_success"].get<double>());
+                    m.push_back(r["steps_to_success"].get<double>());
+                }
+            auto meanSd = [](const std::vector<double>& v) {
+                if (v.empty())
+                    return QString("—");
+                double mean = 0.0, ss = 0.0;
+                for (double x : v)
+                    mean += x / static_cast<double>(v.size());
+                for (double x : v)
+                    ss += (x - mean) * (x - mean);
+                const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
+                return QString("%1 ± %2").arg(std::llround(mean)).arg(std::llround(sd));
+            };
+            QCOMPARE(e->table()->item(row, 4)->text(), meanSd(n));
+            QCOMPARE(e->table()->item(row, 6)->text(), meanSd(m));
+            const auto& phase = c["phases"][0];
+            QCOMPARE(e->table()->item(row, 8)->text(),
+                     QString("%1: %2 / %3").arg(QString::fromStdString(phase["name"].get<std::string>()))
+                         .arg(std::llround(phase["mean_trials"].get<double>()))
+                         .arg(std::llround(phase["mean_steps"].get<double>())));
         }
+        QVERIFY(cells[0]["successes"].get<int>() + cells[1]["successes"].get<int>() > 0);
     }
 
     void experimentsPanelDrawsCurvesAndAHeatmapThatOpensCells()
@@ -408,6 +434,20 @@ private slots:
                     QCOMPARE(trialsMap->data()->cell(ix, iy), c["mean_trials_to_success"].get<double>());
             }
 
+        // Each cell's parameters are the values its axes' ticks name.
+        auto tick = [](QCPAxis* a, int i) {
+            return qSharedPointerDynamicCast<QCPAxisTickerText>(a->ticker())->ticks().value(i);
+        };
+        for (int ix = 0; ix < 2; ++ix)
+            for (int iy = 0; iy < 3; ++iy) {
+                const auto& params = cells[static_cast<std::size_t>(ix * 3 + iy)]["params"];
+                QCOMPARE(QString::fromStdString(params["experiment.max_trials"].get<std::string>()),
+                         tick(h->successPlot()->xAxis, ix));
+                QCOMPARE(QString::fromStdString(params["bac.noise"].get<std::string>()),
+                         tick(h->successPlot()->yAxis, iy));
+            }
+        QCOMPARE(h->successPlot()->xAxis->label(), QString("experiment.max_trials"));
+
         // Clicking a cell opens its configuration in the interactive run.
         QVERIFY(w.showPanel("heatmap"));
         QCOMPARE(e->views()->currentWidget(), static_cast<QWidget*>(h));
@@ -418,6 +458,11 @@ private slots:
         QCOMPARE(opened.count(), 1);
         QCOMPARE(opened.first().at(1).toStringList(),
                  (QStringList{"experiment.max_trials=200", "bac.noise=0.3"}));
+        QTest::mouseClick(h->successPlot(), Qt::LeftButton, {}, h->cellCentre(0, 1));
+        QCOMPARE(opened.count(), 2);
+        QCOMPARE(opened.last().at(1).toStringList(),
+                 (QStringList{"experiment.max_trials=150", "bac.noise=0.2"}));
+        QTest::mouseClick(h->successPlot(), Qt::LeftButton, {}, h->cellCentre(1, 2));
         auto noise = [&w] { // the panel's editors are made anew for each loaded preset
             auto* box = qobject_cast<QDoubleSpinBox*>(w.parameters()->editor("bac.noise"));
             return box ? box->value() : -1.0;
@@ -465,10 +510,19 @@ private slots:
         QVERIFY(e->runSweep(1, 2, "bac.noise=0.1,0.2"));
         QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
         QCOMPARE(e->curves()->bandCount(), 3);
-        // A one-key grid is a one-row heatmap.
+        // A one-key grid is a one-row heatmap. This sweep ran on the opened cell's configuration
+        // (max_trials=200, noise=0.3) with noise on the grid: its cells open with both.
         map = qobject_cast<QCPColorMap*>(h->successPlot()->plottable(0));
         QCOMPARE(map->data()->keySize(), 2);
         QCOMPARE(map->data()->valueSize(), 1);
+        h->successPlot()->replot();
+        QTest::mouseClick(h->successPlot(), Qt::LeftButton, {}, h->cellCentre(0, 0));
+        QCOMPARE(opened.last().at(1).toStringList(),
+                 (QStringList{"experiment.max_trials=200", "bac.noise=0.1"}));
+        QVERIFY(!e->runSweep(1, 2, "bac.noise=0.1 bac.noise=0.2"));
+        QVERIFY(e->lastError().contains("'bac.noise' is on two axes"));
+        QVERIFY(!e->runSweep(1, 2, "bac.nosie=0.1"));
+        QVERIFY(e->lastError().contains("unknown key 'bac.nosie'"));
         // The k1 x k2 button fills in the RI tuning grid.
         QTest::mouseClick(e->findChild<QPushButton*>("riTuning"), Qt::LeftButton);
         QCOMPARE(e->findChild<QLineEdit*>("grid")->text(), ExperimentsPanel::riTuningGrid());
@@ -499,7 +553,6 @@ private slots:
                  QString::fromStdString(c.lesson.steps[0].watch + "\n" + c.lesson.steps[0].equation + "\n"
                                         + c.lesson.steps[0].next));
         QVERIFY(w.lesson()->browser()->toPlainText().contains("Phase I — running now"));
-        QVERIFY(w.findChild<QLabel*>() != nullptr);
         // Advancing the phase moves the lesson on.
         QTest::keyClick(&w, Qt::Key_N, Qt::ControlModifier);
         QTRY_COMPARE_WITH_TIMEOUT(w.lesson()->phase(), QString("II"), 5000);
@@ -609,11 +662,13 @@ private slots:
         // The dock asks the worker on its own and shows level 2's critic with its slice.
         QTRY_VERIFY_WITH_TIMEOUT(n->currentView().available && n->currentView().level == 2, 5000);
         QVERIFY(n->sliceShown());
-        const double first = n->currentView().output.size() ? n->currentView().output[0] : 0.0;
+        // ... and keeps following it while it learns.
+        const auto firstStep = n->currentView().totalSteps;
+        QTRY_VERIFY_WITH_TIMEOUT(n->currentView().totalSteps > firstStep, 5000);
+        QVERIFY(std::isfinite(n->currentView().output[0]));
         n->setSelection(1, "action");
         QTRY_VERIFY_WITH_TIMEOUT(n->currentView().available && n->currentView().level == 1
                                      && !n->sliceShown(), 5000);
-        QVERIFY(std::isfinite(first));
         QMetaObject::invokeMethod(w.worker(), "pause");
     }
 

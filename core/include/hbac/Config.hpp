@@ -6,7 +6,7 @@
 //
 // Sign convention (stated once, here): the reinforcement r of eq. 22 grows with the distance from
 // the centre, so it is a *cost*. The critic output p predicts the discounted sum of future costs
-// (eq. 1) and the action network is trained to *decrease* it ("increase p" in the paper is read as
+// (eq. 10) and the action network is trained to *decrease* it ("increase p" in the paper is read as
 // "improve p").
 
 #include "hbac/CartPole.hpp"
@@ -64,7 +64,7 @@ struct ModelParams {
 
 struct BacParams {
     LevelRole role = LevelRole::Auto;
-    double gamma = 0.95;        ///< discount factor of eq. 1
+    double gamma = 0.95;        ///< discount factor of eq. 10
     double noise = 0.2;         ///< std. dev. of the Gaussian noise added to the action
     double failure_value = 1.0; ///< failure target: p after failure = failure_value * r / (1 - gamma)
  double saturation_penalty = 10.0; ///< k of the penalty k/2 |a - clip(a)|^2 on the action

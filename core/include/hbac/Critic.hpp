@@ -1,6 +1,6 @@
 #pragma once
 // The critic network (Sec. 2.2): predicts p_t, the discounted sum of future reinforcements
-// (eq. 1; costs here, see Config.hpp), trained by TD(0):
+// (eq. 10; costs here, see Config.hpp), trained by TD(0):
 //   r_hat_t = r_{t+1} + gamma p_{t+1} - p_t                                   (eq. 20)
 //   Delta w_c = eta r_hat grad_w p_t + momentum                               (eq. 30)
 // When a trial fails at t+1 the prediction p_{t+1} is replaced by the failure value (the cost of

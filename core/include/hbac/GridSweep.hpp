@@ -30,6 +30,8 @@ struct GridSweepSpec {
 
 /// Parses "key=v1,v2,..." (the key and every value are checked against the parameter table).
 GridAxis parseGridAxis(const std::string& text);
+/// Throws ConfigError when a key is on more than one axis.
+void checkGrid(const std::vector<GridAxis>& grid);
 /// Every combination of the axes' values, the last axis varying fastest.
 std::vector<std::vector<std::pair<std::string, std::string>>> expandGrid(const std::vector<GridAxis>& grid);
 

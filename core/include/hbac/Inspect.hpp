@@ -13,7 +13,7 @@
 //   action  (scaled state, plan)                                 -> noise-free action
 //   model   (scaled state, the level's noise-free action at it, clipped to [-1, 1])
 //                                                                -> k_m * Delta s_pred (eq. 19)
-//   critic  Indirect: (scaled state, plan)                       -> p (eq. 1)
+//   critic  Indirect: (scaled state, plan)                       -> p (eq. 10)
 //           Direct:   (scaled state, plan, noise-free action clipped to [-1, 1]) -> p (Sec. 2.3)
 // The model is queried with the noise-free action because that is the action the feedback
 // pathway of the Indirect BAC runs it with (Sec. 2.2); the Direct critic likewise sees the action
