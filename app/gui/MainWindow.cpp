@@ -82,6 +82,7 @@ MainWindow::MainWindow(QWidget* parent)
     setWindowTitle(tr("HBAC Workbench"));
     baseFont_ = QApplication::font();
     systemPalette_ = QApplication::palette();
+    systemStyle_ = QApplication::style()->name();
     view_ = new CartPoleView(this);
     setCentralWidget(view_);
     buildDocks();
@@ -185,6 +186,9 @@ bool MainWindow::setTheme(const QString& theme)
 {
     QPalette pal;
     if (theme == "system") {
+        if (QApplication::style()->name() != systemStyle_)
+            if (QStyle* own = QStyleFactory::create(systemStyle_))
+                QApplication::setStyle(own);
         pal = systemPalette_;
     } else if (theme == "light" || theme == "dark") {
         if (QStyle* fusion = QStyleFactory::create("Fusion"))

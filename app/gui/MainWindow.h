@@ -150,6 +150,7 @@ private:
     bool presenter_ = false;
     QString theme_ = "system";
     QPalette systemPalette_;
+    QString systemStyle_;
     bool applyingLook_ = false;
     bool persistView_ = true;
     QString shownPhase_;

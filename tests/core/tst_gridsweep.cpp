@@ -37,6 +37,16 @@ private slots:
         QVERIFY_THROWS_EXCEPTION(ConfigError, parseGridAxis("ri.k1"));
         QVERIFY_THROWS_EXCEPTION(ConfigError, parseGridAxis("ri.k1=-3"));
         QCOMPARE(expandGrid({}).size(), std::size_t(1));
+        // A key on two axes is refused, by name.
+        QVERIFY_THROWS_EXCEPTION(ConfigError, checkGrid({parseGridAxis("ri.k1=0.2"), parseGridAxis("ri.k1=0.3")}));
+        GridSweepSpec twice = spec("table1-case3-indirect-17hz.json", 1);
+        twice.grid = {parseGridAxis("bac.gamma=0.9"), parseGridAxis("bac.gamma=0.95")};
+        try {
+            runGridSweep(twice, 1);
+            QFAIL("a key on two axes ran");
+        } catch (const ConfigError& e) {
+            QVERIFY(std::string(e.what()).find("'bac.gamma' is on two axes") != std::string::npos);
+        }
     }
 
     void shardsPartitionTheWork()
