@@ -3,6 +3,7 @@
 #include <QCheckBox>
 #include <QLabel>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QVBoxLayout>
 
 PhaseStepper::PhaseStepper(QWidget* parent)
@@ -45,7 +46,7 @@ void PhaseStepper::setPhases(const QVector<Row>& rows, int current, bool automat
         QString status;
         if (r.finished)
             status = tr("done (%1): %2 trials, %3 steps%4")
-                         .arg(r.endedBy)
+                         .arg(r.endedBy == "caller" ? tr("advanced by hand") : r.endedBy)
                          .arg(r.trials)
                          .arg(r.steps)
                          .arg(r.success ? QString() : tr(", criterion not met"));
@@ -57,10 +58,20 @@ void PhaseStepper::setPhases(const QVector<Row>& rows, int current, bool automat
                                 .arg(r.name.toHtmlEscaped(), r.description.toHtmlEscaped(),
                                      r.criterion.toHtmlEscaped(), status));
         labels_[i]->setAutoFillBackground(true);
+        // The running phase on a tint of the highlight colour, readable in light and dark palettes.
         QPalette pal = palette();
-        if (i == current && !r.finished)
-            pal.setColor(QPalette::Window, pal.color(QPalette::Highlight).lighter(170));
+        if (i == current && !r.finished) {
+            const QColor h = pal.color(QPalette::Highlight), w = pal.color(QPalette::Window);
+            pal.setColor(QPalette::Window, QColor((3 * w.red() + h.red()) / 4, (3 * w.green() + h.green()) / 4,
+                                                  (3 * w.blue() + h.blue()) / 4));
+        }
         labels_[i]->setPalette(pal);
+    }
+    if (current != current_ && current >= 0 && current < labels_.size()) {
+        // Inside a scroll area (viewport, then the area): keep the running phase in view.
+        if (QWidget* viewport = parentWidget())
+            if (auto* area = qobject_cast<QScrollArea*>(viewport->parentWidget()))
+                area->ensureWidgetVisible(labels_[current]);
     }
     current_ = current;
     advance_->setEnabled(canAdvance);

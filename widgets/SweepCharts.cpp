@@ -46,7 +46,7 @@ CurveBandPlot::CurveBandPlot(QWidget* parent)
     plot_->setMinimumSize(300, 140);
     addTitle(plot_, tr("Learning curves across seeds: median, shaded between the quartiles"), font());
     plot_->xAxis->setLabel(tr("trial"));
-    plot_->yAxis->setLabel(tr("steps per trial [control steps]"));
+    plot_->yAxis->setLabel(tr("control steps per trial"));
     plot_->legend->setVisible(true);
     plot_->legend->setBrush(QColor(255, 255, 255, 210));
     plot_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignBottom | Qt::AlignRight);
@@ -97,7 +97,7 @@ void CurveBandPlot::addBand(const QString& name, const hbac::CurveBand& band)
     QCPGraph* lower = plot_->addGraph();
     lower->setName(name + tr(" (first quartile)"));
     lower->setPen(QPen(QColor(c.red(), c.green(), c.blue(), 90), 0.8));
-    lower->setBrush(QColor(c.red(), c.green(), c.blue(), 55));
+    lower->setBrush(QColor(c.red(), c.green(), c.blue(), 38));
     lower->setChannelFillGraph(upper);
     lower->setData(x, toVector(band.lower), true);
     lower->removeFromLegend();
@@ -107,6 +107,12 @@ void CurveBandPlot::addBand(const QString& name, const hbac::CurveBand& band)
     median->setPen(QPen(c, 2.0));
     median->setData(x, toVector(band.median), true);
     plot_->rescaleAxes();
+    // Room above the top (curves at the success length would lie on the frame).
+    const QCPRange y = plot_->yAxis->range();
+    if (plot_->yAxis->scaleType() == QCPAxis::stLogarithmic)
+        plot_->yAxis->setRange(std::max(0.5, y.lower / 1.3), y.upper * 1.6);
+    else
+        plot_->yAxis->setRange(y.lower, y.upper + 0.08 * y.size());
     plot_->replot();
 }
 

@@ -39,15 +39,15 @@ TrainingPlots::TrainingPlots(QWidget* parent)
     connect(replotTimer_, &QTimer::timeout, this, &TrainingPlots::replotNow);
     steps_ = makePlot(tr("Steps per trial"));
     steps_->xAxis->setLabel(tr("trial"));
-    steps_->yAxis->setLabel(tr("steps per trial [control steps]"));
+    steps_->yAxis->setLabel(tr("control steps per trial"));
     delta_ = makePlot(tr("Response induction δ_i (Fig. 5)"));
     delta_->xAxis->setLabel(tr("trial"));
-    delta_->yAxis->setLabel(tr("mean |δ_i| = |∂p/∂Y_i| per trial"));
+    delta_->yAxis->setLabel(tr("mean |δ_i| per trial"));
     value_ = makePlot(tr("Critic and reinforcement, recent steps"));
     value_->xAxis->setLabel(tr("simulated time [s]"));
-    value_->yAxis->setLabel(tr("critic prediction p [cost]"));
+    value_->yAxis->setLabel(tr("critic p [cost]"));
     value_->yAxis2->setVisible(true);
-    value_->yAxis2->setLabel(tr("reinforcement r [cost per step]"));
+    value_->yAxis2->setLabel(tr("r [cost per step]"));
     angle_ = makePlot(tr("Pole angle and plan, recent steps"));
     angle_->xAxis->setLabel(tr("simulated time [s]"));
     angle_->yAxis->setLabel(tr("angle [deg]"));
@@ -134,7 +134,6 @@ void TrainingPlots::reset(int plans)
     stepsBins_->setName(tr("mean of 50 trials"));
     stepsBins_->setPen(QPen(QColor(214, 39, 40), 2));
     steps_->legend->setVisible(true);
-    steps_->legend->setBrush(QColor(255, 255, 255, 200));
 
     delta_->clearGraphs();
     deltaGraphs_.clear();

@@ -62,6 +62,29 @@ QString cellLabel(const nlohmann::json& cell)
     return text.trimmed();
 }
 
+/// The trial lengths of a cell's runs for its learning curve. The curve of a hierarchy is that of
+/// its last phase (the one that must succeed, as in Table 2): its earlier phases end after
+/// different numbers of trials in different runs, so trial n of one run and of another would not
+/// be in the same phase.
+std::vector<std::vector<double>> curveLengths(const nlohmann::json& cell, QString* lastPhase)
+{
+    std::vector<std::vector<double>> lengths;
+    for (const auto& r : cell["runs"]) {
+        if (!r.contains("trial_steps"))
+            continue;
+        std::vector<double> all = r["trial_steps"].get<std::vector<double>>();
+        const auto& phases = r["phases"];
+        if (phases.size() > 1) {
+            const auto last = std::min(all.size(), phases.back()["trials"].get<std::size_t>());
+            all.erase(all.begin(), all.end() - static_cast<std::ptrdiff_t>(last));
+            if (lastPhase)
+                *lastPhase = QString::fromStdString(phases.back()["name"].get<std::string>());
+        }
+        lengths.push_back(std::move(all));
+    }
+    return lengths;
+}
+
 bool writeText(const QString& path, const QString& text, QString* error)
 {
     QSaveFile f(path);
@@ -133,7 +156,19 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     v->addLayout(form);
     v->addLayout(buttons);
     v->addLayout(status);
-    views_->addTab(table_, tr("Table"));
+    auto* tablePage = new QWidget(this);
+    auto* tv = new QVBoxLayout(tablePage);
+    tv->setContentsMargins(0, 0, 0, 0);
+    tv->addWidget(table_, 1);
+    auto* note = new QLabel(tr("SR: experiments that succeeded. N_ave: trials before the successful one "
+                               "(of the last phase, for a hierarchy; 0 when its first trial succeeded). "
+                               "M_ave: steps before the successful trial (all phases). ± the sample "
+                               "standard deviation over the successful experiments."),
+                            tablePage);
+    note->setWordWrap(true);
+    note->setForegroundRole(QPalette::PlaceholderText);
+    tv->addWidget(note);
+    views_->addTab(tablePage, tr("Table"));
     views_->addTab(curves_, tr("Learning curves"));
     views_->addTab(heatmap_, tr("Heatmap"));
     v->addWidget(views_, 1);
@@ -324,30 +359,19 @@ void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
             cells.push_back(c);
     else
         cells.push_back(result);
+    // One bin width for all the curves of a sweep, so that they compare.
+    std::size_t longest = 0;
+    for (const auto& c : cells)
+        for (const auto& l : curveLengths(c, nullptr))
+            longest = std::max(longest, l.size());
+    const int bin = hbac::binFor(longest, kCurvePoints);
     for (const auto& c : cells) {
         const int row = table_->rowCount();
         table_->insertRow(row);
         const QString cellText = cellLabel(c);
-        // The curve of a hierarchy is that of its last phase (the one that must succeed, as in
-        // Table 2): its earlier phases end after different numbers of trials in different runs,
-        // so trial n of one run and of another would not be in the same phase.
-        std::vector<std::vector<double>> lengths;
-        std::size_t longest = 0;
         QString lastPhase;
-        for (const auto& r : c["runs"]) {
-            if (!r.contains("trial_steps"))
-                continue;
-            std::vector<double> all = r["trial_steps"].get<std::vector<double>>();
-            const auto& phases = r["phases"];
-            if (phases.size() > 1) {
-                const auto last = std::min(all.size(), phases.back()["trials"].get<std::size_t>());
-                all.erase(all.begin(), all.end() - static_cast<std::ptrdiff_t>(last));
-                lastPhase = QString::fromStdString(phases.back()["name"].get<std::string>());
-            }
-            longest = std::max(longest, all.size());
-            lengths.push_back(std::move(all));
-        }
-        const hbac::CurveBand band = hbac::learningCurve(lengths, hbac::binFor(longest, kCurvePoints));
+        const std::vector<std::vector<double>> lengths = curveLengths(c, &lastPhase);
+        const hbac::CurveBand band = hbac::learningCurve(lengths, bin);
         QString curveName = cellText.isEmpty() ? job.label : job.label + " " + cellText;
         if (!lastPhase.isEmpty())
             curveName += tr(", phase %1").arg(lastPhase);

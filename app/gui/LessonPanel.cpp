@@ -1,17 +1,28 @@
 #include "LessonPanel.h"
 
+#include <QLabel>
 #include <QTextBrowser>
 #include <QVBoxLayout>
 
 LessonPanel::LessonPanel(QWidget* parent)
     : QWidget(parent)
+    , title_(new QLabel(this))
     , text_(new QTextBrowser(this))
 {
     text_->setObjectName("lessonText");
     text_->setOpenLinks(false);
+    title_->setObjectName("lessonTitle");
+    title_->setWordWrap(true);
+    title_->setMargin(4);
+    QFont f = title_->font();
+    f.setBold(true);
+    f.setPointSizeF(f.pointSizeF() * 1.15);
+    title_->setFont(f);
     auto* v = new QVBoxLayout(this);
     v->setContentsMargins(2, 2, 2, 2);
-    v->addWidget(text_);
+    v->setSpacing(2);
+    v->addWidget(title_);
+    v->addWidget(text_, 1);
     render();
 }
 
@@ -29,6 +40,37 @@ void LessonPanel::setPhase(const QString& phase)
     render();
 }
 
+void LessonPanel::setFinished(bool finished)
+{
+    if (finished == finished_)
+        return;
+    finished_ = finished;
+    render();
+}
+
+void LessonPanel::setRunPhases(const QStringList& phases)
+{
+    if (phases == runPhases_)
+        return;
+    runPhases_ = phases;
+    render();
+}
+
+QString LessonPanel::mismatch() const
+{
+    if (lesson_.empty() || runPhases_.isEmpty())
+        return {};
+    QStringList notes;
+    for (const hbac::LessonStep& s : lesson_.steps)
+        if (!runPhases_.contains(QString::fromStdString(s.phase)))
+            notes << tr("This lesson has a step for phase %1, which this run does not have.")
+                         .arg(QString::fromStdString(s.phase));
+    for (const QString& p : runPhases_)
+        if (!lesson_.forPhase(p.toStdString()))
+            notes << tr("The lesson says nothing about phase %1 of this run.").arg(p);
+    return notes.join(' ');
+}
+
 QString LessonPanel::currentStepText() const
 {
     const hbac::LessonStep* s = lesson_.forPhase(phase_.toStdString());
@@ -39,6 +81,7 @@ QString LessonPanel::currentStepText() const
 
 void LessonPanel::render()
 {
+    title_->setVisible(!lesson_.empty());
     if (lesson_.empty()) {
         text_->setHtml(tr("<p>This preset has no lesson.</p><p>Open one from <b>Lessons</b> in the menu "
                           "bar: four runs that walk through the paper, from a single level at 50 Hz "
@@ -47,8 +90,15 @@ void LessonPanel::render()
     }
     const QColor hi = palette().color(QPalette::Highlight);
     const QString hiBg = QString("rgba(%1,%2,%3,0.18)").arg(hi.red()).arg(hi.green()).arg(hi.blue());
-    QString html = QString("<h3>%1</h3>").arg(QString::fromStdString(lesson_.title).toHtmlEscaped());
-    const hbac::LessonStep* current = lesson_.forPhase(phase_.toStdString());
+    title_->setText(QString::fromStdString(lesson_.title));
+    QString html;
+    const QString warn = mismatch();
+    if (!warn.isEmpty())
+        html += QString("<p style='color:#c0392b'><b>%1</b></p>").arg(warn.toHtmlEscaped());
+    if (finished_)
+        html += tr("<p><i>The run has ended. Reset (Ctrl+R) to watch it again, or change a parameter "
+                   "first.</i></p>");
+    const hbac::LessonStep* current = finished_ ? nullptr : lesson_.forPhase(phase_.toStdString());
     auto section = [](const QString& head, const std::string& body) {
         return body.empty() ? QString()
                             : QString("<p><b>%1</b> %2</p>").arg(head, QString::fromStdString(body).toHtmlEscaped());

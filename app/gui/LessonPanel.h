@@ -6,6 +6,7 @@
 
 #include <QWidget>
 
+class QLabel;
 class QTextBrowser;
 
 class LessonPanel : public QWidget {
@@ -15,6 +16,13 @@ public:
     void setLesson(const hbac::Lesson& lesson);
     /// The phase running now, by name ("learning", "I", ...).
     void setPhase(const QString& phase);
+    /// Whether the run has ended (no phase is running then).
+    void setFinished(bool finished);
+    /// The phases the run has, to point out steps for phases it does not have (and phases
+    /// without a step).
+    void setRunPhases(const QStringList& phases);
+    /// What the lesson says about itself not fitting the run (empty when it fits).
+    QString mismatch() const;
     bool hasLesson() const { return !lesson_.empty(); }
     /// Draws the text again (after a change of palette or font).
     void refresh() { render(); }
@@ -27,5 +35,8 @@ private:
     void render();
     hbac::Lesson lesson_;
     QString phase_;
+    bool finished_ = false;
+    QStringList runPhases_;
+    QLabel* title_;
     QTextBrowser* text_;
 };

@@ -153,8 +153,14 @@ void MainWindow::setPresenterMode(bool on)
     if (persistView_)
         QSettings().setValue("view/presenter", on);
     applyLook();
-    if (on)
+    if (on && !presenterLayout_) {
+        layoutBeforePresenter_ = saveState();
+        presenterLayout_ = true;
         QTimer::singleShot(0, this, &MainWindow::arrangeForPresenter); // once laid out and shown
+    } else if (!on && presenterLayout_) {
+        presenterLayout_ = false;
+        restoreState(layoutBeforePresenter_); // the docks as they were
+    }
 }
 
 void MainWindow::arrangeForPresenter()
@@ -337,7 +343,7 @@ void MainWindow::dropEvent(QDropEvent* e)
         }
 }
 
-void MainWindow::openFile(const QString& path, bool interactive, quint64 seed)
+bool MainWindow::openFile(const QString& path, bool interactive, quint64 seed)
 {
     QFile f(path);
     bool agent = false;
@@ -345,10 +351,11 @@ void MainWindow::openFile(const QString& path, bool interactive, quint64 seed)
         const nlohmann::json j = nlohmann::json::parse(f.readAll().toStdString(), nullptr, false);
         agent = j.is_object() && j.contains("format") && j["format"] == "hbac-agent";
     }
-    if (agent)
+    if (agent) {
         openAgent(path, interactive);
-    else
-        openPreset(path, seed, interactive);
+        return true;
+    }
+    return openPreset(path, seed, interactive);
 }
 
 void MainWindow::openAgent(const QString& path, bool interactive)
@@ -631,6 +638,9 @@ void MainWindow::fillLessonsMenu()
         } catch (const std::exception&) {
             title += tr(" (does not load)");
         }
+        const QString number = f.completeBaseName().section('-', 0, 0);
+        if (!number.isEmpty() && number.at(0).isDigit())
+            title = tr("Lesson %1: %2").arg(number, title);
         QAction* a = lessonsMenu_->addAction(title, this, [this, path] { openPreset(path, 0, true); });
         a->setToolTip(path);
     }
@@ -920,7 +930,12 @@ void MainWindow::showSnapshot(const Snapshot& s)
     if (phaseName != shownPhase_) {
         shownPhase_ = phaseName;
         lesson_->setPhase(phaseName);
+        QStringList names;
+        for (const auto& p : s.phases)
+            names << QString::fromStdString(p.name);
+        lesson_->setRunPhases(names);
     }
+    lesson_->setFinished(s.finished);
     CartPoleView::Frame f;
     f.x = s.state.x;
     f.theta = s.state.theta;

@@ -40,7 +40,8 @@ public:
                     const QStringList& overrides = {});
     /// Opens a preset (at `seed`; 0: its own experiment.seed) or a saved agent, whichever the
     /// file is.
-    void openFile(const QString& path, bool interactive = false, quint64 seed = 0);
+    /// False when a preset does not load (agents load asynchronously: agentRejected follows).
+    bool openFile(const QString& path, bool interactive = false, quint64 seed = 0);
     /// Loads a saved agent (asynchronously; agentLoaded or agentRejected follows).
     void openAgent(const QString& path, bool interactive = false);
     /// Saves the agent (asynchronously; agentSaved follows).
@@ -153,6 +154,8 @@ private:
     QString systemStyle_;
     bool applyingLook_ = false;
     bool persistView_ = true;
+    bool presenterLayout_ = false;
+    QByteArray layoutBeforePresenter_;
     QString shownPhase_;
     QMenu* recentMenu_;
     qint64 savedAtStep_ = 0; ///< steps of the run when it was last saved or loaded

@@ -150,10 +150,21 @@ int main(int argc, char** argv)
     QString preset = resolvePreset(QString::fromLatin1(kDefaultPreset), MainWindow::presetsDirectory());
     if (cli.isSet(presetOpt))
         preset = resolvePreset(cli.value(presetOpt), MainWindow::presetsDirectory());
-    if (cli.isSet(shotOpt) || cli.isSet(quitOpt))
+    const bool scripted = cli.isSet(shotOpt) || cli.isSet(quitOpt);
+    if (scripted)
         w.confirmDiscard = nullptr; // scripted runs never ask
+    // What does not load is said on stderr too (and, run by hand, in a dialog).
+    QObject::connect(&w, &MainWindow::presetRejected, [](const QString& m) {
+        std::cerr << "hbac: preset not loaded: " << m.toStdString() << "\n";
+    });
+    QObject::connect(&w, &MainWindow::agentRejected, [scripted](const QString& m) {
+        std::cerr << "hbac: agent not loaded: " << m.toStdString() << "\n";
+        if (scripted)
+            QCoreApplication::exit(2);
+    });
     if (!cli.positionalArguments().isEmpty()) {
-        w.openFile(cli.positionalArguments().first(), false, seed);
+        if (!w.openFile(cli.positionalArguments().first(), !scripted, seed) && scripted)
+            return 2;
     } else {
         const QString last = QSettings().value("files/lastPreset").toString();
         if (!cli.isSet(presetOpt) && !last.isEmpty() && QFileInfo::exists(last)
@@ -162,7 +173,17 @@ int main(int argc, char** argv)
         if (!w.openPreset(preset, seed) && (cli.isSet(shotOpt) || cli.isSet(quitOpt)))
             return 2;
     }
-    w.setSpeedText(cli.value(speedOpt));
+    const QString speed = cli.value(speedOpt);
+    bool speedOk = speed == "max" || speed == "maximum";
+    if (!speedOk) {
+        const double f = speed.toDouble(&speedOk);
+        speedOk = speedOk && f >= 0.1 && f <= 4.0;
+    }
+    if (!speedOk) {
+        std::cerr << "hbac: --speed: expected max or a factor in [0.1, 4], not '" << speed.toStdString() << "'\n";
+        return 2;
+    }
+    w.setSpeedText(speed);
     if (cli.isSet(shotOpt) || cli.isSet(quitOpt))
         w.setPersistView(false); // a scripted run leaves the user's session as it was
     if (cli.isSet(themeOpt) && !w.setTheme(cli.value(themeOpt))) {
@@ -186,6 +207,10 @@ int main(int argc, char** argv)
                   << "' (one of " << MainWindow::panelNames().join(", ").toStdString() << ")\n";
         return 2;
     }
+    if (cli.isSet(gridOpt) && !cli.isSet(sweepOpt)) {
+        std::cerr << "hbac: --grid goes with --sweep A-B\n";
+        return 2;
+    }
     if (cli.isSet(reproduceOpt)) {
         w.experiments()->reproducePaper();
         if (!w.experiments()->running()) {
@@ -203,7 +228,7 @@ int main(int argc, char** argv)
             const QString why = w.experiments()->lastError();
             std::cerr << "hbac: --sweep: cannot run seeds '" << cli.value(sweepOpt).toStdString()
                       << "' with grid '" << cli.value(gridOpt).toStdString() << "'"
-                      << (why.isEmpty() ? std::string(" (expected A-B)") : ": " + why.toStdString()) << "\n";
+                      << (why.isEmpty() ? std::string(": expected seeds A-B with A <= B") : ": " + why.toStdString()) << "\n";
             return 2;
         }
     }

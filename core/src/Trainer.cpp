@@ -102,7 +102,8 @@ std::vector<PhaseView> Trainer::phases() const
         v.name = "learning";
         v.description = std::string("single-level ") + toString(c.architecture)
             + " BAC learns to balance the pole and centre the cart";
-        v.criterion = criterionText(c, Phase{}, true);
+        v.criterion = "a trial of " + std::to_string(c.experiment.success_steps) + " steps, at most "
+            + std::to_string(c.experiment.max_trials) + " trials";
         v.trials = r.trials;
         v.steps = r.steps;
         v.finished = single_->finished();

@@ -323,7 +323,7 @@ private slots:
         QVERIFY(svgText.contains("<svg") && svgText.contains("width=\"900"));
         QVERIFY(csv.open(QIODevice::ReadOnly));
         const QByteArray header = csv.readLine();
-        QVERIFY2(header.contains("trial") && header.contains("[control steps]"), header.constData());
+        QVERIFY2(header.contains("trial") && header.contains("control steps per trial"), header.constData());
         QFile metrics(dir.filePath("metrics.csv"));
         QVERIFY(metrics.open(QIODevice::ReadOnly));
         QCOMPARE(metrics.readLine().trimmed(), QByteArray("phase,trial,steps,delta_1"));
@@ -539,7 +539,7 @@ private slots:
                 lessons = a->menu();
         QVERIFY(lessons);
         QCOMPARE(lessons->actions().size(), 4);
-        QVERIFY(lessons->actions()[2]->text().startsWith("Two levels"));
+        QVERIFY(lessons->actions()[2]->text().startsWith("Lesson 3: Two levels"));
         lessons->actions()[2]->trigger(); // opens at the lesson's own seed
         QTRY_VERIFY_WITH_TIMEOUT(w.lesson()->hasLesson(), 5000);
         QVERIFY(w.presetPath().endsWith("lessons/3-two-level-phases.json"));
@@ -558,6 +558,22 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(w.lesson()->phase(), QString("II"), 5000);
         QVERIFY(w.lesson()->currentStepText().contains("eq. 40"));
         QVERIFY(w.lesson()->browser()->toPlainText().contains("Phase II — running now"));
+        // A lesson that does not fit its run says so; a finished run is no longer "running".
+        LessonPanel panel;
+        hbac::Lesson odd;
+        odd.title = "t";
+        odd.steps = {hbac::LessonStep{"learning", "w", "eq. 10", "n"}, hbac::LessonStep{"II", "w", "eq. 40", "n"}};
+        panel.setLesson(odd);
+        panel.setRunPhases({"learning"});
+        QVERIFY(panel.mismatch().contains("step for phase II, which this run does not have"));
+        QVERIFY(panel.browser()->toPlainText().contains("which this run does not have"));
+        panel.setRunPhases({"learning", "II"});
+        QVERIFY(panel.mismatch().isEmpty());
+        panel.setPhase("learning");
+        QVERIFY(panel.browser()->toPlainText().contains("running now"));
+        panel.setFinished(true);
+        QVERIFY(!panel.browser()->toPlainText().contains("running now"));
+        QVERIFY(panel.browser()->toPlainText().contains("The run has ended"));
         // A preset without a lesson says so.
         QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 1));
         QTRY_VERIFY_WITH_TIMEOUT(!w.lesson()->hasLesson(), 5000);

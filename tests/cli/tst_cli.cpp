@@ -400,6 +400,42 @@ private slots:
         QVERIFY2(missing.err.contains("cannot open preset 'no-such-preset'"), qPrintable(missing.err));
     }
 
+    void workbenchRefusesBadScriptedInput()
+    {
+        QTemporaryDir dir;
+        QFile bad(dir.filePath("bad.json"));
+        QVERIFY(bad.open(QIODevice::WriteOnly));
+        bad.write(R"({"lesson": {"title": "t", "steps": [{"phase": "I", "wacth": "x"}]}})");
+        bad.close();
+        auto gui = [&](const QStringList& args) {
+            QProcess p;
+            QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+            env.insert("QT_QPA_PLATFORM", "offscreen");
+            env.insert("HOME", dir.path());
+            env.insert("XDG_CONFIG_HOME", dir.filePath("config"));
+            p.setProcessEnvironment(env);
+            p.start(QStringLiteral(HBAC_GUI), args + QStringList{"--quit-after", "5"});
+            if (!p.waitForFinished(60000))
+                qFatal("hbac did not finish");
+            return std::pair{p.exitCode(), QString::fromUtf8(p.readAllStandardError())};
+        };
+        auto [code, err] = gui({bad.fileName()});
+        QCOMPARE(code, 2);
+        QVERIFY2(err.contains("unknown key 'wacth' in steps[0]"), qPrintable(err));
+        std::tie(code, err) = gui({"--speed", "fast"});
+        QCOMPARE(code, 2);
+        QVERIFY2(err.contains("--speed: expected max or a factor in [0.1, 4], not 'fast'"), qPrintable(err));
+        std::tie(code, err) = gui({"--sweep", "3-1"});
+        QCOMPARE(code, 2);
+        QVERIFY2(err.contains("A <= B"), qPrintable(err));
+        std::tie(code, err) = gui({"--sweep", "1-2", "--grid", "ri.k9=1"});
+        QCOMPARE(code, 2);
+        QVERIFY2(err.contains("unknown key 'ri.k9'"), qPrintable(err));
+        std::tie(code, err) = gui({"--preset", "no-such"});
+        QCOMPARE(code, 2);
+        QVERIFY2(err.contains("cannot open preset"), qPrintable(err));
+    }
+
     void highDpiScreenshotsHaveTwiceThePixels()
     {
         QTemporaryDir dir;
