@@ -4,6 +4,7 @@
 #include <QLabel>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QTimer>
 #include <QVBoxLayout>
 
 PhaseStepper::PhaseStepper(QWidget* parent)
@@ -69,9 +70,14 @@ void PhaseStepper::setPhases(const QVector<Row>& rows, int current, bool automat
     }
     if (current != current_ && current >= 0 && current < labels_.size()) {
         // Inside a scroll area (viewport, then the area): keep the running phase in view.
-        if (QWidget* viewport = parentWidget())
-            if (auto* area = qobject_cast<QScrollArea*>(viewport->parentWidget()))
-                area->ensureWidgetVisible(labels_[current]);
+        // Once laid out: a label made just now has no geometry yet.
+        QTimer::singleShot(0, this, [this, current] {
+            if (current >= labels_.size())
+                return;
+            if (QWidget* viewport = parentWidget())
+                if (auto* area = qobject_cast<QScrollArea*>(viewport->parentWidget()))
+                    area->ensureWidgetVisible(labels_[current]);
+        });
     }
     current_ = current;
     advance_->setEnabled(canAdvance);
