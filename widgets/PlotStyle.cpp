@@ -2,6 +2,8 @@
 
 #include <qcustomplot.h>
 
+#include <iterator>
+
 namespace {
 constexpr const char* kBaseWidth = "hbacBaseWidth";
 constexpr const char* kLineScale = "hbacLineScale";
@@ -48,6 +50,24 @@ void styleAxis(QCPAxis* a, const QFont& font, const QColor& ink, const QColor& g
     }
 }
 } // namespace
+
+QColor seriesColor(int i)
+{
+    static const QColor colors[] = {QColor(31, 119, 180), QColor(214, 39, 40), QColor(44, 160, 44),
+                                    QColor(148, 103, 189), QColor(255, 127, 14), QColor(140, 86, 75),
+                                    QColor(227, 119, 194), QColor(127, 127, 127), QColor(188, 189, 34),
+                                    QColor(23, 190, 207)};
+    constexpr int n = static_cast<int>(std::size(colors));
+    return colors[((i % n) + n) % n];
+}
+
+QCPTextElement* addPlotTitle(QCustomPlot* plot, const QString& title, const QFont& base)
+{
+    plot->plotLayout()->insertRow(0);
+    auto* t = new QCPTextElement(plot, title, QFont(base.family(), base.pointSize(), QFont::Bold));
+    plot->plotLayout()->addElement(0, 0, t);
+    return t;
+}
 
 void stylePlot(QCustomPlot* plot, const QFont& font, double lineScale, const QPalette& palette)
 {

@@ -3,10 +3,17 @@
 // (presenter mode and Ctrl +/- scale it), line widths scaled from each line's own width, and
 // colours from the palette (light or dark). Applies to plottables added later too.
 
+#include <QColor>
 #include <QFont>
 #include <QPalette>
 
+class QCPTextElement;
 class QCustomPlot;
+
+/// The colour of series i of a plot (a qualitative palette, repeating after ten).
+QColor seriesColor(int i);
+/// Puts a bold title in `base`'s family and size above the plot.
+QCPTextElement* addPlotTitle(QCustomPlot* plot, const QString& title, const QFont& base);
 
 /// Styles `plot`: its text in `font` (titles bold), its lines `lineScale` times their original
 /// width, its background, axes, grid and legend in the colours of `palette`.

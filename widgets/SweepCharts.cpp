@@ -1,5 +1,7 @@
 #include "SweepCharts.h"
 
+#include "PlotStyle.h"
+
 #include <qcustomplot.h>
 
 #include <QCheckBox>
@@ -9,19 +11,6 @@
 #include <cmath>
 
 namespace {
-const QColor kColors[] = {QColor(31, 119, 180), QColor(214, 39, 40), QColor(44, 160, 44),
-                          QColor(148, 103, 189), QColor(255, 127, 14), QColor(140, 86, 75),
-                          QColor(227, 119, 194), QColor(127, 127, 127), QColor(188, 189, 34),
-                          QColor(23, 190, 207)};
-
-QCPTextElement* addTitle(QCustomPlot* p, const QString& title, const QFont& base)
-{
-    p->plotLayout()->insertRow(0);
-    auto* t = new QCPTextElement(p, title, QFont(base.family(), base.pointSize(), QFont::Bold));
-    p->plotLayout()->addElement(0, 0, t);
-    return t;
-}
-
 /// Red (bad) through yellow to green (good); `reversed` puts green at the low end.
 QCPColorGradient verdictGradient(bool reversed)
 {
@@ -44,7 +33,7 @@ CurveBandPlot::CurveBandPlot(QWidget* parent)
 {
     plot_->setObjectName("learning-curves");
     plot_->setMinimumSize(300, 140);
-    addTitle(plot_, tr("Learning curves across seeds: median, shaded between the quartiles"), font());
+    addPlotTitle(plot_, tr("Learning curves across seeds: median, shaded between the quartiles"), font());
     plot_->xAxis->setLabel(tr("trial"));
     plot_->yAxis->setLabel(tr("control steps per trial"));
     plot_->legend->setVisible(true);
@@ -85,7 +74,7 @@ void CurveBandPlot::clear()
 
 void CurveBandPlot::addBand(const QString& name, const hbac::CurveBand& band)
 {
-    const QColor c = kColors[bands_ % static_cast<int>(std::size(kColors))];
+    const QColor c = seriesColor(bands_);
     ++bands_;
     auto toVector = [](const std::vector<double>& v) { return QVector<double>(v.begin(), v.end()); };
     const QVector<double> x = toVector(band.trial);
@@ -134,7 +123,7 @@ QCustomPlot* SweepHeatmap::makeMap(const QString& title, QCPColorMap** map)
 {
     auto* p = new QCustomPlot(this);
     p->setMinimumSize(220, 140);
-    addTitle(p, title, font());
+    addPlotTitle(p, title, font());
     *map = new QCPColorMap(p->xAxis, p->yAxis);
     (*map)->setInterpolate(false);
     auto* scale = new QCPColorScale(p);

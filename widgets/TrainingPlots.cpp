@@ -1,5 +1,7 @@
 #include "TrainingPlots.h"
 
+#include "PlotStyle.h"
+
 #include <qcustomplot.h>
 
 #include <QCheckBox>
@@ -25,9 +27,6 @@
 
 namespace {
 constexpr int kBin = 50;
-const QColor kColors[] = {QColor(31, 119, 180), QColor(214, 39, 40), QColor(44, 160, 44),
-                          QColor(148, 103, 189), QColor(255, 127, 14), QColor(140, 86, 75),
-                          QColor(227, 119, 194), QColor(127, 127, 127)};
 } // namespace
 
 TrainingPlots::TrainingPlots(QWidget* parent)
@@ -54,19 +53,19 @@ TrainingPlots::TrainingPlots(QWidget* parent)
 
     auto* g = value_->addGraph(value_->xAxis, value_->yAxis);
     g->setName(tr("p (critic)"));
-    g->setPen(QPen(kColors[0], 1.5));
+    g->setPen(QPen(seriesColor(0), 1.5));
     g = value_->addGraph(value_->xAxis, value_->yAxis2);
     g->setName(tr("r (reinforcement)"));
-    g->setPen(QPen(kColors[1], 1.5));
+    g->setPen(QPen(seriesColor(1), 1.5));
     g = angle_->addGraph();
     g->setName(tr("θ"));
-    g->setPen(QPen(kColors[4], 1.5));
+    g->setPen(QPen(seriesColor(4), 1.5));
     g = angle_->addGraph();
     g->setName(tr("θ asked for by the plan"));
-    g->setPen(QPen(kColors[2], 1.5, Qt::DashLine));
+    g->setPen(QPen(seriesColor(2), 1.5, Qt::DashLine));
     g = angle_->addGraph(angle_->xAxis, angle_->yAxis2);
     g->setName(tr("plan Y_1"));
-    g->setPen(QPen(kColors[3], 1.2));
+    g->setPen(QPen(seriesColor(3), 1.2));
     angle_->yAxis2->setLabel(tr("plan Y_1"));
     angle_->yAxis2->setRange(-1.05, 1.05);
     for (auto* p : {value_, angle_})
@@ -94,9 +93,7 @@ QCustomPlot* TrainingPlots::makePlot(const QString& title)
 {
     auto* p = new QCustomPlot(this);
     p->setMinimumSize(220, 110);
-    p->plotLayout()->insertRow(0);
-    auto* t = new QCPTextElement(p, title, QFont(font().family(), font().pointSize(), QFont::Bold));
-    p->plotLayout()->addElement(0, 0, t);
+    addPlotTitle(p, title, font());
     p->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
     p->setNoAntialiasingOnDrag(true);
     p->setToolTip(tr("Drag to pan, wheel to zoom, double-click to follow the data again, "
@@ -140,7 +137,7 @@ void TrainingPlots::reset(int plans)
     for (int k = 0; k < plans; ++k) {
         auto* g = delta_->addGraph();
         g->setName(tr("δ_%1 (plan component %2)").arg(4 + k + 1).arg(k + 1));
-        g->setPen(QPen(kColors[k % 8], 1.2));
+        g->setPen(QPen(seriesColor(k), 1.2));
         g->setLineStyle(QCPGraph::lsLine);
         g->setAdaptiveSampling(true);
         deltaGraphs_.push_back(g);

@@ -182,19 +182,12 @@ void emit(const json& j, const Args& args)
 
 std::string presetsDirectory(const char* argv0)
 {
-    if (const char* env = std::getenv("HBAC_PRESETS"))
-        return env;
     // The executable itself, also when it was started through PATH (argv[0] is then a bare name).
     std::error_code ec;
     std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
     if (ec)
         exe = std::filesystem::weakly_canonical(std::filesystem::path(argv0));
-    for (const char* rel : {"../share/hbac-workbench/presets", "../../presets", "../presets"}) {
-        const auto p = exe.parent_path() / rel;
-        if (std::filesystem::is_directory(p))
-            return std::filesystem::weakly_canonical(p).string();
-    }
-    return HBAC_SOURCE_PRESETS;
+    return hbac::findPresetsDirectory(exe.parent_path().string(), HBAC_SOURCE_PRESETS);
 }
 
 const char* g_argv0 = "hbac-cli";
@@ -203,12 +196,8 @@ const char* g_argv0 = "hbac-cli";
 /// or "lessons/1-single-level-50hz", with or without .json), wherever the program is installed.
 std::string resolvePreset(const std::string& name)
 {
-    if (std::filesystem::exists(name))
-        return name;
-    std::filesystem::path bundled = std::filesystem::path(presetsDirectory(g_argv0)) / name;
-    if (bundled.extension() != ".json")
-        bundled += ".json";
-    return std::filesystem::exists(bundled) ? bundled.string() : name;
+    const std::string bundled = hbac::bundledPresetPath(name, presetsDirectory(g_argv0));
+    return std::filesystem::exists(bundled) ? bundled : name;
 }
 
 hbac::Config configFrom(const Args& args)

@@ -227,10 +227,8 @@ bool ExperimentsPanel::runSweep(quint64 first, quint64 last, const QString& grid
     try {
         job.spec.preset = preset_.toStdString();
         job.spec.base = hbac::loadPreset(job.spec.preset);
-        for (const QString& o : overrides_) {
-            const auto eq = o.indexOf('=');
-            hbac::setParameter(job.spec.base, o.left(eq).toStdString(), o.mid(eq + 1).toStdString());
-        }
+        for (const QString& o : overrides_)
+            hbac::applyAssignment(job.spec.base, o.toStdString());
         if (!overrides_.isEmpty())
             job.label += " " + overrides_.join(' ');
         job.overrides = overrides_;
@@ -299,7 +297,7 @@ void ExperimentsPanel::startBatch()
         curves_->clear();
     heatmap_->clear(job0HasGrid() ? tr("The heatmap follows\nwhen the sweep ends")
                                   : tr("Run a sweep with a grid\nover one or two keys\n(for RI tuning: ri.k1 × ri.k2)"));
-    heatmapCell_.clear();
+    heatmapCells_ = 0;
     doneBefore_ = 0;
     cancelled_ = false;
     clock_.start();
@@ -353,28 +351,31 @@ void ExperimentsPanel::onJobDone()
 
 void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
 {
-    std::vector<nlohmann::json> cells;
+    std::vector<const nlohmann::json*> cells;
     if (result.contains("cells"))
         for (const auto& c : result["cells"])
-            cells.push_back(c);
+            cells.push_back(&c);
     else
-        cells.push_back(result);
+        cells.push_back(&result);
     // One bin width for all the curves of a sweep, so that they compare.
+    std::vector<std::vector<std::vector<double>>> lengths(cells.size());
+    std::vector<QString> lastPhase(cells.size());
     std::size_t longest = 0;
-    for (const auto& c : cells)
-        for (const auto& l : curveLengths(c, nullptr))
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+        lengths[k] = curveLengths(*cells[k], &lastPhase[k]);
+        for (const auto& l : lengths[k])
             longest = std::max(longest, l.size());
+    }
     const int bin = hbac::binFor(longest, kCurvePoints);
-    for (const auto& c : cells) {
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+        const nlohmann::json& c = *cells[k];
         const int row = table_->rowCount();
         table_->insertRow(row);
         const QString cellText = cellLabel(c);
-        QString lastPhase;
-        const std::vector<std::vector<double>> lengths = curveLengths(c, &lastPhase);
-        const hbac::CurveBand band = hbac::learningCurve(lengths, bin);
+        const hbac::CurveBand band = hbac::learningCurve(lengths[k], bin);
         QString curveName = cellText.isEmpty() ? job.label : job.label + " " + cellText;
-        if (!lastPhase.isEmpty())
-            curveName += tr(", phase %1").arg(lastPhase);
+        if (!lastPhase[k].isEmpty())
+            curveName += tr(", phase %1").arg(lastPhase[k]);
         if (band.runs > 0)
             curves_->addBand(curveName, band);
         std::vector<double> n, m;
@@ -398,8 +399,8 @@ void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
                                  meanSd(m),
                                  job.paperM,
                                  phases.trimmed()};
-        for (int k = 0; k < values.size(); ++k)
-            table_->setItem(row, k, new QTableWidgetItem(values[k]));
+        for (int col = 0; col < values.size(); ++col)
+            table_->setItem(row, col, new QTableWidgetItem(values[col]));
     }
 }
 
@@ -448,7 +449,6 @@ void ExperimentsPanel::showHeatmap(const Job& job, const nlohmann::json& result)
     QStringList text;
     for (std::size_t k = 0; k < nx * ny; ++k)
         text << QStringLiteral("—");
-    heatmapCell_.assign(nx, std::vector<int>(ny, -1));
     const auto& cells = result["cells"];
     for (std::size_t ix = 0; ix < nx; ++ix)
         for (std::size_t iy = 0; iy < ny; ++iy) {
@@ -464,10 +464,9 @@ void ExperimentsPanel::showHeatmap(const Job& job, const nlohmann::json& result)
             if (!cell["mean_trials_to_success"].is_null())
                 trials[at] = cell["mean_trials_to_success"].get<double>();
             text[at] = QString("%1/%2").arg(ok).arg(n);
-            heatmapCell_[ix][iy] = static_cast<int>(c);
         }
     heatmapJob_ = job;
-    heatmapResult_ = result;
+    heatmapCells_ = cells.size();
     heatmap_->setGrid(QString::fromStdString(grid[0].key), xs,
                       grid.size() == 2 ? QString::fromStdString(grid[1].key) : QString(), ys, ratio,
                       trials, text);
@@ -475,11 +474,12 @@ void ExperimentsPanel::showHeatmap(const Job& job, const nlohmann::json& result)
 
 void ExperimentsPanel::onCellClicked(int ix, int iy)
 {
-    if (ix < 0 || iy < 0 || static_cast<std::size_t>(ix) >= heatmapCell_.size()
-        || static_cast<std::size_t>(iy) >= heatmapCell_[static_cast<std::size_t>(ix)].size())
+    const auto& grid = heatmapJob_.spec.grid;
+    if (grid.empty() || grid.size() > 2 || ix < 0 || iy < 0)
         return;
-    const int c = heatmapCell_[static_cast<std::size_t>(ix)][static_cast<std::size_t>(iy)];
-    if (c < 0)
+    const auto x = static_cast<std::size_t>(ix), y = static_cast<std::size_t>(iy);
+    const std::size_t ny = grid.size() == 2 ? grid[1].values.size() : 1;
+    if (x >= grid[0].values.size() || y >= ny || x * ny + y >= heatmapCells_)
         return;
     // What the sweep ran: the panel's overrides of the preset, then the cell's grid values.
     QStringList overrides;
@@ -491,12 +491,19 @@ void ExperimentsPanel::onCellClicked(int ix, int iy)
         if (!onGrid)
             overrides << o;
     }
-    const auto& params = heatmapResult_["cells"][static_cast<std::size_t>(c)]["params"];
-    for (const auto& axis : heatmapJob_.spec.grid) // in the grid's order
-        overrides << QString("%1=%2").arg(QString::fromStdString(axis.key),
-                                          QString::fromStdString(params[axis.key].get<std::string>()));
+    for (std::size_t a = 0; a < grid.size(); ++a) // in the grid's order: cell (x, y) has value x, y
+        overrides << QString("%1=%2").arg(QString::fromStdString(grid[a].key),
+                                          QString::fromStdString(grid[a].values[a == 0 ? x : y]));
     emit configurationRequested(QString::fromStdString(heatmapJob_.spec.preset), overrides,
                                 heatmapJob_.spec.firstSeed);
+}
+
+QList<QCustomPlot*> ExperimentsPanel::chartPlots() const
+{
+    QList<QCustomPlot*> plots{curves_->plot()};
+    if (heatmap_->hasGrid())
+        plots << heatmap_->plots();
+    return plots;
 }
 
 QString ExperimentsPanel::tableCsv() const
@@ -572,10 +579,7 @@ QStringList ExperimentsPanel::exportAll(const QString& folder, QString* error, i
     if (!writeText(dir.filePath("results.json"), QString::fromStdString(all.dump(1)), error))
         return {};
     written << dir.filePath("results.json");
-    QList<QCustomPlot*> plots{curves_->plot()};
-    if (heatmap_->hasGrid())
-        plots << heatmap_->plots();
-    for (QCustomPlot* p : plots) {
+    for (QCustomPlot* p : chartPlots()) {
         const QString stem = dir.filePath(p->objectName());
         for (const char* ext : {"png", "pdf", "svg"}) {
             const QString f = stem + "." + ext;
@@ -609,10 +613,7 @@ void ExperimentsPanel::showExportMenu()
             report(exportTable(path, &error), error);
     });
     menu.addSeparator();
-    QList<QCustomPlot*> plots{curves_->plot()};
-    if (heatmap_->hasGrid())
-        plots << heatmap_->plots();
-    for (QCustomPlot* p : plots)
+    for (QCustomPlot* p : chartPlots())
         for (const char* ext : {"png", "pdf", "svg"})
             menu.addAction(tr("%1 as %2…").arg(p->objectName(), QString(ext).toUpper()), this, [=, this] {
                 const QString path = QFileDialog::getSaveFileName(

@@ -19,6 +19,7 @@
 #include <memory>
 
 class CurveBandPlot;
+class QCustomPlot;
 class QCheckBox;
 class QLabel;
 class QLineEdit;
@@ -93,6 +94,8 @@ private:
     void showExportMenu();
     void startBatch();
     bool job0HasGrid() const;
+    /// The charts that exports write: the learning curves and, after a grid sweep, the heatmaps.
+    QList<QCustomPlot*> chartPlots() const;
 
     QString preset_;
     QString presetsDir_;
@@ -113,8 +116,7 @@ private:
     CurveBandPlot* curves_;
     SweepHeatmap* heatmap_;
     Job heatmapJob_;                          ///< the sweep the heatmap shows
-    std::vector<std::vector<int>> heatmapCell_; ///< [ix][iy] -> index of the cell in its result
-    nlohmann::json heatmapResult_;
+    std::size_t heatmapCells_ = 0;            ///< cells in the result the heatmap shows
     QTimer* tick_;
     QElapsedTimer clock_;
     std::vector<Job> queue_;

@@ -249,10 +249,11 @@ void MainWindow::applyLook()
     applyingLook_ = true;
     QApplication::setFont(f);
     applyingLook_ = false;
-    view_->setScale(presenter_ ? 1.8 * zoom_ : zoom_); // lines; its text follows the font
+    const double lines = presenter_ ? 1.8 * zoom_ : zoom_; // presenter lines thicker than its text
+    view_->setScale(lines); // lines; its text follows the font
     const QPalette pal = QApplication::palette();
     for (QCustomPlot* p : findChildren<QCustomPlot*>())
-        stylePlot(p, f, presenter_ ? 1.8 * zoom_ : zoom_, pal);
+        stylePlot(p, f, lines, pal);
     if (lesson_)
         lesson_->refresh(); // its highlight follows the palette
 }
@@ -792,17 +793,8 @@ void MainWindow::setSpeedText(const QString& text)
 
 QString MainWindow::presetsDirectory()
 {
-    const QByteArray env = qgetenv("HBAC_PRESETS");
-    if (!env.isEmpty())
-        return QString::fromLocal8Bit(env);
-    const QDir app(QCoreApplication::applicationDirPath());
-    for (const QString& rel : {QStringLiteral("../share/hbac-workbench/presets"), QStringLiteral("../../presets"),
-                               QStringLiteral("../presets")}) {
-        const QString p = app.absoluteFilePath(rel);
-        if (QDir(p).exists())
-            return QDir(p).canonicalPath();
-    }
-    return QStringLiteral(HBAC_SOURCE_PRESETS);
+    return QString::fromStdString(hbac::findPresetsDirectory(
+        QCoreApplication::applicationDirPath().toStdString(), HBAC_SOURCE_PRESETS));
 }
 
 void MainWindow::fillPresetsMenu()
@@ -820,12 +812,8 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
 {
     try {
         hbac::Config c = hbac::loadPreset(path.toStdString());
-        for (const QString& o : overrides) {
-            const auto eq = o.indexOf('=');
-            if (eq <= 0)
-                throw hbac::ConfigError("'" + o.toStdString() + "' is not of the form key=value");
-            hbac::setParameter(c, o.left(eq).toStdString(), o.mid(eq + 1).toStdString());
-        }
+        for (const QString& o : overrides)
+            hbac::applyAssignment(c, o.toStdString());
         if (interactive && hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Open a preset")))
             return false;
         if (seed == 0)

@@ -39,12 +39,7 @@ bool haveDisplay()
 /// A preset given by name (in the presets folder) or by path.
 QString resolvePreset(const QString& name, const QString& dir)
 {
-    if (QFileInfo::exists(name))
-        return name;
-    QString n = name;
-    if (!n.endsWith(".json"))
-        n += ".json";
-    return QDir(dir).filePath(n);
+    return QString::fromStdString(hbac::bundledPresetPath(name.toStdString(), dir.toStdString()));
 }
 
 int runHeadless(const QString& preset, quint64 seed)
@@ -167,10 +162,9 @@ int main(int argc, char** argv)
             return 2;
     } else {
         const QString last = QSettings().value("files/lastPreset").toString();
-        if (!cli.isSet(presetOpt) && !last.isEmpty() && QFileInfo::exists(last)
-            && !cli.isSet(shotOpt) && !cli.isSet(quitOpt))
+        if (!cli.isSet(presetOpt) && !last.isEmpty() && QFileInfo::exists(last) && !scripted)
             preset = last; // the session's last preset, when none is asked for
-        if (!w.openPreset(preset, seed) && (cli.isSet(shotOpt) || cli.isSet(quitOpt)))
+        if (!w.openPreset(preset, seed) && scripted)
             return 2;
     }
     const QString speed = cli.value(speedOpt);
@@ -184,7 +178,7 @@ int main(int argc, char** argv)
         return 2;
     }
     w.setSpeedText(speed);
-    if (cli.isSet(shotOpt) || cli.isSet(quitOpt))
+    if (scripted)
         w.setPersistView(false); // a scripted run leaves the user's session as it was
     if (cli.isSet(themeOpt) && !w.setTheme(cli.value(themeOpt))) {
         std::cerr << "hbac: --theme: expected system, light or dark, not '" << cli.value(themeOpt).toStdString() << "'\n";
@@ -199,7 +193,7 @@ int main(int argc, char** argv)
         }
         w.setZoom(z);
     }
-    if (cli.isSet(presenterOpt) || cli.isSet(shotOpt) || cli.isSet(quitOpt))
+    if (cli.isSet(presenterOpt) || scripted)
         w.setPresenterMode(cli.isSet(presenterOpt)); // scripted runs do not inherit the session's
     w.show();
     if (cli.isSet(panelOpt) && !w.showPanel(cli.value(panelOpt))) {

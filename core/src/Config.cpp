@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -578,6 +580,38 @@ Config loadPreset(const std::string& path)
     } catch (const ConfigError& e) {
         throw ConfigError("preset '" + path + "': " + e.what());
     }
+}
+
+void applyAssignment(Config& c, const std::string& assignment)
+{
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw ConfigError("'" + assignment + "' is not of the form key=value");
+    setParameter(c, assignment.substr(0, eq), assignment.substr(eq + 1));
+}
+
+std::string findPresetsDirectory(const std::string& exeDir, const std::string& fallback)
+{
+    if (const char* env = std::getenv("HBAC_PRESETS"); env && *env)
+        return env;
+    for (const char* rel : {"../share/hbac-workbench/presets", "../../presets", "../presets"}) {
+        const auto p = std::filesystem::path(exeDir) / rel;
+        std::error_code ec;
+        if (std::filesystem::is_directory(p, ec))
+            return std::filesystem::weakly_canonical(p, ec).string();
+    }
+    return fallback;
+}
+
+std::string bundledPresetPath(const std::string& name, const std::string& dir)
+{
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(name, ec))
+        return name;
+    std::filesystem::path bundled = std::filesystem::path(dir) / name;
+    if (bundled.extension() != ".json")
+        bundled += ".json";
+    return bundled.string();
 }
 
 void setParameter(Config& c, const std::string& key, const std::string& value)

@@ -200,6 +200,16 @@ Config configFromJson(const nlohmann::json& j, Config base = {});
 Config loadPreset(const std::string& path);
 /// Sets one key from its text form (as given to --set). Throws ConfigError.
 void setParameter(Config& c, const std::string& key, const std::string& value);
+/// Sets a key from "key=value". Throws ConfigError (also when the text is not of that form).
+void applyAssignment(Config& c, const std::string& assignment);
+
+/// The folder of the bundled presets for a program in `exeDir`: $HBAC_PRESETS when set, else the
+/// first folder found of <exeDir>/../share/hbac-workbench/presets (installed),
+/// <exeDir>/../../presets (the build tree) and <exeDir>/../presets, else `fallback`.
+std::string findPresetsDirectory(const std::string& exeDir, const std::string& fallback);
+/// `name` when it is a file, else the bundled preset <dir>/<name>, ".json" added when missing
+/// (whether or not that exists).
+std::string bundledPresetPath(const std::string& name, const std::string& dir);
 /// Every parameter as a nested JSON object (round-trips through configFromJson).
 nlohmann::json configToJson(const Config& c);
 /// Whether an edit of this key can apply to a running experiment at the next step boundary;
