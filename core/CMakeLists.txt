@@ -3,6 +3,7 @@ configure_file(Version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/hbac/Version
 
 add_library(hbac_core STATIC
   src/AgentFile.cpp
+  src/Bac.cpp
   src/CartPole.cpp
   src/Config.cpp
   src/DirectBac.cpp
@@ -14,6 +15,8 @@ add_library(hbac_core STATIC
   src/Inspect.cpp
   src/LearningCurve.cpp
   src/ResponseInduction.cpp
+  src/Run.cpp
+  src/StateJson.cpp
   src/Sweep.cpp
   src/Trainer.cpp
 )

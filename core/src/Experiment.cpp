@@ -3,11 +3,13 @@
 #include "hbac/DirectBac.hpp"
 #include "hbac/IndirectBac.hpp"
 #include "hbac/Reinforcement.hpp"
+#include "hbac/StateJson.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace hbac {
 
@@ -38,13 +40,21 @@ Experiment::Experiment(const Config& config, std::uint64_t seed, bool pretrain)
 {
     validate(config_);
     if (config_.architecture == Architecture::Indirect)
-        bac_ = std::make_unique<IndirectBac>(kStates, 0, 1, config_.bac);
+        level_.bac = std::make_unique<IndirectBac>(kStates, 0, 1, config_.bac);
     else
-        bac_ = std::make_unique<DirectBac>(kStates, 0, 1, config_.bac);
-    bac_->initialize(initRng_);
+        level_.bac = std::make_unique<DirectBac>(kStates, 0, 1, config_.bac);
+    level_.role = LevelRole::External;
+    level_.input = GaussianNet::Vector::Zero(kStates);
+    level_.nextInput = GaussianNet::Vector::Zero(kStates);
+    level_.action = GaussianNet::Vector::Zero(1);
+    level_.bac->initialize(initRng_);
     if (config_.architecture == Architecture::Indirect && pretrain)
         trainModel();
     trialSteps_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
+    trialPhase_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
+    Phase learning;
+    learning.name = "learning";
+    phases_.push_back(learning);
     startTrial();
 }
 
@@ -66,7 +76,7 @@ void Experiment::scale(const CartPoleState& s, GaussianNet::Vector& out) const
 void Experiment::trainModel()
 {
     // Eq. 19: random actions from random starts, then several passes over the samples.
-    auto& model = static_cast<IndirectBac&>(*bac_).model();
+    ModelNet& model = *level_.model();
     const ModelParams& mp = config_.bac.model;
     Rng rng(Rng::mix(seed_, 4));
     const int n = mp.train_steps;
@@ -110,17 +120,19 @@ void Experiment::startTrial()
 
 const StepInfo& Experiment::step()
 {
+    Bac& bac = *level_.bac;
     scale(state_, input_);
-    const auto& y = bac_->act(input_, noiseRng_);
+    const auto& y = bac.act(input_, noiseRng_);
     const double force = plant_.force(y(0));
     const CartPoleState next = plant_.step(state_, force);
     const bool failed = plant_.failed(next);
     const double r = reinforcement(config_.reinforcement, next, failed);
     scale(next, nextInput_);
-    bac_->learn(nextInput_, r, failed);
+    bac.learn(nextInput_, r, failed);
 
     ++stepInTrial_;
     ++totalSteps_;
+    ++phases_.front().steps;
     info_.state = next;
     info_.action = y(0);
     info_.force = force;
@@ -130,6 +142,7 @@ const StepInfo& Experiment::step()
     state_ = next;
     if (info_.trialEnded) {
         trialSteps_.push_back(stepInTrial_);
+        trialPhase_.push_back(0);
         ++trial_;
         if (!failed) {
             success_ = true;
@@ -139,26 +152,40 @@ const StepInfo& Experiment::step()
         } else {
             startTrial();
         }
+        updatePhase();
     }
     return info_;
+}
+
+void Experiment::updatePhase()
+{
+    Phase& ph = phases_.front();
+    ph.trials = trial_;
+    ph.steps = totalSteps_;
+    ph.finished = finished_;
+    ph.success = success_;
+    ph.endedBy = success_ ? "success" : (finished_ ? "trial limit" : "");
+}
+
+double Experiment::currentDelta(int) const
+{
+    return std::numeric_limits<double>::quiet_NaN();
 }
 
 bool Experiment::setParameter(const std::string& key, const std::string& value)
 {
     Config edited = config_;
     hbac::setParameter(edited, key, value);
-    if (!appliesLive(key))
+    if (!appliesLive(key)) {
+        pendingReset_ = edited;
         return false;
+    }
     config_ = edited;
+    if (pendingReset_)
+        hbac::setParameter(*pendingReset_, key, value);
     plant_ = CartPole(config_.plant);
-    bac_->applyParams(config_.bac);
+    level_.bac->applyParams(config_.bac);
     return true;
-}
-
-void Experiment::run()
-{
-    while (!finished_)
-        step();
 }
 
 ExperimentResult Experiment::result() const
@@ -179,7 +206,7 @@ ExperimentResult Experiment::result() const
     learning.trials = r.trials;
     learning.steps = r.steps;
     learning.success = r.success;
-    learning.endedBy = success_ ? "success" : (finished_ ? "trial limit" : "");
+    learning.endedBy = phases_.front().endedBy;
     r.phases.push_back(learning);
     r.trialSteps = trialSteps_;
     r.trialPhase.assign(trialSteps_.size(), 0);
@@ -261,6 +288,132 @@ std::string binnedMetricsCsv(const ExperimentResult& r, int bin)
         t = end;
     }
     return out;
+}
+
+Experiment::State Experiment::runState() const
+{
+    State s;
+    s.initRng = initRng_.state();
+    s.noiseRng = noiseRng_.state();
+    s.startRng = startRng_.state();
+    s.state = state_;
+    s.trial = trial_;
+    s.stepInTrial = stepInTrial_;
+    s.totalSteps = totalSteps_;
+    s.finished = finished_;
+    s.success = success_;
+    s.stepsBeforeTrial = stepsBeforeTrial_;
+    s.modelSteps = modelSteps_;
+    s.modelError = modelError_;
+    s.trialSteps = trialSteps_;
+    s.bac = level_.bac->state();
+    return s;
+}
+
+void Experiment::setRunState(const State& s)
+{
+    using statejson::fail;
+    // The invariants of every point a run can be saved at: before its first step, within a
+    // trial, and after its last trial (success or the trial limit). The limits themselves
+    // (experiment.success_steps, max_trials) can be edited while a run goes on, so a state is
+    // not checked against them.
+    if (s.trialSteps.size() != static_cast<std::size_t>(s.trial))
+        fail("trial_steps", "expected " + std::to_string(s.trial) + " entries (one per trial), found "
+                                + std::to_string(s.trialSteps.size()));
+    std::int64_t sum = 0;
+    for (std::size_t k = 0; k < s.trialSteps.size(); ++k) {
+        if (s.trialSteps[k] < 1)
+            fail("trial_steps[" + std::to_string(k) + "]", "a trial lasts at least one step");
+        sum += s.trialSteps[k];
+    }
+    if (s.success && !s.finished)
+        fail("success", "a successful run is finished");
+    if (s.finished) {
+        // A finished run keeps its last trial's length in step_in_trial; that trial is recorded.
+        if (s.trial == 0)
+            fail("finished", "a finished run has run at least one trial");
+        if (s.stepInTrial != s.trialSteps.back())
+            fail("step_in_trial", "does not equal the length of the last trial");
+    }
+    if (sum + (s.finished ? 0 : s.stepInTrial) != s.totalSteps)
+        fail("total_steps", "does not equal the steps of the recorded trials");
+    const std::int64_t before = s.finished && s.trial > 0 ? sum - s.trialSteps.back() : sum;
+    if (s.stepsBeforeTrial != before)
+        fail("steps_before_trial", "does not equal the steps of the trials before the current one");
+    if (s.modelSteps < 0 || s.modelSteps > 1e9)
+        fail("model_steps", "expected an integer in [0, 1000000000]");
+    try {
+        level_.bac->setState(s.bac);
+    } catch (StateError& e) {
+        e.prepend("bac");
+        throw;
+    }
+    initRng_.setState(s.initRng);
+    noiseRng_.setState(s.noiseRng);
+    startRng_.setState(s.startRng);
+    state_ = s.state;
+    trial_ = s.trial;
+    stepInTrial_ = s.stepInTrial;
+    totalSteps_ = s.totalSteps;
+    finished_ = s.finished;
+    success_ = s.success;
+    stepsBeforeTrial_ = s.stepsBeforeTrial;
+    modelSteps_ = s.modelSteps;
+    modelError_ = s.modelError;
+    trialSteps_ = s.trialSteps;
+    trialSteps_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
+    trialPhase_.assign(trialSteps_.size(), 0);
+    trialPhase_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
+    updatePhase();
+}
+
+nlohmann::json Experiment::saveState() const
+{
+    return runState();
+}
+
+void Experiment::restoreState(const nlohmann::json& j)
+{
+    setRunState(j.get<State>());
+}
+
+void to_json(nlohmann::json& j, const Experiment::State& s)
+{
+    j = nlohmann::json::object();
+    j["rng"] = {{"init", s.initRng}, {"noise", s.noiseRng}, {"start", s.startRng}};
+    j["state"] = statejson::state(s.state);
+    j["trial"] = s.trial;
+    j["step_in_trial"] = s.stepInTrial;
+    j["total_steps"] = s.totalSteps;
+    j["finished"] = s.finished;
+    j["success"] = s.success;
+    j["steps_before_trial"] = s.stepsBeforeTrial;
+    j["model_steps"] = s.modelSteps;
+    j["model_error"] = s.modelError;
+    j["trial_steps"] = s.trialSteps;
+    j["bac"] = s.bac;
+}
+
+void from_json(const nlohmann::json& j, Experiment::State& s)
+{
+    using namespace statejson;
+    in(j, "rng", [&](const json& r) {
+        s.initRng = in(r, "init", [](const json& v) { return v.get<Rng::State>(); });
+        s.noiseRng = in(r, "noise", [](const json& v) { return v.get<Rng::State>(); });
+        s.startRng = in(r, "start", [](const json& v) { return v.get<Rng::State>(); });
+        return 0;
+    });
+    s.state = in(j, "state", [](const json& v) { return stateFrom(v); });
+    s.trial = static_cast<int>(integer(j, "trial", 0, 2e9));
+    s.stepInTrial = static_cast<int>(integer(j, "step_in_trial", 0, 2e9));
+    s.totalSteps = integer(j, "total_steps", 0, 9e15);
+    s.finished = boolean(j, "finished");
+    s.success = boolean(j, "success");
+    s.stepsBeforeTrial = integer(j, "steps_before_trial", 0, 9e15);
+    s.modelSteps = integer(j, "model_steps", 0, 9e15);
+    s.modelError = number(j, "model_error");
+    s.trialSteps = in(j, "trial_steps", [](const json& v) { return ints(v, 0, 2000000000); });
+    s.bac = in(j, "bac", [](const json& v) { return v.get<Bac::State>(); });
 }
 
 ExperimentResult runExperiment(const Config& config, std::uint64_t seed)

@@ -1,5 +1,7 @@
 #include "hbac/GaussianNet.hpp"
 
+#include "hbac/StateJson.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -180,6 +182,49 @@ void GaussianNet::update(const Weights& g, double lr, double momentum)
     step(w_.b.data(), dw_.b.data(), g.b.data(), w_.b.size());
     step(w_.V.data(), dw_.V.data(), g.V.data(), w_.V.size());
     step(w_.c.data(), dw_.c.data(), g.c.data(), w_.c.size());
+}
+
+void GaussianNet::setState(const State& s)
+{
+    using statejson::requireSize;
+    const Eigen::Index ni = w_.W.cols(), nh = w_.W.rows(), no = w_.V.rows();
+    for (const auto& [w, prefix] : {std::pair{&s.weights, ""}, std::pair{&s.momentum, "d"}}) {
+        const std::string p = prefix;
+        requireSize(w->W, nh, ni, p + "W");
+        requireSize(w->b, nh, p + "b");
+        requireSize(w->V, no, nh, p + "V");
+        requireSize(w->c, no, p + "c");
+    }
+    w_ = s.weights;
+    dw_ = s.momentum;
+}
+
+void to_json(nlohmann::json& j, const GaussianNet::State& s)
+{
+    using statejson::matrix;
+    j = {{"W", matrix(s.weights.W)},  {"b", matrix(s.weights.b)},  {"V", matrix(s.weights.V)},
+         {"c", matrix(s.weights.c)},  {"dW", matrix(s.momentum.W)}, {"db", matrix(s.momentum.b)},
+         {"dV", matrix(s.momentum.V)}, {"dc", matrix(s.momentum.c)}};
+}
+
+void from_json(const nlohmann::json& j, GaussianNet::State& s)
+{
+    using namespace statejson;
+    auto m = [&](const char* key) { return in(j, key, [](const json& v) { return matrixFrom(v); }); };
+    auto v = [&](const char* key) {
+        const Eigen::MatrixXd x = m(key);
+        if (x.cols() != 1)
+            fail(key, "expected one column, found " + std::to_string(x.cols()));
+        return GaussianNet::Vector(x.col(0));
+    };
+    s.weights.W = m("W");
+    s.weights.b = v("b");
+    s.weights.V = m("V");
+    s.weights.c = v("c");
+    s.momentum.W = m("dW");
+    s.momentum.b = v("db");
+    s.momentum.V = m("dV");
+    s.momentum.c = v("dc");
 }
 
 } // namespace hbac

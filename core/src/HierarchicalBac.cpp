@@ -3,6 +3,7 @@
 #include "hbac/DirectBac.hpp"
 #include "hbac/IndirectBac.hpp"
 #include "hbac/Reinforcement.hpp"
+#include "hbac/StateJson.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,14 +26,6 @@ const BacParams& levelParams(const Config& c, int i)
     return i == 0 ? c.bac : i == 1 ? c.bac2 : c.bac3;
 }
 } // namespace
-
-std::string Phase::description() const
-{
-    const std::string lv = "level " + std::to_string(level + 1);
-    if (kind == PhaseKind::Model)
-        return lv + " model learns the change of state for random actions";
-    return lv + " action and critic learn";
-}
 
 HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
     : config_(config)
@@ -63,9 +56,7 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
             L.role = i == n - 1 ? LevelRole::External
                                 : (i == 0 ? LevelRole::TrackTheta : LevelRole::TrackXDot);
         if (config_.architecture == Architecture::Indirect) {
-            auto b = std::make_unique<IndirectBac>(kStates, L.plans, L.actions, p);
-            L.model = &b->model();
-            L.bac = std::move(b);
+            L.bac = std::make_unique<IndirectBac>(kStates, L.plans, L.actions, p);
         } else {
             L.bac = std::make_unique<DirectBac>(kStates, L.plans, L.actions, p);
         }
@@ -276,12 +267,12 @@ void HierarchicalBac::addModelSample(int i)
     }
     train_.push_back(std::move(m));
     const ModelSample& last = train_.back();
-    L.model->learn(last.s, last.y, last.delta);
+    L.model()->learn(last.s, last.y, last.delta);
     const int replay = levelParams(config_, i).model.replay_updates;
     for (int k = 1; k < replay; ++k) {
         const auto j = static_cast<std::size_t>(modelRng_.uniform() * static_cast<double>(train_.size()));
         const ModelSample& r = train_[std::min(j, train_.size() - 1)];
-        L.model->learn(r.s, r.y, r.delta);
+        L.model()->learn(r.s, r.y, r.delta);
     }
     ++samplesSinceCheck_;
 }
@@ -289,11 +280,11 @@ void HierarchicalBac::addModelSample(int i)
 double HierarchicalBac::validationError(int i)
 {
     Level& L = levels_[static_cast<std::size_t>(i)];
-    if (validation_.empty() || !L.model)
+    if (validation_.empty() || !L.model())
         return 0.0;
     double err = 0.0;
     for (const auto& v : validation_)
-        err += (L.model->predict(v.s, v.y) - v.delta).squaredNorm();
+        err += (L.model()->predict(v.s, v.y) - v.delta).squaredNorm();
     return err / static_cast<double>(validation_.size()) / targetVariance_;
 }
 
@@ -351,6 +342,8 @@ bool HierarchicalBac::setParameter(const std::string& key, const std::string& va
         return false;
     }
     config_ = edited;
+    if (pendingReset_)
+        hbac::setParameter(*pendingReset_, key, value);
     plant_ = CartPole(config_.plant);
     for (int i = 0; i < levelCount(); ++i) {
         Level& L = levels_[static_cast<std::size_t>(i)];
@@ -361,10 +354,10 @@ bool HierarchicalBac::setParameter(const std::string& key, const std::string& va
     return true;
 }
 
-void HierarchicalBac::advancePhase()
+bool HierarchicalBac::advancePhase()
 {
     if (finished_)
-        return;
+        return false;
     const Phase& ph = currentPhase();
     const bool top = ph.level == levelCount() - 1;
     bool success = true;
@@ -373,6 +366,7 @@ void HierarchicalBac::advancePhase()
     endPhase("caller", success);
     if (!finished_)
         startTrial();
+    return true;
 }
 
 void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
@@ -472,12 +466,6 @@ const StepInfo& HierarchicalBac::step()
     return info_;
 }
 
-void HierarchicalBac::run()
-{
-    while (!finished_)
-        step();
-}
-
 ExperimentResult HierarchicalBac::result() const
 {
     ExperimentResult r;
@@ -512,13 +500,316 @@ ExperimentResult HierarchicalBac::result() const
     return r;
 }
 
-ExperimentResult runAnyExperiment(const Config& config, std::uint64_t seed)
+HierarchicalBac::State HierarchicalBac::runState() const
 {
-    if (config.hierarchy.levels <= 1)
-        return runExperiment(config, seed);
-    HierarchicalBac h(config, seed);
-    h.run();
-    return h.result();
+    State s;
+    s.initRng = initRng_.state();
+    s.noiseRng = noiseRng_.state();
+    s.startRng = startRng_.state();
+    s.planRng = planRng_.state();
+    s.modelRng = modelRng_.state();
+    s.state = state_;
+    s.stepInTrial = stepInTrial_;
+    s.totalSteps = totalSteps_;
+    s.totalTrials = totalTrials_;
+    s.finished = finished_;
+    s.success = success_;
+    s.stepsBeforeTrial = stepsBeforeTrial_;
+    s.phase = phase_;
+    s.phases = phases_;
+    for (const auto& L : levels_)
+        s.levels.push_back(L.state());
+    s.train = train_;
+    s.validation = validation_;
+    s.samplesSinceCheck = samplesSinceCheck_;
+    s.bestValidation = bestValidation_;
+    s.stalledChecks = stalledChecks_;
+    s.targetVariance = targetVariance_;
+    s.trackSq = trackSq_;
+    s.trackedInRow = trackedInRow_;
+    s.deltaSum = deltaSum_;
+    s.deltaCount = deltaCount_;
+    s.visits = visits_;
+    s.trialSteps = trialSteps_;
+    s.trialPhase = trialPhase_;
+    s.trialDelta = trialDelta_;
+    return s;
+}
+
+void HierarchicalBac::setRunState(const State& s)
+{
+    using statejson::fail;
+    using statejson::requireSize;
+    const auto nPhases = phases_.size();
+    // The invariants of every point a run can be saved at, from before its first step to after
+    // its last trial. Budgets and limits can be edited while a run goes on, so a state is not
+    // checked against them.
+    if (s.phase < 0 || static_cast<std::size_t>(s.phase) >= nPhases)
+        fail("phase", "expected an integer in [0, " + std::to_string(nPhases - 1) + "]");
+    if (s.phases.size() != nPhases)
+        fail("phases", "expected " + std::to_string(nPhases) + " entries, found " + std::to_string(s.phases.size()));
+    std::int64_t phaseSteps = 0;
+    std::vector<int> phaseTrials(nPhases, 0);
+    for (std::size_t k = 0; k < nPhases; ++k) {
+        const std::string q = "phases[" + std::to_string(k) + "]";
+        const Phase& ph = s.phases[k];
+        if (ph.name != phases_[k].name)
+            fail(q + ".name", "expected \"" + phases_[k].name + "\"");
+        if (ph.steps < 0 || ph.trials < 0)
+            fail(q + ".steps", "must not be negative");
+        const bool before = static_cast<int>(k) < s.phase;
+        if (before != ph.finished && !(s.finished && static_cast<int>(k) == s.phase))
+            fail(q + ".finished", before ? "a phase before the current one has finished"
+                                         : "a phase after the current one has not started");
+        if (static_cast<int>(k) > s.phase && (ph.steps != 0 || ph.trials != 0))
+            fail(q + ".steps", "a phase after the current one has not started");
+        phaseSteps += ph.steps;
+    }
+    if (s.finished && !s.phases[static_cast<std::size_t>(s.phase)].finished)
+        fail("finished", "a finished run has finished its last phase");
+    if (s.finished && static_cast<std::size_t>(s.phase) != nPhases - 1)
+        fail("phase", "a finished run is in its last phase");
+    if (s.success && !s.finished)
+        fail("success", "a successful run is finished");
+    if (phaseSteps != s.totalSteps)
+        fail("total_steps", "does not equal the steps of the phases");
+    const auto trials = static_cast<std::size_t>(s.totalTrials);
+    if (s.trialSteps.size() != trials)
+        fail("trial_steps", "expected " + std::to_string(trials) + " entries (one per trial), found "
+                                + std::to_string(s.trialSteps.size()));
+    if (s.trialPhase.size() != trials)
+        fail("trial_phase", "expected " + std::to_string(trials) + " entries (one per trial), found "
+                                + std::to_string(s.trialPhase.size()));
+    const auto plans = static_cast<std::size_t>(levels_[0].plans);
+    if (s.trialDelta.size() != trials * plans)
+        fail("trial_delta", "expected " + std::to_string(trials * plans) + " entries (" + std::to_string(plans)
+                                + " per trial), found " + std::to_string(s.trialDelta.size()));
+    std::int64_t sum = 0;
+    for (std::size_t t = 0; t < trials; ++t) {
+        const int k = s.trialPhase[t];
+        if (k < 0 || k > s.phase || (t > 0 && k < s.trialPhase[t - 1]))
+            fail("trial_phase[" + std::to_string(t) + "]", "phases run in order, up to the current one");
+        ++phaseTrials[static_cast<std::size_t>(k)];
+        if (s.trialSteps[t] < 1)
+            fail("trial_steps[" + std::to_string(t) + "]", "a trial lasts at least one step");
+        sum += s.trialSteps[t];
+    }
+    for (std::size_t k = 0; k < nPhases; ++k)
+        if (phaseTrials[k] != s.phases[k].trials)
+            fail("phases[" + std::to_string(k) + "].trials", "does not equal the trials recorded in the phase");
+    // Trials cut short by a phase change are not recorded, so the recorded ones can only add up
+    // to less. A finished run keeps its last trial's length in step_in_trial.
+    if (s.stepInTrial < 0)
+        fail("step_in_trial", "must not be negative");
+    if (sum + (s.finished ? 0 : s.stepInTrial) > s.totalSteps)
+        fail("total_steps", "is less than the steps of the recorded trials");
+    if (s.stepsBeforeTrial < 0 || s.stepsBeforeTrial > s.totalSteps)
+        fail("steps_before_trial", "expected an integer in [0, total_steps]");
+    if (s.levels.size() != levels_.size())
+        fail("levels", "expected " + std::to_string(levels_.size()) + " entries, found "
+                           + std::to_string(s.levels.size()));
+    requireSize(s.deltaSum, levels_[0].plans, "tracking.delta_sum");
+    if (s.visits.size() != visits_.size())
+        fail("tracking.visits", "expected " + std::to_string(visits_.size()) + " entries, found "
+                                    + std::to_string(s.visits.size()));
+    for (int v : s.visits)
+        if (v < 0)
+            fail("tracking.visits", "a visit count must not be negative");
+    const Phase& now = phases_[static_cast<std::size_t>(s.phase)];
+    const int sampleActions = now.kind == PhaseKind::Model ? levels_[static_cast<std::size_t>(now.level)].actions : -1;
+    for (const auto* set : {&s.train, &s.validation}) {
+        const char* key = set == &s.train ? "model_phase.train" : "model_phase.validation";
+        if (sampleActions < 0 && !set->empty())
+            fail(key, "samples are kept only in a model phase");
+        for (std::size_t k = 0; k < set->size(); ++k) {
+            const ModelSample& m = (*set)[k];
+            const std::string q = std::string(key) + "[" + std::to_string(k) + "]";
+            requireSize(m.s, kStates, q + "[0]");
+            requireSize(m.y, sampleActions, q + "[1]");
+            requireSize(m.delta, kStates, q + "[2]");
+        }
+    }
+    if (s.validation.size() > static_cast<std::size_t>(config_.phases.model_validation_samples))
+        fail("model_phase.validation", "more samples than phases.model_validation_samples");
+    if (!(s.targetVariance > 0.0))
+        fail("model_phase.target_variance", "must be positive");
+    if (s.samplesSinceCheck < 0 || s.stalledChecks < 0 || s.deltaCount < 0 || s.trackedInRow < 0)
+        fail("tracking", "counters must not be negative");
+    for (std::size_t i = 0; i < levels_.size(); ++i) {
+        try {
+            levels_[i].setState(s.levels[i]);
+        } catch (StateError& e) {
+            e.prepend("levels[" + std::to_string(i) + "]");
+            throw;
+        }
+    }
+    initRng_.setState(s.initRng);
+    noiseRng_.setState(s.noiseRng);
+    startRng_.setState(s.startRng);
+    planRng_.setState(s.planRng);
+    modelRng_.setState(s.modelRng);
+    state_ = s.state;
+    stepInTrial_ = s.stepInTrial;
+    totalSteps_ = s.totalSteps;
+    totalTrials_ = s.totalTrials;
+    finished_ = s.finished;
+    success_ = s.success;
+    stepsBeforeTrial_ = s.stepsBeforeTrial;
+    phase_ = s.phase;
+    for (std::size_t k = 0; k < nPhases; ++k) {
+        // Level and kind follow from the configuration; the rest is what the phase did.
+        const int level = phases_[k].level;
+        const PhaseKind kind = phases_[k].kind;
+        phases_[k] = s.phases[k];
+        phases_[k].level = level;
+        phases_[k].kind = kind;
+    }
+    train_ = s.train;
+    validation_ = s.validation;
+    if (now.kind == PhaseKind::Model) {
+        const auto budget = levelParams(config_, now.level).model.train_steps;
+        const int period = levels_[static_cast<std::size_t>(now.level)].period;
+        train_.reserve(static_cast<std::size_t>(std::min(budget / period + 1, 200000)));
+        validation_.reserve(static_cast<std::size_t>(config_.phases.model_validation_samples));
+    }
+    samplesSinceCheck_ = s.samplesSinceCheck;
+    bestValidation_ = s.bestValidation;
+    stalledChecks_ = s.stalledChecks;
+    targetVariance_ = s.targetVariance;
+    trackSq_ = s.trackSq;
+    trackedInRow_ = s.trackedInRow;
+    deltaSum_ = s.deltaSum;
+    deltaCount_ = s.deltaCount;
+    visits_ = s.visits;
+    trialSteps_ = s.trialSteps;
+    trialPhase_ = s.trialPhase;
+    trialDelta_ = s.trialDelta;
+}
+
+nlohmann::json HierarchicalBac::saveState() const
+{
+    return runState();
+}
+
+void HierarchicalBac::restoreState(const nlohmann::json& j)
+{
+    setRunState(j.get<State>());
+}
+
+namespace {
+nlohmann::json samplesToJson(const std::vector<HierarchicalBac::ModelSample>& v)
+{
+    using statejson::vector;
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& m : v)
+        a.push_back({vector(m.s), vector(m.y), vector(m.delta)});
+    return a;
+}
+
+std::vector<HierarchicalBac::ModelSample> samplesFromJson(const nlohmann::json& a)
+{
+    using namespace statejson;
+    array(a);
+    std::vector<HierarchicalBac::ModelSample> out;
+    out.reserve(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+        out.push_back(at(a, i, [](const json& m) {
+            array(m, 3);
+            return HierarchicalBac::ModelSample{at(m, 0, [](const json& v) { return vectorFrom(v); }),
+                                                at(m, 1, [](const json& v) { return vectorFrom(v); }),
+                                                at(m, 2, [](const json& v) { return vectorFrom(v); })};
+        }));
+    return out;
+}
+} // namespace
+
+void to_json(nlohmann::json& j, const HierarchicalBac::State& s)
+{
+    using namespace statejson;
+    j = json::object();
+    j["rng"] = {{"init", s.initRng}, {"noise", s.noiseRng}, {"start", s.startRng},
+                {"plan", s.planRng}, {"model", s.modelRng}};
+    j["state"] = state(s.state);
+    j["step_in_trial"] = s.stepInTrial;
+    j["total_steps"] = s.totalSteps;
+    j["total_trials"] = s.totalTrials;
+    j["finished"] = s.finished;
+    j["success"] = s.success;
+    j["steps_before_trial"] = s.stepsBeforeTrial;
+    j["phase"] = s.phase;
+    j["phases"] = s.phases;
+    j["levels"] = s.levels;
+    j["model_phase"] = {{"train", samplesToJson(s.train)},
+                        {"validation", samplesToJson(s.validation)},
+                        {"since_check", s.samplesSinceCheck},
+                        {"best", nullable(s.bestValidation)},
+                        {"stalled", s.stalledChecks},
+                        {"target_variance", s.targetVariance}};
+    j["tracking"] = {{"sq", s.trackSq},
+                     {"in_row", s.trackedInRow},
+                     {"delta_sum", vector(s.deltaSum)},
+                     {"delta_count", s.deltaCount},
+                     {"visits", s.visits}};
+    j["trial_steps"] = s.trialSteps;
+    j["trial_phase"] = s.trialPhase;
+    j["trial_delta"] = nullableNumbers(s.trialDelta);
+}
+
+void from_json(const nlohmann::json& j, HierarchicalBac::State& s)
+{
+    using namespace statejson;
+    in(j, "rng", [&](const json& r) {
+        s.initRng = in(r, "init", [](const json& v) { return v.get<Rng::State>(); });
+        s.noiseRng = in(r, "noise", [](const json& v) { return v.get<Rng::State>(); });
+        s.startRng = in(r, "start", [](const json& v) { return v.get<Rng::State>(); });
+        s.planRng = in(r, "plan", [](const json& v) { return v.get<Rng::State>(); });
+        s.modelRng = in(r, "model", [](const json& v) { return v.get<Rng::State>(); });
+        return 0;
+    });
+    s.state = in(j, "state", [](const json& v) { return stateFrom(v); });
+    s.stepInTrial = static_cast<int>(integer(j, "step_in_trial", 0, 2e9));
+    s.totalSteps = integer(j, "total_steps", 0, 9e15);
+    s.totalTrials = static_cast<int>(integer(j, "total_trials", 0, static_cast<double>(kMaxEntries)));
+    s.finished = boolean(j, "finished");
+    s.success = boolean(j, "success");
+    s.stepsBeforeTrial = integer(j, "steps_before_trial", 0, 9e15);
+    s.phase = static_cast<int>(integer(j, "phase", 0, 64));
+    s.phases = in(j, "phases", [](const json& a) {
+        array(a);
+        std::vector<Phase> out;
+        for (std::size_t k = 0; k < a.size(); ++k)
+            out.push_back(at(a, k, [](const json& p) { return p.get<Phase>(); }));
+        return out;
+    });
+    s.levels = in(j, "levels", [](const json& a) {
+        array(a);
+        if (a.size() > 64)
+            fail("", "too many levels");
+        std::vector<Level::State> out;
+        for (std::size_t k = 0; k < a.size(); ++k)
+            out.push_back(at(a, k, [](const json& l) { return l.get<Level::State>(); }));
+        return out;
+    });
+    in(j, "model_phase", [&](const json& m) {
+        s.train = in(m, "train", [](const json& v) { return samplesFromJson(v); });
+        s.validation = in(m, "validation", [](const json& v) { return samplesFromJson(v); });
+        s.samplesSinceCheck = integer(m, "since_check", 0, static_cast<double>(kMaxEntries));
+        s.bestValidation = in(m, "best", [](const json& v) { return nullableNumber(v); });
+        s.stalledChecks = static_cast<int>(integer(m, "stalled", 0, 1e6));
+        s.targetVariance = number(m, "target_variance");
+        return 0;
+    });
+    in(j, "tracking", [&](const json& t) {
+        s.trackSq = number(t, "sq");
+        s.trackedInRow = static_cast<int>(integer(t, "in_row", 0, static_cast<double>(kMaxEntries)));
+        s.deltaSum = in(t, "delta_sum", [](const json& v) { return vectorFrom(v); });
+        s.deltaCount = static_cast<int>(integer(t, "delta_count", 0, 2e9));
+        s.visits = in(t, "visits", [](const json& v) { return ints(v, 0, std::numeric_limits<int>::max()); });
+        return 0;
+    });
+    s.trialSteps = in(j, "trial_steps", [](const json& v) { return ints(v, 0, 2000000000); });
+    s.trialPhase = in(j, "trial_phase", [](const json& v) { return ints(v, 0, 64); });
+    s.trialDelta = in(j, "trial_delta", [](const json& v) { return nullableNumbersFrom(v); });
 }
 
 } // namespace hbac

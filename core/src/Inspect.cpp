@@ -1,9 +1,7 @@
 #include "hbac/Inspect.hpp"
 
-#include "hbac/DirectBac.hpp"
 #include "hbac/Experiment.hpp"
-#include "hbac/HierarchicalBac.hpp"
-#include "hbac/IndirectBac.hpp"
+#include "hbac/Run.hpp"
 #include "hbac/Trainer.hpp"
 
 #include <algorithm>
@@ -51,39 +49,25 @@ struct LevelNets {
 LevelNets levelNets(const Trainer& t, int i)
 {
     LevelNets n;
-    const Bac* bac = nullptr;
-    if (const Experiment* e = t.experiment()) {
-        bac = &e->bac();
-        const bool running = !e->finished();
-        n.actionLearning = running && bac->actionLearning;
-        n.criticLearning = running && bac->criticLearning;
-        n.modelLearning = false; // trained before the first trial, then frozen
-        n.plan = GaussianNet::Vector::Zero(0);
-    } else {
-        const HierarchicalBac& h = *t.hierarchy();
-        const Level& L = h.level(i);
-        bac = L.bac.get();
-        const Phase& ph = h.currentPhase();
-        const bool running = !h.finished();
-        n.actionLearning = running && bac->actionLearning;
-        n.criticLearning = running && bac->criticLearning;
-        n.modelLearning = running && ph.kind == PhaseKind::Model && ph.level == i;
-        n.plans = L.plans;
-        n.actions = L.actions;
-        n.period = L.period;
-        n.role = L.role;
-        if (i > 0)
-            n.belowRole = h.level(i - 1).role;
-        n.plan = L.plans ? h.level(i + 1).action : GaussianNet::Vector::Zero(0);
-    }
-    if (const auto* ind = dynamic_cast<const IndirectBac*>(bac)) {
-        n.action = &ind->action();
-        n.critic = &ind->critic();
-        n.model = &ind->model();
-    } else if (const auto* dir = dynamic_cast<const DirectBac*>(bac)) {
-        n.action = &dir->action();
-        n.critic = &dir->critic();
-    }
+    const Run& run = t.run();
+    const Level& L = run.level(i);
+    const Bac& bac = *L.bac;
+    const Phase& ph = run.currentPhase();
+    const bool running = !run.finished();
+    n.actionLearning = running && bac.actionLearning;
+    n.criticLearning = running && bac.criticLearning;
+    // A pretrained model (the single level's) is trained before the first trial, then frozen.
+    n.modelLearning = running && !run.modelPretrained(i) && ph.kind == PhaseKind::Model && ph.level == i;
+    n.plans = L.plans;
+    n.actions = L.actions;
+    n.period = L.period;
+    n.role = L.role;
+    if (i > 0)
+        n.belowRole = run.level(i - 1).role;
+    n.plan = L.plans ? run.level(i + 1).action : GaussianNet::Vector::Zero(0);
+    n.action = &bac.actionNetwork();
+    n.critic = &bac.criticNetwork();
+    n.model = bac.modelNetwork();
     return n;
 }
 
@@ -388,7 +372,7 @@ NetworkView inspect(const Trainer& trainer, const InspectRequest& r)
     v.net = a.net;
     v.hidden = a.hidden;
     v.output = a.output;
-    if (r.kind == NetworkKind::Model && trainer.experiment())
+    if (r.kind == NetworkKind::Model && trainer.run().modelPretrained(r.level - 1))
         v.context += ", trained on random actions before the first trial, then frozen";
     else
         v.context += v.learning ? ", learning now" : ", frozen now";

@@ -1,7 +1,5 @@
 #include "hbac/Trainer.hpp"
 
-#include "hbac/AgentFile.hpp"
-#include "hbac/DirectBac.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -33,104 +31,87 @@ std::string criterionText(const Config& c, const Phase& ph, bool top)
 } // namespace
 
 Trainer::Trainer(const Config& config, std::uint64_t seed, bool restoring)
-    : seed_(seed)
-    , probe_(GaussianNet::Vector::Zero(4 + (config.hierarchy.levels > 1 ? config.hierarchy.plans : 0)))
+    : run_(makeRun(config, seed, restoring))
+    , probe_(GaussianNet::Vector::Zero(4 + run_->level(0).plans))
 {
-    if (config.hierarchy.levels > 1)
-        multi_ = std::make_unique<HierarchicalBac>(config, seed);
-    else
-        single_ = std::make_unique<Experiment>(config, seed, !restoring);
 }
 
 const StepInfo& Trainer::step()
 {
-    const StepInfo& info = multi_ ? multi_->step() : single_->step();
+    const StepInfo& info = run_->step();
     lastReinforcement_ = info.reinforcement;
     return info;
 }
 
 bool Trainer::finished() const
 {
-    return multi_ ? multi_->finished() : single_->finished();
+    return run_->finished();
 }
 
 bool Trainer::advancePhase()
 {
-    if (!multi_ || multi_->finished())
-        return false;
-    multi_->advancePhase();
-    return true;
+    return run_->advancePhase();
 }
 
 bool Trainer::setParameter(const std::string& key, const std::string& value)
 {
-    return multi_ ? multi_->setParameter(key, value) : single_->setParameter(key, value);
+    return run_->setParameter(key, value);
 }
 
 const Config& Trainer::config() const
 {
-    return multi_ ? multi_->config() : single_->config();
+    return run_->config();
 }
 
 const CartPoleState& Trainer::state() const
 {
-    return multi_ ? multi_->state() : single_->state();
+    return run_->state();
 }
 
 int Trainer::levels() const
 {
-    return multi_ ? multi_->levelCount() : 1;
+    return run_->levelCount();
 }
 
 int Trainer::plans() const
 {
-    return multi_ ? multi_->level(0).plans : 0;
+    return run_->level(0).plans;
 }
 
 int Trainer::phaseIndex() const
 {
-    return multi_ ? multi_->phaseIndex() : 0;
+    return run_->phaseIndex();
 }
 
 std::vector<PhaseView> Trainer::phases() const
 {
     std::vector<PhaseView> out;
     const Config& c = config();
-    if (!multi_) {
-        const ExperimentResult r = single_->result();
-        PhaseView v;
-        v.name = "learning";
-        v.description = std::string("single-level ") + toString(c.architecture)
-            + " BAC learns to balance the pole and centre the cart";
-        v.criterion = "a trial of " + std::to_string(c.experiment.success_steps) + " steps, at most "
-            + std::to_string(c.experiment.max_trials) + " trials";
-        v.trials = r.trials;
-        v.steps = r.steps;
-        v.finished = single_->finished();
-        v.success = r.success;
-        v.endedBy = r.phases.front().endedBy;
-        out.push_back(v);
-        return out;
-    }
-    const auto& ph = multi_->phases();
-    const int top = multi_->levelCount() - 1;
-    for (const auto& p : ph) {
+    const int top = run_->levelCount() - 1;
+    for (const auto& p : run_->phases()) {
         PhaseView v;
         v.name = p.name;
         const std::string lv = "level " + std::to_string(p.level + 1);
-        if (p.kind == PhaseKind::Model)
-            v.description = lv + (p.level == 0 ? " model learns the one-step change of state for random actions"
-                                               : " model learns the change of state over its interval for random plans, the levels below frozen");
-        else if (p.level == top)
-            v.description = lv + " action and critic learn to keep the cart centred (eq. 22)";
-        else if (multi_->level(p.level).role == LevelRole::External)
-            v.description = lv + " action and critic learn under random plans with the external "
-                                 "reinforcement" + (c.ri.induction.mode != InductionMode::Off
-                                                        ? std::string(", induced to respond to them (eqs. 53-64)")
-                                                        : std::string());
-        else
-            v.description = lv + " action and critic learn to follow random plans (explicit role, eq. 40)";
-        v.criterion = criterionText(c, p, p.level == multi_->levelCount() - 1);
+        if (top == 0) {
+            v.description = std::string("single-level ") + toString(c.architecture)
+                + " BAC learns to balance the pole and centre the cart";
+            v.criterion = "a trial of " + std::to_string(c.experiment.success_steps) + " steps, at most "
+                + std::to_string(c.experiment.max_trials) + " trials";
+        } else {
+            if (p.kind == PhaseKind::Model)
+                v.description = lv + (p.level == 0 ? " model learns the one-step change of state for random actions"
+                                                   : " model learns the change of state over its interval for random plans, the levels below frozen");
+            else if (p.level == top)
+                v.description = lv + " action and critic learn to keep the cart centred (eq. 22)";
+            else if (run_->level(p.level).role == LevelRole::External)
+                v.description = lv + " action and critic learn under random plans with the external "
+                                     "reinforcement" + (c.ri.induction.mode != InductionMode::Off
+                                                            ? std::string(", induced to respond to them (eqs. 53-64)")
+                                                            : std::string());
+            else
+                v.description = lv + " action and critic learn to follow random plans (explicit role, eq. 40)";
+            v.criterion = criterionText(c, p, p.level == top);
+        }
         v.trials = p.trials;
         v.steps = p.steps;
         v.finished = p.finished;
@@ -143,67 +124,75 @@ std::vector<PhaseView> Trainer::phases() const
 
 int Trainer::trials() const
 {
-    return multi_ ? multi_->totalTrials() : static_cast<int>(single_->trialSteps().size());
+    return run_->totalTrials();
 }
 
 int Trainer::stepInTrial() const
 {
-    return multi_ ? multi_->stepInTrial() : single_->stepInTrial();
+    return run_->stepInTrial();
 }
 
 std::int64_t Trainer::totalSteps() const
 {
-    return multi_ ? multi_->totalSteps() : single_->totalSteps();
+    return run_->totalSteps();
 }
 
 double Trainer::criticValue()
 {
     scaleState(config().inputs, state(), probe_);
-    if (!multi_)
-        return single_->bac().value(probe_);
-    Level& L = multi_->level(0);
+    Level& L = run_->level(0);
     if (L.plans)
-        probe_.tail(L.plans) = multi_->level(1).action;
+        probe_.tail(L.plans) = run_->level(1).action;
     return L.bac->value(probe_);
 }
 
 double Trainer::planAngle() const
 {
-    if (!multi_ || multi_->level(0).role != LevelRole::TrackTheta)
+    if (run_->level(0).role != LevelRole::TrackTheta)
         return std::numeric_limits<double>::quiet_NaN();
-    return multi_->planTarget(0);
+    return run_->planTarget(0);
 }
 
 double Trainer::plan(int k) const
 {
-    if (!multi_ || k >= multi_->level(0).plans)
+    if (k >= run_->level(0).plans)
         return 0.0;
-    return multi_->level(1).action(k);
+    return run_->level(1).action(k);
 }
 
 int Trainer::trialSteps(int i) const
 {
-    const auto& v = multi_ ? multi_->trialSteps() : single_->trialSteps();
-    return v[static_cast<std::size_t>(i)];
+    return run_->trialSteps()[static_cast<std::size_t>(i)];
 }
 
 int Trainer::trialPhase(int i) const
 {
-    return multi_ ? multi_->trialPhases()[static_cast<std::size_t>(i)] : 0;
+    return run_->trialPhases()[static_cast<std::size_t>(i)];
 }
 
 double Trainer::trialDelta(int i, int k) const
 {
-    if (!multi_ || k >= plans())
+    if (k >= plans())
         return std::numeric_limits<double>::quiet_NaN();
-    return multi_->trialDeltas()[static_cast<std::size_t>(i * plans() + k)];
+    return run_->trialDeltas()[static_cast<std::size_t>(i * plans() + k)];
+}
+
+nlohmann::json Trainer::saveState() const
+{
+    return run_->saveState();
+}
+
+void Trainer::restoreState(const nlohmann::json& j)
+{
+    run_->restoreState(j);
 }
 
 Evaluation Trainer::evaluate(int steps, std::uint64_t seed)
 {
     // On an exact copy, so that the BACs' state of the step in progress is left alone.
-    auto copy = agentFromJson(agentToJson(*this));
-    return copy->evaluateInPlace(steps, seed);
+    Trainer copy(config(), run_->seed(), true);
+    copy.restoreState(saveState());
+    return copy.evaluateInPlace(steps, seed);
 }
 
 Evaluation Trainer::evaluateInPlace(int steps, std::uint64_t seed)
@@ -217,11 +206,10 @@ Evaluation Trainer::evaluateInPlace(int steps, std::uint64_t seed)
     std::vector<GaussianNet::Vector> inputs, actions;
     std::vector<int> periods;
     for (int i = 0; i < n; ++i) {
-        const int plans = multi_ ? multi_->level(i).plans : 0;
-        const int acts = multi_ ? multi_->level(i).actions : 1;
-        inputs.push_back(GaussianNet::Vector::Zero(4 + plans));
-        actions.push_back(GaussianNet::Vector::Zero(acts));
-        periods.push_back(multi_ ? multi_->level(i).period : 1);
+        const Level& L = run_->level(i);
+        inputs.push_back(GaussianNet::Vector::Zero(4 + L.plans));
+        actions.push_back(GaussianNet::Vector::Zero(L.actions));
+        periods.push_back(L.period);
     }
     double sumX = 0.0, sumTheta = 0.0;
     for (int k = 0; k < steps; ++k) {
@@ -232,7 +220,7 @@ Evaluation Trainer::evaluateInPlace(int steps, std::uint64_t seed)
             scaleState(c.inputs, s, in);
             if (i + 1 < n)
                 in.tail(in.size() - 4) = actions[static_cast<std::size_t>(i + 1)];
-            Bac& b = multi_ ? *multi_->level(i).bac : single_->bac();
+            Bac& b = *run_->level(i).bac;
             actions[static_cast<std::size_t>(i)] = b.act(in, rng, false);
         }
         s = plant.step(s, plant.force(actions[0](0)));
@@ -253,7 +241,7 @@ Evaluation Trainer::evaluateInPlace(int steps, std::uint64_t seed)
 
 ExperimentResult Trainer::result() const
 {
-    return multi_ ? multi_->result() : single_->result();
+    return run_->result();
 }
 
 } // namespace hbac

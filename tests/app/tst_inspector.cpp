@@ -151,11 +151,7 @@ private slots:
             if (direct)
                 QCOMPARE(cr.input(4), std::clamp(a.output(0), -1.0, 1.0));
             // The weights are the live network's.
-            const hbac::Experiment* e = t.experiment();
-            QVERIFY(e);
-            const hbac::GaussianNet& live = direct
-                ? dynamic_cast<const hbac::DirectBac&>(e->bac()).critic().net()
-                : dynamic_cast<const hbac::IndirectBac&>(e->bac()).critic().net();
+            const hbac::GaussianNet& live = t.run().level(0).bac->criticNetwork().net();
             QVERIFY(cr.weights.W == live.weights().W);
             QVERIFY(cr.weights.V == live.weights().V);
             QVERIFY(cr.weights.b == live.weights().b);

@@ -53,7 +53,7 @@ private slots:
         auto& lld = static_cast<DirectBac&>(*hd.level(0).bac);
         QCOMPARE(lld.action().net().inputs(), 5);
         QCOMPARE(lld.critic().net().inputs(), 6); // state + plan + action
-        QVERIFY(hd.level(0).model == nullptr);
+        QVERIFY(hd.level(0).model() == nullptr);
     }
 
     void lowLevelCostIsEq40WithThePlanInForce()

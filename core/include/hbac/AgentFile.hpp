@@ -19,7 +19,9 @@
 
 namespace hbac {
 
-inline constexpr int kAgentFormatVersion = 1;
+/// Format 2: the configuration and the run's State (Run::saveState), with each BAC's last input
+/// and actions and the preset's name. Format 1 files still load.
+inline constexpr int kAgentFormatVersion = 2;
 
 class AgentError : public std::runtime_error {
 public:

@@ -8,10 +8,15 @@
 
 #include "hbac/ActionNet.hpp"
 #include "hbac/Config.hpp"
+#include "hbac/Critic.hpp"
 #include "hbac/GaussianNet.hpp"
+#include "hbac/ModelNet.hpp"
 #include "hbac/Rng.hpp"
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <algorithm>
+#include <optional>
 
 namespace hbac {
 
@@ -36,8 +41,31 @@ public:
 
     const Vector& cleanAction() const { return clean_; }
 
-    /// The action network (both forms have one).
+    /// The action and critic networks (both forms have them) and the model network (the
+    /// Indirect form only: null for the Direct form).
     virtual ActionNet& actionNetwork() = 0;
+    virtual const ActionNet& actionNetwork() const = 0;
+    virtual Critic& criticNetwork() = 0;
+    virtual const Critic& criticNetwork() const = 0;
+    virtual ModelNet* modelNetwork() { return nullptr; }
+    virtual const ModelNet* modelNetwork() const { return nullptr; }
+
+    /// What carries over between steps: every network, what learns, and the last act()'s input,
+    /// noise-free and applied action (a level above the first learns from them at the end of its
+    /// interval, many plant steps after it acted).
+    struct State {
+        bool actionLearning = true;
+        bool criticLearning = true;
+        GaussianNet::State action;
+        GaussianNet::State critic;
+        std::optional<GaussianNet::State> model; ///< the Indirect form's
+        Vector input;
+        Vector clean; ///< empty: recompute from input (agent files of format 1 lack it)
+        Vector applied;
+    };
+    State state() const;
+    /// Throws StateError naming the field that does not fit this BAC.
+    void setState(const State& s);
 
     /// Takes new learning parameters while learning goes on (rates, momentum, gamma, noise, ...);
     /// the sizes of the networks stay as they were built.
@@ -57,6 +85,9 @@ public:
     const BacParams& params() const { return params_; }
 
 protected:
+    /// Called after setState() (drops caches of derived values).
+    virtual void restored() {}
+
     Bac(int states, int plans, int actions, const BacParams& p)
         : states_(states), plans_(plans), actions_(actions), params_(p),
           input_(Vector::Zero(states + plans)), clean_(Vector::Zero(actions)),
@@ -107,5 +138,10 @@ protected:
     Vector cleanClipped_; ///< noise-free action clipped to [-1, 1]; learning feedback uses it
     Vector dy_;      ///< dCost/dy scratch
 };
+
+/// {"action_learning", "critic_learning", "action", "critic", ["model"], "input", "clean",
+/// "applied"}.
+void to_json(nlohmann::json& j, const Bac::State& s);
+void from_json(const nlohmann::json& j, Bac::State& s);
 
 } // namespace hbac

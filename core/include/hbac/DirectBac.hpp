@@ -21,6 +21,9 @@ public:
     /// The action network; a caller that changes its weights must call invalidate().
     ActionNet& action() { return action_; }
     ActionNet& actionNetwork() override { return action_; }
+    const ActionNet& actionNetwork() const override { return action_; }
+    Critic& criticNetwork() override { return critic_; }
+    const Critic& criticNetwork() const override { return critic_; }
     void applyParams(const BacParams& p) override
     {
         Bac::applyParams(p);
@@ -28,6 +31,11 @@ public:
     }
 
     void invalidate() { nextActionValid_ = false; }
+
+protected:
+    void restored() override { invalidate(); }
+
+public:
     Critic& critic() { return critic_; }
     const ActionNet& action() const { return action_; }
     const Critic& critic() const { return critic_; }

@@ -10,6 +10,7 @@
 #include "hbac/CartPole.hpp"
 #include "hbac/Config.hpp"
 #include "hbac/Rng.hpp"
+#include "hbac/Run.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -64,48 +65,84 @@ struct StepInfo {
     bool failed = false;
 };
 
-class Experiment {
+class Experiment : public Run {
 public:
     /// With `pretrain` false the Indirect BAC's model is not trained at construction (for an
     /// experiment about to be restored from an agent file, which holds the trained model).
     Experiment(const Config& config, std::uint64_t seed, bool pretrain = true);
-    ~Experiment();
+    ~Experiment() override;
     Experiment(const Experiment&) = delete;
     Experiment& operator=(const Experiment&) = delete;
 
     /// One control step with learning. Must not be called once finished().
-    const StepInfo& step();
-    bool finished() const { return finished_; }
-    /// Runs until finished().
-    void run();
+    const StepInfo& step() override;
+    bool finished() const override { return finished_; }
+    /// A single level has one phase: nothing to advance to.
+    bool advancePhase() override { return false; }
 
-    /// Edits a parameter while the experiment runs (see HierarchicalBac::setParameter).
-    bool setParameter(const std::string& key, const std::string& value);
+    /// Edits a parameter while the experiment runs (see Run::setParameter).
+    bool setParameter(const std::string& key, const std::string& value) override;
 
-    ExperimentResult result() const;
+    ExperimentResult result() const override;
 
-    const Config& config() const { return config_; }
-    const CartPole& plant() const { return plant_; }
-    const CartPoleState& state() const { return state_; }
+    const Config& config() const override { return config_; }
+    const Config& configForReset() const override { return pendingReset_ ? *pendingReset_ : config_; }
+    std::uint64_t seed() const override { return seed_; }
+    const CartPole& plant() const override { return plant_; }
+    const CartPoleState& state() const override { return state_; }
+    int levelCount() const override { return 1; }
+    Level& level(int) override { return level_; }
+    const Level& level(int) const override { return level_; }
+    bool modelPretrained(int) const override { return level_.model() != nullptr; }
+    const std::vector<Phase>& phases() const override { return phases_; }
+    int phaseIndex() const override { return 0; }
     int trial() const { return trial_; }               ///< index of the current trial
-    int stepInTrial() const { return stepInTrial_; }
-    std::int64_t totalSteps() const { return totalSteps_; }
-    Bac& bac() { return *bac_; }
-    const Bac& bac() const { return *bac_; }
-    const std::vector<int>& trialSteps() const { return trialSteps_; }
+    int stepInTrial() const override { return stepInTrial_; }
+    std::int64_t totalSteps() const override { return totalSteps_; }
+    int totalTrials() const override { return trial_; }
+    const std::vector<int>& trialSteps() const override { return trialSteps_; }
+    const std::vector<int>& trialPhases() const override { return trialPhase_; }
+    const std::vector<double>& trialDeltas() const override { return trialDelta_; }
+    double planTarget(int) const override { return 0.0; }
+    double currentDelta(int) const override;
+    Bac& bac() { return *level_.bac; }
+    const Bac& bac() const { return *level_.bac; }
 
     /// Network input for a plant state: the scaled state (InputScaling).
     void scale(const CartPoleState& s, GaussianNet::Vector& out) const;
 
+    /// Everything that changes as the experiment runs.
+    struct State {
+        Rng::State initRng, noiseRng, startRng;
+        CartPoleState state;
+        int trial = 0;
+        int stepInTrial = 0;
+        std::int64_t totalSteps = 0;
+        bool finished = false;
+        bool success = false;
+        std::int64_t stepsBeforeTrial = 0;
+        std::int64_t modelSteps = 0;
+        double modelError = 0.0;
+        std::vector<int> trialSteps;
+        Bac::State bac;
+    };
+    State runState() const;
+    /// Checks the state against the configuration and its own invariants (at every point a run
+    /// can be saved, including after its last trial); throws StateError naming the field.
+    void setRunState(const State& s);
+    nlohmann::json saveState() const override;
+    void restoreState(const nlohmann::json& j) override;
+
 private:
-    friend struct AgentCodec; // agent files (AgentFile.cpp)
     void trainModel();
     void startTrial();
+    void updatePhase();
 
     Config config_;
+    std::optional<Config> pendingReset_;
     std::uint64_t seed_;
     CartPole plant_;
-    std::unique_ptr<Bac> bac_;
+    Level level_;
     Rng initRng_;
     Rng noiseRng_;
     Rng startRng_;
@@ -122,7 +159,16 @@ private:
     std::int64_t modelSteps_ = 0;
     double modelError_ = 0.0;
     std::vector<int> trialSteps_;
+    std::vector<int> trialPhase_;     ///< all 0
+    std::vector<double> trialDelta_;  ///< empty: no plans
+    std::vector<Phase> phases_;       ///< the one phase, "learning"
 };
+
+/// {"rng": {"init", "noise", "start"}, "state", "trial", "step_in_trial", "total_steps",
+/// "finished", "success", "steps_before_trial", "model_steps", "model_error", "trial_steps",
+/// "bac"}.
+void to_json(nlohmann::json& j, const Experiment::State& s);
+void from_json(const nlohmann::json& j, Experiment::State& s);
 
 /// Runs one experiment to the end.
 ExperimentResult runExperiment(const Config& config, std::uint64_t seed);

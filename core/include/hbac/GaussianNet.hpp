@@ -16,6 +16,8 @@
 
 #include <Eigen/Core>
 
+#include <nlohmann/json_fwd.hpp>
+
 namespace hbac {
 
 struct NetInit {
@@ -73,7 +75,17 @@ public:
     /// Gradient descent with momentum on a gradient dE/dw.
     void update(const Weights& grad, double learningRate, double momentum);
 
-    /// Direct access (serialisation, tests, eq. 64 of response induction).
+    /// Everything that carries over from one step to the next: the weights and the momentum
+    /// terms (the activities are recomputed by every pass).
+    struct State {
+        Weights weights;
+        Weights momentum;
+    };
+    State state() const { return State{w_, dw_}; }
+    /// Throws StateError naming the matrix whose size differs from this network's.
+    void setState(const State& s);
+
+    /// Direct access (tests, eq. 64 of response induction).
     Weights& weights() { return w_; }
     const Weights& weights() const { return w_; }
     Weights& momentumTerms() { return dw_; }
@@ -84,5 +96,9 @@ private:
     Weights dw_; // last weight change, for momentum
     Vector dHidden_;
 };
+
+/// {"W", "b", "V", "c", "dW", "db", "dV", "dc"}: the weights and the momentum terms.
+void to_json(nlohmann::json& j, const GaussianNet::State& s);
+void from_json(const nlohmann::json& j, GaussianNet::State& s);
 
 } // namespace hbac

@@ -25,6 +25,7 @@
 #include "hbac/Experiment.hpp"
 #include "hbac/ModelNet.hpp"
 #include "hbac/Rng.hpp"
+#include "hbac/Run.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -34,97 +35,94 @@
 
 namespace hbac {
 
-enum class PhaseKind { Model, Control };
-
-/// One phase of learning, and what happened in it.
-struct Phase {
-    std::string name;    ///< "I", "II", ...
-    int level = 0;       ///< 0-based level that learns in this phase
-    PhaseKind kind = PhaseKind::Control;
-    int trials = 0;
-    std::int64_t steps = 0; ///< plant steps
-    bool success = false;
-    bool finished = false;
-    std::string endedBy;    ///< "criterion", "budget", "caller", "success", "trial limit"
-    double modelError = 0.0; ///< model phases: validation error relative to the targets' variance
-    std::string description() const;
-};
-
-/// One level of the stack.
-struct Level {
-    std::unique_ptr<Bac> bac;
-    ModelNet* model = nullptr; ///< the Indirect form's model (null for Direct)
-    LevelRole role = LevelRole::External;
-    int period = 1;            ///< plant steps per decision
-    int plans = 0;             ///< plan inputs (actions of the level above)
-    int actions = 1;           ///< 1 for level 1 (the force), n_p above
-    GaussianNet::Vector input;     ///< input at the last decision
-    GaussianNet::Vector nextInput; ///< scratch
-    GaussianNet::Vector action;    ///< action in force (applied)
-    CartPoleState stateAtDecision;
-    double costSum = 0.0;      ///< reinforcement accumulated over the current interval
-    int intervalSteps = 0;     ///< plant steps since the last decision
-    bool deciding = false;     ///< an interval is open
-};
-
-class HierarchicalBac {
+class HierarchicalBac : public Run {
 public:
     HierarchicalBac(const Config& config, std::uint64_t seed);
-    ~HierarchicalBac();
+    ~HierarchicalBac() override;
     HierarchicalBac(const HierarchicalBac&) = delete;
     HierarchicalBac& operator=(const HierarchicalBac&) = delete;
 
     /// One plant step with whatever learning the current phase does.
-    const StepInfo& step();
-    bool finished() const { return finished_; }
-    void run();
+    const StepInfo& step() override;
+    bool finished() const override { return finished_; }
 
     /// Ends the current phase now (as the caller's decision) and starts the next one.
-    void advancePhase();
+    bool advancePhase() override;
 
-    /// Edits a parameter of the running experiment (throws ConfigError for a bad key or value).
-    /// Returns false when the key applies only on reset (the edit is then kept in config() for
-    /// the caller to rebuild with, but the running experiment is unchanged).
-    bool setParameter(const std::string& key, const std::string& value);
+    bool setParameter(const std::string& key, const std::string& value) override;
 
-    int phaseIndex() const { return phase_; }
-    const std::vector<Phase>& phases() const { return phases_; }
-    const Phase& currentPhase() const { return phases_[static_cast<std::size_t>(phase_)]; }
+    int phaseIndex() const override { return phase_; }
+    const std::vector<Phase>& phases() const override { return phases_; }
 
-    int levelCount() const { return static_cast<int>(levels_.size()); }
-    Level& level(int i) { return levels_[static_cast<std::size_t>(i)]; }
-    const Level& level(int i) const { return levels_[static_cast<std::size_t>(i)]; }
-    const CartPole& plant() const { return plant_; }
-    const CartPoleState& state() const { return state_; }
-    const Config& config() const { return config_; }
-    /// The configuration with every edit, including those that apply on reset.
-    const Config& configForReset() const { return pendingReset_ ? *pendingReset_ : config_; }
-    int stepInTrial() const { return stepInTrial_; }
-    std::int64_t totalSteps() const { return totalSteps_; }
-    int totalTrials() const { return totalTrials_; }
-    const std::vector<int>& trialSteps() const { return trialSteps_; }
-    const std::vector<int>& trialPhases() const { return trialPhase_; }
-    const std::vector<double>& trialDeltas() const { return trialDelta_; }
+    int levelCount() const override { return static_cast<int>(levels_.size()); }
+    Level& level(int i) override { return levels_[static_cast<std::size_t>(i)]; }
+    const Level& level(int i) const override { return levels_[static_cast<std::size_t>(i)]; }
+    bool modelPretrained(int) const override { return false; }
+    std::uint64_t seed() const override { return seed_; }
+    const CartPole& plant() const override { return plant_; }
+    const CartPoleState& state() const override { return state_; }
+    const Config& config() const override { return config_; }
+    const Config& configForReset() const override { return pendingReset_ ? *pendingReset_ : config_; }
+    int stepInTrial() const override { return stepInTrial_; }
+    std::int64_t totalSteps() const override { return totalSteps_; }
+    int totalTrials() const override { return totalTrials_; }
+    const std::vector<int>& trialSteps() const override { return trialSteps_; }
+    const std::vector<int>& trialPhases() const override { return trialPhase_; }
+    const std::vector<double>& trialDeltas() const override { return trialDelta_; }
 
-    /// The plan in force for level `i` as the quantity it asks for (rad for track_theta, m/s
-    /// for track_x_dot); 0 for the top level.
-    double planTarget(int i) const;
-    /// Mean |delta_i| of level 1 over the current trial so far (NaN when not measured).
-    double currentDelta(int component) const;
+    double planTarget(int i) const override;
+    double currentDelta(int component) const override;
     /// Exploration bonus for level 1 at a state, and the visit count it adds.
     double explorationBonus(const CartPoleState& s);
     /// Per-step cost of level i's role at a state (eq. 22 or eq. 40).
     double roleCost(int i, const CartPoleState& s) const;
 
-    ExperimentResult result() const;
+    ExperimentResult result() const override;
     void scale(const CartPoleState& s, GaussianNet::Vector& out) const;
 
-private:
-    friend struct AgentCodec; // agent files (AgentFile.cpp)
+    /// One sample of a model phase: scaled state, action, observed change of the scaled state.
     struct ModelSample {
         GaussianNet::Vector s, y, delta;
     };
 
+    /// Everything that changes as the hierarchy runs.
+    struct State {
+        Rng::State initRng, noiseRng, startRng, planRng, modelRng;
+        CartPoleState state;
+        int stepInTrial = 0;
+        std::int64_t totalSteps = 0;
+        int totalTrials = 0;
+        bool finished = false;
+        bool success = false;
+        std::int64_t stepsBeforeTrial = 0;
+        int phase = 0;
+        std::vector<Phase> phases;
+        std::vector<Level::State> levels;
+        // The model phase in progress
+        std::vector<ModelSample> train, validation;
+        std::int64_t samplesSinceCheck = 0;
+        double bestValidation = 0.0;
+        int stalledChecks = 0;
+        double targetVariance = 1.0;
+        // The control phase of a lower level
+        double trackSq = 0.0;
+        int trackedInRow = 0;
+        GaussianNet::Vector deltaSum;
+        int deltaCount = 0;
+        std::vector<int> visits;
+        // Per-trial records
+        std::vector<int> trialSteps;
+        std::vector<int> trialPhase;
+        std::vector<double> trialDelta;
+    };
+    State runState() const;
+    /// Checks the state against the configuration and its own invariants (at every point a run
+    /// can be saved, including after its last trial); throws StateError naming the field.
+    void setRunState(const State& s);
+    nlohmann::json saveState() const override;
+    void restoreState(const nlohmann::json& j) override;
+
+private:
     void buildPhases();
     void startPhase();
     void endPhase(const std::string& endedBy, bool success);
@@ -152,7 +150,6 @@ private:
     bool finished_ = false;
     bool success_ = false;
     std::int64_t stepsBeforeTrial_ = 0;  ///< all phases' steps before the current trial
-    std::int64_t phaseStepsBeforeTrial_ = 0;
 
     // Model phases
     std::vector<ModelSample> train_, validation_;
@@ -172,7 +169,12 @@ private:
     std::vector<int> trialSteps_;
 };
 
-/// Runs an experiment of any number of levels to the end (single level: Experiment).
-ExperimentResult runAnyExperiment(const Config& config, std::uint64_t seed);
+/// {"rng": {"init", "noise", "start", "plan", "model"}, "state", "step_in_trial",
+/// "total_steps", "total_trials", "finished", "success", "steps_before_trial", "phase",
+/// "phases", "levels", "model_phase": {"train", "validation", "since_check", "best", "stalled",
+/// "target_variance"}, "tracking": {"sq", "in_row", "delta_sum", "delta_count", "visits"},
+/// "trial_steps", "trial_phase", "trial_delta"}; a model sample is [s, y, delta].
+void to_json(nlohmann::json& j, const HierarchicalBac::State& s);
+void from_json(const nlohmann::json& j, HierarchicalBac::State& s);
 
 } // namespace hbac

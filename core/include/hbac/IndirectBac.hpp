@@ -23,6 +23,11 @@ public:
 
     ActionNet& action() { return action_; }
     ActionNet& actionNetwork() override { return action_; }
+    const ActionNet& actionNetwork() const override { return action_; }
+    Critic& criticNetwork() override { return critic_; }
+    const Critic& criticNetwork() const override { return critic_; }
+    ModelNet* modelNetwork() override { return &model_; }
+    const ModelNet* modelNetwork() const override { return &model_; }
     void applyParams(const BacParams& p) override
     {
         Bac::applyParams(p);

@@ -65,7 +65,7 @@ public:
 
     /// Chains dCost/d(Delta s_pred) back through the model of the last predict():
     /// writes dCost/dy to dy.
-    void actionGradient(const Vector& dCostDDelta, Vector& dy)
+    void actionGradient(const Eigen::Ref<const Vector>& dCostDDelta, Vector& dy)
     {
         dOut_ = dCostDDelta / params_.output_scale;
         net_.backward(act_, dOut_, nullptr, &dIn_);

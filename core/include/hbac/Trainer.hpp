@@ -1,10 +1,12 @@
 #pragma once
-// One interactive run of any experiment: a single-level BAC (Experiment) or a hierarchy
-// (HierarchicalBac) behind one interface, for a display that steps it and shows what it does.
+// One interactive run of any experiment (a Run: one level or a hierarchy), for a display or a
+// command line that steps it and shows what it does.
 
 #include "hbac/Config.hpp"
 #include "hbac/Experiment.hpp"
-#include "hbac/HierarchicalBac.hpp"
+#include "hbac/Run.hpp"
+
+#include <nlohmann/json_fwd.hpp>
 
 #include <cstdint>
 #include <memory>
@@ -42,11 +44,11 @@ public:
     bool finished() const;
     /// Ends the current phase and starts the next (hierarchies only; false otherwise).
     bool advancePhase();
-    /// See HierarchicalBac::setParameter.
+    /// See Run::setParameter.
     bool setParameter(const std::string& key, const std::string& value);
 
     const Config& config() const;
-    std::uint64_t seed() const { return seed_; }
+    std::uint64_t seed() const { return run_->seed(); }
     const CartPoleState& state() const;
     int levels() const;
     int plans() const; ///< plan components seen by level 1
@@ -72,9 +74,19 @@ public:
 
     ExperimentResult result() const;
 
-    /// The run itself, read-only (network inspection): exactly one of the two is non-null.
-    const Experiment* experiment() const { return single_.get(); }
-    const HierarchicalBac* hierarchy() const { return multi_.get(); }
+    /// The run itself, read-only (network inspection).
+    const Run& run() const { return *run_; }
+
+    /// The run's whole state (the engine part of an agent file), and putting one back (of a
+    /// trainer built from the same configuration and seed with `restoring`). restoreState throws
+    /// StateError naming the field.
+    nlohmann::json saveState() const;
+    void restoreState(const nlohmann::json& j);
+
+    /// The preset the run was started from, as its user named it (kept in agent files, so that a
+    /// resumed run reports what the uninterrupted one would have); may be empty.
+    const std::string& preset() const { return preset_; }
+    void setPreset(std::string name) { preset_ = std::move(name); }
 
     /// Runs the agent as it is, frozen (no learning, no exploration noise, every level acting),
     /// from a start drawn with `seed`, for up to `steps` control steps. The training run itself
@@ -82,11 +94,9 @@ public:
     Evaluation evaluate(int steps, std::uint64_t seed);
 
 private:
-    friend struct AgentCodec; // agent files (AgentFile.cpp)
     Evaluation evaluateInPlace(int steps, std::uint64_t seed);
-    std::uint64_t seed_;
-    std::unique_ptr<Experiment> single_;
-    std::unique_ptr<HierarchicalBac> multi_;
+    std::unique_ptr<Run> run_;
+    std::string preset_;
     GaussianNet::Vector probe_;
     double lastReinforcement_ = 0.0;
 };

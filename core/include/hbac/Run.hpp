@@ -1,0 +1,154 @@
+#pragma once
+// One run of any experiment, whatever its number of levels: the interface through which the
+// trainer, agent files, the network inspector, sweeps and the window drive and read a run.
+// Experiment (one level, Table 1) and HierarchicalBac (two or more levels, Sec. 4) implement it.
+//
+// A run is a sequence of phases (a single level has one, "learning"); each level is a BAC that
+// decides every `period` plant steps. Its whole state is a value: saveState() gives it as JSON
+// and restoreState() puts it back, after which the run goes on exactly as if it had not stopped.
+
+#include "hbac/Bac.hpp"
+#include "hbac/CartPole.hpp"
+#include "hbac/Config.hpp"
+#include "hbac/GaussianNet.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hbac {
+
+struct ExperimentResult;
+struct StepInfo;
+
+enum class PhaseKind { Model, Control };
+
+/// One phase of learning, and what happened in it.
+struct Phase {
+    std::string name;    ///< "I", "II", ...; "learning" for a single level
+    int level = 0;       ///< 0-based level that learns in this phase
+    PhaseKind kind = PhaseKind::Control;
+    int trials = 0;
+    std::int64_t steps = 0; ///< plant steps
+    bool success = false;
+    bool finished = false;
+    std::string endedBy;    ///< "criterion", "budget", "caller", "success", "trial limit"
+    double modelError = 0.0; ///< model phases: validation error relative to the targets' variance
+    std::string description() const;
+};
+
+/// What of a phase changes as it runs ({"name", "trials", "steps", "success", "finished",
+/// "ended_by", "model_error"}); level and kind follow from the configuration.
+void to_json(nlohmann::json& j, const Phase& p);
+void from_json(const nlohmann::json& j, Phase& p);
+
+/// One level of the stack.
+struct Level {
+    std::unique_ptr<Bac> bac;
+    LevelRole role = LevelRole::External;
+    int period = 1;            ///< plant steps per decision
+    int plans = 0;             ///< plan inputs (actions of the level above)
+    int actions = 1;           ///< 1 for level 1 (the force), n_p above
+    GaussianNet::Vector input;     ///< input at the last decision
+    GaussianNet::Vector nextInput; ///< scratch
+    GaussianNet::Vector action;    ///< action in force (applied)
+    CartPoleState stateAtDecision;
+    double costSum = 0.0;      ///< reinforcement accumulated over the current interval
+    int intervalSteps = 0;     ///< plant steps since the last decision
+    bool deciding = false;     ///< an interval is open
+
+    /// The Indirect form's model network (null for the Direct form).
+    ModelNet* model() { return bac->modelNetwork(); }
+    const ModelNet* model() const { return bac->modelNetwork(); }
+
+    struct State {
+        Bac::State bac;
+        GaussianNet::Vector input;
+        GaussianNet::Vector action;
+        CartPoleState stateAtDecision;
+        double costSum = 0.0;
+        int intervalSteps = 0;
+        bool deciding = false;
+    };
+    State state() const;
+    /// Throws StateError naming the field that does not fit the level.
+    void setState(const State& s);
+};
+
+/// {"bac", "input", "action", "state_at_decision", "cost_sum", "interval_steps", "deciding"}.
+void to_json(nlohmann::json& j, const Level::State& s);
+void from_json(const nlohmann::json& j, Level::State& s);
+
+class Run {
+public:
+    virtual ~Run() = default;
+
+    /// One plant step with whatever learning the current phase does. Not once finished().
+    virtual const StepInfo& step() = 0;
+    virtual bool finished() const = 0;
+    /// Runs until finished().
+    void run();
+
+    /// Ends the current phase now (as the caller's decision) and starts the next one; false when
+    /// the run has no phase to advance to (finished, or a single level).
+    virtual bool advancePhase() = 0;
+
+    /// Edits a parameter of the running experiment (throws ConfigError for a bad key or value).
+    /// Returns false when the key applies only on reset (the edit is then kept in
+    /// configForReset() for the caller to rebuild with, and the running experiment is unchanged).
+    virtual bool setParameter(const std::string& key, const std::string& value) = 0;
+
+    virtual const Config& config() const = 0;
+    /// The configuration with every edit, including those that apply on reset.
+    virtual const Config& configForReset() const = 0;
+    virtual std::uint64_t seed() const = 0;
+    virtual const CartPole& plant() const = 0;
+    /// The plant state after the last step.
+    virtual const CartPoleState& state() const = 0;
+
+    virtual int levelCount() const = 0;
+    virtual Level& level(int i) = 0;
+    virtual const Level& level(int i) const = 0;
+    /// Whether level i's model was trained before the first trial (not in a phase of its own).
+    virtual bool modelPretrained(int i) const = 0;
+
+    virtual const std::vector<Phase>& phases() const = 0;
+    virtual int phaseIndex() const = 0;
+    const Phase& currentPhase() const { return phases()[static_cast<std::size_t>(phaseIndex())]; }
+
+    virtual int stepInTrial() const = 0;
+    virtual std::int64_t totalSteps() const = 0;
+    /// Finished trials, all phases; the per-trial records below have this many entries
+    /// (trialDeltas() has plans of level 1 per trial).
+    virtual int totalTrials() const = 0;
+    virtual const std::vector<int>& trialSteps() const = 0;
+    virtual const std::vector<int>& trialPhases() const = 0;
+    virtual const std::vector<double>& trialDeltas() const = 0;
+
+    /// The plan in force for level i as the quantity it asks for (rad for track_theta, m/s for
+    /// track_x_dot); 0 for the top level.
+    virtual double planTarget(int i) const = 0;
+    /// Mean |delta_i| of level 1 over the current trial so far (NaN when not measured).
+    virtual double currentDelta(int component) const = 0;
+
+    virtual ExperimentResult result() const = 0;
+
+    /// The whole state, as JSON (the engine part of an agent file).
+    virtual nlohmann::json saveState() const = 0;
+    /// Puts a state from saveState() back (of a run built from the same configuration and seed).
+    /// Throws StateError naming the field that is wrong or inconsistent; the run is then unusable.
+    virtual void restoreState(const nlohmann::json& j) = 0;
+};
+
+/// A run of `config` (one level: Experiment; more: HierarchicalBac). With `restoring` the work
+/// that only a fresh start needs is skipped (the single level's model pretraining), for a run
+/// whose state is about to be restored.
+std::unique_ptr<Run> makeRun(const Config& config, std::uint64_t seed, bool restoring = false);
+
+/// Runs an experiment of any number of levels to the end.
+ExperimentResult runAnyExperiment(const Config& config, std::uint64_t seed);
+
+} // namespace hbac

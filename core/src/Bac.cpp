@@ -1,0 +1,93 @@
+#include "hbac/Bac.hpp"
+
+#include "hbac/StateJson.hpp"
+
+namespace hbac {
+
+Bac::State Bac::state() const
+{
+    State s;
+    s.actionLearning = actionLearning;
+    s.criticLearning = criticLearning;
+    s.action = actionNetwork().net().state();
+    s.critic = criticNetwork().net().state();
+    if (const ModelNet* m = modelNetwork())
+        s.model = m->net().state();
+    s.input = input_;
+    s.clean = clean_;
+    s.applied = applied_;
+    return s;
+}
+
+void Bac::setState(const State& s)
+{
+    using statejson::fail;
+    using statejson::requireSize;
+    auto net = [](const char* key, GaussianNet& n, const GaussianNet::State& st) {
+        try {
+            n.setState(st);
+        } catch (StateError& e) {
+            e.prepend(key);
+            throw;
+        }
+    };
+    requireSize(s.input, states_ + plans_, "input");
+    if (s.clean.size() != 0)
+        requireSize(s.clean, actions_, "clean");
+    requireSize(s.applied, actions_, "applied");
+    if (modelNetwork() && !s.model)
+        fail("model", "missing");
+    if (!modelNetwork() && s.model)
+        fail("model", "this BAC form has no model network");
+    net("action", actionNetwork().net(), s.action);
+    net("critic", criticNetwork().net(), s.critic);
+    if (ModelNet* m = modelNetwork())
+        net("model", m->net(), *s.model);
+    actionLearning = s.actionLearning;
+    criticLearning = s.criticLearning;
+    // The action network's activity at the last input, which learn() descends from: the weights
+    // have not changed since act() computed it (only learn() changes them), so this pass gives
+    // the same numbers.
+    input_ = s.input;
+    const Vector& y = actionNetwork().compute(input_);
+    clean_ = s.clean.size() != 0 ? s.clean : y;
+    applied_ = s.applied;
+    cleanClipped_ = clean_.cwiseMax(-1.0).cwiseMin(1.0);
+    restored();
+}
+
+void to_json(nlohmann::json& j, const Bac::State& s)
+{
+    using statejson::vector;
+    j = nlohmann::json::object();
+    j["action_learning"] = s.actionLearning;
+    j["critic_learning"] = s.criticLearning;
+    j["action"] = s.action;
+    j["critic"] = s.critic;
+    if (s.model)
+        j["model"] = *s.model;
+    j["input"] = vector(s.input);
+    j["clean"] = vector(s.clean);
+    j["applied"] = vector(s.applied);
+}
+
+void from_json(const nlohmann::json& j, Bac::State& s)
+{
+    using namespace statejson;
+    auto net = [&](const char* key) {
+        return in(j, key, [](const json& v) { return v.get<GaussianNet::State>(); });
+    };
+    s.actionLearning = boolean(j, "action_learning");
+    s.criticLearning = boolean(j, "critic_learning");
+    s.action = net("action");
+    s.critic = net("critic");
+    s.model.reset();
+    if (j.contains("model"))
+        s.model = net("model");
+    auto vec = [&](const char* key) { return in(j, key, [](const json& v) { return vectorFrom(v); }); };
+    s.input = vec("input");
+    s.clean = j.contains("clean") && j["clean"].is_null() ? GaussianNet::Vector() : vec("clean");
+    s.applied = vec("applied");
+}
+
+} // namespace hbac
