@@ -1,64 +1,162 @@
-// The learning step allocates nothing: global operator new is counted while steps run.
+// A learning step allocates nothing: every malloc, calloc and realloc of the process is counted
+// while steps run (Eigen allocates with malloc, not operator new, so counting operator new alone
+// would miss it). In a plain build the test defines the three functions over glibc's own
+// (__libc_malloc, ...); under AddressSanitizer it installs the sanitizer's allocation hook. The
+// per-trial records grow by amortised doubling; that is what the bound of 0.01 per step allows.
+#include "hbac/Config.hpp"
 #include "hbac/Experiment.hpp"
+#include "hbac/Run.hpp"
 
 #include <QtTest>
 
 #include <atomic>
+#include <cstddef>
 #include <cstdlib>
-#include <new>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define HBAC_COUNT_WITH_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define HBAC_COUNT_WITH_SANITIZER 1
+#endif
+#endif
 
 namespace {
 std::atomic<bool> counting{false};
 std::atomic<long> allocations{0};
-} // namespace
 
-void* operator new(std::size_t n)
+void count()
 {
     if (counting.load(std::memory_order_relaxed))
         allocations.fetch_add(1, std::memory_order_relaxed);
-    if (void* p = std::malloc(n ? n : 1))
-        return p;
-    throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+} // namespace
+
+#ifdef HBAC_COUNT_WITH_SANITIZER
+#include <sanitizer/allocator_interface.h>
+namespace {
+void onMalloc(const volatile void*, std::size_t)
+{
+    count();
+}
+void onFree(const volatile void*) {}
+const bool hooked = __sanitizer_install_malloc_and_free_hooks(onMalloc, onFree) != 0;
+} // namespace
+#else
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+
+void* malloc(std::size_t n)
+{
+    count();
+    return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t size)
+{
+    count();
+    return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t n)
+{
+    count();
+    return __libc_realloc(p, n);
+}
+}
+namespace {
+const bool hooked = true;
+} // namespace
+#endif
+
+namespace {
+/// Allocations per step over `steps` steps of the run as it is.
+double allocationsPerStep(hbac::Run& run, int steps)
+{
+    allocations = 0;
+    counting = true;
+    int done = 0;
+    for (; done < steps && !run.finished(); ++done)
+        run.step();
+    counting = false;
+    if (done < steps)
+        return -1.0; // finished early: the measurement is not of `steps` steps
+    return static_cast<double>(allocations.load()) / done;
+}
+} // namespace
 
 class TestNoAlloc : public QObject {
     Q_OBJECT
 private slots:
-    void counterWorks()
+    void counterSeesMallocAndNew()
     {
+        QVERIFY(hooked);
         allocations = 0;
         counting = true;
+        void* p = std::malloc(64);
         auto* v = new std::vector<int>(100);
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(1000);
         counting = false;
+        std::free(p);
         delete v;
-        QVERIFY(allocations.load() >= 1);
+        QVERIFY(e.size() == 1000);
+        QVERIFY2(allocations.load() >= 4, qPrintable(QString::number(allocations.load())));
     }
 
-    void stepDoesNotAllocate_data()
+    void learningStepsDoNotAllocate_data()
     {
+        QTest::addColumn<QString>("preset");   // empty: the defaults
         QTest::addColumn<QString>("architecture");
-        QTest::newRow("indirect") << "indirect";
-        QTest::newRow("direct") << "direct";
+        QTest::addColumn<int>("levels");
+        QTest::addColumn<int>("phase");        // 0-based phase to measure
+        QTest::newRow("single level, Indirect") << "" << "indirect" << 1 << 0;
+        QTest::newRow("single level, Direct") << "" << "direct" << 1 << 0;
+        QTest::newRow("two levels, Indirect, phase II") << "" << "indirect" << 2 << 1;
+        QTest::newRow("two levels, Indirect, phase IV") << "" << "indirect" << 2 << 3;
+        QTest::newRow("two levels, Direct, phase I") << "" << "direct" << 2 << 0;
+        QTest::newRow("two levels, Direct, phase II") << "" << "direct" << 2 << 1;
+        QTest::newRow("response induction, phase II") << "ri-indirect.json" << "indirect" << 2 << 1;
+        QTest::newRow("response induction, phase IV") << "ri-indirect.json" << "indirect" << 2 << 3;
     }
 
-    void stepDoesNotAllocate()
+    void learningStepsDoNotAllocate()
     {
+        QFETCH(QString, preset);
         QFETCH(QString, architecture);
-        hbac::Config c;
+        QFETCH(int, levels);
+        QFETCH(int, phase);
+        hbac::Config c = preset.isEmpty()
+            ? hbac::Config{}
+            : hbac::loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + preset.toStdString());
         hbac::setParameter(c, "architecture", architecture.toStdString());
-        hbac::Experiment e(c, 1);
-        e.step(); // first step outside the count
-        allocations = 0;
-        counting = true;
-        int steps = 0;
-        for (; steps < 20000 && !e.finished(); ++steps)
-            e.step();
-        counting = false;
-        QVERIFY(steps > 1000);
-        QVERIFY(e.trial() > 1); // trials ended and restarted inside the counted region
-        QCOMPARE(allocations.load(), 0L);
+        hbac::setParameter(c, "hierarchy.levels", std::to_string(levels));
+        // Long enough that the measured stretch stays in its phase.
+        c.experiment.max_trials = 1000000;
+        c.experiment.success_steps = 1000000000;
+        c.phases.top_max_trials = 1000000;
+        c.phases.control_budget_trials = 1000000;
+        c.phases.control_budget_steps = 1000000000;
+        c.phases.switching = hbac::PhaseSwitching::Budget;
+        if (levels > 1) { // model phases end when the test advances them
+            c.bac.model.train_steps = 100000000;
+            c.bac2.model.train_steps = 100000000;
+        }
+        auto run = hbac::makeRun(c, 1);
+        for (int p = 0; p < phase; ++p) {
+            for (int i = 0; i < 3000; ++i)
+                run->step();
+            QVERIFY(run->advancePhase());
+        }
+        QCOMPARE(run->phaseIndex(), phase);
+        QCOMPARE(run->currentPhase().kind, hbac::PhaseKind::Control);
+        for (int i = 0; i < 2000; ++i) // the first trials outside the count
+            run->step();
+        const int trialsBefore = run->totalTrials();
+        const double perStep = allocationsPerStep(*run, 30000);
+        QVERIFY2(perStep >= 0.0, "the run finished before the measurement did");
+        QCOMPARE(run->phaseIndex(), phase);
+        QVERIFY(run->totalTrials() > trialsBefore); // trials ended and restarted inside the count
+        QVERIFY2(perStep < 0.01, qPrintable(QString("%1 allocations per step").arg(perStep)));
     }
 };
 

@@ -1,0 +1,176 @@
+// Save and resume at any point: for every preset (lessons included) and several seeds, agents
+// saved at random steps — before the first step, anywhere, inside a high-level interval, at the
+// end of the run and past it — are loaded and run on, in one hop and in two, and must give the
+// final result and the final agent file of the uninterrupted run byte for byte. Loading a file and
+// saving it again gives the same bytes.
+#include "hbac/AgentFile.hpp"
+#include "hbac/Rng.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <QtTest>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+
+using namespace hbac;
+using nlohmann::json;
+
+namespace {
+
+struct Outcome {
+    std::string result; ///< the result JSON without wall time
+    std::string agent;  ///< the agent file
+};
+
+Outcome outcomeOf(const Trainer& t)
+{
+    json r = resultToJson(t.result(), t.preset(), 0.0);
+    r.erase("wall_seconds");
+    r["finished"] = t.finished();
+    return {r.dump(), agentToJson(t).dump()};
+}
+
+std::unique_ptr<Trainer> load(const std::string& text)
+{
+    return agentFromJson(json::parse(text));
+}
+
+void runOn(Trainer& t, std::int64_t steps = -1)
+{
+    for (std::int64_t k = 0; !t.finished() && (steps < 0 || k < steps); ++k)
+        t.step();
+}
+
+/// The top level is inside an interval: it decided and has not yet learned.
+bool insideHighLevelInterval(const Trainer& t)
+{
+    const Run& r = t.run();
+    if (r.levelCount() < 2)
+        return false;
+    const Level& top = r.level(r.levelCount() - 1);
+    return top.deciding && top.intervalSteps > 0 && top.intervalSteps < top.period;
+}
+
+} // namespace
+
+class TestResume : public QObject {
+    Q_OBJECT
+private slots:
+    void resumeAnywhereEqualsTheUninterruptedRun_data()
+    {
+        QTest::addColumn<QString>("preset");
+        QTest::addColumn<int>("seed");
+        const std::filesystem::path dir = std::filesystem::path(HBAC_SOURCE_DIR) / "presets";
+        std::set<std::string> files;
+        for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+            if (e.path().extension() == ".json")
+                files.insert(std::filesystem::relative(e.path(), dir).string());
+        QVERIFY(files.size() >= 14);
+        for (const auto& f : files)
+            for (int seed : {1, 2})
+                QTest::newRow((f + " seed " + std::to_string(seed)).c_str())
+                    << QString::fromStdString(f) << seed;
+    }
+
+    void resumeAnywhereEqualsTheUninterruptedRun()
+    {
+        QFETCH(QString, preset);
+        QFETCH(int, seed);
+        const std::string name = preset.toStdString();
+        const Config c = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + name);
+
+        // The uninterrupted run: its length, and the steps at which the top level is inside an
+        // interval (in the last phase, and in any phase).
+        Trainer straight(c, static_cast<std::uint64_t>(seed));
+        straight.setPreset(name);
+        std::vector<std::int64_t> inside, insideLast;
+        const int lastPhase = static_cast<int>(straight.run().phases().size()) - 1;
+        while (!straight.finished()) {
+            straight.step();
+            if (insideHighLevelInterval(straight)) {
+                inside.push_back(straight.totalSteps());
+                if (straight.phaseIndex() == lastPhase)
+                    insideLast.push_back(straight.totalSteps());
+            }
+        }
+        const std::int64_t total = straight.totalSteps();
+        const Outcome want = outcomeOf(straight);
+        QVERIFY(total > 0);
+
+        // Save points: before the first step, three at random, inside a high-level interval
+        // (hierarchies), and at the end. Past the end is the end: a run stops when it finishes.
+        Rng rng(Rng::mix(static_cast<std::uint64_t>(seed), 77));
+        auto pick = [&](std::int64_t lo, std::int64_t hi) {
+            return lo + static_cast<std::int64_t>(rng.uniform() * static_cast<double>(hi - lo + 1));
+        };
+        std::set<std::int64_t> points{0, total};
+        for (int k = 0; k < 3; ++k)
+            points.insert(pick(1, total - 1));
+        if (c.hierarchy.levels > 1) {
+            QVERIFY2(!inside.empty() && !insideLast.empty(), "the top level never was inside an interval");
+            points.insert(inside[static_cast<std::size_t>(pick(0, static_cast<std::int64_t>(inside.size()) - 1))]);
+            points.insert(insideLast[static_cast<std::size_t>(pick(0, static_cast<std::int64_t>(insideLast.size()) - 1))]);
+        }
+
+        // The same run again, saved at each point on the way (saving must not disturb it).
+        Trainer again(c, static_cast<std::uint64_t>(seed));
+        again.setPreset(name);
+        std::map<std::int64_t, std::string> saved;
+        for (std::int64_t k : points) {
+            runOn(again, k - again.totalSteps());
+            QCOMPARE(again.totalSteps(), k);
+            saved[k] = agentToJson(again).dump();
+        }
+        runOn(again);
+        QVERIFY2(outcomeOf(again).agent == want.agent, "saving changed the run");
+
+        for (const auto& [k, text] : saved) {
+            const std::string where = name + " seed " + std::to_string(seed) + ", saved at step "
+                + std::to_string(k) + " of " + std::to_string(total);
+            // Loading and saving again gives the same bytes.
+            auto loaded = load(text);
+            QVERIFY2(agentToJson(*loaded).dump() == text, ("load + save changed the file: " + where).c_str());
+            // One hop: load and run to the end (a finished agent has nothing left to run).
+            QCOMPARE(loaded->finished(), k == total);
+            runOn(*loaded);
+            const Outcome got = outcomeOf(*loaded);
+            QVERIFY2(got.result == want.result, ("result differs, one hop: " + where + "\n" + got.result
+                                                 + "\n" + want.result).c_str());
+            QVERIFY2(got.agent == want.agent, ("agent file differs, one hop: " + where).c_str());
+            // Two hops: load, run part of the rest, save, load, run to the end.
+            if (k < total) {
+                auto first = load(text);
+                runOn(*first, pick(1, total - k));
+                auto second = load(agentToJson(*first).dump());
+                runOn(*second);
+                const Outcome two = outcomeOf(*second);
+                QVERIFY2(two.result == want.result, ("result differs, two hops: " + where).c_str());
+                QVERIFY2(two.agent == want.agent, ("agent file differs, two hops: " + where).c_str());
+            }
+        }
+    }
+
+    void finishedAgentsEvaluate()
+    {
+        // A finished agent of either kind loads and runs frozen.
+        for (const char* name : {"table1-case2-indirect-25hz.json", "table2-direct-erl.json"}) {
+            const Config c = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + name);
+            Trainer t(c, 1);
+            runOn(t);
+            QVERIFY(t.finished());
+            auto loaded = load(agentToJson(t).dump());
+            QVERIFY(loaded->finished());
+            const Evaluation a = loaded->evaluate(500, 4);
+            const Evaluation b = t.evaluate(500, 4);
+            QVERIFY(a.stepsBalanced > 0);
+            QCOMPARE(a.stepsBalanced, b.stepsBalanced);
+            QCOMPARE(a.meanAbsX, b.meanAbsX);
+        }
+    }
+};
+
+QTEST_GUILESS_MAIN(TestResume)
+#include "tst_resume.moc"
