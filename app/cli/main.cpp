@@ -293,13 +293,15 @@ int cmdTrain(const Args& args)
         } catch (const hbac::AgentError& e) {
             throw UsageError(e.what());
         }
-        preset = args.get("--resume");
+        // The result names the preset the run was started from, as the uninterrupted run's does.
+        preset = t->preset().empty() ? args.get("--resume") : t->preset();
     } else {
         const hbac::Config c = configFrom(args);
         const std::uint64_t seed = args.has("--seed") ? parseSeed(args.get("--seed"))
                                                       : static_cast<std::uint64_t>(c.experiment.seed);
         t = std::make_unique<hbac::Trainer>(c, seed);
         preset = args.get("--preset");
+        t->setPreset(preset);
     }
     std::int64_t limit = -1;
     if (args.has("--steps")) {

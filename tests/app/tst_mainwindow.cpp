@@ -32,6 +32,7 @@
 #include <QToolBar>
 #include <QToolButton>
 
+#include "hbac/AgentFile.hpp"
 #include "hbac/LearningCurve.hpp"
 #include "hbac/Version.hpp"
 
@@ -295,6 +296,54 @@ private slots:
         QVERIFY(rejected.first().at(0).toString().contains("engine"));
         QTest::qWait(50);
         QCOMPARE(w.lastSnapshot().totalSteps, steps);
+    }
+
+    void finishedAgentsOpenAndShowTheFinishedRun()
+    {
+        // Agents saved after their run ended (success, and the trial limit) open by File -> Open's
+        // path and by drag and drop, and the window shows the finished run.
+        QTemporaryDir dir;
+        struct Case {
+            const char* preset;
+            std::uint64_t seed;
+        };
+        for (const Case& k : {Case{"table2-direct-erl.json", 2}, Case{"table1-case5-direct-25hz.json", 2}}) {
+            hbac::Trainer t(hbac::loadPreset(preset(k.preset).toStdString()), k.seed);
+            while (!t.finished())
+                t.step();
+            const bool success = t.result().success;
+            const qint64 steps = t.totalSteps();
+            const int trials = t.trials();
+            const QString path = dir.filePath(QString::fromLatin1(k.preset));
+            hbac::saveAgent(t, path.toStdString());
+            for (bool drop : {false, true}) {
+                MainWindow w;
+                w.confirmDiscard = nullptr;
+                QSignalSpy rejected(&w, &MainWindow::agentRejected);
+                if (drop) {
+                    QMimeData mime;
+                    mime.setUrls({QUrl::fromLocalFile(path)});
+                    // As a drag from a file manager delivers it: enter, then drop.
+                    QDragEnterEvent enter(QPoint(20, 20), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+                    static_cast<QObject&>(w).event(&enter);
+                    QVERIFY(enter.isAccepted());
+                    QDropEvent e(QPointF(20, 20), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+                    static_cast<QObject&>(w).event(&e);
+                } else {
+                    QVERIFY(w.openFile(path));
+                }
+                QVERIFY2(waitFor(w, [&](const Snapshot& s) { return s.finished && s.totalSteps == steps; }),
+                         qPrintable(rejected.isEmpty() ? QString("not shown (drop %1, %2 steps of %3, finished %4)")
+                                                             .arg(drop).arg(w.lastSnapshot().totalSteps).arg(steps).arg(w.lastSnapshot().finished)
+                                                       : rejected.first().at(0).toString()));
+                QCOMPARE(rejected.count(), 0);
+                const Snapshot& s = w.lastSnapshot();
+                QCOMPARE(s.success, success);
+                QCOMPARE(s.trials, trials);
+                QVERIFY(!s.phases.empty() && s.phases.back().finished);
+                QCOMPARE(w.plots()->trialPoints(), trials);
+            }
+        }
     }
 
     void exportsWriteEveryFormat()

@@ -350,11 +350,9 @@ private slots:
         const Run straight = cli({"train", "--preset", p, "--seed", "6", "--steps", "70000",
                                   "--save-agent", c});
         QJsonObject r1 = json(resumed.out), r2 = json(straight.out);
-        for (const char* k : {"wall_seconds", "preset"}) {
-            r1.remove(k);
-            r2.remove(k);
-        }
-        QCOMPARE(QJsonDocument(r1).toJson(), QJsonDocument(r2).toJson());
+        r1.remove("wall_seconds");
+        r2.remove("wall_seconds");
+        QCOMPARE(QJsonDocument(r1).toJson(), QJsonDocument(r2).toJson()); // the preset's name too
         QFile fb(b), fc(c);
         QVERIFY(fb.open(QIODevice::ReadOnly) && fc.open(QIODevice::ReadOnly));
         QCOMPARE(fb.readAll(), fc.readAll()); // the saved agents are the same, byte for byte
@@ -366,6 +364,112 @@ private slots:
         QVERIFY(ej.contains("failed"));
         QVERIFY(ej["steps_balanced"].toInt() <= 2000);
         QCOMPARE(cli({"evaluate", "--agent", c, "--steps", "2000", "--seed", "3"}).out, e.out);
+    }
+
+    void finishedAgentsLoadResumeAndEvaluate_data()
+    {
+        QTest::addColumn<QString>("preset");
+        QTest::addColumn<QString>("seed");
+        QTest::newRow("one level, success") << "table1-case2-indirect-25hz.json" << "1";
+        QTest::newRow("one level, trial limit") << "table1-case5-direct-25hz.json" << "2";
+        QTest::newRow("two levels, success") << "table2-direct-erl.json" << "1";
+        QTest::newRow("response induction") << "ri-indirect.json" << "2";
+    }
+
+    void finishedAgentsLoadResumeAndEvaluate()
+    {
+        // Train to the end and save; resume the finished agent (nothing left to train) over its
+        // own file; evaluate it. The resumed run prints the result of the run that saved it.
+        QFETCH(QString, preset);
+        QFETCH(QString, seed);
+        QTemporaryDir dir;
+        const QString a = dir.filePath("agent.json");
+        const Run trained = cli({"train", "--preset", presetPath(preset.toLatin1().constData()),
+                                 "--seed", seed, "--save-agent", a});
+        QCOMPARE(trained.code, 0);
+        QVERIFY(json(trained.out)["finished"].toBool());
+        QFile f(a);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QByteArray saved = f.readAll();
+        f.close();
+        const Run resumed = cli({"train", "--resume", a, "--save-agent", a});
+        QVERIFY2(resumed.code == 0, qPrintable(resumed.err));
+        QJsonObject r1 = json(trained.out), r2 = json(resumed.out);
+        r1.remove("wall_seconds");
+        r2.remove("wall_seconds");
+        QCOMPARE(QJsonDocument(r2).toJson(), QJsonDocument(r1).toJson());
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QCOMPARE(f.readAll(), saved); // saved again, the same bytes
+        f.close();
+        const Run e = cli({"evaluate", "--agent", a, "--steps", "1000"});
+        QVERIFY2(e.code == 0, qPrintable(e.err));
+        QVERIFY(json(e.out)["steps_balanced"].toInt() >= 1);
+    }
+
+    void workbenchOpensAFinishedAgentFile()
+    {
+        // hbac FILE with an agent saved after its run ended opens it (a file that does not load
+        // makes a scripted run exit 2 with "agent not loaded").
+        QTemporaryDir dir;
+        const QString a = dir.filePath("finished.json");
+        QCOMPARE(cli({"train", "--preset", presetPath("table2-direct-erl.json"), "--seed", "2",
+                      "--save-agent", a}).code, 0);
+        QProcess p;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("QT_QPA_PLATFORM", "offscreen");
+        p.setProcessEnvironment(env);
+        p.start(QStringLiteral(HBAC_GUI), {a, "--quit-after", "1.5"});
+        QVERIFY(p.waitForFinished(30000));
+        const QString err = QString::fromUtf8(p.readAllStandardError());
+        QVERIFY2(p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0, qPrintable(err));
+        QVERIFY2(!err.contains("not loaded"), qPrintable(err));
+    }
+
+    void readmeExamplesRun()
+    {
+        // Every hbac-cli line of the README's shell blocks, in order, in a temporary folder that
+        // has the presets beside it as in the checkout; each must exit 0.
+        QFile readme(QStringLiteral(HBAC_SOURCE_DIR "/README.md"));
+        QVERIFY(readme.open(QIODevice::ReadOnly | QIODevice::Text));
+        const QStringList lines = QString::fromUtf8(readme.readAll()).split('\n');
+        QStringList commands;
+        bool inShell = false;
+        QString pending;
+        for (const QString& line : lines) {
+            if (line.startsWith("```")) {
+                inShell = !inShell && line.trimmed() == "```sh";
+                continue;
+            }
+            if (!inShell)
+                continue;
+            QString text = pending + line;
+            if (text.endsWith('\\')) {
+                text.chop(1);
+                pending = text + ' ';
+                continue;
+            }
+            pending.clear();
+            if (text.startsWith("build/app/hbac-cli "))
+                commands << text;
+        }
+        QVERIFY2(commands.size() >= 15, qPrintable(QString::number(commands.size())));
+        QTemporaryDir dir;
+        QVERIFY(QFile::link(QStringLiteral(HBAC_SOURCE_DIR "/presets"), dir.filePath("presets")));
+        for (const QString& command : commands) {
+            QString c = command;
+            c.replace(0, QStringLiteral("build/app/hbac-cli").size(), QStringLiteral(HBAC_CLI));
+            QProcess p;
+            p.setWorkingDirectory(dir.path());
+            p.start(QStringLiteral("/bin/sh"), {"-c", c});
+            QVERIFY(p.waitForFinished(600000));
+            const QString err = QString::fromUtf8(p.readAllStandardError());
+            QVERIFY2(p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0,
+                     qPrintable(command + "\n" + err.left(2000)));
+        }
+        // What the examples wrote is there.
+        for (const char* f : {"result.json", "trials.csv", "agent.json", "bins.csv", "steps.svg",
+                              "curves.json", "s1.json", "s2.json", "s3.json"})
+            QVERIFY2(QFileInfo(dir.filePath(f)).size() > 0, f);
     }
 
     void badAgentFilesExitTwo()

@@ -221,6 +221,40 @@ private slots:
         QVERIFY2(msg.find(message.toStdString()) != std::string::npos, msg.c_str());
     }
 
+    void formatOneFilesLoadAndResumeExactly_data()
+    {
+        QTest::addColumn<QString>("file");
+        QTest::addColumn<QString>("preset");
+        QTest::addColumn<int>("seed");
+        // Written by the version before format 2 (hbac-cli train --steps K --save-agent).
+        QTest::newRow("one level, within a trial") << "format1-table1-case2-seed1-5000.json"
+                                                   << "table1-case2-indirect-25hz.json" << 1;
+        QTest::newRow("two levels, inside a high-level interval")
+            << "format1-table2-direct-erl-seed1-44403.json" << "table2-direct-erl.json" << 1;
+    }
+
+    void formatOneFilesLoadAndResumeExactly()
+    {
+        // A format 1 file lacks each BAC's last input and actions; the level's record of its last
+        // decision holds them, so the resumed run is still the uninterrupted one.
+        QFETCH(QString, file);
+        QFETCH(QString, preset);
+        QFETCH(int, seed);
+        const std::string path = std::string(HBAC_SOURCE_DIR) + "/tests/data/" + file.toStdString();
+        QCOMPARE(json::parse(readAll(path))["format_version"].get<int>(), 1);
+        auto resumed = loadAgent(path);
+        QVERIFY(resumed->totalSteps() > 0);
+        while (!resumed->finished())
+            resumed->step();
+        Trainer straight(::preset(preset.toLatin1().constData()), static_cast<std::uint64_t>(seed));
+        while (!straight.finished())
+            straight.step();
+        QCOMPARE(resultToJson(resumed->result(), "p", 0).dump(), resultToJson(straight.result(), "p", 0).dump());
+        QCOMPARE(agentToJson(*resumed)["engine"]["trial_steps"], agentToJson(straight)["engine"]["trial_steps"]);
+        // Saved again, it is a format 2 file.
+        QCOMPARE(agentToJson(*resumed)["format_version"].get<int>(), kAgentFormatVersion);
+    }
+
     void unreadableFilesAreErrors()
     {
         const std::string truncated = tempPath("truncated.json");
