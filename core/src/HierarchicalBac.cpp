@@ -101,7 +101,7 @@ void HierarchicalBac::scale(const CartPoleState& s, GaussianNet::Vector& out) co
 
 void HierarchicalBac::startPhase()
 {
-    const Phase& ph = currentPhase();
+    const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
     for (auto& L : levels_) {
         L.bac->actionLearning = false;
         L.bac->criticLearning = false;
@@ -194,7 +194,7 @@ double HierarchicalBac::roleCost(int i, const CartPoleState& s) const
 void HierarchicalBac::decide(int i)
 {
     Level& L = levels_[static_cast<std::size_t>(i)];
-    const Phase& ph = currentPhase();
+    const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
     scaleState(config_.inputs, state_, L.input);
     if (L.plans)
         L.input.tail(L.plans) = levels_[static_cast<std::size_t>(i + 1)].action;
@@ -224,7 +224,7 @@ void HierarchicalBac::closeInterval(int i, bool failedForLevel, bool truncated)
     if (!L.deciding)
         return;
     L.deciding = false;
-    const Phase& ph = currentPhase();
+    const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
     if (i != ph.level)
         return;
     if (ph.kind == PhaseKind::Control) {
@@ -290,7 +290,7 @@ double HierarchicalBac::validationError(int i)
 
 bool HierarchicalBac::modelPhaseDone()
 {
-    const Phase& ph = currentPhase();
+    const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
     if (ph.steps >= levelParams(config_, ph.level).model.train_steps) {
         endPhase("budget", true);
         return true;
@@ -358,7 +358,7 @@ bool HierarchicalBac::advancePhase()
 {
     if (finished_)
         return false;
-    const Phase& ph = currentPhase();
+    const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
     const bool top = ph.level == levelCount() - 1;
     bool success = true;
     if (ph.kind == PhaseKind::Control)

@@ -65,7 +65,7 @@ struct StepInfo {
     bool failed = false;
 };
 
-class Experiment : public Run {
+class Experiment final : public Run {
 public:
     /// With `pretrain` false the Indirect BAC's model is not trained at construction (for an
     /// experiment about to be restored from an agent file, which holds the trained model).

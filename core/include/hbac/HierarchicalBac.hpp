@@ -35,7 +35,7 @@
 
 namespace hbac {
 
-class HierarchicalBac : public Run {
+class HierarchicalBac final : public Run {
 public:
     HierarchicalBac(const Config& config, std::uint64_t seed);
     ~HierarchicalBac() override;
