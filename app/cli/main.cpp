@@ -7,7 +7,7 @@
 #include "hbac/Config.hpp"
 #include "hbac/Experiment.hpp"
 #include "hbac/GridSweep.hpp"
-#include "hbac/HierarchicalBac.hpp"
+#include "hbac/Run.hpp"
 #include "hbac/PaperTables.hpp"
 #include "hbac/Sweep.hpp"
 #include "hbac/Version.hpp"
@@ -553,10 +553,10 @@ BenchFigure benchOne(hbac::Architecture arch, double seconds, int repeats)
     // the time is spent in learning steps, not in setting up new experiments.
     c.experiment.max_trials = 1000000000;
     c.experiment.success_steps = 1000000000;
-    hbac::Experiment exp(c, 1);
+    const auto run = hbac::makeRun(c, 1);
     for (int i = 0; i < 20000; ++i)
-        exp.step();
-    return timeStretches([&exp] { exp.step(); }, seconds, repeats);
+        run->step();
+    return timeStretches([&run] { run->step(); }, seconds, repeats);
 }
 
 /// Plant (low-level) steps per second of the two-level Indirect BAC in phase IV: the earlier
@@ -566,15 +566,15 @@ BenchFigure benchTwoLevel(double seconds, int repeats)
     hbac::Config c = hbac::configFromJson(json{{"hierarchy", {{"levels", 2}}}});
     c.experiment.success_steps = 1000000000;
     c.phases.top_max_trials = 1000000000;
-    hbac::HierarchicalBac h(c, 1);
+    const auto run = hbac::makeRun(c, 1);
     for (int p = 0; p < 3; ++p) {
         for (int i = 0; i < 5000; ++i)
-            h.step();
-        h.advancePhase();
+            run->step();
+        run->advancePhase();
     }
     for (int i = 0; i < 20000; ++i)
-        h.step();
-    return timeStretches([&h] { h.step(); }, seconds, repeats);
+        run->step();
+    return timeStretches([&run] { run->step(); }, seconds, repeats);
 }
 
 int cmdBench(const Args& args)

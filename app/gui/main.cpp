@@ -9,7 +9,7 @@
 #include "MainWindow.h"
 #include "TrainingWorker.h"
 
-#include "hbac/HierarchicalBac.hpp"
+#include "hbac/Run.hpp"
 #include "hbac/Version.hpp"
 
 #include <nlohmann/json.hpp>

@@ -1,7 +1,7 @@
 #include "hbac/GridSweep.hpp"
 
 #include "hbac/Experiment.hpp"
-#include "hbac/HierarchicalBac.hpp"
+#include "hbac/Run.hpp"
 #include "hbac/Sweep.hpp"
 #include "hbac/Trainer.hpp"
 

@@ -1,6 +1,6 @@
 #include "hbac/Sweep.hpp"
 
-#include "hbac/HierarchicalBac.hpp"
+#include "hbac/Run.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -126,6 +126,10 @@ private slots:
         }
         runOn(again);
         QVERIFY2(outcomeOf(again).agent == want.agent, "saving changed the run");
+        // Asked to run past the end, a run stops at its end: saved there, it is the finished agent.
+        runOn(again, 1000);
+        QCOMPARE(again.totalSteps(), total);
+        QVERIFY2(agentToJson(again).dump() == saved[total], "past the end differs from the end");
 
         for (const auto& [k, text] : saved) {
             const std::string where = name + " seed " + std::to_string(seed) + ", saved at step "
@@ -135,6 +139,12 @@ private slots:
             QVERIFY2(agentToJson(*loaded).dump() == text, ("load + save changed the file: " + where).c_str());
             // One hop: load and run to the end (a finished agent has nothing left to run).
             QCOMPARE(loaded->finished(), k == total);
+            if (k == total) { // a finished agent evaluates, frozen, as the run that saved it
+                const Evaluation a = loaded->evaluate(300, 5), b = straight.evaluate(300, 5);
+                QVERIFY(a.stepsBalanced >= 1);
+                QCOMPARE(a.stepsBalanced, b.stepsBalanced);
+                QCOMPARE(a.meanAbsThetaDeg, b.meanAbsThetaDeg);
+            }
             runOn(*loaded);
             const Outcome got = outcomeOf(*loaded);
             QVERIFY2(got.result == want.result, ("result differs, one hop: " + where + "\n" + got.result
