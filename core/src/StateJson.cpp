@@ -139,13 +139,17 @@ json matrix(const Eigen::MatrixXd& m)
 
 Eigen::MatrixXd matrixFrom(const json& v)
 {
-    // Sizes are bounded before anything is allocated; whether they fit the architecture is
-    // checked by the owner's setState().
+    // Sizes are bounded, and must agree with the data, before anything is allocated; whether
+    // they fit the architecture is checked by the owner's setState().
     const auto rows = integer(v, "rows", 0, 10000);
     const auto cols = integer(v, "cols", 0, 10000);
+    if (rows * cols > 1'000'000)
+        fail("", "too many entries");
+    const json& d = in(v, "data", [&](const json& a) -> const json& {
+        return array(a, static_cast<std::size_t>(rows * cols));
+    });
     Eigen::MatrixXd m(rows, cols);
-    in(v, "data", [&](const json& d) {
-        array(d, static_cast<std::size_t>(m.size()));
+    in(v, "data", [&](const json&) {
         for (Eigen::Index i = 0; i < m.size(); ++i)
             m.data()[i] = at(d, static_cast<std::size_t>(i), [](const json& x) { return number(x); });
         return 0;

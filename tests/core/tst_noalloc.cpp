@@ -33,7 +33,9 @@ void count()
 } // namespace
 
 #ifdef HBAC_COUNT_WITH_SANITIZER
-#include <sanitizer/allocator_interface.h>
+// Declared here: GCC does not ship compiler-rt's allocator_interface.h; its runtime has the hook.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*)(const volatile void*, std::size_t),
+                                                        void (*)(const volatile void*));
 namespace {
 void onMalloc(const volatile void*, std::size_t)
 {
@@ -90,17 +92,24 @@ class TestNoAlloc : public QObject {
 private slots:
     void counterSeesMallocAndNew()
     {
+        // Each way the core can allocate is seen: malloc itself, operator new, and Eigen.
         QVERIFY(hooked);
-        allocations = 0;
-        counting = true;
-        void* p = std::malloc(64);
-        auto* v = new std::vector<int>(100);
-        Eigen::VectorXd e = Eigen::VectorXd::Zero(1000);
-        counting = false;
+        auto counted = [](auto&& allocate) {
+            allocations = 0;
+            counting = true;
+            allocate();
+            counting = false;
+            return allocations.load();
+        };
+        void* volatile p = nullptr;
+        QVERIFY(counted([&] { p = std::malloc(64); }) >= 1);
         std::free(p);
+        std::vector<int>* volatile v = nullptr;
+        QVERIFY(counted([&] { v = new std::vector<int>(100); }) >= 1);
         delete v;
-        QVERIFY(e.size() == 1000);
-        QVERIFY2(allocations.load() >= 4, qPrintable(QString::number(allocations.load())));
+        Eigen::VectorXd e;
+        QVERIFY(counted([&] { e = Eigen::VectorXd::Zero(1000); }) >= 1);
+        QCOMPARE(e.size(), Eigen::Index(1000));
     }
 
     void learningStepsDoNotAllocate_data()
