@@ -7,6 +7,7 @@ add_library(hbac_core STATIC
   src/CartPole.cpp
   src/Config.cpp
   src/DirectBac.cpp
+  src/Files.cpp
   src/Experiment.cpp
   src/GaussianNet.cpp
   src/GridSweep.cpp

@@ -6,6 +6,7 @@
 #include "hbac/CartPole.hpp"
 #include "hbac/Config.hpp"
 #include "hbac/Experiment.hpp"
+#include "hbac/Files.hpp"
 #include "hbac/GridSweep.hpp"
 #include "hbac/Run.hpp"
 #include "hbac/PaperTables.hpp"
@@ -22,6 +23,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -172,12 +174,22 @@ struct Args {
 
 using hbac::writeFileAtomically;
 
+/// Prints the result, then writes it to --out: a result whose file cannot be written is still
+/// shown (and the exit status says the write failed).
 void emit(const json& j, const Args& args)
 {
     const std::string text = j.dump(2) + "\n";
+    std::cout << text << std::flush;
     if (args.has("--out"))
         writeFileAtomically(args.get("--out"), text);
-    std::cout << text;
+}
+
+/// Every output file the options name can be written: checked before any work starts.
+void checkOutputs(const Args& args, std::initializer_list<const char*> options)
+{
+    for (const char* o : options)
+        if (args.has(o))
+            hbac::checkWritable(args.get(o));
 }
 
 std::string presetsDirectory(const char* argv0)
@@ -264,30 +276,76 @@ int cmdSimulate(const Args& args)
     return 0;
 }
 
-void writeMetrics(const Args& args, const hbac::ExperimentResult& r)
+int binSize(const Args& args)
+{
+    if (!args.has("--bin-size"))
+        return 50;
+    const double b = parseNumber(args.get("--bin-size"), "--bin-size");
+    if (b < 1 || b > 1e6 || std::floor(b) != b)
+        throw UsageError("--bin-size: must be a positive integer");
+    return static_cast<int>(b);
+}
+
+void writeMetrics(const Args& args, const hbac::ExperimentResult& r, int bin)
 {
     if (args.has("--metrics"))
         writeFileAtomically(args.get("--metrics"), hbac::metricsCsv(r));
-    if (args.has("--binned")) {
-        int bin = 50;
-        if (args.has("--bin-size")) {
-            const double b = parseNumber(args.get("--bin-size"), "--bin-size");
-            if (b < 1 || b > 1e6 || std::floor(b) != b)
-                throw UsageError("--bin-size: must be a positive integer");
-            bin = static_cast<int>(b);
-        }
+    if (args.has("--binned"))
         writeFileAtomically(args.get("--binned"), hbac::binnedMetricsCsv(r, bin));
+}
+
+struct PlotOptions {
+    std::string path;
+    int width = 1200, height = 700;
+};
+
+PlotOptions plotOptions(const Args& args)
+{
+    PlotOptions o;
+    if (args.has("--plot-size")) {
+        if (!args.has("--plot"))
+            throw UsageError("--plot-size goes with --plot FILE");
+        const std::string sz = args.get("--plot-size");
+        const auto x = sz.find('x');
+        if (x == std::string::npos)
+            throw UsageError("--plot-size: expected WIDTHxHEIGHT, e.g. 1200x700");
+        const double pw = parseNumber(sz.substr(0, x), "--plot-size");
+        const double ph = parseNumber(sz.substr(x + 1), "--plot-size");
+        if (pw < 100 || pw > 8000 || ph < 100 || ph > 8000 || std::floor(pw) != pw || std::floor(ph) != ph)
+            throw UsageError("--plot-size: width and height must be integers in [100, 8000]");
+        o.width = static_cast<int>(pw);
+        o.height = static_cast<int>(ph);
     }
+    if (args.has("--plot")) {
+        o.path = args.get("--plot");
+        const auto dot = o.path.rfind('.');
+        const std::string ext = dot == std::string::npos ? "" : o.path.substr(dot + 1);
+        if (ext != "png" && ext != "pdf" && ext != "svg")
+            throw UsageError("--plot: " + hbac::quoted(o.path) + " must end in .png, .pdf or .svg");
+    }
+    return o;
 }
 
 int cmdTrain(const Args& args)
 {
+    // Everything is checked before the run is built (building one trains the single level's
+    // model): a run never trains and then refuses.
+    std::int64_t limit = -1;
+    if (args.has("--steps")) {
+        const double k = parseNumber(args.get("--steps"), "--steps");
+        if (k < 0 || k > 9e15 || std::floor(k) != k)
+            throw UsageError("--steps: must be a non-negative integer");
+        limit = static_cast<std::int64_t>(k);
+    }
+    const int bin = binSize(args);
+    const PlotOptions plot = plotOptions(args);
     std::unique_ptr<hbac::Trainer> t;
     std::string preset;
     if (args.has("--resume")) {
         if (args.has("--preset") || args.has("--set") || args.has("--seed"))
             throw UsageError("--resume continues an agent as it was saved; it takes no --preset, "
                              "--set or --seed");
+        checkOutputs(args, {"--out", "--save-agent", "--metrics", "--binned", "--plot"});
         try {
             t = hbac::loadAgent(args.get("--resume"));
         } catch (const hbac::AgentError& e) {
@@ -299,60 +357,47 @@ int cmdTrain(const Args& args)
         const hbac::Config c = configFrom(args);
         const std::uint64_t seed = args.has("--seed") ? parseSeed(args.get("--seed"))
                                                       : static_cast<std::uint64_t>(c.experiment.seed);
+        checkOutputs(args, {"--out", "--save-agent", "--metrics", "--binned", "--plot"});
         t = std::make_unique<hbac::Trainer>(c, seed);
         preset = args.get("--preset");
         t->setPreset(preset);
-    }
-    std::int64_t limit = -1;
-    if (args.has("--steps")) {
-        const double k = parseNumber(args.get("--steps"), "--steps");
-        if (k < 0 || k > 9e15 || std::floor(k) != k)
-            throw UsageError("--steps: must be a non-negative integer");
-        limit = static_cast<std::int64_t>(k);
     }
     const auto t0 = std::chrono::steady_clock::now();
     for (std::int64_t k = 0; !t->finished() && (limit < 0 || k < limit); ++k)
         t->step();
     const hbac::ExperimentResult r = t->result();
-    writeMetrics(args, r);
-    if (args.has("--plot")) {
-        int w = 1200, h = 700;
-        if (args.has("--plot-size")) {
-            const std::string sz = args.get("--plot-size");
-            const auto x = sz.find('x');
-            if (x == std::string::npos)
-                throw UsageError("--plot-size: expected WIDTHxHEIGHT, e.g. 1200x700");
-            const double pw = parseNumber(sz.substr(0, x), "--plot-size");
-            const double ph = parseNumber(sz.substr(x + 1), "--plot-size");
-            if (pw < 100 || pw > 8000 || ph < 100 || ph > 8000)
-                throw UsageError("--plot-size: width and height must be in [100, 8000]");
-            w = static_cast<int>(pw);
-            h = static_cast<int>(ph);
-        }
-        const std::string plot = args.get("--plot");
-        const auto dot = plot.rfind('.');
-        const std::string ext = dot == std::string::npos ? "" : plot.substr(dot + 1);
-        if (ext != "png" && ext != "pdf" && ext != "svg")
-            throw UsageError("--plot: '" + plot + "' must end in .png, .pdf or .svg");
-        const std::string err = plotResult(r, plot, w, h);
-        if (!err.empty())
-            throw std::runtime_error(err);
-    }
-    if (args.has("--save-agent")) {
+    // Every output is attempted, the agent first (the training is the costliest thing to lose);
+    // a write that fails leaves its old file intact, the others still happen, and the result is
+    // still printed before the exit status says what failed.
+    std::string failed;
+    auto attempt = [&failed](const std::function<void()>& write) {
         try {
-            hbac::saveAgent(*t, args.get("--save-agent"));
-        } catch (const hbac::AgentError& e) {
-            throw std::runtime_error(e.what());
+            write();
+        } catch (const std::exception& e) {
+            if (failed.empty())
+                failed = e.what();
         }
-    }
+    };
+    if (args.has("--save-agent"))
+        attempt([&] { hbac::saveAgent(*t, args.get("--save-agent")); });
+    attempt([&] { writeMetrics(args, r, bin); });
+    if (!plot.path.empty())
+        attempt([&] {
+            const std::string err = plotResult(r, plot.path, plot.width, plot.height);
+            if (!err.empty())
+                throw std::runtime_error(err);
+        });
     json j = hbac::resultToJson(r, preset, secondsSince(t0));
     j["finished"] = t->finished();
-    emit(j, args);
+    attempt([&] { emit(j, args); });
+    if (!failed.empty())
+        throw std::runtime_error(failed);
     return 0;
 }
 
 int cmdEvaluate(const Args& args)
 {
+    checkOutputs(args, {"--out"});
     std::unique_ptr<hbac::Trainer> t;
     try {
         t = hbac::loadAgent(args.require("--agent"));
@@ -382,13 +427,22 @@ int cmdEvaluate(const Args& args)
 
 std::vector<std::uint64_t> parseSeeds(const std::string& text)
 {
+    // A, or A-B with A <= B; seeds are non-negative integers.
     const auto dash = text.find('-');
+    auto seed = [&text](const std::string& part) {
+        try {
+            return parseSeed(part);
+        } catch (const UsageError&) {
+            throw UsageError("--seeds: " + hbac::quoted(text)
+                             + " is not a seed or a range A-B of non-negative integers");
+        }
+    };
     std::uint64_t a, b;
     if (dash == std::string::npos) {
-        a = b = parseSeed(text);
+        a = b = seed(text);
     } else {
-        a = parseSeed(text.substr(0, dash));
-        b = parseSeed(text.substr(dash + 1));
+        a = seed(text.substr(0, dash));
+        b = seed(text.substr(dash + 1));
     }
     if (b < a)
         throw UsageError("--seeds: '" + text + "' is an empty range");
@@ -435,6 +489,7 @@ int cmdSweep(const Args& args)
         spec.shardCount = static_cast<int>(n);
     }
     spec.curves = args.has("--curves");
+    checkOutputs(args, {"--out"});
     const auto t0 = std::chrono::steady_clock::now();
     const json out = hbac::runGridSweep(spec, parseJobs(args));
     std::cerr << "hbac-cli sweep: " << secondsSince(t0) << " s\n";
@@ -454,16 +509,20 @@ int cmdMerge(int argc, char** argv)
             outPath = argv[++i];
             continue;
         }
-        std::ifstream in(a, std::ios::binary);
-        if (!in)
-            throw UsageError("cannot open '" + a + "'");
-        json j = json::parse(in, nullptr, false);
-        if (j.is_discarded() || !j.is_object())
-            throw UsageError("'" + a + "' is not a sweep output (not a JSON object)");
+        json j;
+        try {
+            j = hbac::readJsonFile(a, "shard");
+        } catch (const hbac::FileError& e) {
+            throw UsageError(e.what());
+        }
+        if (!j.is_object())
+            throw UsageError(hbac::quoted(a) + " is not a sweep output (not a JSON object)");
         shards.push_back(std::move(j));
     }
     if (shards.empty())
         throw UsageError("merge needs the output files of `sweep --shard I/N`");
+    if (!outPath.empty())
+        hbac::checkWritable(outPath);
     json merged;
     try {
         merged = hbac::mergeSweeps(shards);
@@ -471,9 +530,9 @@ int cmdMerge(int argc, char** argv)
         throw UsageError(e.what());
     }
     const std::string text = merged.dump(2) + "\n";
+    std::cout << text << std::flush;
     if (!outPath.empty())
         writeFileAtomically(outPath, text);
-    std::cout << text;
     return 0;
 }
 
@@ -623,6 +682,7 @@ int cmdKeys(const Args& args)
 int main(int argc, char** argv)
 {
     g_argv0 = argv[0];
+    hbac::removeTemporaryFilesOnSignals(); // an interrupted save leaves nothing behind
     if (argc < 2) {
         std::cerr << kUsage;
         return 2;

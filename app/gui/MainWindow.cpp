@@ -10,6 +10,7 @@
 #include "TrainingPlots.h"
 #include "TrainingWorker.h"
 
+#include "hbac/Files.hpp"
 #include "hbac/AgentFile.hpp"
 #include "hbac/Version.hpp"
 
@@ -346,11 +347,12 @@ void MainWindow::dropEvent(QDropEvent* e)
 
 bool MainWindow::openFile(const QString& path, bool interactive, quint64 seed)
 {
-    QFile f(path);
     bool agent = false;
-    if (f.open(QIODevice::ReadOnly)) {
-        const nlohmann::json j = nlohmann::json::parse(f.readAll().toStdString(), nullptr, false);
+    try {
+        // The loaders read it again and say what is wrong; here only its kind matters.
+        const nlohmann::json j = hbac::readJsonFile(QFile::encodeName(path).toStdString(), "file");
         agent = j.is_object() && j.contains("format") && j["format"] == "hbac-agent";
+    } catch (const hbac::FileError&) {
     }
     if (agent) {
         openAgent(path, interactive);

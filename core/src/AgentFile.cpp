@@ -1,5 +1,6 @@
 #include "hbac/AgentFile.hpp"
 
+#include "hbac/Files.hpp"
 #include "hbac/StateJson.hpp"
 #include "hbac/Version.hpp"
 
@@ -124,28 +125,7 @@ std::unique_ptr<Trainer> agentFromJson(const json& j)
 
 void writeFileAtomically(const std::string& path, const std::string& text)
 {
-    const std::filesystem::path target(path);
-    std::string name = ".";
-    name.append(target.filename().string()).append(".tmp-").append(std::to_string(::getpid()));
-    const std::filesystem::path tmp = target.parent_path() / name;
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out)
-            throw std::runtime_error("cannot write '" + path + "'");
-        out << text;
-        out.flush();
-        if (!out) {
-            std::error_code ec;
-            std::filesystem::remove(tmp, ec);
-            throw std::runtime_error("cannot write '" + path + "'");
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, target, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        throw std::runtime_error("cannot write '" + path + "': " + ec.message());
-    }
+    writeFile(path, text);
 }
 
 void saveAgent(const Trainer& t, const std::string& path)
@@ -159,21 +139,18 @@ void saveAgent(const Trainer& t, const std::string& path)
 
 std::unique_ptr<Trainer> loadAgent(const std::string& path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw AgentError("cannot open agent file '" + path + "'");
     json j;
     try {
-        j = json::parse(in);
-    } catch (const json::exception& e) {
-        throw AgentError("agent file '" + path + "' is not valid JSON: " + e.what());
+        j = readJsonFile(path, "agent file");
+    } catch (const FileError& e) {
+        throw AgentError(e.what());
     }
     try {
         return agentFromJson(j);
     } catch (const AgentError& e) {
-        throw AgentError("agent file '" + path + "': " + e.what());
+        throw AgentError("agent file " + quoted(path) + ": " + e.what());
     } catch (const json::exception& e) {
-        throw AgentError("agent file '" + path + "': " + e.what());
+        throw AgentError("agent file " + quoted(path) + ": " + e.what());
     }
 }
 

@@ -1,5 +1,7 @@
 #include "hbac/Config.hpp"
 
+#include "hbac/Files.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -62,7 +64,7 @@ Architecture architectureFromString(const std::string& s)
         return Architecture::Indirect;
     if (s == "direct")
         return Architecture::Direct;
-    throw ConfigError("unknown architecture '" + s + "'");
+    throw ConfigError("unknown architecture " + quoted(s));
 }
 
 ReinforcementKind reinforcementFromString(const std::string& s)
@@ -71,7 +73,7 @@ ReinforcementKind reinforcementFromString(const std::string& s)
         return ReinforcementKind::Distance;
     if (s == "failure")
         return ReinforcementKind::Failure;
-    throw ConfigError("unknown reinforcement kind '" + s + "'");
+    throw ConfigError("unknown reinforcement kind " + quoted(s));
 }
 
 using BacAccess = std::function<BacParams&(Config&)>;
@@ -114,7 +116,7 @@ LevelRole roleFromString(const std::string& s)
         return LevelRole::TrackTheta;
     if (s == "track_x_dot")
         return LevelRole::TrackXDot;
-    throw ConfigError("unknown role '" + s + "'");
+    throw ConfigError("unknown role " + quoted(s));
 }
 
 /// Every key of one level's BAC, under `prefix` ("bac" for level 1, "bac2", "bac3" above it).
@@ -416,6 +418,13 @@ std::string rangeText(const ParamInfo& p)
     return "";
 }
 
+/// A JSON value in an error message: at most kMaxQuoted characters of it.
+std::string shown(const json& v)
+{
+    const std::string d = v.dump();
+    return d.size() <= kMaxQuoted ? d : d.substr(0, kMaxQuoted) + "... (" + std::to_string(d.size()) + " characters)";
+}
+
 void checkAndSet(const ParamInfo& p, Config& c, const json& v)
 {
     auto fail = [&](const std::string& why) {
@@ -425,19 +434,19 @@ void checkAndSet(const ParamInfo& p, Config& c, const json& v)
     case Type::Real:
     case Type::Integer: {
         if (!v.is_number())
-            fail("value " + v.dump() + " is not a number");
+            fail("value " + shown(v) + " is not a number");
         const double d = v.get<double>();
         if (!std::isfinite(d))
             fail("value is not finite");
         if (p.type == Type::Integer && std::floor(d) != d)
-            fail("value " + v.dump() + " is not an integer");
+            fail("value " + shown(v) + " is not an integer");
         if (d < p.min || d > p.max)
-            fail("value " + v.dump() + " is out of range");
+            fail("value " + shown(v) + " is out of range");
         break;
     }
     case Type::Choice: {
         if (!v.is_string())
-            fail("value " + v.dump() + " is not a string");
+            fail("value " + shown(v) + " is not a string");
         const auto s = v.get<std::string>();
         bool ok = false;
         for (const auto& ch : p.choices)
@@ -448,7 +457,7 @@ void checkAndSet(const ParamInfo& p, Config& c, const json& v)
     }
     case Type::Text:
         if (!v.is_string())
-            fail("value " + v.dump() + " is not a string");
+            fail("value " + shown(v) + " is not a string");
         break;
     }
     p.set(c, v);
@@ -557,7 +566,7 @@ Config configFromJson(const json& input, Config base)
     for (const auto& [key, value] : leaves) {
         const ParamInfo* p = findParameter(key);
         if (!p)
-            throw ConfigError("unknown key '" + key + "'; valid keys: " + validKeysText());
+            throw ConfigError("unknown key " + quoted(key) + "; valid keys: " + validKeysText());
         checkAndSet(*p, base, value);
     }
     validate(base);
@@ -566,19 +575,16 @@ Config configFromJson(const json& input, Config base)
 
 Config loadPreset(const std::string& path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw ConfigError("cannot open preset '" + path + "'");
     json j;
     try {
-        j = json::parse(in);
-    } catch (const json::exception& e) {
-        throw ConfigError("preset '" + path + "' is not valid JSON: " + e.what());
+        j = readJsonFile(path, "preset");
+    } catch (const FileError& e) {
+        throw ConfigError(e.what());
     }
     try {
         return configFromJson(j);
     } catch (const ConfigError& e) {
-        throw ConfigError("preset '" + path + "': " + e.what());
+        throw ConfigError("preset " + quoted(path) + ": " + e.what());
     }
 }
 
@@ -586,7 +592,7 @@ void applyAssignment(Config& c, const std::string& assignment)
 {
     const auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
-        throw ConfigError("'" + assignment + "' is not of the form key=value");
+        throw ConfigError(quoted(assignment) + " is not of the form key=value");
     setParameter(c, assignment.substr(0, eq), assignment.substr(eq + 1));
 }
 
@@ -618,7 +624,7 @@ void setParameter(Config& c, const std::string& key, const std::string& value)
 {
     const ParamInfo* p = findParameter(key);
     if (!p)
-        throw ConfigError("unknown key '" + key + "'; valid keys: " + validKeysText());
+        throw ConfigError("unknown key " + quoted(key) + "; valid keys: " + validKeysText());
     json v;
     if (p->type == Type::Real || p->type == Type::Integer) {
         std::size_t used = 0;
@@ -629,7 +635,7 @@ void setParameter(Config& c, const std::string& key, const std::string& value)
             used = 0;
         }
         if (used == 0 || used != value.size())
-            throw ConfigError("parameter '" + key + "': '" + value + "' is not a number; expected "
+            throw ConfigError("parameter " + quoted(key) + ": " + quoted(value) + " is not a number; expected "
                               + rangeText(*p));
         v = d;
     } else {

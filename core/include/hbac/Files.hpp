@@ -1,0 +1,62 @@
+#pragma once
+// The one way files are read and written: presets, agents, lessons, shards, results, metrics.
+//
+// Reading (readJsonFile, parseJson): a missing file, a directory or an unreadable file is said as
+// such; JSON nesting deeper than kMaxJsonDepth is refused while parsing (before it can exhaust the
+// stack or the memory); errors quote at most kMaxQuoted characters of what they name.
+//
+// Writing (writeFile): a regular file is replaced only once the new content is complete (written
+// beside it, then renamed over it), keeping the old file's mode; a symbolic link is written
+// through to its target; a device or FIFO is written in place (never renamed over); a read-only
+// file is never replaced. Errors carry the operating system's reason. The temporary file is
+// removed on every error, and by removeTemporaryFiles() (for a signal handler); temporaries of the
+// same target left by a process that was killed are removed the next time the target is written.
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+namespace hbac {
+
+inline constexpr int kMaxJsonDepth = 64;
+inline constexpr std::size_t kMaxQuoted = 200;
+/// The largest file readJsonFile reads.
+inline constexpr std::size_t kMaxJsonFileBytes = std::size_t(1) << 30;
+
+class FileError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// `text` in single quotes, cut to kMaxQuoted characters ("..." and the full length after it).
+std::string quoted(const std::string& text);
+
+/// Parses JSON text; `what` names it in errors ("preset 'x.json'"). Throws FileError.
+nlohmann::json parseJson(const std::string& text, const std::string& what);
+
+/// Reads and parses a JSON file; `kind` names what it is ("preset", "agent file", ...).
+/// Throws FileError.
+nlohmann::json readJsonFile(const std::string& path, const std::string& kind);
+
+/// Reads a whole file (at most kMaxJsonFileBytes). Throws FileError.
+std::string readFile(const std::string& path, const std::string& kind);
+
+/// Writes `text` to `path` as described above. Throws FileError ("cannot write 'X': reason").
+void writeFile(const std::string& path, const std::string& text);
+
+/// Whether writeFile(path, ...) can be expected to succeed, checked before any work: the folder
+/// exists and takes a new file (a probe is created and removed), the target is not a directory
+/// or a read-only file. Throws FileError naming the reason.
+void checkWritable(const std::string& path);
+
+/// Removes the temporary files of writes in progress; async-signal-safe (for SIGINT and SIGTERM
+/// handlers).
+void removeTemporaryFiles() noexcept;
+
+/// Installs SIGINT and SIGTERM handlers that remove the temporary files of writes in progress and
+/// then end the process as the signal would have.
+void removeTemporaryFilesOnSignals();
+
+} // namespace hbac

@@ -1,0 +1,351 @@
+#include "hbac/Files.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <thread>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace hbac {
+
+using nlohmann::json;
+
+std::string quoted(const std::string& text)
+{
+    std::string q(1, '\'');
+    if (text.size() <= kMaxQuoted)
+        return q.append(text).append(1, '\'');
+    return q.append(text, 0, kMaxQuoted).append("...' (").append(std::to_string(text.size())).append(" characters)");
+}
+
+namespace {
+
+struct TooDeep {};
+
+std::string cut(const std::string& s)
+{
+    return s.size() <= kMaxQuoted ? s : s.substr(0, kMaxQuoted) + "...";
+}
+
+std::string reason(int err)
+{
+    return std::strerror(err);
+}
+
+[[noreturn]] void cannotWrite(const std::string& path, const std::string& why)
+{
+    throw FileError("cannot write " + quoted(path) + ": " + why);
+}
+
+// Temporary files of the writes in progress, for removeTemporaryFiles() (a signal handler may
+// read them at any time, so they are fixed buffers claimed with atomics).
+constexpr int kSlots = 16;
+constexpr std::size_t kPathMax = 4096;
+std::array<std::atomic<bool>, kSlots> slotUsed{};
+std::array<std::atomic<bool>, kSlots> slotReady{};
+std::array<std::array<char, kPathMax>, kSlots> slotPath{};
+
+int claimSlot(const std::string& path)
+{
+    if (path.size() + 1 > kPathMax)
+        return -1;
+    for (int i = 0; i < kSlots; ++i) {
+        bool expected = false;
+        if (slotUsed[static_cast<std::size_t>(i)].compare_exchange_strong(expected, true)) {
+            auto& buf = slotPath[static_cast<std::size_t>(i)];
+            std::memcpy(buf.data(), path.c_str(), path.size() + 1);
+            slotReady[static_cast<std::size_t>(i)].store(true);
+            return i;
+        }
+    }
+    return -1;
+}
+
+void releaseSlot(int i)
+{
+    if (i < 0)
+        return;
+    slotReady[static_cast<std::size_t>(i)].store(false);
+    slotUsed[static_cast<std::size_t>(i)].store(false);
+}
+
+/// The file a path names, through any symbolic links (the path itself when it is none).
+std::string resolveLinks(const std::string& path)
+{
+    namespace fs = std::filesystem;
+    fs::path p(path);
+    for (int hops = 0; hops < 40; ++hops) {
+        std::error_code ec;
+        if (!fs::is_symlink(fs::symlink_status(p, ec)))
+            return p.string();
+        const fs::path to = fs::read_symlink(p, ec);
+        if (ec)
+            return p.string();
+        p = to.is_absolute() ? to : p.parent_path() / to;
+    }
+    cannotWrite(path, reason(ELOOP));
+}
+
+/// Writes all of `text` to an open descriptor; returns 0 or the errno of the failure.
+int writeAll(int fd, const std::string& text)
+{
+    const char* p = text.data();
+    std::size_t left = text.size();
+    while (left > 0) {
+        const ssize_t n = ::write(fd, p, left);
+        if (n < 0) {
+            if (errno == EINTR)
+                continue;
+            return errno;
+        }
+        p += n;
+        left -= static_cast<std::size_t>(n);
+    }
+    return 0;
+}
+
+/// A device, FIFO or socket: written where it is, never replaced.
+void writeInPlace(const std::string& shown, const std::string& target, const std::string& text)
+{
+    const int fd = ::open(target.c_str(), O_WRONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0)
+        cannotWrite(shown, errno == ENXIO ? "no process reads the FIFO" : reason(errno));
+    const int flags = ::fcntl(fd, F_GETFL);
+    if (flags >= 0)
+        ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+    const int err = writeAll(fd, text);
+    ::close(fd);
+    if (err)
+        cannotWrite(shown, reason(err));
+}
+
+std::string folderOf(const std::filesystem::path& p)
+{
+    const auto parent = p.parent_path();
+    return parent.empty() ? std::string(".") : parent.string();
+}
+
+/// FOLDER/.NAME.SUFFIX-PID, beside the target.
+std::string besideTarget(const std::filesystem::path& target, const char* suffix, long pid)
+{
+    std::string p = folderOf(target);
+    return p.append("/.").append(target.filename().string()).append(suffix).append(std::to_string(pid));
+}
+
+/// Removes `.NAME.tmp-PID` files of the target whose process no longer exists.
+void removeStaleTemporaries(const std::filesystem::path& target)
+{
+    namespace fs = std::filesystem;
+    std::string prefix(1, '.');
+    prefix.append(target.filename().string()).append(".tmp-");
+    std::error_code ec;
+    fs::directory_iterator it(folderOf(target), ec);
+    if (ec)
+        return;
+    for (; it != fs::directory_iterator(); it.increment(ec)) {
+        if (ec)
+            return;
+        const std::string name = it->path().filename().string();
+        if (name.rfind(prefix, 0) != 0)
+            continue;
+        const std::string digits = name.substr(prefix.size());
+        if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+            continue;
+        const pid_t pid = static_cast<pid_t>(std::stol(digits));
+        if (pid == ::getpid() || pid <= 0)
+            continue;
+        if (::kill(pid, 0) != 0 && errno == ESRCH) {
+            std::error_code rm;
+            fs::remove(it->path(), rm);
+        }
+    }
+}
+
+void onSignal(int sig)
+{
+    removeTemporaryFiles();
+    std::raise(sig); // the handler was reset (SA_RESETHAND): delivered when this returns
+}
+
+} // namespace
+
+json parseJson(const std::string& text, const std::string& what)
+{
+    const json::parser_callback_t depthLimit = [](int depth, json::parse_event_t event, json&) {
+        if (depth >= kMaxJsonDepth
+            && (event == json::parse_event_t::object_start || event == json::parse_event_t::array_start))
+            throw TooDeep{};
+        return true;
+    };
+    try {
+        return json::parse(text, depthLimit);
+    } catch (const TooDeep&) {
+        throw FileError(what + " nests arrays or objects more than " + std::to_string(kMaxJsonDepth)
+                        + " levels deep");
+    } catch (const json::exception& e) {
+        throw FileError(what + " is not valid JSON: " + cut(e.what()));
+    }
+}
+
+std::string readFile(const std::string& path, const std::string& kind)
+{
+    const std::string what = kind + " " + quoted(path);
+    struct stat st {};
+    if (path.empty())
+        throw FileError("cannot open " + kind + " '': the file name is empty");
+    if (::stat(path.c_str(), &st) != 0)
+        throw FileError("cannot open " + what + ": " + reason(errno));
+    if (S_ISDIR(st.st_mode))
+        throw FileError(what + " is a directory, not a file");
+    if (S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > kMaxJsonFileBytes)
+        throw FileError(what + " is larger than " + std::to_string(kMaxJsonFileBytes >> 20) + " MiB");
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        throw FileError("cannot open " + what + ": " + reason(errno));
+    std::string text;
+    char buf[65536];
+    for (;;) {
+        const ssize_t n = ::read(fd, buf, sizeof buf);
+        if (n < 0) {
+            if (errno == EINTR)
+                continue;
+            const int err = errno;
+            ::close(fd);
+            throw FileError("cannot read " + what + ": " + reason(err));
+        }
+        if (n == 0)
+            break;
+        text.append(buf, static_cast<std::size_t>(n));
+        if (text.size() > kMaxJsonFileBytes) {
+            ::close(fd);
+            throw FileError(what + " is larger than " + std::to_string(kMaxJsonFileBytes >> 20) + " MiB");
+        }
+    }
+    ::close(fd);
+    return text;
+}
+
+json readJsonFile(const std::string& path, const std::string& kind)
+{
+    return parseJson(readFile(path, kind), kind + " " + quoted(path));
+}
+
+void checkWritable(const std::string& path)
+{
+    if (path.empty())
+        cannotWrite(path, "the file name is empty");
+    const std::string target = resolveLinks(path);
+    struct stat st {};
+    if (::stat(target.c_str(), &st) == 0) {
+        if (S_ISDIR(st.st_mode))
+            cannotWrite(path, reason(EISDIR));
+        if (!S_ISREG(st.st_mode)) {
+            if (::access(target.c_str(), W_OK) != 0)
+                cannotWrite(path, reason(errno));
+            return;
+        }
+        if ((st.st_mode & 0222) == 0)
+            cannotWrite(path, "it is read-only");
+    } else if (errno != ENOENT) {
+        cannotWrite(path, reason(errno));
+    }
+    const std::filesystem::path t(target);
+    const std::string probe = besideTarget(t, ".probe-", ::getpid());
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (fd < 0)
+        cannotWrite(path, reason(errno));
+    ::close(fd);
+    ::unlink(probe.c_str());
+}
+
+void writeFile(const std::string& path, const std::string& text)
+{
+    if (path.empty())
+        cannotWrite(path, "the file name is empty");
+    const std::string target = resolveLinks(path);
+    struct stat st {};
+    const bool exists = ::stat(target.c_str(), &st) == 0;
+    if (!exists && errno != ENOENT)
+        cannotWrite(path, reason(errno));
+    if (exists && S_ISDIR(st.st_mode))
+        cannotWrite(path, reason(EISDIR));
+    if (exists && !S_ISREG(st.st_mode)) {
+        writeInPlace(path, target, text);
+        return;
+    }
+    if (exists && (st.st_mode & 0222) == 0)
+        cannotWrite(path, "it is read-only");
+
+    const std::filesystem::path t(target);
+    removeStaleTemporaries(t);
+    const std::string tmp = besideTarget(t, ".tmp-", ::getpid());
+    const int slot = claimSlot(tmp);
+    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno == EEXIST) { // this process's own, from a write that was cut short
+        ::unlink(tmp.c_str());
+        fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    }
+    if (fd < 0) {
+        const int err = errno;
+        releaseSlot(slot);
+        cannotWrite(path, reason(err));
+    }
+    auto fail = [&](int err) {
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        releaseSlot(slot);
+        cannotWrite(path, reason(err));
+    };
+    if (const int err = writeAll(fd, text))
+        fail(err);
+    if (exists && ::fchmod(fd, st.st_mode & 07777) != 0)
+        fail(errno);
+    if (::fsync(fd) != 0 && errno != EINVAL)
+        fail(errno);
+    if (::close(fd) != 0) {
+        const int err = errno;
+        ::unlink(tmp.c_str());
+        releaseSlot(slot);
+        cannotWrite(path, reason(err));
+    }
+    // For tests of an interrupted write: a pause between the complete temporary file and the
+    // rename, in milliseconds.
+    if (const char* pause = std::getenv("HBAC_TEST_WRITE_PAUSE_MS"))
+        std::this_thread::sleep_for(std::chrono::milliseconds(std::atoi(pause)));
+    if (::rename(tmp.c_str(), target.c_str()) != 0) {
+        const int err = errno;
+        ::unlink(tmp.c_str());
+        releaseSlot(slot);
+        cannotWrite(path, reason(err));
+    }
+    releaseSlot(slot);
+}
+
+void removeTemporaryFiles() noexcept
+{
+    for (int i = 0; i < kSlots; ++i)
+        if (slotReady[static_cast<std::size_t>(i)].load())
+            ::unlink(slotPath[static_cast<std::size_t>(i)].data());
+}
+
+void removeTemporaryFilesOnSignals()
+{
+    struct sigaction sa {};
+    sa.sa_handler = onSignal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND;
+    ::sigaction(SIGINT, &sa, nullptr);
+    ::sigaction(SIGTERM, &sa, nullptr);
+}
+
+} // namespace hbac
