@@ -5,6 +5,8 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
+#include <QDir>
+#include <QElapsedTimer>
 #include <QImage>
 #include <QTemporaryDir>
 
@@ -423,6 +425,135 @@ private slots:
         const QString err = QString::fromUtf8(p.readAllStandardError());
         QVERIFY2(p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0, qPrintable(err));
         QVERIFY2(!err.contains("not loaded"), qPrintable(err));
+    }
+
+    void hostileOutputPaths()
+    {
+        QTemporaryDir dir;
+        const QString p = presetPath("table1-case2-indirect-25hz.json");
+        // Read-only files are not replaced (exit 1, "read-only"), whichever option names them.
+        for (const char* option : {"--out", "--save-agent", "--metrics"}) {
+            const QString ro = dir.filePath(QString("ro%1.json").arg(option));
+            QFile f(ro);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("keep");
+            f.close();
+            QVERIFY(f.setPermissions(QFile::ReadOwner | QFile::ReadGroup | QFile::ReadOther));
+            const Run r = cli({"train", "--preset", p, "--steps", "10", option, ro});
+            QCOMPARE(r.code, 1);
+            QVERIFY2(r.err.contains("read-only"), qPrintable(r.err));
+            QVERIFY(f.open(QIODevice::ReadOnly));
+            QCOMPARE(f.readAll(), QByteArray("keep"));
+            f.close();
+            QCOMPARE(f.permissions() & (QFile::WriteOwner | QFile::WriteGroup | QFile::WriteOther), QFile::Permissions());
+        }
+        // A device is written in place, never replaced by a regular file.
+        const Run toNull = cli({"train", "--preset", p, "--steps", "10", "--out", "/dev/null"});
+        QCOMPARE(toNull.code, 0);
+        QVERIFY(!QFileInfo("/dev/null").isFile());
+        // A symbolic link is written through; its target keeps its mode.
+        const QString target = dir.filePath("target.json"), link = dir.filePath("link.json");
+        QFile t(target);
+        QVERIFY(t.open(QIODevice::WriteOnly));
+        t.close();
+        QVERIFY(t.setPermissions(QFile::ReadOwner | QFile::WriteOwner));
+        QVERIFY(QFile::link(target, link));
+        QCOMPARE(cli({"train", "--preset", p, "--steps", "10", "--save-agent", link}).code, 0);
+        QVERIFY(QFileInfo(link).isSymLink());
+        QVERIFY(QFileInfo(target).size() > 1000);
+        QCOMPARE(t.permissions() & (QFile::ReadGroup | QFile::ReadOther), QFile::Permissions());
+        // The system's reason, and nothing else is written.
+        Run r = cli({"train", "--preset", p, "--steps", "10", "--out", dir.path()});
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.err.contains("Is a directory"), qPrintable(r.err));
+        r = cli({"train", "--preset", p, "--steps", "10", "--out", ""});
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.err.contains("empty"), qPrintable(r.err));
+        r = cli({"sweep", "--preset", p, "--seeds", "1-2", "--out", dir.filePath("no/such/s.json")});
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.err.contains("No such file or directory"), qPrintable(r.err));
+        for (const QString& name : QDir(dir.path()).entryList(QDir::Hidden | QDir::Files))
+            QVERIFY2(!name.contains(".tmp-") && !name.contains(".probe-"), qPrintable(name));
+    }
+
+    void nothingRunsBeforeEveryOptionIsChecked()
+    {
+        // A bad option refuses at once: no training, and no agent or result half-made.
+        QTemporaryDir dir;
+        const QString p = presetPath("table2-indirect-erl.json");
+        const QString agent = dir.filePath("a.json"), result = dir.filePath("r.json");
+        const QList<QStringList> bad = {
+            {"--bin-size", "0", "--binned", dir.filePath("b.csv")},
+            {"--plot", dir.filePath("steps.gif")},
+            {"--plot", dir.filePath("steps.svg"), "--plot-size", "10x10"},
+            {"--metrics", dir.filePath("no/such/m.csv")},
+        };
+        for (const QStringList& extra : bad) {
+            QElapsedTimer clock;
+            clock.start();
+            const Run r = cli(QStringList{"train", "--preset", p, "--save-agent", agent, "--out", result} + extra);
+            QVERIFY2(r.code != 0, qPrintable(extra.join(' ')));
+            QVERIFY2(clock.elapsed() < 5000, qPrintable(extra.join(' ') + " trained first"));
+            QVERIFY(!QFile::exists(agent));
+            QVERIFY(!QFile::exists(result));
+        }
+        const Run seeds = cli({"sweep", "--preset", p, "--seeds", "-5"});
+        QCOMPARE(seeds.code, 2);
+        QVERIFY2(seeds.err.contains("'-5'") && seeds.err.contains("range"), qPrintable(seeds.err));
+    }
+
+    void hostileInputFiles()
+    {
+        QTemporaryDir dir;
+        // Directories where files are expected: exit 2, said as such.
+        const QList<QStringList> dirs = {{"train", "--preset", dir.path()},
+                                         {"train", "--resume", dir.path()},
+                                         {"evaluate", "--agent", dir.path()},
+                                         {"merge", dir.path()}};
+        for (const QStringList& args : dirs) {
+            const Run r = cli(args);
+            QCOMPARE(r.code, 2);
+            QVERIFY2(r.err.contains("is a directory"), qPrintable(r.err));
+        }
+        // 100,000 nested arrays: refused at once, in a short message.
+        QFile deep(dir.filePath("deep.json"));
+        QVERIFY(deep.open(QIODevice::WriteOnly));
+        deep.write("{\"description\": " + QByteArray(100000, '[') + QByteArray(100000, ']') + "}");
+        deep.close();
+        for (const QStringList& args : QList<QStringList>{{"train", "--preset", deep.fileName()},
+                                                           {"evaluate", "--agent", deep.fileName()},
+                                                           {"merge", deep.fileName()}}) {
+            const Run r = cli(args);
+            QCOMPARE(r.code, 2);
+            QVERIFY2(r.err.contains("levels deep") && r.err.size() < 500, qPrintable(r.err.left(600)));
+        }
+    }
+
+    void interruptedSaveLeavesNothingBehind()
+    {
+        // SIGTERM while the new file is complete but not yet in place: the old file stays, the
+        // temporary is removed.
+        QTemporaryDir dir;
+        const QString a = dir.filePath("agent.json");
+        QFile f(a);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("old");
+        f.close();
+        QProcess p;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("HBAC_TEST_WRITE_PAUSE_MS", "3000");
+        p.setProcessEnvironment(env);
+        p.start(QStringLiteral(HBAC_CLI), {"train", "--preset", presetPath("table1-case2-indirect-25hz.json"),
+                                           "--steps", "100", "--save-agent", a});
+        QVERIFY(p.waitForStarted());
+        const QString tmp = dir.filePath(".agent.json.tmp-" + QString::number(p.processId()));
+        QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(tmp), 10000);
+        p.terminate();
+        QVERIFY(p.waitForFinished(10000));
+        QCOMPARE(p.exitStatus(), QProcess::CrashExit);
+        QVERIFY(!QFile::exists(tmp));
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QCOMPARE(f.readAll(), QByteArray("old"));
     }
 
     void readmeExamplesRun()
