@@ -58,6 +58,8 @@ int runGuiBench(double seconds)
 
     // With the window open, at maximum speed, and 100,000 trials already in the plots.
     MainWindow w;
+    w.confirmDiscard = nullptr; // a measurement never asks
+    w.setPersistView(false);
     QMetaObject::invokeMethod(w.worker(), "load", Qt::BlockingQueuedConnection,
                               Q_ARG(hbac::Config, c), Q_ARG(quint64, 1));
     QApplication::processEvents(); // deliver the first snapshot before the synthetic trials

@@ -132,7 +132,9 @@ MainWindow::MainWindow(QWidget* parent)
     if (!restoreState(settings.value("window/state").toByteArray()))
         if (auto* plots = findChild<QDockWidget*>("plotsDock"))
             plots->raise();
-    zoom_ = std::clamp(settings.value("view/zoom", 1.0).toDouble(), 0.5, 3.0);
+    // Settings are input like any other: a zoom that is not a number in range is the default.
+    const double zoom = settings.value("view/zoom", 1.0).toDouble();
+    zoom_ = std::isfinite(zoom) ? std::clamp(zoom, 0.5, 3.0) : 1.0;
     presenter_ = settings.value("view/presenter", false).toBool();
     presenterAction_->setChecked(presenter_);
     const QString theme = settings.value("view/theme", "system").toString();
@@ -366,6 +368,7 @@ void MainWindow::openAgent(const QString& path, bool interactive)
     if (interactive && hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Open another agent")))
         return;
     presetPath_ = path;
+    loadedAgent_ = true;
     overrides_.clear();
     QMetaObject::invokeMethod(worker_, "loadAgent", Q_ARG(QString, path));
 }
@@ -396,22 +399,40 @@ QStringList MainWindow::exportAll(const QString& folder, int width, int height)
     return files;
 }
 
+QStringList MainWindow::recentFiles()
+{
+    // At most kMaxRecent existing files, by absolute path, whatever the settings hold.
+    QStringList out;
+    const QVariant stored = QSettings().value("recent/files");
+    if (stored.typeId() != QMetaType::QStringList && stored.typeId() != QMetaType::QString)
+        return out;
+    const QStringList all = stored.toStringList();
+    for (qsizetype i = 0; i < all.size() && i < 4 * kMaxRecent && out.size() < kMaxRecent; ++i) {
+        const QString& f = all[i];
+        if (!f.isEmpty() && f.size() < 4096 && QFileInfo(f).isAbsolute() && QFileInfo(f).isFile() && !out.contains(f))
+            out << f;
+    }
+    return out;
+}
+
 void MainWindow::addRecent(const QString& path)
 {
-    QSettings settings;
-    QStringList recent = settings.value("recent/files").toStringList();
-    recent.removeAll(path);
-    recent.prepend(path);
-    while (recent.size() > 8)
+    if (path.isEmpty())
+        return;
+    const QString absolute = QFileInfo(path).absoluteFilePath();
+    QStringList recent = recentFiles();
+    recent.removeAll(absolute);
+    recent.prepend(absolute);
+    while (recent.size() > kMaxRecent)
         recent.removeLast();
-    settings.setValue("recent/files", recent);
+    QSettings().setValue("recent/files", recent);
     fillRecentMenu();
 }
 
 void MainWindow::fillRecentMenu()
 {
     recentMenu_->clear();
-    const QStringList recent = QSettings().value("recent/files").toStringList();
+    const QStringList recent = recentFiles();
     for (const QString& f : recent)
         recentMenu_->addAction(QFileInfo(f).fileName(), this, [this, f] { openFile(f, true); })
             ->setToolTip(f);
@@ -821,6 +842,7 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
         if (seed == 0)
             seed = static_cast<quint64>(c.experiment.seed);
         presetPath_ = path;
+        loadedAgent_ = false;
         overrides_ = overrides;
         experiments_->setPreset(path, overrides);
         QMetaObject::invokeMethod(worker_, "load", Q_ARG(hbac::Config, c), Q_ARG(quint64, seed));
@@ -862,7 +884,9 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
     // A freshly loaded preset or agent has nothing unsaved.
     savedGeneration_ = last_.generation + 1;
     savedAtStep_ = -1;
-    QSettings().setValue("files/lastPreset", presetPath_);
+    // The last preset is only ever a preset: an agent is remembered among the recent files.
+    if (!loadedAgent_ && !presetPath_.isEmpty())
+        QSettings().setValue("files/lastPreset", QFileInfo(presetPath_).absoluteFilePath());
     addRecent(presetPath_);
     const nlohmann::json j = hbac::configToJson(c);
     params_->setKeys(liveKeys(c), j);

@@ -63,6 +63,10 @@ public:
     ExperimentsPanel* experiments() const { return experiments_; }
     const Snapshot& lastSnapshot() const { return last_; }
     QString presetPath() const { return presetPath_; }
+    /// The recent files the settings hold, validated: at most kMaxRecent existing files, by
+    /// absolute path.
+    static QStringList recentFiles();
+    static constexpr int kMaxRecent = 10;
 
     /// Brings a panel to the front: a dock ("plots", "experiments", "inspector", "phases",
     /// "parameters", "lesson") or a
@@ -124,6 +128,7 @@ private:
     void onParameterApplied(const QString& key, bool live, const QString& error);
     void applySpeed();
     void addRecent(const QString& path);
+
     void fillRecentMenu();
     void stopWorker();
 
@@ -170,5 +175,6 @@ private:
     quint64 shownGeneration_ = ~0ULL;
     hbac::Config config_;
     QString presetPath_;
+    bool loadedAgent_ = false; ///< presetPath_ is an agent file
     QStringList overrides_; ///< applied on top of the preset of the run
 };

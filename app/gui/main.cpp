@@ -21,6 +21,7 @@
 #include <QFileInfo>
 #include <QScreen>
 #include <QSettings>
+#include <QTemporaryDir>
 #include <QTimer>
 
 #include <chrono>
@@ -138,14 +139,22 @@ int main(int argc, char** argv)
         std::cerr << "hbac: --seed: '" << cli.value(seedOpt).toStdString() << "' is not a number\n";
         return 2;
     }
+    // A scripted run (--screenshot, --quit-after, --bench) leaves the user's session alone: it
+    // neither reads nor writes the user's settings (they go to a folder of its own, removed when
+    // it ends), and never opens a dialog.
+    const bool scripted = cli.isSet(shotOpt) || cli.isSet(quitOpt);
+    QTemporaryDir scriptedSettings;
+    if (scripted || cli.isSet(benchOpt)) {
+        QSettings::setDefaultFormat(QSettings::IniFormat);
+        QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, scriptedSettings.path());
+    }
     if (cli.isSet(benchOpt))
         return runGuiBench(cli.value(secondsOpt).toDouble());
-
     MainWindow w;
-    QString preset = resolvePreset(QString::fromLatin1(kDefaultPreset), MainWindow::presetsDirectory());
+    const QString defaultPreset = resolvePreset(QString::fromLatin1(kDefaultPreset), MainWindow::presetsDirectory());
+    QString preset = defaultPreset;
     if (cli.isSet(presetOpt))
         preset = resolvePreset(cli.value(presetOpt), MainWindow::presetsDirectory());
-    const bool scripted = cli.isSet(shotOpt) || cli.isSet(quitOpt);
     if (scripted)
         w.confirmDiscard = nullptr; // scripted runs never ask
     // What does not load is said on stderr too (and, run by hand, in a dialog).
@@ -162,10 +171,17 @@ int main(int argc, char** argv)
             return 2;
     } else {
         const QString last = QSettings().value("files/lastPreset").toString();
-        if (!cli.isSet(presetOpt) && !last.isEmpty() && QFileInfo::exists(last) && !scripted)
-            preset = last; // the session's last preset, when none is asked for
-        if (!w.openPreset(preset, seed) && scripted)
+        const bool useLast = !cli.isSet(presetOpt) && !last.isEmpty() && QFileInfo(last).isFile() && !scripted;
+        if (useLast) {
+            // The session's last preset, when none is asked for; one that no longer loads is
+            // forgotten, and the default opens instead (said on stderr).
+            if (!w.openPreset(last, seed, false)) {
+                QSettings().remove("files/lastPreset");
+                w.openPreset(defaultPreset, seed);
+            }
+        } else if (!w.openPreset(preset, seed) && scripted) {
             return 2;
+        }
     }
     const QString speed = cli.value(speedOpt);
     bool speedOk = speed == "max" || speed == "maximum";

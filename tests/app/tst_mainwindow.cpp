@@ -17,6 +17,7 @@
 
 #include <QDoubleSpinBox>
 #include <QDockWidget>
+#include <QElapsedTimer>
 #include <QApplication>
 #include <QMenuBar>
 #include <QRegularExpression>
@@ -296,6 +297,49 @@ private slots:
         QVERIFY(rejected.first().at(0).toString().contains("engine"));
         QTest::qWait(50);
         QCOMPARE(w.lastSnapshot().totalSteps, steps);
+    }
+
+    void settingsAreValidatedLikeAnyInput()
+    {
+        QTemporaryDir dir;
+        {
+            QSettings st;
+            st.setValue("view/zoom", std::numeric_limits<double>::quiet_NaN());
+            QStringList recent;
+            for (int i = 0; i < 100000; ++i)
+                recent << QString("relative/%1.json").arg(i);
+            recent.prepend("");
+            st.setValue("recent/files", recent);
+        }
+        QElapsedTimer clock;
+        clock.start();
+        {
+            MainWindow w;
+            QCOMPARE(w.zoom(), 1.0); // not NaN
+            QVERIFY(MainWindow::recentFiles().isEmpty()); // none of them is an existing absolute path
+            QVERIFY2(clock.elapsed() < 3000, qPrintable(QString::number(clock.elapsed())));
+            w.confirmDiscard = nullptr;
+            // Opening a preset, then an agent: the agent is a recent file, never the last preset.
+            const QString p = preset("table1-case2-indirect-25hz.json");
+            QVERIFY(w.openPreset(p, 1));
+            QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+            QTRY_COMPARE_WITH_TIMEOUT(QSettings().value("files/lastPreset").toString(), QFileInfo(p).absoluteFilePath(), 5000);
+            const QString agent = dir.filePath("agent.json");
+            QSignalSpy saved(&w, &MainWindow::agentSaved);
+            w.saveAgent(agent);
+            QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 5000);
+            QSignalSpy loaded(w.worker(), &TrainingWorker::loaded);
+            w.openFile(agent);
+            QTRY_VERIFY_WITH_TIMEOUT(loaded.count() == 1, 5000);
+            QTest::qWait(50);
+            QCOMPARE(QSettings().value("files/lastPreset").toString(), QFileInfo(p).absoluteFilePath());
+            const QStringList recent = MainWindow::recentFiles();
+            QVERIFY(recent.size() <= MainWindow::kMaxRecent);
+            QCOMPARE(recent.value(0), QFileInfo(agent).absoluteFilePath());
+        }
+        QSettings().remove("recent/files");
+        QSettings().remove("files/lastPreset");
+        QSettings().remove("view/zoom");
     }
 
     void finishedAgentsOpenAndShowTheFinishedRun()

@@ -556,6 +556,43 @@ private slots:
         QCOMPARE(f.readAll(), QByteArray("old"));
     }
 
+    void scriptedRunsLeaveTheSettingsAlone()
+    {
+        // The user's settings (in XDG_CONFIG_HOME) are neither read nor written by a scripted run
+        // or the bench; the bench ends by itself and prints its JSON.
+        QTemporaryDir home;
+        const QString conf = home.filePath("hbac-workbench/HBAC Workbench.conf");
+        QVERIFY(QDir().mkpath(home.filePath("hbac-workbench")));
+        QFile f(conf);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        const QByteArray before = "[view]\nzoom=nan\n[files]\nlastPreset=/nonexistent/x.json\n";
+        f.write(before);
+        f.close();
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("QT_QPA_PLATFORM", "offscreen");
+        env.insert("XDG_CONFIG_HOME", home.path());
+        const QList<QStringList> runs = {
+            {"--preset", "table1-case2-indirect-25hz", "--quit-after", "1"},
+            {"--preset", "table1-case2-indirect-25hz", "--screenshot", home.filePath("s.png"), "--after", "0.5"},
+            {"--bench", "--seconds", "3"},
+        };
+        for (const QStringList& args : runs) {
+            QProcess p;
+            p.setProcessEnvironment(env);
+            QElapsedTimer clock;
+            clock.start();
+            p.start(QStringLiteral(HBAC_GUI), args);
+            QVERIFY(p.waitForFinished(60000));
+            QVERIFY2(clock.elapsed() < 20000, qPrintable(args.join(' ')));
+            QCOMPARE(p.exitCode(), 0);
+            if (args.first() == "--bench")
+                QVERIFY(json(QString::fromUtf8(p.readAllStandardOutput())).contains("gui_steps_per_s"));
+            QVERIFY(f.open(QIODevice::ReadOnly));
+            QCOMPARE(f.readAll(), before);
+            f.close();
+        }
+    }
+
     void readmeExamplesRun()
     {
         // Every hbac-cli line of the README's shell blocks, in order, in a temporary folder that
