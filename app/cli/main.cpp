@@ -500,6 +500,7 @@ int cmdSweep(const Args& args)
 int cmdMerge(int argc, char** argv)
 {
     std::vector<json> shards;
+    std::vector<std::string> names;
     std::string outPath;
     for (int i = 2; i < argc; ++i) {
         const std::string a = argv[i];
@@ -518,6 +519,7 @@ int cmdMerge(int argc, char** argv)
         if (!j.is_object())
             throw UsageError(hbac::quoted(a) + " is not a sweep output (not a JSON object)");
         shards.push_back(std::move(j));
+        names.push_back(a);
     }
     if (shards.empty())
         throw UsageError("merge needs the output files of `sweep --shard I/N`");
@@ -525,7 +527,7 @@ int cmdMerge(int argc, char** argv)
         hbac::checkWritable(outPath);
     json merged;
     try {
-        merged = hbac::mergeSweeps(shards);
+        merged = hbac::mergeSweeps(shards, names);
     } catch (const std::exception& e) {
         throw UsageError(e.what());
     }

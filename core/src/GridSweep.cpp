@@ -2,12 +2,15 @@
 
 #include "hbac/Experiment.hpp"
 #include "hbac/Run.hpp"
+#include "hbac/StateJson.hpp"
 #include "hbac/Sweep.hpp"
+#include "hbac/Files.hpp"
 #include "hbac/Trainer.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -201,71 +204,192 @@ json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
     return out;
 }
 
-json mergeSweeps(const std::vector<json>& shards)
+namespace {
+
+/// "I/N" or "A-B": two non-negative integers around `sep`, or nothing.
+bool twoIntegers(const std::string& text, char sep, std::uint64_t& a, std::uint64_t& b)
+{
+    const auto at = text.find(sep);
+    if (at == std::string::npos || at == 0 || at + 1 >= text.size() || text.size() > 40)
+        return false;
+    const std::string l = text.substr(0, at), r = text.substr(at + 1);
+    if (l.find_first_not_of("0123456789") != std::string::npos || r.find_first_not_of("0123456789") != std::string::npos
+        || l.size() > 16 || r.size() > 16)
+        return false;
+    a = std::stoull(l);
+    b = std::stoull(r);
+    return true;
+}
+
+/// One run of a sweep's output, checked against what the sweep's result JSON holds.
+void checkRun(const json& r, std::uint64_t seed, std::size_t phases)
+{
+    using namespace statejson;
+    if (!r.is_object())
+        fail("", "expected an object");
+    const auto got = static_cast<std::uint64_t>(integer(r, "seed", 0, 9007199254740992.0));
+    if (got != seed)
+        fail("seed", "expected seed " + std::to_string(seed) + " here, found " + std::to_string(got));
+    const bool success = boolean(r, "success");
+    const auto trials = integer(r, "trials", 0, 1e9);
+    const auto steps = integer(r, "steps", 0, 9e15);
+    integer(r, "model_training_steps", 0, 9e15);
+    number(r, "model_error");
+    const auto nullOr = [&](const char* key, double hi) {
+        return in(r, key, [&](const json& v) -> std::int64_t {
+            if (v.is_null()) {
+                if (success)
+                    fail("", "a successful run has a value here");
+                return -1;
+            }
+            if (!success)
+                fail("", "only a successful run has a value here");
+            return integer(v, 0, hi);
+        });
+    };
+    nullOr("trials_to_success", static_cast<double>(std::max<std::int64_t>(trials - 1, 0)));
+    nullOr("steps_to_success", static_cast<double>(steps));
+    in(r, "phases", [&](const json& a) {
+        array(a, phases);
+        for (std::size_t k = 0; k < a.size(); ++k)
+            at(a, k, [&](const json& p) {
+                in(p, "name", [](const json& v) { return string(v); });
+                integer(p, "trials", 0, 1e9);
+                integer(p, "steps", 0, 9e15);
+                boolean(p, "success");
+                return 0;
+            });
+        return 0;
+    });
+    if (r.contains("trial_steps"))
+        in(r, "trial_steps", [](const json& v) { return ints(v, 0, 2000000000); });
+}
+
+} // namespace
+
+json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>& names)
 {
     if (shards.empty())
         throw std::runtime_error("merge: no files");
-    const json spec = {{"preset", shards[0].value("preset", "")},
-                       {"seeds", shards[0].value("seeds", "")},
-                       {"grid", shards[0].value("grid", json::array())}};
-    int count = 0;
+    auto nameOf = [&](std::size_t i) {
+        return i < names.size() ? "shard " + quoted(names[i]) : "shard " + std::to_string(i + 1);
+    };
+    auto bad = [&](std::size_t i, const std::string& why) {
+        throw std::runtime_error("merge: " + nameOf(i) + ": " + why);
+    };
+    // Every shard is of one sweep: the same preset, seeds and grid, its index of the same count.
+    for (std::size_t i = 0; i < shards.size(); ++i) {
+        const json& s = shards[i];
+        if (!s.is_object() || !s.contains("shard") || !s["shard"].is_string())
+            bad(i, "not the output of `sweep --shard I/N` (no field 'shard')");
+        if (!s.contains("preset") || !s["preset"].is_string() || !s.contains("seeds") || !s["seeds"].is_string()
+            || !s.contains("grid") || !s["grid"].is_array())
+            bad(i, "not a sweep output (fields 'preset', 'seeds' and 'grid')");
+    }
+    const json spec = {{"preset", shards[0]["preset"]}, {"seeds", shards[0]["seeds"]}, {"grid", shards[0]["grid"]}};
+    std::uint64_t first = 0, last = 0;
+    if (!twoIntegers(spec["seeds"].get<std::string>(), '-', first, last) || last < first || last - first >= 100000)
+        bad(0, "field 'seeds': expected A-B with A <= B, at most 100000 seeds");
+    std::vector<GridAxis> grid;
+    for (const auto& a : spec["grid"]) {
+        if (!a.is_object() || !a.contains("key") || !a["key"].is_string() || !a.contains("values") || !a["values"].is_array()
+            || a["values"].empty() || a["values"].size() > 10000)
+            bad(0, "field 'grid': expected [{\"key\": ..., \"values\": [...]}, ...]");
+        GridAxis axis;
+        axis.key = a["key"];
+        for (const auto& v : a["values"]) {
+            if (!v.is_string())
+                bad(0, "field 'grid': values are strings");
+            axis.values.push_back(v);
+        }
+        grid.push_back(axis);
+    }
+    try {
+        checkGrid(grid);
+    } catch (const ConfigError& e) {
+        bad(0, e.what());
+    }
+    const auto cells = expandGrid(grid);
+    const std::size_t perCell = static_cast<std::size_t>(last - first + 1);
+    if (cells.size() * perCell > 10'000'000)
+        bad(0, "too many experiments");
+    std::uint64_t count = 0;
+    std::vector<int> shardOf(shards.size(), 0);
     std::vector<bool> seen;
-    for (const auto& s : shards) {
-        if (!s.contains("shard") || !s["shard"].is_string())
-            throw std::runtime_error("merge: a file is not the output of `sweep --shard`");
+    for (std::size_t i = 0; i < shards.size(); ++i) {
+        const json& s = shards[i];
         const std::string id = s["shard"];
-        const auto slash = id.find('/');
-        const int i = std::stoi(id.substr(0, slash));
-        const int n = std::stoi(id.substr(slash + 1));
-        if (count == 0) {
+        std::uint64_t k = 0, n = 0;
+        if (!twoIntegers(id, '/', k, n) || n < 1 || n > 100000 || k < 1 || k > n)
+            bad(i, "field 'shard': " + quoted(id) + " is not I/N with 1 <= I <= N <= 100000");
+        if (i == 0) {
             count = n;
             seen.assign(static_cast<std::size_t>(n), false);
         }
-        if (n != count || i < 1 || i > n)
-            throw std::runtime_error("merge: shard " + id + " does not belong to a sweep in " + std::to_string(count) + " shards");
-        if (seen[static_cast<std::size_t>(i - 1)])
-            throw std::runtime_error("merge: shard " + id + " given twice");
-        seen[static_cast<std::size_t>(i - 1)] = true;
-        if (s.value("preset", "") != spec["preset"] || s.value("seeds", "") != spec["seeds"]
-            || s.value("grid", json::array()) != spec["grid"])
-            throw std::runtime_error("merge: shard " + id + " is from a different sweep");
+        if (n != count)
+            bad(i, "is shard " + id + ", not of a sweep in " + std::to_string(count) + " shards");
+        if (seen[static_cast<std::size_t>(k - 1)])
+            bad(i, "shard " + id + " is given twice");
+        seen[static_cast<std::size_t>(k - 1)] = true;
+        shardOf[i] = static_cast<int>(k - 1);
+        if (s["preset"] != spec["preset"] || s["seeds"] != spec["seeds"] || s["grid"] != spec["grid"])
+            bad(i, "is from a different sweep (preset, seeds or grid differ from the first shard's)");
     }
-    for (std::size_t i = 0; i < seen.size(); ++i)
-        if (!seen[i])
-            throw std::runtime_error("merge: shard " + std::to_string(i + 1) + "/" + std::to_string(count) + " is missing");
-    // Rebuild the work list and put every run back in its place.
-    std::vector<GridAxis> grid;
-    for (const auto& a : spec["grid"])
-        grid.push_back(GridAxis{a["key"], a["values"].get<std::vector<std::string>>()});
-    const auto cells = expandGrid(grid);
-    const std::string seeds = spec["seeds"];
-    const std::uint64_t first = std::stoull(seeds.substr(0, seeds.find('-')));
-    const std::uint64_t last = std::stoull(seeds.substr(seeds.find('-') + 1));
-    const std::size_t perCell = static_cast<std::size_t>(last - first + 1);
-    std::vector<json> byUnit(cells.size() * perCell);
-    std::vector<std::size_t> cursor(static_cast<std::size_t>(count), 0);
-    std::vector<std::vector<const json*>> shardRuns(static_cast<std::size_t>(count));
-    for (const auto& s : shards) {
-        const std::string id = s["shard"];
-        const auto i = static_cast<std::size_t>(std::stoi(id.substr(0, id.find('/'))) - 1);
-        if (spec["grid"].empty()) {
-            for (const auto& r : s["runs"])
-                shardRuns[i].push_back(&r);
+    for (std::size_t k = 0; k < seen.size(); ++k)
+        if (!seen[k])
+            throw std::runtime_error("merge: shard " + std::to_string(k + 1) + "/" + std::to_string(count) + " is missing");
+    // Every (cell, seed) exactly once, where its shard puts it, and every run well-formed.
+    std::vector<json> runsPerCell(cells.size(), json::array());
+    std::vector<const json*> placed(cells.size() * perCell, nullptr);
+    std::size_t phases = std::numeric_limits<std::size_t>::max();
+    for (std::size_t i = 0; i < shards.size(); ++i) {
+        const json& s = shards[i];
+        const auto sh = static_cast<std::size_t>(shardOf[i]);
+        std::vector<const json*> lists;
+        if (grid.empty()) {
+            if (!s.contains("runs") || !s["runs"].is_array())
+                bad(i, "field 'runs': expected an array");
+            lists.push_back(&s["runs"]);
         } else {
-            for (const auto& c : s["cells"])
-                for (const auto& r : c["runs"])
-                    shardRuns[i].push_back(&r);
+            if (!s.contains("cells") || !s["cells"].is_array() || s["cells"].size() != cells.size())
+                bad(i, "field 'cells': expected " + std::to_string(cells.size()) + " cells");
+            for (std::size_t c = 0; c < cells.size(); ++c) {
+                const json& cell = s["cells"][c];
+                if (!cell.is_object() || !cell.contains("runs") || !cell["runs"].is_array())
+                    bad(i, "field 'cells[" + std::to_string(c) + "].runs': expected an array");
+                lists.push_back(&cell["runs"]);
+            }
+        }
+        for (std::size_t c = 0; c < lists.size(); ++c) {
+            const json& runs = *lists[c];
+            std::size_t r = 0;
+            for (std::size_t u = 0; u < perCell; ++u) {
+                const std::size_t unit = c * perCell + u;
+                if (unit % static_cast<std::size_t>(count) != sh)
+                    continue;
+                const std::string where = grid.empty() ? "runs[" + std::to_string(r) + "]"
+                                                       : "cells[" + std::to_string(c) + "].runs[" + std::to_string(r) + "]";
+                if (r >= runs.size())
+                    bad(i, "field '" + where + "' is missing: too few runs for its shard");
+                const json& run = runs[r];
+                if (phases == std::numeric_limits<std::size_t>::max() && run.is_object() && run.contains("phases")
+                    && run["phases"].is_array())
+                    phases = run["phases"].size();
+                try {
+                    checkRun(run, first + u, phases);
+                } catch (const StateError& e) {
+                    bad(i, "field '" + where + (e.path().empty() ? "" : "." + e.path()) + "': " + e.why());
+                }
+                placed[unit] = &run;
+                ++r;
+            }
+            if (r != runs.size())
+                bad(i, "has " + std::to_string(runs.size() - r) + " runs more than its shard holds"
+                           + (grid.empty() ? std::string() : " in cell " + std::to_string(c)));
         }
     }
-    for (std::size_t k = 0; k < byUnit.size(); ++k) {
-        const std::size_t sh = k % static_cast<std::size_t>(count);
-        if (cursor[sh] >= shardRuns[sh].size())
-            throw std::runtime_error("merge: shard " + std::to_string(sh + 1) + " has too few runs");
-        byUnit[k] = *shardRuns[sh][cursor[sh]++];
-    }
-    std::vector<json> runsPerCell(cells.size(), json::array());
-    for (std::size_t k = 0; k < byUnit.size(); ++k)
-        runsPerCell[k / perCell].push_back(byUnit[k]);
+    for (std::size_t unit = 0; unit < placed.size(); ++unit)
+        runsPerCell[unit / perCell].push_back(*placed[unit]);
     return assemble(spec, cells, runsPerCell);
 }
 

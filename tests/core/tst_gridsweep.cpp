@@ -69,6 +69,73 @@ private slots:
         QCOMPARE(whole["cells"][1]["runs"][4]["seed"].get<int>(), 5);
     }
 
+    void mergeChecksItsShards_data()
+    {
+        QTest::addColumn<QString>("edit");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("a seed that is not its") << "seed" << "cells[0].runs[0].seed': expected seed 1";
+        QTest::newRow("steps not a number") << "steps" << "cells[0].runs[0].steps': expected a number";
+        QTest::newRow("steps to success out of range") << "huge" << "steps_to_success': expected an integer";
+        QTest::newRow("a run twice") << "twice" << "runs more than its shard holds";
+        QTest::newRow("a run missing") << "missing" << "cells[1].runs[0].seed': expected seed 1 here, found 3";
+        QTest::newRow("another preset") << "preset" << "different sweep";
+        QTest::newRow("a shard twice") << "shard" << "given twice";
+        QTest::newRow("shard index not a number") << "index" << "is not I/N";
+        QTest::newRow("NaN model error") << "nan" << "model_error': expected a number";
+        QTest::newRow("success without its figures") << "success" << "trials_to_success': a successful run has a value";
+    }
+
+    void mergeChecksItsShards()
+    {
+        QFETCH(QString, edit);
+        QFETCH(QString, message);
+        GridSweepSpec s = spec("table1-case3-indirect-17hz.json", 4);
+        s.base.experiment.max_trials = 40;
+        s.grid = {parseGridAxis("bac.gamma=0.9,0.95")};
+        std::vector<json> parts;
+        for (int i = 1; i <= 2; ++i) {
+            s.shardIndex = i;
+            s.shardCount = 2;
+            parts.push_back(runGridSweep(s, 1));
+        }
+        QVERIFY(mergeSweeps(parts).is_object()); // as made, they merge
+        json& run = parts[0]["cells"][0]["runs"][0];
+        const std::string e = edit.toStdString();
+        if (e == "seed")
+            run["seed"] = 999;
+        else if (e == "steps")
+            run["steps"] = "x";
+        else if (e == "huge") {
+            run["success"] = true;
+            run["trials_to_success"] = 0;
+            run["steps_to_success"] = 1e300;
+        } else if (e == "twice")
+            parts[0]["cells"][0]["runs"].push_back(run);
+        else if (e == "missing")
+            parts[0]["cells"][1]["runs"].erase(0);
+        else if (e == "preset")
+            parts[1]["preset"] = "other.json";
+        else if (e == "shard")
+            parts[1]["shard"] = "1/2";
+        else if (e == "index")
+            parts[1]["shard"] = "x/2";
+        else if (e == "nan")
+            run["model_error"] = nullptr;
+        else if (e == "success") {
+            run["success"] = true;
+            run["trials_to_success"] = nullptr;
+        }
+        try {
+            mergeSweeps(parts, {"a.json", "b.json"});
+            QFAIL("merged");
+        } catch (const std::runtime_error& err) {
+            const std::string msg = err.what();
+            QVERIFY2(msg.find(message.toStdString()) != std::string::npos, msg.c_str());
+            QVERIFY2(msg.find("shard 'a.json'") != std::string::npos || msg.find("shard 'b.json'") != std::string::npos,
+                     msg.c_str());
+        }
+    }
+
     void quantilesInterpolate()
     {
         std::vector<double> v{4, 1, 3, 2};

@@ -1,7 +1,10 @@
-// Fuzz target for the preset and agent loaders (libFuzzer entry point). Any input must give a
-// loaded object or a ConfigError / AgentError — never a crash, a hang or a sanitizer report.
+// Fuzz target for the loaders (libFuzzer entry point): presets and lessons, agents, sweep shards
+// and --set assignments. Any input must give a loaded object or the loader's own error (ConfigError,
+// AgentError, FileError, a merge error) — never a crash, a hang or a sanitizer report.
 #include "hbac/AgentFile.hpp"
 #include "hbac/Config.hpp"
+#include "hbac/Files.hpp"
+#include "hbac/GridSweep.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -12,9 +15,18 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
     const std::string text(reinterpret_cast<const char*>(data), size);
-    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-    if (j.is_discarded())
+    // --set assignments take any text.
+    try {
+        hbac::Config c;
+        hbac::applyAssignment(c, text.substr(0, 400));
+    } catch (const hbac::ConfigError&) {
+    }
+    nlohmann::json j;
+    try {
+        j = hbac::parseJson(text, "input"); // the loaders' parser, with its nesting limit
+    } catch (const hbac::FileError&) {
         return 0;
+    }
     try {
         (void)hbac::configFromJson(j);
     } catch (const hbac::ConfigError&) {
@@ -23,6 +35,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         auto t = hbac::agentFromJson(j);
         (void)t->totalSteps();
     } catch (const hbac::AgentError&) {
+    }
+    // Shards of a sweep: alone, and as two shards of one.
+    try {
+        (void)hbac::mergeSweeps({j});
+    } catch (const std::runtime_error&) {
+    }
+    try {
+        (void)hbac::mergeSweeps({j, j});
+    } catch (const std::runtime_error&) {
     }
     return 0;
 }

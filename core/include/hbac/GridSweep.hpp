@@ -50,6 +50,9 @@ nlohmann::json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* c
 
 /// Combines the outputs of the shards 1..N of one sweep into the unsharded output.
 /// Throws std::runtime_error naming the problem (different sweeps, a missing or repeated shard).
-nlohmann::json mergeSweeps(const std::vector<nlohmann::json>& shards);
+/// Checks every shard (the sweep-result layout, one sweep's preset, seeds and grid in each, every
+/// (cell, seed) exactly once, numbers finite and in range) and merges them; `names` (the files)
+/// name the shard in errors. Throws std::runtime_error naming the shard and the field.
+nlohmann::json mergeSweeps(const std::vector<nlohmann::json>& shards, const std::vector<std::string>& names = {});
 
 } // namespace hbac
