@@ -165,7 +165,10 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                         1e7, "Plant time steps of random actions from random starts used to train "
                              "this level's model before it is frozen: 1,000 for the single level of "
                              "Table 1; in a hierarchy, the budget of the level's model phase (Table "
-                             "2: 10,000 for phase I, 150,000 for phase III)."));
+                             "2: 10,000 for phase I, 150,000 for phase III). Memory: the single level "
+                        "keeps every sample (72 bytes each), so it takes at most 2,000,000 (144 MB); "
+                        "a hierarchy stores at most 1,000,000 samples of a model phase for replay "
+                        "(about 200 MB) and learns from later ones once."));
     t.push_back(integer(prefix + ".model.epochs", M(&ModelParams::epochs), "", 1, 10000,
                         "Single level: passes of model training over the recorded samples."));
     t.push_back(real(prefix + ".model.random_action", M(&ModelParams::random_action), "", 0.0, 1.0,
@@ -684,6 +687,13 @@ void validate(const Config& c)
         throw ConfigError("start.theta_deg (" + formatNumber(c.start.theta_deg)
                           + ") must be below plant.theta_limit_deg ("
                           + formatNumber(c.plant.theta_limit_deg) + ")");
+    // The single level's pretraining keeps every sample: bounded in memory (and so in time).
+    constexpr int kMaxPretrainSamples = 2'000'000;
+    if (c.hierarchy.levels <= 1 && c.architecture == Architecture::Indirect
+        && c.bac.model.train_steps > kMaxPretrainSamples)
+        throw ConfigError("bac.model.train_steps (" + std::to_string(c.bac.model.train_steps)
+                          + ") would keep about " + std::to_string(c.bac.model.train_steps * 72LL / 1000000)
+                          + " MB of pretraining samples; a single level takes at most 2000000 (144 MB)");
 }
 
 std::string presetReferenceMarkdown()

@@ -265,9 +265,15 @@ void HierarchicalBac::addModelSample(int i)
         }
         return;
     }
-    train_.push_back(std::move(m));
-    const ModelSample& last = train_.back();
-    L.model()->learn(last.s, last.y, last.delta);
+    // The stored samples are bounded (kMaxModelSamples); past the bound a sample is learned from
+    // once and not kept for replay.
+    if (train_.size() < kMaxModelSamples) {
+        train_.push_back(std::move(m));
+        const ModelSample& last = train_.back();
+        L.model()->learn(last.s, last.y, last.delta);
+    } else {
+        L.model()->learn(m.s, m.y, m.delta);
+    }
     const int replay = levelParams(config_, i).model.replay_updates;
     for (int k = 1; k < replay; ++k) {
         const auto j = static_cast<std::size_t>(modelRng_.uniform() * static_cast<double>(train_.size()));
@@ -629,6 +635,8 @@ void HierarchicalBac::setRunState(const State& s)
             requireSize(m.delta, kStates, q + "[2]");
         }
     }
+    if (s.train.size() > kMaxModelSamples)
+        fail("model_phase.train", "more than " + std::to_string(kMaxModelSamples) + " samples");
     if (s.validation.size() > static_cast<std::size_t>(config_.phases.model_validation_samples))
         fail("model_phase.validation", "more samples than phases.model_validation_samples");
     if (!(s.targetVariance > 0.0))

@@ -218,6 +218,23 @@ private slots:
         QVERIFY2(msg.find("bac.critic.hidden") != std::string::npos, msg.c_str());
     }
 
+    void pretrainingMemoryIsBounded()
+    {
+        // The single level keeps every pretraining sample: more than 2,000,000 is refused with
+        // the memory it would take; a hierarchy's model phase stores a bounded number instead.
+        Config c;
+        setParameter(c, "bac.model.train_steps", "2000000");
+        try {
+            setParameter(c, "bac.model.train_steps", "10000000");
+            QFAIL("accepted");
+        } catch (const ConfigError& e) {
+            QVERIFY2(std::string(e.what()).find("720 MB") != std::string::npos, e.what());
+        }
+        Config h = configFromJson(nlohmann::json{{"hierarchy", {{"levels", 2}}}});
+        setParameter(h, "bac.model.train_steps", "10000000");
+        QCOMPARE(h.bac.model.train_steps, 10000000);
+    }
+
     void referenceDocIsCurrent()
     {
         std::ifstream in(std::string(HBAC_SOURCE_DIR) + "/docs/preset-reference.md");

@@ -37,6 +37,10 @@ namespace hbac {
 
 class HierarchicalBac final : public Run {
 public:
+    /// At most this many samples of a model phase are stored for replay (about 200 bytes each:
+    /// some 200 MB at the bound); later ones are learned from once.
+    static constexpr std::size_t kMaxModelSamples = 1'000'000;
+
     HierarchicalBac(const Config& config, std::uint64_t seed);
     ~HierarchicalBac() override;
     HierarchicalBac(const HierarchicalBac&) = delete;
