@@ -9,7 +9,9 @@ function(hbac_add_test name)
     HBAC_CLI="$<TARGET_FILE:hbac-cli>"
     HBAC_GUI="$<TARGET_FILE:hbac>")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+  # QtTest's own limit of one test function (300 s by default) is lifted to CTest's: under the
+  # sanitizers the README's examples alone take longer than that.
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen;QTEST_FUNCTION_TIMEOUT=1500000")
 endfunction()
 
 hbac_add_test(tst_cartpole SOURCES core/tst_cartpole.cpp)
