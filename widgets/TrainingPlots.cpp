@@ -1,5 +1,7 @@
 #include "TrainingPlots.h"
 
+#include "hbac/Files.hpp"
+
 #include "PlotStyle.h"
 
 #include <qcustomplot.h>
@@ -13,7 +15,7 @@
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QMenu>
-#include <QSaveFile>
+#include <QTemporaryDir>
 #include <QSpinBox>
 #include <QSvgGenerator>
 #include <QTextStream>
@@ -283,9 +285,11 @@ bool TrainingPlots::exportPlot(QCustomPlot* plot, const QString& path, int width
                                QString* error)
 {
     const QString ext = QFileInfo(path).suffix().toLower();
-    // Written beside the target and renamed over it at the end: a failed export leaves an
-    // existing file as it was.
-    const QString part = path + ".tmp-" + QString::number(QCoreApplication::applicationPid());
+    // Drawn into a temporary file of its own, then written to the target by hbac::writeFile (an
+    // existing file is replaced only once the new one is complete, a symlink written through, a
+    // device in place, a read-only file never).
+    QTemporaryDir scratch;
+    const QString part = scratch.filePath("plot." + ext);
     bool ok = false;
     if (ext == "png") {
         ok = plot->savePng(part, width, height, 1.0, -1, 96, QCP::ruDotsPerInch);
@@ -308,25 +312,31 @@ bool TrainingPlots::exportPlot(QCustomPlot* plot, const QString& path, int width
             *error = tr("unknown image type '%1' (png, pdf or svg)").arg(ext);
         return false;
     }
-    ok = ok && QFileInfo(part).size() > 0
-         && std::rename(QFile::encodeName(part).constData(), QFile::encodeName(path).constData()) == 0;
-    if (!ok) {
-        QFile::remove(part);
+    QFile drawn(part);
+    if (!ok || !scratch.isValid() || !drawn.open(QIODevice::ReadOnly) || drawn.size() == 0) {
         if (error)
-            *error = tr("cannot write '%1'").arg(path);
+            *error = tr("cannot write '%1': the plot could not be drawn").arg(path);
+        return false;
     }
-    return ok;
+    return writeBytes(path, drawn.readAll(), error);
+}
+
+bool TrainingPlots::writeBytes(const QString& path, const QByteArray& bytes, QString* error)
+{
+    try {
+        hbac::writeFile(QFile::encodeName(path).toStdString(), bytes.toStdString());
+        return true;
+    } catch (const std::exception& e) {
+        if (error)
+            *error = QString::fromUtf8(e.what());
+        return false;
+    }
 }
 
 bool TrainingPlots::exportCsv(QCustomPlot* plot, const QString& path, QString* error)
 {
-    QSaveFile f(path);
-    if (!f.open(QIODevice::WriteOnly | QIODevice::Text)) {
-        if (error)
-            *error = tr("cannot write '%1'").arg(path);
-        return false;
-    }
-    QTextStream out(&f);
+    QString text;
+    QTextStream out(&text);
     auto quote = [](QString s) { return "\"" + s.replace('"', "\"\"") + "\""; };
     out << "series," << quote(plot->xAxis->label()) << "," << quote(plot->yAxis->label());
     if (plot->yAxis2->visible())
@@ -345,12 +355,7 @@ bool TrainingPlots::exportCsv(QCustomPlot* plot, const QString& path, QString* e
         }
     }
     out.flush();
-    if (!f.commit()) {
-        if (error)
-            *error = tr("cannot write '%1'").arg(path);
-        return false;
-    }
-    return true;
+    return writeBytes(path, text.toUtf8(), error);
 }
 
 QStringList TrainingPlots::exportAll(const QString& folder, int width, int height, QString* error)

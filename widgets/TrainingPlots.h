@@ -40,6 +40,8 @@ public:
     static bool exportPlot(QCustomPlot* plot, const QString& path, int width, int height,
                            QString* error = nullptr);
     /// Writes a plot's data as CSV: series, x and y, the header naming the axes with units.
+    /// Writes bytes by hbac::writeFile; false with the reason in *error when it cannot.
+    static bool writeBytes(const QString& path, const QByteArray& bytes, QString* error);
     static bool exportCsv(QCustomPlot* plot, const QString& path, QString* error = nullptr);
     /// Writes every plot as PNG, PDF and SVG and its data as CSV into `folder`; returns the
     /// files written, or an empty list (and the error) on failure.

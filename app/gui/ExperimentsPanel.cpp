@@ -20,7 +20,6 @@
 #include <QMenu>
 #include <QProgressBar>
 #include <QPushButton>
-#include <QSaveFile>
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QThread>
@@ -87,12 +86,7 @@ std::vector<std::vector<double>> curveLengths(const nlohmann::json& cell, QStrin
 
 bool writeText(const QString& path, const QString& text, QString* error)
 {
-    QSaveFile f(path);
-    if (f.open(QIODevice::WriteOnly | QIODevice::Text) && f.write(text.toUtf8()) >= 0 && f.commit())
-        return true;
-    if (error)
-        *error = QObject::tr("cannot write '%1': %2").arg(path, f.errorString());
-    return false;
+    return TrainingPlots::writeBytes(path, text.toUtf8(), error);
 }
 } // namespace
 

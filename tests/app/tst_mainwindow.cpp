@@ -424,6 +424,25 @@ private slots:
         QString error;
         QVERIFY(!TrainingPlots::exportPlot(w.plots()->stepsPlot(), dir.filePath("x.gif"), 10, 10, &error));
         QVERIFY(error.contains("png, pdf or svg"));
+        // Exports go through the one writer: a read-only file is kept, a symlink written through,
+        // a device written in place, and nothing is left beside them.
+        QFile ro(dir.filePath("ro.png"));
+        QVERIFY(ro.open(QIODevice::WriteOnly));
+        ro.write("keep");
+        ro.close();
+        QVERIFY(ro.setPermissions(QFile::ReadOwner));
+        QVERIFY(!TrainingPlots::exportPlot(w.plots()->stepsPlot(), ro.fileName(), 300, 200, &error));
+        QVERIFY2(error.contains("read-only"), qPrintable(error));
+        QVERIFY(ro.open(QIODevice::ReadOnly));
+        QCOMPARE(ro.readAll(), QByteArray("keep"));
+        QVERIFY(QFile::link(dir.filePath("steps-per-trial.png"), dir.filePath("link.png")));
+        QVERIFY(TrainingPlots::exportPlot(w.plots()->stepsPlot(), dir.filePath("link.png"), 300, 200, &error));
+        QVERIFY(QFileInfo(dir.filePath("link.png")).isSymLink());
+        QCOMPARE(QImage(dir.filePath("steps-per-trial.png")).size(), QSize(300, 200));
+        QVERIFY(TrainingPlots::exportCsv(w.plots()->stepsPlot(), "/dev/null", &error));
+        QVERIFY(!QFileInfo("/dev/null").isFile());
+        for (const QString& name : QDir(dir.path()).entryList(QDir::Hidden | QDir::Files))
+            QVERIFY2(!name.contains(".tmp-"), qPrintable(name));
     }
 
     void experimentsPanelRunsASweep()
