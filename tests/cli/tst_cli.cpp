@@ -593,6 +593,45 @@ private slots:
         }
     }
 
+    void plainStartSurvivesAHostileLastPreset()
+    {
+        // The settings' last preset nests 100,000 arrays: a plain start says so, forgets it and
+        // opens the default preset instead of crashing.
+        QTemporaryDir home;
+        QFile deep(home.filePath("deep.json"));
+        QVERIFY(deep.open(QIODevice::WriteOnly));
+        deep.write("{\"description\": " + QByteArray(100000, '[') + QByteArray(100000, ']') + "}");
+        deep.close();
+        QVERIFY(QDir().mkpath(home.filePath("hbac-workbench")));
+        QFile conf(home.filePath("hbac-workbench/HBAC Workbench.conf"));
+        QVERIFY(conf.open(QIODevice::WriteOnly));
+        conf.write("[files]\nlastPreset=" + deep.fileName().toUtf8() + "\n");
+        conf.close();
+        QProcess p;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("QT_QPA_PLATFORM", "offscreen");
+        env.insert("XDG_CONFIG_HOME", home.path());
+        p.setProcessEnvironment(env);
+        p.start(QStringLiteral(HBAC_GUI), QStringList{});
+        QVERIFY(p.waitForStarted());
+        QString err;
+        auto forgotten = [&] {
+            QFile c(conf.fileName());
+            return c.open(QIODevice::ReadOnly) && !c.readAll().contains("deep.json");
+        };
+        QElapsedTimer clock;
+        clock.start();
+        while (clock.elapsed() < 30000 && !(err.contains("levels deep") && forgotten())) {
+            QVERIFY(!p.waitForFinished(200)); // still running: it did not crash
+            err += QString::fromUtf8(p.readAllStandardError());
+        }
+        QVERIFY(!p.waitForFinished(1500)); // and goes on, with the default preset open
+        p.terminate();
+        QVERIFY(p.waitForFinished(10000));
+        QVERIFY2(err.contains("levels deep"), qPrintable(err.left(500)));
+        QVERIFY(forgotten());
+    }
+
     void readmeExamplesRun()
     {
         // Every hbac-cli line of the README's shell blocks, in order, in a temporary folder that
