@@ -128,6 +128,11 @@ MainWindow::MainWindow(QWidget* parent)
     };
     resize(1500, 950);
     QSettings settings;
+    // Recent files beyond what is kept are dropped at once: every later write of the settings
+    // would otherwise carry them all again.
+    const QStringList recent = recentFiles();
+    if (settings.value("recent/files").toStringList() != recent)
+        settings.setValue("recent/files", recent);
     restoreGeometry(settings.value("window/geometry").toByteArray());
     if (!restoreState(settings.value("window/state").toByteArray()))
         if (auto* plots = findChild<QDockWidget*>("plotsDock"))
