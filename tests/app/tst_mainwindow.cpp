@@ -306,7 +306,7 @@ private slots:
             QSettings st;
             st.setValue("view/zoom", std::numeric_limits<double>::quiet_NaN());
             QStringList recent;
-            for (int i = 0; i < 100000; ++i)
+            for (int i = 0; i < 20000; ++i) // (writing them is slow under the sanitizers)
                 recent << QString("relative/%1.json").arg(i);
             recent.prepend("");
             st.setValue("recent/files", recent);
