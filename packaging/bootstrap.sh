@@ -7,7 +7,9 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make pkg-config qt6-base-dev qt6-base-dev-tools qt6-svg-dev libqcustomplot-dev
           libeigen3-dev nlohmann-json3-dev libgl-dev fonts-dejavu-core
-          desktop-file-utils appstream libxml2-utils) # the last three for the package check
+          libcli11-dev
+          desktop-file-utils appstream libxml2-utils # for the package check
+          slurm-wlm munge parallel)                  # for the sweep tests on a real scheduler
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
