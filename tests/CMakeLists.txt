@@ -32,6 +32,9 @@ hbac_add_test(tst_cli SOURCES cli/tst_cli.cpp LIBS Qt6::Gui)
 hbac_add_test(tst_mainwindow SOURCES app/tst_mainwindow.cpp LIBS hbac_gui)
 hbac_add_test(tst_inspector SOURCES app/tst_inspector.cpp LIBS hbac_gui)
 add_dependencies(tst_cli hbac-cli hbac)
+# Sharded sweeps on a private single-node Slurm cluster and with GNU parallel (needs root).
+hbac_add_test(tst_cluster SOURCES cli/tst_cluster.cpp)
+add_dependencies(tst_cluster hbac-cli)
 
 # The fuzz target of the loaders, replayed with seeded mutations (the coverage-guided libFuzzer
 # run is in .ci/run).
