@@ -12,6 +12,9 @@ set(HBAC_RESOURCES ${PROJECT_SOURCE_DIR}/resources)
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/presets/
         DESTINATION ${CMAKE_INSTALL_DATADIR}/hbac-workbench/presets)
+# The sharded-sweep scripts (README, "Sweeps on a cluster"); installed, they take hbac-cli from PATH.
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/packaging/slurm-sweep.sh ${PROJECT_SOURCE_DIR}/packaging/parallel-sweep.sh
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/hbac-workbench)
 install(FILES ${HBAC_RESOURCES}/${HBAC_APP_ID}.desktop
         DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
 install(FILES ${HBAC_RESOURCES}/${HBAC_APP_ID}.svg

@@ -65,6 +65,7 @@ ok "cpack: ${deb##*/} ($(stat -c %s "$deb") bytes), ${tgz##*/} ($(stat -c %s "$t
 
 # --- contents: exactly the expected files, relative to the prefix -------------------------------
 expected=(bin/hbac bin/hbac-cli
+          share/hbac-workbench/slurm-sweep.sh share/hbac-workbench/parallel-sweep.sh
           "share/applications/$app_id.desktop"
           "share/icons/hicolor/scalable/apps/$app_id.svg"
           "share/metainfo/$app_id.metainfo.xml")
@@ -235,6 +236,15 @@ else
     fail "hbac-cli does not look for presets in $presets_dir: $got"
   fi
   mv "$out/$preset" "$presets_dir/$preset"
+fi
+
+# The installed sweep script takes hbac-cli from PATH and a bundled preset by name.
+mark=$failures
+if got=$(run env PATH="$staging/usr/bin:$PATH" "$staging/usr/share/hbac-workbench/parallel-sweep.sh" 2 \
+           table1-case6-direct-17hz 1-4 2>&1) && [[ $got == *'"successes"'* ]]; then
+  ok "the installed parallel-sweep.sh runs the installed hbac-cli from PATH"
+else
+  fail "the installed parallel-sweep.sh: $got"
 fi
 
 for prefix in "$staging/usr" "$out/$top"; do
