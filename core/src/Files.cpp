@@ -256,6 +256,13 @@ void checkWritable(const std::string& path)
         }
         if ((st.st_mode & 0222) == 0)
             cannotWrite(path, "it is read-only");
+        // Opening for writing (without truncating, so nothing changes) is refused for what the
+        // mode does not show: an immutable or append-only file (chattr +i, +a), which the
+        // rename at the end of a write could not replace either.
+        const int existing = ::open(target.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+        if (existing < 0)
+            cannotWrite(path, reason(errno));
+        ::close(existing);
     } else if (errno != ENOENT) {
         cannotWrite(path, reason(errno));
     }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <QtTest>
+#include <QProcess>
 
 #include <chrono>
 #include <filesystem>
@@ -182,6 +183,47 @@ private slots:
         QVERIFY(!fs::exists(at("new.json")));
         for (const auto& e : fs::directory_iterator(dir_.path().toStdString()))
             QVERIFY2(e.path().filename().string().find(".probe-") == std::string::npos, "a probe was left");
+    }
+
+    void immutableFilesAreNotReplaced()
+    {
+        // chattr +i: not even root may replace or change the file. Needs root and a filesystem
+        // with attributes (ext4, tmpfs); without them the test fails and says so.
+        const std::string p = at("immutable.json");
+        put(p, "keep");
+        QCOMPARE(QProcess::execute("chattr", {"+i", QString::fromStdString(p)}), 0);
+        const std::string err = errorOf([&] { writeFile(p, "new"); });
+        const std::string probe = errorOf([&] { checkWritable(p); });
+        QProcess::execute("chattr", {"-i", QString::fromStdString(p)});
+        QVERIFY2(err.find("cannot write") != std::string::npos
+                     && err.find("Operation not permitted") != std::string::npos, err.c_str());
+        QVERIFY2(!probe.empty(), "checkWritable let an immutable file through");
+        QCOMPARE(readAll(p), std::string("keep"));
+        for (const auto& e : fs::directory_iterator(dir_.path().toStdString()))
+            QVERIFY2(e.path().filename().string().find("immutable.json.tmp-") == std::string::npos,
+                     "a temporary file was left");
+    }
+
+    void aFullFilesystemKeepsTheOldFile()
+    {
+        // A real filesystem that fills up (a 64 KiB tmpfs; needs root): the reason is the
+        // system's, the old file is intact and the partial temporary file is gone.
+        const std::string mnt = at("small-fs");
+        fs::create_directory(mnt);
+        QVERIFY2(QProcess::execute("mount", {"-t", "tmpfs", "-o", "size=64k", "tmpfs",
+                                             QString::fromStdString(mnt)}) == 0,
+                 "cannot mount a small tmpfs (this test needs root)");
+        const std::string p = mnt + "/agent.json";
+        put(p, "the old agent");
+        const std::string err = errorOf([&] { writeFile(p, std::string(1 << 20, 'x')); });
+        const std::string old = readAll(p);
+        std::vector<std::string> left;
+        for (const auto& e : fs::directory_iterator(mnt))
+            left.push_back(e.path().filename().string());
+        QProcess::execute("umount", {QString::fromStdString(mnt)});
+        QVERIFY2(err.find("No space left on device") != std::string::npos, err.c_str());
+        QCOMPARE(old, std::string("the old agent"));
+        QCOMPARE(left, std::vector<std::string>{"agent.json"});
     }
 
     void staleTemporariesOfKilledWritesAreRemoved()
