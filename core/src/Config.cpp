@@ -165,10 +165,12 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                         1e7, "Plant time steps of random actions from random starts used to train "
                              "this level's model before it is frozen: 1,000 for the single level of "
                              "Table 1; in a hierarchy, the budget of the level's model phase (Table "
-                             "2: 10,000 for phase I, 150,000 for phase III). Memory: the single level "
-                        "keeps every sample (72 bytes each), so it takes at most 2,000,000 (144 MB); "
-                        "a hierarchy stores at most 1,000,000 samples of a model phase for replay "
-                        "(about 200 MB) and learns from later ones once."));
+                             "2: 10,000 for phase I, 150,000 for phase III). Memory and time: the single level "
+                        "keeps every sample (72 bytes each), so it takes at most 2,000,000 (144 MB), "
+                        "and train_steps × epochs at most 20,000,000 updates (about 20 s); a "
+                        "hierarchy stores at most 200,000 samples of a model phase for replay and "
+                        "learns from later ones once (peak memory and agent files in "
+                        "docs/agent-files.md)."));
     t.push_back(integer(prefix + ".model.epochs", M(&ModelParams::epochs), "", 1, 10000,
                         "Single level: passes of model training over the recorded samples."));
     t.push_back(real(prefix + ".model.random_action", M(&ModelParams::random_action), "", 0.0, 1.0,
@@ -694,6 +696,15 @@ void validate(const Config& c)
         throw ConfigError("bac.model.train_steps (" + std::to_string(c.bac.model.train_steps)
                           + ") would keep about " + std::to_string(c.bac.model.train_steps * 72LL / 1000000)
                           + " MB of pretraining samples; a single level takes at most 2000000 (144 MB)");
+    // ... and its pretraining runs before the first step, so --steps cannot bound it: its
+    // updates are bounded instead (about 1 µs each on one core).
+    constexpr long long kMaxPretrainUpdates = 20'000'000;
+    const long long updates = static_cast<long long>(c.bac.model.train_steps) * c.bac.model.epochs;
+    if (c.hierarchy.levels <= 1 && c.architecture == Architecture::Indirect && updates > kMaxPretrainUpdates)
+        throw ConfigError("bac.model.train_steps × bac.model.epochs (" + std::to_string(c.bac.model.train_steps)
+                          + " × " + std::to_string(c.bac.model.epochs) + " = " + std::to_string(updates)
+                          + ") model updates before the first step; a single level takes at most "
+                            "20000000 (about 20 s)");
 }
 
 std::string presetReferenceMarkdown()

@@ -1,5 +1,6 @@
 // Presets and parameters: loading, validation with clear messages, --set, and the reference doc.
 #include "hbac/Config.hpp"
+#include "hbac/HierarchicalBac.hpp"
 #include "hbac/Trainer.hpp"
 
 #include <nlohmann/json.hpp>
@@ -223,6 +224,7 @@ private slots:
         // The single level keeps every pretraining sample: more than 2,000,000 is refused with
         // the memory it would take; a hierarchy's model phase stores a bounded number instead.
         Config c;
+        setParameter(c, "bac.model.epochs", "10");
         setParameter(c, "bac.model.train_steps", "2000000");
         try {
             setParameter(c, "bac.model.train_steps", "10000000");
@@ -230,9 +232,31 @@ private slots:
         } catch (const ConfigError& e) {
             QVERIFY2(std::string(e.what()).find("720 MB") != std::string::npos, e.what());
         }
+        // Its time too: train_steps × epochs updates run before the first step, which --steps
+        // cannot bound; 20,000,000 are allowed, one more pass is not.
+        try {
+            setParameter(c, "bac.model.epochs", "11");
+            QFAIL("accepted");
+        } catch (const ConfigError& e) {
+            QVERIFY2(std::string(e.what()).find("22000000") != std::string::npos, e.what());
+        }
+        QCOMPARE(c.bac.model.epochs, 10);
         Config h = configFromJson(nlohmann::json{{"hierarchy", {{"levels", 2}}}});
         setParameter(h, "bac.model.train_steps", "10000000");
+        setParameter(h, "bac.model.epochs", "10000");
         QCOMPARE(h.bac.model.train_steps, 10000000);
+        // A hierarchy's model phase keeps at most kMaxModelSamples for replay, however long it
+        // runs: past the bound the saved state holds no more.
+        setParameter(h, "phases.switching", "budget");
+        setParameter(h, "bac.model.train_steps", "1000000");
+        HierarchicalBac run(h, 1);
+        const auto bound = static_cast<std::int64_t>(HierarchicalBac::kMaxModelSamples);
+        const std::int64_t extra = 50000; // steps that end a trial store no sample
+        for (std::int64_t k = 0; k < bound + extra; ++k)
+            run.step();
+        QCOMPARE(run.currentPhase().kind, PhaseKind::Model);
+        const nlohmann::json st = run.saveState();
+        QCOMPARE(static_cast<std::int64_t>(st.at("model_phase").at("train").size()), bound);
     }
 
     void referenceDocIsCurrent()

@@ -38,8 +38,9 @@ namespace hbac {
 class HierarchicalBac final : public Run {
 public:
     /// At most this many samples of a model phase are stored for replay (about 200 bytes each:
-    /// some 200 MB at the bound); later ones are learned from once.
-    static constexpr std::size_t kMaxModelSamples = 1'000'000;
+    /// some 40 MB at the bound, more than Table 2's 150,000-step phase III needs); later ones are
+    /// learned from once.
+    static constexpr std::size_t kMaxModelSamples = 200'000;
 
     HierarchicalBac(const Config& config, std::uint64_t seed);
     ~HierarchicalBac() override;
