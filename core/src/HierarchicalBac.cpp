@@ -635,8 +635,10 @@ void HierarchicalBac::setRunState(const State& s)
             requireSize(m.delta, kStates, q + "[2]");
         }
     }
-    if (s.train.size() > kMaxModelSamples)
-        fail("model_phase.train", "more than " + std::to_string(kMaxModelSamples) + " samples");
+    // Files of earlier builds, whose bound was 1,000,000, still load; such a run adds no more.
+    constexpr std::size_t kMaxLoadedModelSamples = 1'000'000;
+    if (s.train.size() > std::max(kMaxModelSamples, kMaxLoadedModelSamples))
+        fail("model_phase.train", "more than " + std::to_string(kMaxLoadedModelSamples) + " samples");
     if (s.validation.size() > static_cast<std::size_t>(config_.phases.model_validation_samples))
         fail("model_phase.validation", "more samples than phases.model_validation_samples");
     if (!(s.targetVariance > 0.0))
