@@ -1,5 +1,8 @@
+# The command line reads its arguments with CLI11 (header-only).
+find_package(CLI11 CONFIG REQUIRED)
+
 add_executable(hbac-cli cli/main.cpp cli/ResultPlot.cpp cli/ResultPlot.h)
-target_link_libraries(hbac-cli PRIVATE hbac_core hbac_widgets hbac_warnings)
+target_link_libraries(hbac-cli PRIVATE hbac_core hbac_widgets hbac_warnings CLI11::CLI11)
 target_compile_definitions(hbac-cli PRIVATE HBAC_SOURCE_PRESETS="${PROJECT_SOURCE_DIR}/presets")
 install(TARGETS hbac-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

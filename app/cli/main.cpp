@@ -1,6 +1,13 @@
 // hbac-cli: headless experiments, sweeps and benchmarks.
 // Exit status: 0 on success, 2 on bad usage or bad input (with a message on stderr), 1 when a
 // file cannot be written.
+//
+// The command line is read by CLI11: one subcommand per command, each with its options. Every
+// numeric option goes through the helpers under "Numbers" below, the one place that decides
+// which text is a number, which values an option takes and how a refusal is worded (the option,
+// the value and what it takes). Their values are never converted by CLI11 itself, which would
+// read "010" as octal, wrap "-5" into a huge unsigned number, clamp "99999999999999999999" and
+// accept "nan" or "1e400".
 
 #include "hbac/AgentFile.hpp"
 #include "hbac/CartPole.hpp"
@@ -15,181 +22,462 @@
 
 #include "ResultPlot.h"
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
-#include <fstream>
 #include <iostream>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <system_error>
 #include <thread>
 #include <vector>
-
-#include <unistd.h>
 
 using nlohmann::json;
 
 namespace {
 
+/// Bad usage found once the command line is read (exit status 2).
 struct UsageError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-const char* kUsage =
-    "usage: hbac-cli COMMAND [OPTIONS]\n"
-    "\n"
-    "commands (a preset is a FILE, or the name of a bundled one such as\n"
-    "table1-case3-indirect-17hz or lessons/1-single-level-50hz):\n"
-    "  simulate --rate HZ --state x,xdot,theta,thetadot --forces f1,f2,...\n"
-    "           [--integrator rk4|euler] [--cart-mass M] [--pole-mass M] [--pole-length L]\n"
-    "           [--gravity G]\n"
-    "      prints CSV t,x,x_dot,theta,theta_dot: the initial state, then one row per control step\n"
-    "  train --preset FILE [--seed N] [--set key=value]... [--out FILE] [--metrics FILE.csv]\n"
-    "        [--binned FILE.csv [--bin-size 50]]\n"
-    "      runs one experiment and prints its result as JSON; --metrics writes one row per\n"
-    "      trial (phase,trial,steps,delta_1,...), --binned the same in bins of trials;\n"
-    "      --plot FILE.png|pdf|svg [--plot-size 1200x700] draws steps per trial (and delta_i)\n"
-    "  train --resume AGENT.json [--steps K] [--save-agent FILE] ...\n"
-    "      continues a saved agent exactly where it stopped (K more steps, or to the end);\n"
-    "      --save-agent FILE saves the agent at the end of any train run\n"
-    "  evaluate --agent FILE [--steps K] [--seed N] [--out FILE]\n"
-    "      runs the saved agent frozen and prints steps_balanced and failed as JSON\n"
-    "  sweep --preset FILE --seeds A-B [--jobs J] [--set key=value]... [--out FILE]\n"
-    "        [--grid key=v1,v2,...]... [--shard I/N] [--curves]\n"
-    "      runs one experiment per seed (and grid cell) in parallel and prints the summary as\n"
-    "      JSON; --shard runs only every Nth experiment, for merging; --curves keeps every\n"
-    "      run's trial lengths (trial_steps), for learning curves across seeds\n"
-    "  merge SHARD.json... [--out FILE]\n"
-    "      combines the outputs of sweep --shard 1/N ... N/N into the unsharded result\n"
-    "  reproduce [--table 1|2|ri|all] [--jobs J]\n"
-    "      runs the paper's experiments and prints ours beside the paper's, as Markdown\n"
-    "  bench [--seconds S]\n"
-    "      learning steps per second on one core for the Direct and Indirect BAC (best and\n"
-    "      median of 5 timed stretches; S seconds in all, 5 by default)\n"
-    "  keys [--markdown]\n"
-    "      lists every preset key with its range, unit and default\n"
-    "  --version, --help\n";
+// ---------------------------------------------------------------------------------------------
+// Numbers: what text every numeric option takes, and how a refusal is worded.
+// ---------------------------------------------------------------------------------------------
 
-double parseNumber(const std::string& text, const std::string& what)
-{
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-        v = std::stod(text, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (used == 0 || used != text.size() || !std::isfinite(v))
-        throw UsageError(what + ": '" + text + "' is not a number");
-    return v;
-}
+/// 2^53: every integer up to it is exactly a double (the largest seed, and the most steps).
+constexpr std::int64_t kMaxExactInteger = std::int64_t(1) << 53;
 
-std::vector<double> parseList(const std::string& text, const std::string& what)
-{
-    std::vector<double> out;
-    std::stringstream ss(text);
-    std::string item;
-    while (std::getline(ss, item, ','))
-        out.push_back(parseNumber(item, what));
-    if (out.empty())
-        throw UsageError(what + ": empty list");
-    return out;
-}
+/// The integers an option takes: [low, high].
+struct IntegerRange {
+    std::int64_t low = 0;
+    std::int64_t high = kMaxExactInteger;
 
-std::uint64_t parseSeed(const std::string& text)
-{
-    const double v = parseNumber(text, "--seed");
-    if (v < 0 || v > 9.007199254740992e15 || std::floor(v) != v)
-        throw UsageError("--seed: '" + text + "' is not a non-negative integer");
-    return static_cast<std::uint64_t>(v);
-}
-
-/// Options of the form --name value; flags listed in `flags` take no value.
-struct Args {
-    std::vector<std::pair<std::string, std::string>> items;
-    Args(int argc, char** argv, int first, const std::vector<std::string>& valued,
-         const std::vector<std::string>& flags)
+    std::string describe() const
     {
-        for (int i = first; i < argc; ++i) {
-            const std::string a = argv[i];
-            bool isFlag = false;
-            for (const auto& f : flags)
-                isFlag = isFlag || f == a;
-            if (isFlag) {
-                items.emplace_back(a, "");
-                continue;
-            }
-            bool known = false;
-            for (const auto& v : valued)
-                known = known || v == a;
-            if (!known) {
-                std::string valid;
-                for (const auto& v : valued)
-                    valid += " " + v;
-                for (const auto& f : flags)
-                    valid += " " + f;
-                throw UsageError("unknown option '" + a + "' (valid:" + valid + ")");
-            }
-            if (i + 1 >= argc)
-                throw UsageError("option " + a + " needs a value");
-            items.emplace_back(a, argv[++i]);
-        }
-    }
-    bool has(const std::string& k) const
-    {
-        for (const auto& [n, v] : items)
-            if (n == k)
-                return true;
-        return false;
-    }
-    std::string get(const std::string& k) const
-    {
-        std::string out;
-        for (const auto& [n, v] : items)
-            if (n == k)
-                out = v;
-        return out;
-    }
-    std::vector<std::string> all(const std::string& k) const
-    {
-        std::vector<std::string> out;
-        for (const auto& [n, v] : items)
-            if (n == k)
-                out.push_back(v);
-        return out;
-    }
-    std::string require(const std::string& k) const
-    {
-        if (!has(k))
-            throw UsageError("missing required option " + k);
-        return get(k);
+        return "an integer in [" + std::to_string(low) + ", " + std::to_string(high) + "]";
     }
 };
 
+/// `v` in the shortest text that reads back as the same double ("1000", "0.5").
+std::string shortest(double v)
+{
+    char buffer[32];
+    const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+    return ec == std::errc() ? std::string(buffer, end) : std::to_string(v);
+}
+
+/// The numbers an option takes: finite, above (or from) `low`, up to `high`.
+struct NumberRange {
+    double low = -std::numeric_limits<double>::infinity();
+    bool lowOpen = false; ///< `low` itself is excluded
+    double high = std::numeric_limits<double>::infinity();
+    std::string unit;     ///< said after the range ("Hz")
+
+    bool contains(double v) const { return (lowOpen ? v > low : v >= low) && v <= high; }
+
+    std::string describe() const
+    {
+        std::string d;
+        if (std::isinf(low) && std::isinf(high))
+            d = "a finite number";
+        else if (std::isinf(high))
+            d = std::string("a number ") + (lowOpen ? "> " : ">= ") + shortest(low);
+        else
+            d = std::string("a number in ") + (lowOpen ? "(" : "[") + shortest(low) + ", "
+                + shortest(high) + "]";
+        return unit.empty() ? d : d + " " + unit;
+    }
+};
+
+/// The numbers > low.
+NumberRange numbersAbove(double low)
+{
+    NumberRange r;
+    r.low = low;
+    r.lowOpen = true;
+    return r;
+}
+
+/// The numbers >= low.
+NumberRange numbersFrom(double low)
+{
+    NumberRange r;
+    r.low = low;
+    return r;
+}
+
+/// The numbers in [low, high] (or (low, high] when `lowOpen`), in `unit`.
+NumberRange numbersUpTo(double low, bool lowOpen, double high, std::string unit)
+{
+    NumberRange r;
+    r.low = low;
+    r.lowOpen = lowOpen;
+    r.high = high;
+    r.unit = std::move(unit);
+    return r;
+}
+
+/// A value read from an option's text, or why the text does not give one ("is out of range").
+template <class T>
+struct Reading {
+    T value{};
+    std::string problem; ///< empty when `value` is good
+};
+
+bool isDigit(char c)
+{
+    return c >= '0' && c <= '9';
+}
+
+/// Removes and returns the leading decimal digits of `s`.
+std::string_view takeDigits(std::string_view& s)
+{
+    const auto n = static_cast<std::size_t>(std::find_if_not(s.begin(), s.end(), isDigit) - s.begin());
+    const std::string_view digits = s.substr(0, n);
+    s.remove_prefix(n);
+    return digits;
+}
+
+/// An integer in decimal notation, optionally signed and with a fraction or exponent that leave
+/// it whole ("12", "-0", "+3", "010", "1e5", "2.50e1"). It is read exactly, digit by digit: text
+/// that only rounds to an integer ("1.0000000000000001") is not one, and nothing is truncated.
+Reading<std::int64_t> readInteger(std::string_view text, const IntegerRange& range)
+{
+    std::string_view s = text;
+    bool negative = false;
+    if (!s.empty() && (s.front() == '+' || s.front() == '-')) {
+        negative = s.front() == '-';
+        s.remove_prefix(1);
+    }
+    std::string digits(takeDigits(s));
+    std::int64_t scale = 0; // the value is digits * 10^scale
+    if (!s.empty() && s.front() == '.') {
+        s.remove_prefix(1);
+        const std::string_view fraction = takeDigits(s);
+        digits += fraction;
+        scale -= static_cast<std::int64_t>(fraction.size());
+    }
+    if (digits.empty())
+        return {0, "is not an integer"};
+    if (!s.empty() && (s.front() == 'e' || s.front() == 'E')) {
+        s.remove_prefix(1);
+        bool negativeExponent = false;
+        if (!s.empty() && (s.front() == '+' || s.front() == '-')) {
+            negativeExponent = s.front() == '-';
+            s.remove_prefix(1);
+        }
+        std::string_view e = takeDigits(s);
+        if (e.empty())
+            return {0, "is not an integer"};
+        e.remove_prefix(std::min(e.find_first_not_of('0'), e.size() - 1));
+        // An exponent beyond a million is as good as infinite here: it is capped, not wrapped.
+        std::int64_t exponent = 1000000;
+        if (e.size() < 8)
+            std::from_chars(e.data(), e.data() + e.size(), exponent);
+        scale += negativeExponent ? -exponent : exponent;
+    }
+    if (!s.empty())
+        return {0, "is not an integer"};
+
+    // Leading zeros say nothing; trailing zeros move into the scale.
+    digits.erase(0, std::min(digits.find_first_not_of('0'), digits.size()));
+    while (!digits.empty() && digits.back() == '0') {
+        digits.pop_back();
+        ++scale;
+    }
+    std::int64_t value = 0;
+    if (!digits.empty()) {
+        if (scale < 0)
+            return {0, "is not an integer"};
+        if (static_cast<std::int64_t>(digits.size()) + scale > 18) // beyond every range used here
+            return {0, "is out of range"};
+        digits.append(static_cast<std::size_t>(scale), '0');
+        std::from_chars(digits.data(), digits.data() + digits.size(), value);
+        value = negative ? -value : value;
+    }
+    if (value < range.low || value > range.high)
+        return {value, "is out of range"};
+    return {value, ""};
+}
+
+/// A finite number in decimal notation ("50", "-0.1", "+2", "1e-3"; not "nan", "inf", "0x10").
+Reading<double> readNumber(std::string_view text, const NumberRange& range)
+{
+    std::string_view s = text;
+    if (s.size() > 1 && s.front() == '+' && s[1] != '+' && s[1] != '-')
+        s.remove_prefix(1);
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (end != s.data() + s.size() || (ec != std::errc() && ec != std::errc::result_out_of_range))
+        return {0.0, "is not a number"};
+    if (ec == std::errc::result_out_of_range) // too large, or too small to tell from zero
+        return {0.0, "is out of range"};
+    if (!std::isfinite(v))
+        return {v, "is not a finite number"};
+    if (!range.contains(v))
+        return {v, "is out of range"};
+    return {v, ""};
+}
+
+/// The error for a value an option does not take: "--jobs: '0' is out of range; expected ...".
+CLI::ValidationError badValue(const std::string& option, const std::string& text,
+                              const std::string& what)
+{
+    return CLI::ValidationError(option, hbac::quoted(text) + " " + what);
+}
+
+std::int64_t integerValue(const std::string& option, const std::string& text, const IntegerRange& range)
+{
+    const Reading<std::int64_t> r = readInteger(text, range);
+    if (!r.problem.empty())
+        throw badValue(option, text, r.problem + "; expected " + range.describe());
+    return r.value;
+}
+
+double numberValue(const std::string& option, const std::string& text, const NumberRange& range)
+{
+    const Reading<double> r = readNumber(text, range);
+    if (!r.problem.empty())
+        throw badValue(option, text, r.problem + "; expected " + range.describe());
+    return r.value;
+}
+
+/// Comma-separated numbers ("0,0.1,-3"); `count` of them unless it is 0. `form` shows them
+/// ("x,xdot,theta,thetadot").
+std::vector<double> numberListValue(const std::string& option, const std::string& text,
+                                    std::size_t count, const std::string& form)
+{
+    const NumberRange any;
+    const std::string expected = "; expected "
+        + (count > 0 ? std::to_string(count) + " numbers " : std::string("numbers ")) + form;
+    if (text.empty())
+        throw badValue(option, text, "is an empty list" + expected);
+    std::vector<double> out;
+    std::size_t from = 0;
+    while (true) {
+        const std::size_t comma = std::min(text.find(',', from), text.size());
+        const std::string item = text.substr(from, comma - from);
+        const Reading<double> r = readNumber(item, any);
+        if (!r.problem.empty())
+            throw badValue(option, text, "has " + hbac::quoted(item) + ", which " + r.problem + expected);
+        out.push_back(r.value);
+        if (comma == text.size())
+            break;
+        from = comma + 1;
+    }
+    if (count > 0 && out.size() != count)
+        throw badValue(option, text, "has " + std::to_string(out.size()) + " numbers; expected "
+                                         + std::to_string(count) + " values " + form);
+    return out;
+}
+
+/// Two integers of `range` around `separator` ("1200x700", "2/3"), or nothing.
+std::optional<std::pair<std::int64_t, std::int64_t>> integerPair(std::string_view text, char separator,
+                                                                  const IntegerRange& range)
+{
+    const auto at = text.find(separator);
+    if (at == std::string_view::npos)
+        return std::nullopt;
+    const Reading<std::int64_t> a = readInteger(text.substr(0, at), range);
+    const Reading<std::int64_t> b = readInteger(text.substr(at + 1), range);
+    if (!a.problem.empty() || !b.problem.empty())
+        return std::nullopt;
+    return std::pair{a.value, b.value};
+}
+
+/// `train --plot-size`: pixels, WIDTHxHEIGHT.
+struct PlotSize {
+    int width = 1200;
+    int height = 700;
+};
+
+const IntegerRange kPlotSide{100, 8000};
+
+PlotSize plotSizeValue(const std::string& option, const std::string& text)
+{
+    const auto wh = integerPair(text, 'x', kPlotSide);
+    if (!wh)
+        throw badValue(option, text, "is not a plot size; expected WIDTHxHEIGHT (e.g. 1200x700), each "
+                                         + kPlotSide.describe());
+    return PlotSize{static_cast<int>(wh->first), static_cast<int>(wh->second)};
+}
+
+/// `sweep --shard`: the I-th of N shards.
+struct Shard {
+    int index = 0;
+    int count = 0;
+};
+
+constexpr std::int64_t kMaxShards = 100000;
+
+Shard shardValue(const std::string& option, const std::string& text)
+{
+    const auto in = integerPair(text, '/', IntegerRange{1, kMaxShards});
+    if (!in || in->first > in->second)
+        throw badValue(option, text, "is not a shard; expected I/N (e.g. 2/3) with 1 <= I <= N <= "
+                                         + std::to_string(kMaxShards));
+    return Shard{static_cast<int>(in->first), static_cast<int>(in->second)};
+}
+
+/// `sweep --seeds`: A, or A-B with A <= B.
+struct SeedRange {
+    std::uint64_t first = 0;
+    std::uint64_t last = 0;
+};
+
+constexpr std::int64_t kMaxSeeds = 100000;
+const IntegerRange kSeeds{0, kMaxExactInteger};
+
+SeedRange seedsValue(const std::string& option, const std::string& text)
+{
+    // Seeds are non-negative, so a dash only ever separates A from B: "-5" is refused, not 5.
+    const auto range = text.find('-') == std::string::npos ? integerPair(text + "-" + text, '-', kSeeds)
+                                                           : integerPair(text, '-', kSeeds);
+    if (!range)
+        throw badValue(option, text, "is not a seed or a range A-B of seeds; expected A or A-B, each "
+                                         + kSeeds.describe());
+    if (range->second < range->first)
+        throw badValue(option, text, "is an empty range; expected A-B with A <= B");
+    if (range->second - range->first >= kMaxSeeds)
+        throw badValue(option, text, "is " + std::to_string(range->second - range->first + 1)
+                                         + " seeds; expected at most " + std::to_string(kMaxSeeds));
+    return SeedRange{static_cast<std::uint64_t>(range->first), static_cast<std::uint64_t>(range->second)};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Options: adding them to a (sub)command.
+// ---------------------------------------------------------------------------------------------
+
+template <class T>
+struct ValueOf {
+    using type = T;
+};
+template <class T>
+struct ValueOf<std::optional<T>> {
+    using type = T;
+};
+
+/// Adds an option whose text `read(option, text)` turns into the value stored in `target` (a
+/// value, or a std::optional that says whether the option was given); `read` throws
+/// CLI::ValidationError for text it refuses. Given twice, the last one counts.
+template <class Target, class Read>
+CLI::Option* addValue(CLI::App& app, const std::string& name, Target& target, Read read,
+                      const std::string& help)
+{
+    return app.add_option_function<std::string>(
+        name, [&target, read, name](const std::string& text) { target = read(name, text); }, help);
+}
+
+/// Adds an integer option taking the integers of `range` (said in its help).
+template <class Target>
+CLI::Option* addInteger(CLI::App& app, const std::string& name, Target& target, IntegerRange range,
+                        const std::string& help)
+{
+    using Value = typename ValueOf<Target>::type;
+    return addValue(app, name, target,
+                    [range](const std::string& option, const std::string& text) {
+                        return static_cast<Value>(integerValue(option, text, range));
+                    },
+                    help + " (" + range.describe() + ")");
+}
+
+/// Adds a numeric option taking the numbers of `range` (said in its help).
+template <class Target>
+CLI::Option* addNumber(CLI::App& app, const std::string& name, Target& target, NumberRange range,
+                       const std::string& help)
+{
+    const std::string described = help + " (" + range.describe() + ")";
+    return addValue(app, name, target,
+                    [range = std::move(range)](const std::string& option, const std::string& text) {
+                        return numberValue(option, text, range);
+                    },
+                    described);
+}
+
+/// Adds an option naming a file; std::optional keeps "not given" apart from "given as ''".
+CLI::Option* addFile(CLI::App& app, const std::string& name, std::optional<std::string>& target,
+                     const std::string& help)
+{
+    return app.add_option(name, target, help)->type_name("FILE");
+}
+
+/// Adds a repeatable option: one value each time it is given ("--set a=1 --set b=2").
+CLI::Option* addRepeatable(CLI::App& app, const std::string& name, std::vector<std::string>& target,
+                           const std::string& help)
+{
+    return app.add_option(name, target, help)->allow_extra_args(false);
+}
+
+/// Adds a flag (an option without a value).
+CLI::Option* addFlag(CLI::App& app, const std::string& name, bool& target, const std::string& help)
+{
+    return app.add_flag(name, target, help)->disable_flag_override();
+}
+
+/// key=value with a non-empty key, split at the first '='.
+std::optional<std::pair<std::string, std::string>> keyValue(const std::string& text)
+{
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0)
+        return std::nullopt;
+    return std::pair{text.substr(0, eq), text.substr(eq + 1)};
+}
+
+const CLI::Validator kKeyValue(
+    [](std::string& text) {
+        return keyValue(text) ? std::string() : hbac::quoted(text) + " is not of the form key=value";
+    },
+    "");
+
+/// `train --plot`: the file's extension says its format.
+const CLI::Validator kPlotFile(
+    [](std::string& path) {
+        const auto dot = path.rfind('.');
+        const std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
+        return ext == "png" || ext == "pdf" || ext == "svg"
+            ? std::string()
+            : hbac::quoted(path) + " must end in .png, .pdf or .svg";
+    },
+    "");
+
+/// What --preset takes (see resolvePreset).
+const char* kPresetHelp = "a FILE, or the name of a bundled preset such as "
+                          "table1-case3-indirect-17hz or lessons/1-single-level-50hz";
+
+// ---------------------------------------------------------------------------------------------
+// The commands.
+// ---------------------------------------------------------------------------------------------
+
 using hbac::writeFileAtomically;
 
-/// Prints the result, then writes it to --out: a result whose file cannot be written is still
+/// Prints the result, then writes it to `out`: a result whose file cannot be written is still
 /// shown (and the exit status says the write failed).
-void emit(const json& j, const Args& args)
+void emit(const json& j, const std::optional<std::string>& out)
 {
     const std::string text = j.dump(2) + "\n";
     std::cout << text << std::flush;
-    if (args.has("--out"))
-        writeFileAtomically(args.get("--out"), text);
+    if (out)
+        writeFileAtomically(*out, text);
 }
 
 /// Every output file the options name can be written: checked before any work starts.
-void checkOutputs(const Args& args, std::initializer_list<const char*> options)
+void checkOutputs(std::initializer_list<const std::optional<std::string>*> outputs)
 {
-    for (const char* o : options)
-        if (args.has(o))
-            hbac::checkWritable(args.get(o));
+    for (const std::optional<std::string>* o : outputs)
+        if (*o)
+            hbac::checkWritable(**o);
 }
 
 std::string presetsDirectory(const char* argv0)
@@ -212,14 +500,13 @@ std::string resolvePreset(const std::string& name)
     return std::filesystem::exists(bundled) ? bundled : name;
 }
 
-hbac::Config configFrom(const Args& args)
+/// The preset with every --set applied, in order.
+hbac::Config configFrom(const std::string& preset, const std::vector<std::string>& sets)
 {
-    hbac::Config c = hbac::loadPreset(resolvePreset(args.require("--preset")));
-    for (const auto& kv : args.all("--set")) {
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0)
-            throw UsageError("--set: '" + kv + "' is not of the form key=value");
-        hbac::setParameter(c, kv.substr(0, eq), kv.substr(eq + 1));
+    hbac::Config c = hbac::loadPreset(resolvePreset(preset));
+    for (const std::string& kv : sets) {
+        const auto [key, value] = keyValue(kv).value(); // the form was checked with the options
+        hbac::setParameter(c, key, value);
     }
     return c;
 }
@@ -229,139 +516,86 @@ double secondsSince(std::chrono::steady_clock::time_point t0)
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-int cmdSimulate(const Args& args)
+/// One experiment per core unless --jobs says otherwise.
+int defaultJobs()
 {
-    hbac::CartPoleParams p;
-    p.servo_rate_hz = parseNumber(args.require("--rate"), "--rate");
-    if (!(p.servo_rate_hz >= 1.0 && p.servo_rate_hz <= 1000.0))
-        throw UsageError("--rate: must be in [1, 1000] Hz");
-    if (args.has("--integrator")) {
-        try {
-            p.integrator = hbac::integratorFromString(args.get("--integrator"));
-        } catch (const std::invalid_argument& e) {
-            throw UsageError(std::string("--integrator: ") + e.what());
-        }
-    }
-    auto positive = [&](const char* opt, double& field) {
-        if (!args.has(opt))
-            return;
-        field = parseNumber(args.get(opt), opt);
-        if (!(field > 0.0))
-            throw UsageError(std::string(opt) + ": must be positive");
-    };
-    positive("--cart-mass", p.cart_mass);
-    positive("--pole-mass", p.pole_mass);
-    positive("--pole-length", p.pole_length);
-    if (args.has("--gravity")) {
-        p.gravity = parseNumber(args.get("--gravity"), "--gravity");
-        if (p.gravity < 0.0)
-            throw UsageError("--gravity: must not be negative");
-    }
-    const auto s = parseList(args.require("--state"), "--state");
-    if (s.size() != 4)
-        throw UsageError("--state: expected 4 values x,xdot,theta,thetadot, got "
-                         + std::to_string(s.size()));
-    const auto forces = parseList(args.require("--forces"), "--forces");
-    const hbac::CartPole plant(p);
-    hbac::CartPoleState st{s[0], s[1], s[2], s[3]};
+    return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+struct SimulateOptions {
+    hbac::CartPoleParams plant;
+    std::vector<double> state;
+    std::vector<double> forces;
+};
+
+int cmdSimulate(const SimulateOptions& o)
+{
+    const hbac::CartPole plant(o.plant);
+    hbac::CartPoleState st{o.state[0], o.state[1], o.state[2], o.state[3]};
     std::printf("t,x,x_dot,theta,theta_dot\n");
     auto row = [](double t, const hbac::CartPoleState& x) {
         std::printf("%.17g,%.17g,%.17g,%.17g,%.17g\n", t, x.x, x.x_dot, x.theta, x.theta_dot);
     };
     row(0.0, st);
-    for (std::size_t k = 0; k < forces.size(); ++k) {
-        st = plant.step(st, forces[k]);
+    for (std::size_t k = 0; k < o.forces.size(); ++k) {
+        st = plant.step(st, o.forces[k]);
         row(static_cast<double>(k + 1) * plant.tau(), st);
     }
     return 0;
 }
 
-int binSize(const Args& args)
-{
-    if (!args.has("--bin-size"))
-        return 50;
-    const double b = parseNumber(args.get("--bin-size"), "--bin-size");
-    if (b < 1 || b > 1e6 || std::floor(b) != b)
-        throw UsageError("--bin-size: must be a positive integer");
-    return static_cast<int>(b);
-}
-
-void writeMetrics(const Args& args, const hbac::ExperimentResult& r, int bin)
-{
-    if (args.has("--metrics"))
-        writeFileAtomically(args.get("--metrics"), hbac::metricsCsv(r));
-    if (args.has("--binned"))
-        writeFileAtomically(args.get("--binned"), hbac::binnedMetricsCsv(r, bin));
-}
-
-struct PlotOptions {
-    std::string path;
-    int width = 1200, height = 700;
+struct TrainOptions {
+    std::optional<std::string> preset;
+    std::optional<std::uint64_t> seed;
+    std::vector<std::string> set;
+    std::optional<std::string> resume;
+    std::optional<std::int64_t> steps;
+    std::optional<std::string> out;
+    std::optional<std::string> metrics;
+    std::optional<std::string> binned;
+    int binSize = 50;
+    std::optional<std::string> saveAgent;
+    std::optional<std::string> plot;
+    PlotSize plotSize;
 };
 
-PlotOptions plotOptions(const Args& args)
+void writeMetrics(const TrainOptions& o, const hbac::ExperimentResult& r)
 {
-    PlotOptions o;
-    if (args.has("--plot-size")) {
-        if (!args.has("--plot"))
-            throw UsageError("--plot-size goes with --plot FILE");
-        const std::string sz = args.get("--plot-size");
-        const auto x = sz.find('x');
-        if (x == std::string::npos)
-            throw UsageError("--plot-size: expected WIDTHxHEIGHT, e.g. 1200x700");
-        const double pw = parseNumber(sz.substr(0, x), "--plot-size");
-        const double ph = parseNumber(sz.substr(x + 1), "--plot-size");
-        if (pw < 100 || pw > 8000 || ph < 100 || ph > 8000 || std::floor(pw) != pw || std::floor(ph) != ph)
-            throw UsageError("--plot-size: width and height must be integers in [100, 8000]");
-        o.width = static_cast<int>(pw);
-        o.height = static_cast<int>(ph);
-    }
-    if (args.has("--plot")) {
-        o.path = args.get("--plot");
-        const auto dot = o.path.rfind('.');
-        const std::string ext = dot == std::string::npos ? "" : o.path.substr(dot + 1);
-        if (ext != "png" && ext != "pdf" && ext != "svg")
-            throw UsageError("--plot: " + hbac::quoted(o.path) + " must end in .png, .pdf or .svg");
-    }
-    return o;
+    if (o.metrics)
+        writeFileAtomically(*o.metrics, hbac::metricsCsv(r));
+    if (o.binned)
+        writeFileAtomically(*o.binned, hbac::binnedMetricsCsv(r, o.binSize));
 }
 
-int cmdTrain(const Args& args)
+int cmdTrain(const TrainOptions& o)
 {
     // Everything is checked before the run is built (building one trains the single level's
     // model): a run never trains and then refuses.
-    std::int64_t limit = -1;
-    if (args.has("--steps")) {
-        const double k = parseNumber(args.get("--steps"), "--steps");
-        if (k < 0 || k > 9e15 || std::floor(k) != k)
-            throw UsageError("--steps: must be a non-negative integer");
-        limit = static_cast<std::int64_t>(k);
-    }
-    const int bin = binSize(args);
-    const PlotOptions plot = plotOptions(args);
     std::unique_ptr<hbac::Trainer> t;
     std::string preset;
-    if (args.has("--resume")) {
-        if (args.has("--preset") || args.has("--set") || args.has("--seed"))
+    if (o.resume) {
+        if (o.preset || !o.set.empty() || o.seed)
             throw UsageError("--resume continues an agent as it was saved; it takes no --preset, "
                              "--set or --seed");
-        checkOutputs(args, {"--out", "--save-agent", "--metrics", "--binned", "--plot"});
+        checkOutputs({&o.out, &o.saveAgent, &o.metrics, &o.binned, &o.plot});
         try {
-            t = hbac::loadAgent(args.get("--resume"));
+            t = hbac::loadAgent(*o.resume);
         } catch (const hbac::AgentError& e) {
             throw UsageError(e.what());
         }
         // The result names the preset the run was started from, as the uninterrupted run's does.
-        preset = t->preset().empty() ? args.get("--resume") : t->preset();
+        preset = t->preset().empty() ? *o.resume : t->preset();
     } else {
-        const hbac::Config c = configFrom(args);
-        const std::uint64_t seed = args.has("--seed") ? parseSeed(args.get("--seed"))
-                                                      : static_cast<std::uint64_t>(c.experiment.seed);
-        checkOutputs(args, {"--out", "--save-agent", "--metrics", "--binned", "--plot"});
+        if (!o.preset)
+            throw UsageError("--preset is required (or --resume AGENT.json to continue a saved agent)");
+        const hbac::Config c = configFrom(*o.preset, o.set);
+        const std::uint64_t seed = o.seed.value_or(static_cast<std::uint64_t>(c.experiment.seed));
+        checkOutputs({&o.out, &o.saveAgent, &o.metrics, &o.binned, &o.plot});
         t = std::make_unique<hbac::Trainer>(c, seed);
-        preset = args.get("--preset");
+        preset = *o.preset;
         t->setPreset(preset);
     }
+    const std::int64_t limit = o.steps.value_or(-1);
     const auto t0 = std::chrono::steady_clock::now();
     for (std::int64_t k = 0; !t->finished() && (limit < 0 || k < limit); ++k)
         t->step();
@@ -378,186 +612,147 @@ int cmdTrain(const Args& args)
                 failed = e.what();
         }
     };
-    if (args.has("--save-agent"))
-        attempt([&] { hbac::saveAgent(*t, args.get("--save-agent")); });
-    attempt([&] { writeMetrics(args, r, bin); });
-    if (!plot.path.empty())
+    if (o.saveAgent)
+        attempt([&] { hbac::saveAgent(*t, *o.saveAgent); });
+    attempt([&] { writeMetrics(o, r); });
+    if (o.plot)
         attempt([&] {
-            const std::string err = plotResult(r, plot.path, plot.width, plot.height);
+            const std::string err = plotResult(r, *o.plot, o.plotSize.width, o.plotSize.height);
             if (!err.empty())
                 throw std::runtime_error(err);
         });
     json j = hbac::resultToJson(r, preset, secondsSince(t0));
     j["finished"] = t->finished();
-    attempt([&] { emit(j, args); });
+    attempt([&] { emit(j, o.out); });
     if (!failed.empty())
         throw std::runtime_error(failed);
     return 0;
 }
 
-int cmdEvaluate(const Args& args)
+struct EvaluateOptions {
+    std::string agent;
+    std::optional<int> steps;
+    std::uint64_t seed = 1;
+    std::optional<std::string> out;
+};
+
+int cmdEvaluate(const EvaluateOptions& o)
 {
-    checkOutputs(args, {"--out"});
+    checkOutputs({&o.out});
     std::unique_ptr<hbac::Trainer> t;
     try {
-        t = hbac::loadAgent(args.require("--agent"));
+        t = hbac::loadAgent(o.agent);
     } catch (const hbac::AgentError& e) {
         throw UsageError(e.what());
     }
-    int steps = t->config().experiment.success_steps;
-    if (args.has("--steps")) {
-        const double k = parseNumber(args.get("--steps"), "--steps");
-        if (k < 1 || k > 1e9 || std::floor(k) != k)
-            throw UsageError("--steps: must be an integer in [1, 1e9]");
-        steps = static_cast<int>(k);
-    }
-    const std::uint64_t seed = args.has("--seed") ? parseSeed(args.get("--seed")) : 1;
-    const hbac::Evaluation ev = t->evaluate(steps, seed);
+    const int steps = o.steps.value_or(t->config().experiment.success_steps);
+    const hbac::Evaluation ev = t->evaluate(steps, o.seed);
     json j;
-    j["agent"] = args.get("--agent");
-    j["seed"] = seed;
+    j["agent"] = o.agent;
+    j["seed"] = o.seed;
     j["steps"] = steps;
     j["steps_balanced"] = ev.stepsBalanced;
     j["failed"] = ev.failed;
     j["mean_abs_x"] = ev.meanAbsX;
     j["mean_abs_theta_deg"] = ev.meanAbsThetaDeg;
-    emit(j, args);
+    emit(j, o.out);
     return 0;
 }
 
-std::vector<std::uint64_t> parseSeeds(const std::string& text)
-{
-    // A, or A-B with A <= B; seeds are non-negative integers.
-    const auto dash = text.find('-');
-    auto seed = [&text](const std::string& part) {
-        try {
-            return parseSeed(part);
-        } catch (const UsageError&) {
-            throw UsageError("--seeds: " + hbac::quoted(text)
-                             + " is not a seed or a range A-B of non-negative integers");
-        }
-    };
-    std::uint64_t a, b;
-    if (dash == std::string::npos) {
-        a = b = seed(text);
-    } else {
-        a = seed(text.substr(0, dash));
-        b = seed(text.substr(dash + 1));
-    }
-    if (b < a)
-        throw UsageError("--seeds: '" + text + "' is an empty range");
-    if (b - a >= 100000)
-        throw UsageError("--seeds: at most 100000 seeds");
-    std::vector<std::uint64_t> out;
-    for (std::uint64_t s = a; s <= b; ++s)
-        out.push_back(s);
-    return out;
-}
+struct SweepOptions {
+    std::string preset;
+    SeedRange seeds;
+    int jobs = defaultJobs();
+    std::vector<std::string> set;
+    std::vector<std::string> grid;
+    std::optional<Shard> shard;
+    bool curves = false;
+    std::optional<std::string> out;
+};
 
-int parseJobs(const Args& args)
-{
-    int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    if (args.has("--jobs")) {
-        const double j = parseNumber(args.get("--jobs"), "--jobs");
-        if (j < 1 || j > 1024 || std::floor(j) != j)
-            throw UsageError("--jobs: must be an integer in [1, 1024]");
-        jobs = static_cast<int>(j);
-    }
-    return jobs;
-}
-
-int cmdSweep(const Args& args)
+int cmdSweep(const SweepOptions& o)
 {
     hbac::GridSweepSpec spec;
-    spec.base = configFrom(args);
-    spec.preset = resolvePreset(args.get("--preset"));
-    const auto seeds = parseSeeds(args.require("--seeds"));
-    spec.firstSeed = seeds.front();
-    spec.lastSeed = seeds.back();
-    for (const auto& g : args.all("--grid"))
+    spec.base = configFrom(o.preset, o.set);
+    spec.preset = resolvePreset(o.preset);
+    spec.firstSeed = o.seeds.first;
+    spec.lastSeed = o.seeds.last;
+    for (const std::string& g : o.grid)
         spec.grid.push_back(hbac::parseGridAxis(g));
-    if (args.has("--shard")) {
-        const std::string sh = args.get("--shard");
-        const auto slash = sh.find('/');
-        if (slash == std::string::npos)
-            throw UsageError("--shard: expected I/N, e.g. 2/3");
-        const double i = parseNumber(sh.substr(0, slash), "--shard");
-        const double n = parseNumber(sh.substr(slash + 1), "--shard");
-        if (std::floor(i) != i || std::floor(n) != n || n < 1 || n > 100000 || i < 1 || i > n)
-            throw UsageError("--shard: expected I/N with 1 <= I <= N");
-        spec.shardIndex = static_cast<int>(i);
-        spec.shardCount = static_cast<int>(n);
+    if (o.shard) {
+        spec.shardIndex = o.shard->index;
+        spec.shardCount = o.shard->count;
     }
-    spec.curves = args.has("--curves");
-    checkOutputs(args, {"--out"});
+    spec.curves = o.curves;
+    checkOutputs({&o.out});
     const auto t0 = std::chrono::steady_clock::now();
-    const json out = hbac::runGridSweep(spec, parseJobs(args));
+    const json out = hbac::runGridSweep(spec, o.jobs);
     std::cerr << "hbac-cli sweep: " << secondsSince(t0) << " s\n";
-    emit(out, args);
+    emit(out, o.out);
     return 0;
 }
 
-int cmdMerge(int argc, char** argv)
+struct MergeOptions {
+    std::vector<std::string> shards;
+    std::optional<std::string> out;
+};
+
+int cmdMerge(const MergeOptions& o)
 {
     std::vector<json> shards;
-    std::vector<std::string> names;
-    std::string outPath;
-    for (int i = 2; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--out") {
-            if (i + 1 >= argc)
-                throw UsageError("option --out needs a value");
-            outPath = argv[++i];
-            continue;
-        }
+    for (const std::string& name : o.shards) {
         json j;
         try {
-            j = hbac::readJsonFile(a, "shard");
+            j = hbac::readJsonFile(name, "shard");
         } catch (const hbac::FileError& e) {
             throw UsageError(e.what());
         }
         if (!j.is_object())
-            throw UsageError(hbac::quoted(a) + " is not a sweep output (not a JSON object)");
+            throw UsageError(hbac::quoted(name) + " is not a sweep output (not a JSON object)");
         shards.push_back(std::move(j));
-        names.push_back(a);
     }
     if (shards.empty())
         throw UsageError("merge needs the output files of `sweep --shard I/N`");
-    if (!outPath.empty())
-        hbac::checkWritable(outPath);
+    checkOutputs({&o.out});
     json merged;
     try {
-        merged = hbac::mergeSweeps(shards, names);
+        merged = hbac::mergeSweeps(shards, o.shards);
     } catch (const std::exception& e) {
         throw UsageError(e.what());
     }
-    const std::string text = merged.dump(2) + "\n";
-    std::cout << text << std::flush;
-    if (!outPath.empty())
-        writeFileAtomically(outPath, text);
+    emit(merged, o.out);
     return 0;
 }
 
-int cmdReproduce(const Args& args, const char* argv0)
+struct ReproduceOptions {
+    std::string table = "all";
+    int jobs = defaultJobs();
+};
+
+const CLI::Validator kTable(
+    [](std::string& text) {
+        return text == "1" || text == "2" || text == "ri" || text == "all"
+            ? std::string()
+            : hbac::quoted(text) + " is not a table; expected 1, 2, ri or all";
+    },
+    "");
+
+int cmdReproduce(const ReproduceOptions& o, const char* argv0)
 {
-    const std::string table = args.has("--table") ? args.get("--table") : "all";
-    if (table != "1" && table != "2" && table != "ri" && table != "all")
-        throw UsageError("--table: expected 1, 2, ri or all");
     const std::string dir = presetsDirectory(argv0);
-    const int jobs = parseJobs(args);
     const auto t0 = std::chrono::steady_clock::now();
     std::ostringstream md;
     md << "| experiment | seeds | paper SR | paper N_ave | paper M_ave | our SR | our N_ave | our M_ave |\n"
        << "|---|---|---|---|---|---|---|---|\n";
     for (const hbac::PaperRow& row : hbac::paperRows()) {
-        if (table != "all" && table != row.table)
+        if (o.table != "all" && o.table != row.table)
             continue;
         hbac::GridSweepSpec spec;
         spec.preset = dir + "/" + row.preset;
         spec.base = hbac::loadPreset(spec.preset);
         spec.firstSeed = 1;
         spec.lastSeed = static_cast<std::uint64_t>(row.seeds);
-        const json r = hbac::runGridSweep(spec, jobs);
+        const json r = hbac::runGridSweep(spec, o.jobs);
         auto fmt = [](const json& v) {
             if (v.is_null())
                 return std::string("—");
@@ -572,11 +767,10 @@ int cmdReproduce(const Args& args, const char* argv0)
     }
     md << "\nN_ave: trials before the successful one (last phase for hierarchies); M_ave: steps "
           "before the successful trial (all phases for hierarchies). Took "
-       << std::llround(secondsSince(t0)) << " s with " << jobs << " jobs.\n";
+       << std::llround(secondsSince(t0)) << " s with " << o.jobs << " jobs.\n";
     std::cout << md.str();
     return 0;
 }
-
 struct BenchFigure {
     double best = 0.0;   ///< fastest of the repetitions
     double median = 0.0; ///< median of the repetitions
@@ -638,14 +832,13 @@ BenchFigure benchTwoLevel(double seconds, int repeats)
     return timeStretches([&run] { run->step(); }, seconds, repeats);
 }
 
-int cmdBench(const Args& args)
-{
+struct BenchOptions {
     double seconds = 5.0;
-    if (args.has("--seconds")) {
-        seconds = parseNumber(args.get("--seconds"), "--seconds");
-        if (!(seconds > 0.0 && seconds <= 600.0))
-            throw UsageError("--seconds: must be in (0, 600]");
-    }
+};
+
+int cmdBench(const BenchOptions& o)
+{
+    const double seconds = o.seconds;
     const int repeats = 5;
     const BenchFigure d = benchOne(hbac::Architecture::Direct, seconds / 3, repeats);
     const BenchFigure i = benchOne(hbac::Architecture::Indirect, seconds / 3, repeats);
@@ -666,9 +859,13 @@ int cmdBench(const Args& args)
     return 0;
 }
 
-int cmdKeys(const Args& args)
+struct KeysOptions {
+    bool markdown = false;
+};
+
+int cmdKeys(const KeysOptions& o)
 {
-    if (args.has("--markdown")) {
+    if (o.markdown) {
         std::cout << hbac::presetReferenceMarkdown();
         return 0;
     }
@@ -679,60 +876,391 @@ int cmdKeys(const Args& args)
     return 0;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The command line: every command with its options, help and errors.
+// ---------------------------------------------------------------------------------------------
+
+class CommandLine {
+public:
+    CommandLine();
+    CommandLine(const CommandLine&) = delete; // the options refer to the members
+    CommandLine& operator=(const CommandLine&) = delete;
+
+    /// Reads argv; throws CLI::ParseError (help and version included).
+    void parse(int argc, char** argv) { app_.parse(argc, argv); }
+    /// The command given, once parsed (nullptr if none).
+    const CLI::App* command() const;
+    /// Runs the command given.
+    int run() const;
+    /// The help of the command given, or the overview.
+    std::string help() const { return app_.help(); }
+    /// Whether --help was given, also when something else on the line was wrong.
+    bool helpRequested() const;
+    /// A parse error in words, as "unknown option '--speed'".
+    std::string explain(const CLI::ParseError& e) const;
+
+private:
+    CLI::App app_{"The HBAC Workbench without a display: experiments, sweeps and benchmarks.",
+                  "hbac-cli"};
+    CLI::App* simulateCommand_ = nullptr;
+    CLI::App* trainCommand_ = nullptr;
+    CLI::App* evaluateCommand_ = nullptr;
+    CLI::App* sweepCommand_ = nullptr;
+    CLI::App* mergeCommand_ = nullptr;
+    CLI::App* reproduceCommand_ = nullptr;
+    CLI::App* benchCommand_ = nullptr;
+    CLI::App* keysCommand_ = nullptr;
+    SimulateOptions simulate_;
+    TrainOptions train_;
+    EvaluateOptions evaluate_;
+    SweepOptions sweep_;
+    MergeOptions merge_;
+    ReproduceOptions reproduce_;
+    BenchOptions bench_;
+    KeysOptions keys_;
+};
+
+CommandLine::CommandLine()
+{
+    app_.set_version_flag("--version", std::string("hbac-cli ") + hbac::kVersion,
+                          "Print the version and exit");
+    app_.require_subcommand(0, 1); // one command; a second name is an argument of the first
+    app_.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    app_.get_formatter()->column_width(34);
+
+    // simulate
+    simulateCommand_ = app_.add_subcommand("simulate", "Plant only: print the cart-pole's states "
+                                                       "under given forces as CSV");
+    {
+        CLI::App& s = *simulateCommand_;
+        hbac::CartPoleParams& p = simulate_.plant;
+        const hbac::CartPoleParams d;
+        addNumber(s, "--rate", p.servo_rate_hz, numbersUpTo(1.0, false, 1000.0, "Hz"),
+                  "control (servo) rate; the force is held for 1/HZ s")
+            ->type_name("HZ")
+            ->required();
+        addValue(s, "--state", simulate_.state,
+                 [](const std::string& option, const std::string& text) {
+                     return numberListValue(option, text, 4, "x,xdot,theta,thetadot");
+                 },
+                 "initial state: cart position [m] and velocity [m/s], pole angle [rad] and rate "
+                 "[rad/s]")
+            ->type_name("X,XDOT,THETA,THETADOT")
+            ->required();
+        addValue(s, "--forces", simulate_.forces,
+                 [](const std::string& option, const std::string& text) {
+                     return numberListValue(option, text, 0, "f1,f2,...");
+                 },
+                 "the force [N] of each control step, one output row each")
+            ->type_name("F1,F2,...")
+            ->required();
+        addValue(s, "--integrator", p.integrator,
+                 [](const std::string& option, const std::string& text) {
+                     try {
+                         return hbac::integratorFromString(text);
+                     } catch (const std::invalid_argument& e) {
+                         throw CLI::ValidationError(option, e.what());
+                     }
+                 },
+                 "rk4 (fourth-order Runge-Kutta, the default) or euler")
+            ->type_name("rk4|euler");
+        const NumberRange positive = numbersAbove(0.0);
+        addNumber(s, "--cart-mass", p.cart_mass, positive,
+                  "cart mass m_c [kg], default " + shortest(d.cart_mass))
+            ->type_name("M");
+        addNumber(s, "--pole-mass", p.pole_mass, positive,
+                  "pole mass m_p [kg], default " + shortest(d.pole_mass))
+            ->type_name("M");
+        addNumber(s, "--pole-length", p.pole_length, positive,
+                  "pole length L of eqs. cp1-cp2 [m], default " + shortest(d.pole_length))
+            ->type_name("L");
+        addNumber(s, "--gravity", p.gravity, numbersFrom(0.0),
+                  "gravity g [m/s^2], default " + shortest(d.gravity))
+            ->type_name("G");
+        s.footer("Prints CSV t,x,x_dot,theta,theta_dot: the initial state, then one row per control "
+                 "step.");
+    }
+
+    // train
+    trainCommand_ = app_.add_subcommand("train", "Run one experiment, or continue a saved agent, and "
+                                                 "print its result as JSON");
+    {
+        CLI::App& s = *trainCommand_;
+        TrainOptions& o = train_;
+        s.add_option("--preset", o.preset,
+                     std::string("the preset: ") + kPresetHelp + "; required unless --resume")
+            ->type_name("FILE");
+        addInteger(s, "--seed", o.seed, kSeeds, "random seed; default: the preset's experiment.seed")
+            ->type_name("N");
+        addRepeatable(s, "--set", o.set,
+                      "override a preset key by its dotted path (repeatable; `hbac-cli keys` lists them)")
+            ->type_name("KEY=VALUE")
+            ->check(kKeyValue);
+        addFile(s, "--resume", o.resume,
+                "continue a saved agent exactly where it stopped (to the end of its run, or --steps "
+                "more); takes no --preset, --set or --seed");
+        addInteger(s, "--steps", o.steps, IntegerRange{0, kMaxExactInteger},
+                   "train at most K more steps; default: to the end of the run")
+            ->type_name("K");
+        addFile(s, "--out", o.out, "also write the result to FILE");
+        addFile(s, "--metrics", o.metrics, "write one row per trial: phase,trial,steps,delta_1,...")
+            ->type_name("FILE.csv");
+        addFile(s, "--binned", o.binned, "write the same in bins of --bin-size trials")
+            ->type_name("FILE.csv");
+        addInteger(s, "--bin-size", o.binSize, IntegerRange{1, 1000000},
+                   "trials per row of --binned, default 50")
+            ->type_name("N");
+        addFile(s, "--save-agent", o.saveAgent,
+                "save the agent at the end of the run (train --resume and evaluate read it)");
+        CLI::Option* plot = addFile(s, "--plot", o.plot,
+                                    "draw steps per trial (and delta_i, as FILE-delta.EXT) to .png, "
+                                    ".pdf or .svg")
+                                ->check(kPlotFile);
+        addValue(s, "--plot-size", o.plotSize, plotSizeValue,
+                 "size of --plot in pixels, default 1200x700 (each " + kPlotSide.describe() + ")")
+            ->type_name("WxH")
+            ->needs(plot);
+        s.footer("Every option and output file is checked before training starts.");
+    }
+
+    // evaluate
+    evaluateCommand_ = app_.add_subcommand("evaluate", "Run a saved agent frozen and print "
+                                                       "steps_balanced and failed as JSON");
+    {
+        CLI::App& s = *evaluateCommand_;
+        EvaluateOptions& o = evaluate_;
+        s.add_option("--agent", o.agent, "an agent saved by train --save-agent")
+            ->type_name("FILE")
+            ->required();
+        addInteger(s, "--steps", o.steps, IntegerRange{1, 1000000000},
+                   "steps to run; default: the preset's experiment.success_steps")
+            ->type_name("K");
+        addInteger(s, "--seed", o.seed, kSeeds, "random seed of the evaluation, default 1")
+            ->type_name("N");
+        addFile(s, "--out", o.out, "also write the result to FILE");
+    }
+
+    // sweep
+    sweepCommand_ = app_.add_subcommand("sweep", "Run one experiment per seed (and grid cell) in "
+                                                 "parallel and print the summary as JSON");
+    {
+        CLI::App& s = *sweepCommand_;
+        SweepOptions& o = sweep_;
+        s.add_option("--preset", o.preset, std::string("the preset: ") + kPresetHelp)
+            ->type_name("FILE")
+            ->required();
+        addValue(s, "--seeds", o.seeds, seedsValue,
+                 "seed A, or seeds A to B (at most " + std::to_string(kMaxSeeds) + "; each "
+                     + kSeeds.describe() + ")")
+            ->type_name("A-B")
+            ->required();
+        addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024},
+                   "experiments run at once, default one per core; the results are the same for "
+                   "any J")
+            ->type_name("J");
+        addRepeatable(s, "--set", o.set, "override a preset key by its dotted path (repeatable)")
+            ->type_name("KEY=VALUE")
+            ->check(kKeyValue);
+        addRepeatable(s, "--grid", o.grid,
+                      "run every combination of these values of KEY with the other --grid keys "
+                      "(repeatable, one key each)")
+            ->type_name("KEY=V1,V2,...");
+        addValue(s, "--shard", o.shard, shardValue,
+                 "run only every Nth experiment, starting with the Ith, for merge (1 <= I <= N <= "
+                     + std::to_string(kMaxShards) + ")")
+            ->type_name("I/N");
+        addFlag(s, "--curves", o.curves,
+                "keep every run's trial lengths (trial_steps), for learning curves across seeds");
+        addFile(s, "--out", o.out, "also write the summary to FILE");
+    }
+
+    // merge
+    mergeCommand_ = app_.add_subcommand("merge", "Combine the outputs of sweep --shard 1/N ... N/N "
+                                                 "into the unsharded result");
+    {
+        CLI::App& s = *mergeCommand_;
+        s.add_option("SHARD.json", merge_.shards, "the outputs of sweep --shard I/N, in any order")
+            ->type_name("");
+        addFile(s, "--out", merge_.out, "also write the merged result to FILE");
+    }
+
+    // reproduce
+    reproduceCommand_ = app_.add_subcommand("reproduce", "Run the paper's experiments and print ours "
+                                                         "beside the paper's, as Markdown");
+    {
+        CLI::App& s = *reproduceCommand_;
+        s.add_option("--table", reproduce_.table,
+                     "which: Table 1, Table 2, the RI experiment or all, default all")
+            ->type_name("1|2|ri|all")
+            ->check(kTable);
+        addInteger(s, "--jobs", reproduce_.jobs, IntegerRange{1, 1024},
+                   "experiments run at once; default: one per core")
+            ->type_name("J");
+    }
+
+    // bench
+    benchCommand_ = app_.add_subcommand("bench", "Learning steps per second on one core for the "
+                                                 "Direct and Indirect BAC");
+    addNumber(*benchCommand_, "--seconds", bench_.seconds, numbersUpTo(0.0, true, 600.0, "seconds"),
+              "time measured in all, default 5")
+        ->type_name("S");
+    benchCommand_->footer("Prints the best and the median of 5 timed stretches, as JSON.");
+
+    // keys
+    keysCommand_ = app_.add_subcommand("keys", "List every preset key with its range, unit and default");
+    addFlag(*keysCommand_, "--markdown", keys_.markdown, "print the reference table (Markdown)");
+
+    // Set last: a subcommand takes over its parent's footer when it is made.
+    app_.footer(std::string("A preset is ") + kPresetHelp + ".\n"
+                "`hbac-cli COMMAND --help` lists the options of a command.\n"
+                "Exit status: 0 on success, 2 on bad usage or bad input (said on stderr), 1 when an "
+                "output file cannot be written.");
+}
+
+const CLI::App* CommandLine::command() const
+{
+    const std::vector<CLI::App*> given = app_.get_subcommands();
+    return given.empty() ? nullptr : given.front();
+}
+
+int CommandLine::run() const
+{
+    const CLI::App* c = command();
+    if (c == simulateCommand_)
+        return cmdSimulate(simulate_);
+    if (c == trainCommand_)
+        return cmdTrain(train_);
+    if (c == evaluateCommand_)
+        return cmdEvaluate(evaluate_);
+    if (c == sweepCommand_)
+        return cmdSweep(sweep_);
+    if (c == mergeCommand_)
+        return cmdMerge(merge_);
+    if (c == reproduceCommand_)
+        return cmdReproduce(reproduce_, g_argv0);
+    if (c == benchCommand_)
+        return cmdBench(bench_);
+    if (c == keysCommand_)
+        return cmdKeys(keys_);
+    throw UsageError("no command given");
+}
+
+bool CommandLine::helpRequested() const
+{
+    auto asked = [](const CLI::App* a) {
+        return a != nullptr && a->get_help_ptr() != nullptr && a->get_help_ptr()->count() > 0;
+    };
+    return asked(&app_) || asked(command());
+}
+
+/// Whether an argument nothing took is meant as an option ("--speed", "-x"; not "-5" or "-").
+bool looksLikeOption(const std::string& arg)
+{
+    return arg.size() > 1 && arg.front() == '-' && readNumber(arg, NumberRange()).problem != "";
+}
+
+/// The option names of `app`, for telling which ones it has.
+std::string optionNames(const CLI::App& app)
+{
+    std::string names;
+    for (const CLI::Option* o : app.get_options()) {
+        if (o == app.get_help_ptr() || o->get_lnames().empty())
+            continue;
+        names += (names.empty() ? "" : ", ") + o->get_name();
+    }
+    return names;
+}
+
+std::string CommandLine::explain(const CLI::ParseError& e) const
+{
+    // What no option took is the first problem to tell: a mistyped option also leaves its value
+    // behind, and the errors it causes (a required option "missing") are not the point.
+    const CLI::App* c = command();
+    std::vector<std::string> unused = c != nullptr ? c->remaining() : std::vector<std::string>{};
+    for (const std::string& arg : app_.remaining())
+        unused.push_back(arg);
+    unused.erase(std::remove(unused.begin(), unused.end(), "--"), unused.end());
+    if (!unused.empty()) {
+        const std::string& arg = unused.front();
+        const std::string help = c != nullptr ? "hbac-cli " + c->get_name() + " --help" : "hbac-cli --help";
+        if (looksLikeOption(arg)) {
+            const std::string name = arg.substr(0, arg.find('='));
+            if (c == nullptr)
+                return "unknown option " + hbac::quoted(name) + " (see " + help + ")";
+            const std::string known = optionNames(*c);
+            return "unknown option " + hbac::quoted(name)
+                + (known.empty() ? "" : " (options: " + known + ")");
+        }
+        if (c == nullptr) {
+            std::string commands;
+            for (const CLI::App* s : app_.get_subcommands([](const CLI::App*) { return true; }))
+                commands += (commands.empty() ? "" : ", ") + s->get_name();
+            return "unknown command " + hbac::quoted(arg) + " (commands: " + commands + "; see " + help + ")";
+        }
+        return "unexpected argument " + hbac::quoted(arg) + " (see " + help + ")";
+    }
+    // CLI11's own wording, made plainer where it is obscure.
+    const std::string what = e.what();
+    if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) != nullptr) {
+        if (what.size() > 8 && what.compare(what.size() - 8, 8, " missing") == 0)
+            return what.substr(0, what.find(':')) + " needs a value";
+        if (what.find("flag override") != std::string::npos) { // "curves was given a ..."
+            const std::string name = what.substr(0, what.find(' '));
+            return (name.size() > 1 ? "--" : "-") + name + " takes no value";
+        }
+    }
+    return what;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
 {
     g_argv0 = argv[0];
     hbac::removeTemporaryFilesOnSignals(); // an interrupted save leaves nothing behind
+    CommandLine line;
     if (argc < 2) {
-        std::cerr << kUsage;
+        std::cerr << line.help();
         return 2;
     }
-    const std::string cmd = argv[1];
+    if (argc == 2 && std::string_view(argv[1]) == "help") { // as --help
+        std::cout << line.help();
+        return 0;
+    }
     try {
-        if (cmd == "--version") {
-            std::cout << "hbac-cli " << hbac::kVersion << "\n";
+        line.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        std::cout << line.help();
+        return 0;
+    } catch (const CLI::CallForVersion& e) {
+        std::cout << e.what() << "\n";
+        return 0;
+    } catch (const CLI::ParseError& e) {
+        if (line.helpRequested()) { // help comes first, whatever else the line has
+            std::cout << line.help();
             return 0;
         }
-        if (cmd == "--help" || cmd == "-h" || cmd == "help") {
-            std::cout << kUsage;
-            return 0;
-        }
-        if (cmd == "simulate")
-            return cmdSimulate(Args(argc, argv, 2,
-                                    {"--rate", "--integrator", "--state", "--forces", "--cart-mass",
-                                     "--pole-mass", "--pole-length", "--gravity"},
-                                    {}));
-        if (cmd == "train")
-            return cmdTrain(
-                Args(argc, argv, 2, {"--preset", "--seed", "--set", "--out", "--metrics", "--binned",
-                                     "--bin-size", "--save-agent", "--resume", "--steps", "--plot",
-                                     "--plot-size"}, {}));
-        if (cmd == "sweep")
-            return cmdSweep(Args(argc, argv, 2,
-                                 {"--preset", "--seeds", "--jobs", "--set", "--out", "--grid", "--shard"},
-                                 {"--curves"}));
-        if (cmd == "merge")
-            return cmdMerge(argc, argv);
-        if (cmd == "reproduce")
-            return cmdReproduce(Args(argc, argv, 2, {"--table", "--jobs"}, {}), argv[0]);
-        if (cmd == "evaluate")
-            return cmdEvaluate(Args(argc, argv, 2, {"--agent", "--steps", "--seed", "--out"}, {}));
-        if (cmd == "bench")
-            return cmdBench(Args(argc, argv, 2, {"--seconds"}, {}));
-        if (cmd == "keys")
-            return cmdKeys(Args(argc, argv, 2, {}, {"--markdown"}));
-        std::cerr << "hbac-cli: unknown command '" << cmd << "'\n" << kUsage;
+        const CLI::App* c = line.command();
+        std::cerr << "hbac-cli" << (c != nullptr ? " " + c->get_name() : "") << ": " << line.explain(e)
+                  << "\n";
         return 2;
+    }
+    const CLI::App* c = line.command();
+    if (c == nullptr) { // only "--": no command
+        std::cerr << line.help();
+        return 2;
+    }
+    const std::string prefix = "hbac-cli " + c->get_name() + ": ";
+    try {
+        return line.run();
     } catch (const UsageError& e) {
-        std::cerr << "hbac-cli " << cmd << ": " << e.what() << "\n";
+        std::cerr << prefix << e.what() << "\n";
         return 2;
     } catch (const hbac::ConfigError& e) {
-        std::cerr << "hbac-cli " << cmd << ": " << e.what() << "\n";
+        std::cerr << prefix << e.what() << "\n";
         return 2;
     } catch (const std::exception& e) {
-        std::cerr << "hbac-cli " << cmd << ": " << e.what() << "\n";
+        std::cerr << prefix << e.what() << "\n";
         return 1;
     }
 }

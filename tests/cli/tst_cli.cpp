@@ -8,6 +8,7 @@
 #include <QDir>
 #include <QElapsedTimer>
 #include <QImage>
+#include <QRegularExpression>
 #include <QTemporaryDir>
 
 namespace {
@@ -210,6 +211,234 @@ private slots:
         QCOMPARE(r.code, 2);
         QVERIFY2(r.err.contains(message), qPrintable(r.err));
         QVERIFY(r.out.isEmpty());
+    }
+
+    void helpListsEveryOption_data()
+    {
+        QTest::addColumn<QString>("command");
+        QTest::addColumn<QStringList>("options");
+        QTest::newRow("simulate") << "simulate"
+                                  << QStringList{"--rate", "--state", "--forces", "--integrator",
+                                                 "--cart-mass", "--pole-mass", "--pole-length", "--gravity"};
+        QTest::newRow("train") << "train"
+                               << QStringList{"--preset", "--seed", "--set", "--resume", "--steps", "--out",
+                                              "--metrics", "--binned", "--bin-size", "--save-agent",
+                                              "--plot", "--plot-size"};
+        QTest::newRow("evaluate") << "evaluate" << QStringList{"--agent", "--steps", "--seed", "--out"};
+        QTest::newRow("sweep") << "sweep"
+                               << QStringList{"--preset", "--seeds", "--jobs", "--set", "--grid", "--shard",
+                                              "--curves", "--out"};
+        QTest::newRow("merge") << "merge" << QStringList{"SHARD.json", "--out"};
+        QTest::newRow("reproduce") << "reproduce" << QStringList{"--table", "--jobs"};
+        QTest::newRow("bench") << "bench" << QStringList{"--seconds"};
+        QTest::newRow("keys") << "keys" << QStringList{"--markdown"};
+    }
+
+    void helpListsEveryOption()
+    {
+        // COMMAND --help and -h: the command's options on stdout, exit 0, whatever else is given.
+        QFETCH(QString, command);
+        QFETCH(QStringList, options);
+        for (const QStringList& args : QList<QStringList>{{command, "--help"},
+                                                          {command, "-h"},
+                                                          {command, "--jobs", "0", "--help"},
+                                                          {"--help", command}}) {
+            const Run r = cli(args);
+            QVERIFY2(r.code == 0, qPrintable(args.join(' ') + "\n" + r.err));
+            QVERIFY2(r.err.isEmpty(), qPrintable(r.err));
+            QVERIFY2(r.out.contains("Usage: hbac-cli " + command), qPrintable(r.out));
+            for (const QString& option : options)
+                QVERIFY2(r.out.contains(QRegularExpression("\\n  " + QRegularExpression::escape(option) + "\\b")),
+                         qPrintable(option + " missing from\n" + r.out));
+        }
+    }
+
+    void overviewListsEveryCommand()
+    {
+        const QStringList commands{"simulate", "train", "evaluate", "sweep", "merge", "reproduce",
+                                   "bench", "keys"};
+        auto listsAll = [&](const QString& text) {
+            for (const QString& c : commands)
+                if (!text.contains(QRegularExpression("\\n  " + c + " +[A-Z]")))
+                    return false;
+            return text.contains("--version") && text.contains("--help");
+        };
+        for (const QStringList& args : QList<QStringList>{{"--help"}, {"-h"}}) {
+            const Run r = cli(args);
+            QCOMPARE(r.code, 0);
+            QVERIFY(r.err.isEmpty());
+            QVERIFY2(listsAll(r.out), qPrintable(r.out));
+        }
+        // No arguments: the same overview, on stderr, and exit 2.
+        const Run none = cli({});
+        QCOMPARE(none.code, 2);
+        QVERIFY(none.out.isEmpty());
+        QVERIFY2(listsAll(none.err), qPrintable(none.err));
+        const Run v = cli({"--version"});
+        QCOMPARE(v.code, 0);
+        QVERIFY2(QRegularExpression("^hbac-cli \\d+\\.\\d+\\.\\d+\\n$").match(v.out).hasMatch(), qPrintable(v.out));
+    }
+
+    void numericOptionsRefuseBadValues_data()
+    {
+        // One spec per numeric option: the command around it, a value out of its range and what
+        // the message then says the range is. Each gets rows for that value, for text that is
+        // not a number ("12abc"), is not finite ("nan") or overflows a double ("1e400"), and,
+        // for integer options, for a fraction. "@" stands for a fresh temporary folder.
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<QString>("option");
+        QTest::addColumn<QString>("value");
+        QTest::addColumn<QString>("expected");
+        const QStringList simulate{"simulate", "--rate", "50", "--state", "0,0,0,0", "--forces", "0"};
+        // Train options come with outputs and a preset that trains for long: a bad value must
+        // refuse at once, before anything is trained or written.
+        const QStringList train{"train", "--preset", presetPath("table2-indirect-erl.json"),
+                                "--save-agent", "@/agent.json", "--out", "@/result.json",
+                                "--metrics", "@/trials.csv"};
+        const QStringList evaluate{"evaluate", "--agent", "@/agent.json", "--out", "@/result.json"};
+        const QStringList sweep{"sweep", "--preset", presetPath("table2-indirect-erl.json"), "--seeds",
+                                "1-20", "--out", "@/result.json"};
+        struct Spec {
+            QStringList command;
+            QString option;
+            QString outOfRange;
+            QString range;
+            bool integer;
+        };
+        const QList<Spec> specs = {
+            {simulate, "--rate", "0.5", "a number in [1, 1000] Hz", false},
+            {simulate, "--cart-mass", "0", "a number > 0", false},
+            {simulate, "--pole-mass", "-0.1", "a number > 0", false},
+            {simulate, "--pole-length", "0", "a number > 0", false},
+            {simulate, "--gravity", "-9.8", "a number >= 0", false},
+            {simulate, "--state", "0,0,0", "expected 4 values x,xdot,theta,thetadot", false},
+            {simulate, "--forces", "0,1e999", "is out of range", false},
+            {train, "--seed", "9007199254740993", "an integer in [0, 9007199254740992]", true},
+            {train, "--steps", "-1", "an integer in [0, 9007199254740992]", true},
+            {train + QStringList{"--binned", "@/bins.csv"}, "--bin-size", "1000001",
+             "an integer in [1, 1000000]", true},
+            {train + QStringList{"--plot", "@/steps.svg"}, "--plot-size", "99x700",
+             "WIDTHxHEIGHT (e.g. 1200x700), each an integer in [100, 8000]", true},
+            {evaluate, "--steps", "0", "an integer in [1, 1000000000]", true},
+            {evaluate, "--seed", "-1", "an integer in [0, 9007199254740992]", true},
+            {sweep, "--seeds", "1-100001", "at most 100000", true},
+            {sweep, "--jobs", "1025", "an integer in [1, 1024]", true},
+            {sweep, "--shard", "3/2", "I/N (e.g. 2/3) with 1 <= I <= N <= 100000", true},
+            {{"reproduce"}, "--jobs", "0", "an integer in [1, 1024]", true},
+            {{"bench"}, "--seconds", "600.5", "a number in (0, 600] seconds", false},
+        };
+        for (const Spec& s : specs) {
+            QStringList values{s.outOfRange, "12abc", "nan", "1e400"};
+            if (s.integer)
+                values << "2.5";
+            for (const QString& v : values) {
+                const QByteArray name = (s.command.first() + " " + s.option + " " + v).toUtf8();
+                QTest::newRow(name.constData()) << s.command + QStringList{s.option, v} << s.option << v
+                                                << (v == s.outOfRange ? s.range : QString());
+            }
+        }
+    }
+
+    void numericOptionsRefuseBadValues()
+    {
+        QFETCH(QStringList, args);
+        QFETCH(QString, option);
+        QFETCH(QString, value);
+        QFETCH(QString, expected);
+        QTemporaryDir dir;
+        args.replaceInStrings(QRegularExpression("^@"), dir.path());
+        QElapsedTimer clock;
+        clock.start();
+        const Run r = cli(args);
+        const qint64 ms = clock.elapsed();
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.out.isEmpty(), qPrintable(r.out.left(300)));
+        // One line naming the command, the option and the value as given.
+        QVERIFY2(r.err.startsWith("hbac-cli " + args.first() + ": " + option + ": "), qPrintable(r.err));
+        QVERIFY2(r.err.contains("'" + value + "'"), qPrintable(r.err));
+        QVERIFY2(r.err.count('\n') == 1 && r.err.endsWith('\n'), qPrintable(r.err));
+        if (!expected.isEmpty())
+            QVERIFY2(r.err.contains(expected), qPrintable(r.err));
+        // Nothing was trained, run or written.
+        QVERIFY2(ms < 1000, qPrintable(QString::number(ms) + " ms"));
+        QVERIFY2(QDir(dir.path()).isEmpty(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot),
+                 qPrintable(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot).join(' ')));
+    }
+
+    void badUsageIsSaid_data()
+    {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<QString>("message"); // the start of stderr
+        const QString p = presetPath("table1-case2-indirect-25hz.json");
+        QTest::newRow("unknown option") << QStringList{"train", "--preset", p, "--speed", "3"}
+                                        << "hbac-cli train: unknown option '--speed' (options: --preset, --seed,";
+        QTest::newRow("unknown option=value") << QStringList{"sweep", "--jobs=2", "--speeed=3"}
+                                              << "hbac-cli sweep: unknown option '--speeed'";
+        QTest::newRow("unknown short option") << QStringList{"keys", "-x"}
+                                              << "hbac-cli keys: unknown option '-x' (options: --markdown)";
+        QTest::newRow("unknown option, no command") << QStringList{"--speed"}
+                                                    << "hbac-cli: unknown option '--speed'";
+        QTest::newRow("unknown option before missing ones")
+            << QStringList{"simulate", "--speed", "3"} << "hbac-cli simulate: unknown option '--speed'";
+        QTest::newRow("unknown command") << QStringList{"fly"}
+                                         << "hbac-cli: unknown command 'fly' (commands: simulate, train,";
+        QTest::newRow("unknown command with options") << QStringList{"fly", "--rate", "3"}
+                                                      << "hbac-cli: unknown command 'fly'";
+        QTest::newRow("missing value") << QStringList{"simulate", "--state", "0,0,0,0", "--forces", "0", "--rate"}
+                                       << "hbac-cli simulate: --rate needs a value";
+        QTest::newRow("missing file") << QStringList{"train", "--preset"} << "hbac-cli train: --preset needs a value";
+        QTest::newRow("missing repeatable value") << QStringList{"sweep", "--preset", p, "--seeds", "1", "--set"}
+                                                  << "hbac-cli sweep: --set needs a value";
+        QTest::newRow("missing option") << QStringList{"sweep", "--seeds", "1-2"}
+                                        << "hbac-cli sweep: --preset is required";
+        QTest::newRow("missing agent") << QStringList{"evaluate"} << "hbac-cli evaluate: --agent is required";
+        QTest::newRow("missing preset") << QStringList{"train"} << "hbac-cli train: --preset is required";
+        QTest::newRow("unexpected argument") << QStringList{"keys", "extra"}
+                                             << "hbac-cli keys: unexpected argument 'extra'";
+        QTest::newRow("second command") << QStringList{"keys", "bench"}
+                                        << "hbac-cli keys: unexpected argument 'bench'";
+        QTest::newRow("flag with a value") << QStringList{"keys", "--markdown=yes"}
+                                           << "hbac-cli keys: --markdown takes no value";
+        QTest::newRow("plot size without plot") << QStringList{"train", "--preset", p, "--plot-size", "800x600"}
+                                                << "hbac-cli train: --plot-size requires --plot";
+        QTest::newRow("set without =") << QStringList{"train", "--preset", p, "--set", "gamma"}
+                                       << "hbac-cli train: --set: 'gamma' is not of the form key=value";
+        QTest::newRow("bad table") << QStringList{"reproduce", "--table", "3"}
+                                   << "hbac-cli reproduce: --table: '3' is not a table; expected 1, 2, ri or all";
+        QTest::newRow("bad plot file") << QStringList{"train", "--preset", p, "--plot", "steps.gif"}
+                                       << "hbac-cli train: --plot: 'steps.gif' must end in .png, .pdf or .svg";
+        QTest::newRow("resume with seed") << QStringList{"train", "--resume", "a.json", "--seed", "3"}
+                                          << "hbac-cli train: --resume continues an agent as it was saved";
+    }
+
+    void badUsageIsSaid()
+    {
+        QFETCH(QStringList, args);
+        QFETCH(QString, message);
+        const Run r = cli(args);
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.out.isEmpty(), qPrintable(r.out.left(300)));
+        QVERIFY2(r.err.startsWith(message), qPrintable(r.err));
+        QVERIFY2(r.err.count('\n') == 1, qPrintable(r.err));
+    }
+
+    void integersAreReadExactly()
+    {
+        // Decimal, whatever the leading zeros; an exponent that leaves it whole is fine.
+        const Run r = cli({"sweep", "--preset", presetPath("table1-case2-indirect-25hz.json"), "--seeds",
+                           "010-1.1e1", "--set", "experiment.max_trials=3", "--jobs", "1e0"});
+        QCOMPARE(r.code, 0);
+        const QJsonArray runs = json(r.out)["runs"].toArray();
+        QCOMPARE(runs.size(), 2);
+        QCOMPARE(runs[0].toObject()["seed"].toInt(), 10);
+        QCOMPARE(runs[1].toObject()["seed"].toInt(), 11);
+        // Text that only rounds to an integer, or is beyond 64 bits, is refused rather than cut.
+        for (const char* seed : {"1.0000000000000001", "18446744073709551621", "0x10", " 5"}) {
+            const Run bad = cli({"train", "--preset", presetPath("table1-case2-indirect-25hz.json"),
+                                 "--seed", seed});
+            QCOMPARE(bad.code, 2);
+            QVERIFY2(bad.err.contains("--seed: '" + QString(seed) + "'"), qPrintable(bad.err));
+        }
     }
 
     void malformedPresetIsAnError()
