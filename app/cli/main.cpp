@@ -809,6 +809,7 @@ BenchFigure benchOne(hbac::Architecture arch, double seconds, int repeats)
     c.experiment.max_trials = 1000000000;
     c.experiment.success_steps = 1000000000;
     const auto run = hbac::makeRun(c, 1);
+    run->finishPretraining(); // the Indirect BAC's model first: not learning control steps
     for (int i = 0; i < 20000; ++i)
         run->step();
     return timeStretches([&run] { run->step(); }, seconds, repeats);
@@ -1000,7 +1001,7 @@ CommandLine::CommandLine()
                 "continue a saved agent exactly where it stopped (to the end of its run, or --steps "
                 "more); takes no --preset, --set or --seed");
         addInteger(s, "--steps", o.steps, IntegerRange{0, kMaxExactInteger},
-                   "train at most K more steps; default: to the end of the run")
+                   "train at most K more steps, the single level's model pretraining steps included; default: to the end of the run")
             ->type_name("K");
         addFile(s, "--out", o.out, "also write the result to FILE");
         addFile(s, "--metrics", o.metrics, "write one row per trial: phase,trial,steps,delta_1,...")

@@ -982,7 +982,10 @@ void MainWindow::showSnapshot(const Snapshot& s)
 
     statusPhase_->setText(tr("phase %1").arg(phaseName));
     statusTrial_->setText(tr("trial %1").arg(f.trial));
-    statusStep_->setText(tr("step %1 (total %2)").arg(s.stepInTrial).arg(s.totalSteps));
+    if (s.pretrainingLeft > 0)
+        statusStep_->setText(tr("training the model first: %1 steps left").arg(s.pretrainingLeft));
+    else
+        statusStep_->setText(tr("step %1 (total %2)").arg(s.stepInTrial).arg(s.totalSteps));
     statusRate_->setText(tr("%1 steps/s").arg(s.stepsPerSecond, 0, 'f', 0));
     if (s.finished)
         statusBar()->showMessage(s.success ? tr("Finished: success") : tr("Finished: no success"));

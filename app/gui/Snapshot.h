@@ -24,6 +24,7 @@ struct Snapshot {
     int trials = 0;
     int stepInTrial = 0;
     qint64 totalSteps = 0;
+    qint64 pretrainingLeft = 0; ///< steps of the model's pretraining still to run (one level)
     double stepsPerSecond = 0.0;
     bool running = false;
     bool finished = false;

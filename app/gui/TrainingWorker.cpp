@@ -153,6 +153,7 @@ void TrainingWorker::pause()
 void TrainingWorker::stepOnce()
 {
     setRunning(false);
+    finishPretraining();
     advance(1, true);
     publish();
 }
@@ -162,6 +163,7 @@ void TrainingWorker::stepTrial()
     setRunning(false);
     if (!trainer_)
         return;
+    finishPretraining();
     const int trials = trainer_->trials();
     while (!trainer_->finished() && trainer_->trials() == trials)
         advance(1, true);
@@ -226,6 +228,14 @@ void TrainingWorker::advance(qint64 steps, bool trace)
     steps_ = trainer_->totalSteps();
 }
 
+void TrainingWorker::finishPretraining()
+{
+    if (!trainer_)
+        return;
+    while (trainer_->run().pretrainingLeft() > 0)
+        trainer_->step();
+}
+
 void TrainingWorker::recordTrace()
 {
     const double tau = 1.0 / trainer_->config().plant.servo_rate_hz;
@@ -246,6 +256,17 @@ void TrainingWorker::tick()
         return;
     }
     const qint64 now = clock_.nsecsElapsed();
+    if (trainer_->run().pretrainingLeft() > 0) {
+        // The model's pretraining is not the run's plant time: it goes at full speed whatever
+        // the playback speed, a chunk of time per tick so that the window stays responsive.
+        while (clock_.nsecsElapsed() - now < kChunkNs && trainer_->run().pretrainingLeft() > 0)
+            advance(std::min<qint64>(512, trainer_->run().pretrainingLeft()), false);
+        lastTickNs_ = clock_.nsecsElapsed();
+        carry_ = 0.0;
+        if (sincePublish_.nsecsElapsed() >= kPublishNs || trainer_->run().pretrainingLeft() == 0)
+            publish();
+        return;
+    }
     const qint64 before = trainer_->totalSteps();
     if (maximum_) {
         // Untraced steps for one chunk of time, then a traced window for the display.
@@ -292,6 +313,7 @@ void TrainingWorker::publish()
     s.trials = trainer_->trials();
     s.stepInTrial = trainer_->stepInTrial();
     s.totalSteps = trainer_->totalSteps();
+    s.pretrainingLeft = trainer_->run().pretrainingLeft();
     s.stepsPerSecond = running_ ? rate_ : 0.0;
     s.running = running_;
     s.finished = trainer_->finished();

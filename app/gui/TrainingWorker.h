@@ -75,6 +75,8 @@ signals:
 private:
     void tick();
     void advance(qint64 steps, bool trace);
+    /// Runs the rest of the model's pretraining (before a single step is shown).
+    void finishPretraining();
     void recordTrace();
     void publish();
     void setRunning(bool on);

@@ -166,8 +166,9 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                              "this level's model before it is frozen: 1,000 for the single level of "
                              "Table 1; in a hierarchy, the budget of the level's model phase (Table "
                              "2: 10,000 for phase I, 150,000 for phase III). Memory and time: the single level "
-                        "keeps every sample (72 bytes each), so it takes at most 2,000,000 (144 MB), "
-                        "and train_steps × epochs at most 20,000,000 updates (about 20 s); a "
+                        "keeps every sample (72 bytes each), so it takes at most 2,000,000 (144 MB); "
+                        "its pretraining runs as steps before the first trial (one per sample, then "
+                        "one per update: train_steps × (1 + epochs)), which `train --steps` counts; a "
                         "hierarchy stores at most 200,000 samples of a model phase for replay and "
                         "learns from later ones once (peak memory and agent files in "
                         "docs/agent-files.md)."));
@@ -689,22 +690,13 @@ void validate(const Config& c)
         throw ConfigError("start.theta_deg (" + formatNumber(c.start.theta_deg)
                           + ") must be below plant.theta_limit_deg ("
                           + formatNumber(c.plant.theta_limit_deg) + ")");
-    // The single level's pretraining keeps every sample: bounded in memory (and so in time).
+    // The single level's pretraining keeps every sample: bounded in memory.
     constexpr int kMaxPretrainSamples = 2'000'000;
     if (c.hierarchy.levels <= 1 && c.architecture == Architecture::Indirect
         && c.bac.model.train_steps > kMaxPretrainSamples)
         throw ConfigError("bac.model.train_steps (" + std::to_string(c.bac.model.train_steps)
                           + ") would keep about " + std::to_string(c.bac.model.train_steps * 72LL / 1000000)
                           + " MB of pretraining samples; a single level takes at most 2000000 (144 MB)");
-    // ... and its pretraining runs before the first step, so --steps cannot bound it: its
-    // updates are bounded instead (about 1 µs each on one core).
-    constexpr long long kMaxPretrainUpdates = 20'000'000;
-    const long long updates = static_cast<long long>(c.bac.model.train_steps) * c.bac.model.epochs;
-    if (c.hierarchy.levels <= 1 && c.architecture == Architecture::Indirect && updates > kMaxPretrainUpdates)
-        throw ConfigError("bac.model.train_steps × bac.model.epochs (" + std::to_string(c.bac.model.train_steps)
-                          + " × " + std::to_string(c.bac.model.epochs) + " = " + std::to_string(updates)
-                          + ") model updates before the first step; a single level takes at most "
-                            "20000000 (about 20 s)");
 }
 
 std::string presetReferenceMarkdown()

@@ -49,7 +49,7 @@ Experiment::Experiment(const Config& config, std::uint64_t seed, bool pretrain)
     level_.action = GaussianNet::Vector::Zero(1);
     level_.bac->initialize(initRng_);
     if (config_.architecture == Architecture::Indirect && pretrain)
-        trainModel();
+        startPretraining(0, true);
     trialSteps_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
     trialPhase_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
     Phase learning;
@@ -73,42 +73,70 @@ void Experiment::scale(const CartPoleState& s, GaussianNet::Vector& out) const
     scaleState(config_.inputs, s, out);
 }
 
-void Experiment::trainModel()
+void Experiment::startPretraining(std::int64_t done, bool learn)
+{
+    const ModelParams& mp = config_.bac.model;
+    pre_ = Pretraining{};
+    pre_.samples = mp.train_steps;
+    pre_.units = static_cast<std::int64_t>(mp.train_steps) * (1 + mp.epochs);
+    pre_.inputs.resize(kStates, mp.train_steps);
+    pre_.actions.resize(1, mp.train_steps);
+    pre_.deltas.resize(kStates, mp.train_steps);
+    pre_.order.resize(static_cast<std::size_t>(mp.train_steps));
+    for (int t = 0; t < mp.train_steps; ++t)
+        pre_.order[static_cast<std::size_t>(t)] = t;
+    pre_.rng = Rng(Rng::mix(seed_, 4));
+    pre_.x = randomStart(config_.start, pre_.rng);
+    while (pre_.done < done)
+        pretrainUnit(learn);
+}
+
+void Experiment::pretrainUnit(bool learn)
 {
     // Eq. 19: random actions from random starts, then several passes over the samples.
-    ModelNet& model = *level_.model();
-    const ModelParams& mp = config_.bac.model;
-    Rng rng(Rng::mix(seed_, 4));
-    const int n = mp.train_steps;
-    Eigen::MatrixXd inputs(kStates, n), actions(1, n), deltas(kStates, n);
-    GaussianNet::Vector s(kStates), s1(kStates);
-    CartPoleState x = randomStart(config_.start, rng);
-    for (int t = 0; t < n; ++t) {
-        const double y = rng.uniform(-mp.random_action, mp.random_action);
-        const CartPoleState next = plant_.step(x, plant_.force(y));
-        scale(x, s);
-        scale(next, s1);
-        inputs.col(t) = s;
-        actions(0, t) = y;
-        deltas.col(t) = s1 - s;
-        x = plant_.failed(next) ? randomStart(config_.start, rng) : next;
-    }
-    std::vector<int> order(static_cast<std::size_t>(n));
-    for (int t = 0; t < n; ++t)
-        order[static_cast<std::size_t>(t)] = t;
-    for (int e = 0; e < mp.epochs; ++e) {
-        for (int t = n - 1; t > 0; --t) { // Fisher-Yates shuffle per epoch
-            const int u = static_cast<int>(rng.uniform() * (t + 1));
-            std::swap(order[static_cast<std::size_t>(t)], order[static_cast<std::size_t>(u)]);
+    const int n = pre_.samples;
+    const std::int64_t u = pre_.done++;
+    if (u < n) {
+        const int t = static_cast<int>(u);
+        const double y = pre_.rng.uniform(-config_.bac.model.random_action, config_.bac.model.random_action);
+        const CartPoleState next = plant_.step(pre_.x, plant_.force(y));
+        scale(pre_.x, input_);
+        scale(next, nextInput_);
+        pre_.inputs.col(t) = input_;
+        pre_.actions(0, t) = y;
+        pre_.deltas.col(t) = nextInput_ - input_;
+        const bool failed = plant_.failed(next);
+        info_ = StepInfo{};
+        info_.state = next;
+        info_.action = y;
+        info_.force = plant_.force(y);
+        info_.failed = failed;
+        pre_.x = failed ? randomStart(config_.start, pre_.rng) : next;
+    } else {
+        const std::int64_t k = u - n;
+        if (k % n == 0) { // a new pass: Fisher-Yates shuffle
+            for (int t = n - 1; t > 0; --t) {
+                const int v = static_cast<int>(pre_.rng.uniform() * (t + 1));
+                std::swap(pre_.order[static_cast<std::size_t>(t)], pre_.order[static_cast<std::size_t>(v)]);
+            }
         }
-        for (int t : order)
-            model.learn(inputs.col(t), actions.col(t), deltas.col(t));
+        if (learn) {
+            const int t = pre_.order[static_cast<std::size_t>(k % n)];
+            level_.model()->learn(pre_.inputs.col(t), pre_.actions.col(t), pre_.deltas.col(t));
+        }
     }
-    double err = 0.0;
-    for (int t = 0; t < n; ++t)
-        err += model.error(inputs.col(t), actions.col(t), deltas.col(t));
-    modelError_ = err / n;
-    modelSteps_ = n;
+    if (pre_.done == pre_.units) {
+        double err = 0.0;
+        for (int t = 0; t < n; ++t)
+            err += level_.model()->error(pre_.inputs.col(t), pre_.actions.col(t), pre_.deltas.col(t));
+        modelError_ = err / n;
+        modelSteps_ = n;
+        // The samples are not needed any more: their memory goes back.
+        pre_.inputs.resize(0, 0);
+        pre_.actions.resize(0, 0);
+        pre_.deltas.resize(0, 0);
+        pre_.order = std::vector<int>();
+    }
 }
 
 void Experiment::startTrial()
@@ -120,6 +148,10 @@ void Experiment::startTrial()
 
 const StepInfo& Experiment::step()
 {
+    if (pre_.done < pre_.units) {
+        pretrainUnit(true);
+        return info_;
+    }
     Bac& bac = *level_.bac;
     scale(state_, input_);
     const auto& y = bac.act(input_, noiseRng_);
@@ -307,6 +339,7 @@ Experiment::State Experiment::runState() const
     s.modelError = modelError_;
     s.trialSteps = trialSteps_;
     s.bac = level_.bac->state();
+    s.pretrainingDone = pre_.done;
     return s;
 }
 
@@ -340,8 +373,19 @@ void Experiment::setRunState(const State& s)
     const std::int64_t before = s.finished && s.trial > 0 ? sum - s.trialSteps.back() : sum;
     if (s.stepsBeforeTrial != before)
         fail("steps_before_trial", "does not equal the steps of the trials before the current one");
-    if (s.modelSteps < 0 || s.modelSteps > 1e9)
+    if (s.modelSteps < 0 || s.modelSteps > 1'000'000'000)
         fail("model_steps", "expected an integer in [0, 1000000000]");
+    // Pretraining comes before the first control step; a file without the field was saved
+    // after it.
+    const bool indirect = config_.architecture == Architecture::Indirect;
+    const std::int64_t units = indirect ? static_cast<std::int64_t>(config_.bac.model.train_steps)
+            * (1 + config_.bac.model.epochs) : 0;
+    const std::int64_t done = s.pretrainingDone.value_or(units);
+    if (done < 0 || done > units)
+        fail("pretraining_done", "expected an integer in [0, " + std::to_string(units)
+                                     + "] (bac.model.train_steps × (1 + bac.model.epochs))");
+    if (done < units && (s.totalSteps != 0 || s.trial != 0 || s.finished || s.modelSteps != 0))
+        fail("pretraining_done", "the model is still pretraining, but control steps have run");
     try {
         level_.bac->setState(s.bac);
     } catch (StateError& e) {
@@ -364,6 +408,14 @@ void Experiment::setRunState(const State& s)
     trialSteps_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
     trialPhase_.assign(trialSteps_.size(), 0);
     trialPhase_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
+    if (done < units) {
+        // The samples and shuffles so far are replayed (they do not depend on the model, whose
+        // state the file holds); the model's updates are not.
+        startPretraining(done, false);
+    } else {
+        pre_ = Pretraining{};
+        pre_.units = pre_.done = units;
+    }
     updatePhase();
 }
 
@@ -392,6 +444,8 @@ void to_json(nlohmann::json& j, const Experiment::State& s)
     j["model_error"] = s.modelError;
     j["trial_steps"] = s.trialSteps;
     j["bac"] = s.bac;
+    if (s.pretrainingDone)
+        j["pretraining_done"] = *s.pretrainingDone;
 }
 
 void from_json(const nlohmann::json& j, Experiment::State& s)
@@ -414,6 +468,8 @@ void from_json(const nlohmann::json& j, Experiment::State& s)
     s.modelError = number(j, "model_error");
     s.trialSteps = in(j, "trial_steps", [](const json& v) { return ints(v, 0, 2000000000); });
     s.bac = in(j, "bac", [](const json& v) { return v.get<Bac::State>(); });
+    if (j.contains("pretraining_done"))
+        s.pretrainingDone = integer(j, "pretraining_done", 0, 9e15);
 }
 
 ExperimentResult runExperiment(const Config& config, std::uint64_t seed)

@@ -98,6 +98,12 @@ void Run::run()
         step();
 }
 
+void Run::finishPretraining()
+{
+    while (pretrainingLeft() > 0)
+        step();
+}
+
 std::unique_ptr<Run> makeRun(const Config& config, std::uint64_t seed, bool restoring)
 {
     if (config.hierarchy.levels > 1)

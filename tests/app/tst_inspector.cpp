@@ -127,6 +127,8 @@ private slots:
         for (bool direct : {false, true}) {
             const hbac::Config c = single(direct);
             hbac::Trainer t(c, 11);
+            while (t.run().pretrainingLeft() > 0)
+                t.step();
             for (int k = 0; k < 300; ++k)
                 t.step();
             for (NetworkKind kind : {NetworkKind::Action, NetworkKind::Model, NetworkKind::Critic}) {
@@ -265,10 +267,12 @@ private slots:
         };
         for (const Case& cs : {Case{single(false), 3000}, Case{single(true), 3000}, Case{twoLevel(), 3000}}) {
             hbac::Trainer a(cs.config, 8), b(cs.config, 8);
+            // Through the single level's pretraining, and 3000 steps beyond it.
+            const std::int64_t steps = cs.steps + a.run().pretrainingLeft();
             const int levels = a.levels();
-            for (int k = 0; k < cs.steps; ++k) {
+            for (std::int64_t k = 0; k < steps; ++k) {
                 if (k % 3 == 0) {
-                    const int level = 1 + (k / 3) % levels;
+                    const int level = 1 + static_cast<int>((k / 3) % levels);
                     const auto kind = static_cast<NetworkKind>((k / 3) % 3);
                     hbac::InspectRequest r;
                     r.level = level;

@@ -1,6 +1,9 @@
 // hbac-cli end to end: output formats, error handling (exit 2 with a message), determinism.
 #include <QtTest>
 
+#include <csignal>
+#include <sys/types.h>
+
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -783,6 +786,47 @@ private slots:
         QVERIFY(!QFile::exists(tmp));
         QVERIFY(f.open(QIODevice::ReadOnly));
         QCOMPARE(f.readAll(), QByteArray("old"));
+        f.close();
+        // Ctrl+C (SIGINT) the same.
+        QProcess q;
+        q.setProcessEnvironment(env);
+        q.start(QStringLiteral(HBAC_CLI), {"train", "--preset", presetPath("table1-case2-indirect-25hz.json"),
+                                           "--steps", "100", "--save-agent", a});
+        QVERIFY(q.waitForStarted());
+        const QString tmp2 = dir.filePath(".agent.json.tmp-" + QString::number(q.processId()));
+        QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(tmp2), 10000);
+        QCOMPARE(::kill(static_cast<pid_t>(q.processId()), SIGINT), 0);
+        QVERIFY(q.waitForFinished(10000));
+        QCOMPARE(q.exitStatus(), QProcess::CrashExit);
+        QVERIFY(!QFile::exists(tmp2));
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QCOMPARE(f.readAll(), QByteArray("old"));
+    }
+
+    void stepsBoundThePretraining()
+    {
+        // The single level's model pretraining runs as steps, so --steps bounds it however large
+        // the preset makes it (2,000,000 samples × 10 passes here: some 20 s in all), and a run
+        // saved during it goes on from there.
+        QTemporaryDir dir;
+        const QString a = dir.filePath("a.json");
+        QElapsedTimer clock;
+        clock.start();
+        const Run r = cli({"train", "--preset", presetPath("table1-case2-indirect-25hz.json"), "--set",
+                           "bac.model.train_steps=2000000", "--set", "bac.model.epochs=10", "--steps", "10",
+                           "--save-agent", a});
+        QCOMPARE(r.code, 0);
+        QVERIFY2(clock.elapsed() < 10000, qPrintable(QString::number(clock.elapsed())));
+        QCOMPARE(json(r.out)["steps"].toInteger(), 0);
+        auto engine = [&a] {
+            QFile f(a);
+            f.open(QIODevice::ReadOnly);
+            return QJsonDocument::fromJson(f.readAll()).object()["engine"].toObject();
+        };
+        QCOMPARE(engine()["pretraining_done"].toInteger(), 10);
+        QCOMPARE(cli({"train", "--resume", a, "--steps", "5", "--save-agent", a}).code, 0);
+        QCOMPARE(engine()["pretraining_done"].toInteger(), 15);
+        QCOMPARE(engine()["total_steps"].toInteger(), 0);
     }
 
     void scriptedRunsLeaveTheSettingsAlone()

@@ -232,15 +232,6 @@ private slots:
         } catch (const ConfigError& e) {
             QVERIFY2(std::string(e.what()).find("720 MB") != std::string::npos, e.what());
         }
-        // Its time too: train_steps × epochs updates run before the first step, which --steps
-        // cannot bound; 20,000,000 are allowed, one more pass is not.
-        try {
-            setParameter(c, "bac.model.epochs", "11");
-            QFAIL("accepted");
-        } catch (const ConfigError& e) {
-            QVERIFY2(std::string(e.what()).find("22000000") != std::string::npos, e.what());
-        }
-        QCOMPARE(c.bac.model.epochs, 10);
         Config h = configFromJson(nlohmann::json{{"hierarchy", {{"levels", 2}}}});
         setParameter(h, "bac.model.train_steps", "10000000");
         setParameter(h, "bac.model.epochs", "10000");

@@ -70,6 +70,12 @@ private slots:
     {
         Config c = preset("table1-case1-indirect-50hz.json");
         Experiment e(c, 3);
+        // Pretraining runs step by step before the first trial: 1,000 samples, 30 passes.
+        QCOMPARE(e.pretrainingLeft(), std::int64_t(1000 * 31));
+        e.finishPretraining();
+        QCOMPARE(e.pretrainingLeft(), std::int64_t(0));
+        QCOMPARE(e.totalSteps(), std::int64_t(0));
+        QCOMPARE(e.trial(), 0);
         auto& model = static_cast<IndirectBac&>(e.bac()).model();
         // Compare the frozen model with the plant on fresh states: a push must change the cart
         // and pole rates in the right directions, and the error must be small.

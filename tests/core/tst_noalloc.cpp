@@ -151,6 +151,7 @@ private slots:
             c.bac2.model.train_steps = 100000000;
         }
         auto run = hbac::makeRun(c, 1);
+        run->finishPretraining(); // its own check below
         for (int p = 0; p < phase; ++p) {
             for (int i = 0; i < 3000; ++i)
                 run->step();
@@ -166,6 +167,20 @@ private slots:
         QCOMPARE(run->phaseIndex(), phase);
         QVERIFY(run->totalTrials() > trialsBefore); // trials ended and restarted inside the count
         QVERIFY2(perStep < 0.01, qPrintable(QString("%1 allocations per step").arg(perStep)));
+    }
+
+    void pretrainingStepsDoNotAllocate()
+    {
+        // The single level's model pretraining, run step by step: its buffers are made when the
+        // run is, and neither a sample nor a model update allocates.
+        hbac::Config c;
+        auto run = hbac::makeRun(c, 1);
+        const std::int64_t left = run->pretrainingLeft();
+        QCOMPARE(left, std::int64_t(c.bac.model.train_steps) * (1 + c.bac.model.epochs));
+        const double perStep = allocationsPerStep(*run, 20000); // samples, then updates
+        QCOMPARE(run->pretrainingLeft(), left - 20000);
+        QCOMPARE(run->totalSteps(), std::int64_t(0));
+        QVERIFY2(perStep == 0.0, qPrintable(QString("%1 allocations per step").arg(perStep)));
     }
 };
 

@@ -1,6 +1,7 @@
 // Save and resume at any point: for every preset (lessons included) and several seeds, agents
-// saved at random steps — before the first step, anywhere, inside a high-level interval, at the
-// end of the run and past it — are loaded and run on, in one hop and in two, and must give the
+// saved at random steps — before the first step, inside the single level's model pretraining and
+// just after it, anywhere, inside a high-level interval, at the end of the run and past it — are
+// loaded and run on, in one hop and in two, and must give the
 // final result and the final agent file of the uninterrupted run byte for byte. Loading a file and
 // saving it again gives the same bytes.
 #include "hbac/AgentFile.hpp"
@@ -42,6 +43,12 @@ void runOn(Trainer& t, std::int64_t steps = -1)
 {
     for (std::int64_t k = 0; !t.finished() && (steps < 0 || k < steps); ++k)
         t.step();
+}
+
+/// Steps run so far: pretraining steps (of `pretraining` in all) and control steps.
+std::int64_t stepsRun(const Trainer& t, std::int64_t pretraining)
+{
+    return pretraining - t.run().pretrainingLeft() + t.totalSteps();
 }
 
 /// The top level is inside an interval: it decided and has not yet learned.
@@ -86,17 +93,21 @@ private slots:
         // interval (in the last phase, and in any phase).
         Trainer straight(c, static_cast<std::uint64_t>(seed));
         straight.setPreset(name);
+        // The Indirect single level's pretraining comes first, one step per sample and update.
+        const std::int64_t pretraining = straight.run().pretrainingLeft();
+        QCOMPARE(pretraining, c.hierarchy.levels == 1 && c.architecture == Architecture::Indirect
+                     ? std::int64_t(c.bac.model.train_steps) * (1 + c.bac.model.epochs) : 0);
         std::vector<std::int64_t> inside, insideLast;
         const int lastPhase = static_cast<int>(straight.run().phases().size()) - 1;
         while (!straight.finished()) {
             straight.step();
             if (insideHighLevelInterval(straight)) {
-                inside.push_back(straight.totalSteps());
+                inside.push_back(stepsRun(straight, pretraining));
                 if (straight.phaseIndex() == lastPhase)
-                    insideLast.push_back(straight.totalSteps());
+                    insideLast.push_back(stepsRun(straight, pretraining));
             }
         }
-        const std::int64_t total = straight.totalSteps();
+        const std::int64_t total = stepsRun(straight, pretraining);
         const Outcome want = outcomeOf(straight);
         QVERIFY(total > 0);
 
@@ -109,6 +120,11 @@ private slots:
         std::set<std::int64_t> points{0, total};
         for (int k = 0; k < 3; ++k)
             points.insert(pick(1, total - 1));
+        if (pretraining > 0) { // inside the pretraining (its samples, its passes), and just after
+            points.insert(pick(1, c.bac.model.train_steps));
+            points.insert(pick(c.bac.model.train_steps + 1, pretraining - 1));
+            points.insert(pretraining);
+        }
         if (c.hierarchy.levels > 1) {
             QVERIFY2(!inside.empty() && !insideLast.empty(), "the top level never was inside an interval");
             points.insert(inside[static_cast<std::size_t>(pick(0, static_cast<std::int64_t>(inside.size()) - 1))]);
@@ -120,15 +136,15 @@ private slots:
         again.setPreset(name);
         std::map<std::int64_t, std::string> saved;
         for (std::int64_t k : points) {
-            runOn(again, k - again.totalSteps());
-            QCOMPARE(again.totalSteps(), k);
+            runOn(again, k - stepsRun(again, pretraining));
+            QCOMPARE(stepsRun(again, pretraining), k);
             saved[k] = agentToJson(again).dump();
         }
         runOn(again);
         QVERIFY2(outcomeOf(again).agent == want.agent, "saving changed the run");
         // Asked to run past the end, a run stops at its end: saved there, it is the finished agent.
         runOn(again, 1000);
-        QCOMPARE(again.totalSteps(), total);
+        QCOMPARE(stepsRun(again, pretraining), total);
         QVERIFY2(agentToJson(again).dump() == saved[total], "past the end differs from the end");
 
         for (const auto& [k, text] : saved) {

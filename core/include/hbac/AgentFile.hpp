@@ -19,9 +19,10 @@
 
 namespace hbac {
 
-/// Format 2: the configuration and the run's State (Run::saveState), with each BAC's last input
-/// and actions and the preset's name. Format 1 files still load.
-inline constexpr int kAgentFormatVersion = 2;
+/// Format 3: the configuration and the run's State (Run::saveState), with each BAC's last input
+/// and actions, the preset's name and (one level) how far the model's pretraining has run.
+/// Format 1 and 2 files still load (format 2's runs were saved after pretraining).
+inline constexpr int kAgentFormatVersion = 3;
 
 class AgentError : public std::runtime_error {
 public:

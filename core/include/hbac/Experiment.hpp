@@ -4,7 +4,11 @@
 // For the Indirect BAC the model network is first trained on random actions from random starts
 // (bac.model.train_steps plant steps) and frozen; those steps are reported apart, as Table 1 does.
 //
-// The experiment can be advanced one control step at a time (for a display) or run to the end.
+// The experiment can be advanced one step at a time (for a display) or run to the end. The model's
+// pretraining is made of steps too, before the first trial: one per random-action sample, then
+// one per model update (bac.model.epochs shuffled passes over the samples). They are not control
+// steps (totalSteps() counts none of them), but a caller that runs K steps runs at most K of them,
+// and a run saved during pretraining resumes it exactly.
 
 #include "hbac/Bac.hpp"
 #include "hbac/CartPole.hpp"
@@ -74,8 +78,11 @@ public:
     Experiment(const Experiment&) = delete;
     Experiment& operator=(const Experiment&) = delete;
 
-    /// One control step with learning. Must not be called once finished().
+    /// One control step with learning, or during pretraining one of its steps (the state is
+    /// then the random-action sample's). Must not be called once finished().
     const StepInfo& step() override;
+    /// Steps of the model's pretraining still to run (0 for the Direct BAC and once trained).
+    std::int64_t pretrainingLeft() const override { return pre_.units - pre_.done; }
     bool finished() const override { return finished_; }
     /// A single level has one phase: nothing to advance to.
     bool advancePhase() override { return false; }
@@ -125,6 +132,9 @@ public:
         double modelError = 0.0;
         std::vector<int> trialSteps;
         Bac::State bac;
+        /// Pretraining steps run (of samples + epochs × samples); absent in older files, whose
+        /// runs were saved after it.
+        std::optional<std::int64_t> pretrainingDone;
     };
     State runState() const;
     /// Checks the state against the configuration and its own invariants (at every point a run
@@ -134,7 +144,21 @@ public:
     void restoreState(const nlohmann::json& j) override;
 
 private:
-    void trainModel();
+    /// The model's pretraining (eq. 19), one unit per step: first bac.model.train_steps samples of
+    /// random actions from random starts, then bac.model.epochs passes over them, each shuffled.
+    struct Pretraining {
+        std::int64_t units = 0; ///< samples + epochs × samples
+        std::int64_t done = 0;
+        int samples = 0;
+        Eigen::MatrixXd inputs, actions, deltas;
+        std::vector<int> order;
+        CartPoleState x;
+        Rng rng{0};
+    };
+    /// Sets up the pretraining (Indirect BAC), run to `done` units; `learn` false skips the model
+    /// updates (a restored model already has them) while replaying the samples and shuffles.
+    void startPretraining(std::int64_t done, bool learn);
+    void pretrainUnit(bool learn);
     void startTrial();
     void updatePhase();
 
@@ -162,11 +186,12 @@ private:
     std::vector<int> trialPhase_;     ///< all 0
     std::vector<double> trialDelta_;  ///< empty: no plans
     std::vector<Phase> phases_;       ///< the one phase, "learning"
+    Pretraining pre_;
 };
 
 /// {"rng": {"init", "noise", "start"}, "state", "trial", "step_in_trial", "total_steps",
 /// "finished", "success", "steps_before_trial", "model_steps", "model_error", "trial_steps",
-/// "bac"}.
+/// "bac", "pretraining_done"}.
 void to_json(nlohmann::json& j, const Experiment::State& s);
 void from_json(const nlohmann::json& j, Experiment::State& s);
 

@@ -91,6 +91,8 @@ public:
     virtual bool finished() const = 0;
     /// Runs until finished().
     void run();
+    /// Runs what is left of the model's pretraining (pretrainingLeft() steps).
+    void finishPretraining();
 
     /// Ends the current phase now (as the caller's decision) and starts the next one; false when
     /// the run has no phase to advance to (finished, or a single level).
@@ -114,6 +116,9 @@ public:
     virtual const Level& level(int i) const = 0;
     /// Whether level i's model was trained before the first trial (not in a phase of its own).
     virtual bool modelPretrained(int i) const = 0;
+    /// Steps of that pretraining still to run before the first control step (step() runs them
+    /// first, one at a time; they are not counted as control steps).
+    virtual std::int64_t pretrainingLeft() const { return 0; }
 
     virtual const std::vector<Phase>& phases() const = 0;
     virtual int phaseIndex() const = 0;
