@@ -158,6 +158,8 @@ void CartPoleView::paintEvent(QPaintEvent*)
     QString text = tr("trial %1   step %2").arg(frame_.trial).arg(frame_.step);
     if (!frame_.phase.isEmpty())
         text = tr("phase %1   ").arg(frame_.phase) + text;
+    if (!frame_.note.isEmpty())
+        text = frame_.note;
     const QFontMetricsF bigMetrics(big);
     g.drawText(QRectF(12, 8, width() - 24, bigMetrics.height()), Qt::AlignLeft | Qt::AlignTop, text);
     QFont small = font();

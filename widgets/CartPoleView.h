@@ -18,6 +18,7 @@ public:
         int trial = 0;
         int step = 0;
         QString phase;
+        QString note; ///< shown instead of the counters when set (e.g. before the first trial)
     };
 
     explicit CartPoleView(QWidget* parent = nullptr);

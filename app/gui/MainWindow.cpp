@@ -963,6 +963,8 @@ void MainWindow::showSnapshot(const Snapshot& s)
     f.trial = s.trials + (s.finished ? 0 : 1);
     f.step = s.stepInTrial;
     f.phase = s.hierarchical ? phaseName : QString();
+    if (s.pretrainingLeft > 0)
+        f.note = tr("training the model on random actions first: %L1 steps left").arg(s.pretrainingLeft);
     view_->setFrame(f);
 
     QVector<PhaseStepper::Row> rows;
@@ -983,7 +985,7 @@ void MainWindow::showSnapshot(const Snapshot& s)
     statusPhase_->setText(tr("phase %1").arg(phaseName));
     statusTrial_->setText(tr("trial %1").arg(f.trial));
     if (s.pretrainingLeft > 0)
-        statusStep_->setText(tr("training the model first: %1 steps left").arg(s.pretrainingLeft));
+        statusStep_->setText(tr("model pretraining: %L1 steps left").arg(s.pretrainingLeft));
     else
         statusStep_->setText(tr("step %1 (total %2)").arg(s.stepInTrial).arg(s.totalSteps));
     statusRate_->setText(tr("%1 steps/s").arg(s.stepsPerSecond, 0, 'f', 0));

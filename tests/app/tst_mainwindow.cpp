@@ -116,6 +116,29 @@ private slots:
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps == 0 && s.trials == 0; }));
     }
 
+    void pretrainingGoesFirstAtFullSpeed()
+    {
+        // The single level's model pretraining (1,000 samples, 30 passes) is not plant time of
+        // the run: at 1× it still takes a moment, and the view says what is happening meanwhile.
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
+        w.setSpeedText("1");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QCOMPARE(w.lastSnapshot().pretrainingLeft, qint64(31000));
+        QVERIFY2(w.view()->frame().note.contains("steps left"), qPrintable(w.view()->frame().note));
+        QMetaObject::invokeMethod(w.worker(), "start");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.pretrainingLeft == 0 && s.totalSteps > 0; }));
+        QVERIFY(w.view()->frame().note.isEmpty());
+        QMetaObject::invokeMethod(w.worker(), "pause");
+        // Step also runs what is left of it first: one control step, not one pretraining step.
+        QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 2));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.pretrainingLeft == 31000; }));
+        QMetaObject::invokeMethod(w.worker(), "stepOnce");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps == 1; }));
+        QCOMPARE(w.lastSnapshot().pretrainingLeft, qint64(0));
+    }
+
     void realTimePlaybackFollowsThePlantClock()
     {
         MainWindow w;
