@@ -168,7 +168,8 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                              "2: 10,000 for phase I, 150,000 for phase III). Memory and time: the single level "
                         "keeps every sample (72 bytes each), so it takes at most 2,000,000 (144 MB); "
                         "its pretraining runs as steps before the first trial (one per sample, then "
-                        "one per update: train_steps × (1 + epochs)), which `train --steps` counts; a "
+                        "one per update: train_steps × (1 + epochs), at most 100,000,000), which "
+                        "`train --steps` counts; a "
                         "hierarchy stores at most 200,000 samples of a model phase for replay and "
                         "learns from later ones once (peak memory and agent files in "
                         "docs/agent-files.md)."));
@@ -697,6 +698,13 @@ void validate(const Config& c)
         throw ConfigError("bac.model.train_steps (" + std::to_string(c.bac.model.train_steps)
                           + ") would keep about " + std::to_string(c.bac.model.train_steps * 72LL / 1000000)
                           + " MB of pretraining samples; a single level takes at most 2000000 (144 MB)");
+    // Its steps are bounded too: loading a run saved during them replays their samples and
+    // shuffles, which takes time in proportion.
+    constexpr long long kMaxPretrainSteps = 100'000'000;
+    const long long steps = static_cast<long long>(c.bac.model.train_steps) * (1LL + c.bac.model.epochs);
+    if (c.hierarchy.levels <= 1 && c.architecture == Architecture::Indirect && steps > kMaxPretrainSteps)
+        throw ConfigError("bac.model.train_steps × (1 + bac.model.epochs) = " + std::to_string(steps)
+                          + " pretraining steps; a single level takes at most 100000000");
 }
 
 std::string presetReferenceMarkdown()

@@ -232,6 +232,16 @@ private slots:
         } catch (const ConfigError& e) {
             QVERIFY2(std::string(e.what()).find("720 MB") != std::string::npos, e.what());
         }
+        // Its steps too (a run saved during them replays them when loaded): 2,000,000 × (1 + 49)
+        // is allowed, one more pass is not.
+        setParameter(c, "bac.model.epochs", "49");
+        try {
+            setParameter(c, "bac.model.epochs", "50");
+            QFAIL("accepted");
+        } catch (const ConfigError& e) {
+            QVERIFY2(std::string(e.what()).find("102000000 pretraining steps") != std::string::npos, e.what());
+        }
+        QCOMPARE(c.bac.model.epochs, 49);
         Config h = configFromJson(nlohmann::json{{"hierarchy", {{"levels", 2}}}});
         setParameter(h, "bac.model.train_steps", "10000000");
         setParameter(h, "bac.model.epochs", "10000");
