@@ -1,6 +1,6 @@
 // Save and resume at any point: for every preset (lessons included) and several seeds, agents
 // saved at random steps — before the first step, inside the single level's model pretraining and
-// just after it, anywhere, inside a high-level interval, at the end of the run and past it — are
+// just after it, anywhere, at a phase switch and either side of it, inside a high-level interval, at the end of the run and past it — are
 // loaded and run on, in one hop and in two, and must give the
 // final result and the final agent file of the uninterrupted run byte for byte. Loading a file and
 // saving it again gives the same bytes.
@@ -97,10 +97,13 @@ private slots:
         const std::int64_t pretraining = straight.run().pretrainingLeft();
         QCOMPARE(pretraining, c.hierarchy.levels == 1 && c.architecture == Architecture::Indirect
                      ? std::int64_t(c.bac.model.train_steps) * (1 + c.bac.model.epochs) : 0);
-        std::vector<std::int64_t> inside, insideLast;
+        std::vector<std::int64_t> inside, insideLast, phaseStarts;
         const int lastPhase = static_cast<int>(straight.run().phases().size()) - 1;
         while (!straight.finished()) {
+            const int phaseBefore = straight.phaseIndex();
             straight.step();
+            if (straight.phaseIndex() != phaseBefore) // the step that switched phases
+                phaseStarts.push_back(stepsRun(straight, pretraining));
             if (insideHighLevelInterval(straight)) {
                 inside.push_back(stepsRun(straight, pretraining));
                 if (straight.phaseIndex() == lastPhase)
@@ -120,6 +123,13 @@ private slots:
         std::set<std::int64_t> points{0, total};
         for (int k = 0; k < 3; ++k)
             points.insert(pick(1, total - 1));
+        // Exactly at a phase switch, and one step either side of it.
+        if (!phaseStarts.empty()) {
+            const std::int64_t at = phaseStarts[static_cast<std::size_t>(pick(0, static_cast<std::int64_t>(phaseStarts.size()) - 1))];
+            for (std::int64_t k : {at - 1, at, at + 1})
+                if (k > 0 && k < total)
+                    points.insert(k);
+        }
         if (pretraining > 0) { // inside the pretraining (its samples, its passes), and just after
             points.insert(pick(1, c.bac.model.train_steps));
             points.insert(pick(c.bac.model.train_steps + 1, pretraining - 1));
@@ -127,6 +137,7 @@ private slots:
         }
         if (c.hierarchy.levels > 1) {
             QVERIFY2(!inside.empty() && !insideLast.empty(), "the top level never was inside an interval");
+            QVERIFY2(!phaseStarts.empty(), "a hierarchy that never switched phases");
             points.insert(inside[static_cast<std::size_t>(pick(0, static_cast<std::int64_t>(inside.size()) - 1))]);
             points.insert(insideLast[static_cast<std::size_t>(pick(0, static_cast<std::int64_t>(insideLast.size()) - 1))]);
         }
