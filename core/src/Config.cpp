@@ -116,6 +116,8 @@ LevelRole roleFromString(const std::string& s)
         return LevelRole::TrackTheta;
     if (s == "track_x_dot")
         return LevelRole::TrackXDot;
+    if (s == "balance")
+        return LevelRole::Balance;
     throw ConfigError("unknown role " + quoted(s));
 }
 
@@ -127,13 +129,15 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
         return [bac, m](Config& c) -> double& { return bac(c).*m; };
     };
     t.push_back(choice(prefix + ".role", [bac](Config& c) -> LevelRole& { return bac(c).role; },
-                       {"auto", "external", "track_theta", "track_x_dot"},
+                       {"auto", "external", "track_theta", "track_x_dot", "balance"},
                        [](LevelRole r) { return toString(r); }, roleFromString,
                        "Reinforcement of " + level + ": `external` is eq. 22; `track_theta` is the "
                        "explicit low-level role r' = ((theta - theta_plan) / theta_r)^2 of eq. 40 "
                        "with theta_plan = Y * hierarchy.plan_angle_deg; `track_x_dot` tracks a cart "
                        "velocity Y * hierarchy.plan_speed (a middle level of a three-level stack); "
-                       "`auto` is external for the top level, track_theta for level 1 and "
+                       "`balance` only balances the pole, r = (theta / theta_r)^2 with no cart "
+                       "term, so that keeping the cart centred must come from the plans (for "
+                       "Response Induction); `auto` is external for the top level, track_theta for level 1 and "
                        "track_x_dot for level 2 below a third."));
     t.push_back(real(prefix + ".gamma", R(&BacParams::gamma), "", 0.0, 0.9999,
                      "Discount factor gamma of eqs. 10 and 20 for " + level + " (per step of its own)."));
@@ -151,6 +155,13 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                      "taken at the clipped action."));
     addNet(t, prefix + ".action", [bac](Config& c) -> NetParams& { return bac(c).action; },
            "action", "Learning rate eta of the action network, which descends the critic's p fed back through the model (Sec. 2.2; .01 for Table 1, Sec. 3.2).");
+    t.push_back(real(prefix + ".action.init.plan_weight",
+                     [bac](Config& c) -> double& { return bac(c).action.init.plan_weight; }, "",
+                     -1.0, 100.0,
+                     "Initial weights from the plan inputs of the action network of " + level
+                         + " (a level below the top) are uniform in [-a, a]: 0 gives the plan no "
+                           "influence at first; -1 (the default) takes init.input_weight, as for "
+                           "the state inputs."));
     addNet(t, prefix + ".critic", [bac](Config& c) -> NetParams& { return bac(c).critic; },
            "critic", "Learning rate eta of the critic network, eq. 30 (.02 for Table 1, Sec. 3.2).");
     addNet(t, prefix + ".model", [bac](Config& c) -> NetParams& { return bac(c).model.net; },
@@ -319,6 +330,15 @@ std::vector<ParamInfo> buildTable()
     t.push_back(integer("phases.top_max_trials", FIELD(phases.top_max_trials), "trials", 1, 1e7,
                         "Trial limit of the last phase (the top level learning to centre the cart; "
                         "Sec. 5.1 halts at 700)."));
+    t.push_back(choice("phases.top_policy", FIELD(phases.top_policy), {"learn", "zero", "frozen", "random"},
+                       [](TopPolicy p) { return toString(p); }, topPolicyFromString,
+                       "What the top level does in its control phase: `learn` (the experiment); or, as "
+                       "a control for what it earns, `zero` (a plan of exactly 0 throughout), "
+                       "`frozen` (its initial network, noise-free, not learning) or `random` "
+                       "(uniform plans in [-phases.plan_range, phases.plan_range]). For a single "
+                       "level the top level is the level itself: `zero` applies no force, `frozen` "
+                       "acts with the untrained action network, `random` uniformly in [-1, 1]. "
+                       "Applies on reset."));
     // Response induction (Sec. 5)
     t.push_back(choice("ri.mode", FIELD(ri.induction.mode), {"off", "critic", "action"},
                        [](InductionMode m) {
@@ -678,7 +698,7 @@ bool appliesLive(const std::string& key)
     return !(has(".hidden") || has(".init.") || key == "architecture" || key == "hierarchy.levels"
              || key == "hierarchy.plans" || key == "hierarchy.period" || key == "experiment.seed"
              || key == "description" || has(".role") || key == "ri.exploration_cells"
-             || key == "phases.model_validation_samples");
+             || key == "phases.model_validation_samples" || key == "phases.top_policy");
 }
 
 void validate(const Config& c)
@@ -782,9 +802,39 @@ std::string toString(Architecture a)
     return a == Architecture::Direct ? "direct" : "indirect";
 }
 
+std::string toString(TopPolicy p)
+{
+    switch (p) {
+    case TopPolicy::Zero:
+        return "zero";
+    case TopPolicy::Frozen:
+        return "frozen";
+    case TopPolicy::Random:
+        return "random";
+    case TopPolicy::Learn:
+        break;
+    }
+    return "learn";
+}
+
+TopPolicy topPolicyFromString(const std::string& s)
+{
+    if (s == "learn")
+        return TopPolicy::Learn;
+    if (s == "zero")
+        return TopPolicy::Zero;
+    if (s == "frozen")
+        return TopPolicy::Frozen;
+    if (s == "random")
+        return TopPolicy::Random;
+    throw ConfigError("unknown top policy " + quoted(s) + " (learn, zero, frozen or random)");
+}
+
 std::string toString(LevelRole r)
 {
     switch (r) {
+    case LevelRole::Balance:
+        return "balance";
     case LevelRole::External:
         return "external";
     case LevelRole::TrackTheta:

@@ -154,13 +154,22 @@ const StepInfo& Experiment::step()
     }
     Bac& bac = *level_.bac;
     scale(state_, input_);
-    const auto& y = bac.act(input_, noiseRng_);
+    // phases.top_policy: the level learns, or acts as a control for what its learning earns.
+    const TopPolicy policy = config_.phases.top_policy;
+    if (policy == TopPolicy::Zero)
+        controlAction_(0) = 0.0;
+    else if (policy == TopPolicy::Random)
+        controlAction_(0) = noiseRng_.uniform(-1.0, 1.0);
+    const GaussianNet::Vector& y = policy == TopPolicy::Learn ? bac.act(input_, noiseRng_)
+        : policy == TopPolicy::Frozen                        ? bac.act(input_, noiseRng_, false)
+                                                             : controlAction_;
     const double force = plant_.force(y(0));
     const CartPoleState next = plant_.step(state_, force);
     const bool failed = plant_.failed(next);
     const double r = reinforcement(config_.reinforcement, next, failed);
     scale(next, nextInput_);
-    bac.learn(nextInput_, r, failed);
+    if (policy == TopPolicy::Learn)
+        bac.learn(nextInput_, r, failed);
 
     ++stepInTrial_;
     ++totalSteps_;

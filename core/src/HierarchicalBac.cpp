@@ -63,6 +63,19 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
         if (i == 0)
             L.bac->actionNetwork().inductionParams = config_.ri.induction;
         L.bac->initialize(initRng_);
+        // The plan inputs' initial weights, when they are to differ from the state inputs': the
+        // same draws, rescaled, so that every other weight is what it would have been.
+        const double a = p.action.init.input_weight, pw = p.action.init.plan_weight;
+        if (L.plans > 0 && pw >= 0.0) {
+            auto& W = L.bac->actionNetwork().net().weights().W;
+            for (int k = kStates; k < kStates + L.plans; ++k) {
+                if (a > 0.0)
+                    W.col(k) *= pw / a;
+                else
+                    for (Eigen::Index j = 0; j < W.rows(); ++j)
+                        W(j, k) = initRng_.uniform(-pw, pw);
+            }
+        }
         L.input = GaussianNet::Vector::Zero(kStates + L.plans);
         L.nextInput = GaussianNet::Vector::Zero(kStates + L.plans);
         L.action = GaussianNet::Vector::Zero(L.actions);
@@ -106,7 +119,7 @@ void HierarchicalBac::startPhase()
         L.bac->actionLearning = false;
         L.bac->criticLearning = false;
     }
-    if (ph.kind == PhaseKind::Control) {
+    if (ph.kind == PhaseKind::Control && !topControl(ph)) {
         levels_[static_cast<std::size_t>(ph.level)].bac->actionLearning = true;
         levels_[static_cast<std::size_t>(ph.level)].bac->criticLearning = true;
     }
@@ -184,6 +197,11 @@ double HierarchicalBac::roleCost(int i, const CartPoleState& s) const
         const double e = (s.x_dot - planTarget(i)) / config_.hierarchy.plan_speed;
         return e * e;
     }
+    case LevelRole::Balance: {
+        // The pole only: where the cart goes is left to the plans.
+        const double e = s.theta / (config_.reinforcement.theta_range_deg * kDeg);
+        return e * e;
+    }
     case LevelRole::External:
     case LevelRole::Auto:
         break;
@@ -207,6 +225,24 @@ void HierarchicalBac::decide(int i)
         const double a = levelParams(config_, i).model.random_action;
         for (Eigen::Index k = 0; k < L.action.size(); ++k)
             L.action(k) = modelRng_.uniform(-a, a);
+    } else if (i == ph.level && topControl(ph)) {
+        // A control for the top level: it does not learn.
+        switch (config_.phases.top_policy) {
+        case TopPolicy::Zero:
+            L.action.setZero();
+            break;
+        case TopPolicy::Frozen:
+            L.action = L.bac->act(L.input, noiseRng_, false);
+            break;
+        case TopPolicy::Random: {
+            const double a = config_.phases.plan_range;
+            for (Eigen::Index k = 0; k < L.action.size(); ++k)
+                L.action(k) = planRng_.uniform(-a, a);
+            break;
+        }
+        case TopPolicy::Learn:
+            break;
+        }
     } else {
         // The learning level explores; frozen levels below act noise-free.
         L.action = L.bac->act(L.input, noiseRng_, i == ph.level);
@@ -225,7 +261,7 @@ void HierarchicalBac::closeInterval(int i, bool failedForLevel, bool truncated)
         return;
     L.deciding = false;
     const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
-    if (i != ph.level)
+    if (i != ph.level || topControl(ph))
         return;
     if (ph.kind == PhaseKind::Control) {
         // The reinforcement of a level is the mean per-step cost over its interval; its next
@@ -395,7 +431,7 @@ void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
         // the trial must be stable and the plan must have come to influence the critic.
         bool tracked = !poleFailed && stepInTrial_ >= config_.phases.track_min_steps;
         const Level& L = levels_[static_cast<std::size_t>(ph.level)];
-        if (L.role == LevelRole::External) {
+        if (L.role == LevelRole::External || L.role == LevelRole::Balance) {
             if (ph.level == 0 && config_.ri.induction.mode != InductionMode::Off)
                 for (int k = 0; k < L.plans; ++k)
                     tracked = tracked && currentDelta(k) >= config_.ri.induced_delta;
@@ -437,8 +473,9 @@ const StepInfo& HierarchicalBac::step()
     }
     if (config_.ri.exploration > 0.0 && ph.kind == PhaseKind::Control && ph.level == 0)
         levels_[0].costSum -= explorationBonus(next);
-    if (ph.kind == PhaseKind::Control && ph.level < n - 1
-        && levels_[static_cast<std::size_t>(ph.level)].role != LevelRole::External) {
+    const LevelRole learningRole = levels_[static_cast<std::size_t>(ph.level)].role;
+    if (ph.kind == PhaseKind::Control && ph.level < n - 1 && learningRole != LevelRole::External
+        && learningRole != LevelRole::Balance) {
         const Level& L = levels_[static_cast<std::size_t>(ph.level)];
         const double scaleOf = L.role == LevelRole::TrackXDot
             ? config_.hierarchy.plan_speed

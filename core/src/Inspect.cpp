@@ -120,6 +120,8 @@ std::string roleText(LevelRole r)
         return "explicit role: hold θ at the plan's angle (eq. 40)";
     case LevelRole::TrackXDot:
         return "explicit role: move the cart at the plan's speed";
+    case LevelRole::Balance:
+        return "balance only: r = (θ/θ_r)², no cart term";
     case LevelRole::External:
     case LevelRole::Auto:
         break;

@@ -94,15 +94,25 @@ std::vector<PhaseView> Trainer::phases() const
         const std::string lv = "level " + std::to_string(p.level + 1);
         if (top == 0) {
             v.description = std::string("single-level ") + toString(c.architecture)
-                + " BAC learns to balance the pole and centre the cart";
+                + (c.phases.top_policy == TopPolicy::Learn
+                       ? " BAC learns to balance the pole and centre the cart"
+                       : " BAC held as a control (phases.top_policy = " + toString(c.phases.top_policy)
+                             + "): it does not learn");
             v.criterion = "a trial of " + std::to_string(c.experiment.success_steps) + " steps, at most "
                 + std::to_string(c.experiment.max_trials) + " trials";
         } else {
             if (p.kind == PhaseKind::Model)
                 v.description = lv + (p.level == 0 ? " model learns the one-step change of state for random actions"
                                                    : " model learns the change of state over its interval for random plans, the levels below frozen");
+            else if (p.level == top && c.phases.top_policy != TopPolicy::Learn)
+                v.description = lv + " held as a control (phases.top_policy = " + toString(c.phases.top_policy)
+                    + "): it does not learn, so what the levels below do alone is measured";
             else if (p.level == top)
                 v.description = lv + " action and critic learn to keep the cart centred (eq. 22)";
+            else if (run_->level(p.level).role == LevelRole::Balance)
+                v.description = lv + " action and critic learn to balance the pole (cost (θ/θ_r)², no cart term) under random plans"
+                    + (c.ri.induction.mode != InductionMode::Off ? std::string(", induced to respond to them (eqs. 53-64)")
+                                                                 : std::string());
             else if (run_->level(p.level).role == LevelRole::External)
                 v.description = lv + " action and critic learn under random plans with the external "
                                      "reinforcement" + (c.ri.induction.mode != InductionMode::Off

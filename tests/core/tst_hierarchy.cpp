@@ -1,6 +1,7 @@
 // The two-level BAC (Sec. 4): plan wiring, the explicit role (eq. 40), phases and their freezing,
 // automatic switching, the period N, and a three-level stack.
 #include "hbac/DirectBac.hpp"
+#include "hbac/Experiment.hpp"
 #include "hbac/HierarchicalBac.hpp"
 #include "hbac/IndirectBac.hpp"
 
@@ -9,10 +10,14 @@
 #include <QtTest>
 
 #include <cmath>
+#include <memory>
+#include <set>
 
 using namespace hbac;
 
 namespace {
+constexpr int kStates = 4; ///< x, x_dot, theta, theta_dot: the inputs before the plans
+
 Config preset(const char* name)
 {
     return loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + name);
@@ -139,6 +144,125 @@ private slots:
         QVERIFY(ll.action().net().weights().W == llAction);
         QVERIFY(ll.critic().net().weights().V == llCritic);
         QVERIFY(h.phases()[3].steps > 0);
+    }
+
+    void topPolicyControlsHoldTheTopLevel_data()
+    {
+        QTest::addColumn<QString>("policy");
+        for (const char* p : {"zero", "frozen", "random"})
+            QTest::newRow(p) << p;
+    }
+
+    void topPolicyControlsHoldTheTopLevel()
+    {
+        // In its control phase the top level acts by the policy and never learns: zero gives a
+        // plan of exactly 0 at every step, frozen the initial network's noise-free output,
+        // random uniform plans in [-plan_range, plan_range]. The levels below run as trained.
+        QFETCH(QString, policy);
+        Config c = preset("table2-indirect-erl.json");
+        setParameter(c, "phases.top_policy", policy.toStdString());
+        HierarchicalBac h(c, 3);
+        const Level& top = h.level(1);
+        const auto action0 = top.bac->actionNetwork().net().weights().W;
+        const auto critic0 = top.bac->criticNetwork().net().weights().V;
+        for (int p = 0; p < 3; ++p) {
+            for (int i = 0; i < 3000; ++i)
+                h.step();
+            h.advancePhase();
+        }
+        QCOMPARE(h.currentPhase().name, std::string("IV"));
+        std::set<double> plans;
+        for (int i = 0; i < 20000 && !h.finished(); ++i) {
+            h.step();
+            const double y = top.action(0);
+            plans.insert(y);
+            if (policy == "zero")
+                QCOMPARE(y, 0.0);
+            else if (policy == "random")
+                QVERIFY(std::abs(y) <= c.phases.plan_range);
+        }
+        QVERIFY(top.bac->actionNetwork().net().weights().W == action0);
+        QVERIFY(top.bac->criticNetwork().net().weights().V == critic0);
+        QVERIFY(!top.bac->actionLearning && !top.bac->criticLearning);
+        if (policy == "zero")
+            QCOMPARE(plans.size(), std::size_t(1));
+        else
+            QVERIFY(plans.size() > 10); // it still acts, decision after decision
+        if (policy == "frozen") { // noise-free: the initial network's output at the last input
+            HierarchicalBac fresh(c, 3);
+            const auto& y = fresh.level(1).bac->act(top.input, *std::make_unique<Rng>(1), false);
+            QCOMPARE(y(0), top.action(0));
+        }
+    }
+
+    void aSingleLevelControlDoesNotLearn()
+    {
+        // For one level the top level is the level itself: zero applies no force, frozen acts
+        // with the untrained network; neither learns.
+        for (const char* policy : {"zero", "frozen"}) {
+            Config c = preset("table1-case4-direct-50hz.json");
+            setParameter(c, "phases.top_policy", policy);
+            Experiment e(c, 2);
+            const auto w0 = e.bac().actionNetwork().net().weights().W;
+            for (int i = 0; i < 3000 && !e.finished(); ++i) {
+                const StepInfo& s = e.step();
+                if (std::string(policy) == "zero")
+                    QCOMPARE(s.force, 0.0);
+            }
+            QVERIFY(e.bac().actionNetwork().net().weights().W == w0);
+            QVERIFY(e.trial() > 10);
+        }
+    }
+
+    void balanceRoleCostsThePoleOnly()
+    {
+        // bac.role = balance: r = (theta / theta_r)^2 whatever the cart does and the plan asks.
+        Config c = preset("ri-balance.json");
+        HierarchicalBac h(c, 1);
+        QVERIFY(h.level(0).role == LevelRole::Balance);
+        const double thetaR = c.reinforcement.theta_range_deg * M_PI / 180.0;
+        for (double x : {-2.0, 0.0, 1.5})
+            for (double xdot : {-1.0, 0.0, 2.0})
+                for (double theta : {-0.1, 0.0, 0.05}) {
+                    const CartPoleState s{x, xdot, theta, 0.3};
+                    QCOMPARE(h.roleCost(0, s), (theta / thetaR) * (theta / thetaR));
+                }
+        // And so do the steps of a run in phase II, under random plans.
+        for (int p = 0; p < 1; ++p) {
+            for (int i = 0; i < 3000; ++i)
+                h.step();
+            h.advancePhase();
+        }
+        QCOMPARE(h.currentPhase().name, std::string("II"));
+        for (int i = 0; i < 3000; ++i) {
+            const StepInfo& s = h.step();
+            const double e = s.state.theta / thetaR;
+            QCOMPARE(s.reinforcement, e * e);
+        }
+    }
+
+    void planWeightZeroGivesThePlanNoInfluenceAtFirst()
+    {
+        // bac.action.init.plan_weight = 0: the low level's action network starts with no weight
+        // on its plan input, and every other weight is what it is without the key.
+        Config with = preset("table2-indirect-erl.json"), without = with;
+        setParameter(with, "bac.action.init.plan_weight", "0");
+        HierarchicalBac a(with, 5), b(without, 5);
+        const auto& wa = a.level(0).bac->actionNetwork().net().weights();
+        const auto& wb = b.level(0).bac->actionNetwork().net().weights();
+        QCOMPARE(wa.W.cols(), Eigen::Index(kStates + 1));
+        QVERIFY(wa.W.col(kStates).isZero(0.0));
+        QVERIFY(!wb.W.col(kStates).isZero(0.0));
+        QVERIFY(wa.W.leftCols(kStates) == wb.W.leftCols(kStates));
+        QVERIFY(wa.V == wb.V && wa.b == wb.b);
+        QVERIFY(a.level(1).bac->actionNetwork().net().weights().W == b.level(1).bac->actionNetwork().net().weights().W);
+        // A plan weight of its own: the same draws, rescaled to [-pw, pw].
+        setParameter(with, "bac.action.init.plan_weight", "2");
+        HierarchicalBac d(with, 5);
+        const double a0 = without.bac.action.init.input_weight;
+        const auto& wd = d.level(0).bac->actionNetwork().net().weights();
+        for (Eigen::Index j = 0; j < wd.W.rows(); ++j)
+            QVERIFY(std::abs(wd.W(j, kStates) - wb.W(j, kStates) * 2.0 / a0) < 1e-15);
     }
 
     void automaticSwitchingOnASeededRun()

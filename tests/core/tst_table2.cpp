@@ -1,6 +1,10 @@
-// Acceptance for Table 2 (Jameson 1990): the two-level Indirect BAC with the explicit role
-// succeeds in at least 9 of 10 seeded experiments, as in the paper; the Direct form at least once;
-// and the Response Induction experiment of Sec. 5.1 in at least 5 of 15, as in the paper.
+// Acceptance for Table 2 (Jameson 1990), each beside its control (the same seeds with the top
+// level held at zero, phases.top_policy = zero): the two-level Indirect BAC with the explicit role
+// succeeds in at least 9 of 10 seeded experiments, as in the paper, and at least 9 of them need the
+// top level; the Direct form at least once; the Response Induction experiment of Sec. 5.1 in at
+// least 5 of 15, as in the paper, and more often than its control; and Response Induction with a
+// low level that only balances (presets/ri-balance.json) in at least 10 of 15, at least 10 of them
+// needing the top level.
 #include "hbac/Sweep.hpp"
 
 #include <QtTest>
@@ -17,9 +21,11 @@ private slots:
         QTest::addColumn<QString>("preset");
         QTest::addColumn<int>("minimum");
         QTest::addColumn<int>("experiments");
-        QTest::newRow("indirect ERL") << "table2-indirect-erl.json" << 9 << 10;
-        QTest::newRow("direct ERL") << "table2-direct-erl.json" << 1 << 10;
-        QTest::newRow("response induction") << "ri-indirect.json" << 5 << 15;
+        QTest::addColumn<int>("needing"); ///< successes that fail with the top level at zero
+        QTest::newRow("indirect ERL") << "table2-indirect-erl.json" << 9 << 10 << 9;
+        QTest::newRow("direct ERL") << "table2-direct-erl.json" << 1 << 10 << 1;
+        QTest::newRow("response induction") << "ri-indirect.json" << 5 << 15 << 1;
+        QTest::newRow("response induction, balancing low level") << "ri-balance.json" << 10 << 15 << 10;
     }
 
     void table2()
@@ -27,6 +33,7 @@ private slots:
         QFETCH(QString, preset);
         QFETCH(int, minimum);
         QFETCH(int, experiments);
+        QFETCH(int, needing);
         const Config c =
             loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + preset.toStdString());
         std::vector<std::uint64_t> seeds;
@@ -45,6 +52,18 @@ private slots:
                                                           .arg(r.successes())
                                                           .arg(experiments)
                                                           .arg(minimum)));
+        // The control: the same seeds, the top level held at zero in its control phase.
+        Config zero = c;
+        zero.phases.top_policy = TopPolicy::Zero;
+        const SweepResult z = runSweep(zero, seeds, jobs);
+        int needed = 0;
+        for (std::size_t k = 0; k < seeds.size(); ++k)
+            needed += r.runs[k].success && !z.runs[k].success;
+        qInfo("%s: %d/%d with the top level held at zero; %d successes need it", qPrintable(preset),
+              z.successes(), experiments, needed);
+        QVERIFY2(r.successes() > z.successes(),
+                 qPrintable(QString("%1 successes, %2 with the top level at zero").arg(r.successes()).arg(z.successes())));
+        QVERIFY2(needed >= needing, qPrintable(QString("%1 successes need the top level, want %2").arg(needed).arg(needing)));
     }
 };
 

@@ -27,9 +27,12 @@ enum class Architecture { Indirect, Direct };
 enum class ReinforcementKind { Distance, Failure };
 /// What a level's reinforcement is (Sec. 4): the external one, or an explicit role set by the
 /// plan of the level above.
-enum class LevelRole { Auto, External, TrackTheta, TrackXDot };
+enum class LevelRole { Auto, External, TrackTheta, TrackXDot, Balance };
 enum class CartLimit { Failure, Truncation };
 enum class PhaseSwitching { Auto, Budget };
+/// What the top level does in its control phase: learn, or a control for it (a plan of 0, its
+/// initial network frozen and noise-free, uniform random plans).
+enum class TopPolicy { Learn, Zero, Frozen, Random };
 
 /// Eq. 22 or the failure-driven alternative.
 struct ReinforcementParams {
@@ -119,6 +122,7 @@ struct PhaseParams {
     int track_trials = 10;
     double plan_range = 1.0;
     int top_max_trials = 1000;
+    TopPolicy top_policy = TopPolicy::Learn;
 };
 
 /// Response Induction learning (Sec. 5) for level 1.
@@ -226,5 +230,7 @@ std::string presetReferenceMarkdown();
 std::string toString(Architecture a);
 std::string toString(ReinforcementKind k);
 std::string toString(LevelRole r);
+std::string toString(TopPolicy p);
+TopPolicy topPolicyFromString(const std::string& s);
 
 } // namespace hbac

@@ -173,6 +173,7 @@ private:
     CartPoleState state_;
     GaussianNet::Vector input_;
     GaussianNet::Vector nextInput_;
+    GaussianNet::Vector controlAction_ = GaussianNet::Vector::Zero(1); ///< top_policy zero, random
     StepInfo info_;
     int trial_ = 0;
     int stepInTrial_ = 0;

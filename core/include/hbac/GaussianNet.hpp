@@ -24,6 +24,9 @@ struct NetInit {
     double input_weight = 0.5;  ///< W_ji ~ U(-a, a)
     double bias = 1.0;          ///< b_j ~ U(-a, a)
     double output_weight = 0.1; ///< V_kj ~ U(-a, a); c_k = 0
+    /// An action network's weights from its plan inputs ~ U(-a, a); below 0: as input_weight.
+    /// Applied by the hierarchy, which knows which inputs are plans.
+    double plan_weight = -1.0;
 };
 
 class GaussianNet {

@@ -133,6 +133,13 @@ private:
     void endPhase(const std::string& endedBy, bool success);
     void startTrial();
     void decide(int i);
+    /// `ph` is the top level's control phase, run as a control (phases.top_policy other than
+    /// learn): the top level acts by the policy and does not learn.
+    bool topControl(const Phase& ph) const
+    {
+        return ph.kind == PhaseKind::Control && ph.level == levelCount() - 1
+            && config_.phases.top_policy != TopPolicy::Learn;
+    }
     void closeInterval(int i, bool failedForLevel, bool truncated);
     void endTrial(bool poleFailed, bool cartFailed);
     void addModelSample(int i);
