@@ -389,6 +389,17 @@ std::vector<ParamInfo> buildTable()
                         "3,000 Direct, Table 1)."));
     t.push_back(integer("experiment.success_steps", FIELD(experiment.success_steps), "steps", 1,
                         1e9, "A trial that lasts this many control steps is a success (20,000 in Sec. 3.2 and Table 1)."));
+    t.push_back(choice("experiment.success", FIELD(experiment.success), {"trial", "policy"},
+                       [](SuccessCriterion s) { return s == SuccessCriterion::Policy ? "policy" : "trial"; },
+                       [](const std::string& v) {
+                           return v == "policy" ? SuccessCriterion::Policy : SuccessCriterion::Trial;
+                       },
+                       "What ends a run with success: `trial`, one trial of success_steps (the "
+                       "paper's criterion, reached while the controller still learns); `policy`, "
+                       "such a trial and then the frozen, noise-free policy balancing from at "
+                       "least 9 of 10 random starts for success_steps steps each (checked after "
+                       "every such trial; otherwise learning goes on), so that the agent saved at "
+                       "success is one that works frozen. Applies on reset."));
     t.push_back(integer("experiment.seed", FIELD(experiment.seed), "", 0, 9.007199254740992e15,
                         "Seed used when none is given on the command line."));
     return t;
@@ -698,7 +709,8 @@ bool appliesLive(const std::string& key)
     return !(has(".hidden") || has(".init.") || key == "architecture" || key == "hierarchy.levels"
              || key == "hierarchy.plans" || key == "hierarchy.period" || key == "experiment.seed"
              || key == "description" || has(".role") || key == "ri.exploration_cells"
-             || key == "phases.model_validation_samples" || key == "phases.top_policy");
+             || key == "phases.model_validation_samples" || key == "phases.top_policy"
+             || key == "experiment.success");
 }
 
 void validate(const Config& c)

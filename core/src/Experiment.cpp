@@ -185,7 +185,14 @@ const StepInfo& Experiment::step()
         trialSteps_.push_back(stepInTrial_);
         trialPhase_.push_back(0);
         ++trial_;
-        if (!failed) {
+        // experiment.success = policy: a long trial counts only if the frozen policy balances
+        // from enough random starts (its own generator: the run's are left alone).
+        const bool succeeded = !failed
+            && (config_.experiment.success == SuccessCriterion::Trial
+                || evaluatePolicy(*this, kPolicyStarts, config_.experiment.success_steps,
+                                  Rng::mix(seed_, 1000 + static_cast<std::uint64_t>(trial_)))
+                           .balanced >= kPolicyBalanced);
+        if (succeeded) {
             success_ = true;
             finished_ = true;
         } else if (trial_ >= config_.experiment.max_trials) {

@@ -422,7 +422,11 @@ void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
         trialDelta_.push_back(currentDelta(k));
     const bool top = ph.level == levelCount() - 1;
     if (ph.kind == PhaseKind::Control && top) {
-        if (!poleFailed && !cartFailed && stepInTrial_ >= config_.experiment.success_steps)
+        if (!poleFailed && !cartFailed && stepInTrial_ >= config_.experiment.success_steps
+            && (config_.experiment.success == SuccessCriterion::Trial
+                || evaluatePolicy(*this, kPolicyStarts, config_.experiment.success_steps,
+                                  Rng::mix(seed_, 1000 + static_cast<std::uint64_t>(totalTrials_)))
+                           .balanced >= kPolicyBalanced))
             endPhase("success", true);
         else if (ph.trials >= config_.phases.top_max_trials)
             endPhase("trial limit", false);

@@ -4,6 +4,9 @@
 #include "hbac/HierarchicalBac.hpp"
 #include "hbac/StateJson.hpp"
 
+#include <cmath>
+#include <vector>
+
 namespace hbac {
 
 std::string Phase::description() const
@@ -96,6 +99,61 @@ void Run::run()
 {
     while (!finished())
         step();
+}
+
+PolicyEvaluation evaluatePolicy(Run& run, int starts, int steps, std::uint64_t seed)
+{
+    const Config& c = run.config();
+    const CartPole plant(c.plant);
+    const int n = run.levelCount();
+    constexpr int kStates = 4;
+    // act() keeps its last input and actions in the BAC (what a level learns from at the end of
+    // its interval): they are put back afterwards, so the run goes on as if nothing had happened.
+    std::vector<Bac::State> kept;
+    std::vector<GaussianNet::Vector> inputs, actions;
+    for (int i = 0; i < n; ++i) {
+        const Level& L = run.level(i);
+        kept.push_back(L.bac->state());
+        inputs.push_back(GaussianNet::Vector::Zero(kStates + L.plans));
+        actions.push_back(GaussianNet::Vector::Zero(L.actions));
+    }
+    PolicyEvaluation ev;
+    ev.starts = starts;
+    double sumX = 0.0, sumTheta = 0.0;
+    std::int64_t lasted = 0;
+    Rng rng(Rng::mix(seed, 7));
+    for (int k = 0; k < starts; ++k) {
+        CartPoleState s = randomStart(c.start, rng);
+        int t = 0;
+        for (; t < steps; ++t) {
+            for (int i = n - 1; i >= 0; --i) {
+                const Level& L = run.level(i);
+                if (t % L.period != 0)
+                    continue;
+                auto& in = inputs[static_cast<std::size_t>(i)];
+                scaleState(c.inputs, s, in);
+                if (i + 1 < n)
+                    in.tail(L.plans) = actions[static_cast<std::size_t>(i + 1)];
+                actions[static_cast<std::size_t>(i)] = L.bac->act(in, rng, false);
+            }
+            s = plant.step(s, plant.force(actions[0](0)));
+            if (plant.failed(s))
+                break;
+            sumX += std::abs(s.x);
+            sumTheta += std::abs(s.theta) * 180.0 / 3.14159265358979323846;
+        }
+        ev.balanced += t == steps;
+        lasted += t;
+    }
+    for (int i = 0; i < n; ++i)
+        run.level(i).bac->setState(kept[static_cast<std::size_t>(i)]);
+    if (starts > 0)
+        ev.meanSteps = static_cast<double>(lasted) / starts;
+    if (lasted > 0) {
+        ev.meanAbsX = sumX / static_cast<double>(lasted);
+        ev.meanAbsThetaDeg = sumTheta / static_cast<double>(lasted);
+    }
+    return ev;
 }
 
 void Run::finishPretraining()

@@ -9,6 +9,12 @@
 namespace hbac {
 
 namespace {
+std::string successByPolicy()
+{
+    return " and then the frozen policy balancing from " + std::to_string(kPolicyBalanced) + " of "
+        + std::to_string(kPolicyStarts) + " random starts (experiment.success = policy)";
+}
+
 std::string criterionText(const Config& c, const Phase& ph, bool top)
 {
     const bool autoSwitch = c.phases.switching == PhaseSwitching::Auto;
@@ -21,8 +27,9 @@ std::string criterionText(const Config& c, const Phase& ph, bool top)
         return s;
     }
     if (top)
-        return "a trial of " + std::to_string(c.experiment.success_steps) + " steps, at most "
-            + std::to_string(c.phases.top_max_trials) + " trials";
+        return "a trial of " + std::to_string(c.experiment.success_steps) + " steps"
+            + (c.experiment.success == SuccessCriterion::Policy ? successByPolicy() : std::string())
+            + ", at most " + std::to_string(c.phases.top_max_trials) + " trials";
     std::string s = "budget " + std::to_string(c.phases.control_budget_trials) + " trials";
     if (autoSwitch)
         s = std::to_string(c.phases.track_trials) + " good trials in a row, or " + s;
@@ -98,8 +105,9 @@ std::vector<PhaseView> Trainer::phases() const
                        ? " BAC learns to balance the pole and centre the cart"
                        : " BAC held as a control (phases.top_policy = " + toString(c.phases.top_policy)
                              + "): it does not learn");
-            v.criterion = "a trial of " + std::to_string(c.experiment.success_steps) + " steps, at most "
-                + std::to_string(c.experiment.max_trials) + " trials";
+            v.criterion = "a trial of " + std::to_string(c.experiment.success_steps) + " steps"
+                + (c.experiment.success == SuccessCriterion::Policy ? successByPolicy() : std::string())
+                + ", at most " + std::to_string(c.experiment.max_trials) + " trials";
         } else {
             if (p.kind == PhaseKind::Model)
                 v.description = lv + (p.level == 0 ? " model learns the one-step change of state for random actions"

@@ -138,6 +138,57 @@ private slots:
             e.step();
     }
 
+    void policyEvaluationLeavesTheRunAlone()
+    {
+        // Evaluating the frozen policy in the middle of a run (as experiment.success = policy
+        // does after each long trial) changes nothing the run does afterwards.
+        for (const char* name : {"table1-case3-indirect-17hz.json", "table1-case6-direct-17hz.json"}) {
+            const Config c = preset(name);
+            Experiment a(c, 4), b(c, 4);
+            a.finishPretraining();
+            b.finishPretraining();
+            for (int k = 0; k < 20000 && !a.finished(); ++k) {
+                if (k % 997 == 0) {
+                    const PolicyEvaluation ev = evaluatePolicy(a, 3, 200, static_cast<std::uint64_t>(k));
+                    QCOMPARE(ev.starts, 3);
+                    QVERIFY(ev.balanced >= 0 && ev.balanced <= 3);
+                    QVERIFY(ev.meanSteps >= 1.0 && ev.meanSteps <= 200.0);
+                }
+                const StepInfo& x = a.step();
+                const StepInfo& y = b.step();
+                QCOMPARE(x.action, y.action);
+                QCOMPARE(x.state.theta, y.state.theta);
+            }
+            QVERIFY(a.saveState() == b.saveState());
+        }
+    }
+
+    void policySuccessEndsWithAPolicyThatBalances()
+    {
+        // experiment.success = policy: the run ends only when, after a long trial, the frozen
+        // policy also balances from at least 9 of 10 random starts; the paper's criterion ends at
+        // the first long trial, whatever the frozen policy does.
+        Config c = preset("table1-case3-indirect-17hz.json");
+        c.experiment.success_steps = 2000;
+        Config policy = c;
+        setParameter(policy, "experiment.success", "policy");
+        int longer = 0;
+        for (std::uint64_t seed : {1, 2, 3}) {
+            const ExperimentResult t = runExperiment(c, seed);
+            Experiment e(policy, seed);
+            e.run();
+            const ExperimentResult p = e.result();
+            QVERIFY(t.success && p.success);
+            QCOMPARE(p.trialSteps.back(), 2000);
+            QVERIFY(p.trials >= t.trials); // the same run up to the first long trial
+            longer += p.trials > t.trials;
+            const PolicyEvaluation ev = evaluatePolicy(e, kPolicyStarts, 2000, 12345);
+            QVERIFY2(ev.balanced >= 8, qPrintable(QString("seed %1: %2/10").arg(seed).arg(ev.balanced)));
+        }
+        qInfo("%d of 3 runs went on past their first long trial", longer);
+        QVERIFY(longer >= 1); // the criterion did refuse a long trial whose policy did not hold
+    }
+
     void frozenNetworksDoNotLearn()
     {
         Config c = preset("table1-case2-indirect-25hz.json");

@@ -33,6 +33,12 @@ enum class PhaseSwitching { Auto, Budget };
 /// What the top level does in its control phase: learn, or a control for it (a plan of 0, its
 /// initial network frozen and noise-free, uniform random plans).
 enum class TopPolicy { Learn, Zero, Frozen, Random };
+/// What ends a run with success: one trial of experiment.success_steps (the paper's), or that
+/// trial and then the frozen policy balancing from at least kPolicyBalanced of kPolicyStarts
+/// random starts for as long.
+enum class SuccessCriterion { Trial, Policy };
+inline constexpr int kPolicyStarts = 10;
+inline constexpr int kPolicyBalanced = 9;
 
 /// Eq. 22 or the failure-driven alternative.
 struct ReinforcementParams {
@@ -136,6 +142,7 @@ struct RiParams {
 struct ExperimentParams {
     int max_trials = 1200;      ///< trial limit (1,200 Indirect, 3,000 Direct in Table 1)
     int success_steps = 20000;  ///< a trial of this many control steps is a success
+    SuccessCriterion success = SuccessCriterion::Trial;
     std::int64_t seed = 1;      ///< default seed when none is given on the command line
 };
 

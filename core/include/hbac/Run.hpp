@@ -148,6 +148,21 @@ public:
     virtual void restoreState(const nlohmann::json& j) = 0;
 };
 
+/// The frozen, noise-free policy of a run's levels from several random starts.
+struct PolicyEvaluation {
+    int starts = 0;
+    int balanced = 0;            ///< starts that lasted every step asked for
+    double meanSteps = 0.0;      ///< steps lasted, mean over the starts
+    double meanAbsX = 0.0;       ///< [m], over every step of every start
+    double meanAbsThetaDeg = 0.0; ///< [deg], over every step of every start
+};
+
+/// Runs the policy of `run` (every level noise-free, not learning; a level above the first decides
+/// every its-period steps, as in training) from `starts` starts drawn from the run's start
+/// distribution, each for at most `steps` steps. Its own generator (from `seed`) draws the starts:
+/// the run's generators and learning state are left exactly as they were.
+PolicyEvaluation evaluatePolicy(Run& run, int starts, int steps, std::uint64_t seed);
+
 /// A run of `config` (one level: Experiment; more: HierarchicalBac). With `restoring` the work
 /// that only a fresh start needs is skipped (the single level's model pretraining), for a run
 /// whose state is about to be restored.

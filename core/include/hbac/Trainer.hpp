@@ -74,8 +74,9 @@ public:
 
     ExperimentResult result() const;
 
-    /// The run itself, read-only (network inspection).
+    /// The run itself (network inspection, policy evaluation).
     const Run& run() const { return *run_; }
+    Run& run() { return *run_; }
 
     /// The run's whole state (the engine part of an agent file), and putting one back (of a
     /// trainer built from the same configuration and seed with `restoring`). restoreState throws
