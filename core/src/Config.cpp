@@ -356,9 +356,17 @@ std::vector<ParamInfo> buildTable()
                        "variant the paper found much less effective), `off` not at all. Use with "
                        "bac.role = external (the low level then receives the external "
                        "reinforcement)."));
-    t.push_back(real("ri.k1", FIELD(ri.induction.k1), "", 0.0, 100.0,
+    t.push_back(real("ri.k1", FIELD(ri.induction.k1), "", 0.0, 10000.0,
                      "k1 of eqs. 64 and 70: the maximal degree of the plan's influence (.35 in "
-                     "Sec. 5.1). With k1 = 0 the induction term vanishes."));
+                     "Sec. 5.1). With k1 = 0 the induction term vanishes. With eq. 64 as printed "
+                     "the term is 2/k2^3 times smaller than the gradient of eq. 70 (729 at k2 = "
+                     ".14), so the regime the paper describes needs k1 in the hundreds."));
+    t.push_back(choice("ri.scale", FIELD(ri.induction.gradient), {"printed", "gradient"},
+                       [](bool g) { return g ? "gradient" : "printed"; },
+                       [](const std::string& v) { return v == "gradient"; },
+                       "The induction term: `printed`, eq. 64 as the paper prints it, k1 k2 delta_i "
+                       "delta_j exp(-delta_i^2/k2^2) / n_p; `gradient`, the exact gradient of eq. 70, "
+                       "2 k1 / (n_p k2^2) delta_i delta_j exp(-delta_i^2/k2^2)."));
     t.push_back(real("ri.k2", FIELD(ri.induction.k2), "", 1e-6, 100.0,
                      "k2 of eqs. 64 and 70: the rate at which the influence is induced (.14 in "
                      "Sec. 5.1; k2 = k1/2 also works)."));

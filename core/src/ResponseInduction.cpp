@@ -13,9 +13,11 @@ ResponseInduction::ResponseInduction(const GaussianNet& action, int planOffset, 
 {
 }
 
-double ResponseInduction::term(double deltaI, double deltaJ, double k1, double k2, int plans)
+double ResponseInduction::term(double deltaI, double deltaJ, double k1, double k2, int plans,
+                               bool gradient)
 {
-    return k1 * k2 * deltaI * deltaJ * std::exp(-deltaI * deltaI / (k2 * k2)) / plans;
+    const double scale = gradient ? 2.0 * k1 / (k2 * k2) : k1 * k2;
+    return scale * deltaI * deltaJ * std::exp(-deltaI * deltaI / (k2 * k2)) / plans;
 }
 
 void ResponseInduction::apply(const GaussianNet& action, GaussianNet::Activity& a,
@@ -41,7 +43,7 @@ void ResponseInduction::apply(const GaussianNet& action, GaussianNet::Activity& 
     for (int i = 0; i < plans_; ++i) {
         const Eigen::Index col = planOffset_ + i;
         for (Eigen::Index j = 0; j < grad.W.rows(); ++j)
-            grad.W(j, col) -= term(delta(i), (*hiddenDelta)(j), p.k1, p.k2, plans_);
+            grad.W(j, col) -= term(delta(i), (*hiddenDelta)(j), p.k1, p.k2, plans_, p.gradient);
     }
 }
 

@@ -146,6 +146,43 @@ private slots:
         QVERIFY(change * on.delta(0) > 0.0);
     }
 
+    void gradientScaleIsTheGradientOfEq70()
+    {
+        // ri.scale = gradient: the term is dE_influence/dw_ji of eq. 70, E = -(k1/n_p) sum_i
+        // exp(-delta_i^2/k2^2) with delta_i = sum_j delta_j w_ji, as a central finite difference
+        // gives it; eq. 64 as printed is 2/k2^3 times smaller.
+        const double k1 = 0.35, k2 = 0.14;
+        const std::vector<double> deltaJ{0.03, -0.02, 0.05};
+        std::vector<double> w{0.4, -0.7, 0.2};
+        auto energy = [&](const std::vector<double>& ww) {
+            double di = 0.0;
+            for (std::size_t j = 0; j < ww.size(); ++j)
+                di += deltaJ[j] * ww[j];
+            return -(k1 / 2.0) * std::exp(-di * di / (k2 * k2)); // n_p = 2, one component shown
+        };
+        double di = 0.0;
+        for (std::size_t j = 0; j < w.size(); ++j)
+            di += deltaJ[j] * w[j];
+        for (std::size_t j = 0; j < w.size(); ++j) {
+            const double h = 1e-6;
+            auto up = w, down = w;
+            up[j] += h;
+            down[j] -= h;
+            const double numeric = (energy(up) - energy(down)) / (2 * h);
+            const double exact = ResponseInduction::term(di, deltaJ[j], k1, k2, 2, true);
+            QVERIFY2(std::abs(exact - numeric) < 1e-7 * std::abs(numeric) + 1e-12,
+                     qPrintable(QString("%1 vs %2").arg(exact).arg(numeric)));
+            const double printed = ResponseInduction::term(di, deltaJ[j], k1, k2, 2, false);
+            QVERIFY(std::abs(exact / printed - 2.0 / (k2 * k2 * k2)) < 1e-9 * (2.0 / (k2 * k2 * k2)));
+        }
+        // The key reaches the running network.
+        Config c = riPreset();
+        setParameter(c, "ri.scale", "gradient");
+        HierarchicalBac h(c, 1);
+        QVERIFY(h.level(0).bac->actionNetwork().inductionParams.gradient);
+        QVERIFY(!riPreset().ri.induction.gradient); // printed stays the default
+    }
+
     void riModeFeedsTheExternalReinforcementToTheLowLevel()
     {
         const Config c = riPreset();

@@ -11,6 +11,10 @@
 // (eq. 64 is written for one plan input, n_p = 1; the 1/n_p follows eq. 70). The term increases
 // |delta_i|: the plan is induced to influence the critic's prediction, without saying how.
 //
+// Eq. 64 as printed is not the gradient of eq. 70: that is
+//   dE_influence / dw_ji = 2 k1 / (n_p k2^2) delta_i delta_j exp(-delta_i^2 / k2^2),
+// 2 / k2^3 times the printed term (about 729 at k2 = .14). ri.scale = gradient uses it instead.
+//
 // The variant the paper argues against induces on dy/dY_i (the action output itself) instead:
 // delta_i and delta_j then come from a unit error at the action output.
 //
@@ -27,6 +31,7 @@ struct InductionParams {
     InductionMode mode = InductionMode::Off;
     double k1 = 0.35; ///< maximal degree of the plan's influence (eq. 70)
     double k2 = 0.14; ///< rate at which the influence is induced (eq. 70)
+    bool gradient = false; ///< ri.scale: eq. 64 as printed (false) or the gradient of eq. 70
 };
 
 class ResponseInduction {
@@ -45,7 +50,9 @@ public:
 
     /// The eq. 64 term alone for given deltas (for tests): returns the change of w_ji per unit
     /// learning rate.
-    static double term(double deltaI, double deltaJ, double k1, double k2, int plans);
+    /// `gradient`: the gradient of eq. 70 instead of eq. 64 as printed.
+    static double term(double deltaI, double deltaJ, double k1, double k2, int plans,
+                       bool gradient = false);
 
 private:
     int planOffset_ = 0;
