@@ -18,6 +18,7 @@ add_library(hbac_core STATIC
   src/ResponseInduction.cpp
   src/Run.cpp
   src/StateJson.cpp
+  src/Statistics.cpp
   src/Sweep.cpp
   src/Trainer.cpp
 )

@@ -557,7 +557,47 @@ struct TrainOptions {
     std::optional<std::string> saveAgent;
     std::optional<std::string> plot;
     PlotSize plotSize;
+    std::optional<std::string> trace;
 };
+
+/// `train --trace`: one CSV row per control step, kept in memory up to kMaxTraceRows.
+constexpr std::int64_t kMaxTraceRows = 2'000'000;
+
+std::string traceHeader(const hbac::Trainer& t)
+{
+    std::string h = "phase,trial,step,x,x_dot,theta,theta_dot,y";
+    for (int k = 0; k < t.run().level(0).plans; ++k)
+        h += ",Y_" + std::to_string(k + 1);
+    return h + ",r,p\n";
+}
+
+/// The control step just run: its phase, trial (from 1) and step in the trial (from 1), the
+/// plant state after it, level 1's action, the plan in force, the reinforcement and level 1's
+/// critic prediction p at the new state.
+struct TracePlace {
+    int phase = 0, trial = 0, step = 0; ///< as they were before the step, plus one
+};
+
+void appendTraceRow(hbac::Trainer& t, const TracePlace& at, const hbac::StepInfo& info, std::string& out)
+{
+    char buf[64];
+    auto num = [&](double v) {
+        std::snprintf(buf, sizeof buf, ",%.9g", v);
+        out += buf;
+    };
+    out += t.run().phases()[static_cast<std::size_t>(at.phase)].name;
+    out += "," + std::to_string(at.trial) + "," + std::to_string(at.step);
+    num(info.state.x);
+    num(info.state.x_dot);
+    num(info.state.theta);
+    num(info.state.theta_dot);
+    num(info.action);
+    for (int k = 0; k < t.run().level(0).plans; ++k)
+        num(t.plan(k));
+    num(info.reinforcement);
+    num(t.criticValue());
+    out += "\n";
+}
 
 void writeMetrics(const TrainOptions& o, const hbac::ExperimentResult& r)
 {
@@ -577,7 +617,7 @@ int cmdTrain(const TrainOptions& o)
         if (o.preset || !o.set.empty() || o.seed)
             throw UsageError("--resume continues an agent as it was saved; it takes no --preset, "
                              "--set or --seed");
-        checkOutputs({&o.out, &o.saveAgent, &o.metrics, &o.binned, &o.plot});
+        checkOutputs({&o.out, &o.saveAgent, &o.metrics, &o.binned, &o.plot, &o.trace});
         try {
             t = hbac::loadAgent(*o.resume);
         } catch (const hbac::AgentError& e) {
@@ -590,15 +630,28 @@ int cmdTrain(const TrainOptions& o)
             throw UsageError("--preset is required (or --resume AGENT.json to continue a saved agent)");
         const hbac::Config c = configFrom(*o.preset, o.set);
         const std::uint64_t seed = o.seed.value_or(static_cast<std::uint64_t>(c.experiment.seed));
-        checkOutputs({&o.out, &o.saveAgent, &o.metrics, &o.binned, &o.plot});
+        checkOutputs({&o.out, &o.saveAgent, &o.metrics, &o.binned, &o.plot, &o.trace});
         t = std::make_unique<hbac::Trainer>(c, seed);
         preset = *o.preset;
         t->setPreset(preset);
     }
     const std::int64_t limit = o.steps.value_or(-1);
     const auto t0 = std::chrono::steady_clock::now();
-    for (std::int64_t k = 0; !t->finished() && (limit < 0 || k < limit); ++k)
-        t->step();
+    std::string trace;
+    std::int64_t traced = 0;
+    if (o.trace)
+        trace = traceHeader(*t);
+    for (std::int64_t k = 0; !t->finished() && (limit < 0 || k < limit); ++k) {
+        const bool pretraining = t->run().pretrainingLeft() > 0; // not a control step
+        const TracePlace at{t->phaseIndex(), t->trials() + 1, t->stepInTrial() + 1};
+        const hbac::StepInfo& info = t->step();
+        if (o.trace && !pretraining && traced < kMaxTraceRows) {
+            appendTraceRow(*t, at, info, trace);
+            if (++traced == kMaxTraceRows)
+                std::cerr << "hbac-cli train: --trace holds the first " << kMaxTraceRows
+                          << " control steps only\n";
+        }
+    }
     const hbac::ExperimentResult r = t->result();
     // Every output is attempted, the agent first (the training is the costliest thing to lose);
     // a write that fails leaves its old file intact, the others still happen, and the result is
@@ -615,6 +668,8 @@ int cmdTrain(const TrainOptions& o)
     if (o.saveAgent)
         attempt([&] { hbac::saveAgent(*t, *o.saveAgent); });
     attempt([&] { writeMetrics(o, r); });
+    if (o.trace)
+        attempt([&] { writeFileAtomically(*o.trace, trace); });
     if (o.plot)
         attempt([&] {
             const std::string err = plotResult(r, *o.plot, o.plotSize.width, o.plotSize.height);
@@ -632,6 +687,7 @@ int cmdTrain(const TrainOptions& o)
 struct EvaluateOptions {
     std::string agent;
     std::optional<int> steps;
+    std::optional<int> starts;
     std::uint64_t seed = 1;
     std::optional<std::string> out;
 };
@@ -646,11 +702,21 @@ int cmdEvaluate(const EvaluateOptions& o)
         throw UsageError(e.what());
     }
     const int steps = o.steps.value_or(t->config().experiment.success_steps);
-    const hbac::Evaluation ev = t->evaluate(steps, o.seed);
     json j;
     j["agent"] = o.agent;
     j["seed"] = o.seed;
     j["steps"] = steps;
+    if (o.starts) { // the frozen policy from several random starts
+        const hbac::PolicyEvaluation p = hbac::evaluatePolicy(t->run(), *o.starts, steps, o.seed);
+        j["starts"] = p.starts;
+        j["balanced"] = p.balanced;
+        j["mean_steps"] = p.meanSteps;
+        j["mean_abs_x"] = p.meanAbsX;
+        j["mean_abs_theta_deg"] = p.meanAbsThetaDeg;
+        emit(j, o.out);
+        return 0;
+    }
+    const hbac::Evaluation ev = t->evaluate(steps, o.seed);
     j["steps_balanced"] = ev.stepsBalanced;
     j["failed"] = ev.failed;
     j["mean_abs_x"] = ev.meanAbsX;
@@ -727,6 +793,7 @@ int cmdMerge(const MergeOptions& o)
 struct ReproduceOptions {
     std::string table = "all";
     int jobs = defaultJobs();
+    bool asJson = false; ///< --json: every row as JSON instead of the Markdown table
 };
 
 const CLI::Validator kTable(
@@ -741,9 +808,28 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
 {
     const std::string dir = presetsDirectory(argv0);
     const auto t0 = std::chrono::steady_clock::now();
+    // A mean or median of the successful runs, rounded; a dash when none succeeded.
+    auto whole = [](const json& v) {
+        if (v.is_null())
+            return std::string("—");
+        std::ostringstream os;
+        os.imbue(std::locale::classic());
+        os << static_cast<long long>(std::llround(v.get<double>()));
+        return os.str();
+    };
+    // "mean (median)", or a dash.
+    auto meanMedian = [&whole](const json& mean, const json& median) {
+        return mean.is_null() ? whole(mean) : whole(mean) + " (" + whole(median) + ")";
+    };
+    // The Wilson interval [lo, hi] of the success ratio in whole percentages, "70–95 %".
+    auto percentages = [&whole](const json& interval) {
+        return whole(100.0 * interval[0].get<double>()) + "–" + whole(100.0 * interval[1].get<double>()) + " %";
+    };
     std::ostringstream md;
-    md << "| experiment | seeds | paper SR | paper N_ave | paper M_ave | our SR | our N_ave | our M_ave |\n"
+    md << "| experiment | seeds | paper SR | paper N_ave | paper M_ave | our SR (95 % CI) | our N_ave (median) "
+          "| our M_ave (median) |\n"
        << "|---|---|---|---|---|---|---|---|\n";
+    json rows = json::array();
     for (const hbac::PaperRow& row : hbac::paperRows()) {
         if (o.table != "all" && o.table != row.table)
             continue;
@@ -753,21 +839,31 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
         spec.firstSeed = 1;
         spec.lastSeed = static_cast<std::uint64_t>(row.seeds);
         const json r = hbac::runGridSweep(spec, o.jobs);
-        auto fmt = [](const json& v) {
-            if (v.is_null())
-                return std::string("—");
-            std::ostringstream os;
-            os.imbue(std::locale::classic());
-            os << static_cast<long long>(std::llround(v.get<double>()));
-            return os.str();
-        };
-        md << "| " << row.label << " | " << row.seeds << " | " << row.successRatio << " | "
-           << row.meanTrials << " | " << row.meanSteps << " | " << r["successes"].get<int>() << "/" << row.seeds << " | "
-           << fmt(r["mean_trials_to_success"]) << " | " << fmt(r["mean_steps_to_success"]) << " |\n";
+        const std::string ours = std::to_string(r["successes"].get<int>()) + "/" + std::to_string(row.seeds) + " ("
+            + percentages(r["successes_ci95"]) + ")";
+        md << "| " << row.label << " | " << row.seeds << " | " << row.successRatio << " | " << row.meanTrials << " | "
+           << row.meanSteps << " | " << ours << " | "
+           << meanMedian(r["mean_trials_to_success"], r["median_trials_to_success"]) << " | "
+           << meanMedian(r["mean_steps_to_success"], r["median_steps_to_success"]) << " |\n";
+        // The JSON row: the paper's figures as printed there, and our sweep as `sweep` prints it.
+        rows.push_back({{"table", row.table},
+                        {"label", row.label},
+                        {"preset", row.preset},
+                        {"seeds", row.seeds},
+                        {"paper", {{"success_ratio", row.successRatio},
+                                   {"mean_trials_to_success", row.meanTrials},
+                                   {"mean_steps_to_success", row.meanSteps}}},
+                        {"ours", r}});
+    }
+    const double seconds = secondsSince(t0);
+    if (o.asJson) {
+        emit(json{{"table", o.table}, {"jobs", o.jobs}, {"rows", rows}, {"wall_seconds", seconds}}, std::nullopt);
+        return 0;
     }
     md << "\nN_ave: trials before the successful one (last phase for hierarchies); M_ave: steps "
-          "before the successful trial (all phases for hierarchies). Took "
-       << std::llround(secondsSince(t0)) << " s with " << o.jobs << " jobs.\n";
+          "before the successful trial (all phases for hierarchies); medians in brackets, over the "
+          "successful experiments; SR with its 95 % Wilson score interval. Took "
+       << std::llround(seconds) << " s with " << o.jobs << " jobs.\n";
     std::cout << md.str();
     return 0;
 }
@@ -1004,6 +1100,11 @@ CommandLine::CommandLine()
                    "train at most K more steps, the single level's model pretraining steps included; default: to the end of the run")
             ->type_name("K");
         addFile(s, "--out", o.out, "also write the result to FILE");
+        addFile(s, "--trace", o.trace,
+                "write one row per control step: phase,trial,step,x,x_dot,theta,theta_dot,y,Y_1,...,r,p "
+                "(the state after the step, level 1's action, the plan, the reinforcement and level 1's "
+                "critic p; the first 2000000 steps)")
+            ->type_name("FILE.csv");
         addFile(s, "--metrics", o.metrics, "write one row per trial: phase,trial,steps,delta_1,...")
             ->type_name("FILE.csv");
         addFile(s, "--binned", o.binned, "write the same in bins of --bin-size trials")
@@ -1038,6 +1139,11 @@ CommandLine::CommandLine()
             ->type_name("K");
         addInteger(s, "--seed", o.seed, kSeeds, "random seed of the evaluation, default 1")
             ->type_name("N");
+        addInteger(s, "--starts", o.starts, IntegerRange{1, 100000},
+                   "run the frozen, noise-free policy from K random starts (the preset's start "
+                   "distribution) and print starts, balanced (starts that lasted --steps), "
+                   "mean_steps, mean_abs_x and mean_abs_theta_deg")
+            ->type_name("K");
         addFile(s, "--out", o.out, "also write the result to FILE");
     }
 
@@ -1087,7 +1193,7 @@ CommandLine::CommandLine()
 
     // reproduce
     reproduceCommand_ = app_.add_subcommand("reproduce", "Run the paper's experiments and print ours "
-                                                         "beside the paper's, as Markdown");
+                                                         "beside the paper's, as Markdown (or JSON)");
     {
         CLI::App& s = *reproduceCommand_;
         s.add_option("--table", reproduce_.table,
@@ -1097,6 +1203,8 @@ CommandLine::CommandLine()
         addInteger(s, "--jobs", reproduce_.jobs, IntegerRange{1, 1024},
                    "experiments run at once; default: one per core")
             ->type_name("J");
+        addFlag(s, "--json", reproduce_.asJson,
+                "print every row as one JSON object (the paper's figures and our sweep) instead of Markdown");
     }
 
     // bench

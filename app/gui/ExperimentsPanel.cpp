@@ -30,8 +30,11 @@
 #include <cmath>
 
 namespace {
-const QStringList kColumns{"experiment", "cell", "SR", "paper SR", "N_ave ± sd", "paper N_ave",
-                           "M_ave ± sd", "paper M_ave", "phases: mean trials / steps"};
+const QStringList kColumns{"experiment", "cell", "SR", "SR 95 % CI", "paper SR", "N_ave ± sd", "N_ave median",
+                           "paper N_ave", "M_ave ± sd", "M_ave median", "paper M_ave",
+                           "phases: mean trials / steps"};
+/// The column of the success ratio's interval, explained in its header's tooltip.
+constexpr int kIntervalColumn = 3;
 
 /// Points per learning curve at most; longer runs are drawn in bins of trials.
 constexpr std::size_t kCurvePoints = 400;
@@ -49,6 +52,20 @@ QString meanSd(const std::vector<double>& v)
         s += (x - m) * (x - m);
     s = v.size() > 1 ? std::sqrt(s / static_cast<double>(v.size() - 1)) : 0.0;
     return QString("%1 ± %2").arg(std::llround(m)).arg(std::llround(s));
+}
+
+/// A median of a cell's summary (null when nothing succeeded), rounded like the means.
+QString rounded(const nlohmann::json& v)
+{
+    return v.is_null() ? QStringLiteral("—") : QString::number(std::llround(v.get<double>()));
+}
+
+/// The cell's Wilson interval [lo, hi] of its success ratio in whole percentages, "70–95 %".
+QString percentages(const nlohmann::json& interval)
+{
+    return QString("%1–%2 %")
+        .arg(std::llround(100.0 * interval[0].get<double>()))
+        .arg(std::llround(100.0 * interval[1].get<double>()));
 }
 
 QString cellLabel(const nlohmann::json& cell)
@@ -127,6 +144,8 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     heatmap_ = new SweepHeatmap(this);
     table_ = new QTableWidget(0, static_cast<int>(kColumns.size()), this);
     table_->setHorizontalHeaderLabels(kColumns);
+    table_->horizontalHeaderItem(kIntervalColumn)
+        ->setToolTip(tr("95 % Wilson score interval of the success ratio (Wilson 1927)"));
     table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
 
@@ -154,10 +173,11 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     auto* tv = new QVBoxLayout(tablePage);
     tv->setContentsMargins(0, 0, 0, 0);
     tv->addWidget(table_, 1);
-    auto* note = new QLabel(tr("SR: experiments that succeeded. N_ave: trials before the successful one "
-                               "(of the last phase, for a hierarchy; 0 when its first trial succeeded). "
-                               "M_ave: steps before the successful trial (all phases). ± the sample "
-                               "standard deviation over the successful experiments."),
+    auto* note = new QLabel(tr("SR: experiments that succeeded, with its 95 % Wilson score interval. N_ave: "
+                               "trials before the successful one (of the last phase, for a hierarchy; 0 when "
+                               "its first trial succeeded). M_ave: steps before the successful trial (all "
+                               "phases). ± the sample standard deviation, and the medians, over the "
+                               "successful experiments."),
                             tablePage);
     note->setWordWrap(true);
     note->setForegroundRole(QPalette::PlaceholderText);
@@ -387,10 +407,13 @@ void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
         const QStringList values{job.label,
                                  cellText,
                                  QString("%1/%2").arg(c["successes"].get<int>()).arg(c["experiments"].get<int>()),
+                                 percentages(c["successes_ci95"]),
                                  job.paperSr,
                                  meanSd(n),
+                                 rounded(c["median_trials_to_success"]),
                                  job.paperN,
                                  meanSd(m),
+                                 rounded(c["median_steps_to_success"]),
                                  job.paperM,
                                  phases.trimmed()};
         for (int col = 0; col < values.size(); ++col)

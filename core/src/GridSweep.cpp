@@ -3,6 +3,7 @@
 #include "hbac/Experiment.hpp"
 #include "hbac/Run.hpp"
 #include "hbac/StateJson.hpp"
+#include "hbac/Statistics.hpp"
 #include "hbac/Sweep.hpp"
 #include "hbac/Files.hpp"
 #include "hbac/Trainer.hpp"
@@ -73,29 +74,45 @@ json specJson(const GridSweepSpec& s)
             {"grid", grid}};
 }
 
+/// A statistic of the successful runs as JSON: null where it is undefined (NaN).
+json numberOrNull(double v)
+{
+    return std::isnan(v) ? json(nullptr) : json(v);
+}
+
 json meanOrNull(double sum, int n)
 {
     return n ? json(sum / n) : json(nullptr);
 }
 
-/// The summary of a cell from its runs (JSON objects, in seed order).
+/// The summary of a cell from its runs (JSON objects, in seed order). Everything in it follows
+/// from the runs alone, so a merge that re-summarizes the shards' runs gives it exactly.
 json summarize(const json& runs)
 {
     json cell;
     int successes = 0, n = 0;
     double trials = 0.0, steps = 0.0;
+    std::vector<double> trialsEach, stepsEach; // of the successful runs, in seed order
     for (const auto& r : runs) {
         if (r["success"].get<bool>()) {
             ++successes;
-            trials += r["trials_to_success"].get<double>();
-            steps += r["steps_to_success"].get<double>();
+            trialsEach.push_back(r["trials_to_success"].get<double>());
+            stepsEach.push_back(r["steps_to_success"].get<double>());
+            trials += trialsEach.back();
+            steps += stepsEach.back();
             ++n;
         }
     }
     cell["experiments"] = runs.size();
     cell["successes"] = successes;
+    const Interval ci = wilsonInterval(successes, static_cast<int>(runs.size()), kZ95);
+    cell["successes_ci95"] = json::array({ci.lo, ci.hi});
     cell["mean_trials_to_success"] = meanOrNull(trials, n);
     cell["mean_steps_to_success"] = meanOrNull(steps, n);
+    cell["median_trials_to_success"] = numberOrNull(median(trialsEach));
+    cell["median_steps_to_success"] = numberOrNull(median(stepsEach));
+    cell["sd_trials_to_success"] = numberOrNull(sampleSd(trialsEach));
+    cell["sd_steps_to_success"] = numberOrNull(sampleSd(stepsEach));
     json phases = json::array();
     if (!runs.empty()) {
         const auto& first = runs[0]["phases"];

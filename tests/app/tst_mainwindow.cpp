@@ -35,6 +35,7 @@
 
 #include "hbac/AgentFile.hpp"
 #include "hbac/LearningCurve.hpp"
+#include "hbac/Statistics.hpp"
 #include "hbac/Version.hpp"
 
 #include <cmath>
@@ -504,10 +505,19 @@ private slots:
                 const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
                 return QString("%1 ± %2").arg(std::llround(mean)).arg(std::llround(sd));
             };
-            QCOMPARE(e->table()->item(row, 4)->text(), meanSd(n));
-            QCOMPARE(e->table()->item(row, 6)->text(), meanSd(m));
+            QCOMPARE(e->table()->item(row, 5)->text(), meanSd(n));
+            QCOMPARE(e->table()->item(row, 8)->text(), meanSd(m));
+            // Beside them the medians, and beside the success count its 95 % Wilson interval.
+            auto rounded = [](const nlohmann::json& v) {
+                return v.is_null() ? QString("—") : QString::number(std::llround(v.get<double>()));
+            };
+            QCOMPARE(e->table()->item(row, 6)->text(), rounded(c["median_trials_to_success"]));
+            QCOMPARE(e->table()->item(row, 9)->text(), rounded(c["median_steps_to_success"]));
+            const hbac::Interval ci = hbac::wilsonInterval(c["successes"].get<int>(), c["experiments"].get<int>());
+            QCOMPARE(e->table()->item(row, 3)->text(),
+                     QString("%1–%2 %").arg(std::llround(100.0 * ci.lo)).arg(std::llround(100.0 * ci.hi)));
             const auto& phase = c["phases"][0];
-            QCOMPARE(e->table()->item(row, 8)->text(),
+            QCOMPARE(e->table()->item(row, 11)->text(),
                      QString("%1: %2 / %3").arg(QString::fromStdString(phase["name"].get<std::string>()))
                          .arg(std::llround(phase["mean_trials"].get<double>()))
                          .arg(std::llround(phase["mean_steps"].get<double>())));

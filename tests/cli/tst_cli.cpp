@@ -1,6 +1,7 @@
 // hbac-cli end to end: output formats, error handling (exit 2 with a message), determinism.
 #include <QtTest>
 
+#include <cmath>
 #include <csignal>
 #include <sys/types.h>
 
@@ -232,7 +233,7 @@ private slots:
                                << QStringList{"--preset", "--seeds", "--jobs", "--set", "--grid", "--shard",
                                               "--curves", "--out"};
         QTest::newRow("merge") << "merge" << QStringList{"SHARD.json", "--out"};
-        QTest::newRow("reproduce") << "reproduce" << QStringList{"--table", "--jobs"};
+        QTest::newRow("reproduce") << "reproduce" << QStringList{"--table", "--jobs", "--json"};
         QTest::newRow("bench") << "bench" << QStringList{"--seconds"};
         QTest::newRow("keys") << "keys" << QStringList{"--markdown"};
     }
@@ -476,8 +477,9 @@ private slots:
         QCOMPARE(one.code, 0);
         QCOMPARE(two.code, 0);
         QJsonObject a = json(one.out), b = json(two.out);
-        for (const char* key : {"experiments", "successes", "mean_trials_to_success",
-                                "mean_steps_to_success", "runs"})
+        for (const char* key : {"experiments", "successes", "successes_ci95", "mean_trials_to_success",
+                                "median_trials_to_success", "sd_trials_to_success", "mean_steps_to_success",
+                                "median_steps_to_success", "sd_steps_to_success", "runs"})
             QVERIFY2(a.contains(key), key);
         QCOMPARE(a["experiments"].toInt(), 4);
         QCOMPARE(a["runs"].toArray().size(), 4);
@@ -1101,8 +1103,56 @@ private slots:
         const Run r = cli({"reproduce", "--table", "2", "--jobs", "2"});
         QCOMPARE(r.code, 0);
         QVERIFY(r.out.startsWith("| experiment | seeds | paper SR"));
+        QVERIFY(r.out.contains("| our SR (95 % CI) | our N_ave (median) | our M_ave (median) |\n"));
         QVERIFY(r.out.contains("| Table 2: two-level Indirect (ERL) | 10 | 9/10 |"));
         QCOMPARE(r.out.count("\n| Table 2"), 2);
+    }
+
+    void reproduceJsonHasEveryRow()
+    {
+        const Run r = cli({"reproduce", "--table", "2", "--jobs", "2", "--json"});
+        QCOMPARE(r.code, 0);
+        const QJsonObject j = json(r.out);
+        QCOMPARE(j["table"].toString(), QString("2"));
+        QCOMPARE(j["jobs"].toInt(), 2);
+        QVERIFY(j["wall_seconds"].isDouble());
+        const QJsonArray rows = j["rows"].toArray();
+        QCOMPARE(rows.size(), 2);
+        const QJsonObject row = rows[0].toObject();
+        QCOMPARE(row["label"].toString(), QString("Table 2: two-level Indirect (ERL)"));
+        QCOMPARE(row["table"].toString(), QString("2"));
+        QCOMPARE(row["preset"].toString(), QString("table2-indirect-erl.json"));
+        QCOMPARE(row["seeds"].toInt(), 10);
+        const QJsonObject paper = row["paper"].toObject();
+        QCOMPARE(paper["success_ratio"].toString(), QString("9/10"));
+        QCOMPARE(paper["mean_trials_to_success"].toString(), QString("160 (IV)"));
+        QCOMPARE(paper["mean_steps_to_success"].toString(), QString::fromUtf8("≈300,000"));
+        // Ours is the sweep's output: its summary follows from its runs.
+        const QJsonObject ours = row["ours"].toObject();
+        QCOMPARE(ours["experiments"].toInt(), 10);
+        const QJsonArray runs = ours["runs"].toArray();
+        QCOMPARE(runs.size(), 10);
+        int successes = 0;
+        for (const auto& run : runs)
+            successes += run.toObject()["success"].toBool() ? 1 : 0;
+        QCOMPARE(ours["successes"].toInt(), successes);
+        const QJsonArray ci = ours["successes_ci95"].toArray();
+        QCOMPARE(ci.size(), 2);
+        QVERIFY(0.0 <= ci[0].toDouble() && ci[0].toDouble() <= successes / 10.0
+                && successes / 10.0 <= ci[1].toDouble() && ci[1].toDouble() <= 1.0);
+        QCOMPARE(rows[1].toObject()["label"].toString(), QString("Table 2: two-level Direct (ERL)"));
+        // The Markdown row says the same: "S/10 (lo–hi %) | mean (median) | mean (median)".
+        const Run md = cli({"reproduce", "--table", "2", "--jobs", "2"});
+        QCOMPARE(md.code, 0);
+        auto whole = [](const QJsonValue& v) { return QString::number(std::llround(v.toDouble())); };
+        const QString expected
+            = QString::fromUtf8("| Table 2: two-level Indirect (ERL) | 10 | 9/10 | 160 (IV) | ≈300,000 | ")
+            + QString("%1/10 (%2–%3 %) | ")
+                  .arg(successes)
+                  .arg(whole(100.0 * ci[0].toDouble()), whole(100.0 * ci[1].toDouble()))
+            + QString("%1 (%2) | ").arg(whole(ours["mean_trials_to_success"]), whole(ours["median_trials_to_success"]))
+            + QString("%1 (%2) |\n").arg(whole(ours["mean_steps_to_success"]), whole(ours["median_steps_to_success"]));
+        QVERIFY2(md.out.contains(expected), qPrintable(expected + "\nnot in\n" + md.out));
     }
 
     void keysAndVersion()

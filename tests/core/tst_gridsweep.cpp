@@ -1,12 +1,16 @@
-// Sweeps over seeds and grid cells: grid expansion, shards, and cancelling a running sweep.
+// Sweeps over seeds and grid cells: grid expansion, shards, the statistics of each cell, and
+// cancelling a running sweep.
 #include "hbac/GridSweep.hpp"
 #include "hbac/LearningCurve.hpp"
+#include "hbac/Statistics.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <QtTest>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 using namespace hbac;
@@ -147,6 +151,154 @@ private slots:
         QCOMPARE(quantile(one, 0.75), 7.0);
         std::vector<double> none;
         QVERIFY(std::isnan(quantile(none, 0.5)));
+    }
+
+    void wilsonIntervalKnownValues_data()
+    {
+        // Figures from the formula, to 4 decimals (z = 1.959963984540054).
+        QTest::addColumn<int>("successes");
+        QTest::addColumn<int>("n");
+        QTest::addColumn<double>("lo");
+        QTest::addColumn<double>("hi");
+        QTest::newRow("0/10") << 0 << 10 << 0.0 << 0.2775;
+        QTest::newRow("5/10") << 5 << 10 << 0.2366 << 0.7634;
+        QTest::newRow("9/10") << 9 << 10 << 0.5958 << 0.9821;
+        QTest::newRow("10/10") << 10 << 10 << 0.7225 << 1.0;
+        QTest::newRow("26/30") << 26 << 30 << 0.7032 << 0.9469;
+        QTest::newRow("7/15") << 7 << 15 << 0.2481 << 0.6988;
+        QTest::newRow("1/1") << 1 << 1 << 0.2065 << 1.0;
+    }
+
+    void wilsonIntervalKnownValues()
+    {
+        QFETCH(int, successes);
+        QFETCH(int, n);
+        QFETCH(double, lo);
+        QFETCH(double, hi);
+        const Interval ci = wilsonInterval(successes, n, kZ95);
+        QVERIFY2(std::abs(ci.lo - lo) < 5e-5, qPrintable(QString::number(ci.lo, 'f', 6)));
+        QVERIFY2(std::abs(ci.hi - hi) < 5e-5, qPrintable(QString::number(ci.hi, 'f', 6)));
+        const double ratio = static_cast<double>(successes) / n;
+        QVERIFY(0.0 <= ci.lo && ci.lo <= ratio && ratio <= ci.hi && ci.hi <= 1.0);
+        // The bounds at no success and at all successes are exact; the interval of s/n mirrors
+        // that of (n - s)/n.
+        if (successes == 0)
+            QCOMPARE(ci.lo, 0.0);
+        if (successes == n)
+            QCOMPARE(ci.hi, 1.0);
+        const Interval mirror = wilsonInterval(n - successes, n);
+        QVERIFY(std::abs(ci.lo - (1.0 - mirror.hi)) < 1e-12 && std::abs(ci.hi - (1.0 - mirror.lo)) < 1e-12);
+    }
+
+    void wilsonIntervalEdges()
+    {
+        const Interval none = wilsonInterval(0, 0);
+        QCOMPARE(none.lo, 0.0); // nothing known
+        QCOMPARE(none.hi, 1.0);
+        const Interval point = wilsonInterval(3, 10, 0.0); // z = 0: the ratio itself
+        QCOMPARE(point.lo, 0.3);
+        QCOMPARE(point.hi, 0.3);
+        QVERIFY(wilsonInterval(3, 10, 2.5).hi - wilsonInterval(3, 10, 2.5).lo
+                > wilsonInterval(3, 10).hi - wilsonInterval(3, 10).lo); // a wider z, a wider interval
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, wilsonInterval(11, 10));
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, wilsonInterval(-1, 10));
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, wilsonInterval(1, 10, std::nan("")));
+    }
+
+    void medianAndSampleSd()
+    {
+        QCOMPARE(median({3, 1, 2}), 2.0);
+        QCOMPARE(median({4, 1, 3, 2}), 2.5); // the mean of the two middle values
+        QCOMPARE(median({7}), 7.0);
+        QCOMPARE(median({5, 5, 1, 100}), 5.0);
+        QVERIFY(std::isnan(median({})));
+        QCOMPARE(sampleSd({5, 5}), 0.0);
+        QCOMPARE(sampleSd({1, 2, 3, 4}), std::sqrt(5.0 / 3.0));           // squares 2.25 + .25 + .25 + 2.25, over 3
+        QCOMPARE(sampleSd({2, 4, 4, 4, 5, 5, 7, 9}), std::sqrt(32.0 / 7.0)); // divisor n - 1, not n
+        QCOMPARE(sampleSd({1e9 + 1, 1e9 + 2, 1e9 + 3}), 1.0);              // no cancellation
+        QVERIFY(std::isnan(sampleSd({3})));
+        QVERIFY(std::isnan(sampleSd({})));
+    }
+
+    void summaryStatisticsFollowFromTheRuns()
+    {
+        GridSweepSpec s = spec("table1-case3-indirect-17hz.json", 6);
+        s.base.experiment.max_trials = 160;
+        s.grid = {parseGridAxis("bac.gamma=0.9,0.95")};
+        const json out = runGridSweep(s, 2);
+        int successes = 0, failures = 0;
+        for (const json& cell : out["cells"]) {
+            std::vector<double> trials, steps;
+            for (const json& r : cell["runs"])
+                if (r["success"].get<bool>()) {
+                    trials.push_back(r["trials_to_success"].get<double>());
+                    steps.push_back(r["steps_to_success"].get<double>());
+                }
+            const int n = static_cast<int>(cell["runs"].size());
+            const int k = static_cast<int>(trials.size());
+            successes += k;
+            failures += n - k;
+            QCOMPARE(cell["successes"].get<int>(), k);
+            const Interval ci = wilsonInterval(k, n);
+            QCOMPARE(cell["successes_ci95"], json::array({ci.lo, ci.hi}));
+            // The median of the middle one or two values; the sample sd from its definition.
+            auto middle = [](std::vector<double> v) {
+                std::sort(v.begin(), v.end());
+                return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+            };
+            auto sd = [](const std::vector<double>& v) {
+                double mean = 0.0, squares = 0.0;
+                for (double x : v)
+                    mean += x / static_cast<double>(v.size());
+                for (double x : v)
+                    squares += (x - mean) * (x - mean);
+                return std::sqrt(squares / static_cast<double>(v.size() - 1));
+            };
+            if (k >= 1) {
+                QCOMPARE(cell["median_trials_to_success"].get<double>(), middle(trials));
+                QCOMPARE(cell["median_steps_to_success"].get<double>(), middle(steps));
+            }
+            if (k >= 2) {
+                QCOMPARE(cell["sd_trials_to_success"].get<double>(), sd(trials));
+                QCOMPARE(cell["sd_steps_to_success"].get<double>(), sd(steps));
+            }
+        }
+        QVERIFY2(successes >= 2 && failures >= 1, "the sweep should have successes and failures");
+
+        // Null where undefined: no median with no success, no sd with fewer than two. The shards'
+        // runs are edited (their stale summaries left as they are): merging summarizes the runs.
+        std::vector<json> parts;
+        for (int i = 1; i <= 2; ++i) {
+            s.shardIndex = i;
+            s.shardCount = 2;
+            parts.push_back(runGridSweep(s, 1));
+        }
+        auto fail = [](json& r) {
+            r["success"] = false;
+            r["trials_to_success"] = nullptr;
+            r["steps_to_success"] = nullptr;
+        };
+        for (json& part : parts)
+            for (json& cell : part["cells"])
+                for (json& r : cell["runs"])
+                    fail(r);
+        json& one = parts[0]["cells"][1]["runs"][0]; // cell 1, seed 1
+        one["success"] = true;
+        one["trials_to_success"] = std::max(0, one["trials"].get<int>() - 1);
+        one["steps_to_success"] = 0;
+        const json merged = mergeSweeps(parts);
+        const json& none = merged["cells"][0];
+        QCOMPARE(none["successes"].get<int>(), 0);
+        QCOMPARE(none["successes_ci95"][0].get<double>(), 0.0);
+        QVERIFY(std::abs(none["successes_ci95"][1].get<double>() - 0.3903) < 5e-5); // 0/6
+        for (const char* key : {"mean_trials_to_success", "median_trials_to_success", "sd_trials_to_success",
+                                "mean_steps_to_success", "median_steps_to_success", "sd_steps_to_success"})
+            QVERIFY2(none.contains(key) && none[key].is_null(), key);
+        const json& single = merged["cells"][1];
+        QCOMPARE(single["successes"].get<int>(), 1);
+        QCOMPARE(single["median_trials_to_success"], single["mean_trials_to_success"]);
+        QCOMPARE(single["median_steps_to_success"].get<double>(), 0.0);
+        QVERIFY(single["sd_trials_to_success"].is_null() && single["sd_steps_to_success"].is_null());
     }
 
     void learningCurveHoldsEndedRunsAtTheirLastTrial()

@@ -42,8 +42,10 @@ struct SweepControl {
     std::atomic<int> total{0};        ///< experiments in this shard
 };
 
-/// Runs this shard's experiments on `jobs` threads and returns the sweep's JSON (see
-/// docs/results.md): the summary of each cell and its runs. Deterministic for any `jobs`.
+/// Runs this shard's experiments on `jobs` threads and returns the sweep's JSON (see "What a
+/// sweep prints" in docs/results.md): the summary of each cell (successes with their 95 % Wilson
+/// interval; mean, median and standard deviation of the trials and steps to success; phase means)
+/// and its runs. Deterministic for any `jobs`.
 /// Cancelled through `control`, it returns the experiments that finished (a cell's runs keep
 /// seed order) and "cancelled": true.
 nlohmann::json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control = nullptr);
@@ -51,7 +53,8 @@ nlohmann::json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* c
 /// Combines the outputs of the shards 1..N of one sweep into the unsharded output.
 /// Throws std::runtime_error naming the problem (different sweeps, a missing or repeated shard).
 /// Checks every shard (the sweep-result layout, one sweep's preset, seeds and grid in each, every
-/// (cell, seed) exactly once, numbers finite and in range) and merges them; `names` (the files)
+/// (cell, seed) exactly once, numbers finite and in range) and merges them, summarizing every
+/// cell again from its runs (the shards' own summaries are not read); `names` (the files)
 /// name the shard in errors. Throws std::runtime_error naming the shard and the field.
 nlohmann::json mergeSweeps(const std::vector<nlohmann::json>& shards, const std::vector<std::string>& names = {});
 
