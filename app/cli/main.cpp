@@ -733,6 +733,8 @@ struct SweepOptions {
     std::vector<std::string> grid;
     std::optional<Shard> shard;
     bool curves = false;
+    bool controls = false;
+    int evaluate = 0;
     std::optional<std::string> out;
 };
 
@@ -750,6 +752,8 @@ int cmdSweep(const SweepOptions& o)
         spec.shardCount = o.shard->count;
     }
     spec.curves = o.curves;
+    spec.controls = o.controls;
+    spec.evaluateStarts = o.evaluate;
     checkOutputs({&o.out});
     const auto t0 = std::chrono::steady_clock::now();
     const json out = hbac::runGridSweep(spec, o.jobs);
@@ -1178,6 +1182,15 @@ CommandLine::CommandLine()
             ->type_name("I/N");
         addFlag(s, "--curves", o.curves,
                 "keep every run's trial lengths (trial_steps), for learning curves across seeds");
+        addFlag(s, "--controls", o.controls,
+                "run every seed also with the top level held at zero (phases.top_policy = zero; one "
+                "level: its untrained network, frozen): each run's success_without_top_level, and "
+                "successes_without_top_level and successes_needing_top_level in the summary");
+        addInteger(s, "--evaluate", o.evaluate, IntegerRange{1, 100000},
+                   "run each finished run's frozen policy from K random starts for "
+                   "experiment.success_steps steps: each run's frozen_balanced, and "
+                   "runs_working_frozen (at least 9 in 10 starts) in the summary")
+            ->type_name("K");
         addFile(s, "--out", o.out, "also write the summary to FILE");
     }
 

@@ -113,6 +113,24 @@ json summarize(const json& runs)
     cell["median_steps_to_success"] = numberOrNull(median(stepsEach));
     cell["sd_trials_to_success"] = numberOrNull(sampleSd(trialsEach));
     cell["sd_steps_to_success"] = numberOrNull(sampleSd(stepsEach));
+    // sweep --controls: the successes the top level earned.
+    if (!runs.empty() && runs[0].contains("success_without_top_level")) {
+        int without = 0, needing = 0;
+        for (const auto& r : runs) {
+            const bool alone = r["success_without_top_level"].get<bool>();
+            without += alone;
+            needing += r["success"].get<bool>() && !alone;
+        }
+        cell["successes_without_top_level"] = without;
+        cell["successes_needing_top_level"] = needing;
+    }
+    // sweep --evaluate K: the runs whose frozen policy balances from at least 9 in 10 starts.
+    if (!runs.empty() && runs[0].contains("frozen_balanced")) {
+        int working = 0;
+        for (const auto& r : runs)
+            working += 10 * r["frozen_balanced"].get<int>() >= 9 * r["frozen_starts"].get<int>();
+        cell["runs_working_frozen"] = working;
+    }
     json phases = json::array();
     if (!runs.empty()) {
         const auto& first = runs[0]["phases"];
@@ -205,6 +223,25 @@ json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
         r.erase("preset");
         if (spec.curves)
             r["trial_steps"] = result.trialSteps;
+        const Config& config = configs[units[i].cell];
+        if (spec.evaluateStarts > 0) {
+            const PolicyEvaluation ev = evaluatePolicy(t.run(), spec.evaluateStarts,
+                                                       config.experiment.success_steps, units[i].seed);
+            r["frozen_starts"] = ev.starts;
+            r["frozen_balanced"] = ev.balanced;
+        }
+        if (spec.controls) {
+            Config held = config;
+            held.phases.top_policy = config.hierarchy.levels > 1 ? TopPolicy::Zero : TopPolicy::Frozen;
+            Trainer c(held, units[i].seed);
+            while (!c.finished()) {
+                for (int step = 0; step < 4096 && !c.finished(); ++step)
+                    c.step();
+                if (control && control->cancel)
+                    return; // unfinished: left out
+            }
+            r["success_without_top_level"] = c.result().success;
+        }
         units[i].result = std::move(r);
         if (control)
             ++control->finished;
@@ -280,6 +317,19 @@ void checkRun(const json& r, std::uint64_t seed, std::size_t phases)
     });
     if (r.contains("trial_steps"))
         in(r, "trial_steps", [](const json& v) { return ints(v, 0, 2000000000); });
+    if (r.contains("success_without_top_level"))
+        boolean(r, "success_without_top_level");
+    if (r.contains("frozen_balanced") || r.contains("frozen_starts")) {
+        const auto starts = integer(r, "frozen_starts", 1, 100000);
+        integer(r, "frozen_balanced", 0, static_cast<double>(starts));
+    }
+}
+
+/// Which of the optional parts a run has (every run of a sweep has the same).
+int optionalParts(const json& r)
+{
+    return (r.contains("trial_steps") ? 1 : 0) | (r.contains("success_without_top_level") ? 2 : 0)
+        | (r.contains("frozen_balanced") ? 4 : 0);
 }
 
 } // namespace
@@ -359,6 +409,7 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
     std::vector<json> runsPerCell(cells.size(), json::array());
     std::vector<const json*> placed(cells.size() * perCell, nullptr);
     std::size_t phases = std::numeric_limits<std::size_t>::max();
+    int parts = -1; // the optional parts of the first run: every run must have the same
     for (std::size_t i = 0; i < shards.size(); ++i) {
         const json& s = shards[i];
         const auto sh = static_cast<std::size_t>(shardOf[i]);
@@ -397,6 +448,11 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
                 } catch (const StateError& e) {
                     bad(i, "field '" + where + (e.path().empty() ? "" : "." + e.path()) + "': " + e.why());
                 }
+                if (parts < 0)
+                    parts = optionalParts(run);
+                else if (optionalParts(run) != parts)
+                    bad(i, "field '" + where + "': its runs are not all of one kind (trial_steps, "
+                           "success_without_top_level, frozen_balanced: all or none)");
                 placed[unit] = &run;
                 ++r;
             }

@@ -325,6 +325,8 @@ private slots:
              "WIDTHxHEIGHT (e.g. 1200x700), each an integer in [100, 8000]", true},
             {evaluate, "--steps", "0", "an integer in [1, 1000000000]", true},
             {evaluate, "--seed", "-1", "an integer in [0, 9007199254740992]", true},
+            {evaluate, "--starts", "0", "an integer in [1, 100000]", true},
+            {sweep, "--evaluate", "100001", "an integer in [1, 100000]", true},
             {sweep, "--seeds", "1-100001", "at most 100000", true},
             {sweep, "--jobs", "1025", "an integer in [1, 1024]", true},
             {sweep, "--shard", "3/2", "I/N (e.g. 2/3) with 1 <= I <= N <= 100000", true},
@@ -803,6 +805,58 @@ private slots:
         QVERIFY(!QFile::exists(tmp2));
         QVERIFY(f.open(QIODevice::ReadOnly));
         QCOMPARE(f.readAll(), QByteArray("old"));
+    }
+
+    void traceFrozenPolicyAndControls()
+    {
+        QTemporaryDir dir;
+        const QString p = presetPath("table1-case6-direct-17hz.json");
+        const QString trace = dir.filePath("t.csv"), agent = dir.filePath("a.json");
+        // --trace: one row per control step, trial and step counting from 1 and restarting
+        // together.
+        QCOMPARE(cli({"train", "--preset", p, "--steps", "3000", "--trace", trace, "--save-agent", agent}).code, 0);
+        QFile f(trace);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QStringList rows = QString::fromUtf8(f.readAll()).trimmed().split('\n');
+        QCOMPARE(rows[0], QString("phase,trial,step,x,x_dot,theta,theta_dot,y,r,p"));
+        QCOMPARE(rows.size(), 3001);
+        int trial = 1, step = 0;
+        for (int k = 1; k < rows.size(); ++k) {
+            const QStringList c = rows[k].split(',');
+            QCOMPARE(c.size(), 10);
+            QCOMPARE(c[0], QString("learning"));
+            if (c[1].toInt() != trial) {
+                QCOMPARE(c[1].toInt(), trial + 1);
+                trial = c[1].toInt();
+                step = 0;
+            }
+            QCOMPARE(c[2].toInt(), step + 1);
+            step = c[2].toInt();
+            bool number = false;
+            QVERIFY(std::isfinite(c[5].toDouble(&number)) && number); // theta
+        }
+        QVERIFY(trial > 5);
+        // evaluate --starts: the frozen policy from K random starts.
+        const Run ev = cli({"evaluate", "--agent", agent, "--starts", "5", "--steps", "500"});
+        QCOMPARE(ev.code, 0);
+        const QJsonObject e = json(ev.out);
+        QCOMPARE(e["starts"].toInt(), 5);
+        QVERIFY(e["balanced"].toInt() >= 0 && e["balanced"].toInt() <= 5);
+        QVERIFY(e["mean_steps"].toDouble() >= 1 && e["mean_steps"].toDouble() <= 500);
+        for (const char* key : {"mean_abs_x", "mean_abs_theta_deg", "seed", "steps"})
+            QVERIFY2(e.contains(key), key);
+        // sweep --controls --evaluate: per run and in the summary.
+        const Run sw = cli({"sweep", "--preset", presetPath("table2-indirect-erl.json"), "--seeds", "1-2",
+                            "--controls", "--evaluate", "2"});
+        QCOMPARE(sw.code, 0);
+        const QJsonObject j = json(sw.out);
+        QCOMPARE(j["successes_needing_top_level"].toInt(), 2);
+        QCOMPARE(j["successes_without_top_level"].toInt(), 0);
+        QVERIFY(j.contains("runs_working_frozen"));
+        for (const auto& r : j["runs"].toArray()) {
+            QCOMPARE(r.toObject()["success_without_top_level"].toBool(), false);
+            QCOMPARE(r.toObject()["frozen_starts"].toInt(), 2);
+        }
     }
 
     void stepsBoundThePretraining()

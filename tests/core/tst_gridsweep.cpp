@@ -2,6 +2,8 @@
 // cancelling a running sweep.
 #include "hbac/GridSweep.hpp"
 #include "hbac/LearningCurve.hpp"
+#include "hbac/Experiment.hpp"
+#include "hbac/Run.hpp"
 #include "hbac/Statistics.hpp"
 
 #include <nlohmann/json.hpp>
@@ -71,6 +73,62 @@ private slots:
         QCOMPARE(runs, 10); // every (cell, seed) once
         QCOMPARE(mergeSweeps(parts).dump(), whole.dump());
         QCOMPARE(whole["cells"][1]["runs"][4]["seed"].get<int>(), 5);
+    }
+
+    void controlsAndFrozenEvaluationAreReportedAndMerge()
+    {
+        // --controls runs each seed again with the top level held at zero; --evaluate K runs
+        // each finished run's frozen policy from K starts. Both are per run and summarised from
+        // the runs, so shards merge to the unsharded sweep; shards of two kinds do not merge.
+        GridSweepSpec s = spec("table2-indirect-erl.json", 4);
+        s.controls = true;
+        s.evaluateStarts = 3;
+        const json whole = runGridSweep(s, 2);
+        int without = 0, needing = 0, working = 0;
+        for (const auto& r : whole["runs"]) {
+            QVERIFY(r.contains("success_without_top_level") && r.contains("frozen_balanced"));
+            QCOMPARE(r["frozen_starts"].get<int>(), 3);
+            const int b = r["frozen_balanced"].get<int>();
+            QVERIFY(b >= 0 && b <= 3);
+            without += r["success_without_top_level"].get<bool>();
+            needing += r["success"].get<bool>() && !r["success_without_top_level"].get<bool>();
+            working += b == 3; // 9 in 10 of 3 starts: all three
+        }
+        QCOMPARE(whole["successes_without_top_level"].get<int>(), without);
+        QCOMPARE(whole["successes_needing_top_level"].get<int>(), needing);
+        QCOMPARE(whole["runs_working_frozen"].get<int>(), working);
+        QCOMPARE(needing, 4); // Table 2's successes all need the top level
+        // The control is the run with phases.top_policy = zero, seed for seed.
+        Config zero = s.base;
+        zero.phases.top_policy = TopPolicy::Zero;
+        for (const auto& r : whole["runs"])
+            QCOMPARE(r["success_without_top_level"].get<bool>(),
+                     runAnyExperiment(zero, r["seed"].get<std::uint64_t>()).success);
+        std::vector<json> shards;
+        for (int k = 1; k <= 2; ++k) {
+            GridSweepSpec part = s;
+            part.shardIndex = k;
+            part.shardCount = 2;
+            shards.push_back(runGridSweep(part, 1));
+        }
+        QCOMPARE(mergeSweeps(shards).dump(), whole.dump());
+        GridSweepSpec plain = s;
+        plain.controls = false;
+        plain.evaluateStarts = 0;
+        plain.shardIndex = 2;
+        plain.shardCount = 2;
+        try {
+            mergeSweeps({shards[0], runGridSweep(plain, 1)});
+            QFAIL("merged shards of two kinds");
+        } catch (const std::runtime_error& e) {
+            QVERIFY2(std::string(e.what()).find("all or none") != std::string::npos, e.what());
+        }
+        // A single level's control is its untrained network, frozen.
+        GridSweepSpec one = spec("table1-case6-direct-17hz.json", 3);
+        one.controls = true;
+        const json single = runGridSweep(one, 2);
+        QCOMPARE(single["successes_without_top_level"].get<int>(), 0);
+        QCOMPARE(single["successes_needing_top_level"].get<int>(), single["successes"].get<int>());
     }
 
     void mergeChecksItsShards_data()

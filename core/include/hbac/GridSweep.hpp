@@ -26,6 +26,11 @@ struct GridSweepSpec {
     std::uint64_t firstSeed = 1, lastSeed = 1;
     int shardIndex = 1, shardCount = 1; ///< 1-based
     bool curves = false;                ///< keep every run's trial lengths ("trial_steps")
+    /// Runs every seed also as its control: the top level held at zero (phases.top_policy =
+    /// zero; one level: its untrained network, frozen), and reports which successes need it.
+    bool controls = false;
+    /// Runs each finished run's frozen policy from this many random starts (0: not at all).
+    int evaluateStarts = 0;
 };
 
 /// Parses "key=v1,v2,..." (the key and every value are checked against the parameter table).
