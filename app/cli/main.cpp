@@ -831,8 +831,8 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
     };
     std::ostringstream md;
     md << "| experiment | seeds | paper SR | paper N_ave | paper M_ave | our SR (95 % CI) | our N_ave (median) "
-          "| our M_ave (median) |\n"
-       << "|---|---|---|---|---|---|---|---|\n";
+          "| our M_ave (median) | ours, top level at zero |\n"
+       << "|---|---|---|---|---|---|---|---|---|\n";
     json rows = json::array();
     for (const hbac::PaperRow& row : hbac::paperRows()) {
         if (o.table != "all" && o.table != row.table)
@@ -842,13 +842,19 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
         spec.base = hbac::loadPreset(spec.preset);
         spec.firstSeed = 1;
         spec.lastSeed = static_cast<std::uint64_t>(row.seeds);
+        // The hierarchies beside their control: the same seeds, the top level held at zero.
+        spec.controls = spec.base.hierarchy.levels > 1;
         const json r = hbac::runGridSweep(spec, o.jobs);
+        const std::string control = spec.controls
+            ? std::to_string(r["successes_without_top_level"].get<int>()) + "/" + std::to_string(row.seeds)
+                + " (" + std::to_string(r["successes_needing_top_level"].get<int>()) + " need it)"
+            : std::string("—");
         const std::string ours = std::to_string(r["successes"].get<int>()) + "/" + std::to_string(row.seeds) + " ("
             + percentages(r["successes_ci95"]) + ")";
         md << "| " << row.label << " | " << row.seeds << " | " << row.successRatio << " | " << row.meanTrials << " | "
            << row.meanSteps << " | " << ours << " | "
            << meanMedian(r["mean_trials_to_success"], r["median_trials_to_success"]) << " | "
-           << meanMedian(r["mean_steps_to_success"], r["median_steps_to_success"]) << " |\n";
+           << meanMedian(r["mean_steps_to_success"], r["median_steps_to_success"]) << " | " << control << " |\n";
         // The JSON row: the paper's figures as printed there, and our sweep as `sweep` prints it.
         rows.push_back({{"table", row.table},
                         {"label", row.label},
@@ -866,7 +872,9 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
     }
     md << "\nN_ave: trials before the successful one (last phase for hierarchies); M_ave: steps "
           "before the successful trial (all phases for hierarchies); medians in brackets, over the "
-          "successful experiments; SR with its 95 % Wilson score interval. Took "
+          "successful experiments; SR with its 95 % Wilson score interval; the last column: successes "
+          "with the top level held at zero (phases.top_policy = zero), and how many of ours fail "
+          "without it. Took "
        << std::llround(seconds) << " s with " << o.jobs << " jobs.\n";
     std::cout << md.str();
     return 0;

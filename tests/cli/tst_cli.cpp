@@ -1157,7 +1157,8 @@ private slots:
         const Run r = cli({"reproduce", "--table", "2", "--jobs", "2"});
         QCOMPARE(r.code, 0);
         QVERIFY(r.out.startsWith("| experiment | seeds | paper SR"));
-        QVERIFY(r.out.contains("| our SR (95 % CI) | our N_ave (median) | our M_ave (median) |\n"));
+        QVERIFY(r.out.contains("| our SR (95 % CI) | our N_ave (median) | our M_ave (median) | ours, top level at zero |\n"));
+        QVERIFY2(r.out.contains("| 0/10 (10 need it) |"), qPrintable(r.out));
         QVERIFY(r.out.contains("| Table 2: two-level Indirect (ERL) | 10 | 9/10 |"));
         QCOMPARE(r.out.count("\n| Table 2"), 2);
     }
@@ -1195,7 +1196,8 @@ private slots:
         QVERIFY(0.0 <= ci[0].toDouble() && ci[0].toDouble() <= successes / 10.0
                 && successes / 10.0 <= ci[1].toDouble() && ci[1].toDouble() <= 1.0);
         QCOMPARE(rows[1].toObject()["label"].toString(), QString("Table 2: two-level Direct (ERL)"));
-        // The Markdown row says the same: "S/10 (lo–hi %) | mean (median) | mean (median)".
+        // The Markdown row says the same: "S/10 (lo–hi %) | mean (median) | mean (median) |
+        // control/10 (N need it)".
         const Run md = cli({"reproduce", "--table", "2", "--jobs", "2"});
         QCOMPARE(md.code, 0);
         auto whole = [](const QJsonValue& v) { return QString::number(std::llround(v.toDouble())); };
@@ -1205,7 +1207,10 @@ private slots:
                   .arg(successes)
                   .arg(whole(100.0 * ci[0].toDouble()), whole(100.0 * ci[1].toDouble()))
             + QString("%1 (%2) | ").arg(whole(ours["mean_trials_to_success"]), whole(ours["median_trials_to_success"]))
-            + QString("%1 (%2) |\n").arg(whole(ours["mean_steps_to_success"]), whole(ours["median_steps_to_success"]));
+            + QString("%1 (%2) | ").arg(whole(ours["mean_steps_to_success"]), whole(ours["median_steps_to_success"]))
+            + QString("%1/10 (%2 need it) |\n")
+                  .arg(ours["successes_without_top_level"].toInt())
+                  .arg(ours["successes_needing_top_level"].toInt());
         QVERIFY2(md.out.contains(expected), qPrintable(expected + "\nnot in\n" + md.out));
     }
 
