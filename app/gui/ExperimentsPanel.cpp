@@ -32,7 +32,7 @@
 namespace {
 const QStringList kColumns{"experiment", "cell", "SR", "SR 95 % CI", "paper SR", "N_ave ± sd", "N_ave median",
                            "paper N_ave", "M_ave ± sd", "M_ave median", "paper M_ave",
-                           "phases: mean trials / steps"};
+                           "phases: mean trials / steps", "top level at zero"};
 /// The column of the success ratio's interval, explained in its header's tooltip.
 constexpr int kIntervalColumn = 3;
 
@@ -133,6 +133,11 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     export_ = new QPushButton(tr("Export"), this);
     export_->setObjectName("exportSweep");
     export_->setToolTip(tr("The table as CSV or Markdown, the curves and heatmaps as PNG, PDF or SVG"));
+    controls_ = new QCheckBox(tr("Controls"), this);
+    controls_->setObjectName("controls");
+    controls_->setToolTip(tr("Run every seed also with the top level held at zero "
+                             "(phases.top_policy = zero; one level: its untrained network, frozen), "
+                             "and show how many successes need it (hbac-cli sweep --controls)"));
     overlay_ = new QCheckBox(tr("Overlay curves of earlier sweeps"), this);
     overlay_->setObjectName("overlay");
     overlay_->setToolTip(tr("Keep the learning curves already drawn when a new sweep starts, to "
@@ -160,6 +165,7 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     buttons->addWidget(reproduce_);
     buttons->addWidget(cancel_);
     buttons->addStretch(1);
+    buttons->addWidget(controls_);
     buttons->addWidget(overlay_);
     buttons->addWidget(export_);
     auto* status = new QHBoxLayout;
@@ -257,6 +263,7 @@ bool ExperimentsPanel::runSweep(quint64 first, quint64 last, const QString& grid
         return false;
     }
     job.spec.curves = true;
+    job.spec.controls = controls_->isChecked();
     seeds_->setText(first == last ? QString::number(first) : QString("%1-%2").arg(first).arg(last));
     grid_->setText(grid);
     queue_ = {job};
@@ -292,6 +299,8 @@ void ExperimentsPanel::reproducePaper()
         job.spec.firstSeed = 1;
         job.spec.lastSeed = static_cast<std::uint64_t>(r.seeds);
         job.spec.curves = true;
+        // The hierarchies beside their control, as `hbac-cli reproduce` shows them.
+        job.spec.controls = job.spec.base.hierarchy.levels > 1;
         totalAll_ += r.seeds;
         queue_.push_back(job);
     }
@@ -415,7 +424,13 @@ void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
                                  meanSd(m),
                                  rounded(c["median_steps_to_success"]),
                                  job.paperM,
-                                 phases.trimmed()};
+                                 phases.trimmed(),
+                                 c.contains("successes_without_top_level")
+                                     ? tr("%1/%2 (%3 need it)")
+                                           .arg(c["successes_without_top_level"].get<int>())
+                                           .arg(c["experiments"].get<int>())
+                                           .arg(c["successes_needing_top_level"].get<int>())
+                                     : QStringLiteral("—")};
         for (int col = 0; col < values.size(); ++col)
             table_->setItem(row, col, new QTableWidgetItem(values[col]));
     }

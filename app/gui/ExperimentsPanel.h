@@ -69,6 +69,7 @@ public:
     SweepHeatmap* heatmap() const { return heatmap_; }
     QTabWidget* views() const { return views_; }
     QCheckBox* overlayBox() const { return overlay_; }
+    QCheckBox* controlsBox() const { return controls_; }
     QPushButton* runButton() const { return run_; }
     QPushButton* cancelButton() const { return cancel_; }
     /// The JSON results shown in the table, one per sweep (a reproduction makes several).
@@ -111,6 +112,7 @@ private:
     QPushButton* tune_;
     QPushButton* export_;
     QCheckBox* overlay_;
+    QCheckBox* controls_; ///< run each seed also with the top level held at zero
     QTabWidget* views_;
     QTableWidget* table_;
     CurveBandPlot* curves_;

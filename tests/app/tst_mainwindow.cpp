@@ -521,8 +521,19 @@ private slots:
                      QString("%1: %2 / %3").arg(QString::fromStdString(phase["name"].get<std::string>()))
                          .arg(std::llround(phase["mean_trials"].get<double>()))
                          .arg(std::llround(phase["mean_steps"].get<double>())));
+            QCOMPARE(e->table()->item(row, 12)->text(), QString("—")); // no controls asked for
         }
         QVERIFY(cells[0]["successes"].get<int>() + cells[1]["successes"].get<int>() > 0);
+        // With Controls checked, every seed runs also with the top level held at zero (a single
+        // level: its untrained network, frozen), and the last column says how many need it.
+        e->controlsBox()->setChecked(true);
+        QVERIFY(e->runSweep(1, 4, ""));
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 2, 60000);
+        const auto& held = e->results().back();
+        QVERIFY(held.contains("successes_needing_top_level"));
+        QCOMPARE(e->table()->item(e->table()->rowCount() - 1, 12)->text(),
+                 QString("%1/4 (%2 need it)").arg(held["successes_without_top_level"].get<int>())
+                     .arg(held["successes_needing_top_level"].get<int>()));
     }
 
     void experimentsPanelDrawsCurvesAndAHeatmapThatOpensCells()
