@@ -39,19 +39,13 @@ constexpr int kIntervalColumn = 3;
 /// Points per learning curve at most; longer runs are drawn in bins of trials.
 constexpr std::size_t kCurvePoints = 400;
 
-QString meanSd(const std::vector<double>& v)
+/// "mean ± sd" from a cell's summary (its mean and sample standard deviation over the successful
+/// runs): "—" without successes, a standard deviation of 0 for a single one.
+QString meanSd(const nlohmann::json& mean, const nlohmann::json& sd)
 {
-    if (v.empty())
+    if (mean.is_null())
         return "—";
-    double m = 0.0;
-    for (double x : v)
-        m += x;
-    m /= static_cast<double>(v.size());
-    double s = 0.0;
-    for (double x : v)
-        s += (x - m) * (x - m);
-    s = v.size() > 1 ? std::sqrt(s / static_cast<double>(v.size() - 1)) : 0.0;
-    return QString("%1 ± %2").arg(std::llround(m)).arg(std::llround(s));
+    return QString("%1 ± %2").arg(std::llround(mean.get<double>())).arg(sd.is_null() ? 0 : std::llround(sd.get<double>()));
 }
 
 /// A median of a cell's summary (null when nothing succeeded), rounded like the means.
@@ -401,12 +395,6 @@ void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
             curveName += tr(", phase %1").arg(lastPhase[k]);
         if (band.runs > 0)
             curves_->addBand(curveName, band);
-        std::vector<double> n, m;
-        for (const auto& r : c["runs"])
-            if (r["success"].get<bool>()) {
-                n.push_back(r["trials_to_success"].get<double>());
-                m.push_back(r["steps_to_success"].get<double>());
-            }
         QString phases;
         for (const auto& p : c["phases"])
             phases += QString("%1: %2 / %3  ")
@@ -418,10 +406,10 @@ void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
                                  QString("%1/%2").arg(c["successes"].get<int>()).arg(c["experiments"].get<int>()),
                                  percentages(c["successes_ci95"]),
                                  job.paperSr,
-                                 meanSd(n),
+                                 meanSd(c["mean_trials_to_success"], c["sd_trials_to_success"]),
                                  rounded(c["median_trials_to_success"]),
                                  job.paperN,
-                                 meanSd(m),
+                                 meanSd(c["mean_steps_to_success"], c["sd_steps_to_success"]),
                                  rounded(c["median_steps_to_success"]),
                                  job.paperM,
                                  phases.trimmed(),

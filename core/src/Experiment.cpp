@@ -187,11 +187,7 @@ const StepInfo& Experiment::step()
         ++trial_;
         // experiment.success = policy: a long trial counts only if the frozen policy balances
         // from enough random starts (its own generator: the run's are left alone).
-        const bool succeeded = !failed
-            && (config_.experiment.success == SuccessCriterion::Trial
-                || evaluatePolicy(*this, kPolicyStarts, config_.experiment.success_steps,
-                                  Rng::mix(seed_, 1000 + static_cast<std::uint64_t>(trial_)))
-                           .balanced >= kPolicyBalanced);
+        const bool succeeded = !failed && longTrialSucceeds(*this, static_cast<std::uint64_t>(trial_));
         if (succeeded) {
             success_ = true;
             finished_ = true;

@@ -210,13 +210,19 @@ json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
     parallelFor(units.size(), jobs, [&](std::size_t i) {
         if (control && control->cancel)
             return;
+        // Runs `t` to its end; false when the sweep was cancelled first (the unit is left out).
+        auto runToEnd = [control](Trainer& t) {
+            while (!t.finished()) {
+                for (int step = 0; step < 4096 && !t.finished(); ++step)
+                    t.step();
+                if (control && control->cancel)
+                    return false;
+            }
+            return true;
+        };
         Trainer t(configs[units[i].cell], units[i].seed);
-        while (!t.finished()) {
-            for (int step = 0; step < 4096 && !t.finished(); ++step)
-                t.step();
-            if (control && control->cancel)
-                return; // unfinished: left out
-        }
+        if (!runToEnd(t))
+            return;
         const ExperimentResult result = t.result();
         json r = resultToJson(result, spec.preset, 0.0);
         r.erase("wall_seconds");
@@ -234,12 +240,8 @@ json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
             Config held = config;
             held.phases.top_policy = config.hierarchy.levels > 1 ? TopPolicy::Zero : TopPolicy::Frozen;
             Trainer c(held, units[i].seed);
-            while (!c.finished()) {
-                for (int step = 0; step < 4096 && !c.finished(); ++step)
-                    c.step();
-                if (control && control->cancel)
-                    return; // unfinished: left out
-            }
+            if (!runToEnd(c))
+                return;
             r["success_without_top_level"] = c.result().success;
         }
         units[i].result = std::move(r);

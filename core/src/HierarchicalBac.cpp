@@ -423,10 +423,7 @@ void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
     const bool top = ph.level == levelCount() - 1;
     if (ph.kind == PhaseKind::Control && top) {
         if (!poleFailed && !cartFailed && stepInTrial_ >= config_.experiment.success_steps
-            && (config_.experiment.success == SuccessCriterion::Trial
-                || evaluatePolicy(*this, kPolicyStarts, config_.experiment.success_steps,
-                                  Rng::mix(seed_, 1000 + static_cast<std::uint64_t>(totalTrials_)))
-                           .balanced >= kPolicyBalanced))
+            && longTrialSucceeds(*this, static_cast<std::uint64_t>(totalTrials_)))
             endPhase("success", true);
         else if (ph.trials >= config_.phases.top_max_trials)
             endPhase("trial limit", false);

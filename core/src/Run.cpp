@@ -101,51 +101,62 @@ void Run::run()
         step();
 }
 
-PolicyEvaluation evaluatePolicy(Run& run, int starts, int steps, std::uint64_t seed)
+PolicyRollout rollOutPolicy(Run& run, CartPoleState s, int steps, Rng& rng)
 {
     const Config& c = run.config();
     const CartPole plant(c.plant);
     const int n = run.levelCount();
     constexpr int kStates = 4;
-    // act() keeps its last input and actions in the BAC (what a level learns from at the end of
-    // its interval): they are put back afterwards, so the run goes on as if nothing had happened.
-    std::vector<Bac::State> kept;
     std::vector<GaussianNet::Vector> inputs, actions;
     for (int i = 0; i < n; ++i) {
         const Level& L = run.level(i);
-        kept.push_back(L.bac->state());
         inputs.push_back(GaussianNet::Vector::Zero(kStates + L.plans));
         actions.push_back(GaussianNet::Vector::Zero(L.actions));
     }
+    PolicyRollout out;
+    for (; out.steps < steps; ++out.steps) {
+        for (int i = n - 1; i >= 0; --i) {
+            const Level& L = run.level(i);
+            if (out.steps % L.period != 0)
+                continue;
+            auto& in = inputs[static_cast<std::size_t>(i)];
+            scaleState(c.inputs, s, in);
+            if (i + 1 < n)
+                in.tail(L.plans) = actions[static_cast<std::size_t>(i + 1)];
+            actions[static_cast<std::size_t>(i)] = L.bac->act(in, rng, false);
+        }
+        s = plant.step(s, plant.force(actions[0](0)));
+        if (plant.failed(s)) {
+            out.failed = true;
+            break;
+        }
+        out.sumAbsX += std::abs(s.x);
+        out.sumAbsThetaDeg += std::abs(s.theta) * 180.0 / 3.14159265358979323846;
+    }
+    return out;
+}
+
+PolicyEvaluation evaluatePolicy(Run& run, int starts, int steps, std::uint64_t seed)
+{
+    // act() keeps its last input and actions in the BAC (what a level learns from at the end of
+    // its interval): they are put back afterwards, so the run goes on as if nothing had happened.
+    std::vector<Bac::State> kept;
+    for (int i = 0; i < run.levelCount(); ++i)
+        kept.push_back(run.level(i).bac->state());
     PolicyEvaluation ev;
     ev.starts = starts;
     double sumX = 0.0, sumTheta = 0.0;
     std::int64_t lasted = 0;
     Rng rng(Rng::mix(seed, 7));
     for (int k = 0; k < starts; ++k) {
-        CartPoleState s = randomStart(c.start, rng);
-        int t = 0;
-        for (; t < steps; ++t) {
-            for (int i = n - 1; i >= 0; --i) {
-                const Level& L = run.level(i);
-                if (t % L.period != 0)
-                    continue;
-                auto& in = inputs[static_cast<std::size_t>(i)];
-                scaleState(c.inputs, s, in);
-                if (i + 1 < n)
-                    in.tail(L.plans) = actions[static_cast<std::size_t>(i + 1)];
-                actions[static_cast<std::size_t>(i)] = L.bac->act(in, rng, false);
-            }
-            s = plant.step(s, plant.force(actions[0](0)));
-            if (plant.failed(s))
-                break;
-            sumX += std::abs(s.x);
-            sumTheta += std::abs(s.theta) * 180.0 / 3.14159265358979323846;
-        }
-        ev.balanced += t == steps;
-        lasted += t;
+        const CartPoleState start = randomStart(run.config().start, rng);
+        const PolicyRollout r = rollOutPolicy(run, start, steps, rng);
+        ev.balanced += r.steps == steps;
+        lasted += r.steps;
+        sumX += r.sumAbsX;
+        sumTheta += r.sumAbsThetaDeg;
     }
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < run.levelCount(); ++i)
         run.level(i).bac->setState(kept[static_cast<std::size_t>(i)]);
     if (starts > 0)
         ev.meanSteps = static_cast<double>(lasted) / starts;
@@ -154,6 +165,14 @@ PolicyEvaluation evaluatePolicy(Run& run, int starts, int steps, std::uint64_t s
         ev.meanAbsThetaDeg = sumTheta / static_cast<double>(lasted);
     }
     return ev;
+}
+
+bool longTrialSucceeds(Run& run, std::uint64_t trial)
+{
+    const ExperimentParams& e = run.config().experiment;
+    return e.success == SuccessCriterion::Trial
+        || evaluatePolicy(run, kPolicyStarts, e.success_steps, Rng::mix(run.seed(), 1000 + trial)).balanced
+        >= kPolicyBalanced;
 }
 
 void Run::finishPretraining()

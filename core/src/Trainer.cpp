@@ -215,44 +215,15 @@ Evaluation Trainer::evaluate(int steps, std::uint64_t seed)
 
 Evaluation Trainer::evaluateInPlace(int steps, std::uint64_t seed)
 {
-    const Config& c = config();
-    const CartPole plant(c.plant);
     Rng rng(Rng::mix(seed, 6));
-    CartPoleState s = randomStart(c.start, rng);
+    const CartPoleState start = randomStart(config().start, rng);
+    const PolicyRollout r = rollOutPolicy(*run_, start, steps, rng);
     Evaluation ev;
-    const int n = levels();
-    std::vector<GaussianNet::Vector> inputs, actions;
-    std::vector<int> periods;
-    for (int i = 0; i < n; ++i) {
-        const Level& L = run_->level(i);
-        inputs.push_back(GaussianNet::Vector::Zero(4 + L.plans));
-        actions.push_back(GaussianNet::Vector::Zero(L.actions));
-        periods.push_back(L.period);
-    }
-    double sumX = 0.0, sumTheta = 0.0;
-    for (int k = 0; k < steps; ++k) {
-        for (int i = n - 1; i >= 0; --i) {
-            if (k % periods[static_cast<std::size_t>(i)] != 0)
-                continue;
-            auto& in = inputs[static_cast<std::size_t>(i)];
-            scaleState(c.inputs, s, in);
-            if (i + 1 < n)
-                in.tail(in.size() - 4) = actions[static_cast<std::size_t>(i + 1)];
-            Bac& b = *run_->level(i).bac;
-            actions[static_cast<std::size_t>(i)] = b.act(in, rng, false);
-        }
-        s = plant.step(s, plant.force(actions[0](0)));
-        if (plant.failed(s)) {
-            ev.failed = true;
-            break;
-        }
-        ++ev.stepsBalanced;
-        sumX += std::abs(s.x);
-        sumTheta += std::abs(s.theta) * 180.0 / 3.14159265358979323846;
-    }
-    if (ev.stepsBalanced > 0) {
-        ev.meanAbsX = sumX / ev.stepsBalanced;
-        ev.meanAbsThetaDeg = sumTheta / ev.stepsBalanced;
+    ev.stepsBalanced = r.steps;
+    ev.failed = r.failed;
+    if (r.steps > 0) {
+        ev.meanAbsX = r.sumAbsX / r.steps;
+        ev.meanAbsThetaDeg = r.sumAbsThetaDeg / r.steps;
     }
     return ev;
 }

@@ -157,11 +157,31 @@ struct PolicyEvaluation {
     double meanAbsThetaDeg = 0.0; ///< [deg], over every step of every start
 };
 
+/// One start of the frozen policy: the steps it lasted (at most those asked for) and the sums of
+/// |x| [m] and |theta| [deg] over them.
+struct PolicyRollout {
+    int steps = 0;
+    bool failed = false;
+    double sumAbsX = 0.0;
+    double sumAbsThetaDeg = 0.0;
+};
+
+/// Runs the policy of `run` (every level noise-free, not learning; a level above the first decides
+/// every its-period steps) from `start` for at most `steps` steps. `rng` is what act() is given.
+/// The BACs keep the last act()'s input and actions: a caller that goes on with the run puts
+/// their states back (evaluatePolicy does).
+PolicyRollout rollOutPolicy(Run& run, CartPoleState start, int steps, Rng& rng);
+
 /// Runs the policy of `run` (every level noise-free, not learning; a level above the first decides
 /// every its-period steps, as in training) from `starts` starts drawn from the run's start
 /// distribution, each for at most `steps` steps. Its own generator (from `seed`) draws the starts:
 /// the run's generators and learning state are left exactly as they were.
 PolicyEvaluation evaluatePolicy(Run& run, int starts, int steps, std::uint64_t seed);
+
+/// Whether a trial of experiment.success_steps ends `run` with success: always for the paper's
+/// criterion; for experiment.success = policy, when the frozen policy then balances from
+/// kPolicyBalanced of kPolicyStarts starts (drawn from the run's seed and `trial`).
+bool longTrialSucceeds(Run& run, std::uint64_t trial);
 
 /// A run of `config` (one level: Experiment; more: HierarchicalBac). With `restoring` the work
 /// that only a fresh start needs is skipped (the single level's model pretraining), for a run
