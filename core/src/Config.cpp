@@ -144,8 +144,18 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
     t.push_back(real(prefix + ".noise", R(&BacParams::noise), "", 0.0, 10.0,
                      "Standard deviation of the Gaussian noise added to the action of " + level
                          + "; learning feedback uses the noise-free activities (Sec. 2.2)."));
+    t.push_back(choice(prefix + ".failure_target",
+                       [bac](Config& c) -> FailureTarget& { return bac(c).failure_target; },
+                       {"forever", "cost", "zero"}, [](FailureTarget f) { return toString(f); },
+                       failureTargetFromString,
+                       "Critic target of " + level + " when a trial fails: `forever`, r + gamma * "
+                       "failure_value * max(r, 1) / (1 - gamma), the cost of staying at the failing "
+                       "state forever, so failing early never looks cheap; `cost`, r alone (the "
+                       "trial ends there and nothing follows, the textbook terminal target); "
+                       "`zero`, 0 (a failure costs nothing). The paper does not say; `cost` and "
+                       "`zero` are there to measure the choice (docs/results.md)."));
     t.push_back(real(prefix + ".failure_value", R(&BacParams::failure_value), "", 1.0, 100.0,
-                     "Critic target after a failure: the next prediction is replaced by "
+                     "Failure target `forever`: the next prediction is replaced by "
                      "failure_value * max(r, 1) / (1 - gamma), the cost of staying at the failing "
                      "state forever, so failing early never looks cheap."));
     t.push_back(real(prefix + ".saturation_penalty", R(&BacParams::saturation_penalty), "", 0.0,
@@ -835,6 +845,30 @@ std::string toString(TopPolicy p)
         break;
     }
     return "learn";
+}
+
+std::string toString(FailureTarget t)
+{
+    switch (t) {
+    case FailureTarget::Cost:
+        return "cost";
+    case FailureTarget::Zero:
+        return "zero";
+    case FailureTarget::Forever:
+        break;
+    }
+    return "forever";
+}
+
+FailureTarget failureTargetFromString(const std::string& s)
+{
+    if (s == "forever")
+        return FailureTarget::Forever;
+    if (s == "cost")
+        return FailureTarget::Cost;
+    if (s == "zero")
+        return FailureTarget::Zero;
+    throw ConfigError("unknown failure target " + quoted(s) + " (forever, cost or zero)");
 }
 
 TopPolicy topPolicyFromString(const std::string& s)

@@ -51,18 +51,18 @@ void DirectBac::learn(const Vector& nextInput, double r, bool failed)
         action_.learn(dy_);
     }
     if (criticLearning) {
-        double next;
+        double target;
         if (failed) {
-            next = failureValue(r);
+            target = failureTarget(r);
         } else {
             criticIn_.head(n) = nextInput;
             criticIn_.tail(actions_) = action_.compute(nextInput).cwiseMax(-1.0).cwiseMin(1.0);
             nextActionValid_ = true;
-            next = critic_.predict(criticIn_);
+            target = Critic::target(r, params_.gamma, critic_.predict(criticIn_));
         }
         criticIn_.head(n) = input_;
         criticIn_.tail(actions_) = applied_;
-        critic_.learn(criticIn_, Critic::target(r, params_.gamma, next));
+        critic_.learn(criticIn_, target);
     }
 }
 

@@ -40,8 +40,8 @@ void IndirectBac::learn(const Vector& nextInput, double r, bool failed)
         action_.learn(dy_);
     }
     if (criticLearning) {
-        const double next = failed ? failureValue(r) : critic_.predict(nextInput);
-        critic_.learn(input_, Critic::target(r, params_.gamma, next));
+        critic_.learn(input_, failed ? failureTarget(r)
+                                     : Critic::target(r, params_.gamma, critic_.predict(nextInput)));
     }
 }
 

@@ -153,6 +153,59 @@ private slots:
         QVERIFY(target >= r / (1.0 - bp.gamma));
     }
 
+    void failureTargetChoices_data()
+    {
+        QTest::addColumn<bool>("direct");
+        QTest::addColumn<QString>("target");
+        for (const bool direct : {false, true})
+            for (const char* t : {"forever", "cost", "zero"})
+                QTest::newRow((std::string(direct ? "direct " : "indirect ") + t).c_str()) << direct << QString(t);
+    }
+
+    // bac.failure_target: the critic's target on a failing step is r + gamma * failure_value *
+    // max(r, 1) / (1 - gamma) (`forever`), r alone (`cost`) or 0 (`zero`), for either BAC form,
+    // and r = 0.5 < 1 shows the max(r, 1) floor of `forever`.
+    void failureTargetChoices()
+    {
+        QFETCH(bool, direct);
+        QFETCH(QString, target);
+        BacParams bp = testParams();
+        bp.failure_value = 2.0;
+        bp.failure_target = failureTargetFromString(target.toStdString());
+        QCOMPARE(QString::fromStdString(toString(bp.failure_target)), target);
+        const double r = 0.5;
+        const double expected = target == "forever" ? r + bp.gamma * (2.0 * 1.0 / (1.0 - bp.gamma))
+                              : target == "cost"    ? r
+                                                    : 0.0;
+        const Vector s = input4(0.5, 0.5, 0.9, 0.8), next = input4(0.6, 0.6, 1.05, 0.9);
+        Rng rng(2);
+        auto check = [&](auto& bac, auto predict) {
+            bac.initialize(rng);
+            bac.actionLearning = false;
+            const double a = bac.act(s, rng, false)(0);
+            const double p0 = predict(bac, a);
+            const double c0 = bac.critic().net().weights().c(0);
+            bac.learn(next, r, true);
+            // The output bias moves by eta * (target - p) since dp/dc = 1.
+            const double dc = bac.critic().net().weights().c(0) - c0;
+            QVERIFY2(std::abs(dc - bp.critic.learning_rate * (expected - p0)) < 1e-12,
+                     qPrintable(QString("moved %1, expected %2").arg(dc).arg(bp.critic.learning_rate * (expected - p0))));
+        };
+        if (direct) {
+            DirectBac bac(4, 0, 1, bp);
+            check(bac, [&](DirectBac& b, double a) {
+                Vector in(5);
+                in.head(4) = s;
+                in(4) = a;
+                return b.critic().predict(in);
+            });
+        } else {
+            IndirectBac bac(4, 0, 1, bp);
+            check(bac, [&](IndirectBac& b, double) { return b.critic().predict(s); });
+        }
+        QVERIFY_THROWS_EXCEPTION(ConfigError, failureTargetFromString("none"));
+    }
+
     void indirectActionDescendsCriticThroughModel()
     {
         BacParams bp = testParams();

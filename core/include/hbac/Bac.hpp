@@ -103,12 +103,22 @@ protected:
         live.hidden = hidden;
     }
 
-    /// Target value after a failure: the cost of staying at the failing state forever, and at
-    /// least that of a unit cost forever (eq. 22 is at least 1 at any failure; a tracking role's
-    /// cost need not be).
-    double failureValue(double r) const
+    /// The critic's target when the step that cost r failed the trial (BacParams::failure_target).
+    /// `Forever`: r plus the discounted cost of staying at the failing state forever, at least
+    /// that of a unit cost forever (eq. 22 is at least 1 at any failure; a tracking role's cost
+    /// need not be). `Cost`: r alone. `Zero`: 0.
+    double failureTarget(double r) const
     {
-        return params_.failure_value * std::max(r, 1.0) / (1.0 - params_.gamma);
+        switch (params_.failure_target) {
+        case FailureTarget::Cost:
+            return r;
+        case FailureTarget::Zero:
+            return 0.0;
+        case FailureTarget::Forever:
+            break;
+        }
+        const double stay = params_.failure_value * std::max(r, 1.0) / (1.0 - params_.gamma);
+        return Critic::target(r, params_.gamma, stay);
     }
 
     void addNoise(Rng& rng, bool explore)

@@ -29,6 +29,9 @@ enum class ReinforcementKind { Distance, Failure };
 /// plan of the level above.
 enum class LevelRole { Auto, External, TrackTheta, TrackXDot, Balance };
 enum class CartLimit { Failure, Truncation };
+/// The critic's target when a trial fails: the cost of staying at the failing state forever
+/// (the default), the failing step's cost alone (the trial treated as ending there), or 0.
+enum class FailureTarget { Forever, Cost, Zero };
 enum class PhaseSwitching { Auto, Budget };
 /// What the top level does in its control phase: learn, or a control for it (a plan of 0, its
 /// initial network frozen and noise-free, uniform random plans).
@@ -75,7 +78,8 @@ struct BacParams {
     LevelRole role = LevelRole::Auto;
     double gamma = 0.95;        ///< discount factor of eq. 10
     double noise = 0.2;         ///< std. dev. of the Gaussian noise added to the action
-    double failure_value = 1.0; ///< failure target: p after failure = failure_value * r / (1 - gamma)
+    FailureTarget failure_target = FailureTarget::Forever;
+    double failure_value = 1.0; ///< Forever: p after failure = failure_value * max(r, 1) / (1 - gamma)
  double saturation_penalty = 10.0; ///< k of the penalty k/2 |a - clip(a)|^2 on the action
     NetParams action{7, 0.01, 0.2, {0.5, 1.0, 0.1}};
     NetParams critic{7, 0.02, 0.2, {3.0, 1.0, 0.1}};
@@ -238,6 +242,8 @@ std::string toString(Architecture a);
 std::string toString(ReinforcementKind k);
 std::string toString(LevelRole r);
 std::string toString(TopPolicy p);
+std::string toString(FailureTarget t);
 TopPolicy topPolicyFromString(const std::string& s);
+FailureTarget failureTargetFromString(const std::string& s);
 
 } // namespace hbac
