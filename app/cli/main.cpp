@@ -831,8 +831,8 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
     };
     std::ostringstream md;
     md << "| experiment | seeds | paper SR | paper N_ave | paper M_ave | our SR (95 % CI) | our N_ave (median) "
-          "| our M_ave (median) | ours, top level at zero |\n"
-       << "|---|---|---|---|---|---|---|---|---|\n";
+          "| our M_ave (median) | ours, top level at zero | ours in the paper's setting: SR (95 % CI), N_ave |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|\n";
     json rows = json::array();
     for (const hbac::PaperRow& row : hbac::paperRows()) {
         if (o.table != "all" && o.table != row.table)
@@ -849,12 +849,30 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
             ? std::to_string(r["successes_without_top_level"].get<int>()) + "/" + std::to_string(row.seeds)
                 + " (" + std::to_string(r["successes_needing_top_level"].get<int>()) + " need it)"
             : std::string("—");
-        const std::string ours = std::to_string(r["successes"].get<int>()) + "/" + std::to_string(row.seeds) + " ("
-            + percentages(r["successes_ci95"]) + ")";
+        const auto ratio = [&row, &percentages](const json& summary) {
+            return std::to_string(summary["successes"].get<int>()) + "/" + std::to_string(row.seeds) + " ("
+                + percentages(summary["successes_ci95"]) + ")";
+        };
+        const std::string ours = ratio(r);
+        // The same seeds with only what the paper specifies (presets/paper/).
+        json paperSetting = nullptr;
+        std::string paperColumn = "—";
+        if (row.paperSetting) {
+            hbac::GridSweepSpec p;
+            p.preset = dir + "/" + row.paperSetting;
+            p.base = hbac::loadPreset(p.preset);
+            p.firstSeed = spec.firstSeed;
+            p.lastSeed = spec.lastSeed;
+            p.controls = spec.controls;
+            const json q = hbac::runGridSweep(p, o.jobs);
+            paperColumn = ratio(q) + ", " + whole(q["mean_trials_to_success"]);
+            paperSetting = {{"preset", row.paperSetting}, {"ours", q}};
+        }
         md << "| " << row.label << " | " << row.seeds << " | " << row.successRatio << " | " << row.meanTrials << " | "
            << row.meanSteps << " | " << ours << " | "
            << meanMedian(r["mean_trials_to_success"], r["median_trials_to_success"]) << " | "
-           << meanMedian(r["mean_steps_to_success"], r["median_steps_to_success"]) << " | " << control << " |\n";
+           << meanMedian(r["mean_steps_to_success"], r["median_steps_to_success"]) << " | " << control << " | "
+           << paperColumn << " |\n";
         // The JSON row: the paper's figures as printed there, and our sweep as `sweep` prints it.
         rows.push_back({{"table", row.table},
                         {"label", row.label},
@@ -863,7 +881,8 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
                         {"paper", {{"success_ratio", row.successRatio},
                                    {"mean_trials_to_success", row.meanTrials},
                                    {"mean_steps_to_success", row.meanSteps}}},
-                        {"ours", r}});
+                        {"ours", r},
+                        {"paper_setting", paperSetting}});
     }
     const double seconds = secondsSince(t0);
     if (o.asJson) {
@@ -874,7 +893,8 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
           "before the successful trial (all phases for hierarchies); medians in brackets, over the "
           "successful experiments; SR with its 95 % Wilson score interval; the last column: successes "
           "with the top level held at zero (phases.top_policy = zero), and how many of ours fail "
-          "without it. Took "
+          "without it; the last, the same seeds with only what the paper specifies (presets/paper/, "
+          "docs/results.md). Took "
        << std::llround(seconds) << " s with " << o.jobs << " jobs.\n";
     std::cout << md.str();
     return 0;

@@ -297,6 +297,22 @@ void ExperimentsPanel::reproducePaper()
         job.spec.controls = job.spec.base.hierarchy.levels > 1;
         totalAll_ += r.seeds;
         queue_.push_back(job);
+        // The same seeds with only what the paper specifies, in the row below.
+        if (r.paperSetting) {
+            Job paper = job;
+            paper.label = tr("%1, paper's setting").arg(job.label);
+            try {
+                paper.spec.preset = (dir + "/" + r.paperSetting).toStdString();
+                paper.spec.base = hbac::loadPreset(paper.spec.preset);
+            } catch (const std::exception& e) {
+                lastError_ = QString::fromUtf8(e.what());
+                eta_->setText(lastError_);
+                queue_.clear();
+                return;
+            }
+            totalAll_ += r.seeds;
+            queue_.push_back(paper);
+        }
     }
     startBatch();
 }

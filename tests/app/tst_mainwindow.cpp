@@ -27,6 +27,7 @@
 #include <QTabWidget>
 #include <QSettings>
 #include <QTableWidget>
+#include <QProgressBar>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTemporaryDir>
@@ -34,6 +35,8 @@
 #include <QToolButton>
 
 #include "hbac/AgentFile.hpp"
+#include "hbac/GridSweep.hpp"
+#include "hbac/PaperTables.hpp"
 #include "hbac/LearningCurve.hpp"
 #include "hbac/Statistics.hpp"
 #include "hbac/Version.hpp"
@@ -467,6 +470,39 @@ private slots:
         QVERIFY(!QFileInfo("/dev/null").isFile());
         for (const QString& name : QDir(dir.path()).entryList(QDir::Hidden | QDir::Files))
             QVERIFY2(!name.contains(".tmp-"), qPrintable(name));
+    }
+
+    // "Reproduce the paper" runs every experiment and, below each Table 1 case, the same seeds in
+    // the paper's own setting (presets/paper/), as `hbac-cli reproduce` does.
+    void reproduceRunsThePaperSettingBelowEachCase()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case1-indirect-50hz.json"), 1));
+        ExperimentsPanel* e = w.experiments();
+        QSignalSpy done(e, &ExperimentsPanel::finished);
+        e->reproducePaper();
+        QVERIFY2(e->running(), qPrintable(e->lastError()));
+        int runs = 0;
+        for (const hbac::PaperRow& r : hbac::paperRows())
+            runs += r.seeds * (r.paperSetting ? 2 : 1);
+        QTRY_COMPARE(e->findChild<QProgressBar*>()->maximum(), runs);
+        QTRY_VERIFY_WITH_TIMEOUT(e->table()->rowCount() >= 2, 120000);
+        e->cancel();
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
+        QCOMPARE(e->table()->item(0, 0)->text(), QString("Table 1, case 1: Indirect, 50 Hz"));
+        QCOMPARE(e->table()->item(1, 0)->text(), QString("Table 1, case 1: Indirect, 50 Hz, paper's setting"));
+        QCOMPARE(e->table()->item(1, 4)->text(), QString("6/30")); // the paper's figure beside it
+        // The row is the paper preset's sweep.
+        hbac::GridSweepSpec spec;
+        spec.preset = preset("paper/table1-case1-indirect-50hz.json").toStdString();
+        spec.base = hbac::loadPreset(spec.preset);
+        spec.firstSeed = 1;
+        spec.lastSeed = 30;
+        spec.curves = true; // the panel draws learning curves from every run's trials
+        const nlohmann::json expected = hbac::runGridSweep(spec, 2);
+        QCOMPARE(e->table()->item(1, 2)->text(), QString("%1/30").arg(expected["successes"].get<int>()));
+        QVERIFY(e->results().at(1)["runs"] == expected["runs"]);
     }
 
     void experimentsPanelRunsASweep()

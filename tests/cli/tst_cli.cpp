@@ -1157,8 +1157,10 @@ private slots:
         const Run r = cli({"reproduce", "--table", "2", "--jobs", "2"});
         QCOMPARE(r.code, 0);
         QVERIFY(r.out.startsWith("| experiment | seeds | paper SR"));
-        QVERIFY(r.out.contains("| our SR (95 % CI) | our N_ave (median) | our M_ave (median) | ours, top level at zero |\n"));
-        QVERIFY2(r.out.contains("| 0/10 (10 need it) |"), qPrintable(r.out));
+        QVERIFY(r.out.contains("| our SR (95 % CI) | our N_ave (median) | our M_ave (median) | ours, top level at zero "
+                               "| ours in the paper's setting: SR (95 % CI), N_ave |\n"));
+        // Table 2 has no paper-setting preset: a dash in that column.
+        QVERIFY2(r.out.contains(QString::fromUtf8("| 0/10 (10 need it) | — |\n")), qPrintable(r.out));
         QVERIFY(r.out.contains("| Table 2: two-level Indirect (ERL) | 10 | 9/10 |"));
         QCOMPARE(r.out.count("\n| Table 2"), 2);
     }
@@ -1208,10 +1210,40 @@ private slots:
                   .arg(whole(100.0 * ci[0].toDouble()), whole(100.0 * ci[1].toDouble()))
             + QString("%1 (%2) | ").arg(whole(ours["mean_trials_to_success"]), whole(ours["median_trials_to_success"]))
             + QString("%1 (%2) | ").arg(whole(ours["mean_steps_to_success"]), whole(ours["median_steps_to_success"]))
-            + QString("%1/10 (%2 need it) |\n")
+            + QString("%1/10 (%2 need it) | ")
                   .arg(ours["successes_without_top_level"].toInt())
-                  .arg(ours["successes_needing_top_level"].toInt());
+                  .arg(ours["successes_needing_top_level"].toInt())
+            + QString::fromUtf8("— |\n");
         QVERIFY2(md.out.contains(expected), qPrintable(expected + "\nnot in\n" + md.out));
+        QVERIFY(row["paper_setting"].isNull());
+    }
+
+    // Table 1 beside the paper's own setting (presets/paper/): every row runs the same seeds
+    // with that preset, and what it reports is what `sweep` prints for it.
+    void reproduceRunsThePaperSettingBesideOurs()
+    {
+        const Run r = cli({"reproduce", "--table", "1", "--jobs", "2", "--json"});
+        QCOMPARE(r.code, 0);
+        const QJsonArray rows = json(r.out)["rows"].toArray();
+        QCOMPARE(rows.size(), 6);
+        for (const auto& v : rows) {
+            const QJsonObject row = v.toObject();
+            const QJsonObject setting = row["paper_setting"].toObject();
+            QCOMPARE(setting["preset"].toString(), "paper/" + row["preset"].toString());
+            const QJsonObject theirs = setting["ours"].toObject();
+            QCOMPARE(theirs["experiments"].toInt(), 30);
+            QCOMPARE(theirs["runs"].toArray().size(), 30);
+            QVERIFY(theirs["successes_ci95"].toArray().size() == 2);
+            // A different experiment from ours: the same seeds end differently.
+            QVERIFY(theirs["runs"] != row["ours"].toObject()["runs"]);
+        }
+        const Run sweep = cli({"sweep", "--preset", presetPath("paper/table1-case2-indirect-25hz.json"),
+                               "--seeds", "1-30", "--jobs", "2"});
+        QCOMPARE(sweep.code, 0);
+        const QJsonObject expected = json(sweep.out);
+        const QJsonObject got = rows[1].toObject()["paper_setting"].toObject()["ours"].toObject();
+        for (const char* key : {"successes", "successes_ci95", "mean_trials_to_success", "median_steps_to_success", "runs"})
+            QVERIFY2(got[key] == expected[key], key);
     }
 
     void keysAndVersion()

@@ -11,6 +11,9 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
+#include <set>
 #include <sstream>
 
 using namespace hbac;
@@ -145,6 +148,68 @@ private slots:
         QVERIFY(c6.architecture == Architecture::Direct);
         QCOMPARE(c6.plant.servo_rate_hz, 17.0);
         QCOMPARE(c6.experiment.max_trials, 3000);
+    }
+
+    // presets/paper/: each Table 1 case with only what the paper specifies. Against our preset
+    // of the same case it differs in exactly the stated choices, and it keeps every value the
+    // paper gives (Sec. 2.2, 3.1, 3.2).
+    void paperPresetsChangeOnlyTheStatedChoices()
+    {
+        const std::filesystem::path dir = std::filesystem::path(HBAC_SOURCE_DIR) / "presets";
+        // Every leaf of a config as "a.b.c" -> value.
+        std::function<void(const nlohmann::json&, const std::string&, std::map<std::string, nlohmann::json>&)> flat
+            = [&flat](const nlohmann::json& j, const std::string& prefix, std::map<std::string, nlohmann::json>& out) {
+                  if (!j.is_object()) {
+                      out[prefix] = j;
+                      return;
+                  }
+                  for (auto it = j.begin(); it != j.end(); ++it)
+                      flat(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+              };
+        int n = 0;
+        for (const auto& e : std::filesystem::directory_iterator(dir / "paper")) {
+            const std::string file = e.path().filename().string();
+            QVERIFY2(e.path().extension() == ".json", file.c_str());
+            const Config paper = loadPreset(e.path().string());
+            const Config ours = loadPreset((dir / file).string());
+            QVERIFY2(paper.description.find("paper's own setting") != std::string::npos, file.c_str());
+            // What the paper gives.
+            QVERIFY(paper.architecture == ours.architecture);
+            QCOMPARE(paper.plant.servo_rate_hz, ours.plant.servo_rate_hz);
+            QCOMPARE(paper.experiment.max_trials, paper.architecture == Architecture::Direct ? 3000 : 1200);
+            QCOMPARE(paper.experiment.success_steps, 20000);
+            QCOMPARE(paper.bac.action.learning_rate, 0.01);
+            QCOMPARE(paper.bac.critic.learning_rate, 0.02);
+            QCOMPARE(paper.bac.model.train_steps, 1000);
+            QCOMPARE(paper.bac.action.hidden, 7);
+            QCOMPARE(paper.bac.critic.hidden, 7);
+            QCOMPARE(paper.bac.model.net.hidden, 7);
+            QCOMPARE(paper.hierarchy.levels, 1);
+            // What differs: the plainest choice where the paper is silent, and nothing else.
+            std::map<std::string, nlohmann::json> a, b;
+            flat(configToJson(paper), "", a);
+            flat(configToJson(ours), "", b);
+            std::set<std::string> changed;
+            for (const auto& [key, value] : a)
+                if (b.at(key) != value)
+                    changed.insert(key);
+            std::set<std::string> stated{"description", "bac.critic.init.input_weight", "bac.saturation_penalty",
+                                         "start.x", "start.x_dot", "start.theta_deg", "start.theta_dot"};
+            if (paper.architecture == Architecture::Indirect) {
+                stated.insert("bac.model.epochs");
+                stated.insert("bac.model.output_scale");
+            }
+            QCOMPARE(changed, stated);
+            QCOMPARE(paper.bac.critic.init.input_weight, paper.bac.action.init.input_weight);
+            QCOMPARE(paper.bac.saturation_penalty, 0.0);
+            QCOMPARE(paper.start.x + paper.start.x_dot + paper.start.theta_deg + paper.start.theta_dot, 0.0);
+            if (paper.architecture == Architecture::Indirect) {
+                QCOMPARE(paper.bac.model.epochs, 1);
+                QCOMPARE(paper.bac.model.output_scale, 1.0);
+            }
+            ++n;
+        }
+        QCOMPARE(n, 6);
     }
 
     void lessonsCoverEveryPhaseOfTheirRun()
