@@ -891,10 +891,10 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
     }
     md << "\nN_ave: trials before the successful one (last phase for hierarchies); M_ave: steps "
           "before the successful trial (all phases for hierarchies); medians in brackets, over the "
-          "successful experiments; SR with its 95 % Wilson score interval; the last column: successes "
+          "successful experiments; SR with its 95 % Wilson score interval; top level at zero: successes "
           "with the top level held at zero (phases.top_policy = zero), and how many of ours fail "
-          "without it; the last, the same seeds with only what the paper specifies (presets/paper/, "
-          "docs/results.md). Took "
+          "without it; the paper's setting: the same seeds with only what the paper specifies "
+          "(presets/paper/, docs/results.md). Took "
        << std::llround(seconds) << " s with " << o.jobs << " jobs.\n";
     std::cout << md.str();
     return 0;

@@ -106,7 +106,7 @@ MainWindow::MainWindow(QWidget* parent)
             savedAtStep_ = last_.totalSteps;
             savedGeneration_ = last_.generation;
             addRecent(path);
-            statusBar()->showMessage(tr("Agent saved to %1").arg(path), 6000);
+            statusBar()->showMessage(tr("Agent saved to %1 — %2").arg(path, successCriterionText()), 15000);
         } else {
             statusBar()->showMessage(tr("Agent not saved: %1").arg(err), 10000);
         }
@@ -378,6 +378,21 @@ void MainWindow::openAgent(const QString& path, bool interactive)
     QMetaObject::invokeMethod(worker_, "loadAgent", Q_ARG(QString, path));
 }
 
+QString MainWindow::successCriterionText() const
+{
+    const int steps = config_.experiment.success_steps;
+    const QString criterion = config_.experiment.success == hbac::SuccessCriterion::Policy
+        ? tr("success = policy: a trial of %1 steps, then the frozen policy balancing from %2 of %3 random starts")
+              .arg(steps)
+              .arg(hbac::kPolicyBalanced)
+              .arg(hbac::kPolicyStarts)
+        : tr("success = trial: one trial of %1 steps while still learning; run frozen, the agent may fall "
+             "(experiment.success = policy checks it)")
+              .arg(steps);
+    const QString state = last_.success ? tr("met") : last_.finished ? tr("not met, the run has ended") : tr("not met yet");
+    return tr("%1 (%2)").arg(criterion, state);
+}
+
 void MainWindow::saveAgent(const QString& path)
 {
     QMetaObject::invokeMethod(worker_, "saveAgent", Q_ARG(QString, path));
@@ -554,7 +569,7 @@ void MainWindow::buildActions()
     fillRecentMenu();
     file->addSeparator();
     QAction* save = file->addAction(tr("&Save agent as…"), this, [this] {
-        const QString path = QFileDialog::getSaveFileName(this, tr("Save agent"),
+        const QString path = QFileDialog::getSaveFileName(this, tr("Save agent — %1").arg(successCriterionText()),
                                                           QSettings().value("files/last").toString(),
                                                           tr("Agents (*.json)"));
         if (!path.isEmpty())

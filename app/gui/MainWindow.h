@@ -90,6 +90,9 @@ public:
     void setPersistView(bool on) { persistView_ = on; }
     /// Every action that has a keyboard shortcut, as (menu path, shortcut) rows.
     QList<QPair<QString, QString>> shortcuts() const;
+    /// Which success criterion the run uses (experiment.success), in words, and whether it has
+    /// been met: shown when an agent is saved.
+    QString successCriterionText() const;
     LessonPanel* lesson() const { return lesson_; }
     NetworkInspector* inspector() const { return inspector_; }
     static QString paperReference();

@@ -9,8 +9,11 @@
 namespace hbac {
 
 namespace {
-std::string successByPolicy()
+/// How experiment.success ends the run, after "a trial of N steps".
+std::string successBy(SuccessCriterion s)
 {
+    if (s == SuccessCriterion::Trial)
+        return " while it still learns (experiment.success = trial; frozen, the agent may fall)";
     return " and then the frozen policy balancing from " + std::to_string(kPolicyBalanced) + " of "
         + std::to_string(kPolicyStarts) + " random starts (experiment.success = policy)";
 }
@@ -28,7 +31,7 @@ std::string criterionText(const Config& c, const Phase& ph, bool top)
     }
     if (top)
         return "a trial of " + std::to_string(c.experiment.success_steps) + " steps"
-            + (c.experiment.success == SuccessCriterion::Policy ? successByPolicy() : std::string())
+            + successBy(c.experiment.success)
             + ", at most " + std::to_string(c.phases.top_max_trials) + " trials";
     std::string s = "budget " + std::to_string(c.phases.control_budget_trials) + " trials";
     if (autoSwitch)
@@ -106,7 +109,7 @@ std::vector<PhaseView> Trainer::phases() const
                        : " BAC held as a control (phases.top_policy = " + toString(c.phases.top_policy)
                              + "): it does not learn");
             v.criterion = "a trial of " + std::to_string(c.experiment.success_steps) + " steps"
-                + (c.experiment.success == SuccessCriterion::Policy ? successByPolicy() : std::string())
+                + successBy(c.experiment.success)
                 + ", at most " + std::to_string(c.experiment.max_trials) + " trials";
         } else {
             if (p.kind == PhaseKind::Model)

@@ -27,7 +27,9 @@
 #include <QTabWidget>
 #include <QSettings>
 #include <QTableWidget>
+#include <QLabel>
 #include <QProgressBar>
+#include <QStatusBar>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTemporaryDir>
@@ -283,6 +285,47 @@ private slots:
         QVERIFY(!w.hasUnsavedTraining());
         QVERIFY(w.close()); // nothing unsaved: no question
         QCOMPARE(asked, 1);
+    }
+
+    // The Phases dock and Save agent say which success criterion the run uses, and whether it
+    // has been met.
+    void saveAgentAndPhasesSayTheSuccessCriterion_data()
+    {
+        QTest::addColumn<QString>("criterion");
+        QTest::newRow("trial") << "trial";
+        QTest::newRow("policy") << "policy";
+    }
+
+    void saveAgentAndPhasesSayTheSuccessCriterion()
+    {
+        QFETCH(QString, criterion);
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 1, false, {"experiment.success=" + criterion}));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        const QString said = "experiment.success = " + criterion;
+        auto phasesText = [&w] {
+            QString all;
+            for (const QLabel* l : w.findChild<PhaseStepper*>()->findChildren<QLabel*>())
+                all += l->text();
+            return all;
+        };
+        QTRY_VERIFY2(phasesText().contains(said), qPrintable(phasesText()));
+        QVERIFY(w.successCriterionText().startsWith("success = " + criterion + ":"));
+        QVERIFY(w.successCriterionText().endsWith("(not met yet)"));
+        // Trained to success (case 3, seed 1, succeeds under either criterion), then saved.
+        w.setSpeedText("max");
+        QMetaObject::invokeMethod(w.worker(), "start");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.finished; }, 120000));
+        QVERIFY(w.lastSnapshot().success);
+        QVERIFY(w.successCriterionText().endsWith("(met)"));
+        QTemporaryDir dir;
+        QSignalSpy saved(&w, &MainWindow::agentSaved);
+        w.saveAgent(dir.filePath("agent.json"));
+        QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 5000);
+        const QString message = w.statusBar()->currentMessage();
+        QVERIFY2(message.contains("success = " + criterion + ":") && message.endsWith("(met)"), qPrintable(message));
+        QVERIFY(message.contains(criterion == "policy" ? "frozen policy balancing from 9 of 10" : "the agent may fall"));
     }
 
     void saveAndLoadAgentsInTheWindow()
