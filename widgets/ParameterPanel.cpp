@@ -2,12 +2,15 @@
 
 #include "hbac/Config.hpp"
 
-#include <nlohmann/json.hpp>
-
-#include <QDoubleSpinBox>
-#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
 #include <QLabel>
-#include <QSpinBox>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QToolButton>
+#include <QUndoStack>
+#include <QVBoxLayout>
 
 #include <cmath>
 
@@ -27,74 +30,368 @@ const nlohmann::json* lookup(const nlohmann::json& j, const std::string& key)
         start = dot + 1;
     }
 }
+
+int levelsOf(const nlohmann::json& config)
+{
+    const nlohmann::json* v = lookup(config, "hierarchy.levels");
+    return v && v->is_number_integer() ? v->get<int>() : 1;
+}
+
+/// The group a key is shown in, and the order of the groups.
+QString groupOf(const QString& key, int levels)
+{
+    if (key.startsWith("plant."))
+        return ParameterPanel::tr("Plant");
+    if (key.startsWith("bac."))
+        return levels > 1 ? ParameterPanel::tr("Low level (level 1)") : ParameterPanel::tr("BAC");
+    if (key.startsWith("bac2."))
+        return levels > 2 ? ParameterPanel::tr("Level 2") : ParameterPanel::tr("High level (level 2)");
+    if (key.startsWith("bac3."))
+        return ParameterPanel::tr("Top level (level 3)");
+    if (key.startsWith("ri."))
+        return ParameterPanel::tr("Response Induction");
+    if (key.startsWith("phases.") || key.startsWith("hierarchy."))
+        return ParameterPanel::tr("Phases and hierarchy");
+    return ParameterPanel::tr("Experiment");
+}
+
+int groupRank(const QString& key)
+{
+    static const char* order[] = {"plant.", "bac.", "bac2.", "bac3.", "ri.", "hierarchy.", "phases."};
+    for (int i = 0; i < 7; ++i)
+        if (key.startsWith(order[i]))
+            return i == 6 ? 5 : i;
+    return 7;
+}
+
+double numberOf(const QString& text, bool* ok)
+{
+    return text.toDouble(ok);
+}
 } // namespace
+
+/// One edit of one key, undoable.
+class ParameterEdit : public QUndoCommand {
+public:
+    ParameterEdit(ParameterPanel* panel, QString key, QString before, QString after)
+        : panel_(panel)
+        , key_(std::move(key))
+        , before_(std::move(before))
+        , after_(std::move(after))
+    {
+        setText(ParameterPanel::tr("%1: %2 → %3").arg(ParameterPanel::label(key_), before_, after_));
+    }
+    void redo() override { panel_->apply(key_, after_); }
+    void undo() override { panel_->apply(key_, before_); }
+
+private:
+    ParameterPanel* panel_;
+    QString key_, before_, after_;
+};
 
 ParameterPanel::ParameterPanel(QWidget* parent)
     : QWidget(parent)
+    , undo_(new QUndoStack(this))
 {
-    form_ = new QFormLayout(this);
-    form_->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    auto* v = new QVBoxLayout(this);
+    auto* bar = new QHBoxLayout;
+    revertAll_ = new QPushButton(tr("Revert all"), this);
+    revertAll_->setObjectName("revertAll");
+    revertAll_->setToolTip(tr("Set every value back to the preset's"));
+    connect(revertAll_, &QPushButton::clicked, this, &ParameterPanel::revertAll);
+    auto* undo = new QToolButton(this);
+    undo->setObjectName("undoEdit");
+    undo->setText(tr("Undo"));
+    undo->setToolTip(tr("Undo the last edit (Ctrl+Z)"));
+    connect(undo, &QToolButton::clicked, undo_, &QUndoStack::undo);
+    connect(undo_, &QUndoStack::canUndoChanged, undo, &QToolButton::setEnabled);
+    auto* redo = new QToolButton(this);
+    redo->setObjectName("redoEdit");
+    redo->setText(tr("Redo"));
+    redo->setToolTip(tr("Redo the last edit undone (Ctrl+Shift+Z)"));
+    connect(redo, &QToolButton::clicked, undo_, &QUndoStack::redo);
+    connect(undo_, &QUndoStack::canRedoChanged, redo, &QToolButton::setEnabled);
+    undo->setEnabled(false);
+    redo->setEnabled(false);
+    bar->addWidget(undo);
+    bar->addWidget(redo);
+    bar->addStretch(1);
+    bar->addWidget(revertAll_);
+    v->addLayout(bar);
+    groups_ = new QVBoxLayout;
+    v->addLayout(groups_);
+    v->addStretch(1);
 }
 
-void ParameterPanel::setKeys(const QStringList& keys, const nlohmann::json& config)
+QString ParameterPanel::label(const QString& key)
 {
-    while (form_->rowCount() > 0)
-        form_->removeRow(0);
-    editors_.clear();
-    for (const QString& key : keys) {
+    static const QMap<QString, QString> names{
+        {"action.learning_rate", tr("Action learning rate η")},
+        {"critic.learning_rate", tr("Critic learning rate η")},
+        {"model.learning_rate", tr("Model learning rate")},
+        {"action.momentum", tr("Action momentum α")},
+        {"critic.momentum", tr("Critic momentum α")},
+        {"model.momentum", tr("Model momentum α")},
+        {"gamma", tr("Discount γ")},
+        {"noise", tr("Exploration noise σ")},
+        {"model.random_action", tr("Random actions of the model phase, ±")},
+        {"k1", tr("k1, the plan's maximal influence")},
+        {"k2", tr("k2, the rate of induction")},
+        {"period", tr("Period N")},
+        {"plan_range", tr("Random plans of phase II, ±")},
+        {"servo_rate_hz", tr("Servo rate")},
+        {"force_max", tr("Force gain")},
+        {"success_steps", tr("Steps of a successful trial")},
+        {"max_trials", tr("Trial limit")},
+        {"top_max_trials", tr("Trial limit of the last phase")},
+    };
+    const qsizetype dot = key.indexOf(QLatin1Char('.'));
+    const QString rest = dot < 0 ? key : key.mid(dot + 1);
+    if (names.contains(rest))
+        return names.value(rest);
+    QString words = rest;
+    words.replace('.', ' ').replace('_', ' ');
+    if (!words.isEmpty())
+        words[0] = words[0].toUpper();
+    return words;
+}
+
+QString ParameterPanel::formatValue(const nlohmann::json& value)
+{
+    if (value.is_number_integer())
+        return QString::number(value.get<long long>());
+    if (!value.is_number())
+        return value.is_string() ? QString::fromStdString(value.get<std::string>()) : QString();
+    const double v = value.get<double>();
+    if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15)
+        return QString::number(static_cast<long long>(v)); // 50, not 5e+01
+    // The shortest text that reads back as the same double (scientific below 1e-4: 1e-06).
+    for (int digits = 1; digits <= 17; ++digits) {
+        const QString text = QString::number(v, 'g', digits);
+        if (text.toDouble() == v)
+            return text;
+    }
+    return QString::number(v, 'g', 17);
+}
+
+void ParameterPanel::setKeys(const QStringList& keys, const nlohmann::json& config, const nlohmann::json& preset)
+{
+    undo_->clear();
+    while (QLayoutItem* item = groups_->takeAt(0)) {
+        delete item->widget();
+        delete item;
+    }
+    rows_.clear();
+    config_ = config;
+    const int levels = levelsOf(config);
+    QStringList ordered = keys;
+    std::stable_sort(ordered.begin(), ordered.end(),
+                     [](const QString& a, const QString& b) { return groupRank(a) < groupRank(b); });
+    QGroupBox* box = nullptr;
+    QGridLayout* grid = nullptr;
+    QString current;
+    for (const QString& key : ordered) {
         const hbac::ParamInfo* info = hbac::findParameter(key.toStdString());
-        if (!info)
+        if (!info || (info->type != hbac::ParamInfo::Type::Real && info->type != hbac::ParamInfo::Type::Integer))
             continue;
-        QString tip = QString::fromStdString(info->doc) + "\n\nkey: " + key;
-        const bool live = hbac::appliesLive(info->key);
-        if (!live)
-            tip += tr("\nThis edit applies when the run is reset.");
-        QAbstractSpinBox* box = nullptr;
-        if (info->type == hbac::ParamInfo::Type::Integer) {
-            auto* s = new QSpinBox(this);
-            s->setRange(static_cast<int>(std::max(info->min, -2e9)), static_cast<int>(std::min(info->max, 2e9)));
-            connect(s, &QSpinBox::editingFinished, this, [this, key, s] {
-                emit edited(key, QString::number(s->value()));
-            });
-            box = s;
-        } else if (info->type == hbac::ParamInfo::Type::Real) {
-            auto* d = new QDoubleSpinBox(this);
-            d->setDecimals(info->max <= 1.0 ? 4 : 3);
-            d->setRange(info->min, info->max);
-            d->setSingleStep(info->max <= 1.0 ? 0.01 : (info->max <= 100 ? 0.1 : 1.0));
-            d->setKeyboardTracking(false);
-            connect(d, &QDoubleSpinBox::valueChanged, this, [this, key](double v) {
-                emit edited(key, QString::number(v, 'g', 12));
-            });
-            box = d;
-        } else {
-            continue;
+        const QString group = groupOf(key, levels);
+        if (group != current || !box) {
+            current = group;
+            box = new QGroupBox(group, this);
+            grid = new QGridLayout(box);
+            grid->setColumnStretch(1, 1);
+            groups_->addWidget(box);
         }
-        box->setObjectName(key);
-        box->setToolTip(tip);
-        QString label = key;
-        if (!info->unit.empty())
-            label += QString(" [%1]").arg(QString::fromStdString(info->unit));
-        if (!live)
-            label += tr(" (on reset)");
-        auto* l = new QLabel(label, this);
-        l->setToolTip(tip);
-        form_->addRow(l, box);
-        editors_.insert(key, box);
+        const QString unit = QString::fromStdString(info->unit);
+        const QString range = tr("%1 in [%2, %3]%4")
+                                  .arg(info->type == hbac::ParamInfo::Type::Integer ? tr("an integer") : tr("a number"))
+                                  .arg(formatValue(info->min), formatValue(info->max))
+                                  .arg(unit.isEmpty() ? QString() : " " + unit);
+        QString tip = QString::fromStdString(info->doc) + "\n\n" + tr("key: %1 · %2").arg(key, range);
+        tip += info->live ? tr("\nAn edit applies at the next step of the running experiment.")
+                          : tr("\nAn edit applies when the run is reset (Ctrl+R).");
+        Row row;
+        row.range = range;
+        QString text = label(key);
+        if (!unit.isEmpty())
+            text += QString(" [%1]").arg(unit);
+        if (!info->live)
+            text += tr(" (on reset)");
+        row.label = new QLabel(text, box);
+        row.label->setToolTip(tip);
+        row.label->setWordWrap(true);
+        row.edit = new QLineEdit(box);
+        row.edit->setObjectName(key);
+        row.edit->setToolTip(tip);
+        row.edit->setMinimumWidth(row.edit->fontMetrics().horizontalAdvance("0.000000000") + 12);
+        row.revert = new QToolButton(box);
+        row.revert->setObjectName("revert:" + key);
+        row.revert->setText(QString::fromUtf8("↺"));
+        row.error = new QLabel(box);
+        row.error->setObjectName("error:" + key);
+        row.error->setWordWrap(true);
+        row.error->setStyleSheet("color: #c62828;");
+        row.error->setVisible(false);
+        const nlohmann::json* p = lookup(preset, key.toStdString());
+        row.preset = p ? formatValue(*p) : QString();
+        row.revert->setToolTip(tr("Back to the preset's value, %1").arg(row.preset));
+        const int r = grid->rowCount();
+        grid->addWidget(row.label, r, 0);
+        grid->addWidget(row.edit, r, 1);
+        grid->addWidget(row.revert, r, 2);
+        grid->addWidget(row.error, r + 1, 0, 1, 3);
+        connect(row.edit, &QLineEdit::editingFinished, this, [this, key] { commit(key); });
+        connect(row.revert, &QToolButton::clicked, this, [this, key] { revert(key); });
+        rows_.insert(key, row);
     }
     setValues(config);
 }
 
 void ParameterPanel::setValues(const nlohmann::json& config)
 {
-    for (auto it = editors_.begin(); it != editors_.end(); ++it) {
+    config_ = config;
+    for (auto it = rows_.begin(); it != rows_.end(); ++it) {
         const nlohmann::json* v = lookup(config, it.key().toStdString());
         if (!v || !v->is_number())
             continue;
-        const QSignalBlocker block(it.value());
-        if (auto* s = qobject_cast<QSpinBox*>(it.value()))
-            s->setValue(v->get<int>());
-        else if (auto* d = qobject_cast<QDoubleSpinBox*>(it.value()))
-            d->setValue(v->get<double>());
+        it->shown = formatValue(*v);
+        if (it->edit->text() != it->shown) {
+            const QSignalBlocker block(it->edit);
+            it->edit->setText(it->shown);
+        }
+        updateMark(it.key());
     }
+}
+
+void ParameterPanel::setError(const QString& key, const QString& message)
+{
+    auto it = rows_.find(key);
+    if (it == rows_.end())
+        return;
+    it->error->setText(message);
+    it->error->setVisible(!message.isEmpty());
+}
+
+QString ParameterPanel::check(const QString& key, const QString& text) const
+{
+    if (text.isEmpty())
+        return tr("no value; %1 takes %2").arg(key, rows_.value(key).range);
+    try {
+        hbac::Config c = hbac::configFromJson(config_);
+        hbac::setParameter(c, key.toStdString(), text.toStdString());
+        hbac::validate(c);
+    } catch (const std::exception& e) {
+        return QString::fromUtf8(e.what());
+    }
+    return {};
+}
+
+void ParameterPanel::commit(const QString& key)
+{
+    auto it = rows_.find(key);
+    if (it == rows_.end())
+        return;
+    const QString text = it->edit->text().trimmed();
+    if (text == it->shown) {
+        setError(key, {});
+        return;
+    }
+    const QString problem = check(key, text);
+    if (!problem.isEmpty()) {
+        // Refused: the reason under the field, the value in force kept.
+        setError(key, tr("Not applied: %1. Kept %2.").arg(problem, it->shown));
+        const QSignalBlocker block(it->edit);
+        it->edit->setText(it->shown);
+        return;
+    }
+    setError(key, {});
+    undo_->push(new ParameterEdit(this, key, it->shown, text));
+}
+
+bool ParameterPanel::enter(const QString& key, const QString& text)
+{
+    auto it = rows_.find(key);
+    if (it == rows_.end())
+        return false;
+    it->edit->setText(text);
+    commit(key);
+    return error(key).isEmpty();
+}
+
+void ParameterPanel::apply(const QString& key, const QString& value)
+{
+    auto it = rows_.find(key);
+    if (it == rows_.end())
+        return;
+    {
+        const QSignalBlocker block(it->edit);
+        it->edit->setText(value);
+    }
+    it->shown = value;
+    updateMark(key);
+    emit edited(key, value);
+}
+
+void ParameterPanel::revert(const QString& key)
+{
+    auto it = rows_.find(key);
+    if (it == rows_.end() || !isModified(key))
+        return;
+    setError(key, {});
+    undo_->push(new ParameterEdit(this, key, it->shown, it->preset));
+}
+
+void ParameterPanel::revertAll()
+{
+    QStringList modified;
+    for (auto it = rows_.cbegin(); it != rows_.cend(); ++it)
+        if (isModified(it.key()))
+            modified << it.key();
+    if (modified.isEmpty())
+        return;
+    undo_->beginMacro(tr("Revert all"));
+    for (const QString& key : modified)
+        revert(key);
+    undo_->endMacro();
+}
+
+QLineEdit* ParameterPanel::editor(const QString& key) const
+{
+    const auto it = rows_.find(key);
+    return it == rows_.end() ? nullptr : it->edit;
+}
+
+QString ParameterPanel::error(const QString& key) const
+{
+    const auto it = rows_.find(key);
+    return it == rows_.end() ? QString() : it->error->text();
+}
+
+bool ParameterPanel::isModified(const QString& key) const
+{
+    const auto it = rows_.find(key);
+    if (it == rows_.end() || it->preset.isEmpty())
+        return false;
+    bool okA = false, okB = false;
+    const double a = numberOf(it->shown, &okA), b = numberOf(it->preset, &okB);
+    return okA && okB ? a != b : it->shown != it->preset;
+}
+
+void ParameterPanel::updateMark(const QString& key)
+{
+    auto it = rows_.find(key);
+    if (it == rows_.end())
+        return;
+    const bool modified = isModified(key);
+    QFont f = it->label->font();
+    f.setBold(modified);
+    it->label->setFont(f);
+    QString text = it->label->text();
+    const QString mark = QString::fromUtf8("● ");
+    if (modified && !text.startsWith(mark))
+        it->label->setText(mark + text);
+    else if (!modified && text.startsWith(mark))
+        it->label->setText(text.mid(mark.size()));
+    it->revert->setEnabled(modified);
+    it->edit->setAccessibleDescription(modified ? tr("modified from the preset's %1").arg(it->preset) : QString());
 }

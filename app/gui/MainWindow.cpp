@@ -44,6 +44,8 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
+#include <QLineEdit>
+#include <QUndoStack>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QScrollArea>
@@ -55,8 +57,9 @@
 #include <cmath>
 
 namespace {
-/// The parameters a user changes while a run goes on.
-QStringList liveKeys(const hbac::Config& c)
+/// The parameters the Parameters dock shows (whether each applies live or on reset is the
+/// parameter table's ParamInfo::live).
+QStringList panelKeys(const hbac::Config& c)
 {
     QStringList keys{"bac.action.learning_rate", "bac.critic.learning_rate",
                      "bac.model.learning_rate",  "bac.action.momentum",
@@ -374,6 +377,7 @@ void MainWindow::openAgent(const QString& path, bool interactive)
         return;
     presetPath_ = path;
     loadedAgent_ = true;
+    openPending_ = true;
     overrides_.clear();
     QMetaObject::invokeMethod(worker_, "loadAgent", Q_ARG(QString, path));
 }
@@ -594,6 +598,19 @@ void MainWindow::buildActions()
     file->addSeparator();
     QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
     quit->setShortcut(QKeySequence::Quit);
+
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    QAction* undo = params_->undoStack()->createUndoAction(this, tr("&Undo parameter edit"));
+    undo->setObjectName("undoParameter");
+    undo->setShortcut(QKeySequence::Undo);
+    edit->addAction(undo);
+    QAction* redo = params_->undoStack()->createRedoAction(this, tr("&Redo parameter edit"));
+    redo->setObjectName("redoParameter");
+    redo->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence::Redo});
+    edit->addAction(redo);
+    edit->addSeparator();
+    QAction* revertAll = edit->addAction(tr("Revert all parameters to the preset"), params_, &ParameterPanel::revertAll);
+    revertAll->setObjectName("revertParameters");
 
     QMenu* run = menuBar()->addMenu(tr("&Run"));
     QToolBar* bar = addToolBar(tr("Run"));
@@ -863,6 +880,7 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
             seed = static_cast<quint64>(c.experiment.seed);
         presetPath_ = path;
         loadedAgent_ = false;
+        openPending_ = true;
         overrides_ = overrides;
         experiments_->setPreset(path, overrides);
         QMetaObject::invokeMethod(worker_, "load", Q_ARG(hbac::Config, c), Q_ARG(quint64, seed));
@@ -909,7 +927,11 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
         QSettings().setValue("files/lastPreset", QFileInfo(presetPath_).absoluteFilePath());
     addRecent(presetPath_);
     const nlohmann::json j = hbac::configToJson(c);
-    params_->setKeys(liveKeys(c), j);
+    if (openPending_ || openedConfig_.is_null()) {
+        openedConfig_ = j;
+        openPending_ = false;
+    }
+    params_->setKeys(panelKeys(c), j, openedConfig_);
     lesson_->setLesson(c.lesson);
     shownPhase_.clear();
     // The Lesson dock is there for lessons; View → Panels shows it for any preset.
@@ -937,10 +959,13 @@ void MainWindow::onParameterApplied(const QString& key, bool live, const QString
     if (!error.isEmpty()) {
         statusBar()->showMessage(tr("Not applied: %1").arg(error), 10000);
         params_->setValues(hbac::configToJson(config_)); // show the values in force again
+        params_->setError(key, tr("Not applied: %1").arg(error));
         return;
     }
-    statusBar()->showMessage(live ? tr("%1 applied at the next step").arg(key)
-                                  : tr("%1 will apply when the run is reset (Ctrl+R)").arg(key),
+    const QString value = params_->editor(key) ? params_->editor(key)->text() : QString();
+    statusBar()->showMessage(live ? tr("%1 = %2 applied at the next step").arg(ParameterPanel::label(key), value)
+                                  : tr("%1 = %2 will apply when the run is reset (Ctrl+R)")
+                                        .arg(ParameterPanel::label(key), value),
                              6000);
 }
 

@@ -7,6 +7,8 @@
 
 #include "hbac/Config.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <QMainWindow>
 #include <QThread>
 
@@ -179,5 +181,9 @@ private:
     hbac::Config config_;
     QString presetPath_;
     bool loadedAgent_ = false; ///< presetPath_ is an agent file
+    /// The parameters of the preset or agent as opened (what the Parameters dock's "modified"
+    /// and "revert" refer to); taken at the next load after an open, not at a reset.
+    nlohmann::json openedConfig_;
+    bool openPending_ = true;
     QStringList overrides_; ///< applied on top of the preset of the run
 };

@@ -56,6 +56,13 @@ ParamInfo choice(std::string key, Access access, std::vector<std::string> choice
     return p;
 }
 
+/// A parameter whose edit applies on reset (ParamInfo::live).
+ParamInfo onReset(ParamInfo p)
+{
+    p.live = false;
+    return p;
+}
+
 #define FIELD(expr) [](Config & c) -> auto& { return c.expr; }
 
 Architecture architectureFromString(const std::string& s)
@@ -82,10 +89,10 @@ void addNet(std::vector<ParamInfo>& t, const std::string& prefix,
             std::function<NetParams&(Config&)> acc, const std::string& what,
             const std::string& lrDoc)
 {
-    t.push_back(integer(prefix + ".hidden", [acc](Config& c) -> int& { return acc(c).hidden; }, "",
+    t.push_back(onReset(integer(prefix + ".hidden", [acc](Config& c) -> int& { return acc(c).hidden; }, "",
                         1, 64,
                         "Gaussian hidden units of the " + what
-                            + " network (seven in the paper, Sec. 2.2). Applies on reset."));
+                            + " network (seven in the paper, Sec. 2.2). Applies on reset.")));
     t.push_back(real(prefix + ".learning_rate",
                      [acc](Config& c) -> double& { return acc(c).learning_rate; }, "", 0.0, 10.0,
                      lrDoc));
@@ -93,17 +100,17 @@ void addNet(std::vector<ParamInfo>& t, const std::string& prefix,
                      "", 0.0, 0.99,
                      "Momentum alpha of the " + what
                          + " network: Delta_w(t) = -eta dE/dw + alpha Delta_w(t-1) (eq. 30)."));
-    t.push_back(real(prefix + ".init.input_weight",
+    t.push_back(onReset(real(prefix + ".init.input_weight",
                      [acc](Config& c) -> double& { return acc(c).init.input_weight; }, "", 0.0,
                      100.0, "Initial input-to-hidden weights of the " + what
-                                + " network are uniform in [-a, a]."));
-    t.push_back(real(prefix + ".init.bias", [acc](Config& c) -> double& { return acc(c).init.bias; },
+                                + " network are uniform in [-a, a].")));
+    t.push_back(onReset(real(prefix + ".init.bias", [acc](Config& c) -> double& { return acc(c).init.bias; },
                      "", 0.0, 100.0,
-                     "Initial hidden biases of the " + what + " network are uniform in [-a, a]."));
-    t.push_back(real(prefix + ".init.output_weight",
+                     "Initial hidden biases of the " + what + " network are uniform in [-a, a].")));
+    t.push_back(onReset(real(prefix + ".init.output_weight",
                      [acc](Config& c) -> double& { return acc(c).init.output_weight; }, "", 0.0,
                      100.0, "Initial hidden-to-output weights of the " + what
-                                + " network are uniform in [-a, a]; output biases start at 0."));
+                                + " network are uniform in [-a, a]; output biases start at 0.")));
 }
 
 LevelRole roleFromString(const std::string& s)
@@ -128,7 +135,7 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
     auto R = [bac](double BacParams::*m) {
         return [bac, m](Config& c) -> double& { return bac(c).*m; };
     };
-    t.push_back(choice(prefix + ".role", [bac](Config& c) -> LevelRole& { return bac(c).role; },
+    t.push_back(onReset(choice(prefix + ".role", [bac](Config& c) -> LevelRole& { return bac(c).role; },
                        {"auto", "external", "track_theta", "track_x_dot", "balance"},
                        [](LevelRole r) { return toString(r); }, roleFromString,
                        "Reinforcement of " + level + ": `external` is eq. 22; `track_theta` is the "
@@ -138,7 +145,7 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                        "`balance` only balances the pole, r = (theta / theta_r)^2 with no cart "
                        "term, so that keeping the cart centred must come from the plans (for "
                        "Response Induction); `auto` is external for the top level, track_theta for level 1 and "
-                       "track_x_dot for level 2 below a third."));
+                       "track_x_dot for level 2 below a third.")));
     t.push_back(real(prefix + ".gamma", R(&BacParams::gamma), "", 0.0, 0.9999,
                      "Discount factor gamma of eqs. 10 and 20 for " + level + " (per step of its own)."));
     t.push_back(real(prefix + ".noise", R(&BacParams::noise), "", 0.0, 10.0,
@@ -165,13 +172,13 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                      "taken at the clipped action."));
     addNet(t, prefix + ".action", [bac](Config& c) -> NetParams& { return bac(c).action; },
            "action", "Learning rate eta of the action network, which descends the critic's p fed back through the model (Sec. 2.2; .01 for Table 1, Sec. 3.2).");
-    t.push_back(real(prefix + ".action.init.plan_weight",
+    t.push_back(onReset(real(prefix + ".action.init.plan_weight",
                      [bac](Config& c) -> double& { return bac(c).action.init.plan_weight; }, "",
                      -1.0, 100.0,
                      "Initial weights from the plan inputs of the action network of " + level
                          + " (a level below the top) are uniform in [-a, a]: 0 gives the plan no "
                            "influence at first; -1 (the default) takes init.input_weight, as for "
-                           "the state inputs."));
+                           "the state inputs.")));
     addNet(t, prefix + ".critic", [bac](Config& c) -> NetParams& { return bac(c).critic; },
            "critic", "Learning rate eta of the critic network, eq. 30 (.02 for Table 1, Sec. 3.2).");
     addNet(t, prefix + ".model", [bac](Config& c) -> NetParams& { return bac(c).model.net; },
@@ -207,14 +214,14 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
 std::vector<ParamInfo> buildTable()
 {
     std::vector<ParamInfo> t;
-    t.push_back(ParamInfo{"description", Type::Text, "", 0, 0, {},
+    t.push_back(onReset(ParamInfo{"description", Type::Text, "", 0, 0, {},
                           "What the preset is for, shown to the user.",
                           [](const Config& c) { return json(c.description); },
-                          [](Config& c, const json& v) { c.description = v.get<std::string>(); }});
-    t.push_back(choice("architecture", FIELD(architecture), {"indirect", "direct"},
+                          [](Config& c, const json& v) { c.description = v.get<std::string>(); }}));
+    t.push_back(onReset(choice("architecture", FIELD(architecture), {"indirect", "direct"},
                        [](Architecture a) { return toString(a); }, architectureFromString,
                        "BAC form: `indirect` (action, model and critic networks, Sec. 2.2) or "
-                       "`direct` (critic input = state + action, no model, Sec. 2.3)."));
+                       "`direct` (critic input = state + action, no model, Sec. 2.3).")));
 
     // Plant (Sec. 3.1)
     t.push_back(real("plant.cart_mass", FIELD(plant.cart_mass), "kg", 1e-3, 1e3,
@@ -274,15 +281,15 @@ std::vector<ParamInfo> buildTable()
     addBac(t, "bac3", [](Config& c) -> BacParams& { return c.bac3; }, "level 3");
 
     // Hierarchy (Sec. 4)
-    t.push_back(integer("hierarchy.levels", FIELD(hierarchy.levels), "", 1, 3,
+    t.push_back(onReset(integer("hierarchy.levels", FIELD(hierarchy.levels), "", 1, 3,
                         "Levels of BAC: 1 is the single-level BAC of Table 1; 2 the two-level BAC of "
-                        "Sec. 4; 3 stacks one more level on top. Applies on reset."));
-    t.push_back(integer("hierarchy.period", FIELD(hierarchy.period), "steps", 1, 1000,
+                        "Sec. 4; 3 stacks one more level on top. Applies on reset.")));
+    t.push_back(onReset(integer("hierarchy.period", FIELD(hierarchy.period), "steps", 1, 1000,
                         "N: a level updates once every N steps of the level below (N = 40 in "
-                        "Sec. 4; 10-50 work)."));
-    t.push_back(integer("hierarchy.plans", FIELD(hierarchy.plans), "", 1, 8,
+                        "Sec. 4; 10-50 work).")));
+    t.push_back(onReset(integer("hierarchy.plans", FIELD(hierarchy.plans), "", 1, 8,
                         "n_p: components of a plan Y (one in the paper). Role track_theta follows "
-                        "the first; response induction acts on all. Applies on reset."));
+                        "the first; response induction acts on all. Applies on reset.")));
     t.push_back(real("hierarchy.plan_angle_deg", FIELD(hierarchy.plan_angle_deg), "deg", 0.01,
                      45.0, "Pole angle asked for by the plan Y = 1 (explicit role track_theta, eq. "
                            "40): theta_plan = Y * plan_angle_deg."));
@@ -315,9 +322,9 @@ std::vector<ParamInfo> buildTable()
                         "model_min_improvement for this many checks in a row."));
     t.push_back(real("phases.model_min_improvement", FIELD(phases.model_min_improvement), "", 0.0,
                      1.0, "Auto: relative improvement of the validation error that counts."));
-    t.push_back(integer("phases.model_validation_samples", FIELD(phases.model_validation_samples),
+    t.push_back(onReset(integer("phases.model_validation_samples", FIELD(phases.model_validation_samples),
                         "samples", 10, 1e6,
-                        "Samples held out (not trained on) to measure a model's validation error."));
+                        "Samples held out (not trained on) to measure a model's validation error.")));
     t.push_back(integer("phases.control_budget_trials", FIELD(phases.control_budget_trials),
                         "trials", 1, 1e7,
                         "Budget of a lower level's control phase (II) in trials (Table 2: 900)."));
@@ -340,7 +347,7 @@ std::vector<ParamInfo> buildTable()
     t.push_back(integer("phases.top_max_trials", FIELD(phases.top_max_trials), "trials", 1, 1e7,
                         "Trial limit of the last phase (the top level learning to centre the cart; "
                         "Sec. 5.1 halts at 700)."));
-    t.push_back(choice("phases.top_policy", FIELD(phases.top_policy), {"learn", "zero", "frozen", "random"},
+    t.push_back(onReset(choice("phases.top_policy", FIELD(phases.top_policy), {"learn", "zero", "frozen", "random"},
                        [](TopPolicy p) { return toString(p); }, topPolicyFromString,
                        "What the top level does in its control phase: `learn` (the experiment); or, as "
                        "a control for what it earns, `zero` (a plan of exactly 0 throughout), "
@@ -348,7 +355,7 @@ std::vector<ParamInfo> buildTable()
                        "(uniform plans in [-phases.plan_range, phases.plan_range]). For a single "
                        "level the top level is the level itself: `zero` applies no force, `frozen` "
                        "acts with the untrained action network, `random` uniformly in [-1, 1]. "
-                       "Applies on reset."));
+                       "Applies on reset.")));
     // Response induction (Sec. 5)
     t.push_back(choice("ri.mode", FIELD(ri.induction.mode), {"off", "critic", "action"},
                        [](InductionMode m) {
@@ -384,9 +391,9 @@ std::vector<ParamInfo> buildTable()
                      "Weight of a state-space exploration term in level 1's cost while it learns "
                      "(Sec. 5.2): cost = r - w / sqrt(1 + n), n the visits so far to the cell of "
                      "the (x, x_dot) grid the cart is in. 0 turns it off."));
-    t.push_back(integer("ri.exploration_cells", FIELD(ri.exploration_cells), "", 1, 100,
+    t.push_back(onReset(integer("ri.exploration_cells", FIELD(ri.exploration_cells), "", 1, 100,
                         "Cells per axis of that grid, over [-x_limit, x_limit] and "
-                        "[-2 inputs.x_dot, 2 inputs.x_dot]."));
+                        "[-2 inputs.x_dot, 2 inputs.x_dot].")));
     t.push_back(real("ri.induced_delta", FIELD(ri.induced_delta), "", 0.0, 1e6,
                      "Auto switching with induction on: a phase-II trial counts only when the "
                      "mean |delta_i| over it reaches this (the plan has come to matter)."));
@@ -407,7 +414,7 @@ std::vector<ParamInfo> buildTable()
                         "3,000 Direct, Table 1)."));
     t.push_back(integer("experiment.success_steps", FIELD(experiment.success_steps), "steps", 1,
                         1e9, "A trial that lasts this many control steps is a success (20,000 in Sec. 3.2 and Table 1)."));
-    t.push_back(choice("experiment.success", FIELD(experiment.success), {"trial", "policy"},
+    t.push_back(onReset(choice("experiment.success", FIELD(experiment.success), {"trial", "policy"},
                        [](SuccessCriterion s) { return s == SuccessCriterion::Policy ? "policy" : "trial"; },
                        [](const std::string& v) {
                            return v == "policy" ? SuccessCriterion::Policy : SuccessCriterion::Trial;
@@ -417,9 +424,9 @@ std::vector<ParamInfo> buildTable()
                        "such a trial and then the frozen, noise-free policy balancing from at "
                        "least 9 of 10 random starts for success_steps steps each (checked after "
                        "every such trial; otherwise learning goes on), so that the agent saved at "
-                       "success is one that works frozen. Applies on reset."));
-    t.push_back(integer("experiment.seed", FIELD(experiment.seed), "", 0, 9.007199254740992e15,
-                        "Seed used when none is given on the command line."));
+                       "success is one that works frozen. Applies on reset.")));
+    t.push_back(onReset(integer("experiment.seed", FIELD(experiment.seed), "", 0, 9.007199254740992e15,
+                        "Seed used when none is given on the command line.")));
     return t;
 }
 
@@ -723,12 +730,8 @@ json configToJson(const Config& c)
 
 bool appliesLive(const std::string& key)
 {
-    auto has = [&](const char* part) { return key.find(part) != std::string::npos; };
-    return !(has(".hidden") || has(".init.") || key == "architecture" || key == "hierarchy.levels"
-             || key == "hierarchy.plans" || key == "hierarchy.period" || key == "experiment.seed"
-             || key == "description" || has(".role") || key == "ri.exploration_cells"
-             || key == "phases.model_validation_samples" || key == "phases.top_policy"
-             || key == "experiment.success");
+    const ParamInfo* p = findParameter(key);
+    return p && p->live;
 }
 
 void validate(const Config& c)
@@ -821,7 +824,7 @@ std::string presetReferenceMarkdown()
     for (const auto& p : parameterTable()) {
         std::string def = p.get(defaults).dump();
         os << "| `" << p.key << "` | " << rangeText(p) << " | " << (p.unit.empty() ? "-" : p.unit)
-           << " | `" << def << "` | " << p.doc << (appliesLive(p.key) ? "" : " *(applies on reset)*")
+           << " | `" << def << "` | " << p.doc << (p.live ? "" : " *(applies on reset)*")
            << " |\n";
     }
     return os.str();

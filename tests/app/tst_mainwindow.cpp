@@ -27,6 +27,7 @@
 #include <QTabWidget>
 #include <QSettings>
 #include <QTableWidget>
+#include <QGroupBox>
 #include <QLabel>
 #include <QProgressBar>
 #include <QStatusBar>
@@ -171,9 +172,8 @@ private slots:
         QMetaObject::invokeMethod(w.worker(), "start");
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.running && s.totalSteps > 1000; }));
         QSignalSpy applied(&w, &MainWindow::parameterApplied);
-        auto* k1 = qobject_cast<QDoubleSpinBox*>(w.parameters()->editor("ri.k1"));
-        QVERIFY(k1);
-        k1->setValue(0.5);
+        QVERIFY(w.parameters()->editor("ri.k1"));
+        QVERIFY(w.parameters()->enter("ri.k1", "0.5"));
         QTRY_VERIFY_WITH_TIMEOUT(applied.count() > 0, 5000);
         QCOMPARE(applied.last().at(0).toString(), QString("ri.k1"));
         QCOMPARE(applied.last().at(1).toBool(), true);
@@ -187,6 +187,94 @@ private slots:
         auto* period = w.parameters()->editor("hierarchy.period");
         QVERIFY(period);
         QVERIFY(period->toolTip().contains("reset"));
+    }
+
+    // The Parameters dock applies a typed value exactly as typed, or refuses it under the field
+    // with the reason and the range and keeps the value in force; edits are marked, undone,
+    // redone and reverted, and every step reaches the engine.
+    void parameterFormAppliesExactlyOrRefuses()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("ri-indirect.json"), 2));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("ri.k1") != nullptr, 5000);
+        ParameterPanel* p = w.parameters();
+        auto engine = [&w](const char* key) {
+            QString value;
+            QMetaObject::invokeMethod(w.worker(), "engineParameter", Qt::BlockingQueuedConnection,
+                                      Q_RETURN_ARG(QString, value), Q_ARG(QString, QString(key)));
+            return value;
+        };
+        const QString rate0 = engine("bac.action.learning_rate");
+        QCOMPARE(rate0.toDouble(), 0.01);
+        // Refused, each with a message naming the key and what it takes; nothing changes.
+        const QList<QPair<const char*, const char*>> bad{
+            {"bac.action.learning_rate", "1000000"}, {"bac.action.learning_rate", "99"},
+            {"bac.action.learning_rate", "abc"},     {"bac.action.learning_rate", ""},
+            {"bac.action.learning_rate", "nan"},     {"bac.noise", "-1"},
+            {"bac.gamma", "1"},                      {"hierarchy.period", "1.5"},
+            {"ri.k1", "1e400"},                      {"ri.k2", "0"}};
+        for (const auto& [key, text] : bad) {
+            const QString before = p->editor(key)->text();
+            QVERIFY2(!p->enter(key, text), qPrintable(QString("%1=%2 was applied").arg(key, text)));
+            QVERIFY2(p->error(key).contains(key), qPrintable(p->error(key)));
+            QVERIFY2(p->error(key).contains("Kept " + before), qPrintable(p->error(key)));
+            QCOMPARE(p->editor(key)->text(), before);
+            QVERIFY(!p->isModified(key));
+            QVERIFY(w.findChild<QLabel*>(QString("error:") + key)->isVisibleTo(p));
+        }
+        QVERIFY(p->error("bac.action.learning_rate").contains("[0, 10]") || p->error("bac.action.learning_rate").contains("number"));
+        QCOMPARE(engine("bac.action.learning_rate"), rate0);
+        QCOMPARE(p->undoStack()->count(), 0);
+        // Applied exactly: no rounding to a few decimals, no clamping.
+        QVERIFY(p->enter("bac.action.learning_rate", "0.0005"));
+        QVERIFY(p->error("bac.action.learning_rate").isEmpty());
+        QCOMPARE(engine("bac.action.learning_rate").toDouble(), 0.0005);
+        QCOMPARE(p->editor("bac.action.learning_rate")->text(), QString("0.0005"));
+        QVERIFY(p->isModified("bac.action.learning_rate"));
+        QVERIFY(w.findChild<QToolButton*>("revert:bac.action.learning_rate")->isEnabled());
+        QVERIFY(p->enter("ri.k2", "1e-6"));
+        QCOMPARE(engine("ri.k2").toDouble(), 1e-6);
+        QVERIFY(p->enter("ri.k1", "150"));
+        QCOMPARE(engine("ri.k1").toDouble(), 150.0);
+        QCOMPARE(p->undoStack()->count(), 3);
+        // Undo (Ctrl+Z in the Edit menu) and redo reach the engine too.
+        w.findChild<QAction*>("undoParameter")->trigger();
+        QCOMPARE(engine("ri.k1").toDouble(), 0.35);
+        QCOMPARE(p->editor("ri.k1")->text(), QString("0.35"));
+        QVERIFY(!p->isModified("ri.k1"));
+        w.findChild<QAction*>("redoParameter")->trigger();
+        QCOMPARE(engine("ri.k1").toDouble(), 150.0);
+        // Revert one, then all; both undoable.
+        p->revert("ri.k2");
+        QCOMPARE(engine("ri.k2").toDouble(), 0.14);
+        QVERIFY(!p->isModified("ri.k2"));
+        w.findChild<QAction*>("revertParameters")->trigger();
+        QCOMPARE(engine("ri.k1").toDouble(), 0.35);
+        QCOMPARE(engine("bac.action.learning_rate").toDouble(), 0.01);
+        for (const QString& key : p->keys())
+            QVERIFY2(!p->isModified(key), qPrintable(key));
+        p->undoStack()->undo(); // undoes "revert all" in one step
+        QCOMPARE(engine("ri.k1").toDouble(), 150.0);
+        QCOMPARE(engine("bac.action.learning_rate").toDouble(), 0.0005);
+        // A reset keeps the edits and their marks: "modified" is against the preset as opened.
+        w.findChild<QAction*>("reset")->trigger();
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps == 0; }));
+        QTRY_VERIFY_WITH_TIMEOUT(p->editor("ri.k1") && p->editor("ri.k1")->text() == "150", 5000);
+        QVERIFY(p->isModified("ri.k1"));
+        // Labels are words grouped by level, the key in the tooltip; on-reset keys say so.
+        QVERIFY(!w.findChildren<QGroupBox*>().isEmpty());
+        QStringList groups;
+        for (const QGroupBox* g : p->findChildren<QGroupBox*>())
+            groups << g->title();
+        QVERIFY2(groups.contains("Low level (level 1)") && groups.contains("High level (level 2)")
+                     && groups.contains("Response Induction"),
+                 qPrintable(groups.join(", ")));
+        QVERIFY(p->editor("bac2.gamma")->toolTip().contains("key: bac2.gamma"));
+        QCOMPARE(ParameterPanel::label("bac2.gamma"), QString::fromUtf8("Discount γ"));
+        QVERIFY(p->editor("hierarchy.period")->toolTip().contains("when the run is reset"));
+        QVERIFY(!p->editor("ri.k1")->toolTip().contains("when the run is reset"));
     }
 
     void phaseStepperAdvancesTheEngine()
@@ -699,8 +787,8 @@ private slots:
                  (QStringList{"experiment.max_trials=150", "bac.noise=0.2"}));
         QTest::mouseClick(h->successPlot(), Qt::LeftButton, {}, h->cellCentre(1, 2));
         auto noise = [&w] { // the panel's editors are made anew for each loaded preset
-            auto* box = qobject_cast<QDoubleSpinBox*>(w.parameters()->editor("bac.noise"));
-            return box ? box->value() : -1.0;
+            auto* box = w.parameters()->editor("bac.noise");
+            return box ? box->text().toDouble() : -1.0;
         };
         QTRY_COMPARE_WITH_TIMEOUT(noise(), 0.3, 5000);
         QCOMPARE(w.presetPath(), preset("table1-case6-direct-17hz.json"));

@@ -204,6 +204,11 @@ struct ParamInfo {
     std::string doc;
     std::function<nlohmann::json(const Config&)> get;
     std::function<void(Config&, const nlohmann::json&)> set; // value already validated
+    /// Whether an edit applies to a running experiment at the next step boundary; false for what
+    /// shapes what was built (network sizes, the architecture and the hierarchy, initial weights,
+    /// roles, seeds), which applies on reset. The one place that says so: appliesLive, the engines,
+    /// the preset reference and the workbench all read it.
+    bool live = true;
 };
 
 const std::vector<ParamInfo>& parameterTable();
@@ -227,9 +232,7 @@ std::string findPresetsDirectory(const std::string& exeDir, const std::string& f
 std::string bundledPresetPath(const std::string& name, const std::string& dir);
 /// Every parameter as a nested JSON object (round-trips through configFromJson).
 nlohmann::json configToJson(const Config& c);
-/// Whether an edit of this key can apply to a running experiment at the next step boundary;
-/// others (network sizes, architecture, the shape of the hierarchy, initial weights, seeds) apply
-/// on reset.
+/// ParamInfo::live of this key (false for a key that is not in the table).
 bool appliesLive(const std::string& key);
 
 /// Checks cross-key constraints that single ranges cannot express. Throws ConfigError.
