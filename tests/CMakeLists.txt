@@ -31,6 +31,15 @@ hbac_add_test(tst_gridsweep SOURCES core/tst_gridsweep.cpp)
 hbac_add_test(tst_cli SOURCES cli/tst_cli.cpp LIBS Qt6::Gui)
 hbac_add_test(tst_mainwindow SOURCES app/tst_mainwindow.cpp LIBS hbac_gui)
 hbac_add_test(tst_inspector SOURCES app/tst_inspector.cpp LIBS hbac_gui)
+# The window on a small projector, a small laptop and a large screen: one run per screen size.
+hbac_add_test(tst_layout SOURCES app/tst_layout.cpp LIBS hbac_gui)
+set_tests_properties(tst_layout PROPERTIES ENVIRONMENT
+  "QT_QPA_PLATFORM=offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/app/screens/1024x768.json;QTEST_FUNCTION_TIMEOUT=1500000")
+foreach(screen 1280x720 1920x1080)
+  add_test(NAME tst_layout_${screen} COMMAND tst_layout)
+  set_tests_properties(tst_layout_${screen} PROPERTIES ENVIRONMENT
+    "QT_QPA_PLATFORM=offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/app/screens/${screen}.json;QTEST_FUNCTION_TIMEOUT=1500000")
+endforeach()
 add_dependencies(tst_cli hbac-cli hbac)
 # Sharded sweeps on a private single-node Slurm cluster and with GNU parallel (needs root).
 hbac_add_test(tst_cluster SOURCES cli/tst_cluster.cpp)

@@ -48,6 +48,7 @@
 #include <QUndoStack>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QScreen>
 #include <QScrollArea>
 #include <QStatusBar>
 #include <QTimer>
@@ -57,6 +58,16 @@
 #include <cmath>
 
 namespace {
+/// A dock's content in a scroll area, so that the dock's minimum size is not the content's.
+QScrollArea* scrolled(QWidget* content)
+{
+    auto* area = new QScrollArea;
+    area->setWidget(content);
+    area->setWidgetResizable(true);
+    area->setFrameShape(QFrame::NoFrame);
+    return area;
+}
+
 /// The parameters the Parameters dock shows (whether each applies live or on reset is the
 /// parameter table's ParamInfo::live).
 QStringList panelKeys(const hbac::Config& c)
@@ -129,7 +140,10 @@ MainWindow::MainWindow(QWidget* parent)
                                      QMessageBox::Yes | QMessageBox::No, QMessageBox::No)
             == QMessageBox::Yes;
     };
+    // The first launch fits the screen it opens on; a saved geometry is fitted too (the
+    // projector may be smaller than the screen it was saved on).
     resize(1500, 950);
+    fitToScreen();
     QSettings settings;
     // Recent files beyond what is kept are dropped at once: every later write of the settings
     // would otherwise carry them all again.
@@ -137,6 +151,7 @@ MainWindow::MainWindow(QWidget* parent)
     if (settings.value("recent/files").toStringList() != recent)
         settings.setValue("recent/files", recent);
     restoreGeometry(settings.value("window/geometry").toByteArray());
+    fitToScreen();
     if (!restoreState(settings.value("window/state").toByteArray()))
         if (auto* plots = findChild<QDockWidget*>("plotsDock"))
             plots->raise();
@@ -163,15 +178,59 @@ void MainWindow::setPresenterMode(bool on)
         presenterAction_->setChecked(on);
     if (persistView_)
         QSettings().setValue("view/presenter", on);
-    applyLook();
     if (on && !presenterLayout_) {
         layoutBeforePresenter_ = saveState();
+        geometryBeforePresenter_ = geometry();
         presenterLayout_ = true;
+        applyLook();
+        QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+        fitToScreen();
         QTimer::singleShot(0, this, &MainWindow::arrangeForPresenter); // once laid out and shown
     } else if (!on && presenterLayout_) {
         presenterLayout_ = false;
-        restoreState(layoutBeforePresenter_); // the docks as they were
+        applyLook();
+        // The window and the docks as they were, once the smaller text is laid out (its minimum
+        // sizes would otherwise clamp the docks).
+        auto restore = [this] {
+            if (presenterLayout_)
+                return;
+            QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+            setGeometry(geometryBeforePresenter_);
+            restoreState(layoutBeforePresenter_);
+        };
+        restore();
+        QTimer::singleShot(0, this, restore);
+    } else {
+        applyLook();
     }
+}
+
+void MainWindow::showEvent(QShowEvent* e)
+{
+    QMainWindow::showEvent(e);
+    if (!shownOnce_) {
+        shownOnce_ = true;
+        fitToScreen(); // now with the window manager's frame
+    }
+}
+
+void MainWindow::fitToScreen()
+{
+    const QScreen* s = screen();
+    if (!s)
+        return;
+    const QRect avail = s->availableGeometry();
+    const QRect frame = frameGeometry();
+    const QSize decoration = frame.size() - size(); // the window manager's frame, if any
+    const QSize fits(std::min(width(), avail.width() - decoration.width()),
+                     std::min(height(), avail.height() - decoration.height()));
+    if (fits != size())
+        resize(fits);
+    QRect moved = frameGeometry();
+    moved.moveLeft(std::clamp(moved.left(), avail.left(), std::max(avail.left(), avail.right() - moved.width() + 1)));
+    moved.moveTop(std::clamp(moved.top(), avail.top(), std::max(avail.top(), avail.bottom() - moved.height() + 1)));
+    if (moved.topLeft() != frameGeometry().topLeft())
+        move(moved.topLeft());
 }
 
 void MainWindow::arrangeForPresenter()
@@ -181,13 +240,15 @@ void MainWindow::arrangeForPresenter()
         auto* plots = findChild<QDockWidget*>("plotsDock");
         auto* desc = findChild<QDockWidget*>("presetDock");
         auto* phases = findChild<QDockWidget*>("phasesDock");
+        // The plots as small as they can be read, the lesson the most of the right column.
         if (plots && !plots->isFloating())
-            resizeDocks({plots}, {static_cast<int>(height() * 0.4)}, Qt::Vertical);
+            resizeDocks({plots}, {static_cast<int>(height() * 0.28)}, Qt::Vertical);
         if (desc && !desc->isFloating())
-            resizeDocks({desc}, {static_cast<int>(width() * 0.34)}, Qt::Horizontal);
+            resizeDocks({desc}, {static_cast<int>(width() * 0.3)}, Qt::Horizontal);
         if (desc && phases && !desc->isFloating() && !lessonDock_->isFloating() && !phases->isFloating())
             resizeDocks({desc, lessonDock_, phases},
-                        {height() / 10, height() * 2 / 5, height() / 5}, Qt::Vertical);
+                        {height() / 12, height() / 2, height() / 6}, Qt::Vertical);
+        fitToScreen();
     }
 }
 
@@ -265,6 +326,11 @@ void MainWindow::applyLook()
     const QPalette pal = QApplication::palette();
     for (QCustomPlot* p : findChildren<QCustomPlot*>())
         stylePlot(p, f, lines, pal);
+    // A live plot stays tall enough to read at any text size; on a small screen the Plots dock
+    // scrolls instead of squeezing them.
+    const int lineHeight = QFontMetrics(f).height();
+    for (QCustomPlot* p : plots_->findChildren<QCustomPlot*>())
+        p->setMinimumHeight(7 * lineHeight);
     if (lesson_)
         lesson_->refresh(); // its highlight follows the palette
 }
@@ -468,19 +534,19 @@ void MainWindow::buildDocks()
     plots_ = new TrainingPlots(this);
     auto* plotDock = new QDockWidget(tr("Plots"), this);
     plotDock->setObjectName("plotsDock");
-    plotDock->setWidget(plots_);
+    plotDock->setWidget(scrolled(plots_)); // on a small screen the plots scroll, the window fits
     addDockWidget(Qt::BottomDockWidgetArea, plotDock);
     experiments_ = new ExperimentsPanel(this);
     experiments_->setPresetsDirectory(presetsDirectory());
     auto* expDock = new QDockWidget(tr("Experiments"), this);
     expDock->setObjectName("experimentsDock");
-    expDock->setWidget(experiments_);
+    expDock->setWidget(scrolled(experiments_)); // no minimum of its own: small screens
     addDockWidget(Qt::BottomDockWidgetArea, expDock);
     tabifyDockWidget(plotDock, expDock);
     inspector_ = new NetworkInspector(this);
     auto* inspectorDock = new QDockWidget(tr("Network inspector"), this);
     inspectorDock->setObjectName("inspectorDock");
-    inspectorDock->setWidget(inspector_);
+    inspectorDock->setWidget(scrolled(inspector_));
     addDockWidget(Qt::BottomDockWidgetArea, inspectorDock);
     tabifyDockWidget(expDock, inspectorDock);
     connect(inspector_, &NetworkInspector::inspectionRequested, worker_, &TrainingWorker::inspect);

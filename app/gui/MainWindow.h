@@ -116,6 +116,7 @@ signals:
 protected:
     void closeEvent(QCloseEvent* e) override;
     void changeEvent(QEvent* e) override;
+    void showEvent(QShowEvent* e) override;
     void dragEnterEvent(QDragEnterEvent* e) override;
     void dropEvent(QDropEvent* e) override;
 
@@ -128,6 +129,8 @@ private:
     void buildHelpMenu();
     void applyLook();
     void arrangeForPresenter();
+    /// Shrinks the window to the available geometry of its screen and moves it inside.
+    void fitToScreen();
     void showSnapshot(const Snapshot& s);
     void onLoaded(const hbac::Config& c, quint64 seed);
     void onParameterApplied(const QString& key, bool live, const QString& error);
@@ -166,6 +169,8 @@ private:
     bool persistView_ = true;
     bool presenterLayout_ = false;
     QByteArray layoutBeforePresenter_;
+    QRect geometryBeforePresenter_;
+    bool shownOnce_ = false;
     QString shownPhase_;
     QMenu* recentMenu_;
     qint64 savedAtStep_ = 0; ///< steps of the run when it was last saved or loaded

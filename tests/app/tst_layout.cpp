@@ -1,0 +1,121 @@
+// The window on small and large screens: run by CTest once per screen of tests/app/screens/
+// (the offscreen platform with that screen size). The first launch fits the screen, presenter
+// mode never makes the window larger than the screen and gives the cart-pole view more room,
+// and leaving it restores the layout as it was.
+#include "CartPoleView.h"
+#include "MainWindow.h"
+#include "TrainingWorker.h"
+
+#include <QtTest>
+
+#include <QAction>
+#include <QDockWidget>
+#include <QScreen>
+#include <QSettings>
+
+namespace {
+QString preset(const char* name)
+{
+    return QStringLiteral(HBAC_SOURCE_DIR "/presets/") + QString::fromLatin1(name);
+}
+
+QString describe(const QWidget& w)
+{
+    const QRect g = w.frameGeometry();
+    return QString("window %1x%2 at %3,%4 on a screen of %5x%6")
+        .arg(g.width())
+        .arg(g.height())
+        .arg(g.x())
+        .arg(g.y())
+        .arg(w.screen()->availableGeometry().width())
+        .arg(w.screen()->availableGeometry().height());
+}
+
+int area(const QWidget* w)
+{
+    return w->width() * w->height();
+}
+} // namespace
+
+class TestLayout : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase()
+    {
+        QLocale::setDefault(QLocale::c());
+        QCoreApplication::setOrganizationName("hbac-workbench-layout-tests");
+        QSettings().clear();
+    }
+
+    void cleanup() { QSettings().clear(); }
+
+    // A first launch on this screen: nothing off-screen, no dock squeezed below its minimum.
+    void firstLaunchFitsTheScreen()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.openPreset(preset("lessons/3-two-level-phases.json"), 1));
+        QTest::qWait(200);
+        const QRect screen = w.screen()->availableGeometry();
+        if (qEnvironmentVariableIsSet("HBAC_LAYOUT_DEBUG")) {
+            qInfo() << "window" << w.geometry() << "min" << w.minimumSizeHint() << w.minimumSize();
+            for (const QWidget* c : w.findChildren<QWidget*>())
+                if (c->isVisible() && (qobject_cast<const QDockWidget*>(c) || c->minimumSizeHint().height() > 150))
+                    qInfo() << c->metaObject()->className() << c->objectName() << c->geometry() << "min" << c->minimumSizeHint() << c->minimumSize();
+        }
+        QVERIFY2(screen.contains(w.frameGeometry()), qPrintable(describe(w)));
+        for (const QDockWidget* d : w.findChildren<QDockWidget*>())
+            if (d->isVisible() && !d->isFloating() && !d->visibleRegion().isEmpty()) { // shown, not a hidden tab
+                QVERIFY2(d->width() >= d->minimumSizeHint().width() && d->height() >= d->minimumSizeHint().height(),
+                         qPrintable(d->objectName()));
+                QVERIFY2(screen.contains(QRect(d->mapToGlobal(QPoint(0, 0)), d->size())),
+                         qPrintable(d->objectName() + " is off-screen: " + describe(w)));
+            }
+        // The cart-pole view is the window's centre, not a strip.
+        QVERIFY2(w.view()->height() >= screen.height() / 4, qPrintable(QString::number(w.view()->height())));
+    }
+
+    // Presenter mode keeps the window within the screen, gives the view more room, and leaving it
+    // restores the layout as it was.
+    void presenterModeFitsAndRestores()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.openPreset(preset("lessons/3-two-level-phases.json"), 1));
+        QTest::qWait(200);
+        const QRect screen = w.screen()->availableGeometry();
+        const QSize windowBefore = w.size();
+        const QSize viewBefore = w.view()->size();
+        const QByteArray stateBefore = w.saveState();
+        QAction* presenter = w.findChild<QAction*>("presenterMode");
+        QVERIFY(presenter);
+        presenter->trigger();
+        QTest::qWait(300);
+        if (qEnvironmentVariableIsSet("HBAC_LAYOUT_DEBUG")) {
+            qInfo() << "presenter window" << w.geometry() << "min" << w.minimumSizeHint();
+            for (const QWidget* c : w.findChildren<QWidget*>())
+                if (c->isVisible() && !c->visibleRegion().isEmpty() && (qobject_cast<const QDockWidget*>(c) || c->minimumSizeHint().height() > 100))
+                    qInfo() << c->metaObject()->className() << c->objectName() << c->geometry() << "min" << c->minimumSizeHint();
+        }
+        QVERIFY2(screen.contains(w.frameGeometry()), qPrintable(describe(w)));
+        QVERIFY2(area(w.view()) > viewBefore.width() * viewBefore.height(),
+                 qPrintable(QString("view %1x%2 in presenter mode, %3x%4 before")
+                                .arg(w.view()->width())
+                                .arg(w.view()->height())
+                                .arg(viewBefore.width())
+                                .arg(viewBefore.height())));
+        presenter->trigger();
+        QTest::qWait(300);
+        QVERIFY2(screen.contains(w.frameGeometry()), qPrintable(describe(w)));
+        QCOMPARE(w.size(), windowBefore);
+        QCOMPARE(w.view()->size(), viewBefore);
+        QCOMPARE(w.saveState(), stateBefore);
+    }
+};
+
+QTEST_MAIN(TestLayout)
+#include "tst_layout.moc"
