@@ -127,13 +127,22 @@ MainWindow::MainWindow(QWidget* parent)
         emit agentSaved(path, err);
     });
     connect(worker_, &TrainingWorker::agentRejected, this, [this](const QString& path, const QString& err) {
-        Q_UNUSED(path);
+        // The run that was there goes on; the window still shows it and says why.
+        const bool interactive = pendingAgentInteractive_;
+        pendingAgent_.clear();
         statusBar()->showMessage(tr("Agent not loaded: %1").arg(err), 10000);
         emit agentRejected(err);
+        if (interactive && showError)
+            showError(tr("Cannot open agent"),
+                      tr("%1 was not loaded: %2\n\nThe current run goes on unchanged.")
+                          .arg(QFileInfo(path).fileName(), err));
     });
     thread_.setObjectName("training");
     thread_.start();
     setAcceptDrops(true);
+    showError = [this](const QString& title, const QString& message) {
+        QMessageBox::warning(this, title, message);
+    };
     confirmDiscard = [this](const QString& what) {
         return QMessageBox::question(this, tr("Unsaved training"),
                                      tr("The agent has unsaved training. %1 anyway?").arg(what),
@@ -441,10 +450,9 @@ void MainWindow::openAgent(const QString& path, bool interactive)
 {
     if (interactive && hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Open another agent")))
         return;
-    presetPath_ = path;
-    loadedAgent_ = true;
-    openPending_ = true;
-    overrides_.clear();
+    // The window takes the agent's name only once it has loaded (onLoaded).
+    pendingAgent_ = path;
+    pendingAgentInteractive_ = interactive;
     QMetaObject::invokeMethod(worker_, "loadAgent", Q_ARG(QString, path));
 }
 
@@ -955,8 +963,8 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
         const QString msg = QString::fromUtf8(e.what());
         statusBar()->showMessage(tr("Preset not loaded: %1").arg(msg), 10000);
         emit presetRejected(msg);
-        if (interactive)
-            QMessageBox::warning(this, tr("Cannot open preset"), msg);
+        if (interactive && showError)
+            showError(tr("Cannot open preset"), tr("%1\n\nThe current run goes on unchanged.").arg(msg));
         return false;
     }
 }
@@ -985,6 +993,14 @@ bool MainWindow::showPanel(const QString& name)
 void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
 {
     config_ = c;
+    const bool agentLoadedNow = !pendingAgent_.isEmpty();
+    if (agentLoadedNow) {
+        presetPath_ = pendingAgent_;
+        loadedAgent_ = true;
+        openPending_ = true;
+        overrides_.clear();
+        pendingAgent_.clear();
+    }
     // A freshly loaded preset or agent has nothing unsaved.
     savedGeneration_ = last_.generation + 1;
     savedAtStep_ = -1;
@@ -1017,6 +1033,8 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
                                        : QString(" with <b>%1</b>").arg(overrides_.join(", ").toHtmlEscaped()))
                               .arg(QString::fromStdString(c.description).toHtmlEscaped()));
     setWindowTitle(tr("HBAC Workbench — %1").arg(QFileInfo(presetPath_).completeBaseName()));
+    if (agentLoadedNow)
+        emit agentLoaded(presetPath_);
 }
 
 void MainWindow::onParameterApplied(const QString& key, bool live, const QString& error)

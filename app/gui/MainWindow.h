@@ -54,6 +54,9 @@ public:
     /// Asked before unsaved training is discarded; returns whether to go on. Replaceable for
     /// tests and scripted runs.
     std::function<bool(const QString& what)> confirmDiscard;
+    /// Shows a file that did not load (interactive opens: menu, drop, command line): a dialog
+    /// naming the problem. Replaceable for tests.
+    std::function<void(const QString& title, const QString& message)> showError;
     bool hasUnsavedTraining() const;
     void setSpeedText(const QString& text); ///< "max" or a factor such as "1" or "0.5"
 
@@ -171,6 +174,8 @@ private:
     QByteArray layoutBeforePresenter_;
     QRect geometryBeforePresenter_;
     bool shownOnce_ = false;
+    QString pendingAgent_; ///< an agent being loaded; the window shows it once it has loaded
+    bool pendingAgentInteractive_ = false;
     QString shownPhase_;
     QMenu* recentMenu_;
     qint64 savedAtStep_ = 0; ///< steps of the run when it was last saved or loaded

@@ -167,6 +167,10 @@ int main(int argc, char** argv)
             QCoreApplication::exit(2);
     });
     if (!cli.positionalArguments().isEmpty()) {
+        // Run by hand, the preset first: a file that does not load then leaves a run to look at
+        // (and a dialog that says why), not an empty window.
+        if (!scripted)
+            w.openPreset(preset, seed);
         if (!w.openFile(cli.positionalArguments().first(), !scripted, seed) && scripted)
             return 2;
     } else {

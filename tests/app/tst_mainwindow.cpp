@@ -457,6 +457,55 @@ private slots:
         QCOMPARE(w.lastSnapshot().totalSteps, steps);
     }
 
+    // An agent that does not load, opened by hand: a dialog naming the problem, and the run that
+    // was there goes on, named as before. One that loads takes the window's name.
+    void failedAgentLoadShowsADialogAndKeepsTheRun()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QStringList shown;
+        w.showError = [&shown](const QString& title, const QString& message) { shown << title << message; };
+        QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QMetaObject::invokeMethod(w.worker(), "stepTrial");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials == 1; }));
+        const qint64 steps = w.lastSnapshot().totalSteps;
+        const QString title = w.windowTitle();
+        QTemporaryDir dir;
+        QFile bad(dir.filePath("bad-agent.json"));
+        QVERIFY(bad.open(QIODevice::WriteOnly));
+        bad.write(R"({"format": "hbac-agent", "format_version": 3, "seed": 1, "config": {"bac": {"gamma": 7}}, "engine": {}})");
+        bad.close();
+        QSignalSpy rejected(&w, &MainWindow::agentRejected);
+        QVERIFY(w.openFile(bad.fileName(), true));
+        QTRY_VERIFY_WITH_TIMEOUT(rejected.count() == 1, 5000);
+        QCOMPARE(shown.size(), 2);
+        QCOMPARE(shown[0], QString("Cannot open agent"));
+        QVERIFY2(shown[1].contains("bad-agent.json") && shown[1].contains("bac.gamma")
+                     && shown[1].contains("The current run goes on"),
+                 qPrintable(shown[1]));
+        QTest::qWait(50);
+        QCOMPARE(w.presetPath(), preset("table1-case2-indirect-25hz.json"));
+        QCOMPARE(w.windowTitle(), title);
+        QCOMPARE(w.lastSnapshot().totalSteps, steps);
+        // Opened by a script (not interactive): no dialog, the signal only.
+        QVERIFY(w.openFile(bad.fileName(), false));
+        QTRY_VERIFY_WITH_TIMEOUT(rejected.count() == 2, 5000);
+        QCOMPARE(shown.size(), 2);
+        // A good agent loads and names the window.
+        QSignalSpy saved(&w, &MainWindow::agentSaved);
+        const QString good = dir.filePath("good-agent.json");
+        w.saveAgent(good);
+        QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 5000);
+        QSignalSpy loaded(&w, &MainWindow::agentLoaded);
+        QVERIFY(w.openFile(good, true));
+        QTRY_VERIFY_WITH_TIMEOUT(loaded.count() == 1, 5000);
+        QCOMPARE(loaded.first().at(0).toString(), good);
+        QCOMPARE(w.presetPath(), good);
+        QVERIFY(w.windowTitle().contains("good-agent"));
+        QCOMPARE(shown.size(), 2);
+    }
+
     void settingsAreValidatedLikeAnyInput()
     {
         QTemporaryDir dir;
