@@ -108,6 +108,12 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     seeds_ = new QLineEdit("1-30", this);
     seeds_->setObjectName("seeds");
     seeds_->setToolTip(tr("Seeds to run, as A-B"));
+    overridesEdit_ = new QLineEdit(this);
+    overridesEdit_->setObjectName("overrides");
+    overridesEdit_->setPlaceholderText(tr("none: the preset as it is"));
+    overridesEdit_->setToolTip(tr("The keys a sweep changes from the preset, as key=value separated by "
+                                  "spaces (hbac-cli sweep --set): the run's edits in the Parameters "
+                                  "dock, kept up to date; edit them here for the next sweep"));
     grid_ = new QLineEdit(this);
     grid_->setObjectName("grid");
     grid_->setPlaceholderText(tr("optional grid, e.g. ri.k1=0.2,0.35 ri.k2=0.07,0.14"));
@@ -150,6 +156,7 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
 
     auto* form = new QFormLayout;
     form->addRow(tr("Seeds"), seeds_);
+    form->addRow(tr("Overrides"), overridesEdit_);
     auto* gridRow = new QHBoxLayout;
     gridRow->addWidget(grid_, 1);
     gridRow->addWidget(tune_);
@@ -222,6 +229,7 @@ void ExperimentsPanel::setPreset(const QString& path, const QStringList& overrid
 {
     preset_ = path;
     overrides_ = overrides;
+    overridesEdit_->setText(overrides.join(' '));
 }
 
 bool ExperimentsPanel::running() const
@@ -238,6 +246,7 @@ bool ExperimentsPanel::runSweep(quint64 first, quint64 last, const QString& grid
     }
     Job job;
     job.label = QFileInfo(preset_).completeBaseName();
+    overrides_ = overridesEdit_->text().split(' ', Qt::SkipEmptyParts);
     try {
         job.spec.preset = preset_.toStdString();
         job.spec.base = hbac::loadPreset(job.spec.preset);

@@ -103,6 +103,7 @@ private:
     QString lastError_;
     QStringList overrides_;
     QLineEdit* seeds_;
+    QLineEdit* overridesEdit_ = nullptr;
     QLineEdit* grid_;
     QPushButton* run_;
     QPushButton* reproduce_;

@@ -956,6 +956,7 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
         loadedAgent_ = false;
         openPending_ = true;
         overrides_ = overrides;
+        edits_.clear();
         experiments_->setPreset(path, overrides);
         QMetaObject::invokeMethod(worker_, "load", Q_ARG(hbac::Config, c), Q_ARG(quint64, seed));
         return true;
@@ -1046,7 +1047,18 @@ void MainWindow::onParameterApplied(const QString& key, bool live, const QString
         params_->setError(key, tr("Not applied: %1").arg(error));
         return;
     }
-    const QString value = params_->editor(key) ? params_->editor(key)->text() : QString();
+    QString value;
+    if (const hbac::ParamInfo* info = hbac::findParameter(key.toStdString()))
+        value = ParameterPanel::formatValue(info->get(config_));
+    // Sweeps start from what the window runs: the preset as opened and every edit since, the
+    // latest value of each key.
+    const QString prefix = key + "=";
+    edits_.erase(std::remove_if(edits_.begin(), edits_.end(), [&prefix](const QString& e) { return e.startsWith(prefix); }),
+                 edits_.end());
+    if (!value.isEmpty() && params_->isModified(key))
+        edits_ << prefix + value;
+    if (!loadedAgent_)
+        experiments_->setPreset(presetPath_, overrides_ + edits_);
     statusBar()->showMessage(live ? tr("%1 = %2 applied at the next step").arg(ParameterPanel::label(key), value)
                                   : tr("%1 = %2 will apply when the run is reset (Ctrl+R)")
                                         .arg(ParameterPanel::label(key), value),

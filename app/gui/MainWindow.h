@@ -174,6 +174,7 @@ private:
     QByteArray layoutBeforePresenter_;
     QRect geometryBeforePresenter_;
     bool shownOnce_ = false;
+    QStringList edits_; ///< "key=value" of every parameter edited since the preset was opened
     QString pendingAgent_; ///< an agent being loaded; the window shows it once it has loaded
     bool pendingAgentInteractive_ = false;
     QString shownPhase_;

@@ -29,6 +29,7 @@
 #include <QTableWidget>
 #include <QGroupBox>
 #include <QLabel>
+#include <QProcess>
 #include <QProgressBar>
 #include <QStatusBar>
 #include <QPushButton>
@@ -275,6 +276,42 @@ private slots:
         QCOMPARE(ParameterPanel::label("bac2.gamma"), QString::fromUtf8("Discount γ"));
         QVERIFY(p->editor("hierarchy.period")->toolTip().contains("when the run is reset"));
         QVERIFY(!p->editor("ri.k1")->toolTip().contains("when the run is reset"));
+    }
+
+    // A sweep after edits in the Parameters dock runs what the window runs: the same as
+    // `hbac-cli sweep --set` with those values, and its row says which values it used.
+    void sweepAfterADockEditEqualsTheCommandLine()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case6-direct-17hz.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("bac.noise") != nullptr, 5000);
+        QSignalSpy applied(&w, &MainWindow::parameterApplied);
+        QVERIFY(w.parameters()->enter("bac.noise", "0.1"));
+        QVERIFY(w.parameters()->enter("bac.gamma", "0.9"));
+        QVERIFY(w.parameters()->enter("bac.noise", "0.15")); // the latest value of a key counts
+        QTRY_VERIFY_WITH_TIMEOUT(applied.count() == 3, 5000);
+        ExperimentsPanel* e = w.experiments();
+        auto* overrides = e->findChild<QLineEdit*>("overrides");
+        QVERIFY(overrides);
+        QCOMPARE(overrides->text(), QString("bac.gamma=0.9 bac.noise=0.15"));
+        QSignalSpy done(e, &ExperimentsPanel::finished);
+        QVERIFY(e->runSweep(1, 6));
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
+        QVERIFY(e->table()->item(0, 0)->text().contains("bac.gamma=0.9 bac.noise=0.15"));
+        QProcess cli;
+        cli.start(QStringLiteral(HBAC_CLI), {"sweep", "--preset", preset("table1-case6-direct-17hz.json"), "--seeds", "1-6",
+                                             "--set", "bac.gamma=0.9", "--set", "bac.noise=0.15", "--curves"});
+        QVERIFY(cli.waitForFinished(120000));
+        QCOMPARE(cli.exitCode(), 0);
+        const nlohmann::json expected = nlohmann::json::parse(cli.readAllStandardOutput().toStdString());
+        const nlohmann::json& got = e->results().at(0);
+        QCOMPARE(got["successes"], expected["successes"]);
+        QVERIFY(got["runs"] == expected["runs"]);
+        // Reverting the edits in the dock takes them out of the next sweep.
+        w.parameters()->revertAll();
+        QTRY_VERIFY_WITH_TIMEOUT(overrides->text().isEmpty(), 5000);
     }
 
     void phaseStepperAdvancesTheEngine()
