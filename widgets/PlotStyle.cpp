@@ -78,6 +78,8 @@ void stylePlot(QCustomPlot* plot, const QFont& font, double lineScale, const QPa
     QFont bold = font;
     bold.setBold(true);
     plot->setProperty(kLineScale, lineScale);
+    plot->setProperty("hbacFont", font);
+    plot->setProperty("hbacPalette", palette);
     plot->setBackground(base);
     for (QCPLayoutElement* e : plot->plotLayout()->elements(true)) {
         if (auto* t = qobject_cast<QCPTextElement*>(e)) {
@@ -111,4 +113,13 @@ void stylePlot(QCustomPlot* plot, const QFont& font, double lineScale, const QPa
         plot->setProperty(kStyled, true);
     }
     plot->replot(QCustomPlot::rpQueuedReplot);
+}
+
+PlotLook plotLook(const QCustomPlot* plot)
+{
+    PlotLook look;
+    look.font = plot->property("hbacFont").value<QFont>();
+    look.lineScale = plot->property(kLineScale).isValid() ? plot->property(kLineScale).toDouble() : 1.0;
+    look.palette = plot->property("hbacPalette").isValid() ? plot->property("hbacPalette").value<QPalette>() : QPalette();
+    return look;
 }

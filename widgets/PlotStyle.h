@@ -18,3 +18,11 @@ QCPTextElement* addPlotTitle(QCustomPlot* plot, const QString& title, const QFon
 /// Styles `plot`: its text in `font` (titles bold), its lines `lineScale` times their original
 /// width, its background, axes, grid and legend in the colours of `palette`.
 void stylePlot(QCustomPlot* plot, const QFont& font, double lineScale, const QPalette& palette);
+
+/// The arguments of the last stylePlot of a plot, to style it back after an export for print.
+struct PlotLook {
+    QFont font;
+    double lineScale = 1.0;
+    QPalette palette;
+};
+PlotLook plotLook(const QCustomPlot* plot);

@@ -7,6 +7,9 @@
 #include <qcustomplot.h>
 
 #include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QPushButton>
 #include <QCoreApplication>
 #include <QDialog>
 #include <QDialogButtonBox>
@@ -276,13 +279,17 @@ int TrainingPlots::trialPoints() const
 QString TrainingPlots::plotName(QCustomPlot* plot)
 {
     QString n = plot->objectName().toLower();
+    n.replace(QString::fromUtf8("δ"), "delta-"); // "response-induction-delta-i-fig-5"
     n.replace(QRegularExpression("[^a-z0-9]+"), "-");
     n.remove(QRegularExpression("^-+|-+$"));
     return n.isEmpty() ? QStringLiteral("plot") : n;
 }
 
-bool TrainingPlots::exportPlot(QCustomPlot* plot, const QString& path, int width, int height,
-                               QString* error)
+namespace {
+/// Draws `plot` into `path` by its extension at width x height logical units; a PNG has
+/// `scale` pixels per unit and `dpi` in its header, an SVG `svgResolution` units per inch.
+bool drawPlot(QCustomPlot* plot, const QString& path, int width, int height, double scale, int dpi,
+              int svgResolution, QString* error)
 {
     const QString ext = QFileInfo(path).suffix().toLower();
     // Drawn into a temporary file of its own, then written to the target by hbac::writeFile (an
@@ -292,12 +299,13 @@ bool TrainingPlots::exportPlot(QCustomPlot* plot, const QString& path, int width
     const QString part = scratch.filePath("plot." + ext);
     bool ok = false;
     if (ext == "png") {
-        ok = plot->savePng(part, width, height, 1.0, -1, 96, QCP::ruDotsPerInch);
+        ok = plot->savePng(part, width, height, scale, -1, dpi, QCP::ruDotsPerInch);
     } else if (ext == "pdf") {
         ok = plot->savePdf(part, width, height);
     } else if (ext == "svg") {
         QSvgGenerator svg;
         svg.setFileName(part);
+        svg.setResolution(svgResolution);
         svg.setSize(QSize(width, height));
         svg.setViewBox(QRect(0, 0, width, height));
         svg.setTitle(plot->objectName());
@@ -309,16 +317,77 @@ bool TrainingPlots::exportPlot(QCustomPlot* plot, const QString& path, int width
         }
     } else {
         if (error)
-            *error = tr("unknown image type '%1' (png, pdf or svg)").arg(ext);
+            *error = TrainingPlots::tr("unknown image type '%1' (png, pdf or svg)").arg(ext);
         return false;
     }
     QFile drawn(part);
     if (!ok || !scratch.isValid() || !drawn.open(QIODevice::ReadOnly) || drawn.size() == 0) {
         if (error)
-            *error = tr("cannot write '%1': the plot could not be drawn").arg(path);
+            *error = TrainingPlots::tr("cannot write '%1': the plot could not be drawn").arg(path);
         return false;
     }
-    return writeBytes(path, drawn.readAll(), error);
+    return TrainingPlots::writeBytes(path, drawn.readAll(), error);
+}
+} // namespace
+
+bool TrainingPlots::exportPlot(QCustomPlot* plot, const QString& path, int width, int height,
+                               QString* error)
+{
+    return drawPlot(plot, path, width, height, 1.0, 96, 96, error);
+}
+
+QSize TrainingPlots::PrintSize::points() const
+{
+    return QSize(static_cast<int>(std::lround(widthMm / 25.4 * 72.0)), static_cast<int>(std::lround(heightMm / 25.4 * 72.0)));
+}
+
+bool TrainingPlots::exportPlotForPrint(QCustomPlot* plot, const QString& path, const PrintSize& size,
+                                       QString* error)
+{
+    if (!(size.widthMm >= 10 && size.widthMm <= 1000 && size.heightMm >= 10 && size.heightMm <= 1000
+          && size.dpi >= 72 && size.dpi <= 2400 && size.fontPt >= 4 && size.fontPt <= 72)) {
+        if (error)
+            *error = tr("a print size takes 10-1000 mm by 10-1000 mm, 72-2400 dpi and text of 4-72 pt");
+        return false;
+    }
+    // Drawn in points: text of fontPt units is fontPt points on the page; a white page.
+    const PlotLook before = plotLook(plot);
+    QFont font = before.font;
+    font.setPixelSize(size.fontPt);
+    QPalette paper;
+    paper.setColor(QPalette::Base, Qt::white);
+    paper.setColor(QPalette::Text, Qt::black);
+    paper.setColor(QPalette::Mid, QColor(170, 170, 170));
+    stylePlot(plot, font, 1.0, paper);
+    const QSize pt = size.points();
+    const bool ok = drawPlot(plot, path, pt.width(), pt.height(), size.dpi / 72.0, size.dpi, 72, error);
+    stylePlot(plot, before.font, before.lineScale, before.palette);
+    plot->replot(QCustomPlot::rpQueuedReplot);
+    return ok;
+}
+
+QStringList TrainingPlots::exportAllForPrint(const QString& folder, const PrintSize& size, QString* error)
+{
+    QStringList written;
+    if (!QDir().mkpath(folder)) {
+        if (error)
+            *error = tr("cannot create '%1'").arg(folder);
+        return {};
+    }
+    const QDir dir(folder);
+    for (QCustomPlot* p : plots()) {
+        const QString stem = dir.filePath(plotName(p));
+        for (const char* ext : {"png", "pdf", "svg"}) {
+            const QString f = stem + "." + ext;
+            if (!exportPlotForPrint(p, f, size, error))
+                return {};
+            written << f;
+        }
+        if (!exportCsv(p, stem + ".csv", error))
+            return {};
+        written << stem + ".csv";
+    }
+    return written;
 }
 
 bool TrainingPlots::writeBytes(const QString& path, const QByteArray& bytes, QString* error)
@@ -428,5 +497,66 @@ void TrainingPlots::showExportMenu(QCustomPlot* plot, const QPoint& at)
     });
     menu.addSeparator();
     menu.addAction(tr("Export all…"), this, &TrainingPlots::exportAllRequested);
+    menu.addAction(tr("Export for print…"), this, &TrainingPlots::exportForPrintRequested);
     menu.exec(plot->mapToGlobal(at));
+}
+
+bool TrainingPlots::askPrintSize(QWidget* parent, PrintSize& size)
+{
+    QDialog d(parent);
+    d.setWindowTitle(tr("Export for print"));
+    auto* form = new QFormLayout(&d);
+    auto* unit = new QComboBox(&d);
+    unit->addItems({tr("mm"), tr("inches")});
+    auto* w = new QDoubleSpinBox(&d);
+    auto* h = new QDoubleSpinBox(&d);
+    for (QDoubleSpinBox* b : {w, h}) {
+        b->setDecimals(1);
+        b->setRange(10.0, 1000.0);
+    }
+    w->setValue(size.widthMm);
+    h->setValue(size.heightMm);
+    auto* dpi = new QSpinBox(&d);
+    dpi->setRange(72, 2400);
+    dpi->setValue(size.dpi);
+    dpi->setSuffix(tr(" dpi"));
+    auto* font = new QSpinBox(&d);
+    font->setRange(4, 72);
+    font->setValue(size.fontPt);
+    font->setSuffix(tr(" pt"));
+    // The spin boxes hold millimetres or inches; the size is kept in millimetres.
+    QObject::connect(unit, &QComboBox::currentIndexChanged, &d, [w, h](int index) {
+        const double f = index == 1 ? 1.0 / 25.4 : 25.4;
+        for (QDoubleSpinBox* b : {w, h}) {
+            b->setRange(index == 1 ? 0.4 : 10.0, index == 1 ? 39.4 : 1000.0);
+            b->setDecimals(index == 1 ? 2 : 1);
+            b->setValue(b->value() * f);
+        }
+    });
+    auto* column = new QPushButton(tr("Journal column (85 mm)"), &d);
+    QObject::connect(column, &QPushButton::clicked, &d, [=] {
+        unit->setCurrentIndex(0);
+        w->setValue(85.0);
+        h->setValue(60.0);
+        dpi->setValue(300);
+        font->setValue(8);
+    });
+    form->addRow(tr("Unit"), unit);
+    form->addRow(tr("Width"), w);
+    form->addRow(tr("Height"), h);
+    form->addRow(tr("Resolution (PNG)"), dpi);
+    form->addRow(tr("Text"), font);
+    form->addRow(column);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &d);
+    form->addRow(buttons);
+    QObject::connect(buttons, &QDialogButtonBox::accepted, &d, &QDialog::accept);
+    QObject::connect(buttons, &QDialogButtonBox::rejected, &d, &QDialog::reject);
+    if (d.exec() != QDialog::Accepted)
+        return false;
+    const double toMm = unit->currentIndex() == 1 ? 25.4 : 1.0;
+    size.widthMm = w->value() * toMm;
+    size.heightMm = h->value() * toMm;
+    size.dpi = dpi->value();
+    size.fontPt = font->value();
+    return true;
 }

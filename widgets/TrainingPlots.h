@@ -39,6 +39,26 @@ public:
     /// Writes a plot as PNG, PDF or SVG (by the file's extension) at width x height pixels.
     static bool exportPlot(QCustomPlot* plot, const QString& path, int width, int height,
                            QString* error = nullptr);
+    /// The size of a figure in print: its width and height on paper, the resolution of its
+    /// bitmap and the size of its text ("journal column": 85 x 60 mm, 300 dpi, 8 pt).
+    struct PrintSize {
+        double widthMm = 85.0;
+        double heightMm = 60.0;
+        int dpi = 300;
+        int fontPt = 8;
+        /// The size in points (1/72 inch), the unit the figure is drawn in.
+        QSize points() const;
+    };
+    /// Writes a plot for print: PDF and SVG of exactly that size in points with text of fontPt
+    /// points on a white page, PNG of widthMm x heightMm at dpi (text of fontPt at that dpi).
+    /// The plot looks as before afterwards.
+    static bool exportPlotForPrint(QCustomPlot* plot, const QString& path, const PrintSize& size,
+                                   QString* error = nullptr);
+    /// Asks for a print size (width and height in mm or inches, dpi, text size, and a "journal
+    /// column" preset); false when cancelled.
+    static bool askPrintSize(QWidget* parent, PrintSize& size);
+    /// exportAll for print: every plot as PNG, PDF and SVG of that size, and its data as CSV.
+    QStringList exportAllForPrint(const QString& folder, const PrintSize& size, QString* error = nullptr);
     /// Writes a plot's data as CSV: series, x and y, the header naming the axes with units.
     /// Writes bytes by hbac::writeFile; false with the reason in *error when it cannot.
     static bool writeBytes(const QString& path, const QByteArray& bytes, QString* error);
@@ -57,6 +77,8 @@ public:
 signals:
     /// A plot's context menu asks for "Export all".
     void exportAllRequested();
+    /// ... or for "Export for print".
+    void exportForPrintRequested();
 
 private:
     QCustomPlot* makePlot(const QString& title);

@@ -497,6 +497,31 @@ QStringList MainWindow::exportAll(const QString& folder, int width, int height)
     return files;
 }
 
+QStringList MainWindow::exportForPrint(const QString& folder, const TrainingPlots::PrintSize& size)
+{
+    QString error;
+    QStringList files = plots_->exportAllForPrint(folder, size, &error);
+    if (files.isEmpty()) {
+        statusBar()->showMessage(tr("Export failed: %1").arg(error), 10000);
+        return {};
+    }
+    const QString metrics = QDir(folder).filePath("metrics.csv");
+    QMetaObject::invokeMethod(worker_, "exportMetrics", Qt::BlockingQueuedConnection,
+                              Q_ARG(QString, metrics));
+    if (QFile::exists(metrics))
+        files << metrics;
+    QSettings().setValue("export/folder", folder);
+    statusBar()->showMessage(tr("Exported %1 files for print (%2 × %3 mm, %4 dpi, %5 pt text) to %6")
+                                 .arg(files.size())
+                                 .arg(size.widthMm, 0, 'f', 0)
+                                 .arg(size.heightMm, 0, 'f', 0)
+                                 .arg(size.dpi)
+                                 .arg(size.fontPt)
+                                 .arg(folder),
+                             8000);
+    return files;
+}
+
 QStringList MainWindow::recentFiles()
 {
     // At most kMaxRecent existing files, by absolute path, whatever the settings hold.
@@ -663,6 +688,17 @@ void MainWindow::buildActions()
     });
     exportAllAction->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
     connect(plots_, &TrainingPlots::exportAllRequested, exportAllAction, &QAction::trigger);
+    QAction* printAction = file->addAction(tr("Export for &print…"), this, [this] {
+        TrainingPlots::PrintSize size;
+        if (!TrainingPlots::askPrintSize(this, size))
+            return;
+        const QString dir = QFileDialog::getExistingDirectory(
+            this, tr("Export plots for print into"), QSettings().value("export/folder").toString());
+        if (!dir.isEmpty())
+            exportForPrint(dir, size);
+    });
+    printAction->setObjectName("exportForPrint");
+    connect(plots_, &TrainingPlots::exportForPrintRequested, printAction, &QAction::trigger);
     file->addAction(tr("Export cart-pole &frame…"), this, [this] {
         const QString path = QFileDialog::getSaveFileName(this, tr("Export frame"), "cart-pole.png",
                                                           "*.png");

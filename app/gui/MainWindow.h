@@ -4,6 +4,7 @@
 // TrainingWorker on its own thread; this window only sends it commands and shows its snapshots.
 
 #include "Snapshot.h"
+#include "TrainingPlots.h"
 
 #include "hbac/Config.hpp"
 
@@ -51,6 +52,9 @@ public:
     /// Writes every plot (PNG, PDF, SVG), its data (CSV), the per-trial metrics (metrics.csv)
     /// and a frame of the cart-pole view (cart-pole.png) into a folder.
     QStringList exportAll(const QString& folder, int width = 1200, int height = 700);
+    /// The same for print: every plot at a size on paper, with text of a size in points
+    /// (TrainingPlots::PrintSize), its data, the metrics and a frame of the view at that dpi.
+    QStringList exportForPrint(const QString& folder, const TrainingPlots::PrintSize& size);
     /// Asked before unsaved training is discarded; returns whether to go on. Replaceable for
     /// tests and scripted runs.
     std::function<bool(const QString& what)> confirmDiscard;

@@ -496,6 +496,75 @@ private slots:
 
     // An agent that does not load, opened by hand: a dialog naming the problem, and the run that
     // was there goes on, named as before. One that loads takes the window's name.
+    // Export for print at a journal column: 85 x 60 mm at 300 dpi with 8 pt text. The PNG has
+    // that many pixels and text at least 8 pt high at 300 dpi; the PDF page and the SVG are that
+    // size in points with 8 pt text; the plots on screen look as before.
+    void exportForPrintHasThePrintSize()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QMetaObject::invokeMethod(w.worker(), "stepTrial");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials >= 1; }));
+        const QFont screenFont = w.plots()->stepsPlot()->xAxis->tickLabelFont();
+        QTemporaryDir dir;
+        TrainingPlots::PrintSize size; // the journal column
+        QCOMPARE(size.widthMm, 85.0);
+        const QStringList files = w.exportForPrint(dir.path(), size);
+        QVERIFY(files.contains(dir.filePath("response-induction-delta-i-fig-5.pdf"))); // δ kept as "delta"
+        QImage png(dir.filePath("steps-per-trial.png"));
+        QVERIFY(!png.isNull());
+        QVERIFY2(std::abs(png.width() - 85.0 / 25.4 * 300.0) <= 1.5 && std::abs(png.height() - 60.0 / 25.4 * 300.0) <= 1.5,
+                 qPrintable(QString("%1x%2").arg(png.width()).arg(png.height())));
+        QVERIFY(std::abs(png.dotsPerMeterX() * 0.0254 - 300.0) < 1.0);
+        // The title is the first row of text: its ink is at least the cap height of 8 pt at 300 dpi.
+        int first = -1, last = -1;
+        for (int y = 0; y < png.height() / 3; ++y) {
+            bool ink = false;
+            for (int x = 0; x < png.width() && !ink; ++x)
+                ink = qGray(png.pixel(x, y)) < 110;
+            if (ink && first < 0)
+                first = y;
+            if (!ink && first >= 0) {
+                last = y;
+                break;
+            }
+        }
+        const double em = 8.0 * 300.0 / 72.0; // 8 pt in pixels at 300 dpi
+        QVERIFY2(first >= 0 && last - first >= 0.6 * em, qPrintable(QString("title ink %1 px high").arg(last - first)));
+        // PDF: a page of 85 x 60 mm in points; SVG: that size, text of 8 units (points) or more.
+        QFile pdf(dir.filePath("steps-per-trial.pdf"));
+        QVERIFY(pdf.open(QIODevice::ReadOnly));
+        const QByteArray pdfBytes = pdf.readAll();
+        const QSize pt = size.points();
+        QCOMPARE(pt, QSize(241, 170));
+        const QRegularExpressionMatch box
+            = QRegularExpression("/MediaBox \\[\\s*0\\s+0\\s+([0-9.]+)\\s+([0-9.]+)\\s*\\]").match(QString::fromLatin1(pdfBytes));
+        QVERIFY2(box.hasMatch() && std::abs(box.captured(1).toDouble() - pt.width()) < 1.0
+                     && std::abs(box.captured(2).toDouble() - pt.height()) < 1.0,
+                 qPrintable("MediaBox " + box.captured(0)));
+        QFile svgFile(dir.filePath("steps-per-trial.svg"));
+        QVERIFY(svgFile.open(QIODevice::ReadOnly));
+        const QString svg = QString::fromUtf8(svgFile.readAll());
+        const QRegularExpressionMatch width = QRegularExpression("width=\"([0-9.]+)mm\"").match(svg);
+        QVERIFY2(width.hasMatch() && std::abs(width.captured(1).toDouble() - 85.0) < 0.5, qPrintable(width.captured(0)));
+        int sizes = 0;
+        for (const QRegularExpressionMatch& m : QRegularExpression("font-size=\"([0-9.]+)(pt|px)?\"").globalMatch(svg)) {
+            QVERIFY2(m.captured(1).toDouble() >= 8.0, qPrintable(m.captured(0)));
+            ++sizes;
+        }
+        QVERIFY(sizes > 0);
+        // The plot on screen is as it was.
+        QCOMPARE(w.plots()->stepsPlot()->xAxis->tickLabelFont(), screenFont);
+        // Out of range: refused with the reason, nothing written.
+        QTemporaryDir none;
+        TrainingPlots::PrintSize tiny;
+        tiny.fontPt = 1;
+        QVERIFY(w.exportForPrint(none.filePath("out"), tiny).isEmpty());
+        QVERIFY(w.statusBar()->currentMessage().contains("4-72 pt"));
+    }
+
     void failedAgentLoadShowsADialogAndKeepsTheRun()
     {
         MainWindow w;
