@@ -111,7 +111,7 @@ MainWindow::MainWindow(QWidget* parent)
     connect(worker_, &TrainingWorker::configChanged, this,
             [this](const hbac::Config& c) { config_ = c; });
     connect(worker_, &TrainingWorker::runningChanged, this, [this](bool on) {
-        start_->setEnabled(!on);
+        start_->setEnabled(!on && !last_.finished);
         pause_->setEnabled(on);
         emit runningChanged(on);
     });
@@ -144,10 +144,25 @@ MainWindow::MainWindow(QWidget* parent)
         QMessageBox::warning(this, title, message);
     };
     confirmDiscard = [this](const QString& what) {
-        return QMessageBox::question(this, tr("Unsaved training"),
-                                     tr("The agent has unsaved training. %1 anyway?").arg(what),
-                                     QMessageBox::Yes | QMessageBox::No, QMessageBox::No)
-            == QMessageBox::Yes;
+        const auto answer = QMessageBox::question(
+            this, tr("Unsaved training"),
+            tr("The agent has unsaved training (trial %1, %L2 steps). Save it before: %3?")
+                .arg(last_.trials + 1)
+                .arg(last_.totalSteps)
+                .arg(what.toLower()),
+            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+        if (answer == QMessageBox::Discard)
+            return true;
+        if (answer != QMessageBox::Save)
+            return false;
+        const QString path = QFileDialog::getSaveFileName(this, tr("Save agent — %1").arg(successCriterionText()),
+                                                          QSettings().value("files/last").toString(),
+                                                          tr("Agents (*.json)"));
+        if (path.isEmpty())
+            return false;
+        // Saved before going on: the worker writes it now.
+        QMetaObject::invokeMethod(worker_, "saveAgent", Qt::BlockingQueuedConnection, Q_ARG(QString, path));
+        return QFileInfo::exists(path);
     };
     // The first launch fits the screen it opens on; a saved geometry is fitted too (the
     // projector may be smaller than the screen it was saved on).
@@ -645,6 +660,9 @@ void MainWindow::buildDocks()
     resizeDocks({phaseDock}, {460}, Qt::Horizontal);
     resizeDocks({plotDock}, {420}, Qt::Vertical);
 
+    statusState_ = new QLabel(this);
+    statusState_->setObjectName("runState");
+    statusBar()->addPermanentWidget(statusState_);
     statusPhase_ = new QLabel(this);
     statusTrial_ = new QLabel(this);
     statusStep_ = new QLabel(this);
@@ -1161,8 +1179,19 @@ void MainWindow::showSnapshot(const Snapshot& s)
     else
         statusStep_->setText(tr("step %1 (total %2)").arg(s.stepInTrial).arg(s.totalSteps));
     statusRate_->setText(tr("%1 steps/s").arg(s.stepsPerSecond, 0, 'f', 0));
-    if (s.finished)
-        statusBar()->showMessage(s.success ? tr("Finished: success") : tr("Finished: no success"));
+    // What the run is doing, always in words; Start only where it can start.
+    QString state;
+    if (s.running)
+        state = tr("Running");
+    else if (s.finished)
+        state = s.success ? tr("Finished: success in trial %1").arg(s.trials)
+                          : tr("Finished: no success, trial limit reached (%1 trials)").arg(s.trials);
+    else
+        state = s.totalSteps == 0 && s.trials == 0 ? tr("Paused (not started)") : tr("Paused");
+    statusState_->setText("<b>" + state.toHtmlEscaped() + "</b>");
+    start_->setEnabled(!s.running && !s.finished);
+    start_->setToolTip(s.finished ? tr("The run has finished; Reset (Ctrl+R) starts it again")
+                                  : tr("Start or resume training"));
     if (s.generation == savedGeneration_ && savedAtStep_ < 0)
         savedAtStep_ = s.totalSteps; // the first snapshot of a loaded run
     last_ = s;

@@ -155,6 +155,7 @@ private:
     ParameterPanel* params_;
     ExperimentsPanel* experiments_;
     QLabel* description_;
+    QLabel* statusState_ = nullptr; ///< Running, Paused or Finished, always
     QLabel* statusPhase_;
     QLabel* statusTrial_;
     QLabel* statusStep_;

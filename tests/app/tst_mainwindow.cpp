@@ -565,6 +565,40 @@ private slots:
         QVERIFY(w.statusBar()->currentMessage().contains("4-72 pt"));
     }
 
+    // The status bar always says what the run does; Start is disabled, with the reason, on a
+    // finished run, and a reset clears it all.
+    void runStateSaysWhatTheRunDoes()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        auto* state = w.findChild<QLabel*>("runState");
+        QVERIFY(state);
+        QAction* start = w.findChild<QAction*>("start");
+        QVERIFY(start);
+        QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 1, false, {"experiment.max_trials=3"}));
+        QTRY_VERIFY_WITH_TIMEOUT(state->text().contains("Paused (not started)"), 5000);
+        QVERIFY(start->isEnabled());
+        w.setSpeedText("max");
+        start->trigger();
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.finished; }, 60000));
+        QTRY_VERIFY_WITH_TIMEOUT(state->text().contains("Finished: no success, trial limit reached (3 trials)"), 5000);
+        QVERIFY(!start->isEnabled());
+        QVERIFY(start->toolTip().contains("Reset"));
+        w.findChild<QAction*>("reset")->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(state->text().contains("Paused (not started)"), 5000);
+        QVERIFY(start->isEnabled());
+        QVERIFY(!w.statusBar()->currentMessage().contains("Finished"));
+        // A run to success says so.
+        QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 1));
+        QTRY_VERIFY_WITH_TIMEOUT(state->text().contains("Paused (not started)") && start->isEnabled(), 5000);
+        start->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(state->text().contains("Running") || w.lastSnapshot().finished, 5000);
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.finished; }, 60000));
+        QVERIFY(w.lastSnapshot().success);
+        QTRY_VERIFY_WITH_TIMEOUT(state->text().contains("Finished: success"), 5000);
+        QVERIFY(!start->isEnabled());
+    }
+
     void failedAgentLoadShowsADialogAndKeepsTheRun()
     {
         MainWindow w;

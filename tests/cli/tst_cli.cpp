@@ -515,7 +515,8 @@ private slots:
         const QString png = dir.filePath("shot.png");
         QProcess p;
         QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-        env.insert("QT_QPA_PLATFORM", "offscreen");
+        // The window fits its screen: a screen of 1920 x 1080 (the offscreen default is 800 x 800).
+        env.insert("QT_QPA_PLATFORM", "offscreen:configfile=" HBAC_SOURCE_DIR "/tests/app/screens/1920x1080.json");
         p.setProcessEnvironment(env);
         p.start(QStringLiteral(HBAC_GUI), {"--preset", "table1-case2-indirect-25hz", "--seed", "2",
                                            "--autostart", "--speed", "max", "--screenshot", png,
@@ -1084,7 +1085,9 @@ private slots:
             const QString png = dir.filePath(QString("shot%1.png").arg(k));
             QProcess p;
             QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-            env.insert("QT_QPA_PLATFORM", "offscreen");
+            // The same logical screen, 1920 x 1080, at one and at two pixels per point.
+            env.insert("QT_QPA_PLATFORM", QString("offscreen:configfile=" HBAC_SOURCE_DIR "/tests/app/screens/%1.json")
+                                              .arg(k == 1 ? "3840x2160" : "1920x1080"));
             env.insert("HOME", dir.path());
             env.insert("XDG_CONFIG_HOME", dir.filePath("config"));
             if (k == 1)
