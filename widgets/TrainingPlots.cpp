@@ -82,6 +82,7 @@ TrainingPlots::TrainingPlots(QWidget* parent)
     connect(log_, &QCheckBox::toggled, this, &TrainingPlots::setLogSteps);
 
     auto* grid = new QGridLayout;
+    grid_ = grid;
     grid->addWidget(steps_, 0, 0);
     grid->addWidget(delta_, 0, 1);
     grid->addWidget(value_, 1, 0);
@@ -148,6 +149,17 @@ void TrainingPlots::reset(int plans)
         deltaGraphs_.push_back(g);
     }
     delta_->legend->setVisible(plans > 0);
+    // A run without plans (one level) has no δ_i to show and no plan to follow: the δ_i plot
+    // is hidden (steps per trial takes the row) and the plan's series leave the legend.
+    delta_->setVisible(plans > 0);
+    grid_->removeWidget(steps_);
+    grid_->addWidget(steps_, 0, 0, 1, plans > 0 ? 1 : 2);
+    for (int i = 1; i < angle_->graphCount(); ++i) {
+        if (plans > 0)
+            angle_->graph(i)->addToLegend();
+        else
+            angle_->graph(i)->removeFromLegend();
+    }
     for (int i = 0; i < value_->graphCount(); ++i)
         value_->graph(i)->data()->clear();
     for (int i = 0; i < angle_->graphCount(); ++i)

@@ -90,6 +90,7 @@ private:
     QCustomPlot* value_;
     QCustomPlot* angle_;
     QCheckBox* log_;
+    class QGridLayout* grid_ = nullptr;
     QTimer* replotTimer_;
     bool trialsChanged_ = true;
     bool tracesChanged_ = true;

@@ -599,6 +599,22 @@ private slots:
         QVERIFY(!start->isEnabled());
     }
 
+    // Plots a run cannot fill are not shown: one level has no δ_i and no plan.
+    void plotsWithoutDataAreHidden()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        w.show();
+        QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty() && s.plans == 0; }));
+        QTRY_VERIFY_WITH_TIMEOUT(!w.plots()->deltaPlot()->isVisible(), 5000);
+        QCOMPARE(w.plots()->anglePlot()->legend->itemCount(), 1); // θ only
+        QVERIFY(w.openPreset(preset("ri-indirect.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.plans == 1; }));
+        QTRY_VERIFY_WITH_TIMEOUT(w.plots()->deltaPlot()->isVisible(), 5000);
+        QCOMPARE(w.plots()->anglePlot()->legend->itemCount(), 3);
+    }
+
     void failedAgentLoadShowsADialogAndKeepsTheRun()
     {
         MainWindow w;
