@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Takes the screenshots of docs/user-guide.md with the workbench's scripted-run options, in a
 # settings profile of its own (the window's layout is the default one, whatever yours is).
-# Usage: bash docs/screenshots.sh [BUILD_DIR]   (no display needed: it uses the offscreen platform)
+# Usage: bash docs/screenshots.sh [BUILD_DIR]   (no display needed: it uses the offscreen platform,
+# on a screen of 1280 x 720, and 1024 x 768 for presenter mode, as a classroom projector).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 hbac="${1:-build}/app/hbac"
@@ -9,9 +10,11 @@ out=docs/guide
 mkdir -p "$out"
 profile=$(mktemp -d)
 trap 'rm -rf "$profile"' EXIT
-shot() { # NAME ARGS...
+screens=$PWD/tests/app/screens
+shot() { # NAME ARGS...   (SCREEN=WxH before it for another screen)
   local name=$1; shift
-  HOME="$profile" XDG_CONFIG_HOME="$profile/config" QT_QPA_PLATFORM=offscreen \
+  HOME="$profile" XDG_CONFIG_HOME="$profile/config" \
+    QT_QPA_PLATFORM="offscreen:configfile=$screens/${SCREEN:-1280x720}.json" \
     "$hbac" "$@" --screenshot "$out/$name.png" 2>&1 | grep -v -e XDG_RUNTIME_DIR -e propagateSizeHints || true
   rm -rf "$profile/config"
 }
@@ -23,6 +26,6 @@ shot inspector     --preset table1-case2-indirect-25hz --autostart --speed max -
 shot table         --preset table1-case1-indirect-50hz --reproduce --after 0.5 --panel table
 shot curves        --preset table1-case2-indirect-25hz --sweep 1-30 --grid "bac.noise=0.1,0.2,0.4" --after 0.5 --panel curves
 shot heatmap       --preset ri-indirect --sweep 1-15 --grid "ri.k1=0.2,0.35,0.5 ri.k2=0.07,0.14,0.28" --after 0.5 --panel heatmap
-shot presenter     --preset lessons/1-single-level-50hz --autostart --speed 1 --after 4 --presenter --panel plots
+SCREEN=1024x768 shot presenter --preset lessons/1-single-level-50hz --autostart --speed 1 --after 4 --presenter --panel plots
 shot dark          --preset lessons/4-response-induction --autostart --speed max --after 2 --theme dark --panel plots
 ls -l "$out"
