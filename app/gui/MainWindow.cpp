@@ -43,7 +43,10 @@
 #include <QTabWidget>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QClipboard>
+#include <QGuiApplication>
 #include <QLabel>
+#include <QRegularExpression>
 #include <QLineEdit>
 #include <QUndoStack>
 #include <QMenuBar>
@@ -512,6 +515,45 @@ QStringList MainWindow::exportAll(const QString& folder, int width, int height)
     return files;
 }
 
+namespace {
+/// A word as a POSIX shell reads it: as it is when that is safe, else in single quotes.
+QString shellWord(const QString& w)
+{
+    static const QRegularExpression plain("^[A-Za-z0-9_./=+:,@%-]+$");
+    if (!w.isEmpty() && plain.match(w).hasMatch())
+        return w;
+    QString q = w;
+    q.replace("'", "'\\''");
+    return "'" + q + "'";
+}
+} // namespace
+
+QString MainWindow::commandLine() const
+{
+    QStringList words{"hbac-cli", "train"};
+    if (loadedAgent_) {
+        words << "--resume" << presetPath_;
+    } else {
+        words << "--preset" << presetPath_ << "--seed" << QString::number(seed_);
+        for (const QString& o : overrides_ + edits_)
+            words << "--set" << o;
+    }
+    QStringList quoted;
+    for (const QString& w : words)
+        quoted << shellWord(w);
+    QString line = quoted.join(' ');
+    // hbac-cli applies every --set from the start; edits made while the run went on are named.
+    QStringList late;
+    for (const QString& e : edits_) {
+        const qint64 step = editStep_.value(e.section('=', 0, 0), 0);
+        if (step > 0)
+            late << tr("%1 at plant step %2").arg(e).arg(step);
+    }
+    if (!late.isEmpty())
+        line += tr("  # edited during the run (the line applies them from the start): %1").arg(late.join(", "));
+    return line;
+}
+
 QStringList MainWindow::exportForPrint(const QString& folder, const TrainingPlots::PrintSize& size)
 {
     QString error;
@@ -780,6 +822,14 @@ void MainWindow::buildActions()
     advance->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_N));
     connect(advance, &QAction::triggered, worker_, &TrainingWorker::advancePhase);
     run->addAction(advance);
+    run->addSeparator();
+    QAction* copyLine = run->addAction(tr("&Copy as command line"), this, [this] {
+        const QString line = commandLine();
+        QGuiApplication::clipboard()->setText(line);
+        statusBar()->showMessage(tr("Copied: %1").arg(line), 10000);
+    });
+    copyLine->setObjectName("copyCommandLine");
+    copyLine->setToolTip(tr("The hbac-cli line that runs this experiment: the preset, the seed and every edit"));
 
     bar->addSeparator();
     bar->addWidget(new QLabel(tr(" Speed: "), this));
@@ -1011,6 +1061,7 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
         openPending_ = true;
         overrides_ = overrides;
         edits_.clear();
+        editStep_.clear();
         experiments_->setPreset(path, overrides);
         QMetaObject::invokeMethod(worker_, "load", Q_ARG(hbac::Config, c), Q_ARG(quint64, seed));
         return true;
@@ -1048,6 +1099,7 @@ bool MainWindow::showPanel(const QString& name)
 void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
 {
     config_ = c;
+    seed_ = seed;
     const bool agentLoadedNow = !pendingAgent_.isEmpty();
     if (agentLoadedNow) {
         presetPath_ = pendingAgent_;
@@ -1109,8 +1161,10 @@ void MainWindow::onParameterApplied(const QString& key, bool live, const QString
     const QString prefix = key + "=";
     edits_.erase(std::remove_if(edits_.begin(), edits_.end(), [&prefix](const QString& e) { return e.startsWith(prefix); }),
                  edits_.end());
-    if (!value.isEmpty() && params_->isModified(key))
+    if (!value.isEmpty() && params_->isModified(key)) {
         edits_ << prefix + value;
+        editStep_[key] = last_.totalSteps;
+    }
     if (!loadedAgent_)
         experiments_->setPreset(presetPath_, overrides_ + edits_);
     statusBar()->showMessage(live ? tr("%1 = %2 applied at the next step").arg(ParameterPanel::label(key), value)

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <QMainWindow>
+#include <QMap>
 #include <QThread>
 
 #include <functional>
@@ -102,6 +103,10 @@ public:
     /// Which success criterion the run uses (experiment.success), in words, and whether it has
     /// been met: shown when an agent is saved.
     QString successCriterionText() const;
+    /// The hbac-cli line that runs this experiment (Run → Copy as command line): the preset, the
+    /// seed and every edit in order, or --resume for an agent; edits made while the run went on
+    /// are named, with their step, after a #.
+    QString commandLine() const;
     LessonPanel* lesson() const { return lesson_; }
     NetworkInspector* inspector() const { return inspector_; }
     static QString paperReference();
@@ -179,6 +184,8 @@ private:
     QByteArray layoutBeforePresenter_;
     QRect geometryBeforePresenter_;
     bool shownOnce_ = false;
+    quint64 seed_ = 1;
+    QMap<QString, qint64> editStep_; ///< the plant step at which each key was last edited
     QStringList edits_; ///< "key=value" of every parameter edited since the preset was opened
     QString pendingAgent_; ///< an agent being loaded; the window shows it once it has loaded
     bool pendingAgentInteractive_ = false;

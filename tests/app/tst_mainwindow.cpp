@@ -19,6 +19,8 @@
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QApplication>
+#include <QClipboard>
+#include <QGuiApplication>
 #include <QMenuBar>
 #include <QRegularExpression>
 #include <QTextBrowser>
@@ -613,6 +615,46 @@ private slots:
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.plans == 1; }));
         QTRY_VERIFY_WITH_TIMEOUT(w.plots()->deltaPlot()->isVisible(), 5000);
         QCOMPARE(w.plots()->anglePlot()->legend->itemCount(), 3);
+    }
+
+    // Run → Copy as command line: the hbac-cli line, run, gives the window's run, edits included.
+    void copiedCommandLineReproducesTheRun()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 4));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("bac.noise") != nullptr, 5000);
+        QSignalSpy applied(&w, &MainWindow::parameterApplied);
+        QVERIFY(w.parameters()->enter("bac.noise", "0.15"));
+        QVERIFY(w.parameters()->enter("bac.critic.learning_rate", "0.025"));
+        QTRY_VERIFY_WITH_TIMEOUT(applied.count() == 2, 5000);
+        w.findChild<QAction*>("copyCommandLine")->trigger();
+        const QString line = QGuiApplication::clipboard()->text();
+        QCOMPARE(line, QString("hbac-cli train --preset %1 --seed 4 --set bac.noise=0.15 --set bac.critic.learning_rate=0.025")
+                           .arg(preset("table1-case3-indirect-17hz.json")));
+        w.setSpeedText("max");
+        QMetaObject::invokeMethod(w.worker(), "start");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.finished; }, 120000));
+        QStringList args = QProcess::splitCommand(line);
+        QCOMPARE(args.takeFirst(), QString("hbac-cli"));
+        QProcess cli;
+        cli.start(QStringLiteral(HBAC_CLI), args);
+        QVERIFY(cli.waitForFinished(120000));
+        QCOMPARE(cli.exitCode(), 0);
+        const nlohmann::json r = nlohmann::json::parse(cli.readAllStandardOutput().toStdString());
+        QCOMPARE(r["success"].get<bool>(), w.lastSnapshot().success);
+        QCOMPARE(r["trials"].get<int>(), w.lastSnapshot().trials);
+        QCOMPARE(r["steps"].get<qint64>(), w.lastSnapshot().totalSteps);
+        // An edit while the run goes on is named, with its step, after the line.
+        w.findChild<QAction*>("reset")->trigger();
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps == 0; }));
+        QMetaObject::invokeMethod(w.worker(), "stepTrial");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials >= 1; }));
+        QVERIFY(w.parameters()->enter("bac.gamma", "0.9"));
+        QTRY_VERIFY_WITH_TIMEOUT(applied.count() == 3, 5000);
+        QVERIFY2(w.commandLine().contains("--set bac.gamma=0.9  # edited during the run"), qPrintable(w.commandLine()));
+        QVERIFY(w.commandLine().contains(QRegularExpression("bac.gamma=0.9 at plant step [1-9]")));
     }
 
     void failedAgentLoadShowsADialogAndKeepsTheRun()
