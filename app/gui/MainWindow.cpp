@@ -123,7 +123,12 @@ MainWindow::MainWindow(QWidget* parent)
             savedAtStep_ = last_.totalSteps;
             savedGeneration_ = last_.generation;
             addRecent(path);
-            statusBar()->showMessage(tr("Agent saved to %1 — %2").arg(path, successCriterionText()), 15000);
+            statusBar()->showMessage(tr("Agent saved to %1 at trial %2, step %L3 — %4")
+                                         .arg(path)
+                                         .arg(last_.trials)
+                                         .arg(last_.totalSteps)
+                                         .arg(successCriterionText()),
+                                     15000);
         } else {
             statusBar()->showMessage(tr("Agent not saved: %1").arg(err), 10000);
         }
@@ -474,6 +479,15 @@ void MainWindow::openAgent(const QString& path, bool interactive)
     QMetaObject::invokeMethod(worker_, "loadAgent", Q_ARG(QString, path));
 }
 
+QString MainWindow::suggestedAgentPath() const
+{
+    const QString base = QFileInfo(presetPath_).completeBaseName();
+    const QString name = loadedAgent_ ? QString("%1-trial%2.json").arg(base).arg(last_.trials)
+                                      : QString("%1-seed%2-trial%3.json").arg(base).arg(seed_).arg(last_.trials);
+    const QString folder = QSettings().value("files/last").toString();
+    return folder.isEmpty() || !QFileInfo(folder).isDir() ? name : QDir(folder).filePath(name);
+}
+
 QString MainWindow::successCriterionText() const
 {
     const int steps = config_.experiment.success_steps;
@@ -732,11 +746,18 @@ void MainWindow::buildActions()
     fillRecentMenu();
     file->addSeparator();
     QAction* save = file->addAction(tr("&Save agent as…"), this, [this] {
+        // The agent saved is the one shown when the dialog opened: the run pauses meanwhile.
+        const bool wasRunning = last_.running;
+        if (wasRunning)
+            QMetaObject::invokeMethod(worker_, "pause", Qt::BlockingQueuedConnection);
         const QString path = QFileDialog::getSaveFileName(this, tr("Save agent — %1").arg(successCriterionText()),
-                                                          QSettings().value("files/last").toString(),
-                                                          tr("Agents (*.json)"));
-        if (!path.isEmpty())
+                                                          suggestedAgentPath(), tr("Agents (*.json)"));
+        if (!path.isEmpty()) {
+            QSettings().setValue("files/last", QFileInfo(path).absolutePath());
             saveAgent(path);
+        }
+        if (wasRunning)
+            QMetaObject::invokeMethod(worker_, "start");
     });
     save->setShortcut(QKeySequence::Save);
     file->addSeparator();

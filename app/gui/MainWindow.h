@@ -107,6 +107,8 @@ public:
     /// seed and every edit in order, or --resume for an agent; edits made while the run went on
     /// are named, with their step, after a #.
     QString commandLine() const;
+    /// The name Save agent suggests: <preset>-seed<N>-trial<T>.json, in the folder last used.
+    QString suggestedAgentPath() const;
     LessonPanel* lesson() const { return lesson_; }
     NetworkInspector* inspector() const { return inspector_; }
     static QString paperReference();

@@ -657,6 +657,27 @@ private slots:
         QVERIFY(w.commandLine().contains(QRegularExpression("bac.gamma=0.9 at plant step [1-9]")));
     }
 
+    // Save agent suggests <preset>-seed<N>-trial<T>.json in the folder last used, and says which
+    // trial it saved.
+    void saveAgentSuggestsANameAndSaysTheTrial()
+    {
+        QTemporaryDir dir;
+        QSettings().setValue("files/last", dir.path());
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 4));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QMetaObject::invokeMethod(w.worker(), "stepTrial");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials == 1; }));
+        QCOMPARE(w.suggestedAgentPath(), dir.filePath("table1-case3-indirect-17hz-seed4-trial1.json"));
+        QSignalSpy saved(&w, &MainWindow::agentSaved);
+        w.saveAgent(w.suggestedAgentPath());
+        QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 5000);
+        QVERIFY2(w.statusBar()->currentMessage().contains("at trial 1, step "), qPrintable(w.statusBar()->currentMessage()));
+        QSettings().remove("files/last");
+        QCOMPARE(w.suggestedAgentPath(), QString("table1-case3-indirect-17hz-seed4-trial1.json"));
+    }
+
     void failedAgentLoadShowsADialogAndKeepsTheRun()
     {
         MainWindow w;
