@@ -9,6 +9,7 @@
 #include <qcustomplot.h>
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -154,7 +155,23 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
 
+    historyBox_ = new QComboBox(this);
+    historyBox_->setObjectName("sweepHistory");
+    historyBox_->setToolTip(tr("Every sweep of this session: choose one to show its table, curves "
+                               "and heatmap again"));
+    historyBox_->setPlaceholderText(tr("no sweep yet"));
+    deleteHistory_ = new QPushButton(tr("Delete"), this);
+    deleteHistory_->setObjectName("deleteSweep");
+    deleteHistory_->setToolTip(tr("Remove the sweep shown from the history"));
+    deleteHistory_->setEnabled(false);
+    connect(historyBox_, &QComboBox::activated, this, &ExperimentsPanel::showHistory);
+    connect(deleteHistory_, &QPushButton::clicked, this, [this] { deleteHistory(historyBox_->currentIndex()); });
+
     auto* form = new QFormLayout;
+    auto* historyRow = new QHBoxLayout;
+    historyRow->addWidget(historyBox_, 1);
+    historyRow->addWidget(deleteHistory_);
+    form->addRow(tr("Sweeps"), historyRow);
     form->addRow(tr("Seeds"), seeds_);
     form->addRow(tr("Overrides"), overridesEdit_);
     auto* gridRow = new QHBoxLayout;
@@ -331,10 +348,58 @@ bool ExperimentsPanel::job0HasGrid() const
     return queue_.size() == 1 && !queue_.front().spec.grid.empty();
 }
 
+void ExperimentsPanel::showHistory(int index)
+{
+    if (running() || index < 0 || index >= static_cast<int>(history_.size()))
+        return;
+    const Entry& e = history_[static_cast<std::size_t>(index)];
+    table_->setRowCount(0);
+    if (!overlay_->isChecked())
+        curves_->clear();
+    heatmap_->clear(tr("Run a sweep with a grid\nover one or two keys\n(for RI tuning: ri.k1 × ri.k2)"));
+    heatmapCells_ = 0;
+    results_ = e.results;
+    doneJobs_ = e.jobs;
+    for (std::size_t k = 0; k < e.jobs.size(); ++k) {
+        addRows(e.jobs[k], e.results[k]);
+        showHeatmap(e.jobs[k], e.results[k]);
+    }
+    if (historyBox_->currentIndex() != index)
+        historyBox_->setCurrentIndex(index);
+}
+
+void ExperimentsPanel::deleteHistory(int index)
+{
+    if (running() || index < 0 || index >= static_cast<int>(history_.size()))
+        return;
+    history_.erase(history_.begin() + index);
+    historyBox_->removeItem(index);
+    deleteHistory_->setEnabled(!history_.empty());
+    if (history_.empty()) {
+        table_->setRowCount(0);
+        results_.clear();
+        doneJobs_.clear();
+        curves_->clear();
+        return;
+    }
+    showHistory(std::min(index, static_cast<int>(history_.size()) - 1));
+}
+
+int ExperimentsPanel::historyCount() const
+{
+    return static_cast<int>(history_.size());
+}
+
+QString ExperimentsPanel::historyTitle(int index) const
+{
+    return index >= 0 && index < historyCount() ? history_[static_cast<std::size_t>(index)].title : QString();
+}
+
 void ExperimentsPanel::startBatch()
 {
     table_->setRowCount(0);
     results_.clear();
+    doneJobs_.clear();
     if (!overlay_->isChecked())
         curves_->clear();
     heatmap_->clear(job0HasGrid() ? tr("The heatmap follows\nwhen the sweep ends")
@@ -362,6 +427,25 @@ void ExperimentsPanel::startNext()
         const double secs = static_cast<double>(clock_.elapsed()) / 1000.0;
         eta_->setText(cancelled_ ? tr("cancelled after %1 s").arg(secs, 0, 'f', 1)
                                  : tr("done in %1 s").arg(secs, 0, 'f', 1));
+        // Kept in the history, beside the earlier ones.
+        if (!results_.empty()) {
+            Entry e;
+            e.jobs = doneJobs_;
+            e.results = results_;
+            const QString seeds = doneJobs_.front().spec.firstSeed == doneJobs_.front().spec.lastSeed
+                ? QString::number(doneJobs_.front().spec.firstSeed)
+                : QString("%1-%2").arg(doneJobs_.front().spec.firstSeed).arg(doneJobs_.front().spec.lastSeed);
+            e.title = tr("#%1 %2, seeds %3%4%5")
+                          .arg(++historySerial_)
+                          .arg(doneJobs_.size() > 1 ? tr("%1 experiments").arg(doneJobs_.size()) : doneJobs_.front().label)
+                          .arg(seeds)
+                          .arg(doneJobs_.front().spec.grid.empty() ? QString() : tr(", a grid"))
+                          .arg(cancelled_ ? tr(" (cancelled)") : QString());
+            history_.push_back(e);
+            historyBox_->addItem(e.title);
+            historyBox_->setCurrentIndex(historyBox_->count() - 1);
+            deleteHistory_->setEnabled(true);
+        }
         emit finished(cancelled_);
         return;
     }
@@ -382,6 +466,7 @@ void ExperimentsPanel::onJobDone()
 {
     const nlohmann::json result = watcher_.result();
     results_.push_back(result);
+    doneJobs_.push_back(current_);
     doneBefore_ += control_ ? control_->finished.load() : 0;
     control_.reset(); // its count is in doneBefore_ now
     addRows(current_, result);

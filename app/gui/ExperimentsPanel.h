@@ -75,6 +75,13 @@ public:
     /// The JSON results shown in the table, one per sweep (a reproduction makes several).
     const std::vector<nlohmann::json>& results() const { return results_; }
 
+    /// The sweeps of this session, oldest first; each a batch of experiments and their results.
+    int historyCount() const;
+    QString historyTitle(int index) const;
+    /// Shows a sweep of the history again (its table, curves and heatmap).
+    void showHistory(int index);
+    void deleteHistory(int index);
+
 signals:
     void finished(bool cancelled);
     /// A heatmap cell was clicked: open `preset` with `overrides` ("key=value") at `seed`.
@@ -86,6 +93,16 @@ private:
         QStringList overrides; ///< applied to the preset before the grid ("key=value")
         hbac::GridSweepSpec spec;
     };
+    struct Entry {
+        QString title;
+        std::vector<Job> jobs;
+        std::vector<nlohmann::json> results;
+    };
+    std::vector<Entry> history_;
+    std::vector<Job> doneJobs_; ///< the jobs of results_, in order
+    int historySerial_ = 0;
+    class QComboBox* historyBox_ = nullptr;
+    QPushButton* deleteHistory_ = nullptr;
     void startNext();
     void onJobDone();
     void addRows(const Job& job, const nlohmann::json& result);

@@ -25,6 +25,7 @@
 #include <QRegularExpression>
 #include <QTextBrowser>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QLineEdit>
 #include <QTabWidget>
 #include <QSettings>
@@ -676,6 +677,42 @@ private slots:
         QVERIFY2(w.statusBar()->currentMessage().contains("at trial 1, step "), qPrintable(w.statusBar()->currentMessage()));
         QSettings().remove("files/last");
         QCOMPARE(w.suggestedAgentPath(), QString("table1-case3-indirect-17hz-seed4-trial1.json"));
+    }
+
+    // Sweeps accumulate in a history: a new one does not lose the last, each can be shown again
+    // (its table as it was) and deleted.
+    void sweepsAccumulateInAHistory()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case6-direct-17hz.json"), 1));
+        ExperimentsPanel* e = w.experiments();
+        QSignalSpy done(e, &ExperimentsPanel::finished);
+        QVERIFY(e->runSweep(1, 3, "bac.noise=0.1,0.2"));
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
+        const QString first = e->tableCsv();
+        QCOMPARE(e->table()->rowCount(), 2);
+        QVERIFY(e->runSweep(4, 5));
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 2, 60000);
+        QCOMPARE(e->table()->rowCount(), 1);
+        const QString second = e->tableCsv();
+        QCOMPARE(e->historyCount(), 2);
+        QVERIFY2(e->historyTitle(0).contains("seeds 1-3, a grid"), qPrintable(e->historyTitle(0)));
+        QVERIFY(e->historyTitle(1).contains("seeds 4-5"));
+        auto* box = e->findChild<QComboBox*>("sweepHistory");
+        QCOMPARE(box->count(), 2);
+        QCOMPARE(box->currentIndex(), 1);
+        e->showHistory(0);
+        QCOMPARE(e->tableCsv(), first);
+        QCOMPARE(box->currentIndex(), 0);
+        e->showHistory(1);
+        QCOMPARE(e->tableCsv(), second);
+        e->deleteHistory(1);
+        QCOMPARE(e->historyCount(), 1);
+        QCOMPARE(e->tableCsv(), first);
+        e->deleteHistory(0);
+        QCOMPARE(e->historyCount(), 0);
+        QCOMPARE(e->table()->rowCount(), 0);
     }
 
     void failedAgentLoadShowsADialogAndKeepsTheRun()
