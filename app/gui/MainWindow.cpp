@@ -46,6 +46,7 @@
 #include <QClipboard>
 #include <QGuiApplication>
 #include <QLabel>
+#include <QPlainTextEdit>
 #include <QRegularExpression>
 #include <QLineEdit>
 #include <QUndoStack>
@@ -123,6 +124,7 @@ MainWindow::MainWindow(QWidget* parent)
             savedAtStep_ = last_.totalSteps;
             savedGeneration_ = last_.generation;
             addRecent(path);
+            logEvent(tr("saved agent to %1 (%2)").arg(path, successCriterionText()));
             statusBar()->showMessage(tr("Agent saved to %1 at trial %2, step %L3 — %4")
                                          .arg(path)
                                          .arg(last_.trials)
@@ -131,6 +133,7 @@ MainWindow::MainWindow(QWidget* parent)
                                      15000);
         } else {
             statusBar()->showMessage(tr("Agent not saved: %1").arg(err), 10000);
+            logEvent(tr("agent not saved: %1").arg(err));
         }
         emit agentSaved(path, err);
     });
@@ -139,6 +142,7 @@ MainWindow::MainWindow(QWidget* parent)
         const bool interactive = pendingAgentInteractive_;
         pendingAgent_.clear();
         statusBar()->showMessage(tr("Agent not loaded: %1").arg(err), 10000);
+        logEvent(tr("agent %1 not loaded: %2").arg(path, err));
         emit agentRejected(err);
         if (interactive && showError)
             showError(tr("Cannot open agent"),
@@ -653,9 +657,23 @@ void MainWindow::buildDocks()
     inspectorDock->setWidget(scrolled(inspector_));
     addDockWidget(Qt::BottomDockWidgetArea, inspectorDock);
     tabifyDockWidget(expDock, inspectorDock);
+    eventLog_ = new QPlainTextEdit(this);
+    eventLog_->setObjectName("eventLog");
+    eventLog_->setReadOnly(true);
+    eventLog_->setMaximumBlockCount(10000);
+    auto* logDock = new QDockWidget(tr("Event log"), this);
+    logDock->setObjectName("eventLogDock");
+    logDock->setWidget(eventLog_);
+    addDockWidget(Qt::BottomDockWidgetArea, logDock);
+    tabifyDockWidget(inspectorDock, logDock);
     connect(inspector_, &NetworkInspector::inspectionRequested, worker_, &TrainingWorker::inspect);
     connect(worker_, &TrainingWorker::networkInspected, inspector_, &NetworkInspector::setView);
     plotDock->raise();
+    connect(experiments_, &ExperimentsPanel::finished, this, [this](bool cancelled) {
+        const int n = experiments_->historyCount();
+        logEvent(tr("sweep %1: %2").arg(cancelled ? tr("cancelled") : tr("done"),
+                                        n > 0 ? experiments_->historyTitle(n - 1) : QString()));
+    });
     connect(experiments_, &ExperimentsPanel::configurationRequested, this,
             [this, plotDock](const QString& preset, const QStringList& overrides, quint64 seed) {
                 if (openPreset(preset, seed, true, overrides)) {
@@ -689,6 +707,8 @@ void MainWindow::buildDocks()
     paramDock->setWidget(scroll);
     addDockWidget(Qt::RightDockWidgetArea, paramDock);
     connect(params_, &ParameterPanel::edited, this, [this](const QString& k, const QString& v) {
+        if (const hbac::ParamInfo* info = hbac::findParameter(k.toStdString()))
+            editBefore_[k] = ParameterPanel::formatValue(info->get(config_));
         QMetaObject::invokeMethod(worker_, "setParameter", Q_ARG(QString, k), Q_ARG(QString, v));
     });
 
@@ -780,6 +800,12 @@ void MainWindow::buildActions()
     });
     printAction->setObjectName("exportForPrint");
     connect(plots_, &TrainingPlots::exportForPrintRequested, printAction, &QAction::trigger);
+    file->addAction(tr("Export event &log…"), this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export event log"), "events.txt", "*.txt");
+        QString error;
+        if (!path.isEmpty() && !exportEvents(path, &error))
+            statusBar()->showMessage(tr("Event log not written: %1").arg(error), 10000);
+    })->setObjectName("exportEventLog");
     file->addAction(tr("Export cart-pole &frame…"), this, [this] {
         const QString path = QFileDialog::getSaveFileName(this, tr("Export frame"), "cart-pole.png",
                                                           "*.png");
@@ -847,6 +873,7 @@ void MainWindow::buildActions()
     QAction* copyLine = run->addAction(tr("&Copy as command line"), this, [this] {
         const QString line = commandLine();
         QGuiApplication::clipboard()->setText(line);
+        logEvent(tr("copied the command line: %1").arg(line));
         statusBar()->showMessage(tr("Copied: %1").arg(line), 10000);
     });
     copyLine->setObjectName("copyCommandLine");
@@ -1089,6 +1116,7 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
     } catch (const std::exception& e) {
         const QString msg = QString::fromUtf8(e.what());
         statusBar()->showMessage(tr("Preset not loaded: %1").arg(msg), 10000);
+        logEvent(tr("preset %1 not loaded: %2").arg(path, msg));
         emit presetRejected(msg);
         if (interactive && showError)
             showError(tr("Cannot open preset"), tr("%1\n\nThe current run goes on unchanged.").arg(msg));
@@ -1122,6 +1150,7 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
     config_ = c;
     seed_ = seed;
     const bool agentLoadedNow = !pendingAgent_.isEmpty();
+    const bool opened = openPending_ || agentLoadedNow;
     if (agentLoadedNow) {
         presetPath_ = pendingAgent_;
         loadedAgent_ = true;
@@ -1161,8 +1190,32 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
                                        : QString(" with <b>%1</b>").arg(overrides_.join(", ").toHtmlEscaped()))
                               .arg(QString::fromStdString(c.description).toHtmlEscaped()));
     setWindowTitle(tr("HBAC Workbench — %1").arg(QFileInfo(presetPath_).completeBaseName()));
+    loggedPhase_ = -1;
+    loggedFinish_ = false;
+    if (agentLoadedNow)
+        logEvent(tr("opened agent %1").arg(presetPath_));
+    else if (opened)
+        logEvent(tr("opened preset %1, seed %2%3")
+                     .arg(presetPath_)
+                     .arg(seed)
+                     .arg(overrides_.isEmpty() ? QString() : tr(" with %1").arg(overrides_.join(' '))));
+    else
+        logEvent(tr("reset"));
     if (agentLoadedNow)
         emit agentLoaded(presetPath_);
+}
+
+void MainWindow::logEvent(const QString& what)
+{
+    const QString line = tr("[trial %1, step %2] %3").arg(last_.trials).arg(last_.totalSteps).arg(what);
+    events_ << line;
+    if (eventLog_)
+        eventLog_->appendPlainText(line);
+}
+
+bool MainWindow::exportEvents(const QString& path, QString* error) const
+{
+    return TrainingPlots::writeBytes(path, (events_.join('\n') + '\n').toUtf8(), error);
 }
 
 void MainWindow::onParameterApplied(const QString& key, bool live, const QString& error)
@@ -1172,6 +1225,7 @@ void MainWindow::onParameterApplied(const QString& key, bool live, const QString
         statusBar()->showMessage(tr("Not applied: %1").arg(error), 10000);
         params_->setValues(hbac::configToJson(config_)); // show the values in force again
         params_->setError(key, tr("Not applied: %1").arg(error));
+        logEvent(tr("edit of %1 refused: %2").arg(key, error));
         return;
     }
     QString value;
@@ -1188,6 +1242,9 @@ void MainWindow::onParameterApplied(const QString& key, bool live, const QString
     }
     if (!loadedAgent_)
         experiments_->setPreset(presetPath_, overrides_ + edits_);
+    logEvent(tr("edited %1 (%2): %3 → %4%5")
+                 .arg(ParameterPanel::label(key), key, editBefore_.value(key), value,
+                      live ? QString() : tr(", applies on reset")));
     statusBar()->showMessage(live ? tr("%1 = %2 applied at the next step").arg(ParameterPanel::label(key), value)
                                   : tr("%1 = %2 will apply when the run is reset (Ctrl+R)")
                                         .arg(ParameterPanel::label(key), value),
@@ -1270,5 +1327,15 @@ void MainWindow::showSnapshot(const Snapshot& s)
     if (s.generation == savedGeneration_ && savedAtStep_ < 0)
         savedAtStep_ = s.totalSteps; // the first snapshot of a loaded run
     last_ = s;
+    if (s.phaseIndex != loggedPhase_ && s.phaseIndex >= 0 && static_cast<std::size_t>(s.phaseIndex) < s.phases.size()) {
+        if (loggedPhase_ >= 0 || s.phases.size() > 1)
+            logEvent(tr("phase %1 started")
+                         .arg(QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name)));
+        loggedPhase_ = s.phaseIndex;
+    }
+    if (s.finished && !loggedFinish_) {
+        loggedFinish_ = true;
+        logEvent(s.success ? tr("finished: success") : tr("finished: no success (trial limit)"));
+    }
     emit snapshotShown(s);
 }

@@ -109,6 +109,11 @@ public:
     QString commandLine() const;
     /// The name Save agent suggests: <preset>-seed<N>-trial<T>.json, in the folder last used.
     QString suggestedAgentPath() const;
+    /// The event log (its dock): opens, resets, phase changes, edits (old → new), saves, sweeps,
+    /// errors, each with the trial and step.
+    QStringList events() const { return events_; }
+    void logEvent(const QString& what);
+    bool exportEvents(const QString& path, QString* error = nullptr) const;
     LessonPanel* lesson() const { return lesson_; }
     NetworkInspector* inspector() const { return inspector_; }
     static QString paperReference();
@@ -187,6 +192,11 @@ private:
     QRect geometryBeforePresenter_;
     bool shownOnce_ = false;
     quint64 seed_ = 1;
+    class QPlainTextEdit* eventLog_ = nullptr;
+    QStringList events_;
+    QMap<QString, QString> editBefore_; ///< the value of a key before its edit in flight
+    int loggedPhase_ = -1;
+    bool loggedFinish_ = false;
     QMap<QString, qint64> editStep_; ///< the plant step at which each key was last edited
     QStringList edits_; ///< "key=value" of every parameter edited since the preset was opened
     QString pendingAgent_; ///< an agent being loaded; the window shows it once it has loaded

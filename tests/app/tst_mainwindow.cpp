@@ -32,6 +32,7 @@
 #include <QTableWidget>
 #include <QGroupBox>
 #include <QLabel>
+#include <QPlainTextEdit>
 #include <QProcess>
 #include <QProgressBar>
 #include <QStatusBar>
@@ -713,6 +714,43 @@ private slots:
         e->deleteHistory(0);
         QCOMPARE(e->historyCount(), 0);
         QCOMPARE(e->table()->rowCount(), 0);
+    }
+
+    // The event log: opens, phase changes, edits old → new, saves, errors, resets, each with
+    // the trial and step; exported as text.
+    void eventLogRecordsWhatHappened()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        w.showError = nullptr;
+        QVERIFY(w.openPreset(preset("table2-indirect-erl.json"), 2));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.phases.size() == 4; }));
+        QTRY_VERIFY_WITH_TIMEOUT(!w.events().isEmpty(), 5000);
+        QVERIFY2(w.events().first().contains("opened preset") && w.events().first().contains("seed 2"),
+                 qPrintable(w.events().join('\n')));
+        QSignalSpy applied(&w, &MainWindow::parameterApplied);
+        QVERIFY(w.parameters()->enter("bac.noise", "0.1"));
+        QTRY_VERIFY_WITH_TIMEOUT(applied.count() == 1, 5000);
+        QVERIFY(w.events().last().contains("edited Exploration noise σ (bac.noise): 0.2 → 0.1"));
+        QVERIFY(w.events().last().startsWith("[trial 0, step 0]"));
+        QMetaObject::invokeMethod(w.worker(), "advancePhase");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.phaseIndex == 1; }));
+        QTRY_VERIFY_WITH_TIMEOUT(w.events().last().contains("phase II started"), 5000);
+        QTemporaryDir dir;
+        QSignalSpy saved(&w, &MainWindow::agentSaved);
+        w.saveAgent(dir.filePath("a.json"));
+        QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 5000);
+        QVERIFY(w.events().last().contains("saved agent to " + dir.filePath("a.json")));
+        QVERIFY(!w.openPreset(dir.filePath("missing.json"), 1));
+        QVERIFY(w.events().last().contains("not loaded"));
+        w.findChild<QAction*>("reset")->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(!w.events().filter(QRegularExpression("\\] reset$")).isEmpty(), 5000);
+        const QString out = dir.filePath("events.txt");
+        QVERIFY(w.exportEvents(out));
+        QFile f(out);
+        QVERIFY(f.open(QIODevice::ReadOnly | QIODevice::Text));
+        QCOMPARE(QString::fromUtf8(f.readAll()), w.events().join('\n') + '\n');
+        QCOMPARE(w.findChild<QPlainTextEdit*>("eventLog")->toPlainText(), w.events().join('\n'));
     }
 
     void failedAgentLoadShowsADialogAndKeepsTheRun()
