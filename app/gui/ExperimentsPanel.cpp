@@ -432,9 +432,13 @@ void ExperimentsPanel::startNext()
             Entry e;
             e.jobs = doneJobs_;
             e.results = results_;
-            const QString seeds = doneJobs_.front().spec.firstSeed == doneJobs_.front().spec.lastSeed
-                ? QString::number(doneJobs_.front().spec.firstSeed)
-                : QString("%1-%2").arg(doneJobs_.front().spec.firstSeed).arg(doneJobs_.front().spec.lastSeed);
+            const auto& first = doneJobs_.front().spec;
+            const bool sameSeeds = std::all_of(doneJobs_.begin(), doneJobs_.end(), [&first](const Job& j) {
+                return j.spec.firstSeed == first.firstSeed && j.spec.lastSeed == first.lastSeed;
+            });
+            const QString seeds = !sameSeeds ? tr("of their own")
+                : first.firstSeed == first.lastSeed ? QString::number(first.firstSeed)
+                                                     : QString("%1-%2").arg(first.firstSeed).arg(first.lastSeed);
             e.title = tr("#%1 %2, seeds %3%4%5")
                           .arg(++historySerial_)
                           .arg(doneJobs_.size() > 1 ? tr("%1 experiments").arg(doneJobs_.size()) : doneJobs_.front().label)
