@@ -236,6 +236,9 @@ void MainWindow::setPresenterMode(bool on)
         };
         restore();
         QTimer::singleShot(0, this, restore);
+        // And once the text's new size has reached every dock (on a slow machine some layout
+        // requests come later): the layout as it was, to the pixel.
+        QTimer::singleShot(150, this, restore);
     } else {
         applyLook();
     }

@@ -111,9 +111,10 @@ private slots:
         presenter->trigger();
         QTest::qWait(300);
         QVERIFY2(screen.contains(w.frameGeometry()), qPrintable(describe(w)));
-        QCOMPARE(w.size(), windowBefore);
-        QCOMPARE(w.view()->size(), viewBefore);
-        QCOMPARE(w.saveState(), stateBefore);
+        // Restored once the layout has settled (within two seconds even under the sanitizers).
+        QTRY_COMPARE_WITH_TIMEOUT(w.size(), windowBefore, 2000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.view()->size(), viewBefore, 2000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.saveState(), stateBefore, 2000);
     }
 };
 
