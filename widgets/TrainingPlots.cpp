@@ -380,26 +380,9 @@ bool TrainingPlots::exportPlotForPrint(QCustomPlot* plot, const QString& path, c
 
 QStringList TrainingPlots::exportAllForPrint(const QString& folder, const PrintSize& size, QString* error)
 {
-    QStringList written;
-    if (!QDir().mkpath(folder)) {
-        if (error)
-            *error = tr("cannot create '%1'").arg(folder);
-        return {};
-    }
-    const QDir dir(folder);
-    for (QCustomPlot* p : plots()) {
-        const QString stem = dir.filePath(plotName(p));
-        for (const char* ext : {"png", "pdf", "svg"}) {
-            const QString f = stem + "." + ext;
-            if (!exportPlotForPrint(p, f, size, error))
-                return {};
-            written << f;
-        }
-        if (!exportCsv(p, stem + ".csv", error))
-            return {};
-        written << stem + ".csv";
-    }
-    return written;
+    return exportEvery(folder, error, [&size](QCustomPlot* p, const QString& f, QString* e) {
+        return exportPlotForPrint(p, f, size, e);
+    });
 }
 
 bool TrainingPlots::writeBytes(const QString& path, const QByteArray& bytes, QString* error)
@@ -439,7 +422,8 @@ bool TrainingPlots::exportCsv(QCustomPlot* plot, const QString& path, QString* e
     return writeBytes(path, text.toUtf8(), error);
 }
 
-QStringList TrainingPlots::exportAll(const QString& folder, int width, int height, QString* error)
+QStringList TrainingPlots::exportEvery(const QString& folder, QString* error,
+                                       const std::function<bool(QCustomPlot*, const QString&, QString*)>& image)
 {
     QStringList written;
     if (!QDir().mkpath(folder)) {
@@ -452,7 +436,7 @@ QStringList TrainingPlots::exportAll(const QString& folder, int width, int heigh
         const QString stem = dir.filePath(plotName(p));
         for (const char* ext : {"png", "pdf", "svg"}) {
             const QString f = stem + "." + ext;
-            if (!exportPlot(p, f, width, height, error))
+            if (!image(p, f, error))
                 return {};
             written << f;
         }
@@ -461,6 +445,13 @@ QStringList TrainingPlots::exportAll(const QString& folder, int width, int heigh
         written << stem + ".csv";
     }
     return written;
+}
+
+QStringList TrainingPlots::exportAll(const QString& folder, int width, int height, QString* error)
+{
+    return exportEvery(folder, error, [width, height](QCustomPlot* p, const QString& f, QString* e) {
+        return exportPlot(p, f, width, height, e);
+    });
 }
 
 void TrainingPlots::showExportMenu(QCustomPlot* plot, const QPoint& at)

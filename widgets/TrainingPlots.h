@@ -8,6 +8,8 @@
 #include <QVector>
 #include <QWidget>
 
+#include <functional>
+
 class QCheckBox;
 class QTimer;
 class QCustomPlot;
@@ -81,6 +83,9 @@ signals:
     void exportForPrintRequested();
 
 private:
+    /// Every plot as PNG, PDF and SVG through `image`, and its data as CSV, into `folder`.
+    QStringList exportEvery(const QString& folder, QString* error,
+                            const std::function<bool(QCustomPlot*, const QString&, QString*)>& image);
     QCustomPlot* makePlot(const QString& title);
     void showExportMenu(QCustomPlot* plot, const QPoint& at);
     void flushBin(bool partial);

@@ -515,6 +515,16 @@ void MainWindow::saveAgent(const QString& path)
     QMetaObject::invokeMethod(worker_, "saveAgent", Q_ARG(QString, path));
 }
 
+void MainWindow::exportMetricsInto(const QString& folder, QStringList& files)
+{
+    const QString metrics = QDir(folder).filePath("metrics.csv");
+    QMetaObject::invokeMethod(worker_, "exportMetrics", Qt::BlockingQueuedConnection,
+                              Q_ARG(QString, metrics));
+    if (QFile::exists(metrics))
+        files << metrics;
+    QSettings().setValue("export/folder", folder);
+}
+
 QStringList MainWindow::exportAll(const QString& folder, int width, int height)
 {
     QString error;
@@ -526,12 +536,7 @@ QStringList MainWindow::exportAll(const QString& folder, int width, int height)
     const QString frame = QDir(folder).filePath("cart-pole.png");
     if (view_->grab().save(frame, "PNG"))
         files << frame;
-    const QString metrics = QDir(folder).filePath("metrics.csv");
-    QMetaObject::invokeMethod(worker_, "exportMetrics", Qt::BlockingQueuedConnection,
-                              Q_ARG(QString, metrics));
-    if (QFile::exists(metrics))
-        files << metrics;
-    QSettings().setValue("export/folder", folder);
+    exportMetricsInto(folder, files);
     statusBar()->showMessage(tr("Exported %1 files to %2").arg(files.size()).arg(folder), 6000);
     return files;
 }
@@ -583,12 +588,7 @@ QStringList MainWindow::exportForPrint(const QString& folder, const TrainingPlot
         statusBar()->showMessage(tr("Export failed: %1").arg(error), 10000);
         return {};
     }
-    const QString metrics = QDir(folder).filePath("metrics.csv");
-    QMetaObject::invokeMethod(worker_, "exportMetrics", Qt::BlockingQueuedConnection,
-                              Q_ARG(QString, metrics));
-    if (QFile::exists(metrics))
-        files << metrics;
-    QSettings().setValue("export/folder", folder);
+    exportMetricsInto(folder, files);
     statusBar()->showMessage(tr("Exported %1 files for print (%2 × %3 mm, %4 dpi, %5 pt text) to %6")
                                  .arg(files.size())
                                  .arg(size.widthMm, 0, 'f', 0)

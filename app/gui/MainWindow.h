@@ -150,6 +150,9 @@ private:
     void arrangeForPresenter();
     /// Shrinks the window to the available geometry of its screen and moves it inside.
     void fitToScreen();
+    /// The per-trial metrics (metrics.csv) of an export into `folder`, added to `files`; the
+    /// folder remembered for the next export.
+    void exportMetricsInto(const QString& folder, QStringList& files);
     void showSnapshot(const Snapshot& s);
     void onLoaded(const hbac::Config& c, quint64 seed);
     void onParameterApplied(const QString& key, bool live, const QString& error);
