@@ -253,6 +253,15 @@ void MainWindow::showEvent(QShowEvent* e)
     }
 }
 
+void MainWindow::resizeEvent(QResizeEvent* e)
+{
+    QMainWindow::resizeEvent(e);
+    // Whatever made it grow (larger text, a dock's new minimum), the window stays on its screen.
+    const QScreen* sc = screen();
+    if (sc && !sc->availableGeometry().contains(frameGeometry()))
+        QTimer::singleShot(0, this, &MainWindow::fitToScreen);
+}
+
 void MainWindow::fitToScreen()
 {
     const QScreen* s = screen();

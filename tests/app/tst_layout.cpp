@@ -101,7 +101,7 @@ private slots:
                 if (c->isVisible() && !c->visibleRegion().isEmpty() && (qobject_cast<const QDockWidget*>(c) || c->minimumSizeHint().height() > 100))
                     qInfo() << c->metaObject()->className() << c->objectName() << c->geometry() << "min" << c->minimumSizeHint();
         }
-        QVERIFY2(screen.contains(w.frameGeometry()), qPrintable(describe(w)));
+        QTRY_VERIFY2_WITH_TIMEOUT(screen.contains(w.frameGeometry()), qPrintable(describe(w)), 2000);
         QVERIFY2(area(w.view()) > viewBefore.width() * viewBefore.height(),
                  qPrintable(QString("view %1x%2 in presenter mode, %3x%4 before")
                                 .arg(w.view()->width())
