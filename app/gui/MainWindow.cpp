@@ -226,22 +226,33 @@ void MainWindow::setPresenterMode(bool on)
         presenterLayout_ = false;
         applyLook();
         // The window and the docks as they were, once the smaller text is laid out (its minimum
-        // sizes would otherwise clamp the docks).
-        auto restore = [this] {
-            if (presenterLayout_)
-                return;
-            QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
-            setGeometry(geometryBeforePresenter_);
-            restoreState(layoutBeforePresenter_);
-        };
-        restore();
-        QTimer::singleShot(0, this, restore);
-        // And once the text's new size has reached every dock (on a slow machine some layout
-        // requests come later): the layout as it was, to the pixel.
-        QTimer::singleShot(150, this, restore);
+        // sizes would otherwise clamp the docks). On a slow machine some of the text's layout
+        // requests arrive late and move a dock by a pixel, so the layout is checked again until it
+        // has stayed as it was for a few checks in a row.
+        restoreChecks_ = 0;
+        restoreSettled_ = 0;
+        restoreLayoutBeforePresenter();
     } else {
         applyLook();
     }
+}
+
+void MainWindow::restoreLayoutBeforePresenter()
+{
+    if (presenterLayout_)
+        return; // presenter mode again meanwhile
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    const bool same = geometry() == geometryBeforePresenter_ && saveState() == layoutBeforePresenter_;
+    if (same) {
+        ++restoreSettled_;
+    } else {
+        restoreSettled_ = 0;
+        setGeometry(geometryBeforePresenter_);
+        restoreState(layoutBeforePresenter_);
+    }
+    constexpr int settledChecks = 4, maxChecks = 60; // 50 ms apart: at most three seconds
+    if (restoreSettled_ < settledChecks && ++restoreChecks_ < maxChecks)
+        QTimer::singleShot(restoreChecks_ == 1 ? 0 : 50, this, &MainWindow::restoreLayoutBeforePresenter);
 }
 
 void MainWindow::showEvent(QShowEvent* e)

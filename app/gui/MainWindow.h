@@ -149,6 +149,7 @@ private:
     void buildHelpMenu();
     void applyLook();
     void arrangeForPresenter();
+    void restoreLayoutBeforePresenter();
     /// Shrinks the window to the available geometry of its screen and moves it inside.
     void fitToScreen();
     /// The per-trial metrics (metrics.csv) of an export into `folder`, added to `files`; the
@@ -194,6 +195,7 @@ private:
     bool presenterLayout_ = false;
     QByteArray layoutBeforePresenter_;
     QRect geometryBeforePresenter_;
+    int restoreChecks_ = 0, restoreSettled_ = 0;
     bool shownOnce_ = false;
     quint64 seed_ = 1;
     class QPlainTextEdit* eventLog_ = nullptr;

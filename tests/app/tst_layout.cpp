@@ -111,10 +111,10 @@ private slots:
         presenter->trigger();
         QTest::qWait(300);
         QVERIFY2(screen.contains(w.frameGeometry()), qPrintable(describe(w)));
-        // Restored once the layout has settled (within two seconds even under the sanitizers).
-        QTRY_COMPARE_WITH_TIMEOUT(w.size(), windowBefore, 2000);
-        QTRY_COMPARE_WITH_TIMEOUT(w.view()->size(), viewBefore, 2000);
-        QTRY_COMPARE_WITH_TIMEOUT(w.saveState(), stateBefore, 2000);
+        // Restored once the layout has settled (within four seconds even under the sanitizers).
+        QTRY_COMPARE_WITH_TIMEOUT(w.size(), windowBefore, 4000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.view()->size(), viewBefore, 4000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.saveState(), stateBefore, 4000);
     }
 };
 
