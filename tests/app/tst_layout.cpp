@@ -35,6 +35,26 @@ int area(const QWidget* w)
 {
     return w->width() * w->height();
 }
+
+// Waits until the window's layout has stopped changing: its size, its view's size and its docks
+// the same for five checks 100 ms apart (on a loaded machine the first layout takes a while, and
+// a measurement taken before it settles is not the layout to restore). False after ten seconds.
+bool settled(MainWindow& w)
+{
+    QSize window, view;
+    QByteArray state;
+    int same = 0;
+    for (int i = 0; i < 100 && same < 5; ++i) {
+        QTest::qWait(100);
+        const QSize nowWindow = w.size(), nowView = w.view()->size();
+        const QByteArray nowState = w.saveState();
+        same = (nowWindow == window && nowView == view && nowState == state) ? same + 1 : 0;
+        window = nowWindow;
+        view = nowView;
+        state = nowState;
+    }
+    return same >= 5;
+}
 } // namespace
 
 class TestLayout : public QObject {
@@ -86,7 +106,7 @@ private slots:
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         QVERIFY(w.openPreset(preset("lessons/3-two-level-phases.json"), 1));
-        QTest::qWait(200);
+        QVERIFY(settled(w));
         const QRect screen = w.screen()->availableGeometry();
         const QSize windowBefore = w.size();
         const QSize viewBefore = w.view()->size();
