@@ -77,7 +77,7 @@ private slots:
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         QVERIFY(w.openPreset(preset("lessons/3-two-level-phases.json"), 1));
-        QTest::qWait(200);
+        QVERIFY(settled(w));
         const QRect screen = w.screen()->availableGeometry();
         if (qEnvironmentVariableIsSet("HBAC_LAYOUT_DEBUG")) {
             qInfo() << "window" << w.geometry() << "min" << w.minimumSizeHint() << w.minimumSize();
