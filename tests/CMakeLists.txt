@@ -31,6 +31,7 @@ hbac_add_test(tst_gridsweep SOURCES core/tst_gridsweep.cpp)
 hbac_add_test(tst_cli SOURCES cli/tst_cli.cpp LIBS Qt6::Gui)
 hbac_add_test(tst_mainwindow SOURCES app/tst_mainwindow.cpp LIBS hbac_gui)
 hbac_add_test(tst_inspector SOURCES app/tst_inspector.cpp LIBS hbac_gui)
+hbac_add_test(tst_plots SOURCES app/tst_plots.cpp LIBS hbac_gui)
 # The window on a small projector, a small laptop and a large screen: one run per screen size.
 hbac_add_test(tst_layout SOURCES app/tst_layout.cpp LIBS hbac_gui)
 set_tests_properties(tst_layout PROPERTIES ENVIRONMENT

@@ -129,20 +129,23 @@ void CartPoleView::paintEvent(QPaintEvent*)
     g.setBrush(ink);
     g.drawEllipse(p, 4.0 * scale_, 4.0 * scale_);
 
-    // Force arrow, its length proportional to the force (full length at force_max).
-    if (std::abs(frame_.force) > 1e-9) {
+    // Force arrow, its length proportional to the force (full length at force_max); none for a
+    // force shown as 0.0 N, and a head no longer than the arrow for a small one.
+    if (std::abs(frame_.force) >= 0.05) {
         const double len = frame_.force / forceMax_ * 0.8 * k;
         const double ay = ty - cartH / 2;
-        const double from = frame_.force > 0 ? cart.left() : cart.right();
-        const QPointF a(from - len - (frame_.force > 0 ? 4 : -4), ay), b(from - (frame_.force > 0 ? 4 : -4), ay);
-        QColor arrow(170, 60, 160);
-        g.setPen(QPen(arrow, 3.0 * scale_));
-        g.drawLine(a, b);
         const double dir = frame_.force > 0 ? 1.0 : -1.0;
+        const double from = frame_.force > 0 ? cart.left() : cart.right();
+        const QPointF a(from - len - dir * 4, ay), b(from - dir * 4, ay);
+        const double headLength = std::min(10.0 * scale_, std::max(3.0, std::abs(len)));
+        QColor arrow(170, 60, 160);
+        g.setPen(QPen(arrow, 3.0 * scale_, Qt::SolidLine, Qt::FlatCap));
+        if (std::abs(len) > headLength)
+            g.drawLine(a, QPointF(b.x() - dir * headLength, b.y()));
         QPainterPath head;
         head.moveTo(b);
-        head.lineTo(b.x() - dir * 10 * scale_, b.y() - 6 * scale_);
-        head.lineTo(b.x() - dir * 10 * scale_, b.y() + 6 * scale_);
+        head.lineTo(b.x() - dir * headLength, b.y() - 0.6 * headLength);
+        head.lineTo(b.x() - dir * headLength, b.y() + 0.6 * headLength);
         head.closeSubpath();
         g.setPen(Qt::NoPen);
         g.setBrush(arrow);

@@ -32,6 +32,105 @@
 
 namespace {
 constexpr int kBin = 50;
+
+/// Steps per trial on a log axis: 1, 2, 5, 10, 20, 50, ... where the axis has room for them,
+/// else powers of ten, every second or third where even those would crowd it (the tick count,
+/// set from the axis's height, says how many fit). The stock log ticker starts a range of 1-11
+/// with 2 4 6 8 10 and no 1. Labels are plain numbers, never "1e+04".
+class StepsLogTicker : public QCPAxisTickerLog {
+protected:
+    QVector<double> createTickVector(double, const QCPRange& range) override
+    {
+        const double lower = std::max(range.lower, 1e-9), upper = std::max(range.upper, lower * 1.0001);
+        const int room = std::max(2, tickCount());
+        auto ticks = [lower, upper](const std::vector<double>& mantissas, int stride) {
+            QVector<double> out;
+            for (double decade = std::pow(10.0, std::floor(std::log10(lower))); decade <= upper;
+                 decade *= std::pow(10.0, stride))
+                for (double m : mantissas)
+                    if (m * decade >= lower * 0.999 && m * decade <= upper * 1.001)
+                        out.push_back(m * decade);
+            return out;
+        };
+        QVector<double> fine = ticks({1.0, 2.0, 5.0}, 1);
+        if (fine.size() <= room)
+            return fine;
+        for (int stride = 1;; ++stride) {
+            QVector<double> coarse = ticks({1.0}, stride);
+            if (coarse.size() <= room || stride >= 6)
+                return coarse;
+        }
+    }
+    QString getTickLabel(double tick, const QLocale& locale, QChar, int) override
+    {
+        return locale.toString(tick, 'f', tick < 1.0 ? 1 : 0);
+    }
+};
+
+/// Keeps a plot's legend out of the data: beside the title when the title row has room for both,
+/// else in a row of its own under the axes; its entries side by side. Decided again before every
+/// replot, as the plot's width changes.
+void placeLegend(QCustomPlot* plot, int width)
+{
+    QCPLayoutGrid* layout = plot->plotLayout();
+    QCPLegend* legend = plot->legend;
+    auto* title = qobject_cast<QCPTextElement*>(layout->element(0, 0));
+    auto* head = qobject_cast<QCPLayoutGrid*>(layout->element(0, 0));
+    if (!head) { // first call: the title row becomes [title | legend]
+        head = new QCPLayoutGrid;
+        layout->take(title);
+        layout->simplify();
+        layout->insertRow(0);
+        layout->addElement(0, 0, head);
+        head->addElement(0, 0, title);
+        head->setColumnSpacing(4);
+        layout->setRowStretchFactor(0, 0.001);
+        legend->setFillOrder(QCPLegend::foColumnsFirst);
+        legend->setWrap(0);
+        legend->setMargins(QMargins(4, 1, 4, 1));
+        legend->setRowSpacing(0);
+        legend->setColumnSpacing(6);
+    } else {
+        title = qobject_cast<QCPTextElement*>(head->element(0, 0));
+    }
+    const int titleWidth = title ? QFontMetrics(title->font()).horizontalAdvance(title->text()) + 12 : 0;
+    const int needed = titleWidth + legend->minimumOuterSizeHint().width() + 16;
+    const bool beside = width >= needed;
+    QCPLayoutGrid* want = beside ? head : layout;
+    if (legend->layout() == want)
+        return;
+    legend->layout()->take(legend);
+    if (auto* g = qobject_cast<QCPLayoutGrid*>(legend->layout()))
+        g->simplify();
+    layout->simplify();
+    head->simplify();
+    if (beside) {
+        head->addElement(0, 1, legend);
+        head->setColumnStretchFactor(1, 0.001);
+    } else {
+        const int row = layout->rowCount();
+        layout->addElement(row, 0, legend);
+        layout->setRowStretchFactor(row, 0.001);
+    }
+}
+
+/// About one tick label per 2.5 lines of text on each value axis, so a short plot is not crowded.
+void fitTickCounts(QCustomPlot* plot, int axisHeight)
+{
+    for (QCPAxis* a : plot->axisRect()->axes(QCPAxis::atLeft | QCPAxis::atRight)) {
+        const int line = QFontMetrics(a->tickLabelFont()).height();
+        a->ticker()->setTickCount(std::clamp(axisHeight / std::max(1, line * 5 / 2), 2, 6));
+    }
+}
+
+/// Both, for the plot drawn at width x height (on screen or in an export).
+void fitToSize(QCustomPlot* plot, int width, int height)
+{
+    placeLegend(plot, width);
+    // The axes get what the title, legend, tick labels and axis label leave: about six lines.
+    const int line = QFontMetrics(plot->xAxis->tickLabelFont()).height();
+    fitTickCounts(plot, height - 6 * line);
+}
 } // namespace
 
 TrainingPlots::TrainingPlots(QWidget* parent)
@@ -43,17 +142,17 @@ TrainingPlots::TrainingPlots(QWidget* parent)
     connect(replotTimer_, &QTimer::timeout, this, &TrainingPlots::replotNow);
     steps_ = makePlot(tr("Steps per trial"));
     steps_->xAxis->setLabel(tr("trial"));
-    steps_->yAxis->setLabel(tr("control steps per trial"));
+    steps_->yAxis->setLabel(tr("steps per trial"));
     delta_ = makePlot(tr("Response induction δ_i (Fig. 5)"));
     delta_->xAxis->setLabel(tr("trial"));
-    delta_->yAxis->setLabel(tr("mean |δ_i| per trial"));
+    delta_->yAxis->setLabel(tr("mean |δ_i|"));
     value_ = makePlot(tr("Critic and reinforcement, recent steps"));
-    value_->xAxis->setLabel(tr("simulated time [s]"));
-    value_->yAxis->setLabel(tr("critic p [cost]"));
+    value_->xAxis->setLabel(tr("time [s]"));
+    value_->yAxis->setLabel(tr("p [cost]"));
     value_->yAxis2->setVisible(true);
-    value_->yAxis2->setLabel(tr("r [cost per step]"));
+    value_->yAxis2->setLabel(tr("r [cost/step]"));
     angle_ = makePlot(tr("Pole angle and plan, recent steps"));
-    angle_->xAxis->setLabel(tr("simulated time [s]"));
+    angle_->xAxis->setLabel(tr("time [s]"));
     angle_->yAxis->setLabel(tr("angle [deg]"));
 
     auto* g = value_->addGraph(value_->xAxis, value_->yAxis);
@@ -66,15 +165,19 @@ TrainingPlots::TrainingPlots(QWidget* parent)
     g->setName(tr("θ"));
     g->setPen(QPen(seriesColor(4), 1.5));
     g = angle_->addGraph();
-    g->setName(tr("θ asked for by the plan"));
+    g->setName(tr("θ planned"));
     g->setPen(QPen(seriesColor(2), 1.5, Qt::DashLine));
     g = angle_->addGraph(angle_->xAxis, angle_->yAxis2);
     g->setName(tr("plan Y_1"));
     g->setPen(QPen(seriesColor(3), 1.2));
     angle_->yAxis2->setLabel(tr("plan Y_1"));
     angle_->yAxis2->setRange(-1.05, 1.05);
-    for (auto* p : {value_, angle_})
+    for (auto* p : {steps_, delta_, value_, angle_}) {
         p->legend->setVisible(true);
+        placeLegend(p, p->width());
+        connect(p, &QCustomPlot::beforeReplot, p, [p] { fitToSize(p, p->width(), p->height()); });
+    }
+    connect(steps_, &QCustomPlot::beforeReplot, this, &TrainingPlots::placePhaseLabels);
 
     log_ = new QCheckBox(tr("Log scale for steps per trial"), this);
     log_->setChecked(true);
@@ -115,7 +218,7 @@ QCustomPlot* TrainingPlots::makePlot(const QString& title)
             follow_ = true;
             addTrials({}, {}, {});
             steps_->xAxis->setRange(0, maxTrial_ * 1.02 + 1);
-            steps_->yAxis->setRange(log_->isChecked() ? 1 : 0, maxSteps_ * 1.1);
+            steps_->yAxis->setRange(log_->isChecked() ? 1 : 0, stepsUpper());
             delta_->xAxis->setRange(0, maxTrial_ * 1.02 + 1);
             delta_->yAxis->setRange(0, maxDelta_ * 1.1);
             trialsChanged_ = true;
@@ -154,17 +257,22 @@ void TrainingPlots::reset(int plans)
     delta_->setVisible(plans > 0);
     grid_->removeWidget(steps_);
     grid_->addWidget(steps_, 0, 0, 1, plans > 0 ? 1 : 2);
-    for (int i = 1; i < angle_->graphCount(); ++i) {
-        if (plans > 0)
-            angle_->graph(i)->addToLegend();
-        else
-            angle_->graph(i)->removeFromLegend();
-    }
+    // The plan's series join the legend when they have data (an RI plan asks for no angle).
+    for (int i = 1; i < angle_->graphCount(); ++i)
+        angle_->graph(i)->removeFromLegend();
     for (int i = 0; i < value_->graphCount(); ++i)
         value_->graph(i)->data()->clear();
     for (int i = 0; i < angle_->graphCount(); ++i)
         angle_->graph(i)->data()->clear();
     angle_->yAxis2->setVisible(false);
+    // The time axes of the new run start at zero, not where the last one stopped.
+    value_->xAxis->setRange(0, 1);
+    value_->yAxis->setRange(0, 1);
+    value_->yAxis2->setRange(0, 1);
+    angle_->xAxis->setRange(0, 1);
+    angle_->yAxis->setRange(-13, 13);
+    steps_->clearItems();
+    phaseMarks_.clear();
     follow_ = true;
     maxSteps_ = 10.0;
     maxTrial_ = 10.0;
@@ -173,10 +281,78 @@ void TrainingPlots::reset(int plans)
     binSum_ = 0.0;
     trialsChanged_ = tracesChanged_ = true;
     steps_->xAxis->setRange(0, maxTrial_);
-    steps_->yAxis->setRange(log_->isChecked() ? 1 : 0, maxSteps_);
+    steps_->yAxis->setRange(log_->isChecked() ? 1 : 0, stepsUpper());
     delta_->xAxis->setRange(0, maxTrial_);
     delta_->yAxis->setRange(0, 0.1);
     replot();
+}
+
+double TrainingPlots::stepsUpper() const
+{
+    // Room above the longest trial for its whole marker: 0.3 of a decade on the log axis.
+    return log_->isChecked() ? maxSteps_ * 2.0 : maxSteps_ * 1.1;
+}
+
+void TrainingPlots::setPhaseMarks(const QVector<PhaseMark>& marks)
+{
+    if (marks == phaseMarks_)
+        return;
+    phaseMarks_ = marks;
+    steps_->clearItems();
+    const PlotLook look = plotLook(steps_);
+    const QColor ink = look.palette.color(QPalette::Text);
+    for (const PhaseMark& m : marks) {
+        auto* line = new QCPItemStraightLine(steps_);
+        line->point1->setTypeY(QCPItemPosition::ptAxisRectRatio);
+        line->point2->setTypeY(QCPItemPosition::ptAxisRectRatio);
+        line->point1->setCoords(m.trial, 0.0);
+        line->point2->setCoords(m.trial, 1.0);
+        line->setPen(QPen(QColor(120, 120, 120), 1.0, Qt::DashLine));
+        line->setClipToAxisRect(true);
+        auto* text = new QCPItemText(steps_);
+        text->position->setTypeY(QCPItemPosition::ptAxisRectRatio);
+        text->position->setCoords(m.trial, 0.0);
+        text->setPositionAlignment(Qt::AlignLeft | Qt::AlignTop);
+        text->setText(m.label);
+        text->setFont(look.font);
+        text->setColor(ink);
+        text->setPadding(QMargins(3, 1, 3, 1));
+        text->setClipToAxisRect(true);
+    }
+    trialsChanged_ = true;
+    replot();
+}
+
+void TrainingPlots::placePhaseLabels()
+{
+    // Each label right of its line, or left of it where it would leave the axes; one line lower
+    // than the label before it where they would overlap.
+    const QRect area = steps_->axisRect()->rect();
+    double previousRight = -1e9;
+    int row = 0;
+    for (int i = 0; i < steps_->itemCount(); ++i) {
+        auto* t = qobject_cast<QCPItemText*>(steps_->item(i));
+        if (!t)
+            continue;
+        const double x = steps_->xAxis->coordToPixel(t->position->coords().x());
+        const int width = QFontMetrics(t->font()).horizontalAdvance(t->text()) + 6;
+        const bool left = x + width > area.right();
+        const double from = left ? x - width : x;
+        row = from < previousRight ? row + 1 : 0;
+        previousRight = from + width;
+        t->setPositionAlignment((left ? Qt::AlignRight : Qt::AlignLeft) | Qt::AlignTop);
+        const double lineRatio = (QFontMetrics(t->font()).height() + 2.0) / std::max(1, area.height());
+        t->position->setCoords(t->position->coords().x(), row * lineRatio);
+    }
+}
+
+QStringList TrainingPlots::phaseLabels() const
+{
+    QStringList labels;
+    for (int i = 0; i < steps_->itemCount(); ++i)
+        if (auto* t = qobject_cast<QCPItemText*>(steps_->item(i)))
+            labels << t->text();
+    return labels;
 }
 
 void TrainingPlots::flushBin(bool partial)
@@ -217,7 +393,7 @@ void TrainingPlots::addTrials(const QVector<double>& trial, const QVector<double
     if (!follow_)
         return;
     steps_->xAxis->setRange(0, maxTrial_ * 1.02 + 1);
-    steps_->yAxis->setRange(log_->isChecked() ? 1 : 0, maxSteps_ * 1.1);
+    steps_->yAxis->setRange(log_->isChecked() ? 1 : 0, stepsUpper());
     delta_->xAxis->setRange(0, maxTrial_ * 1.02 + 1);
     delta_->yAxis->setRange(0, maxDelta_ * 1.1);
 }
@@ -239,6 +415,14 @@ void TrainingPlots::setTraces(const QVector<double>& t, const QVector<double>& p
     angle_->graph(1)->setData(pt, pv, true);
     angle_->graph(2)->setData(planY.isEmpty() ? QVector<double>() : t, planY, true);
     angle_->yAxis2->setVisible(!planY.isEmpty());
+    // A series is in the legend while it has a curve to show.
+    for (int i = 1; i < angle_->graphCount(); ++i) {
+        QCPGraph* g = angle_->graph(i);
+        if (g->dataCount() > 0)
+            g->addToLegend();
+        else
+            g->removeFromLegend();
+    }
     if (!t.isEmpty()) {
         value_->xAxis->setRange(t.first(), std::max(t.last(), t.first() + 0.1));
         angle_->xAxis->setRange(t.first(), std::max(t.last(), t.first() + 0.1));
@@ -255,11 +439,11 @@ void TrainingPlots::setLogSteps(bool on)
         log_->setChecked(on);
     steps_->yAxis->setScaleType(on ? QCPAxis::stLogarithmic : QCPAxis::stLinear);
     if (on) {
-        steps_->yAxis->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
-        steps_->yAxis->setRange(1, maxSteps_ * 1.1);
+        steps_->yAxis->setTicker(QSharedPointer<QCPAxisTickerLog>(new StepsLogTicker));
+        steps_->yAxis->setRange(1, stepsUpper());
     } else {
         steps_->yAxis->setTicker(QSharedPointer<QCPAxisTicker>(new QCPAxisTicker));
-        steps_->yAxis->setRange(0, maxSteps_ * 1.1);
+        steps_->yAxis->setRange(0, stepsUpper());
     }
     replot();
 }
@@ -310,6 +494,11 @@ bool drawPlot(QCustomPlot* plot, const QString& path, int width, int height, dou
     QTemporaryDir scratch;
     const QString part = scratch.filePath("plot." + ext);
     bool ok = false;
+    fitToSize(plot, width, height); // the legend and ticks for the exported size
+    struct Refit { // ... and back for the screen afterwards
+        QCustomPlot* p;
+        ~Refit() { fitToSize(p, p->width(), p->height()); }
+    } refit{plot};
     if (ext == "png") {
         ok = plot->savePng(part, width, height, scale, -1, dpi, QCP::ruDotsPerInch);
     } else if (ext == "pdf") {

@@ -32,6 +32,16 @@ public:
                    const QVector<double>& theta, const QVector<double>& plan,
                    const QVector<double>& planY = {});
     void setLogSteps(bool on);
+    /// A phase boundary on steps per trial: a dashed line between two trials, labelled.
+    struct PhaseMark {
+        double trial = 0.0; ///< where the line is drawn (k + 0.5: after trial k)
+        QString label;
+        bool operator==(const PhaseMark&) const = default;
+    };
+    /// Draws these boundaries (and no others) on steps per trial.
+    void setPhaseMarks(const QVector<PhaseMark>& marks);
+    /// The labels drawn on steps per trial, left to right.
+    QStringList phaseLabels() const;
     /// Schedules one coalesced replot of every plot whose data changed: at most one every 40 ms
     /// however often it is called.
     void replot();
@@ -89,6 +99,9 @@ private:
     QCustomPlot* makePlot(const QString& title);
     void showExportMenu(QCustomPlot* plot, const QPoint& at);
     void flushBin(bool partial);
+    double stepsUpper() const;
+    void placePhaseLabels();
+    QVector<PhaseMark> phaseMarks_;
 
     QCustomPlot* steps_;
     QCustomPlot* delta_;

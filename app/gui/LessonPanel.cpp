@@ -1,8 +1,56 @@
 #include "LessonPanel.h"
 
 #include <QLabel>
+#include <QRegularExpression>
 #include <QTextBrowser>
 #include <QVBoxLayout>
+
+QString LessonPanel::mathHtml(const QString& text)
+{
+    // Preset keys (bac2.gamma, phases.plan_range) and numbers (0.95) stay as written.
+    static const QRegularExpression keyLike(R"((?<![\w.])[A-Za-z0-9]\w*(?:\.\w+)+)");
+    QStringList kept;
+    QString s = text;
+    QString out;
+    qsizetype at = 0;
+    for (auto it = keyLike.globalMatch(s); it.hasNext();) {
+        const auto m = it.next();
+        out += s.mid(at, m.capturedStart() - at) + QString("\x01%1\x02").arg(kept.size());
+        kept << m.captured();
+        at = m.capturedEnd();
+    }
+    out += s.mid(at);
+    s = out.toHtmlEscaped();
+    struct Rule {
+        QRegularExpression from;
+        QString to;
+    };
+    static const Rule rules[] = {
+        {QRegularExpression(R"(\bsum over (\w+) of\b)"), QStringLiteral("\u03a3<sub>\\1</sub>")},
+        {QRegularExpression(R"(\bdp/dY_(\w+))"), QStringLiteral("\u2202p/\u2202Y_\\1")},
+        {QRegularExpression(R"(\br_hat\b)"), QStringLiteral("r\u0302")},
+        {QRegularExpression(R"(\bsqrt\()"), QStringLiteral("\u221a(")},
+        {QRegularExpression(R"((?<![A-Za-z])gamma(?![A-Za-z]))"), QStringLiteral("\u03b3")},
+        {QRegularExpression(R"((?<![A-Za-z])delta(?![A-Za-z]))"), QStringLiteral("\u03b4")},
+        {QRegularExpression(R"((?<![A-Za-z])Delta(?![A-Za-z]))"), QStringLiteral("\u0394")},
+        {QRegularExpression(R"((?<![A-Za-z])theta(?![A-Za-z]))"), QStringLiteral("\u03b8")},
+        {QRegularExpression(R"((?<![A-Za-z])eta(?![A-Za-z]))"), QStringLiteral("\u03b7")},
+        {QRegularExpression(R"(\bk([12])\b)"), QStringLiteral("k<sub>\\1</sub>")},
+        // x_(t+1) and x_t: subscripts; a^(b) and a^b: superscripts.
+        {QRegularExpression(R"(_\(([^()]*)\))"), QStringLiteral("<sub>\\1</sub>")},
+        {QRegularExpression(R"((?<=[\w\x{3b3}\x{3b4}\x{3b8}\x{3b7}\x{302}])_([A-Za-z0-9]+))"), QStringLiteral("<sub>\\1</sub>")},
+        {QRegularExpression(R"(\^\(([^()]*)\))"), QStringLiteral("<sup>\\1</sup>")},
+        {QRegularExpression(R"(\^([A-Za-z0-9]+))"), QStringLiteral("<sup>\\1</sup>")},
+        // A minus sign, not a hyphen, between terms and before a term.
+        {QRegularExpression(R"( - )"), QStringLiteral(" \u2212 ")},
+        {QRegularExpression(R"(\(-)"), QStringLiteral("(\u2212")},
+    };
+    for (const Rule& r : rules)
+        s.replace(r.from, r.to);
+    for (int i = 0; i < kept.size(); ++i)
+        s.replace(QString("\x01%1\x02").arg(i), kept[i].toHtmlEscaped());
+    return s;
+}
 
 LessonPanel::LessonPanel(QWidget* parent)
     : QWidget(parent)
@@ -101,7 +149,7 @@ void LessonPanel::render()
     const hbac::LessonStep* current = finished_ ? nullptr : lesson_.forPhase(phase_.toStdString());
     auto section = [](const QString& head, const std::string& body) {
         return body.empty() ? QString()
-                            : QString("<p><b>%1</b> %2</p>").arg(head, QString::fromStdString(body).toHtmlEscaped());
+                            : QString("<p><b>%1</b> %2</p>").arg(head, mathHtml(QString::fromStdString(body)));
     };
     for (const hbac::LessonStep& s : lesson_.steps) {
         const bool now = &s == current;
@@ -115,7 +163,7 @@ void LessonPanel::render()
             html += section(tr("The equation:"), s.equation);
             html += section(tr("Try next:"), s.next);
         } else {
-            html += QString("<p style='color:gray'>%1</p>").arg(QString::fromStdString(s.watch).toHtmlEscaped());
+            html += QString("<p style='color:gray'>%1</p>").arg(mathHtml(QString::fromStdString(s.watch)));
         }
         html += "</td></tr></table>";
     }

@@ -13,6 +13,10 @@ class LessonPanel : public QWidget {
     Q_OBJECT
 public:
     explicit LessonPanel(QWidget* parent = nullptr);
+    /// A lesson's plain-text notation as rich text: Greek letters (gamma, delta, theta, eta),
+    /// subscripts (x_t, r_(t+1), k1), superscripts (gamma^k, x^(2)), sums, square roots and
+    /// minus signs; preset keys (bac2.gamma) and numbers stay as written. HTML-escaped.
+    static QString mathHtml(const QString& text);
     void setLesson(const hbac::Lesson& lesson);
     /// The phase running now, by name ("learning", "I", ...).
     void setPhase(const QString& phase);

@@ -1287,6 +1287,14 @@ void MainWindow::showSnapshot(const Snapshot& s)
         plots_->addTrials(trial, s.trialSteps, s.trialDeltas);
     }
     plots_->setTraces(s.t, s.p, s.r, s.theta, s.plan, s.hierarchical ? s.planY : QVector<double>());
+    // Where each phase after the first began, on steps per trial.
+    QVector<TrainingPlots::PhaseMark> marks;
+    double before = 0.0;
+    for (int i = 0; i < s.phaseIndex && static_cast<std::size_t>(i) < s.phases.size(); ++i) {
+        before += s.phases[static_cast<std::size_t>(i)].trials;
+        marks.push_back({before + 0.5, tr("phase %1").arg(QString::fromStdString(s.phases[static_cast<std::size_t>(i) + 1].name))});
+    }
+    plots_->setPhaseMarks(marks);
     plots_->replot();
 
     const QString phaseName = s.phases.empty() ? QString()

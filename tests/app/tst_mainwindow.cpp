@@ -613,10 +613,32 @@ private slots:
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty() && s.plans == 0; }));
         QTRY_VERIFY_WITH_TIMEOUT(!w.plots()->deltaPlot()->isVisible(), 5000);
         QCOMPARE(w.plots()->anglePlot()->legend->itemCount(), 1); // θ only
-        QVERIFY(w.openPreset(preset("ri-indirect.json"), 1));
-        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.plans == 1; }));
-        QTRY_VERIFY_WITH_TIMEOUT(w.plots()->deltaPlot()->isVisible(), 5000);
-        QCOMPARE(w.plots()->anglePlot()->legend->itemCount(), 3);
+        // A two-level run shows δ_i; its legend lists a plan's series once it has a curve: the
+        // explicit role's angle and Y_1 on Table 2, only Y_1 on RI (its plan asks for no angle).
+        auto legendNames = [&w] {
+            QStringList names;
+            QCPLegend* legend = w.plots()->anglePlot()->legend;
+            for (int i = 0; i < legend->itemCount(); ++i)
+                if (auto* item = qobject_cast<QCPPlottableLegendItem*>(legend->item(i)))
+                    names << item->plottable()->name();
+            return names;
+        };
+        for (const char* name : {"table2-indirect-erl.json", "ri-indirect.json"}) {
+            QVERIFY(w.openPreset(preset(name), 1));
+            QVERIFY(waitFor(w, [](const Snapshot& s) { return s.plans == 1; }));
+            QTRY_VERIFY_WITH_TIMEOUT(w.plots()->deltaPlot()->isVisible(), 5000);
+            QTRY_COMPARE_WITH_TIMEOUT(legendNames(), QStringList{"θ"}, 5000); // nothing to draw yet
+            QMetaObject::invokeMethod(w.worker(), "advancePhase"); // phase II: the plan at work
+            QMetaObject::invokeMethod(w.worker(), "start");
+            QVERIFY(waitFor(w, [](const Snapshot& s) { return s.t.size() > 10 && s.phaseIndex > 0; }, 30000));
+            QMetaObject::invokeMethod(w.worker(), "pause");
+            const QStringList expected = QString(name).startsWith("ri")
+                                             ? QStringList{"θ", "plan Y_1"}
+                                             : QStringList{"θ", "θ planned", "plan Y_1"};
+            QTRY_COMPARE_WITH_TIMEOUT(legendNames(), expected, 5000);
+            // Where phase II began is marked on steps per trial.
+            QTRY_COMPARE_WITH_TIMEOUT(w.plots()->phaseLabels(), QStringList{"phase II"}, 5000);
+        }
     }
 
     // Run → Copy as command line: the hbac-cli line, run, gives the window's run, edits included.
@@ -917,7 +939,7 @@ private slots:
         QVERIFY(svgText.contains("<svg") && svgText.contains("width=\"900"));
         QVERIFY(csv.open(QIODevice::ReadOnly));
         const QByteArray header = csv.readLine();
-        QVERIFY2(header.contains("trial") && header.contains("control steps per trial"), header.constData());
+        QVERIFY2(header.contains("trial") && header.contains("steps per trial"), header.constData());
         QFile metrics(dir.filePath("metrics.csv"));
         QVERIFY(metrics.open(QIODevice::ReadOnly));
         QCOMPARE(metrics.readLine().trimmed(), QByteArray("phase,trial,steps,delta_1"));

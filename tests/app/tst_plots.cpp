@@ -1,0 +1,245 @@
+// The plots, the cart-pole view and the lessons' notation, on their own (offscreen): legends
+// outside the data, phase boundaries on steps per trial, the longest trial fully drawn, log ticks
+// that start at 1, time axes that start afresh on reset, no force arrow for a force shown as 0 N,
+// and every shipped lesson's equations rendered as math.
+#include "CartPoleView.h"
+#include "LessonPanel.h"
+#include "TrainingPlots.h"
+
+#include "hbac/Config.hpp"
+
+#include <qcustomplot.h>
+
+#include <QtTest>
+
+#include <QDir>
+#include <QImage>
+#include <QRegularExpression>
+
+#include <random>
+
+namespace {
+int arrowPixels(const QImage& image)
+{
+    int n = 0;
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+            const QColor c = image.pixelColor(x, y);
+            n += std::abs(c.red() - 170) < 8 && std::abs(c.green() - 60) < 8 && std::abs(c.blue() - 160) < 8;
+        }
+    return n;
+}
+} // namespace
+
+class TestPlots : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() { QLocale::setDefault(QLocale::c()); }
+
+    // A two-level run's plots, filled with random trials and traces at random sizes: no legend
+    // overlaps its plot's data area.
+    void legendsNeverCoverTheData()
+    {
+        std::mt19937 rng(7);
+        for (int round = 0; round < 6; ++round) {
+            TrainingPlots plots;
+            plots.resize(400 + static_cast<int>(rng() % 900), 300 + static_cast<int>(rng() % 500));
+            plots.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&plots));
+            plots.reset(1 + round % 2);
+            QVector<double> trial, steps;
+            QVector<QVector<double>> deltas(1 + round % 2);
+            for (int i = 0; i < 300; ++i) {
+                trial << i + 1;
+                steps << 1 + static_cast<double>(rng() % 20000);
+                for (auto& d : deltas)
+                    d << static_cast<double>(rng() % 100) / 1000.0;
+            }
+            plots.addTrials(trial, steps, deltas);
+            QVector<double> t, v;
+            for (int i = 0; i < 200; ++i) {
+                t << i * 0.02;
+                v << std::sin(i * 0.1);
+            }
+            plots.setTraces(t, v, v, v, v, v);
+            for (QCustomPlot* p : plots.plots()) {
+                if (!p->isVisible())
+                    continue;
+                p->replot();
+                QVERIFY(p->legend->visible());
+                QVERIFY2(p->legend->itemCount() > 0, qPrintable(p->objectName()));
+                const QRect data = p->axisRect()->rect();
+                const QRect legend = p->legend->outerRect();
+                QVERIFY2(!data.intersects(legend),
+                         qPrintable(QString("%1: legend %2,%3 %4x%5 over the data %6,%7 %8x%9")
+                                        .arg(p->objectName())
+                                        .arg(legend.x()).arg(legend.y()).arg(legend.width()).arg(legend.height())
+                                        .arg(data.x()).arg(data.y()).arg(data.width()).arg(data.height())));
+                QVERIFY2(p->rect().contains(legend), qPrintable(p->objectName()));
+            }
+        }
+    }
+
+    // Phase boundaries: drawn where they are set, labelled, replaced by the next set, gone on
+    // reset.
+    void phaseBoundariesAreMarkedAndCleared()
+    {
+        TrainingPlots plots;
+        plots.reset(1);
+        QVERIFY(plots.phaseLabels().isEmpty());
+        plots.setPhaseMarks({{12.5, "phase II"}});
+        QCOMPARE(plots.phaseLabels(), QStringList{"phase II"});
+        plots.setPhaseMarks({{12.5, "phase II"}, {40.5, "phase III"}, {41.5, "phase IV"}});
+        QCOMPARE(plots.phaseLabels(), (QStringList{"phase II", "phase III", "phase IV"}));
+        int lines = 0;
+        for (int i = 0; i < plots.stepsPlot()->itemCount(); ++i)
+            if (auto* line = qobject_cast<QCPItemStraightLine*>(plots.stepsPlot()->item(i))) {
+                ++lines;
+                QVERIFY(line->point1->coords().x() == line->point2->coords().x()); // vertical
+            }
+        QCOMPARE(lines, 3);
+        plots.reset(1);
+        QVERIFY(plots.phaseLabels().isEmpty());
+        QCOMPARE(plots.stepsPlot()->itemCount(), 0);
+    }
+
+    // The longest trial (a success) is drawn whole: its marker below the top of the axes, on the
+    // log and the linear axis, whatever the longest trial is.
+    void theLongestTrialIsFullyVisible()
+    {
+        for (bool log : {true, false})
+            for (double longest : {20000.0, 3000.0, 150.0, 12.0}) {
+                TrainingPlots plots;
+                plots.resize(600, 400);
+                plots.show();
+                QVERIFY(QTest::qWaitForWindowExposed(&plots));
+                plots.setLogSteps(log);
+                plots.reset(0);
+                plots.addTrials({1, 2, 3}, {5, longest, 7}, {});
+                QCustomPlot* p = plots.stepsPlot();
+                p->replot();
+                const double y = p->yAxis->coordToPixel(longest);
+                const double marker = p->graph(0)->scatterStyle().size(); // its diameter
+                QVERIFY2(y - p->axisRect()->top() >= marker,
+                         qPrintable(QString("%1 steps drawn %2 px below the top (%3 axis)")
+                                        .arg(longest).arg(y - p->axisRect()->top()).arg(log ? "log" : "linear")));
+            }
+    }
+
+    // The log axis of steps per trial starts at 1 and counts 1 2 5 10 20 ... where there is room,
+    // powers of ten on a long run, and never more labels than fit the axis's height.
+    void logTicksStartAtOne()
+    {
+        for (const QSize size : {QSize(900, 1000), QSize(600, 400), QSize(440, 240)}) {
+            TrainingPlots plots;
+            plots.resize(size);
+            plots.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&plots));
+            plots.setLogSteps(true);
+            plots.reset(0);
+            QCustomPlot* p = plots.stepsPlot();
+            QStringList seen[2];
+            for (int when = 0; when < 2; ++when) {
+                if (when == 1)
+                    plots.addTrials({1, 2}, {3, 20000}, {});
+                p->replot();
+                p->replot(); // the second with the tick count for the laid-out height
+                const QStringList labels = p->yAxis->tickVectorLabels();
+                const QString what = QString("%1x%2 %3: %4")
+                                         .arg(size.width())
+                                         .arg(size.height())
+                                         .arg(when ? "at 20000 steps" : "at reset", labels.join(' '));
+                QVERIFY2(labels.value(0) == "1" && !labels.join(' ').contains('e'), qPrintable(what));
+                const int line = QFontMetrics(p->yAxis->tickLabelFont()).height();
+                QVERIFY2(labels.size() <= 2 || labels.size() * line * 3 / 2 <= p->axisRect()->height(), qPrintable(what)); // two at the least
+                const QVector<double> ticks = p->yAxis->tickVector();
+                for (int i = 1; i < ticks.size(); ++i)
+                    QVERIFY(ticks[i] > ticks[i - 1]);
+                seen[when] = labels;
+            }
+            if (size.height() >= 1000) {
+                QVERIFY2(seen[0].contains("2") && seen[0].contains("5") && seen[0].contains("10"), qPrintable(seen[0].join(' ')));
+                QVERIFY2(seen[1].contains("10000") && !seen[1].contains("2"), qPrintable(seen[1].join(' ')));
+            }
+        }
+    }
+
+    // Reset forgets the recent steps' time axes (a new run starts at 0 s).
+    void resetClearsTheTimeAxes()
+    {
+        TrainingPlots plots;
+        plots.reset(1);
+        QVector<double> t, v;
+        for (int i = 0; i < 100; ++i) {
+            t << 500.0 + i * 0.02;
+            v << 0.1;
+        }
+        plots.setTraces(t, v, v, v, v, v);
+        QVERIFY(plots.valuePlot()->xAxis->range().lower >= 500.0);
+        plots.reset(1);
+        for (QCustomPlot* p : {plots.valuePlot(), plots.anglePlot()}) {
+            QCOMPARE(p->xAxis->range().lower, 0.0);
+            QVERIFY(p->xAxis->range().upper <= 10.0);
+            for (int g = 0; g < p->graphCount(); ++g)
+                QCOMPARE(p->graph(g)->dataCount(), 0);
+        }
+    }
+
+    // The force arrow: none for a force shown as 0.0 N, one for a force that is shown, its
+    // length growing with the force.
+    void forceArrowOnlyForAForceShown()
+    {
+        CartPoleView view;
+        view.resize(720, 360);
+        view.setLimits(2.4, 12.0 * M_PI / 180.0, 10.0, 1.0);
+        auto drawn = [&view](double force) {
+            CartPoleView::Frame f;
+            f.force = force;
+            view.setFrame(f);
+            return arrowPixels(view.grab().toImage());
+        };
+        QCOMPARE(drawn(0.0), 0);
+        QCOMPARE(drawn(0.02), 0);
+        QCOMPARE(drawn(-0.04), 0);
+        const int small = drawn(0.3), medium = drawn(3.0), full = drawn(-10.0);
+        QVERIFY2(small > 0, "a 0.3 N force has an arrow");
+        QVERIFY2(medium > small && full > medium, qPrintable(QString("%1 %2 %3").arg(small).arg(medium).arg(full)));
+    }
+
+    // Lesson notation as math: the forms it uses, and every shipped lesson rendered with no plain
+    // notation left (no ^, no x_t, no Greek letter spelt out) and every preset key kept as written.
+    void lessonEquationsAreMath()
+    {
+        QCOMPARE(LessonPanel::mathHtml("p_t = sum over k of gamma^k r_(t+k+1)"),
+                 QString::fromUtf8("p<sub>t</sub> = Σ<sub>k</sub> γ<sup>k</sup> r<sub>t+k+1</sub>"));
+        QCOMPARE(LessonPanel::mathHtml("exp(-delta_i^2/k2^2) with bac2.gamma = 0.95"),
+                 QString::fromUtf8("exp(−δ<sub>i</sub><sup>2</sup>/k<sub>2</sub><sup>2</sup>) with bac2.gamma = 0.95"));
+        QCOMPARE(LessonPanel::mathHtml("r_hat = r_(t+1) + gamma p_(t+1) - p_t, a < b"),
+                 QString::fromUtf8("r̂ = r<sub>t+1</sub> + γ p<sub>t+1</sub> − p<sub>t</sub>, a &lt; b"));
+        const QDir dir(QStringLiteral(HBAC_SOURCE_DIR "/presets/lessons"));
+        const QStringList files = dir.entryList({"*.json"});
+        QVERIFY(files.size() >= 4);
+        static const QRegularExpression plain(R"((\^|\b(gamma|delta|theta|eta|sqrt)\b|[A-Za-z)]_[A-Za-z0-9(]))");
+        static const QRegularExpression key(R"((?<![\w.])[A-Za-z]\w*(?:\.\w+)+)");
+        for (const QString& f : files) {
+            const hbac::Config c = hbac::loadPreset(dir.filePath(f).toStdString());
+            QVERIFY2(!c.lesson.steps.empty(), qPrintable(f));
+            for (const hbac::LessonStep& s : c.lesson.steps)
+                for (const std::string& text : {s.watch, s.equation, s.next}) {
+                    const QString source = QString::fromStdString(text);
+                    QString html = LessonPanel::mathHtml(source);
+                    // Keys as written, then nothing plain outside them.
+                    for (auto it = key.globalMatch(source); it.hasNext();) {
+                        const QString k = it.next().captured();
+                        QVERIFY2(html.contains(k), qPrintable(f + ": " + k));
+                        html.remove(k);
+                    }
+                    const auto m = plain.match(html);
+                    QVERIFY2(!m.hasMatch(), qPrintable(f + ": '" + m.captured() + "' in " + html));
+                }
+        }
+    }
+};
+
+QTEST_MAIN(TestPlots)
+#include "tst_plots.moc"
