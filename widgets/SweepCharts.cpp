@@ -200,11 +200,22 @@ void SweepHeatmap::setGrid(const QString& xKey, const QStringList& xValues, cons
     QStringList ratioLabels, trialLabels;
     for (int i = 0; i < successRatio.size(); ++i) {
         ratioLabels << (cellText.size() > i ? cellText[i] : QString::number(successRatio[i], 'f', 2));
-        trialLabels << (std::isnan(meanTrials[i]) ? QStringLiteral("—")
-                                                  : QString::number(std::llround(meanTrials[i])));
+        // A cell still running (no ratio yet) says so on both maps.
+        trialLabels << (std::isnan(successRatio[i]) && cellText.size() > i ? cellText[i]
+                        : std::isnan(meanTrials[i])                      ? QStringLiteral("—")
+                                                                         : QString::number(std::llround(meanTrials[i])));
     }
     fill(success_, successMap_, successRatio, true, ratioLabels);
     fill(trials_, trialsMap_, meanTrials, false, trialLabels);
+}
+
+QStringList SweepHeatmap::cellTexts() const
+{
+    QStringList texts;
+    for (int i = 0; i < success_->itemCount(); ++i)
+        if (auto* t = qobject_cast<QCPItemText*>(success_->item(i)))
+            texts << t->text();
+    return texts;
 }
 
 void SweepHeatmap::fill(QCustomPlot* plot, QCPColorMap* map, const QVector<double>& values, bool ratio,

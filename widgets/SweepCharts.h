@@ -43,6 +43,8 @@ public:
     /// Shows no map, and `message` in its place.
     void clear(const QString& message);
     bool hasGrid() const { return nx_ > 0; }
+    /// The text of each cell of the success map, in the order iy * nx + ix.
+    QStringList cellTexts() const;
     QCustomPlot* successPlot() const { return success_; }
     QCustomPlot* trialsPlot() const { return trials_; }
     QList<QCustomPlot*> plots() const { return {success_, trials_}; }

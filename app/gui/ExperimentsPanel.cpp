@@ -1,4 +1,5 @@
 #include "ExperimentsPanel.h"
+#include "ShellWord.h"
 
 #include "SweepCharts.h"
 #include "TrainingPlots.h"
@@ -9,6 +10,13 @@
 #include <qcustomplot.h>
 
 #include <QCheckBox>
+#include <QInputDialog>
+#include <QGuiApplication>
+#include <QClipboard>
+#include <QScreen>
+#include <QSplitter>
+#include <QDialogButtonBox>
+#include <QDialog>
 #include <QComboBox>
 #include <QDir>
 #include <QFileDialog>
@@ -148,12 +156,7 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     views_ = new QTabWidget(this);
     curves_ = new CurveBandPlot(this);
     heatmap_ = new SweepHeatmap(this);
-    table_ = new QTableWidget(0, static_cast<int>(kColumns.size()), this);
-    table_->setHorizontalHeaderLabels(kColumns);
-    table_->horizontalHeaderItem(kIntervalColumn)
-        ->setToolTip(tr("95 % Wilson score interval of the success ratio (Wilson 1927)"));
-    table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-    table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    table_ = newTable(this);
 
     historyBox_ = new QComboBox(this);
     historyBox_->setObjectName("sweepHistory");
@@ -164,12 +167,31 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     deleteHistory_->setObjectName("deleteSweep");
     deleteHistory_->setToolTip(tr("Remove the sweep shown from the history"));
     deleteHistory_->setEnabled(false);
+    compare_ = new QPushButton(tr("Compare…"), this);
+    compare_->setObjectName("compareSweep");
+    compare_->setToolTip(tr("The table of the sweep shown beside that of another sweep of the history"));
+    compare_->setEnabled(false);
+    connect(compare_, &QPushButton::clicked, this, [this] {
+        QMenu menu(this);
+        for (int i = 0; i < historyCount(); ++i)
+            if (i != historyBox_->currentIndex())
+                menu.addAction(historyTitle(i), this, [this, i] { compareHistory(historyBox_->currentIndex(), i); });
+        if (menu.isEmpty())
+            menu.addAction(tr("(run another sweep to compare with)"))->setEnabled(false);
+        menu.exec(compare_->mapToGlobal(QPoint(0, compare_->height())));
+    });
+    copyLine_ = new QPushButton(tr("Copy as command line"), this);
+    copyLine_->setObjectName("copySweepCommandLine");
+    copyLine_->setToolTip(tr("The hbac-cli sweep line that runs the sweep shown (or, before the first, the one "
+                             "this form would start), to the clipboard"));
+    connect(copyLine_, &QPushButton::clicked, this, &ExperimentsPanel::copyCommandLine);
     connect(historyBox_, &QComboBox::activated, this, &ExperimentsPanel::showHistory);
     connect(deleteHistory_, &QPushButton::clicked, this, [this] { deleteHistory(historyBox_->currentIndex()); });
 
     auto* form = new QFormLayout;
     auto* historyRow = new QHBoxLayout;
     historyRow->addWidget(historyBox_, 1);
+    historyRow->addWidget(compare_);
     historyRow->addWidget(deleteHistory_);
     form->addRow(tr("Sweeps"), historyRow);
     form->addRow(tr("Seeds"), seeds_);
@@ -185,6 +207,7 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     buttons->addStretch(1);
     buttons->addWidget(controls_);
     buttons->addWidget(overlay_);
+    buttons->addWidget(copyLine_);
     buttons->addWidget(export_);
     auto* status = new QHBoxLayout;
     status->addWidget(progress_, 1);
@@ -375,6 +398,7 @@ void ExperimentsPanel::deleteHistory(int index)
     history_.erase(history_.begin() + index);
     historyBox_->removeItem(index);
     deleteHistory_->setEnabled(!history_.empty());
+    compare_->setEnabled(history_.size() >= 2);
     if (history_.empty()) {
         table_->setRowCount(0);
         results_.clear();
@@ -402,7 +426,7 @@ void ExperimentsPanel::startBatch()
     doneJobs_.clear();
     if (!overlay_->isChecked())
         curves_->clear();
-    heatmap_->clear(job0HasGrid() ? tr("The heatmap follows\nwhen the sweep ends")
+    heatmap_->clear(job0HasGrid() ? tr("The heatmap fills in\nas its cells finish")
                                   : tr("Run a sweep with a grid\nover one or two keys\n(for RI tuning: ri.k1 × ri.k2)"));
     heatmapCells_ = 0;
     doneBefore_ = 0;
@@ -449,6 +473,7 @@ void ExperimentsPanel::startNext()
             historyBox_->addItem(e.title);
             historyBox_->setCurrentIndex(historyBox_->count() - 1);
             deleteHistory_->setEnabled(true);
+            compare_->setEnabled(history_.size() >= 2);
         }
         emit finished(cancelled_);
         return;
@@ -457,6 +482,8 @@ void ExperimentsPanel::startNext()
     queue_.erase(queue_.begin());
     control_ = std::make_unique<hbac::SweepControl>();
     hbac::SweepControl* control = control_.get();
+    cellsSoFar_.clear();
+    heatmapResult_ = nlohmann::json();
     const hbac::GridSweepSpec spec = current_.spec;
     const int jobs = std::max(1, QThread::idealThreadCount());
     run_->setEnabled(false);
@@ -482,6 +509,12 @@ void ExperimentsPanel::onJobDone()
 
 void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
 {
+    addRowsTo(table_, job, result, curves_);
+}
+
+void ExperimentsPanel::addRowsTo(QTableWidget* table, const Job& job, const nlohmann::json& result,
+                                 CurveBandPlot* curves)
+{
     std::vector<const nlohmann::json*> cells;
     if (result.contains("cells"))
         for (const auto& c : result["cells"])
@@ -500,15 +533,17 @@ void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
     const int bin = hbac::binFor(longest, kCurvePoints);
     for (std::size_t k = 0; k < cells.size(); ++k) {
         const nlohmann::json& c = *cells[k];
-        const int row = table_->rowCount();
-        table_->insertRow(row);
+        const int row = table->rowCount();
+        table->insertRow(row);
         const QString cellText = cellLabel(c);
-        const hbac::CurveBand band = hbac::learningCurve(lengths[k], bin);
-        QString curveName = cellText.isEmpty() ? job.label : job.label + " " + cellText;
-        if (!lastPhase[k].isEmpty())
-            curveName += tr(", phase %1").arg(lastPhase[k]);
-        if (band.runs > 0)
-            curves_->addBand(curveName, band);
+        if (curves) {
+            const hbac::CurveBand band = hbac::learningCurve(lengths[k], bin);
+            QString curveName = cellText.isEmpty() ? job.label : job.label + " " + cellText;
+            if (!lastPhase[k].isEmpty())
+                curveName += tr(", phase %1").arg(lastPhase[k]);
+            if (band.runs > 0)
+                curves->addBand(curveName, band);
+        }
         QString phases;
         for (const auto& p : c["phases"])
             phases += QString("%1: %2 / %3  ")
@@ -534,12 +569,121 @@ void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
                                            .arg(c["successes_needing_top_level"].get<int>())
                                      : QStringLiteral("—")};
         for (int col = 0; col < values.size(); ++col)
-            table_->setItem(row, col, new QTableWidgetItem(values[col]));
+            table->setItem(row, col, new QTableWidgetItem(values[col]));
     }
+}
+
+QTableWidget* ExperimentsPanel::newTable(QWidget* parent)
+{
+    auto* table = new QTableWidget(0, static_cast<int>(kColumns.size()), parent);
+    table->setHorizontalHeaderLabels(kColumns);
+    table->horizontalHeaderItem(kIntervalColumn)
+        ->setToolTip(tr("95 % Wilson score interval of the success ratio (Wilson 1927)"));
+    table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    return table;
+}
+
+QWidget* ExperimentsPanel::compareHistory(int a, int b)
+{
+    if (a < 0 || b < 0 || a >= historyCount() || b >= historyCount())
+        return nullptr;
+    auto* dialog = new QDialog(this);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    dialog->setObjectName("compareSweeps");
+    dialog->setWindowTitle(tr("Compare sweeps"));
+    auto* split = new QSplitter(Qt::Horizontal, dialog);
+    for (int index : {a, b}) {
+        const Entry& e = history_[static_cast<std::size_t>(index)];
+        auto* side = new QWidget(split);
+        auto* v = new QVBoxLayout(side);
+        v->setContentsMargins(0, 0, 0, 0);
+        auto* title = new QLabel("<b>" + e.title.toHtmlEscaped() + "</b>", side);
+        title->setWordWrap(true);
+        v->addWidget(title);
+        QTableWidget* table = newTable(side);
+        table->setObjectName(index == a ? "compareLeft" : "compareRight");
+        for (std::size_t k = 0; k < e.jobs.size(); ++k)
+            addRowsTo(table, e.jobs[k], e.results[k], nullptr);
+        v->addWidget(table, 1);
+        QStringList lines;
+        for (const Job& j : e.jobs)
+            lines << commandLineFor(j);
+        auto* command = new QLabel(lines.join('\n').toHtmlEscaped().replace('\n', "<br>"), side);
+        command->setTextInteractionFlags(Qt::TextSelectableByMouse);
+        command->setWordWrap(true);
+        command->setObjectName("compareCommand");
+        v->addWidget(command);
+    }
+    auto* layout = new QVBoxLayout(dialog);
+    layout->addWidget(split, 1);
+    auto* close = new QDialogButtonBox(QDialogButtonBox::Close, dialog);
+    connect(close, &QDialogButtonBox::rejected, dialog, &QDialog::close);
+    layout->addWidget(close);
+    // As large as the screen allows: two tables side by side.
+    const QRect screen = this->screen() ? this->screen()->availableGeometry() : QRect(0, 0, 1280, 720);
+    dialog->resize(std::min(1400, screen.width() - 40), std::min(600, screen.height() - 80));
+    dialog->show();
+    return dialog;
+}
+
+QString ExperimentsPanel::commandLineFor(const Job& job)
+{
+    QStringList words{"hbac-cli", "sweep", "--preset", QString::fromStdString(job.spec.preset), "--seeds",
+                      job.spec.firstSeed == job.spec.lastSeed
+                          ? QString::number(job.spec.firstSeed)
+                          : QString("%1-%2").arg(job.spec.firstSeed).arg(job.spec.lastSeed)};
+    for (const QString& o : job.overrides)
+        words << "--set" << o;
+    for (const auto& axis : job.spec.grid) {
+        QStringList values;
+        for (const auto& v : axis.values)
+            values << QString::fromStdString(v);
+        words << "--grid" << QString::fromStdString(axis.key) + "=" + values.join(',');
+    }
+    if (job.spec.controls)
+        words << "--controls";
+    words << "--curves";
+    return shellLine(words);
+}
+
+QStringList ExperimentsPanel::sweepCommandLines() const
+{
+    QStringList lines;
+    if (!doneJobs_.empty()) {
+        for (const Job& j : doneJobs_)
+            lines << commandLineFor(j);
+        return lines;
+    }
+    // Nothing run yet: the sweep the form would start.
+    Job job;
+    job.spec.preset = preset_.toStdString();
+    job.overrides = overridesEdit_->text().split(' ', Qt::SkipEmptyParts);
+    const QString t = seeds_->text().trimmed();
+    const auto dash = t.indexOf('-');
+    job.spec.firstSeed = t.left(dash < 0 ? t.size() : dash).toULongLong();
+    job.spec.lastSeed = dash < 0 ? job.spec.firstSeed : t.mid(dash + 1).toULongLong();
+    try {
+        for (const QString& axis : grid_->text().split(' ', Qt::SkipEmptyParts))
+            job.spec.grid.push_back(hbac::parseGridAxis(axis.toStdString()));
+    } catch (const std::exception&) {
+        job.spec.grid.clear(); // a grid that does not parse is not copied
+    }
+    job.spec.controls = controls_->isChecked();
+    return {commandLineFor(job)};
+}
+
+void ExperimentsPanel::copyCommandLine()
+{
+    const QString text = sweepCommandLines().join('\n');
+    QGuiApplication::clipboard()->setText(text);
+    eta_->setText(tr("copied the command line"));
+    emit commandLineCopied(text);
 }
 
 void ExperimentsPanel::updateProgress()
 {
+    showHeatmapSoFar();
     const int done = doneBefore_ + (control_ ? control_->finished.load() : 0);
     progress_->setRange(0, std::max(1, totalAll_));
     progress_->setValue(done);
@@ -559,7 +703,7 @@ void ExperimentsPanel::cancel()
         control_->cancel = true;
 }
 
-void ExperimentsPanel::showHeatmap(const Job& job, const nlohmann::json& result)
+void ExperimentsPanel::showHeatmap(const Job& job, const nlohmann::json& result, bool soFar)
 {
     const auto& grid = job.spec.grid;
     if (grid.empty() || !result.contains("cells"))
@@ -593,6 +737,11 @@ void ExperimentsPanel::showHeatmap(const Job& job, const nlohmann::json& result)
             const auto at = static_cast<qsizetype>(iy * nx + ix);
             const int n = cell["experiments"].get<int>();
             const int ok = cell["successes"].get<int>();
+            const int of = static_cast<int>(job.spec.lastSeed - job.spec.firstSeed + 1);
+            if (soFar && n < of) { // still running: what is in so far, no colour yet
+                text[at] = n == 0 ? QStringLiteral("…") : tr("%1/%2 of %3…").arg(ok).arg(n).arg(of);
+                continue;
+            }
             if (n > 0)
                 ratio[at] = static_cast<double>(ok) / n;
             if (!cell["mean_trials_to_success"].is_null())
@@ -601,9 +750,44 @@ void ExperimentsPanel::showHeatmap(const Job& job, const nlohmann::json& result)
         }
     heatmapJob_ = job;
     heatmapCells_ = cells.size();
+    heatmapResult_ = soFar ? nlohmann::json() : result;
     heatmap_->setGrid(QString::fromStdString(grid[0].key), xs,
                       grid.size() == 2 ? QString::fromStdString(grid[1].key) : QString(), ys, ratio,
                       trials, text);
+}
+
+void ExperimentsPanel::showHeatmapSoFar()
+{
+    if (!control_ || current_.spec.grid.empty() || current_.spec.grid.size() > 2)
+        return;
+    const auto done = control_->takeFinished();
+    if (done.empty() && !cellsSoFar_.empty())
+        return;
+    const std::size_t cells = hbac::expandGrid(current_.spec.grid).size();
+    if (cellsSoFar_.size() != cells)
+        cellsSoFar_.assign(cells, {});
+    for (const auto& f : done) {
+        if (f.cell >= cells)
+            continue;
+        CellSoFar& c = cellsSoFar_[f.cell];
+        ++c.done;
+        c.successes += f.success;
+        if (f.success)
+            c.trials += f.trialsToSuccess;
+        // In seed order, whatever order they finished in.
+        const auto at = std::lower_bound(c.seedNumbers.begin(), c.seedNumbers.end(), f.seed) - c.seedNumbers.begin();
+        c.seedNumbers.insert(c.seedNumbers.begin() + at, f.seed);
+        c.seeds.insert(static_cast<qsizetype>(at), f.success ? tr("seed %1: success, %2 trials before it").arg(f.seed).arg(f.trialsToSuccess)
+                                                              : tr("seed %1: no success").arg(f.seed));
+    }
+    nlohmann::json partial;
+    partial["cells"] = nlohmann::json::array();
+    for (const CellSoFar& c : cellsSoFar_)
+        partial["cells"].push_back({{"experiments", c.done},
+                                    {"successes", c.successes},
+                                    {"mean_trials_to_success",
+                                     c.successes ? nlohmann::json(c.trials / c.successes) : nlohmann::json(nullptr)}});
+    showHeatmap(current_, partial, true);
 }
 
 void ExperimentsPanel::onCellClicked(int ix, int iy)
@@ -628,8 +812,42 @@ void ExperimentsPanel::onCellClicked(int ix, int iy)
     for (std::size_t a = 0; a < grid.size(); ++a) // in the grid's order: cell (x, y) has value x, y
         overrides << QString("%1=%2").arg(QString::fromStdString(grid[a].key),
                                           QString::fromStdString(grid[a].values[a == 0 ? x : y]));
+    // Which of the cell's seeds: the ones finished, each with its outcome.
+    const std::size_t cell = x * ny + y;
+    QStringList items;
+    std::vector<quint64> seeds;
+    if (heatmapResult_.contains("cells") && cell < heatmapResult_["cells"].size()) {
+        for (const auto& run : heatmapResult_["cells"][cell]["runs"]) {
+            const auto seed = run["seed"].get<quint64>();
+            seeds.push_back(seed);
+            items << (run["success"].get<bool>()
+                          ? tr("seed %1: success, %2 trials before it").arg(seed).arg(run["trials_to_success"].get<double>())
+                          : tr("seed %1: no success").arg(seed));
+        }
+    } else if (cell < cellsSoFar_.size()) {
+        seeds = cellsSoFar_[cell].seedNumbers;
+        items = cellsSoFar_[cell].seeds;
+    }
+    if (seeds.empty()) { // nothing finished in it yet: its first seed
+        seeds.push_back(heatmapJob_.spec.firstSeed);
+        items << tr("seed %1").arg(heatmapJob_.spec.firstSeed);
+    }
+    int chosen = 0;
+    if (items.size() > 1) {
+        if (chooseSeed) {
+            chosen = chooseSeed(items);
+        } else {
+            bool ok = false;
+            const QString item = QInputDialog::getItem(this, tr("Open a seed"),
+                                                       tr("Which run of this cell to open in the interactive run:"),
+                                                       items, 0, false, &ok);
+            chosen = ok ? static_cast<int>(items.indexOf(item)) : -1;
+        }
+    }
+    if (chosen < 0 || chosen >= static_cast<int>(seeds.size()))
+        return;
     emit configurationRequested(QString::fromStdString(heatmapJob_.spec.preset), overrides,
-                                heatmapJob_.spec.firstSeed);
+                                seeds[static_cast<std::size_t>(chosen)]);
 }
 
 QList<QCustomPlot*> ExperimentsPanel::chartPlots() const

@@ -16,6 +16,7 @@
 #include <QFutureWatcher>
 #include <QWidget>
 
+#include <functional>
 #include <memory>
 
 class CurveBandPlot;
@@ -81,11 +82,24 @@ public:
     /// Shows a sweep of the history again (its table, curves and heatmap).
     void showHistory(int index);
     void deleteHistory(int index);
+    /// Opens the tables of two sweeps of the history side by side (with the command line of
+    /// each); the dialog, or null for an index out of range.
+    QWidget* compareHistory(int a, int b);
+    /// The hbac-cli sweep lines that run the sweep shown (one per experiment of a batch), or
+    /// before any sweep, the one the form would start.
+    QStringList sweepCommandLines() const;
+    /// Puts sweepCommandLines() on the clipboard.
+    void copyCommandLine();
+    /// Chooses which seed of a heatmap cell opens: given one line per seed, the index chosen or
+    /// -1. By default a list to pick from (with one seed, that seed at once); tests replace it.
+    std::function<int(const QStringList& seeds)> chooseSeed;
 
 signals:
     void finished(bool cancelled);
     /// A heatmap cell was clicked: open `preset` with `overrides` ("key=value") at `seed`.
     void configurationRequested(const QString& preset, const QStringList& overrides, quint64 seed);
+    /// The sweep's command lines were copied (one per line).
+    void commandLineCopied(const QString& lines);
 
 private:
     struct Job {
@@ -103,11 +117,26 @@ private:
     int historySerial_ = 0;
     class QComboBox* historyBox_ = nullptr;
     QPushButton* deleteHistory_ = nullptr;
+    QPushButton* compare_ = nullptr;
+    QPushButton* copyLine_ = nullptr;
     void startNext();
     void onJobDone();
     void addRows(const Job& job, const nlohmann::json& result);
+    static void addRowsTo(QTableWidget* table, const Job& job, const nlohmann::json& result, CurveBandPlot* curves);
+    static QTableWidget* newTable(QWidget* parent);
+    static QString commandLineFor(const Job& job);
+    /// The heatmap of the sweep running, cell by cell as their seeds finish.
+    void showHeatmapSoFar();
+    struct CellSoFar {
+        int done = 0, successes = 0;
+        double trials = 0.0; ///< summed over the successes
+        QStringList seeds;   ///< one line per finished seed, in seed order
+        std::vector<quint64> seedNumbers;
+    };
+    std::vector<CellSoFar> cellsSoFar_;
     void updateProgress();
-    void showHeatmap(const Job& job, const nlohmann::json& result);
+    void showHeatmap(const Job& job, const nlohmann::json& result, bool soFar = false);
+    nlohmann::json heatmapResult_; ///< the finished sweep the heatmap shows (null while running)
     void onCellClicked(int ix, int iy);
     void showExportMenu();
     void startBatch();

@@ -1,4 +1,5 @@
 #include "MainWindow.h"
+#include "ShellWord.h"
 
 #include "CartPoleView.h"
 #include "ExperimentsPanel.h"
@@ -561,19 +562,6 @@ QStringList MainWindow::exportAll(const QString& folder, int width, int height)
     return files;
 }
 
-namespace {
-/// A word as a POSIX shell reads it: as it is when that is safe, else in single quotes.
-QString shellWord(const QString& w)
-{
-    static const QRegularExpression plain("^[A-Za-z0-9_./=+:,@%-]+$");
-    if (!w.isEmpty() && plain.match(w).hasMatch())
-        return w;
-    QString q = w;
-    q.replace("'", "'\\''");
-    return "'" + q + "'";
-}
-} // namespace
-
 QString MainWindow::commandLine() const
 {
     QStringList words{"hbac-cli", "train"};
@@ -584,10 +572,7 @@ QString MainWindow::commandLine() const
         for (const QString& o : overrides_ + edits_)
             words << "--set" << o;
     }
-    QStringList quoted;
-    for (const QString& w : words)
-        quoted << shellWord(w);
-    QString line = quoted.join(' ');
+    QString line = shellLine(words);
     // hbac-cli applies every --set from the start; edits made while the run went on are named.
     QStringList late;
     for (const QString& e : edits_) {
@@ -697,6 +682,8 @@ void MainWindow::buildDocks()
         logEvent(tr("sweep %1: %2").arg(cancelled ? tr("cancelled") : tr("done"),
                                         n > 0 ? experiments_->historyTitle(n - 1) : QString()));
     });
+    connect(experiments_, &ExperimentsPanel::commandLineCopied, this,
+            [this](const QString& lines) { logEvent(tr("copied the sweep's command line: %1").arg(lines)); });
     connect(experiments_, &ExperimentsPanel::configurationRequested, this,
             [this, plotDock](const QString& preset, const QStringList& overrides, quint64 seed) {
                 if (openPreset(preset, seed, true, overrides)) {

@@ -180,6 +180,20 @@ json assemble(const json& spec, const std::vector<std::vector<std::pair<std::str
 
 } // namespace
 
+std::vector<SweepControl::Finished> SweepControl::takeFinished()
+{
+    const std::lock_guard<std::mutex> hold(finishedLock_);
+    std::vector<Finished> out;
+    out.swap(finished_);
+    return out;
+}
+
+void SweepControl::recordFinished(const Finished& f)
+{
+    const std::lock_guard<std::mutex> hold(finishedLock_);
+    finished_.push_back(f);
+}
+
 json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
 {
     if (spec.shardCount < 1 || spec.shardIndex < 1 || spec.shardIndex > spec.shardCount)
@@ -243,6 +257,14 @@ json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
             if (!runToEnd(c))
                 return;
             r["success_without_top_level"] = c.result().success;
+        }
+        if (control) {
+            SweepControl::Finished f;
+            f.cell = units[i].cell;
+            f.seed = units[i].seed;
+            f.success = r["success"].get<bool>();
+            f.trialsToSuccess = f.success ? r["trials_to_success"].get<double>() : 0.0;
+            control->recordFinished(f);
         }
         units[i].result = std::move(r);
         if (control)

@@ -702,6 +702,98 @@ private slots:
         QCOMPARE(w.suggestedAgentPath(), QString("table1-case3-indirect-17hz-seed4-trial1.json"));
     }
 
+    // While a grid sweep runs its heatmap fills in cell by cell; a sweep cancelled then is kept in
+    // the history as cancelled, with the cells that finished.
+    void heatmapFillsInAsCellsFinish()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case1-indirect-50hz.json"), 1));
+        ExperimentsPanel* e = w.experiments();
+        QSignalSpy done(e, &ExperimentsPanel::finished);
+        // The first cell (two trials a run) ends at once, the second (3,000) takes a while.
+        QVERIFY(e->runSweep(1, 20, "experiment.max_trials=2,3000"));
+        SweepHeatmap* h = e->heatmap();
+        QTRY_VERIFY_WITH_TIMEOUT(h->hasGrid() && h->cellTexts().value(0) == "0/20", 30000);
+        QVERIFY(e->running());
+        QVERIFY2(h->cellTexts().value(1).endsWith("…"), qPrintable(h->cellTexts().join(" | ")));
+        auto* map = qobject_cast<QCPColorMap*>(h->successPlot()->plottable(0));
+        QCOMPARE(map->data()->cell(0, 0), 0.0);        // a finished cell has its colour
+        QVERIFY(std::isnan(map->data()->cell(1, 0)));  // a running one none yet
+        e->cancel();
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 30000);
+        QVERIFY(done.first().at(0).toBool());
+        QCOMPARE(e->historyCount(), 1);
+        QVERIFY2(e->historyTitle(0).contains("(cancelled)"), qPrintable(e->historyTitle(0)));
+        QCOMPARE(e->results().at(0)["cells"][0]["experiments"].get<int>(), 20);
+        QVERIFY(e->results().at(0)["cells"][1]["experiments"].get<int>() < 20);
+        e->showHistory(0);
+        QCOMPARE(h->cellTexts().value(0), QString("0/20"));
+    }
+
+    // Two sweeps of the history side by side, each table as it was; the sweep's command line,
+    // run, gives the sweep's results.
+    void sweepsCompareAndCopyAsACommandLine()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case6-direct-17hz.json"), 1));
+        ExperimentsPanel* e = w.experiments();
+        QSignalSpy done(e, &ExperimentsPanel::finished);
+        QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("bac.critic.learning_rate"), 5000);
+        QVERIFY(w.parameters()->enter("bac.critic.learning_rate", "0.025"));
+        QTRY_COMPARE_WITH_TIMEOUT(e->findChild<QLineEdit*>("overrides")->text(), QString("bac.critic.learning_rate=0.025"), 5000);
+        e->controlsBox()->setChecked(true);
+        QVERIFY(e->runSweep(1, 3, "bac.noise=0.1,0.2"));
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
+        const QString first = e->tableCsv();
+        e->copyCommandLine();
+        const QString line = QGuiApplication::clipboard()->text();
+        QVERIFY(w.events().last().contains(line)); // and in the event log
+        QCOMPARE(line, QString("hbac-cli sweep --preset %1 --seeds 1-3 --set bac.critic.learning_rate=0.025 "
+                               "--grid bac.noise=0.1,0.2 --controls --curves")
+                           .arg(preset("table1-case6-direct-17hz.json")));
+        QStringList args = QProcess::splitCommand(line);
+        QCOMPARE(args.takeFirst(), QString("hbac-cli"));
+        QProcess cli;
+        cli.start(QStringLiteral(HBAC_CLI), args << "--jobs" << "2");
+        QVERIFY(cli.waitForFinished(120000));
+        QCOMPARE(cli.exitCode(), 0);
+        nlohmann::json fromCli = nlohmann::json::parse(cli.readAllStandardOutput().toStdString());
+        nlohmann::json fromPanel = e->results().at(0);
+        QCOMPARE(fromCli["cells"].dump(), fromPanel["cells"].dump());
+
+        e->controlsBox()->setChecked(false);
+        QVERIFY(e->runSweep(4, 5));
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 2, 60000);
+        const QString second = e->tableCsv();
+        auto* compare = e->findChild<QPushButton*>("compareSweep");
+        QVERIFY(compare && compare->isEnabled());
+        QWidget* side = e->compareHistory(0, 1);
+        QVERIFY(side && side->isVisible());
+        auto* left = side->findChild<QTableWidget*>("compareLeft");
+        auto* right = side->findChild<QTableWidget*>("compareRight");
+        QVERIFY(left && right);
+        auto csvOf = [](QTableWidget* t) {
+            QStringList rows;
+            for (int r = 0; r < t->rowCount(); ++r) {
+                QStringList row;
+                for (int c = 0; c < t->columnCount(); ++c)
+                    row << t->item(r, c)->text();
+                rows << row.join('|');
+            }
+            return rows;
+        };
+        QCOMPARE(left->rowCount(), 2);
+        QCOMPARE(right->rowCount(), 1);
+        for (const QString& row : csvOf(left))
+            QVERIFY2(first.contains(row.section('|', 2, 2)), qPrintable(row));
+        QVERIFY(csvOf(right).value(0).contains("table1-case6-direct-17hz bac.critic.learning_rate=0.025|"));
+        QCOMPARE(e->tableCsv(), second); // the panel's own table is untouched
+        QVERIFY(!e->compareHistory(0, 5));
+        side->close();
+    }
+
     // Sweeps accumulate in a history: a new one does not lose the last, each can be shown again
     // (its table as it was) and deleted.
     void sweepsAccumulateInAHistory()
@@ -1142,10 +1234,24 @@ private slots:
         QTest::qWait(50);
         h->successPlot()->replot();
         QSignalSpy opened(e, &ExperimentsPanel::configurationRequested);
+        // A cell opens any of its seeds: the list names each with its outcome.
+        QStringList offered;
+        e->chooseSeed = [&offered](const QStringList& seeds) {
+            offered = seeds;
+            return 2;
+        };
         QTest::mouseClick(h->successPlot(), Qt::LeftButton, {}, h->cellCentre(1, 2));
         QCOMPARE(opened.count(), 1);
         QCOMPARE(opened.first().at(1).toStringList(),
                  (QStringList{"experiment.max_trials=200", "bac.noise=0.3"}));
+        QCOMPARE(offered.size(), 3);
+        for (int k = 0; k < 3; ++k) {
+            const auto& run = cells[5]["runs"][static_cast<std::size_t>(k)];
+            QVERIFY2(offered[k].startsWith(QString("seed %1: %2").arg(k + 1).arg(run["success"].get<bool>() ? "success" : "no success")),
+                     qPrintable(offered[k]));
+        }
+        QCOMPARE(opened.first().at(2).toULongLong(), 3ULL);
+        e->chooseSeed = [](const QStringList&) { return 0; };
         QTest::mouseClick(h->successPlot(), Qt::LeftButton, {}, h->cellCentre(0, 1));
         QCOMPARE(opened.count(), 2);
         QCOMPARE(opened.last().at(1).toStringList(),

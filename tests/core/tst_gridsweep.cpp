@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <thread>
 
 using namespace hbac;
@@ -393,6 +394,37 @@ private slots:
             for (int n : lengths)
                 sum += n;
             QCOMPARE(sum, r["steps"].get<long long>());
+        }
+    }
+
+    // What a sweep reports as each experiment finishes is, once it ends, exactly its runs: every
+    // (cell, seed) once, with the success and trials to success of the run in the output.
+    void finishedExperimentsAreReportedAsTheyEnd()
+    {
+        GridSweepSpec s = spec("table1-case3-indirect-17hz.json", 3);
+        s.base.experiment.max_trials = 60;
+        s.grid = {parseGridAxis("bac.action.learning_rate=0.01,0.02"), parseGridAxis("bac.gamma=0.9,0.95")};
+        SweepControl control;
+        std::vector<SweepControl::Finished> seen;
+        json out;
+        std::thread t([&] { out = runGridSweep(s, 2, &control); });
+        while (control.finished.load() < 12) {
+            for (const auto& f : control.takeFinished())
+                seen.push_back(f);
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        }
+        t.join();
+        for (const auto& f : control.takeFinished())
+            seen.push_back(f);
+        QCOMPARE(static_cast<int>(seen.size()), 12);
+        std::set<std::pair<std::size_t, std::uint64_t>> pairs;
+        for (const auto& f : seen) {
+            QVERIFY(pairs.insert({f.cell, f.seed}).second);
+            QVERIFY(f.cell < 4 && f.seed >= 1 && f.seed <= 3);
+            const json& run = out["cells"][f.cell]["runs"][f.seed - 1];
+            QCOMPARE(run["seed"].get<std::uint64_t>(), f.seed);
+            QCOMPARE(run["success"].get<bool>(), f.success);
+            QCOMPARE(f.trialsToSuccess, f.success ? run["trials_to_success"].get<double>() : 0.0);
         }
     }
 

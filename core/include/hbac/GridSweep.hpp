@@ -8,6 +8,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <atomic>
+#include <mutex>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -45,6 +46,21 @@ struct SweepControl {
     std::atomic<bool> cancel{false};  ///< set to stop: running experiments stop within ~4,096 steps
     std::atomic<int> finished{0};     ///< experiments finished so far
     std::atomic<int> total{0};        ///< experiments in this shard
+    /// An experiment as it finishes, for a caller that shows results before the sweep ends
+    /// (the workbench's heatmap fills in cell by cell).
+    struct Finished {
+        std::size_t cell = 0;         ///< index into expandGrid(spec.grid)
+        std::uint64_t seed = 0;
+        bool success = false;
+        double trialsToSuccess = 0.0; ///< as the summary's mean_trials_to_success counts them
+    };
+    /// Takes the experiments finished since the last call, in the order they finished.
+    std::vector<Finished> takeFinished();
+    void recordFinished(const Finished& f);
+
+private:
+    std::mutex finishedLock_;
+    std::vector<Finished> finished_;
 };
 
 /// Runs this shard's experiments on `jobs` threads and returns the sweep's JSON (see "What a
