@@ -60,8 +60,8 @@ int runGuiBench(double seconds)
     MainWindow w;
     w.confirmDiscard = nullptr; // a measurement never asks
     w.setPersistView(false);
-    QMetaObject::invokeMethod(w.worker(), "load", Qt::BlockingQueuedConnection,
-                              Q_ARG(hbac::Config, c), Q_ARG(quint64, 1));
+    QMetaObject::invokeMethod(w.worker(), [worker = w.worker(), c] { worker->load(c, 1); },
+                              Qt::BlockingQueuedConnection);
     QApplication::processEvents(); // deliver the first snapshot before the synthetic trials
     constexpr int kTrials = 100000;
     QVector<double> trial(kTrials), steps(kTrials);
@@ -109,7 +109,7 @@ int runGuiBench(double seconds)
         done.start(static_cast<int>(seconds / 3 * 2 * 1000));
     });
     QObject::connect(&done, &QTimer::timeout, &loop, &QEventLoop::quit);
-    QMetaObject::invokeMethod(w.worker(), "start", Qt::QueuedConnection);
+    QMetaObject::invokeMethod(w.worker(), &TrainingWorker::start, Qt::QueuedConnection);
     warm.start(500);
     loop.exec();
     probe.stop();

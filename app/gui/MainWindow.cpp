@@ -110,6 +110,15 @@ MainWindow::MainWindow(QWidget* parent)
 
     worker_->moveToThread(&thread_);
     connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
+    // Window -> worker: typed signals, queued onto the worker's thread.
+    connect(this, &MainWindow::loadRequested, worker_, &TrainingWorker::load);
+    connect(this, &MainWindow::startRequested, worker_, &TrainingWorker::start);
+    connect(this, &MainWindow::resetRequested, worker_, &TrainingWorker::reset);
+    connect(this, &MainWindow::parameterRequested, worker_, &TrainingWorker::setParameter);
+    connect(this, &MainWindow::speedRequested, worker_, &TrainingWorker::setSpeed);
+    connect(this, &MainWindow::agentLoadRequested, worker_, &TrainingWorker::loadAgent);
+    connect(this, &MainWindow::agentSaveRequested, worker_, &TrainingWorker::saveAgent);
+    // Worker -> window.
     connect(worker_, &TrainingWorker::snapshotReady, this, &MainWindow::showSnapshot);
     connect(worker_, &TrainingWorker::loaded, this, &MainWindow::onLoaded);
     connect(worker_, &TrainingWorker::parameterApplied, this, &MainWindow::onParameterApplied);
@@ -174,7 +183,7 @@ MainWindow::MainWindow(QWidget* parent)
         if (path.isEmpty())
             return false;
         // Saved before going on: the worker writes it now.
-        QMetaObject::invokeMethod(worker_, "saveAgent", Qt::BlockingQueuedConnection, Q_ARG(QString, path));
+        QMetaObject::invokeMethod(worker_, [w = worker_, path] { w->saveAgent(path); }, Qt::BlockingQueuedConnection);
         return QFileInfo::exists(path);
     };
     // The first launch fits the screen it opens on; a saved geometry is fitted too (the
@@ -504,7 +513,7 @@ void MainWindow::openAgent(const QString& path, bool interactive)
     // The window takes the agent's name only once it has loaded (onLoaded).
     pendingAgent_ = path;
     pendingAgentInteractive_ = interactive;
-    QMetaObject::invokeMethod(worker_, "loadAgent", Q_ARG(QString, path));
+    emit agentLoadRequested(path);
 }
 
 QString MainWindow::suggestedAgentPath() const
@@ -533,14 +542,14 @@ QString MainWindow::successCriterionText() const
 
 void MainWindow::saveAgent(const QString& path)
 {
-    QMetaObject::invokeMethod(worker_, "saveAgent", Q_ARG(QString, path));
+    emit agentSaveRequested(path);
 }
 
 void MainWindow::exportMetricsInto(const QString& folder, QStringList& files)
 {
     const QString metrics = QDir(folder).filePath("metrics.csv");
-    QMetaObject::invokeMethod(worker_, "exportMetrics", Qt::BlockingQueuedConnection,
-                              Q_ARG(QString, metrics));
+    QMetaObject::invokeMethod(worker_, [w = worker_, metrics] { w->exportMetrics(metrics); },
+                              Qt::BlockingQueuedConnection);
     if (QFile::exists(metrics))
         files << metrics;
     QSettings().setValue("export/folder", folder);
@@ -704,8 +713,7 @@ void MainWindow::buildDocks()
     addDockWidget(Qt::RightDockWidgetArea, phaseDock);
     connect(phases_, &PhaseStepper::advanceRequested, worker_, &TrainingWorker::advancePhase);
     connect(phases_, &PhaseStepper::automaticChanged, this, [this](bool on) {
-        QMetaObject::invokeMethod(worker_, "setParameter", Q_ARG(QString, "phases.switching"),
-                                  Q_ARG(QString, on ? "auto" : "budget"));
+        emit parameterRequested(QStringLiteral("phases.switching"), on ? QStringLiteral("auto") : QStringLiteral("budget"));
     });
 
     params_ = new ParameterPanel(this);
@@ -719,7 +727,7 @@ void MainWindow::buildDocks()
     connect(params_, &ParameterPanel::edited, this, [this](const QString& k, const QString& v) {
         if (const hbac::ParamInfo* info = hbac::findParameter(k.toStdString()))
             editBefore_[k] = ParameterPanel::formatValue(info->get(config_));
-        QMetaObject::invokeMethod(worker_, "setParameter", Q_ARG(QString, k), Q_ARG(QString, v));
+        emit parameterRequested(k, v);
     });
 
     description_ = new QLabel(this);
@@ -779,7 +787,7 @@ void MainWindow::buildActions()
         // The agent saved is the one shown when the dialog opened: the run pauses meanwhile.
         const bool wasRunning = last_.running;
         if (wasRunning)
-            QMetaObject::invokeMethod(worker_, "pause", Qt::BlockingQueuedConnection);
+            QMetaObject::invokeMethod(worker_, &TrainingWorker::pause, Qt::BlockingQueuedConnection);
         const QString path = QFileDialog::getSaveFileName(this, tr("Save agent — %1").arg(successCriterionText()),
                                                           suggestedAgentPath(), tr("Agents (*.json)"));
         if (!path.isEmpty()) {
@@ -787,7 +795,7 @@ void MainWindow::buildActions()
             saveAgent(path);
         }
         if (wasRunning)
-            QMetaObject::invokeMethod(worker_, "start");
+            emit startRequested();
     });
     save->setShortcut(QKeySequence::Save);
     file->addSeparator();
@@ -871,7 +879,7 @@ void MainWindow::buildActions()
     connect(reset_, &QAction::triggered, this, [this] {
         if (hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Reset")))
             return;
-        QMetaObject::invokeMethod(worker_, "reset");
+        emit resetRequested();
     });
     run->addAction(reset_);
     bar->addAction(reset_);
@@ -1062,7 +1070,7 @@ void MainWindow::applySpeed()
         n.remove(QChar(0x00D7));
         factor = n.toDouble();
     }
-    QMetaObject::invokeMethod(worker_, "setSpeed", Q_ARG(double, factor), Q_ARG(bool, max));
+    emit speedRequested(factor, max);
 }
 
 void MainWindow::setSpeedText(const QString& text)
@@ -1121,7 +1129,7 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
         edits_.clear();
         editStep_.clear();
         experiments_->setPreset(path, overrides);
-        QMetaObject::invokeMethod(worker_, "load", Q_ARG(hbac::Config, c), Q_ARG(quint64, seed));
+        emit loadRequested(c, seed);
         return true;
     } catch (const std::exception& e) {
         const QString msg = QString::fromUtf8(e.what());

@@ -131,6 +131,14 @@ signals:
     /// The worker's answers, re-emitted on the GUI thread.
     void runningChanged(bool running);
     void parameterApplied(const QString& key, bool live, const QString& error);
+    /// Requests to the worker (connected to its slots, run on its thread).
+    void loadRequested(const hbac::Config& config, quint64 seed);
+    void startRequested();
+    void resetRequested();
+    void parameterRequested(const QString& key, const QString& value);
+    void speedRequested(double factor, bool maximum);
+    void agentLoadRequested(const QString& path);
+    void agentSaveRequested(const QString& path);
 
 protected:
     void closeEvent(QCloseEvent* e) override;
