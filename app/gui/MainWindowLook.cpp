@@ -1,0 +1,302 @@
+// The main window's appearance: theme, zoom and presenter mode, fitting the screen, the View menu.
+#include "MainWindow.h"
+#include "ShellWord.h"
+
+#include "CartPoleView.h"
+#include "ExperimentsPanel.h"
+#include "LessonPanel.h"
+#include "NetworkInspector.h"
+#include "ParameterPanel.h"
+#include "PlotStyle.h"
+#include "PhaseStepper.h"
+#include "TrainingPlots.h"
+#include "TrainingWorker.h"
+
+#include "hbac/Files.hpp"
+#include "hbac/AgentFile.hpp"
+#include "hbac/Version.hpp"
+
+#include <qcustomplot.h>
+
+#include <QFile>
+
+#include <nlohmann/json.hpp>
+
+#include <QAction>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QMimeData>
+#include <QSettings>
+#include <QUrl>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QCoreApplication>
+#include <QActionGroup>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QHeaderView>
+#include <QStyle>
+#include <QStyleFactory>
+#include <QTableWidget>
+#include <QTextBrowser>
+#include <QTabWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QClipboard>
+#include <QGuiApplication>
+#include <QLabel>
+#include <QPlainTextEdit>
+#include <QRegularExpression>
+#include <QLineEdit>
+#include <QUndoStack>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QScreen>
+#include <QScrollArea>
+#include <QStatusBar>
+#include <QTimer>
+#include <QToolBar>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+double MainWindow::scale() const
+{
+    return zoom_ * (presenter_ ? 1.6 : 1.0);
+}
+
+void MainWindow::setPresenterMode(bool on)
+{
+    presenter_ = on;
+    if (presenterAction_ && presenterAction_->isChecked() != on)
+        presenterAction_->setChecked(on);
+    if (persistView_)
+        QSettings().setValue("view/presenter", on);
+    if (on && !presenterLayout_) {
+        layoutBeforePresenter_ = saveState();
+        geometryBeforePresenter_ = geometry();
+        presenterLayout_ = true;
+        applyLook();
+        QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+        fitToScreen();
+        QTimer::singleShot(0, this, &MainWindow::arrangeForPresenter); // once laid out and shown
+    } else if (!on && presenterLayout_) {
+        presenterLayout_ = false;
+        applyLook();
+        // The window and the docks as they were, once the smaller text is laid out (its minimum
+        // sizes would otherwise clamp the docks). On a slow machine some of the text's layout
+        // requests arrive late and move a dock by a pixel, so the layout is checked again until it
+        // has stayed as it was for a few checks in a row.
+        restoreChecks_ = 0;
+        restoreSettled_ = 0;
+        restoreLayoutBeforePresenter();
+    } else {
+        applyLook();
+    }
+}
+
+void MainWindow::restoreLayoutBeforePresenter()
+{
+    if (presenterLayout_)
+        return; // presenter mode again meanwhile
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    const bool same = geometry() == geometryBeforePresenter_ && saveState() == layoutBeforePresenter_;
+    if (same) {
+        ++restoreSettled_;
+    } else {
+        restoreSettled_ = 0;
+        setGeometry(geometryBeforePresenter_);
+        restoreState(layoutBeforePresenter_);
+    }
+    constexpr int settledChecks = 4, maxChecks = 60; // 50 ms apart: at most three seconds
+    if (restoreSettled_ < settledChecks && ++restoreChecks_ < maxChecks)
+        QTimer::singleShot(restoreChecks_ == 1 ? 0 : 50, this, &MainWindow::restoreLayoutBeforePresenter);
+}
+
+void MainWindow::showEvent(QShowEvent* e)
+{
+    QMainWindow::showEvent(e);
+    if (!shownOnce_) {
+        shownOnce_ = true;
+        fitToScreen(); // now with the window manager's frame
+    }
+}
+
+void MainWindow::resizeEvent(QResizeEvent* e)
+{
+    QMainWindow::resizeEvent(e);
+    // Whatever made it grow (larger text, a dock's new minimum), the window stays on its screen.
+    const QScreen* sc = screen();
+    if (sc && !sc->availableGeometry().contains(frameGeometry()))
+        QTimer::singleShot(0, this, &MainWindow::fitToScreen);
+}
+
+void MainWindow::fitToScreen()
+{
+    const QScreen* s = screen();
+    if (!s)
+        return;
+    const QRect avail = s->availableGeometry();
+    const QRect frame = frameGeometry();
+    const QSize decoration = frame.size() - size(); // the window manager's frame, if any
+    const QSize fits(std::min(width(), avail.width() - decoration.width()),
+                     std::min(height(), avail.height() - decoration.height()));
+    if (fits != size())
+        resize(fits);
+    QRect moved = frameGeometry();
+    moved.moveLeft(std::clamp(moved.left(), avail.left(), std::max(avail.left(), avail.right() - moved.width() + 1)));
+    moved.moveTop(std::clamp(moved.top(), avail.top(), std::max(avail.top(), avail.bottom() - moved.height() + 1)));
+    if (moved.topLeft() != frameGeometry().topLeft())
+        move(moved.topLeft());
+}
+
+void MainWindow::arrangeForPresenter()
+{
+    {
+        // For a projector: most of the height to the cart-pole, and room to read the lesson.
+        auto* plots = findChild<QDockWidget*>("plotsDock");
+        auto* desc = findChild<QDockWidget*>("presetDock");
+        auto* phases = findChild<QDockWidget*>("phasesDock");
+        // The plots as small as they can be read, the lesson the most of the right column.
+        if (plots && !plots->isFloating())
+            resizeDocks({plots}, {static_cast<int>(height() * 0.28)}, Qt::Vertical);
+        if (desc && !desc->isFloating())
+            resizeDocks({desc}, {static_cast<int>(width() * 0.3)}, Qt::Horizontal);
+        if (desc && phases && !desc->isFloating() && !lessonDock_->isFloating() && !phases->isFloating())
+            resizeDocks({desc, lessonDock_, phases},
+                        {height() / 12, height() / 2, height() / 6}, Qt::Vertical);
+        fitToScreen();
+    }
+}
+
+void MainWindow::setZoom(double zoom)
+{
+    zoom_ = std::clamp(zoom, 0.5, 3.0);
+    if (persistView_)
+        QSettings().setValue("view/zoom", zoom_);
+    applyLook();
+}
+
+bool MainWindow::setTheme(const QString& theme)
+{
+    QPalette pal;
+    if (theme == "system") {
+        if (QApplication::style()->name() != systemStyle_)
+            if (QStyle* own = QStyleFactory::create(systemStyle_))
+                QApplication::setStyle(own);
+        pal = systemPalette_;
+    } else if (theme == "light" || theme == "dark") {
+        if (QStyle* fusion = QStyleFactory::create("Fusion"))
+            QApplication::setStyle(fusion);
+        pal = QApplication::style()->standardPalette();
+        if (theme == "dark") {
+            const QColor window(45, 45, 48), base(30, 30, 32), text(225, 225, 225);
+            pal.setColor(QPalette::Window, window);
+            pal.setColor(QPalette::WindowText, text);
+            pal.setColor(QPalette::Base, base);
+            pal.setColor(QPalette::AlternateBase, window);
+            pal.setColor(QPalette::Text, text);
+            pal.setColor(QPalette::Button, window);
+            pal.setColor(QPalette::ButtonText, text);
+            pal.setColor(QPalette::ToolTipBase, window);
+            pal.setColor(QPalette::ToolTipText, text);
+            pal.setColor(QPalette::PlaceholderText, QColor(140, 140, 140));
+            pal.setColor(QPalette::Highlight, QColor(60, 120, 200));
+            pal.setColor(QPalette::HighlightedText, Qt::white);
+            pal.setColor(QPalette::Mid, QColor(90, 90, 95));
+            pal.setColor(QPalette::Light, QColor(70, 70, 75));
+            pal.setColor(QPalette::Dark, QColor(20, 20, 22));
+            pal.setColor(QPalette::Link, QColor(110, 170, 255));
+            pal.setColor(QPalette::Disabled, QPalette::Text, QColor(120, 120, 120));
+            pal.setColor(QPalette::Disabled, QPalette::ButtonText, QColor(120, 120, 120));
+            pal.setColor(QPalette::Disabled, QPalette::WindowText, QColor(120, 120, 120));
+        }
+    } else {
+        return false;
+    }
+    theme_ = theme;
+    if (persistView_)
+        QSettings().setValue("view/theme", theme);
+    for (QAction* a : findChildren<QAction*>())
+        if (a->property("theme").isValid())
+            a->setChecked(a->property("theme").toString() == theme);
+    applyingLook_ = true;
+    QApplication::setPalette(pal);
+    applyingLook_ = false;
+    applyLook();
+    return true;
+}
+
+void MainWindow::applyLook()
+{
+    const double s = scale();
+    QFont f = baseFont_;
+    if (f.pointSizeF() > 0)
+        f.setPointSizeF(baseFont_.pointSizeF() * s);
+    else
+        f.setPixelSize(std::max(6, static_cast<int>(std::lround(baseFont_.pixelSize() * s))));
+    applyingLook_ = true;
+    QApplication::setFont(f);
+    applyingLook_ = false;
+    const double lines = presenter_ ? 1.8 * zoom_ : zoom_; // presenter lines thicker than its text
+    view_->setScale(lines); // lines; its text follows the font
+    const QPalette pal = QApplication::palette();
+    for (QCustomPlot* p : findChildren<QCustomPlot*>())
+        stylePlot(p, f, lines, pal);
+    // A live plot stays tall enough to read at any text size; on a small screen the Plots dock
+    // scrolls instead of squeezing them.
+    const int lineHeight = QFontMetrics(f).height();
+    for (QCustomPlot* p : plots_->findChildren<QCustomPlot*>())
+        p->setMinimumHeight(7 * lineHeight);
+    if (lesson_)
+        lesson_->refresh(); // its highlight follows the palette
+}
+
+void MainWindow::changeEvent(QEvent* e)
+{
+    QMainWindow::changeEvent(e);
+    // A desktop switching between light and dark while "system" is chosen.
+    if (e->type() == QEvent::ApplicationPaletteChange && !applyingLook_ && theme_ == "system") {
+        systemPalette_ = QApplication::palette();
+        applyLook();
+    }
+}
+
+void MainWindow::buildViewMenu()
+{
+    QMenu* view = menuBar()->addMenu(tr("&View"));
+    presenterAction_ = view->addAction(tr("&Presenter mode"));
+    presenterAction_->setObjectName("presenterMode");
+    presenterAction_->setCheckable(true);
+    presenterAction_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P));
+    presenterAction_->setToolTip(tr("Large text, thick lines and a large cart-pole, for a projector"));
+    connect(presenterAction_, &QAction::toggled, this, &MainWindow::setPresenterMode);
+    QAction* in = view->addAction(tr("Zoom &in"), this, [this] { setZoom(zoom_ * 1.15); });
+    in->setObjectName("zoomIn");
+    in->setShortcuts({QKeySequence::ZoomIn, QKeySequence(Qt::CTRL | Qt::Key_Equal)});
+    QAction* out = view->addAction(tr("Zoom &out"), this, [this] { setZoom(zoom_ / 1.15); });
+    out->setObjectName("zoomOut");
+    out->setShortcut(QKeySequence::ZoomOut);
+    QAction* actual = view->addAction(tr("&Actual size"), this, [this] { setZoom(1.0); });
+    actual->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
+    QMenu* theme = view->addMenu(tr("&Theme"));
+    auto* group = new QActionGroup(this);
+    for (const auto& [key, label] : {std::pair{"system", tr("Follow the &system")},
+                                     std::pair{"light", tr("&Light")}, std::pair{"dark", tr("&Dark")}}) {
+        QAction* a = theme->addAction(label);
+        a->setCheckable(true);
+        a->setProperty("theme", QString(key));
+        a->setObjectName(QString("theme-%1").arg(key));
+        a->setChecked(theme_ == key);
+        group->addAction(a);
+        const QString k = key;
+        connect(a, &QAction::triggered, this, [this, k] { setTheme(k); });
+    }
+    view->addSeparator();
+    QMenu* panels = view->addMenu(tr("&Panels"));
+    for (QDockWidget* d : findChildren<QDockWidget*>())
+        panels->addAction(d->toggleViewAction());
+}

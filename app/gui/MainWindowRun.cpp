@@ -1,0 +1,417 @@
+// The main window's run: the run toolbar and speed, parameter edits, the command line, and showing
+// each snapshot of the worker.
+#include "MainWindow.h"
+#include "ShellWord.h"
+
+#include "CartPoleView.h"
+#include "ExperimentsPanel.h"
+#include "LessonPanel.h"
+#include "NetworkInspector.h"
+#include "ParameterPanel.h"
+#include "PlotStyle.h"
+#include "PhaseStepper.h"
+#include "TrainingPlots.h"
+#include "TrainingWorker.h"
+
+#include "hbac/Files.hpp"
+#include "hbac/AgentFile.hpp"
+#include "hbac/Version.hpp"
+
+#include <qcustomplot.h>
+
+#include <QFile>
+
+#include <nlohmann/json.hpp>
+
+#include <QAction>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QMimeData>
+#include <QSettings>
+#include <QUrl>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QCoreApplication>
+#include <QActionGroup>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QHeaderView>
+#include <QStyle>
+#include <QStyleFactory>
+#include <QTableWidget>
+#include <QTextBrowser>
+#include <QTabWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QClipboard>
+#include <QGuiApplication>
+#include <QLabel>
+#include <QPlainTextEdit>
+#include <QRegularExpression>
+#include <QLineEdit>
+#include <QUndoStack>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QScreen>
+#include <QScrollArea>
+#include <QStatusBar>
+#include <QTimer>
+#include <QToolBar>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+void MainWindow::buildActions()
+{
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    QAction* open = file->addAction(tr("&Open preset or agent…"), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(
+            this, tr("Open preset or agent"), QSettings().value("files/last", presetsDirectory()).toString(),
+            tr("Presets and agents (*.json)"));
+        if (!path.isEmpty()) {
+            QSettings().setValue("files/last", QFileInfo(path).absolutePath());
+            openFile(path, true);
+        }
+    });
+    open->setShortcut(QKeySequence::Open);
+    presetsMenu_ = file->addMenu(tr("&Presets"));
+    fillPresetsMenu();
+    recentMenu_ = file->addMenu(tr("&Recent files"));
+    fillRecentMenu();
+    file->addSeparator();
+    QAction* save = file->addAction(tr("&Save agent as…"), this, [this] {
+        // The agent saved is the one shown when the dialog opened: the run pauses meanwhile.
+        const bool wasRunning = last_.running;
+        if (wasRunning)
+            QMetaObject::invokeMethod(worker_, &TrainingWorker::pause, Qt::BlockingQueuedConnection);
+        const QString path = QFileDialog::getSaveFileName(this, tr("Save agent — %1").arg(successCriterionText()),
+                                                          suggestedAgentPath(), tr("Agents (*.json)"));
+        if (!path.isEmpty()) {
+            QSettings().setValue("files/last", QFileInfo(path).absolutePath());
+            saveAgent(path);
+        }
+        if (wasRunning)
+            emit startRequested();
+    });
+    save->setShortcut(QKeySequence::Save);
+    file->addSeparator();
+    QAction* exportAllAction = file->addAction(tr("&Export all…"), this, [this] {
+        const QString dir = QFileDialog::getExistingDirectory(
+            this, tr("Export plots and data into"), QSettings().value("export/folder").toString());
+        if (!dir.isEmpty())
+            exportAll(dir);
+    });
+    exportAllAction->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
+    connect(plots_, &TrainingPlots::exportAllRequested, exportAllAction, &QAction::trigger);
+    QAction* printAction = file->addAction(tr("Export for &print…"), this, [this] {
+        TrainingPlots::PrintSize size;
+        if (!TrainingPlots::askPrintSize(this, size))
+            return;
+        const QString dir = QFileDialog::getExistingDirectory(
+            this, tr("Export plots for print into"), QSettings().value("export/folder").toString());
+        if (!dir.isEmpty())
+            exportForPrint(dir, size);
+    });
+    printAction->setObjectName("exportForPrint");
+    connect(plots_, &TrainingPlots::exportForPrintRequested, printAction, &QAction::trigger);
+    file->addAction(tr("Export event &log…"), this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export event log"), "events.txt", "*.txt");
+        QString error;
+        if (!path.isEmpty() && !exportEvents(path, &error))
+            statusBar()->showMessage(tr("Event log not written: %1").arg(error), 10000);
+    })->setObjectName("exportEventLog");
+    file->addAction(tr("Export cart-pole &frame…"), this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export frame"), "cart-pole.png",
+                                                          "*.png");
+        if (!path.isEmpty())
+            view_->grab().save(path, "PNG");
+    });
+    file->addSeparator();
+    QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
+    quit->setShortcut(QKeySequence::Quit);
+
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    QAction* undo = params_->undoStack()->createUndoAction(this, tr("&Undo parameter edit"));
+    undo->setObjectName("undoParameter");
+    undo->setShortcut(QKeySequence::Undo);
+    edit->addAction(undo);
+    QAction* redo = params_->undoStack()->createRedoAction(this, tr("&Redo parameter edit"));
+    redo->setObjectName("redoParameter");
+    redo->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence::Redo});
+    edit->addAction(redo);
+    edit->addSeparator();
+    QAction* revertAll = edit->addAction(tr("Revert all parameters to the preset"), params_, &ParameterPanel::revertAll);
+    revertAll->setObjectName("revertParameters");
+
+    QMenu* run = menuBar()->addMenu(tr("&Run"));
+    QToolBar* bar = addToolBar(tr("Run"));
+    bar->setObjectName("runToolBar");
+    bar->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    auto add = [&](const QString& text, const QKeySequence& key, const QString& tip, auto slot) {
+        QAction* a = new QAction(text, this);
+        a->setShortcut(key);
+        a->setToolTip(QString("%1 (%2)").arg(tip, key.toString(QKeySequence::NativeText)));
+        connect(a, &QAction::triggered, worker_, slot);
+        run->addAction(a);
+        bar->addAction(a);
+        return a;
+    };
+    start_ = add(tr("Start"), QKeySequence(Qt::Key_F5), tr("Start or resume training"),
+                 &TrainingWorker::start);
+    start_->setObjectName("start");
+    pause_ = add(tr("Pause"), QKeySequence(Qt::Key_F6), tr("Pause training"), &TrainingWorker::pause);
+    pause_->setObjectName("pause");
+    pause_->setEnabled(false);
+    step_ = add(tr("Step"), QKeySequence(Qt::Key_F7), tr("Advance one control step"),
+                &TrainingWorker::stepOnce);
+    step_->setObjectName("step");
+    stepTrial_ = add(tr("Step trial"), QKeySequence(Qt::Key_F8), tr("Run to the end of the trial"),
+                     &TrainingWorker::stepTrial);
+    stepTrial_->setObjectName("stepTrial");
+    reset_ = new QAction(tr("Reset"), this);
+    reset_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+    reset_->setToolTip(tr("Start the run again with the current parameters (Ctrl+R)"));
+    reset_->setObjectName("reset");
+    connect(reset_, &QAction::triggered, this, [this] {
+        if (hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Reset")))
+            return;
+        emit resetRequested();
+    });
+    run->addAction(reset_);
+    bar->addAction(reset_);
+    QAction* advance = new QAction(tr("Advance phase"), this);
+    advance->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_N));
+    connect(advance, &QAction::triggered, worker_, &TrainingWorker::advancePhase);
+    run->addAction(advance);
+    run->addSeparator();
+    QAction* copyLine = run->addAction(tr("&Copy as command line"), this, [this] {
+        const QString line = commandLine();
+        QGuiApplication::clipboard()->setText(line);
+        logEvent(tr("copied the command line: %1").arg(line));
+        statusBar()->showMessage(tr("Copied: %1").arg(line), 10000);
+    });
+    copyLine->setObjectName("copyCommandLine");
+    copyLine->setToolTip(tr("The hbac-cli line that runs this experiment: the preset, the seed and every edit"));
+
+    bar->addSeparator();
+    bar->addWidget(new QLabel(tr(" Speed: "), this));
+    speed_ = new QComboBox(this);
+    speed_->setObjectName("speed");
+    speed_->setToolTip(tr("Real-time playback (the animation runs at the plant's own clock) or "
+                          "maximum speed (training as fast as it goes). Ctrl+] / Ctrl+[ change it."));
+    for (const char* s : {"0.1×", "0.25×", "0.5×", "1×", "2×", "4×", "maximum"})
+        speed_->addItem(QString::fromUtf8(s));
+    speed_->setCurrentIndex(3);
+    connect(speed_, &QComboBox::currentIndexChanged, this, &MainWindow::applySpeed);
+    bar->addWidget(speed_);
+    QAction* faster = new QAction(tr("Faster"), this);
+    faster->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_BracketRight));
+    connect(faster, &QAction::triggered, this, [this] {
+        speed_->setCurrentIndex(std::min(speed_->currentIndex() + 1, speed_->count() - 1));
+    });
+    QAction* slower = new QAction(tr("Slower"), this);
+    slower->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_BracketLeft));
+    connect(slower, &QAction::triggered, this, [this] {
+        speed_->setCurrentIndex(std::max(speed_->currentIndex() - 1, 0));
+    });
+    run->addAction(faster);
+    run->addAction(slower);
+    addAction(faster);
+    addAction(slower);
+
+    lessonsMenu_ = menuBar()->addMenu(tr("&Lessons"));
+    fillLessonsMenu();
+    buildViewMenu();
+    buildHelpMenu();
+}
+
+void MainWindow::applySpeed()
+{
+    const QString t = speed_->currentText();
+    const bool max = speed_->currentIndex() == speed_->count() - 1;
+    double factor = 1.0;
+    if (!max) {
+        QString n = t;
+        n.remove(QChar(0x00D7));
+        factor = n.toDouble();
+    }
+    emit speedRequested(factor, max);
+}
+
+void MainWindow::setSpeedText(const QString& text)
+{
+    if (text == "max" || text == "maximum") {
+        speed_->setCurrentIndex(speed_->count() - 1);
+    } else {
+        const double f = text.toDouble();
+        int best = 3;
+        double bestErr = 1e9;
+        for (int i = 0; i + 1 < speed_->count(); ++i) {
+            QString n = speed_->itemText(i);
+            n.remove(QChar(0x00D7));
+            const double err = std::abs(n.toDouble() - f);
+            if (err < bestErr) {
+                bestErr = err;
+                best = i;
+            }
+        }
+        speed_->setCurrentIndex(best);
+    }
+    applySpeed();
+}
+
+QString MainWindow::commandLine() const
+{
+    QStringList words{"hbac-cli", "train"};
+    if (loadedAgent_) {
+        words << "--resume" << presetPath_;
+    } else {
+        words << "--preset" << presetPath_ << "--seed" << QString::number(seed_);
+        for (const QString& o : overrides_ + edits_)
+            words << "--set" << o;
+    }
+    QString line = shellLine(words);
+    // hbac-cli applies every --set from the start; edits made while the run went on are named.
+    QStringList late;
+    for (const QString& e : edits_) {
+        const qint64 step = editStep_.value(e.section('=', 0, 0), 0);
+        if (step > 0)
+            late << tr("%1 at plant step %2").arg(e).arg(step);
+    }
+    if (!late.isEmpty())
+        line += tr("  # edited during the run (the line applies them from the start): %1").arg(late.join(", "));
+    return line;
+}
+
+void MainWindow::onParameterApplied(const QString& key, bool live, const QString& error)
+{
+    emit parameterApplied(key, live, error);
+    if (!error.isEmpty()) {
+        statusBar()->showMessage(tr("Not applied: %1").arg(error), 10000);
+        params_->setValues(hbac::configToJson(config_)); // show the values in force again
+        params_->setError(key, tr("Not applied: %1").arg(error));
+        logEvent(tr("edit of %1 refused: %2").arg(key, error));
+        return;
+    }
+    QString value;
+    if (const hbac::ParamInfo* info = hbac::findParameter(key.toStdString()))
+        value = ParameterPanel::formatValue(info->get(config_));
+    // Sweeps start from what the window runs: the preset as opened and every edit since, the
+    // latest value of each key.
+    const QString prefix = key + "=";
+    edits_.erase(std::remove_if(edits_.begin(), edits_.end(), [&prefix](const QString& e) { return e.startsWith(prefix); }),
+                 edits_.end());
+    if (!value.isEmpty() && params_->isModified(key)) {
+        edits_ << prefix + value;
+        editStep_[key] = last_.totalSteps;
+    }
+    if (!loadedAgent_)
+        experiments_->setPreset(presetPath_, overrides_ + edits_);
+    logEvent(tr("edited %1 (%2): %3 → %4%5")
+                 .arg(ParameterPanel::label(key), key, editBefore_.value(key), value,
+                      live ? QString() : tr(", applies on reset")));
+    statusBar()->showMessage(live ? tr("%1 = %2 applied at the next step").arg(ParameterPanel::label(key), value)
+                                  : tr("%1 = %2 will apply when the run is reset (Ctrl+R)")
+                                        .arg(ParameterPanel::label(key), value),
+                             6000);
+}
+
+void MainWindow::showSnapshot(const Snapshot& s)
+{
+    if (s.generation != shownGeneration_) {
+        shownGeneration_ = s.generation;
+        plots_->reset(s.plans);
+    }
+    if (!s.trialSteps.isEmpty()) {
+        QVector<double> trial(s.trialSteps.size());
+        for (int i = 0; i < trial.size(); ++i)
+            trial[i] = s.firstTrial + i + 1;
+        plots_->addTrials(trial, s.trialSteps, s.trialDeltas);
+    }
+    plots_->setTraces(s.t, s.p, s.r, s.theta, s.plan, s.hierarchical ? s.planY : QVector<double>());
+    // Where each phase after the first began, on steps per trial.
+    QVector<TrainingPlots::PhaseMark> marks;
+    double before = 0.0;
+    for (int i = 0; i < s.phaseIndex && static_cast<std::size_t>(i) < s.phases.size(); ++i) {
+        before += s.phases[static_cast<std::size_t>(i)].trials;
+        marks.push_back({before + 0.5, tr("phase %1").arg(QString::fromStdString(s.phases[static_cast<std::size_t>(i) + 1].name))});
+    }
+    plots_->setPhaseMarks(marks);
+    plots_->replot();
+
+    const QString phaseName = s.phases.empty() ? QString()
+                                               : QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name);
+    if (phaseName != shownPhase_) {
+        shownPhase_ = phaseName;
+        lesson_->setPhase(phaseName);
+        QStringList names;
+        for (const auto& p : s.phases)
+            names << QString::fromStdString(p.name);
+        lesson_->setRunPhases(names);
+    }
+    lesson_->setFinished(s.finished);
+    CartPoleView::Frame f;
+    f.x = s.state.x;
+    f.theta = s.state.theta;
+    f.force = s.force;
+    f.planAngle = s.planAngle;
+    f.trial = s.trials + (s.finished ? 0 : 1);
+    f.step = s.stepInTrial;
+    f.phase = s.hierarchical ? phaseName : QString();
+    if (s.pretrainingLeft > 0)
+        f.note = tr("training the model on random actions first: %L1 steps left").arg(s.pretrainingLeft);
+    view_->setFrame(f);
+
+    QVector<PhaseStepper::Row> rows;
+    for (const auto& p : s.phases) {
+        PhaseStepper::Row r;
+        r.name = QString::fromStdString(p.name);
+        r.description = QString::fromStdString(p.description);
+        r.criterion = QString::fromStdString(p.criterion);
+        r.trials = p.trials;
+        r.steps = p.steps;
+        r.finished = p.finished;
+        r.success = p.success;
+        r.endedBy = QString::fromStdString(p.endedBy);
+        rows.push_back(r);
+    }
+    phases_->setPhases(rows, s.phaseIndex, s.automatic, s.hierarchical && !s.finished);
+
+    statusPhase_->setText(tr("phase %1").arg(phaseName));
+    statusTrial_->setText(tr("trial %1").arg(f.trial));
+    if (s.pretrainingLeft > 0)
+        statusStep_->setText(tr("model pretraining: %L1 steps left").arg(s.pretrainingLeft));
+    else
+        statusStep_->setText(tr("step %1 (total %2)").arg(s.stepInTrial).arg(s.totalSteps));
+    statusRate_->setText(tr("%1 steps/s").arg(s.stepsPerSecond, 0, 'f', 0));
+    // What the run is doing, always in words; Start only where it can start.
+    QString state;
+    if (s.running)
+        state = tr("Running");
+    else if (s.finished)
+        state = s.success ? tr("Finished: success in trial %1").arg(s.trials)
+                          : tr("Finished: no success, trial limit reached (%1 trials)").arg(s.trials);
+    else
+        state = s.totalSteps == 0 && s.trials == 0 ? tr("Paused (not started)") : tr("Paused");
+    statusState_->setText("<b>" + state.toHtmlEscaped() + "</b>");
+    start_->setEnabled(!s.running && !s.finished);
+    start_->setToolTip(s.finished ? tr("The run has finished; Reset (Ctrl+R) starts it again")
+                                  : tr("Start or resume training"));
+    if (s.generation == savedGeneration_ && savedAtStep_ < 0)
+        savedAtStep_ = s.totalSteps; // the first snapshot of a loaded run
+    last_ = s;
+    if (s.phaseIndex != loggedPhase_ && s.phaseIndex >= 0 && static_cast<std::size_t>(s.phaseIndex) < s.phases.size()) {
+        if (loggedPhase_ >= 0 || s.phases.size() > 1)
+            logEvent(tr("phase %1 started")
+                         .arg(QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name)));
+        loggedPhase_ = s.phaseIndex;
+    }
+    if (s.finished && !loggedFinish_) {
+        loggedFinish_ = true;
+        logEvent(s.success ? tr("finished: success") : tr("finished: no success (trial limit)"));
+    }
+    emit snapshotShown(s);
+}
