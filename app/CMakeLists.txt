@@ -11,6 +11,7 @@ add_library(hbac_gui STATIC
   gui/ExperimentsPanel.cpp gui/ExperimentsPanel.h
   gui/GuiBench.cpp gui/GuiBench.h
   gui/ShellWord.h
+  gui/SweepTableModel.cpp gui/SweepTableModel.h
   gui/LessonPanel.cpp gui/LessonPanel.h
   gui/MainWindow.cpp gui/MainWindow.h
   gui/MainWindowFiles.cpp gui/MainWindowHelp.cpp gui/MainWindowLook.cpp gui/MainWindowRun.cpp

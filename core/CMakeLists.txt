@@ -20,6 +20,7 @@ add_library(hbac_core STATIC
   src/StateJson.cpp
   src/Statistics.cpp
   src/Sweep.cpp
+  src/SweepReport.cpp
   src/Trainer.cpp
 )
 target_include_directories(hbac_core PUBLIC

@@ -1,5 +1,6 @@
 #include "ExperimentsPanel.h"
 #include "ShellWord.h"
+#include "SweepTableModel.h"
 
 #include "SweepCharts.h"
 #include "TrainingPlots.h"
@@ -30,7 +31,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QTabWidget>
-#include <QTableWidget>
+#include <QTableView>
 #include <QThread>
 #include <QTimer>
 #include <QVBoxLayout>
@@ -39,47 +40,8 @@
 #include <cmath>
 
 namespace {
-const QStringList kColumns{"experiment", "cell", "SR", "SR 95 % CI", "paper SR", "N_ave ± sd", "N_ave median",
-                           "paper N_ave", "M_ave ± sd", "M_ave median", "paper M_ave",
-                           "phases: mean trials / steps", "top level at zero"};
-/// The column of the success ratio's interval, explained in its header's tooltip.
-constexpr int kIntervalColumn = 3;
-
 /// Points per learning curve at most; longer runs are drawn in bins of trials.
 constexpr std::size_t kCurvePoints = 400;
-
-/// "mean ± sd" from a cell's summary (its mean and sample standard deviation over the successful
-/// runs): "—" without successes, a standard deviation of 0 for a single one.
-QString meanSd(const nlohmann::json& mean, const nlohmann::json& sd)
-{
-    if (mean.is_null())
-        return "—";
-    return QString("%1 ± %2").arg(std::llround(mean.get<double>())).arg(sd.is_null() ? 0 : std::llround(sd.get<double>()));
-}
-
-/// A median of a cell's summary (null when nothing succeeded), rounded like the means.
-QString rounded(const nlohmann::json& v)
-{
-    return v.is_null() ? QStringLiteral("—") : QString::number(std::llround(v.get<double>()));
-}
-
-/// The cell's Wilson interval [lo, hi] of its success ratio in whole percentages, "70–95 %".
-QString percentages(const nlohmann::json& interval)
-{
-    return QString("%1–%2 %")
-        .arg(std::llround(100.0 * interval[0].get<double>()))
-        .arg(std::llround(100.0 * interval[1].get<double>()));
-}
-
-QString cellLabel(const nlohmann::json& cell)
-{
-    QString text;
-    if (cell.contains("params"))
-        for (auto it = cell["params"].begin(); it != cell["params"].end(); ++it)
-            text += QString("%1=%2 ").arg(QString::fromStdString(it.key()),
-                                          QString::fromStdString(it.value().get<std::string>()));
-    return text.trimmed();
-}
 
 /// The trial lengths of a cell's runs for its learning curve. The curve of a hierarchy is that of
 /// its last phase (the one that must succeed, as in Table 2): its earlier phases end after
@@ -156,7 +118,8 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     views_ = new QTabWidget(this);
     curves_ = new CurveBandPlot(this);
     heatmap_ = new SweepHeatmap(this);
-    table_ = newTable(this);
+    model_ = new SweepTableModel(this);
+    table_ = newTable(this, model_);
 
     historyBox_ = new QComboBox(this);
     historyBox_->setObjectName("sweepHistory");
@@ -376,7 +339,7 @@ void ExperimentsPanel::showHistory(int index)
     if (running() || index < 0 || index >= static_cast<int>(history_.size()))
         return;
     const Entry& e = history_[static_cast<std::size_t>(index)];
-    table_->setRowCount(0);
+    model_->clear();
     if (!overlay_->isChecked())
         curves_->clear();
     heatmap_->clear(tr("Run a sweep with a grid\nover one or two keys\n(for RI tuning: ri.k1 × ri.k2)"));
@@ -400,7 +363,7 @@ void ExperimentsPanel::deleteHistory(int index)
     deleteHistory_->setEnabled(!history_.empty());
     compare_->setEnabled(history_.size() >= 2);
     if (history_.empty()) {
-        table_->setRowCount(0);
+        model_->clear();
         results_.clear();
         doneJobs_.clear();
         curves_->clear();
@@ -421,7 +384,7 @@ QString ExperimentsPanel::historyTitle(int index) const
 
 void ExperimentsPanel::startBatch()
 {
-    table_->setRowCount(0);
+    model_->clear();
     results_.clear();
     doneJobs_.clear();
     if (!overlay_->isChecked())
@@ -509,12 +472,16 @@ void ExperimentsPanel::onJobDone()
 
 void ExperimentsPanel::addRows(const Job& job, const nlohmann::json& result)
 {
-    addRowsTo(table_, job, result, curves_);
+    addRowsTo(model_, job, result, curves_);
 }
 
-void ExperimentsPanel::addRowsTo(QTableWidget* table, const Job& job, const nlohmann::json& result,
+void ExperimentsPanel::addRowsTo(SweepTableModel* model, const Job& job, const nlohmann::json& result,
                                  CurveBandPlot* curves)
 {
+    const hbac::SweepReport report = hbac::sweepReport(result);
+    model->add({job.label, job.paperSr, job.paperN, job.paperM}, report);
+    if (!curves)
+        return;
     std::vector<const nlohmann::json*> cells;
     if (result.contains("cells"))
         for (const auto& c : result["cells"])
@@ -531,56 +498,24 @@ void ExperimentsPanel::addRowsTo(QTableWidget* table, const Job& job, const nloh
             longest = std::max(longest, l.size());
     }
     const int bin = hbac::binFor(longest, kCurvePoints);
-    for (std::size_t k = 0; k < cells.size(); ++k) {
-        const nlohmann::json& c = *cells[k];
-        const int row = table->rowCount();
-        table->insertRow(row);
-        const QString cellText = cellLabel(c);
-        if (curves) {
-            const hbac::CurveBand band = hbac::learningCurve(lengths[k], bin);
-            QString curveName = cellText.isEmpty() ? job.label : job.label + " " + cellText;
-            if (!lastPhase[k].isEmpty())
-                curveName += tr(", phase %1").arg(lastPhase[k]);
-            if (band.runs > 0)
-                curves->addBand(curveName, band);
-        }
-        QString phases;
-        for (const auto& p : c["phases"])
-            phases += QString("%1: %2 / %3  ")
-                          .arg(QString::fromStdString(p["name"].get<std::string>()))
-                          .arg(std::llround(p["mean_trials"].get<double>()))
-                          .arg(std::llround(p["mean_steps"].get<double>()));
-        const QStringList values{job.label,
-                                 cellText,
-                                 QString("%1/%2").arg(c["successes"].get<int>()).arg(c["experiments"].get<int>()),
-                                 percentages(c["successes_ci95"]),
-                                 job.paperSr,
-                                 meanSd(c["mean_trials_to_success"], c["sd_trials_to_success"]),
-                                 rounded(c["median_trials_to_success"]),
-                                 job.paperN,
-                                 meanSd(c["mean_steps_to_success"], c["sd_steps_to_success"]),
-                                 rounded(c["median_steps_to_success"]),
-                                 job.paperM,
-                                 phases.trimmed(),
-                                 c.contains("successes_without_top_level")
-                                     ? tr("%1/%2 (%3 need it)")
-                                           .arg(c["successes_without_top_level"].get<int>())
-                                           .arg(c["experiments"].get<int>())
-                                           .arg(c["successes_needing_top_level"].get<int>())
-                                     : QStringLiteral("—")};
-        for (int col = 0; col < values.size(); ++col)
-            table->setItem(row, col, new QTableWidgetItem(values[col]));
+    for (std::size_t k = 0; k < cells.size() && k < report.rows.size(); ++k) {
+        const QString cellText = QString::fromStdString(report.rows[k].cellText());
+        const hbac::CurveBand band = hbac::learningCurve(lengths[k], bin);
+        QString curveName = cellText.isEmpty() ? job.label : job.label + " " + cellText;
+        if (!lastPhase[k].isEmpty())
+            curveName += tr(", phase %1").arg(lastPhase[k]);
+        if (band.runs > 0)
+            curves->addBand(curveName, band);
     }
 }
 
-QTableWidget* ExperimentsPanel::newTable(QWidget* parent)
+QTableView* ExperimentsPanel::newTable(QWidget* parent, SweepTableModel* model)
 {
-    auto* table = new QTableWidget(0, static_cast<int>(kColumns.size()), parent);
-    table->setHorizontalHeaderLabels(kColumns);
-    table->horizontalHeaderItem(kIntervalColumn)
-        ->setToolTip(tr("95 % Wilson score interval of the success ratio (Wilson 1927)"));
+    auto* table = new QTableView(parent);
+    table->setModel(model);
     table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    table->verticalHeader()->setDefaultSectionSize(table->fontMetrics().height() + 6);
     return table;
 }
 
@@ -601,10 +536,11 @@ QWidget* ExperimentsPanel::compareHistory(int a, int b)
         auto* title = new QLabel("<b>" + e.title.toHtmlEscaped() + "</b>", side);
         title->setWordWrap(true);
         v->addWidget(title);
-        QTableWidget* table = newTable(side);
-        table->setObjectName(index == a ? "compareLeft" : "compareRight");
+        auto* model = new SweepTableModel(side);
+        model->setObjectName(index == a ? "compareLeft" : "compareRight");
+        QTableView* table = newTable(side, model);
         for (std::size_t k = 0; k < e.jobs.size(); ++k)
-            addRowsTo(table, e.jobs[k], e.results[k], nullptr);
+            addRowsTo(model, e.jobs[k], e.results[k], nullptr);
         v->addWidget(table, 1);
         QStringList lines;
         for (const Job& j : e.jobs)
@@ -860,43 +796,12 @@ QList<QCustomPlot*> ExperimentsPanel::chartPlots() const
 
 QString ExperimentsPanel::tableCsv() const
 {
-    auto quote = [](QString s) {
-        if (s.contains(',') || s.contains('"') || s.contains('\n'))
-            s = "\"" + s.replace('"', "\"\"") + "\"";
-        return s;
-    };
-    QString out;
-    QStringList header;
-    for (const QString& c : kColumns)
-        header << quote(c);
-    out += header.join(',') + "\n";
-    for (int r = 0; r < table_->rowCount(); ++r) {
-        QStringList row;
-        for (int c = 0; c < table_->columnCount(); ++c)
-            row << quote(table_->item(r, c) ? table_->item(r, c)->text() : QString());
-        out += row.join(',') + "\n";
-    }
-    return out;
+    return model_->csv();
 }
 
 QString ExperimentsPanel::tableMarkdown() const
 {
-    auto cell = [](QString s) { return s.replace('|', "\\|"); };
-    QStringList header, rule;
-    for (const QString& c : kColumns) {
-        header << cell(c);
-        rule << "---";
-    }
-    QString out = "| " + header.join(" | ") + " |\n|" + rule.join("|") + "|\n";
-    for (int r = 0; r < table_->rowCount(); ++r) {
-        QStringList row;
-        for (int c = 0; c < table_->columnCount(); ++c) {
-            const QString t = table_->item(r, c) ? table_->item(r, c)->text() : QString();
-            row << (t.isEmpty() ? QStringLiteral(" ") : cell(t));
-        }
-        out += "| " + row.join(" | ") + " |\n";
-    }
-    return out;
+    return model_->markdown();
 }
 
 bool ExperimentsPanel::exportTable(const QString& path, QString* error) const

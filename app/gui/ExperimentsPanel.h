@@ -28,7 +28,8 @@ class QProgressBar;
 class QPushButton;
 class QSpinBox;
 class QTabWidget;
-class QTableWidget;
+class QTableView;
+class SweepTableModel;
 class QTimer;
 class SweepHeatmap;
 
@@ -65,7 +66,9 @@ public:
     QStringList exportAll(const QString& folder, QString* error = nullptr, int width = 1200,
                           int height = 700) const;
 
-    QTableWidget* table() const { return table_; }
+    QTableView* table() const { return table_; }
+    /// The rows of the table (the sweeps shown), which its exports are written from.
+    SweepTableModel* tableModel() const { return model_; }
     CurveBandPlot* curves() const { return curves_; }
     SweepHeatmap* heatmap() const { return heatmap_; }
     QTabWidget* views() const { return views_; }
@@ -122,8 +125,8 @@ private:
     void startNext();
     void onJobDone();
     void addRows(const Job& job, const nlohmann::json& result);
-    static void addRowsTo(QTableWidget* table, const Job& job, const nlohmann::json& result, CurveBandPlot* curves);
-    static QTableWidget* newTable(QWidget* parent);
+    static void addRowsTo(SweepTableModel* model, const Job& job, const nlohmann::json& result, CurveBandPlot* curves);
+    static QTableView* newTable(QWidget* parent, SweepTableModel* model);
     static QString commandLineFor(const Job& job);
     /// The heatmap of the sweep running, cell by cell as their seeds finish.
     void showHeatmapSoFar();
@@ -161,7 +164,8 @@ private:
     QCheckBox* overlay_;
     QCheckBox* controls_; ///< run each seed also with the top level held at zero
     QTabWidget* views_;
-    QTableWidget* table_;
+    QTableView* table_;
+    SweepTableModel* model_;
     CurveBandPlot* curves_;
     SweepHeatmap* heatmap_;
     Job heatmapJob_;                          ///< the sweep the heatmap shows

@@ -5,6 +5,7 @@
 #include "LessonPanel.h"
 #include "NetworkInspector.h"
 #include "SweepCharts.h"
+#include "SweepTableModel.h"
 #include "MainWindow.h"
 #include "ParameterPanel.h"
 #include "PhaseStepper.h"
@@ -303,7 +304,7 @@ private slots:
         QSignalSpy done(e, &ExperimentsPanel::finished);
         QVERIFY(e->runSweep(1, 6));
         QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
-        QVERIFY(e->table()->item(0, 0)->text().contains("bac.gamma=0.9 bac.noise=0.15"));
+        QVERIFY(e->tableModel()->text(0, 0).contains("bac.gamma=0.9 bac.noise=0.15"));
         QProcess cli;
         cli.start(QStringLiteral(HBAC_CLI), {"sweep", "--preset", preset("table1-case6-direct-17hz.json"), "--seeds", "1-6",
                                              "--set", "bac.gamma=0.9", "--set", "bac.noise=0.15", "--curves"});
@@ -771,15 +772,15 @@ private slots:
         QVERIFY(compare && compare->isEnabled());
         QWidget* side = e->compareHistory(0, 1);
         QVERIFY(side && side->isVisible());
-        auto* left = side->findChild<QTableWidget*>("compareLeft");
-        auto* right = side->findChild<QTableWidget*>("compareRight");
+        auto* left = side->findChild<SweepTableModel*>("compareLeft");
+        auto* right = side->findChild<SweepTableModel*>("compareRight");
         QVERIFY(left && right);
-        auto csvOf = [](QTableWidget* t) {
+        auto csvOf = [](SweepTableModel* t) {
             QStringList rows;
             for (int r = 0; r < t->rowCount(); ++r) {
                 QStringList row;
                 for (int c = 0; c < t->columnCount(); ++c)
-                    row << t->item(r, c)->text();
+                    row << t->text(r, c);
                 rows << row.join('|');
             }
             return rows;
@@ -806,10 +807,10 @@ private slots:
         QVERIFY(e->runSweep(1, 3, "bac.noise=0.1,0.2"));
         QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
         const QString first = e->tableCsv();
-        QCOMPARE(e->table()->rowCount(), 2);
+        QCOMPARE(e->tableModel()->rowCount(), 2);
         QVERIFY(e->runSweep(4, 5));
         QTRY_VERIFY_WITH_TIMEOUT(done.count() == 2, 60000);
-        QCOMPARE(e->table()->rowCount(), 1);
+        QCOMPARE(e->tableModel()->rowCount(), 1);
         const QString second = e->tableCsv();
         QCOMPARE(e->historyCount(), 2);
         QVERIFY2(e->historyTitle(0).contains("seeds 1-3, a grid"), qPrintable(e->historyTitle(0)));
@@ -827,7 +828,7 @@ private slots:
         QCOMPARE(e->tableCsv(), first);
         e->deleteHistory(0);
         QCOMPARE(e->historyCount(), 0);
-        QCOMPARE(e->table()->rowCount(), 0);
+        QCOMPARE(e->tableModel()->rowCount(), 0);
     }
 
     // The event log: opens, phase changes, edits old → new, saves, errors, resets, each with
@@ -1075,12 +1076,12 @@ private slots:
         for (const hbac::PaperRow& r : hbac::paperRows())
             runs += r.seeds * (r.paperSetting ? 2 : 1);
         QTRY_COMPARE(e->findChild<QProgressBar*>()->maximum(), runs);
-        QTRY_VERIFY_WITH_TIMEOUT(e->table()->rowCount() >= 2, 120000);
+        QTRY_VERIFY_WITH_TIMEOUT(e->tableModel()->rowCount() >= 2, 120000);
         e->cancel();
         QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
-        QCOMPARE(e->table()->item(0, 0)->text(), QString("Table 1, case 1: Indirect, 50 Hz"));
-        QCOMPARE(e->table()->item(1, 0)->text(), QString("Table 1, case 1: Indirect, 50 Hz, paper's setting"));
-        QCOMPARE(e->table()->item(1, 4)->text(), QString("6/30")); // the paper's figure beside it
+        QCOMPARE(e->tableModel()->text(0, 0), QString("Table 1, case 1: Indirect, 50 Hz"));
+        QCOMPARE(e->tableModel()->text(1, 0), QString("Table 1, case 1: Indirect, 50 Hz, paper's setting"));
+        QCOMPARE(e->tableModel()->text(1, 4), QString("6/30")); // the paper's figure beside it
         // The row is the paper preset's sweep.
         hbac::GridSweepSpec spec;
         spec.preset = preset("paper/table1-case1-indirect-50hz.json").toStdString();
@@ -1089,7 +1090,7 @@ private slots:
         spec.lastSeed = 30;
         spec.curves = true; // the panel draws learning curves from every run's trials
         const nlohmann::json expected = hbac::runGridSweep(spec, 2);
-        QCOMPARE(e->table()->item(1, 2)->text(), QString("%1/30").arg(expected["successes"].get<int>()));
+        QCOMPARE(e->tableModel()->text(1, 2), QString("%1/30").arg(expected["successes"].get<int>()));
         QVERIFY(e->results().at(1)["runs"] == expected["runs"]);
     }
 
@@ -1104,13 +1105,13 @@ private slots:
         QVERIFY(e->running());
         QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
         QCOMPARE(done.first().at(0).toBool(), false);
-        QCOMPARE(e->table()->rowCount(), 2); // one row per grid cell
+        QCOMPARE(e->tableModel()->rowCount(), 2); // one row per grid cell
         const auto& cells = e->results().at(0)["cells"];
         for (int row = 0; row < 2; ++row) {
             const auto& c = cells[static_cast<std::size_t>(row)];
-            QCOMPARE(e->table()->item(row, 2)->text(),
+            QCOMPARE(e->tableModel()->text(row, 2),
                      QString("%1/%2").arg(c["successes"].get<int>()).arg(c["experiments"].get<int>()));
-            QVERIFY(e->table()->item(row, 1)->text().contains("bac.noise="));
+            QVERIFY(e->tableModel()->text(row, 1).contains("bac.noise="));
             // N_ave and M_ave: mean ± sample standard deviation over the successful runs.
             std::vector<double> n, m;
             for (const auto& r : c["runs"])
@@ -1129,23 +1130,23 @@ private slots:
                 const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
                 return QString("%1 ± %2").arg(std::llround(mean)).arg(std::llround(sd));
             };
-            QCOMPARE(e->table()->item(row, 5)->text(), meanSd(n));
-            QCOMPARE(e->table()->item(row, 8)->text(), meanSd(m));
+            QCOMPARE(e->tableModel()->text(row, 5), meanSd(n));
+            QCOMPARE(e->tableModel()->text(row, 8), meanSd(m));
             // Beside them the medians, and beside the success count its 95 % Wilson interval.
             auto rounded = [](const nlohmann::json& v) {
                 return v.is_null() ? QString("—") : QString::number(std::llround(v.get<double>()));
             };
-            QCOMPARE(e->table()->item(row, 6)->text(), rounded(c["median_trials_to_success"]));
-            QCOMPARE(e->table()->item(row, 9)->text(), rounded(c["median_steps_to_success"]));
+            QCOMPARE(e->tableModel()->text(row, 6), rounded(c["median_trials_to_success"]));
+            QCOMPARE(e->tableModel()->text(row, 9), rounded(c["median_steps_to_success"]));
             const hbac::Interval ci = hbac::wilsonInterval(c["successes"].get<int>(), c["experiments"].get<int>());
-            QCOMPARE(e->table()->item(row, 3)->text(),
+            QCOMPARE(e->tableModel()->text(row, 3),
                      QString("%1–%2 %").arg(std::llround(100.0 * ci.lo)).arg(std::llround(100.0 * ci.hi)));
             const auto& phase = c["phases"][0];
-            QCOMPARE(e->table()->item(row, 11)->text(),
+            QCOMPARE(e->tableModel()->text(row, 11),
                      QString("%1: %2 / %3").arg(QString::fromStdString(phase["name"].get<std::string>()))
                          .arg(std::llround(phase["mean_trials"].get<double>()))
                          .arg(std::llround(phase["mean_steps"].get<double>())));
-            QCOMPARE(e->table()->item(row, 12)->text(), QString("—")); // no controls asked for
+            QCOMPARE(e->tableModel()->text(row, 12), QString("—")); // no controls asked for
         }
         QVERIFY(cells[0]["successes"].get<int>() + cells[1]["successes"].get<int>() > 0);
         // With Controls checked, every seed runs also with the top level held at zero (a single
@@ -1155,7 +1156,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(done.count() == 2, 60000);
         const auto& held = e->results().back();
         QVERIFY(held.contains("successes_needing_top_level"));
-        QCOMPARE(e->table()->item(e->table()->rowCount() - 1, 12)->text(),
+        QCOMPARE(e->tableModel()->text(e->tableModel()->rowCount() - 1, 12),
                  QString("%1/4 (%2 need it)").arg(held["successes_without_top_level"].get<int>())
                      .arg(held["successes_needing_top_level"].get<int>()));
     }
@@ -1273,16 +1274,16 @@ private slots:
         QFile csv(dir.filePath("table.csv"));
         QVERIFY(csv.open(QIODevice::ReadOnly | QIODevice::Text));
         const QStringList lines = QString::fromUtf8(csv.readAll()).split('\n', Qt::SkipEmptyParts);
-        QCOMPARE(lines.size(), 1 + e->table()->rowCount());
+        QCOMPARE(lines.size(), 1 + e->tableModel()->rowCount());
         QVERIFY(lines[0].startsWith("experiment,cell,SR,"));
-        QVERIFY(lines[2].contains(e->table()->item(1, 1)->text()));
-        QVERIFY(lines[2].contains("," + e->table()->item(1, 2)->text() + ","));
+        QVERIFY(lines[2].contains(e->tableModel()->text(1, 1)));
+        QVERIFY(lines[2].contains("," + e->tableModel()->text(1, 2) + ","));
         QFile md(dir.filePath("table.md"));
         QVERIFY(md.open(QIODevice::ReadOnly | QIODevice::Text));
         const QStringList mdLines = QString::fromUtf8(md.readAll()).split('\n', Qt::SkipEmptyParts);
-        QCOMPARE(mdLines.size(), 2 + e->table()->rowCount());
+        QCOMPARE(mdLines.size(), 2 + e->tableModel()->rowCount());
         QVERIFY(mdLines[1].startsWith("|---|"));
-        QVERIFY(mdLines[3].contains("| " + e->table()->item(1, 2)->text() + " |"));
+        QVERIFY(mdLines[3].contains("| " + e->tableModel()->text(1, 2) + " |"));
         QCOMPARE(QImage(dir.filePath("heatmap-success-ratio.png")).size(), QSize(800, 500));
         QFile svg(dir.filePath("learning-curves.svg"));
         QVERIFY(svg.open(QIODevice::ReadOnly) && svg.readAll().contains("<svg"));
@@ -1504,7 +1505,7 @@ private slots:
         const auto& r = e->results().at(0);
         QVERIFY(r["cancelled"].get<bool>());
         QVERIFY(r["experiments"].get<int>() < 30);
-        QCOMPARE(e->table()->rowCount(), 1);
+        QCOMPARE(e->tableModel()->rowCount(), 1);
         QVERIFY(e->runButton()->isEnabled());
     }
 

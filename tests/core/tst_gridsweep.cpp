@@ -5,6 +5,7 @@
 #include "hbac/Experiment.hpp"
 #include "hbac/Run.hpp"
 #include "hbac/Statistics.hpp"
+#include "hbac/SweepReport.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -425,6 +426,42 @@ private slots:
             QCOMPARE(run["seed"].get<std::uint64_t>(), f.seed);
             QCOMPARE(run["success"].get<bool>(), f.success);
             QCOMPARE(f.trialsToSuccess, f.success ? run["trials_to_success"].get<double>() : 0.0);
+        }
+    }
+
+    // The report of a sweep is its summary's numbers, a row per cell; an output without a field
+    // it needs is refused, naming the field.
+    void reportFollowsTheSummary()
+    {
+        GridSweepSpec s = spec("table1-case6-direct-17hz.json", 3);
+        s.base.experiment.max_trials = 120;
+        s.grid = {parseGridAxis("bac.noise=0.1,0.2")};
+        s.controls = true;
+        const json out = runGridSweep(s, 2);
+        const SweepReport report = sweepReport(out);
+        QCOMPARE(report.rows.size(), std::size_t(2));
+        QVERIFY(!report.cancelled);
+        for (std::size_t c = 0; c < 2; ++c) {
+            const json& cell = out["cells"][c];
+            const SweepReportRow& r = report.rows[c];
+            QCOMPARE(r.cellText(), "bac.noise=" + cell["params"]["bac.noise"].get<std::string>());
+            QCOMPARE(r.experiments, 3);
+            QCOMPARE(r.successes, cell["successes"].get<int>());
+            QCOMPARE(r.ciLow, cell["successes_ci95"][0].get<double>());
+            QCOMPARE(r.meanTrials.has_value(), !cell["mean_trials_to_success"].is_null());
+            if (r.meanTrials)
+                QCOMPARE(*r.meanTrials, cell["mean_trials_to_success"].get<double>());
+            QCOMPARE(*r.successesWithoutTopLevel, cell["successes_without_top_level"].get<int>());
+            QCOMPARE(r.phases.size(), cell["phases"].size());
+        }
+        QCOMPARE(sweepReport(runGridSweep(spec("table1-case6-direct-17hz.json", 1), 1)).rows.size(), std::size_t(1));
+        json broken = out;
+        broken["cells"][1].erase("successes_ci95");
+        try {
+            sweepReport(broken);
+            QFAIL("a sweep without successes_ci95 was read");
+        } catch (const std::runtime_error& e) {
+            QVERIFY2(QString(e.what()).contains("cells[1]") && QString(e.what()).contains("successes_ci95"), e.what());
         }
     }
 

@@ -1,0 +1,45 @@
+#pragma once
+// A sweep's results as rows of numbers, one per grid cell (or one for a sweep without a grid):
+// what the Experiments panel's table and its exports show, read from the sweep's JSON (see
+// "What a sweep prints" in docs/results.md) and nothing else.
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace hbac {
+
+struct SweepReportRow {
+    /// The cell's grid values ("key", "value"), sorted by key; empty without a grid.
+    std::vector<std::pair<std::string, std::string>> params;
+    int experiments = 0;
+    int successes = 0;
+    double ciLow = 0.0, ciHigh = 1.0; ///< 95 % Wilson interval of successes / experiments
+    /// Over the successful experiments; empty without a success (sd: with fewer than two).
+    std::optional<double> meanTrials, sdTrials, medianTrials;
+    std::optional<double> meanSteps, sdSteps, medianSteps;
+    struct Phase {
+        std::string name;
+        double meanTrials = 0.0, meanSteps = 0.0;
+    };
+    std::vector<Phase> phases;
+    /// With sweep --controls: successes with the top level held at zero, and those that needed it.
+    std::optional<int> successesWithoutTopLevel, successesNeedingTopLevel;
+
+    /// "key=value key=value" of params, empty without a grid.
+    std::string cellText() const;
+};
+
+struct SweepReport {
+    std::vector<SweepReportRow> rows;
+    bool cancelled = false;
+};
+
+/// The report of a sweep's output (runGridSweep or mergeSweeps). Throws std::runtime_error
+/// naming the field when the output lacks one it needs.
+SweepReport sweepReport(const nlohmann::json& sweep);
+
+} // namespace hbac

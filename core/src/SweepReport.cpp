@@ -1,0 +1,87 @@
+#include "hbac/SweepReport.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <stdexcept>
+
+namespace hbac {
+
+std::string SweepReportRow::cellText() const
+{
+    std::string text;
+    for (const auto& [key, value] : params)
+        text += (text.empty() ? "" : " ") + key + "=" + value;
+    return text;
+}
+
+namespace {
+
+const nlohmann::json& field(const nlohmann::json& j, const char* key, const std::string& where)
+{
+    if (!j.is_object() || !j.contains(key))
+        throw std::runtime_error("sweep result: " + where + " has no \"" + key + "\"");
+    return j[key];
+}
+
+std::optional<double> maybe(const nlohmann::json& j, const char* key, const std::string& where)
+{
+    const nlohmann::json& v = field(j, key, where);
+    if (v.is_null())
+        return std::nullopt;
+    if (!v.is_number())
+        throw std::runtime_error("sweep result: " + where + "." + key + " is not a number");
+    return v.get<double>();
+}
+
+SweepReportRow row(const nlohmann::json& cell, const std::string& where)
+{
+    SweepReportRow r;
+    if (cell.contains("params"))
+        for (auto it = cell["params"].begin(); it != cell["params"].end(); ++it)
+            r.params.emplace_back(it.key(), it.value().is_string() ? it.value().get<std::string>() : it.value().dump());
+    r.experiments = field(cell, "experiments", where).get<int>();
+    r.successes = field(cell, "successes", where).get<int>();
+    const nlohmann::json& ci = field(cell, "successes_ci95", where);
+    if (!ci.is_array() || ci.size() != 2)
+        throw std::runtime_error("sweep result: " + where + ".successes_ci95 is not [low, high]");
+    r.ciLow = ci[0].get<double>();
+    r.ciHigh = ci[1].get<double>();
+    r.meanTrials = maybe(cell, "mean_trials_to_success", where);
+    r.sdTrials = maybe(cell, "sd_trials_to_success", where);
+    r.medianTrials = maybe(cell, "median_trials_to_success", where);
+    r.meanSteps = maybe(cell, "mean_steps_to_success", where);
+    r.sdSteps = maybe(cell, "sd_steps_to_success", where);
+    r.medianSteps = maybe(cell, "median_steps_to_success", where);
+    if (cell.contains("phases"))
+        for (const auto& p : cell["phases"])
+            r.phases.push_back({field(p, "name", where + ".phases").get<std::string>(),
+                                field(p, "mean_trials", where + ".phases").get<double>(),
+                                field(p, "mean_steps", where + ".phases").get<double>()});
+    if (cell.contains("successes_without_top_level")) {
+        r.successesWithoutTopLevel = cell["successes_without_top_level"].get<int>();
+        r.successesNeedingTopLevel = field(cell, "successes_needing_top_level", where).get<int>();
+    }
+    return r;
+}
+
+} // namespace
+
+SweepReport sweepReport(const nlohmann::json& sweep)
+{
+    SweepReport report;
+    try {
+        if (sweep.contains("cells")) {
+            const auto& cells = sweep["cells"];
+            for (std::size_t c = 0; c < cells.size(); ++c)
+                report.rows.push_back(row(cells[c], "cells[" + std::to_string(c) + "]"));
+        } else {
+            report.rows.push_back(row(sweep, "the sweep"));
+        }
+    } catch (const nlohmann::json::exception& e) {
+        throw std::runtime_error(std::string("sweep result: ") + e.what());
+    }
+    report.cancelled = sweep.value("cancelled", false);
+    return report;
+}
+
+} // namespace hbac
