@@ -165,7 +165,7 @@ MainWindow::MainWindow(QWidget* parent)
     showError = [this](const QString& title, const QString& message) {
         QMessageBox::warning(this, title, message);
     };
-    confirmDiscard = [this](const QString& what) {
+    askUnsaved = [this](const QString& what) {
         const auto answer = QMessageBox::question(
             this, tr("Unsaved training"),
             tr("The agent has unsaved training (trial %1, %L2 steps). Save it before: %3?")
@@ -173,18 +173,34 @@ MainWindow::MainWindow(QWidget* parent)
                 .arg(last_.totalSteps)
                 .arg(what.toLower()),
             QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
-        if (answer == QMessageBox::Discard)
+        return answer == QMessageBox::Save ? UnsavedAnswer::Save
+             : answer == QMessageBox::Discard ? UnsavedAnswer::Discard
+                                              : UnsavedAnswer::Cancel;
+    };
+    askSavePath = [this] {
+        return QFileDialog::getSaveFileName(this, tr("Save agent — %1").arg(successCriterionText()),
+                                            suggestedAgentPath(), tr("Agents (*.json)"));
+    };
+    confirmDiscard = [this](const QString& what) {
+        const UnsavedAnswer answer = askUnsaved ? askUnsaved(what) : UnsavedAnswer::Cancel;
+        if (answer == UnsavedAnswer::Discard)
             return true;
-        if (answer != QMessageBox::Save)
+        if (answer != UnsavedAnswer::Save)
             return false;
-        const QString path = QFileDialog::getSaveFileName(this, tr("Save agent — %1").arg(successCriterionText()),
-                                                          QSettings().value("files/last").toString(),
-                                                          tr("Agents (*.json)"));
+        const QString path = askSavePath ? askSavePath() : QString();
         if (path.isEmpty())
             return false;
-        // Saved before going on: the worker writes it now.
-        QMetaObject::invokeMethod(worker_, [w = worker_, path] { w->saveAgent(path); }, Qt::BlockingQueuedConnection);
-        return QFileInfo::exists(path);
+        // Saved before going on: the worker writes it now. A save that fails (a read-only file, a
+        // full disk) goes no further: the training is not discarded.
+        QString error;
+        QMetaObject::invokeMethod(worker_, [&error, w = worker_, path] { error = w->saveAgentNow(path); },
+                                  Qt::BlockingQueuedConnection);
+        if (!error.isEmpty()) {
+            if (showError)
+                showError(tr("Agent not saved"), tr("%1 was not saved: %2\nThe run is kept.").arg(path, error));
+            return false;
+        }
+        return true;
     };
     // The first launch fits the screen it opens on; a saved geometry is fitted too (the
     // projector may be smaller than the screen it was saved on).

@@ -59,6 +59,10 @@ public:
     /// Asked before unsaved training is discarded; returns whether to go on. Replaceable for
     /// tests and scripted runs.
     std::function<bool(const QString& what)> confirmDiscard;
+    /// confirmDiscard's question and, after Save, where to save (tests replace them).
+    enum class UnsavedAnswer { Save, Discard, Cancel };
+    std::function<UnsavedAnswer(const QString& what)> askUnsaved;
+    std::function<QString()> askSavePath;
     /// Shows a file that did not load (interactive opens: menu, drop, command line): a dialog
     /// naming the problem. Replaceable for tests.
     std::function<void(const QString& title, const QString& message)> showError;

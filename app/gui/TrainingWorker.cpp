@@ -50,14 +50,21 @@ void TrainingWorker::reset()
 
 void TrainingWorker::saveAgent(const QString& path)
 {
+    saveAgentNow(path);
+}
+
+QString TrainingWorker::saveAgentNow(const QString& path)
+{
     if (!trainer_)
-        return;
+        return tr("there is no agent to save");
+    QString error;
     try {
         hbac::saveAgent(*trainer_, path.toStdString());
-        emit agentSaved(path, QString());
     } catch (const std::exception& e) {
-        emit agentSaved(path, QString::fromUtf8(e.what()));
+        error = QString::fromUtf8(e.what());
     }
+    emit agentSaved(path, error);
+    return error;
 }
 
 void TrainingWorker::loadAgent(const QString& path)

@@ -47,6 +47,8 @@ public slots:
     void shutdown();
     /// Saves the agent atomically; answers with agentSaved.
     void saveAgent(const QString& path);
+    /// saveAgent, returning the error (empty when saved); on the worker's thread.
+    QString saveAgentNow(const QString& path);
     /// Replaces the run by a saved agent; answers with loaded, or agentRejected (the current
     /// run is then untouched).
     void loadAgent(const QString& path);

@@ -795,6 +795,72 @@ private slots:
         side->close();
     }
 
+    // Unsaved training before Reset: Cancel keeps the run, Save writes the agent first (a save
+    // that fails keeps the run and the old file), Discard resets at once.
+    void unsavedTrainingPromptSavesDiscardsOrCancels()
+    {
+        QTemporaryDir dir;
+        MainWindow w;
+        QStringList shown;
+        w.showError = [&shown](const QString& title, const QString& message) { shown << title << message; };
+        QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 2));
+        QAction* reset = w.findChild<QAction*>("reset");
+        auto train = [&w] {
+            const int before = w.lastSnapshot().trials;
+            QMetaObject::invokeMethod(w.worker(), "stepTrial");
+            return waitFor(w, [before](const Snapshot& s) { return s.trials > before && !s.running; });
+        };
+        QVERIFY(train());
+        const qint64 steps = w.lastSnapshot().totalSteps;
+        QVERIFY(steps > 0 && w.hasUnsavedTraining());
+        QStringList asked;
+        MainWindow::UnsavedAnswer answer = MainWindow::UnsavedAnswer::Cancel;
+        w.askUnsaved = [&](const QString& what) {
+            asked << what;
+            return answer;
+        };
+        QString target;
+        w.askSavePath = [&target] { return target; };
+
+        reset->trigger(); // Cancel
+        QTest::qWait(300);
+        QCOMPARE(asked, QStringList{"Reset"});
+        QCOMPARE(w.lastSnapshot().totalSteps, steps);
+
+        answer = MainWindow::UnsavedAnswer::Save; // onto a read-only file: refused, nothing lost
+        target = dir.filePath("read-only.json");
+        {
+            QFile f(target);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("old");
+        }
+        QFile::setPermissions(target, QFileDevice::ReadOwner | QFileDevice::ReadGroup);
+        reset->trigger();
+        QTest::qWait(300);
+        QCOMPARE(w.lastSnapshot().totalSteps, steps);
+        QVERIFY2(shown.size() == 2 && shown[1].contains("read-only.json") && shown[1].contains("kept"), qPrintable(shown.join(" | ")));
+        {
+            QFile f(target);
+            QVERIFY(f.open(QIODevice::ReadOnly));
+            QCOMPARE(f.readAll(), QByteArray("old"));
+        }
+
+        target = dir.filePath("saved.json"); // Save, then the reset
+        reset->trigger();
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps == 0; }));
+        const auto saved = hbac::loadAgent(target.toStdString());
+        QCOMPARE(static_cast<qint64>(saved->totalSteps()), steps);
+        QCOMPARE(saved->seed(), quint64(2));
+
+        QVERIFY(train());
+        answer = MainWindow::UnsavedAnswer::Discard;
+        target = dir.filePath("never.json");
+        reset->trigger();
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps == 0; }));
+        QVERIFY(!QFile::exists(target));
+        QCOMPARE(asked.size(), 4);
+    }
+
     // Sweeps accumulate in a history: a new one does not lose the last, each can be shown again
     // (its table as it was) and deleted.
     void sweepsAccumulateInAHistory()

@@ -13,6 +13,8 @@
 #include <QtTest>
 
 #include <QDir>
+#include <QFileInfo>
+#include <QTemporaryDir>
 #include <QImage>
 #include <QRegularExpression>
 
@@ -162,6 +164,53 @@ private slots:
                 QVERIFY2(seen[1].contains("10000") && !seen[1].contains("2"), qPrintable(seen[1].join(' ')));
             }
         }
+    }
+
+    // A two-level run exported for print (85 mm, 8 pt): every plot is drawn with its legend and
+    // the phase boundaries, text of 8 pt or more, and the plots on screen are as before.
+    void twoLevelExportForPrint()
+    {
+        TrainingPlots plots;
+        plots.resize(1000, 600);
+        plots.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&plots));
+        plots.reset(1);
+        QVector<double> trial, steps;
+        QVector<QVector<double>> deltas(1);
+        for (int i = 0; i < 400; ++i) {
+            trial << i + 1;
+            steps << 10 + i * 40;
+            deltas[0] << 0.01 * (i % 7);
+        }
+        plots.addTrials(trial, steps, deltas);
+        QVector<double> t, v;
+        for (int i = 0; i < 100; ++i) {
+            t << i * 0.02;
+            v << 0.5;
+        }
+        plots.setTraces(t, v, v, v, v, v);
+        plots.setPhaseMarks({{120.5, "phase II"}, {300.5, "phase III"}});
+        const QList<QCPLayoutElement*> before = plots.stepsPlot()->plotLayout()->elements(true);
+        QTemporaryDir dir;
+        QString error;
+        const QStringList files = plots.exportAllForPrint(dir.path(), TrainingPlots::PrintSize{}, &error);
+        QVERIFY2(files.size() == 16, qPrintable(error));
+        auto svgOf = [&dir](const QString& name) {
+            QFile f(dir.filePath(name + ".svg"));
+            return f.open(QIODevice::ReadOnly) ? QString::fromUtf8(f.readAll()) : QString();
+        };
+        const QString steps_ = svgOf("steps-per-trial");
+        for (const char* text : {"phase II", "phase III", "mean of 50 trials", "Steps per trial"})
+            QVERIFY2(steps_.contains(text), text);
+        QVERIFY(svgOf("pole-angle-and-plan-recent-steps").contains("plan Y_1"));
+        for (const QString& f : files)
+            if (f.endsWith(".svg"))
+                for (const QRegularExpressionMatch& m : QRegularExpression("font-size=\"([0-9.]+)(pt|px)?\"").globalMatch(svgOf(QFileInfo(f).completeBaseName())))
+                    QVERIFY2(m.captured(1).toDouble() >= 8.0, qPrintable(f + ": " + m.captured(0)));
+        // Back on screen: the legend where the screen's width puts it, the marks still there.
+        plots.stepsPlot()->replot();
+        QCOMPARE(plots.stepsPlot()->plotLayout()->elements(true).size(), before.size());
+        QCOMPARE(plots.phaseLabels(), (QStringList{"phase II", "phase III"}));
     }
 
     // Reset forgets the recent steps' time axes (a new run starts at 0 s).
