@@ -254,9 +254,8 @@ void TrainingPlots::reset(int plans)
     delta_->legend->setVisible(plans > 0);
     // A run without plans (one level) has no δ_i to show and no plan to follow: the δ_i plot
     // is hidden (steps per trial takes the row) and the plan's series leave the legend.
-    delta_->setVisible(plans > 0);
-    grid_->removeWidget(steps_);
-    grid_->addWidget(steps_, 0, 0, 1, plans > 0 ? 1 : 2);
+    plans_ = plans;
+    arrange();
     // The plan's series join the legend when they have data (an RI plan asks for no angle).
     for (int i = 1; i < angle_->graphCount(); ++i)
         angle_->graph(i)->removeFromLegend();
@@ -285,6 +284,23 @@ void TrainingPlots::reset(int plans)
     delta_->xAxis->setRange(0, maxTrial_);
     delta_->yAxis->setRange(0, 0.1);
     replot();
+}
+
+void TrainingPlots::setCompact(bool on)
+{
+    if (compact_ == on)
+        return;
+    compact_ = on;
+    arrange();
+}
+
+void TrainingPlots::arrange()
+{
+    delta_->setVisible(plans_ > 0);
+    grid_->removeWidget(steps_);
+    grid_->addWidget(steps_, 0, 0, 1, plans_ > 0 ? 1 : 2);
+    value_->setVisible(!compact_);
+    angle_->setVisible(!compact_);
 }
 
 double TrainingPlots::stepsUpper() const

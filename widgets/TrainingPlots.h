@@ -32,6 +32,10 @@ public:
                    const QVector<double>& theta, const QVector<double>& plan,
                    const QVector<double>& planY = {});
     void setLogSteps(bool on);
+    /// Compact (presenter mode): only the plots of the whole run, steps per trial and δ_i; the
+    /// recent steps' plots hidden.
+    void setCompact(bool on);
+    bool compact() const { return compact_; }
     /// A phase boundary on steps per trial: a dashed line between two trials, labelled.
     struct PhaseMark {
         double trial = 0.0; ///< where the line is drawn (k + 0.5: after trial k)
@@ -102,6 +106,9 @@ private:
     double stepsUpper() const;
     void placePhaseLabels();
     QVector<PhaseMark> phaseMarks_;
+    bool compact_ = false;
+    int plans_ = 0;
+    void arrange();
 
     QCustomPlot* steps_;
     QCustomPlot* delta_;

@@ -161,8 +161,13 @@ void MainWindow::arrangeForPresenter()
         auto* desc = findChild<QDockWidget*>("presetDock");
         auto* phases = findChild<QDockWidget*>("phasesDock");
         // The plots as small as they can be read, the lesson the most of the right column.
-        if (plots && !plots->isFloating())
-            resizeDocks({plots}, {static_cast<int>(height() * 0.28)}, Qt::Vertical);
+        if (plots && !plots->isFloating()) {
+            // At least what the compact plots need whole (with the dock's title and frame).
+            const int title = plots->titleBarWidget() ? plots->titleBarWidget()->sizeHint().height()
+                                                      : style()->pixelMetric(QStyle::PM_TitleBarHeight, nullptr, plots);
+            const int whole = plots_->minimumSizeHint().height() + title + 8;
+            resizeDocks({plots}, {std::max(static_cast<int>(height() * 0.28), whole)}, Qt::Vertical);
+        }
         if (desc && !desc->isFloating())
             resizeDocks({desc}, {static_cast<int>(width() * 0.3)}, Qt::Horizontal);
         if (desc && phases && !desc->isFloating() && !lessonDock_->isFloating() && !phases->isFloating())
@@ -251,6 +256,9 @@ void MainWindow::applyLook()
     const int lineHeight = QFontMetrics(f).height();
     for (QCustomPlot* p : plots_->findChildren<QCustomPlot*>())
         p->setMinimumHeight(7 * lineHeight);
+    // For a projector, the plots of the whole run only (steps per trial, and δ_i): the recent
+    // steps' plots are too small to read from the back of a room at that text size.
+    plots_->setCompact(presenter_);
     if (lesson_)
         lesson_->refresh(); // its highlight follows the palette
 }

@@ -4,7 +4,10 @@
 // and leaving it restores the layout as it was.
 #include "CartPoleView.h"
 #include "MainWindow.h"
+#include "TrainingPlots.h"
 #include "TrainingWorker.h"
+
+#include <qcustomplot.h>
 
 #include <QtTest>
 
@@ -128,8 +131,18 @@ private slots:
                                 .arg(w.view()->height())
                                 .arg(viewBefore.width())
                                 .arg(viewBefore.height())));
+        // The plots of the whole run only, each shown whole, not scrolled out of the dock.
+        QVERIFY(w.plots()->compact() && !w.plots()->valuePlot()->isVisible());
+        QTRY_VERIFY2_WITH_TIMEOUT(w.plots()->stepsPlot()->visibleRegion().boundingRect() == w.plots()->stepsPlot()->rect(),
+                                  qPrintable(QString("steps plot %1x%2, %3x%4 of it shown; plots %5x%6 min %7")
+                                                 .arg(w.plots()->stepsPlot()->width()).arg(w.plots()->stepsPlot()->height())
+                                                 .arg(w.plots()->stepsPlot()->visibleRegion().boundingRect().width())
+                                                 .arg(w.plots()->stepsPlot()->visibleRegion().boundingRect().height())
+                                                 .arg(w.plots()->width()).arg(w.plots()->height()).arg(w.plots()->minimumSizeHint().height())),
+                                  2000);
         presenter->trigger();
         QTest::qWait(300);
+        QVERIFY(!w.plots()->compact() && w.plots()->valuePlot()->isVisible());
         QVERIFY2(screen.contains(w.frameGeometry()), qPrintable(describe(w)));
         // Restored once the layout has settled (within four seconds even under the sanitizers).
         QTRY_COMPARE_WITH_TIMEOUT(w.size(), windowBefore, 4000);
