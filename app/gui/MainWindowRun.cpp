@@ -290,10 +290,12 @@ void MainWindow::onParameterApplied(const QString& key, bool live, const QString
 {
     emit parameterApplied(key, live, error);
     if (!error.isEmpty()) {
-        statusBar()->showMessage(tr("Not applied: %1").arg(error), 10000);
+        // Named as the form names it, the key beside it.
+        const QString named = tr("%1 (%2) not applied: %3").arg(ParameterPanel::label(key), key, error);
+        statusBar()->showMessage(named, 10000);
         params_->setValues(hbac::configToJson(config_)); // show the values in force again
         params_->setError(key, tr("Not applied: %1").arg(error));
-        logEvent(tr("edit of %1 refused: %2").arg(key, error));
+        logEvent(tr("edit of %1 refused: %2").arg(ParameterPanel::label(key), error));
         return;
     }
     QString value;

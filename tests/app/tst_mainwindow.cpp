@@ -795,6 +795,26 @@ private slots:
         side->close();
     }
 
+    // An edit the engine refuses is reported with the name the form gives it, the key beside it,
+    // and the value in force is shown again.
+    void refusedEditNamesTheParameter()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 1));
+        QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("bac.noise"), 5000);
+        const QString before = w.parameters()->editor("bac.noise")->text();
+        QSignalSpy applied(&w, &MainWindow::parameterApplied);
+        emit w.parameterRequested("bac.noise", "-3"); // past the form, as a script would
+        QTRY_COMPARE_WITH_TIMEOUT(applied.count(), 1, 5000);
+        QVERIFY(!applied.first().at(2).toString().isEmpty());
+        const QString message = w.statusBar()->currentMessage();
+        QVERIFY2(message.startsWith(ParameterPanel::label("bac.noise") + " (bac.noise) not applied: "), qPrintable(message));
+        QVERIFY(ParameterPanel::label("bac.noise") != "bac.noise");
+        QCOMPARE(w.parameters()->editor("bac.noise")->text(), before);
+        QVERIFY(w.events().last().contains(ParameterPanel::label("bac.noise")));
+    }
+
     // Unsaved training before Reset: Cancel keeps the run, Save writes the agent first (a save
     // that fails keeps the run and the old file), Discard resets at once.
     void unsavedTrainingPromptSavesDiscardsOrCancels()
