@@ -333,6 +333,9 @@ void TrainingPlots::setPhaseMarks(const QVector<PhaseMark>& marks)
         text->setFont(look.font);
         text->setColor(ink);
         text->setPadding(QMargins(3, 1, 3, 1));
+        QColor paper = look.palette.color(QPalette::Base);
+        paper.setAlpha(210); // readable over the trials it is drawn on
+        text->setBrush(paper);
         text->setClipToAxisRect(true);
     }
     trialsChanged_ = true;
