@@ -105,6 +105,12 @@ void stylePlot(QCustomPlot* plot, const QFont& font, double lineScale, const QPa
             QFont f = font;
             f.setBold(t->font().bold());
             t->setFont(f);
+            if (t->property("hbacPaletteText").toBool()) { // a label on the data, not on a map cell
+                t->setColor(ink);
+                QColor paper = base;
+                paper.setAlpha(210);
+                t->setBrush(paper);
+            }
         }
     scalePlottables(plot);
     if (!plot->property(kStyled).toBool()) {

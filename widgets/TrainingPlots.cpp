@@ -336,6 +336,7 @@ void TrainingPlots::setPhaseMarks(const QVector<PhaseMark>& marks)
         QColor paper = look.palette.color(QPalette::Base);
         paper.setAlpha(210); // readable over the trials it is drawn on
         text->setBrush(paper);
+        text->setProperty("hbacPaletteText", true); // stylePlot recolours it (theme, print)
         text->setClipToAxisRect(true);
     }
     trialsChanged_ = true;

@@ -4,6 +4,7 @@
 // and every shipped lesson's equations rendered as math.
 #include "CartPoleView.h"
 #include "LessonPanel.h"
+#include "PlotStyle.h"
 #include "TrainingPlots.h"
 
 #include "hbac/Config.hpp"
@@ -211,6 +212,23 @@ private slots:
         plots.stepsPlot()->replot();
         QCOMPARE(plots.stepsPlot()->plotLayout()->elements(true).size(), before.size());
         QCOMPARE(plots.phaseLabels(), (QStringList{"phase II", "phase III"}));
+        // The labels take the palette they are drawn in: dark on a dark theme, black for print.
+        QPalette dark;
+        dark.setColor(QPalette::Base, QColor(30, 30, 30));
+        dark.setColor(QPalette::Text, QColor(230, 230, 230));
+        stylePlot(plots.stepsPlot(), plots.font(), 1.0, dark);
+        int labels = 0;
+        for (int i = 0; i < plots.stepsPlot()->itemCount(); ++i)
+            if (auto* t = qobject_cast<QCPItemText*>(plots.stepsPlot()->item(i))) {
+                ++labels;
+                QCOMPARE(t->color(), QColor(230, 230, 230));
+                QCOMPARE(t->brush().color().rgb(), QColor(30, 30, 30).rgb());
+            }
+        QCOMPARE(labels, 2);
+        QVERIFY(!plots.exportAllForPrint(dir.path(), TrainingPlots::PrintSize{}, &error).isEmpty());
+        QImage print(dir.filePath("steps-per-trial.png"));
+        QVERIFY(!print.isNull());
+        QCOMPARE(QColor(print.pixel(2, 2)), QColor(Qt::white)); // a white page whatever the theme
     }
 
     // Reset forgets the recent steps' time axes (a new run starts at 0 s).
