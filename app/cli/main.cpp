@@ -15,6 +15,7 @@
 #include "hbac/Experiment.hpp"
 #include "hbac/Files.hpp"
 #include "hbac/GridSweep.hpp"
+#include "hbac/Roles.hpp"
 #include "hbac/Run.hpp"
 #include "hbac/PaperTables.hpp"
 #include "hbac/Sweep.hpp"
@@ -992,6 +993,52 @@ struct KeysOptions {
     bool markdown = false;
 };
 
+struct RolesOptions {
+    std::string preset;
+    std::vector<std::string> set;
+    std::optional<std::uint64_t> seed;
+    std::int64_t samples = 5000;
+    std::optional<std::string> out;
+};
+
+/// Which state variables are fast and which slow, from random-action data (Sec. 6).
+int cmdRoles(const RolesOptions& o)
+{
+    const hbac::Config c = configFrom(o.preset, o.set);
+    const std::uint64_t seed = o.seed.value_or(static_cast<std::uint64_t>(c.experiment.seed));
+    checkOutputs({&o.out});
+    const hbac::RoleEstimate e = hbac::estimateRoles(c, seed, static_cast<int>(o.samples));
+    nlohmann::json variables = nlohmann::json::array(), modes = nlohmann::json::array();
+    nlohmann::json low = nlohmann::json::array(), high = nlohmann::json::array();
+    for (const auto& v : e.variables) {
+        variables.push_back({{"name", v.name},
+                             {"time_constant_s", v.timeConstant},
+                             {"role", v.fast ? "fast" : "slow"},
+                             {"mode", v.mode},
+                             {"participation", v.participation}});
+        (v.fast ? low : high).push_back(v.name);
+    }
+    for (const auto& m : e.modes)
+        modes.push_back({{"eigenvalue", {m.re, m.im}}, {"time_constant_s", m.timeConstant}, {"growing", m.growing}});
+    const nlohmann::json result = {
+        {"preset", o.preset},
+        {"seed", seed},
+        {"method", "least-squares linear model of random-action transitions; modes of its transition "
+                   "matrix; each variable takes the time constant of the mode it takes part in most; "
+                   "split at the widest gap (docs/roles.md)"},
+        {"samples", e.samples},
+        {"control_interval_s", e.tau},
+        {"fit_rms", e.fitRms},
+        {"variables", variables},
+        {"modes", modes},
+        {"assignment", {{"low", low}, {"high", high}}}};
+    const std::string text = result.dump(2) + "\n";
+    std::cout << text;
+    if (o.out)
+        writeFileAtomically(*o.out, text);
+    return 0;
+}
+
 int cmdKeys(const KeysOptions& o)
 {
     if (o.markdown) {
@@ -1047,6 +1094,8 @@ private:
     ReproduceOptions reproduce_;
     BenchOptions bench_;
     KeysOptions keys_;
+    CLI::App* rolesCommand_ = nullptr;
+    RolesOptions roles_;
 };
 
 CommandLine::CommandLine()
@@ -1260,6 +1309,23 @@ CommandLine::CommandLine()
     keysCommand_ = app_.add_subcommand("keys", "List every preset key with its range, unit and default");
     addFlag(*keysCommand_, "--markdown", keys_.markdown, "print the reference table (Markdown)");
 
+    // roles
+    rolesCommand_ = app_.add_subcommand("roles", "Find which state variables are fast and which slow, "
+                                                 "from random-action data (Sec. 6), as JSON");
+    {
+        CLI::App& s = *rolesCommand_;
+        RolesOptions& o = roles_;
+        s.add_option("--preset", o.preset, std::string("the preset: ") + kPresetHelp)->type_name("FILE")->required();
+        addRepeatable(s, "--set", o.set, "override a preset key by its dotted path (repeatable)")
+            ->type_name("KEY=VALUE")
+            ->check(kKeyValue);
+        addInteger(s, "--seed", o.seed, kSeeds, "random seed; default: the preset's experiment.seed")->type_name("N");
+        addInteger(s, "--samples", o.samples, IntegerRange{100, 10000000},
+                   "random-action transitions to fit, default 5000")
+            ->type_name("K");
+        addFile(s, "--out", o.out, "also write the result to FILE");
+    }
+
     // Set last: a subcommand takes over its parent's footer when it is made.
     app_.footer(std::string("A preset is ") + kPresetHelp + ".\n"
                 "`hbac-cli COMMAND --help` lists the options of a command.\n"
@@ -1292,6 +1358,8 @@ int CommandLine::run() const
         return cmdBench(bench_);
     if (c == keysCommand_)
         return cmdKeys(keys_);
+    if (c == rolesCommand_)
+        return cmdRoles(roles_);
     throw UsageError("no command given");
 }
 

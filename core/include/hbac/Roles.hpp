@@ -1,0 +1,53 @@
+#pragma once
+// Role learning by time-constant identification (Jameson 1990, Sec. 6): which of the plant's
+// state variables are fast and which slow, found from data, so that the fast ones go to the low
+// level and the slow ones to the high level. See docs/roles.md for the method and its checks.
+//
+// The data are what phase I collects: transitions (s_t, y_t, s_t+1) of the plant under random
+// actions, trials restarted from the preset's starts when they fail. A linear model
+// s_t+1 = Phi s_t + Gamma y_t + c is fitted to them by least squares; each eigenvalue mu of Phi is a
+// mode with the time constant T = tau / |ln |mu|| (tau the control interval: the time for the mode
+// to grow or decay by e). A variable's time constant is that of the mode it takes part in most
+// (its participation factor |v_i w_i|, right and left eigenvectors). The variables are split at the
+// widest gap between their time constants (on a log scale): below it fast, above it slow.
+
+#include "hbac/Config.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hbac {
+
+struct RoleVariable {
+    std::string name;      ///< "x", "x_dot", "theta", "theta_dot"
+    double timeConstant;   ///< [s]; at most kSlowestTimeConstant
+    bool fast = false;
+    int mode = 0;          ///< the mode it takes part in most (index into RoleEstimate::modes)
+    double participation = 0.0; ///< its share of that mode, 0..1
+};
+
+struct RoleMode {
+    double re = 0.0, im = 0.0;  ///< the eigenvalue mu of Phi
+    double timeConstant = 0.0;  ///< tau / |ln |mu||, at most kSlowestTimeConstant [s]
+    bool growing = false;       ///< |mu| > 1
+};
+
+struct RoleEstimate {
+    std::vector<RoleVariable> variables;
+    std::vector<RoleMode> modes;
+    int samples = 0;
+    double fitRms = 0.0;        ///< root mean square of the fit's residuals, over all variables
+    double tau = 0.0;           ///< the control interval [s]
+};
+
+/// A time constant longer than this (a mode that neither grows nor decays within the data) is
+/// reported as this [s].
+constexpr double kSlowestTimeConstant = 1.0e6;
+
+/// Estimates the roles of the state variables of the plant of `config` from `samples` random-
+/// action transitions (at the preset's servo rate, forces uniform in [-force_max, force_max]).
+/// Deterministic for a seed. Throws ConfigError for fewer than 100 samples.
+RoleEstimate estimateRoles(const Config& config, std::uint64_t seed, int samples = 5000);
+
+} // namespace hbac

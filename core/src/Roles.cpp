@@ -1,0 +1,103 @@
+#include "hbac/Roles.hpp"
+
+#include "hbac/CartPole.hpp"
+#include "hbac/Rng.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+
+namespace hbac {
+
+namespace {
+
+Eigen::Vector4d asVector(const CartPoleState& s)
+{
+    return {s.x, s.x_dot, s.theta, s.theta_dot};
+}
+
+CartPoleState startState(const StartParams& p, Rng& rng)
+{
+    CartPoleState s;
+    s.x = rng.uniform(-p.x, p.x);
+    s.x_dot = rng.uniform(-p.x_dot, p.x_dot);
+    const double theta = p.theta_deg * M_PI / 180.0;
+    s.theta = rng.uniform(-theta, theta);
+    s.theta_dot = rng.uniform(-p.theta_dot, p.theta_dot);
+    return s;
+}
+
+} // namespace
+
+RoleEstimate estimateRoles(const Config& config, std::uint64_t seed, int samples)
+{
+    if (samples < 100)
+        throw ConfigError("roles: at least 100 samples are needed, got " + std::to_string(samples));
+    const CartPole plant(config.plant);
+    Rng rng(Rng::mix(seed, 0x726f6c6573ULL)); // "roles"
+    // Regressors [s_t, y_t, 1] and targets s_t+1, one row per transition.
+    Eigen::MatrixXd X(samples, 6), Y(samples, 4);
+    CartPoleState s = startState(config.start, rng);
+    for (int k = 0; k < samples; ++k) {
+        const double y = rng.uniform(-1.0, 1.0);
+        const CartPoleState next = plant.step(s, plant.force(y));
+        X.row(k) << asVector(s).transpose(), y, 1.0;
+        Y.row(k) = asVector(next).transpose();
+        s = plant.failed(next) ? startState(config.start, rng) : next;
+    }
+    // Least squares over every transition.
+    const Eigen::MatrixXd coef = X.colPivHouseholderQr().solve(Y); // 6 x 4
+    const Eigen::Matrix4d phi = coef.topRows(4).transpose();
+    RoleEstimate out;
+    out.samples = samples;
+    out.tau = plant.tau();
+    out.fitRms = std::sqrt((X * coef - Y).squaredNorm() / static_cast<double>(Y.size()));
+
+    Eigen::EigenSolver<Eigen::Matrix4d> eig(phi);
+    const Eigen::Matrix4cd right = eig.eigenvectors();
+    const Eigen::Matrix4cd left = right.inverse(); // rows: left eigenvectors, normalised to right
+    for (int m = 0; m < 4; ++m) {
+        const std::complex<double> mu = eig.eigenvalues()[m];
+        RoleMode mode;
+        mode.re = mu.real();
+        mode.im = mu.imag();
+        const double rate = std::abs(std::log(std::abs(mu)));
+        mode.timeConstant = rate > out.tau / kSlowestTimeConstant ? out.tau / rate : kSlowestTimeConstant;
+        mode.growing = std::abs(mu) > 1.0;
+        out.modes.push_back(mode);
+    }
+    static const char* names[] = {"x", "x_dot", "theta", "theta_dot"};
+    for (int i = 0; i < 4; ++i) {
+        RoleVariable v;
+        v.name = names[i];
+        double total = 0.0, best = -1.0;
+        for (int m = 0; m < 4; ++m) {
+            const double p = std::abs(right(i, m) * left(m, i));
+            total += p;
+            if (p > best) {
+                best = p;
+                v.mode = m;
+            }
+        }
+        v.participation = total > 0.0 ? best / total : 0.0;
+        v.timeConstant = out.modes[static_cast<std::size_t>(v.mode)].timeConstant;
+        out.variables.push_back(v);
+    }
+    // Fast: below the widest gap between the (log) time constants.
+    std::vector<double> sorted;
+    for (const auto& v : out.variables)
+        sorted.push_back(std::log(v.timeConstant));
+    std::sort(sorted.begin(), sorted.end());
+    double gap = -1.0, cut = sorted.back();
+    for (std::size_t k = 0; k + 1 < sorted.size(); ++k)
+        if (sorted[k + 1] - sorted[k] > gap) {
+            gap = sorted[k + 1] - sorted[k];
+            cut = 0.5 * (sorted[k] + sorted[k + 1]);
+        }
+    for (auto& v : out.variables)
+        v.fast = std::log(v.timeConstant) < cut;
+    return out;
+}
+
+} // namespace hbac
