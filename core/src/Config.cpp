@@ -305,6 +305,16 @@ std::vector<ParamInfo> buildTable()
                        "track is not its fault: `truncation` ends the trial without the failure "
                        "target for that level; `failure` treats it as a failure."));
 
+    t.push_back(onReset(choice("hierarchy.roles", FIELD(hierarchy.roles), {"explicit", "auto"},
+                       [](RoleChoice r) { return r == RoleChoice::Auto ? "auto" : "explicit"; },
+                       [](const std::string& v) { return v == "auto" ? RoleChoice::Auto : RoleChoice::Explicit; },
+                       "How the low level's role is chosen (Sec. 6): `explicit` as bac.role says; "
+                       "`auto` from the time constants of the state variables, estimated from "
+                       "random-action data as `hbac-cli roles` does (docs/roles.md): the low level "
+                       "tracks a set-point of its fastest position variable (track_theta for theta, "
+                       "track_x_dot when only the cart is fast), and the level above sets it. "
+                       "Applies on reset.")));
+
     // Phases (Sec. 4, Conclusion)
     t.push_back(choice("phases.switching", FIELD(phases.switching), {"auto", "budget"},
                        [](PhaseSwitching w) { return w == PhaseSwitching::Auto ? "auto" : "budget"; },

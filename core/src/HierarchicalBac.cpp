@@ -1,4 +1,5 @@
 #include "hbac/HierarchicalBac.hpp"
+#include "hbac/Roles.hpp"
 
 #include "hbac/DirectBac.hpp"
 #include "hbac/IndirectBac.hpp"
@@ -26,6 +27,25 @@ const BacParams& levelParams(const Config& c, int i)
     return i == 0 ? c.bac : i == 1 ? c.bac2 : c.bac3;
 }
 } // namespace
+
+LevelRole roleFromTimeConstants(const Config& config, std::uint64_t seed)
+{
+    const RoleEstimate e = estimateRoles(config, seed);
+    auto fast = [&e](const char* name) {
+        for (const auto& v : e.variables)
+            if (v.name == name)
+                return v.fast;
+        return false;
+    };
+    // The low level holds a set-point of its fastest position variable; the level above sets it.
+    if (fast("theta") && !fast("x"))
+        return LevelRole::TrackTheta;
+    if (fast("x_dot") && !fast("theta"))
+        return LevelRole::TrackXDot;
+    throw ConfigError("hierarchy.roles = auto: the time constants do not separate the pole from the "
+                      "cart (fast: theta " + std::string(fast("theta") ? "yes" : "no") + ", x " +
+                      (fast("x") ? "yes" : "no") + "); set bac.role instead");
+}
 
 HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
     : config_(config)
@@ -55,6 +75,8 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
         if (L.role == LevelRole::Auto)
             L.role = i == n - 1 ? LevelRole::External
                                 : (i == 0 ? LevelRole::TrackTheta : LevelRole::TrackXDot);
+        if (i == 0 && config_.hierarchy.roles == RoleChoice::Auto)
+            L.role = roleFromTimeConstants(config_, seed);
         if (config_.architecture == Architecture::Indirect) {
             L.bac = std::make_unique<IndirectBac>(kStates, L.plans, L.actions, p);
         } else {

@@ -95,8 +95,10 @@ RoleEstimate estimateRoles(const Config& config, std::uint64_t seed, int samples
             gap = sorted[k + 1] - sorted[k];
             cut = 0.5 * (sorted[k] + sorted[k + 1]);
         }
+    // Only a gap of ten times or more separates fast from slow; a narrower one is noise, and then
+    // no variable is fast.
     for (auto& v : out.variables)
-        v.fast = std::log(v.timeConstant) < cut;
+        v.fast = gap >= std::log(kRoleSeparation) && std::log(v.timeConstant) < cut;
     return out;
 }
 

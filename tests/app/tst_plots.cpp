@@ -219,10 +219,10 @@ private slots:
         stylePlot(plots.stepsPlot(), plots.font(), 1.0, dark);
         int labels = 0;
         for (int i = 0; i < plots.stepsPlot()->itemCount(); ++i)
-            if (auto* t = qobject_cast<QCPItemText*>(plots.stepsPlot()->item(i))) {
+            if (auto* label = qobject_cast<QCPItemText*>(plots.stepsPlot()->item(i))) {
                 ++labels;
-                QCOMPARE(t->color(), QColor(230, 230, 230));
-                QCOMPARE(t->brush().color().rgb(), QColor(30, 30, 30).rgb());
+                QCOMPARE(label->color(), QColor(230, 230, 230));
+                QCOMPARE(label->brush().color().rgb(), QColor(30, 30, 30).rgb());
             }
         QCOMPARE(labels, 2);
         QVERIFY(!plots.exportAllForPrint(dir.path(), TrainingPlots::PrintSize{}, &error).isEmpty());

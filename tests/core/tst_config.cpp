@@ -242,13 +242,21 @@ private slots:
             QCOMPARE(back.lesson.steps.back().next, c.lesson.steps.back().next);
             ++n;
         }
-        QCOMPARE(n, 4);
+        QCOMPARE(n, 5);
         const Config l1 = loadPreset((dir / "1-single-level-50hz.json").string());
         const Config l2 = loadPreset((dir / "2-single-level-25hz.json").string());
         QCOMPARE(l1.plant.servo_rate_hz, 50.0);
         QCOMPARE(l2.plant.servo_rate_hz, 25.0);
         QCOMPARE(l1.experiment.seed, l2.experiment.seed); // the same seed at two rates
         QVERIFY(loadPreset((dir / "4-response-induction.json").string()).ri.induction.mode != InductionMode::Off);
+        // Lesson 5 is Lesson 3 with the role found from data instead of written down.
+        Config l5 = loadPreset((dir / "5-roles-from-time-constants.json").string());
+        QVERIFY(l5.hierarchy.roles == RoleChoice::Auto);
+        const Config l3 = loadPreset((dir / "3-two-level-phases.json").string());
+        l5.hierarchy.roles = RoleChoice::Explicit;
+        l5.description = l3.description;
+        l5.lesson = l3.lesson;
+        QCOMPARE(configToJson(l5).dump(), configToJson(l3).dump());
     }
 
     void malformedLessonsNameTheProblem()

@@ -34,6 +34,34 @@ void runToPhase(HierarchicalBac& h, int phase)
 class TestHierarchy : public QObject {
     Q_OBJECT
 private slots:
+    // hierarchy.roles = auto (Sec. 6): the cart-pole's time constants give the low level the role
+    // Table 2 writes down, track_theta, so the run is Table 2's, step for step; the choice is
+    // read from the time constants, not from the level's position.
+    void rolesFoundFromTimeConstantsAreTable2s()
+    {
+        const Config automatic = preset("roles-auto.json");
+        QVERIFY(automatic.hierarchy.roles == RoleChoice::Auto);
+        QVERIFY(automatic.bac.role == LevelRole::Auto);
+        QVERIFY(roleFromTimeConstants(automatic, 3) == LevelRole::TrackTheta);
+        HierarchicalBac a(automatic, 3), b(preset("table2-indirect-erl.json"), 3);
+        QVERIFY(a.level(0).role == LevelRole::TrackTheta && a.level(1).role == LevelRole::External);
+        for (int k = 0; k < 30000; ++k) {
+            a.step();
+            b.step();
+        }
+        QCOMPARE(a.state().theta, b.state().theta);
+        QCOMPARE(a.state().x, b.state().x);
+        // A plant whose pole and cart do not separate is refused, naming the key.
+        Config flat = automatic;
+        flat.plant.gravity = 0.0; // nothing falls: every mode is as slow as the cart's
+        try {
+            roleFromTimeConstants(flat, 3);
+            QFAIL("a plant without fast variables was given a role");
+        } catch (const ConfigError& e) {
+            QVERIFY2(QString(e.what()).contains("hierarchy.roles"), e.what());
+        }
+    }
+
     void planIsWiredToActionAndCriticNotModel()
     {
         HierarchicalBac h(preset("table2-indirect-erl.json"), 1);

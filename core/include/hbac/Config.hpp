@@ -29,6 +29,9 @@ enum class ReinforcementKind { Distance, Failure };
 /// plan of the level above.
 enum class LevelRole { Auto, External, TrackTheta, TrackXDot, Balance };
 enum class CartLimit { Failure, Truncation };
+/// How the low level's role is chosen: as each level's bac.role says (explicit), or from the
+/// time constants of the plant's state variables (auto, Sec. 6: hbac/Roles.hpp).
+enum class RoleChoice { Explicit, Auto };
 /// The critic's target when a trial fails: the cost of staying at the failing state forever
 /// (the default), the failing step's cost alone (the trial treated as ending there), or 0.
 enum class FailureTarget { Forever, Cost, Zero };
@@ -116,6 +119,7 @@ struct HierarchyParams {
     double plan_angle_deg = 4.0; ///< theta_plan for Y = 1 (role track_theta)
     double plan_speed = 0.5;     ///< cart velocity for Y = 1 (role track_x_dot)
     CartLimit cart_limit = CartLimit::Truncation;
+    RoleChoice roles = RoleChoice::Explicit;
 };
 
 /// Phases I-IV (Sec. 4) and how they end.

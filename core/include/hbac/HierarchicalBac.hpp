@@ -35,6 +35,11 @@
 
 namespace hbac {
 
+/// The low level's role from the time constants of the state variables (hierarchy.roles = auto,
+/// Sec. 6): track_theta when the pole is fast and the cart slow. Throws ConfigError when they do
+/// not separate.
+LevelRole roleFromTimeConstants(const Config& config, std::uint64_t seed);
+
 class HierarchicalBac final : public Run {
 public:
     /// At most this many samples of a model phase are stored for replay (about 200 bytes each:

@@ -9,7 +9,8 @@
 // mode with the time constant T = tau / |ln |mu|| (tau the control interval: the time for the mode
 // to grow or decay by e). A variable's time constant is that of the mode it takes part in most
 // (its participation factor |v_i w_i|, right and left eigenvectors). The variables are split at the
-// widest gap between their time constants (on a log scale): below it fast, above it slow.
+// widest gap between their time constants (on a log scale), if it is at least tenfold: below it
+// fast, above it slow.
 
 #include "hbac/Config.hpp"
 
@@ -40,6 +41,10 @@ struct RoleEstimate {
     double fitRms = 0.0;        ///< root mean square of the fit's residuals, over all variables
     double tau = 0.0;           ///< the control interval [s]
 };
+
+/// Fast and slow are told apart only by a gap of at least this factor between time constants;
+/// without one, no variable is fast.
+constexpr double kRoleSeparation = 10.0;
 
 /// A time constant longer than this (a mode that neither grows nor decays within the data) is
 /// reported as this [s].
