@@ -10,6 +10,7 @@ install(TARGETS hbac-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_library(hbac_gui STATIC
   gui/ExperimentsPanel.cpp gui/ExperimentsPanel.h
   gui/GuiBench.cpp gui/GuiBench.h
+  gui/RolesDialog.cpp gui/RolesDialog.h
   gui/ShellWord.h
   gui/SweepTableModel.cpp gui/SweepTableModel.h
   gui/LessonPanel.cpp gui/LessonPanel.h

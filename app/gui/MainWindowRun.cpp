@@ -1,6 +1,7 @@
 // The main window's run: the run toolbar and speed, parameter edits, the command line, and showing
 // each snapshot of the worker.
 #include "MainWindow.h"
+#include "RolesDialog.h"
 #include "ShellWord.h"
 
 #include "CartPoleView.h"
@@ -194,6 +195,18 @@ void MainWindow::buildActions()
         statusBar()->showMessage(tr("Copied: %1").arg(line), 10000);
     });
     copyLine->setObjectName("copyCommandLine");
+    QAction* roles = run->addAction(tr("&Roles of the state variables…"), this, [this] {
+        try {
+            auto* d = new RolesDialog(config_, seed_, this);
+            d->setAttribute(Qt::WA_DeleteOnClose);
+            d->show();
+        } catch (const std::exception& e) {
+            if (showError)
+                showError(tr("Roles"), QString::fromUtf8(e.what()));
+        }
+    });
+    roles->setObjectName("showRoles");
+    roles->setToolTip(tr("Which state variables are fast and which slow for this plant, from random-action data (Sec. 6)"));
     copyLine->setToolTip(tr("The hbac-cli line that runs this experiment: the preset, the seed and every edit"));
 
     bar->addSeparator();

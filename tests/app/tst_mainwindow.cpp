@@ -8,6 +8,7 @@
 #include "SweepTableModel.h"
 #include "MainWindow.h"
 #include "ParameterPanel.h"
+#include "RolesDialog.h"
 #include "PhaseStepper.h"
 #include "TrainingPlots.h"
 #include "TrainingWorker.h"
@@ -44,6 +45,7 @@
 #include <QToolButton>
 
 #include "hbac/AgentFile.hpp"
+#include "hbac/Roles.hpp"
 #include "hbac/GridSweep.hpp"
 #include "hbac/PaperTables.hpp"
 #include "hbac/LearningCurve.hpp"
@@ -813,6 +815,28 @@ private slots:
         QVERIFY(ParameterPanel::label("bac.noise") != "bac.noise");
         QCOMPARE(w.parameters()->editor("bac.noise")->text(), before);
         QVERIFY(w.events().last().contains(ParameterPanel::label("bac.noise")));
+    }
+
+    // Run → Roles of the state variables: the open preset's estimate, as hbac-cli roles gives it.
+    void rolesDialogShowsTheEstimate()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 1));
+        QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("bac.noise"), 5000); // loaded
+        w.findChild<QAction*>("showRoles")->trigger();
+        auto* d = w.findChild<RolesDialog*>("rolesDialog");
+        QVERIFY(d && d->isVisible());
+        QCOMPARE(d->variables()->rowCount(), 4);
+        QCOMPARE(d->modes()->rowCount(), 4);
+        const hbac::RoleEstimate e = hbac::estimateRoles(hbac::loadPreset(preset("table1-case3-indirect-17hz.json").toStdString()), 1);
+        for (int r = 0; r < 4; ++r) {
+            QCOMPARE(d->variables()->item(r, 0)->text(), QString::fromStdString(e.variables[static_cast<std::size_t>(r)].name));
+            QCOMPARE(d->variables()->item(r, 2)->text(), QString(e.variables[static_cast<std::size_t>(r)].fast ? "fast" : "slow"));
+        }
+        QCOMPARE(d->variables()->item(2, 2)->text(), QString("fast")); // theta
+        QCOMPARE(d->variables()->item(0, 2)->text(), QString("slow")); // x
+        d->close();
     }
 
     // Unsaved training before Reset: Cancel keeps the run, Save writes the agent first (a save
