@@ -15,7 +15,7 @@ add_library(hbac_gui STATIC
   gui/SweepTableModel.cpp gui/SweepTableModel.h
   gui/LessonPanel.cpp gui/LessonPanel.h
   gui/MainWindow.cpp gui/MainWindow.h
-  gui/MainWindowFiles.cpp gui/MainWindowHelp.cpp gui/MainWindowLook.cpp gui/MainWindowRun.cpp
+  gui/MainWindowDocks.cpp gui/MainWindowFiles.cpp gui/MainWindowHelp.cpp gui/MainWindowLook.cpp gui/MainWindowRun.cpp
   gui/Snapshot.h
   gui/TrainingWorker.cpp gui/TrainingWorker.h
 )
