@@ -175,6 +175,7 @@ TrainingPlots::TrainingPlots(QWidget* parent)
     for (auto* p : {steps_, delta_, value_, angle_}) {
         p->legend->setVisible(true);
         placeLegend(p, p->width());
+        p->setProperty("hbacFitsItsSize", true);
         connect(p, &QCustomPlot::beforeReplot, p, [p] { fitToSize(p, p->width(), p->height()); });
     }
     connect(steps_, &QCustomPlot::beforeReplot, this, &TrainingPlots::placePhaseLabels);
@@ -514,11 +515,20 @@ bool drawPlot(QCustomPlot* plot, const QString& path, int width, int height, dou
     QTemporaryDir scratch;
     const QString part = scratch.filePath("plot." + ext);
     bool ok = false;
-    fitToSize(plot, width, height); // the legend and ticks for the exported size
-    struct Refit { // ... and back for the screen afterwards
+    // The live plots' legend and ticks for the exported size, and back for the screen afterwards
+    // (other plots, the sweep charts, are drawn as they are).
+    const bool refits = plot->property("hbacFitsItsSize").toBool();
+    if (refits)
+        fitToSize(plot, width, height);
+    struct Refit {
         QCustomPlot* p;
-        ~Refit() { fitToSize(p, p->width(), p->height()); }
-    } refit{plot};
+        bool on;
+        ~Refit()
+        {
+            if (on)
+                fitToSize(p, p->width(), p->height());
+        }
+    } refit{plot, refits};
     if (ext == "png") {
         ok = plot->savePng(part, width, height, scale, -1, dpi, QCP::ruDotsPerInch);
     } else if (ext == "pdf") {

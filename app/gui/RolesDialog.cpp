@@ -60,7 +60,7 @@ RolesDialog::RolesDialog(const hbac::Config& config, quint64 seed, QWidget* pare
         this);
     head->setWordWrap(true);
     v->addWidget(head);
-    variables_ = table({tr("variable"), tr("time constant"), tr("role"), tr("mode"), tr("share of it")}, this);
+    variables_ = table({tr("variable"), tr("time constant"), tr("role"), tr("mode"), tr("its part in that mode")}, this);
     variables_->setObjectName("rolesVariables");
     for (const auto& var : e.variables)
         addRow(variables_, {QString::fromStdString(var.name), seconds(var.timeConstant),

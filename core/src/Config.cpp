@@ -1,4 +1,5 @@
 #include "hbac/Config.hpp"
+#include "hbac/HierarchicalBac.hpp"
 
 #include "hbac/Files.hpp"
 
@@ -768,6 +769,10 @@ void validate(const Config& c)
     if (c.hierarchy.levels <= 1 && c.architecture == Architecture::Indirect && steps > kMaxPretrainSteps)
         throw ConfigError("bac.model.train_steps × (1 + bac.model.epochs) = " + std::to_string(steps)
                           + " pretraining steps; a single level takes at most 100000000");
+    // A role to be found from the time constants must be found: refused here (on opening the
+    // preset, on the edit) rather than when the run is built.
+    if (c.hierarchy.levels > 1 && c.hierarchy.roles == RoleChoice::Auto)
+        roleFromTimeConstants(c);
 }
 
 std::string presetReferenceMarkdown()

@@ -28,9 +28,12 @@ const BacParams& levelParams(const Config& c, int i)
 }
 } // namespace
 
-LevelRole roleFromTimeConstants(const Config& config, std::uint64_t seed)
+LevelRole roleFromTimeConstants(const Config& config)
 {
-    const RoleEstimate e = estimateRoles(config, seed);
+    // A property of the plant, not of the run: estimated from the same data for every seed, so
+    // that validate() (which refuses a plant whose variables do not separate) and the run agree.
+    constexpr std::uint64_t kRoleDataSeed = 1;
+    const RoleEstimate e = estimateRoles(config, kRoleDataSeed);
     auto fast = [&e](const char* name) {
         for (const auto& v : e.variables)
             if (v.name == name)
@@ -44,7 +47,8 @@ LevelRole roleFromTimeConstants(const Config& config, std::uint64_t seed)
         return LevelRole::TrackXDot;
     throw ConfigError("hierarchy.roles = auto: the time constants do not separate the pole from the "
                       "cart (fast: theta " + std::string(fast("theta") ? "yes" : "no") + ", x " +
-                      (fast("x") ? "yes" : "no") + "); set bac.role instead");
+                      (fast("x") ? "yes" : "no") + ", x_dot " + (fast("x_dot") ? "yes" : "no") +
+                      "; no gap of tenfold); set hierarchy.roles = explicit and bac.role instead");
 }
 
 HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
@@ -76,7 +80,7 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
             L.role = i == n - 1 ? LevelRole::External
                                 : (i == 0 ? LevelRole::TrackTheta : LevelRole::TrackXDot);
         if (i == 0 && config_.hierarchy.roles == RoleChoice::Auto)
-            L.role = roleFromTimeConstants(config_, seed);
+            L.role = roleFromTimeConstants(config_);
         if (config_.architecture == Architecture::Indirect) {
             L.bac = std::make_unique<IndirectBac>(kStates, L.plans, L.actions, p);
         } else {

@@ -42,7 +42,7 @@ private slots:
         const Config automatic = preset("roles-auto.json");
         QVERIFY(automatic.hierarchy.roles == RoleChoice::Auto);
         QVERIFY(automatic.bac.role == LevelRole::Auto);
-        QVERIFY(roleFromTimeConstants(automatic, 3) == LevelRole::TrackTheta);
+        QVERIFY(roleFromTimeConstants(automatic) == LevelRole::TrackTheta);
         HierarchicalBac a(automatic, 3), b(preset("table2-indirect-erl.json"), 3);
         QVERIFY(a.level(0).role == LevelRole::TrackTheta && a.level(1).role == LevelRole::External);
         for (int k = 0; k < 30000; ++k) {
@@ -51,15 +51,22 @@ private slots:
         }
         QCOMPARE(a.state().theta, b.state().theta);
         QCOMPARE(a.state().x, b.state().x);
-        // A plant whose pole and cart do not separate is refused, naming the key.
+        // The role is read from the time constants, not from the level's position: a plant whose
+        // pole and cart do not separate is refused with roles = auto, on the edit, naming the key
+        // (an explicit role takes the same plant), and the run is never built.
         Config flat = automatic;
-        flat.plant.gravity = 0.0; // nothing falls: every mode is as slow as the cart's
         try {
-            roleFromTimeConstants(flat, 3);
+            applyAssignment(flat, "plant.gravity=0"); // nothing falls: every mode is as slow as the cart's
             QFAIL("a plant without fast variables was given a role");
         } catch (const ConfigError& e) {
             QVERIFY2(QString(e.what()).contains("hierarchy.roles"), e.what());
         }
+        QVERIFY(flat.plant.gravity > 0.0); // the refused edit left it as it was
+        flat.plant.gravity = 0.0;
+        QVERIFY_THROWS_EXCEPTION(ConfigError, HierarchicalBac(flat, 3));
+        Config explicitRole = preset("table2-indirect-erl.json");
+        applyAssignment(explicitRole, "plant.gravity=0");
+        QCOMPARE(explicitRole.plant.gravity, 0.0);
     }
 
     void planIsWiredToActionAndCriticNotModel()

@@ -25,7 +25,8 @@ struct RoleVariable {
     double timeConstant;   ///< [s]; at most kSlowestTimeConstant
     bool fast = false;
     int mode = 0;          ///< the mode it takes part in most (index into RoleEstimate::modes)
-    double participation = 0.0; ///< its share of that mode, 0..1
+    /// How much of the variable's participation (summed over all modes) lies in that mode, 0..1.
+    double participation = 0.0;
 };
 
 struct RoleMode {
