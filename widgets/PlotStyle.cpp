@@ -129,3 +129,12 @@ PlotLook plotLook(const QCustomPlot* plot)
     look.palette = plot->property("hbacPalette").isValid() ? plot->property("hbacPalette").value<QPalette>() : QPalette();
     return look;
 }
+
+QStringList itemTexts(const QCustomPlot* plot)
+{
+    QStringList texts;
+    for (int i = 0; i < plot->itemCount(); ++i)
+        if (auto* t = qobject_cast<QCPItemText*>(plot->item(i)))
+            texts << t->text();
+    return texts;
+}

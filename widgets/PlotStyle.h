@@ -6,6 +6,7 @@
 #include <QColor>
 #include <QFont>
 #include <QPalette>
+#include <QStringList>
 
 class QCPTextElement;
 class QCustomPlot;
@@ -26,3 +27,6 @@ struct PlotLook {
     QPalette palette;
 };
 PlotLook plotLook(const QCustomPlot* plot);
+
+/// The texts of a plot's text items, in the order they were added.
+QStringList itemTexts(const QCustomPlot* plot);

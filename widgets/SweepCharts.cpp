@@ -211,11 +211,7 @@ void SweepHeatmap::setGrid(const QString& xKey, const QStringList& xValues, cons
 
 QStringList SweepHeatmap::cellTexts() const
 {
-    QStringList texts;
-    for (int i = 0; i < success_->itemCount(); ++i)
-        if (auto* t = qobject_cast<QCPItemText*>(success_->item(i)))
-            texts << t->text();
-    return texts;
+    return itemTexts(success_);
 }
 
 void SweepHeatmap::fill(QCustomPlot* plot, QCPColorMap* map, const QVector<double>& values, bool ratio,

@@ -369,11 +369,7 @@ void TrainingPlots::placePhaseLabels()
 
 QStringList TrainingPlots::phaseLabels() const
 {
-    QStringList labels;
-    for (int i = 0; i < steps_->itemCount(); ++i)
-        if (auto* t = qobject_cast<QCPItemText*>(steps_->item(i)))
-            labels << t->text();
-    return labels;
+    return itemTexts(steps_);
 }
 
 void TrainingPlots::flushBin(bool partial)
