@@ -288,6 +288,9 @@ std::vector<ParamInfo> buildTable()
     t.push_back(onReset(integer("hierarchy.period", FIELD(hierarchy.period), "steps", 1, 1000,
                         "N: a level updates once every N steps of the level below (N = 40 in "
                         "Sec. 4; 10-50 work).")));
+    t.push_back(onReset(integer("hierarchy.period3", FIELD(hierarchy.period3), "steps", 0, 1000,
+                        "N_2 of a three-level stack: level 3 updates once every N_2 steps of level 2 "
+                        "(so every N * N_2 plant steps); 0 takes hierarchy.period. Applies on reset.")));
     t.push_back(onReset(integer("hierarchy.plans", FIELD(hierarchy.plans), "", 1, 8,
                         "n_p: components of a plan Y (one in the paper). Role track_theta follows "
                         "the first; response induction acts on all. Applies on reset.")));
@@ -367,6 +370,11 @@ std::vector<ParamInfo> buildTable()
                        "level the top level is the level itself: `zero` applies no force, `frozen` "
                        "acts with the untrained action network, `random` uniformly in [-1, 1]. "
                        "Applies on reset.")));
+    t.push_back(onReset(integer("phases.zero_level", FIELD(phases.zero_level), "", 0, 3,
+                        "A control for a level between the lowest and the top: level k sends a plan "
+                        "of exactly 0 throughout the top level's control phase, so what the levels "
+                        "above it earn through it is measured (k = 2 in a three-level stack); 0: "
+                        "none. The top level's own control is phases.top_policy. Applies on reset.")));
     // Response induction (Sec. 5)
     t.push_back(choice("ri.mode", FIELD(ri.induction.mode), {"off", "critic", "action"},
                        [](InductionMode m) {
@@ -769,6 +777,10 @@ void validate(const Config& c)
     if (c.hierarchy.levels <= 1 && c.architecture == Architecture::Indirect && steps > kMaxPretrainSteps)
         throw ConfigError("bac.model.train_steps × (1 + bac.model.epochs) = " + std::to_string(steps)
                           + " pretraining steps; a single level takes at most 100000000");
+    if (c.phases.zero_level != 0 && (c.phases.zero_level < 2 || c.phases.zero_level >= c.hierarchy.levels))
+        throw ConfigError("phases.zero_level (" + std::to_string(c.phases.zero_level)
+                          + ") must be 0 or a level between the lowest and the top (2 to hierarchy.levels - 1 = "
+                          + std::to_string(c.hierarchy.levels - 1) + "); the top level's control is phases.top_policy = zero");
     // A role to be found from the time constants must be found: refused here (on opening the
     // preset, on the edit) rather than when the run is built.
     if (c.hierarchy.levels > 1 && c.hierarchy.roles == RoleChoice::Auto)

@@ -74,7 +74,7 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
         L.plans = i < n - 1 ? np : 0;
         L.actions = i == 0 ? 1 : np;
         L.period = period;
-        period *= config_.hierarchy.period;
+        period *= i >= 1 && config_.hierarchy.period3 > 0 ? config_.hierarchy.period3 : config_.hierarchy.period;
         L.role = p.role;
         if (L.role == LevelRole::Auto)
             L.role = i == n - 1 ? LevelRole::External
@@ -242,7 +242,10 @@ void HierarchicalBac::decide(int i)
     scaleState(config_.inputs, state_, L.input);
     if (L.plans)
         L.input.tail(L.plans) = levels_[static_cast<std::size_t>(i + 1)].action;
-    if (i > ph.level) {
+    if (ph.kind == PhaseKind::Control && ph.level == levelCount() - 1 && i + 1 == config_.phases.zero_level) {
+        // A control for a middle level: its plan is held at zero.
+        L.action.setZero();
+    } else if (i > ph.level) {
         // Levels above the learning one are replaced by random plans.
         const double a = config_.phases.plan_range;
         for (Eigen::Index k = 0; k < L.action.size(); ++k)

@@ -119,7 +119,10 @@ std::vector<PhaseView> Trainer::phases() const
                 v.description = lv + " held as a control (phases.top_policy = " + toString(c.phases.top_policy)
                     + "): it does not learn, so what the levels below do alone is measured";
             else if (p.level == top)
-                v.description = lv + " action and critic learn to keep the cart centred (eq. 22)";
+                v.description = lv + " action and critic learn to keep the cart centred (eq. 22)"
+                    + (c.phases.zero_level > 0 ? "; level " + std::to_string(c.phases.zero_level)
+                               + " held at a plan of 0 as a control (phases.zero_level)"
+                                               : std::string());
             else if (run_->level(p.level).role == LevelRole::Balance)
                 v.description = lv + " action and critic learn to balance the pole (cost (θ/θ_r)², no cart term) under random plans"
                     + (c.ri.induction.mode != InductionMode::Off ? std::string(", induced to respond to them (eqs. 53-64)")
@@ -129,6 +132,9 @@ std::vector<PhaseView> Trainer::phases() const
                                      "reinforcement" + (c.ri.induction.mode != InductionMode::Off
                                                             ? std::string(", induced to respond to them (eqs. 53-64)")
                                                             : std::string());
+            else if (run_->level(p.level).role == LevelRole::TrackXDot)
+                v.description = lv + " action and critic learn to give the cart the velocity random plans ask for, "
+                                     "through the pole angle level " + std::to_string(p.level) + " holds (role track_x_dot)";
             else
                 v.description = lv + " action and critic learn to follow random plans (explicit role, eq. 40)";
             v.criterion = criterionText(c, p, p.level == top);

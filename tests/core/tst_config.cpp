@@ -242,7 +242,7 @@ private slots:
             QCOMPARE(back.lesson.steps.back().next, c.lesson.steps.back().next);
             ++n;
         }
-        QCOMPARE(n, 5);
+        QCOMPARE(n, 6);
         const Config l1 = loadPreset((dir / "1-single-level-50hz.json").string());
         const Config l2 = loadPreset((dir / "2-single-level-25hz.json").string());
         QCOMPARE(l1.plant.servo_rate_hz, 50.0);
@@ -257,6 +257,13 @@ private slots:
         l5.description = l3.description;
         l5.lesson = l3.lesson;
         QCOMPARE(configToJson(l5).dump(), configToJson(l3).dump());
+        // Lesson 6 is the three-level cascade's preset, with its seed.
+        Config l6 = loadPreset((dir / "6-three-level-cascade.json").string());
+        const Config cascade = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/three-level-cascade.json");
+        QCOMPARE(l6.hierarchy.levels, 3);
+        l6.description = cascade.description;
+        l6.lesson = cascade.lesson;
+        QCOMPARE(configToJson(l6).dump(), configToJson(cascade).dump());
     }
 
     void malformedLessonsNameTheProblem()

@@ -230,6 +230,61 @@ private slots:
         }
     }
 
+    void zeroLevelHoldsAMiddleLevel()
+    {
+        // phases.zero_level = 2 in the three-level cascade: in phase VI level 2's plan to level 1
+        // is exactly 0 at every step while level 3 still learns; before phase VI level 2 is
+        // untouched. Only a level between the lowest and the top can be held.
+        auto errorOf = [](auto f) {
+            try {
+                f();
+            } catch (const ConfigError& e) {
+                return std::string(e.what());
+            }
+            return std::string();
+        };
+        Config c = preset("three-level-cascade.json");
+        QCOMPARE(c.hierarchy.levels, 3);
+        setParameter(c, "phases.zero_level", "2");
+        HierarchicalBac h(c, 4);
+        HierarchicalBac free(preset("three-level-cascade.json"), 4);
+        QCOMPARE(h.level(1).period, 40);
+        QCOMPARE(h.level(2).period, 200); // N * N_2 = 40 * 5
+        // Phases I-V (each ended by its criterion or after 4,000 steps): the two runs are one.
+        while (h.currentPhase().name != "VI") {
+            const int phase = h.phaseIndex();
+            for (int i = 0; i < 4000 && h.phaseIndex() == phase; ++i) {
+                h.step();
+                free.step();
+                QVERIFY2(h.level(1).action(0) == free.level(1).action(0), qPrintable(QString("phase %1 step %2").arg(phase).arg(i)));
+            }
+            QCOMPARE(free.phaseIndex(), h.phaseIndex());
+            if (h.phaseIndex() == phase) {
+                h.advancePhase();
+                free.advancePhase();
+            }
+        }
+        QCOMPARE(h.currentPhase().name, std::string("VI"));
+        QVERIFY(h.level(2).bac->actionLearning);
+        const auto critic0 = h.level(2).bac->criticNetwork().net().weights().V;
+        std::set<double> top;
+        for (int i = 0; i < 20000 && !h.finished(); ++i) {
+            h.step();
+            QCOMPARE(h.level(1).action(0), 0.0);
+            QCOMPARE(h.planTarget(0), 0.0);
+            top.insert(h.level(2).action(0));
+        }
+        QVERIFY(top.size() > 10); // level 3 goes on deciding
+        QVERIFY(!(h.level(2).bac->criticNetwork().net().weights().V == critic0)); // and learning
+        for (const char* bad : {"1", "3"}) {
+            Config b = preset("three-level-cascade.json");
+            const std::string e = errorOf([&] { setParameter(b, "phases.zero_level", bad); });
+            QVERIFY2(e.find("phases.zero_level") != std::string::npos && e.find("top_policy") != std::string::npos, e.c_str());
+        }
+        Config two = preset("table2-indirect-erl.json");
+        QVERIFY(!errorOf([&] { setParameter(two, "phases.zero_level", "2"); }).empty());
+    }
+
     void aSingleLevelControlDoesNotLearn()
     {
         // For one level the top level is the level itself: zero applies no force, frozen acts
@@ -355,7 +410,7 @@ private slots:
         QCOMPARE(h.levelCount(), 3);
         QCOMPARE(h.phases().size(), std::size_t(6));
         QCOMPARE(h.phases()[5].name, std::string("VI"));
-        QCOMPARE(h.level(2).period, 25);
+        QCOMPARE(h.level(2).period, 25); // hierarchy.period3 = 0: N * N
         QVERIFY(h.level(1).role == LevelRole::TrackXDot);
         QVERIFY(h.level(2).role == LevelRole::External);
         QCOMPARE(static_cast<IndirectBac&>(*h.level(1).bac).action().net().inputs(), 5);

@@ -4,7 +4,9 @@
 // top level; the Direct form at least once; the Response Induction experiment of Sec. 5.1 in at
 // least 5 of 15, as in the paper, and more often than its control; and Response Induction with a
 // low level that only balances (presets/ri-balance.json) in at least 10 of 15, at least 10 of them
-// needing the top level.
+// needing the top level. Beyond the paper, the three-level cascade (presets/three-level-cascade.json)
+// in at least 8 of 10, more often than with level 3 held at zero and than with level 2 held at
+// zero (phases.zero_level = 2).
 #include "hbac/Sweep.hpp"
 
 #include <QtTest>
@@ -26,6 +28,7 @@ private slots:
         QTest::newRow("direct ERL") << "table2-direct-erl.json" << 1 << 10 << 1;
         QTest::newRow("response induction") << "ri-indirect.json" << 5 << 15 << 1;
         QTest::newRow("response induction, balancing low level") << "ri-balance.json" << 10 << 15 << 10;
+        QTest::newRow("three-level cascade") << "three-level-cascade.json" << 8 << 10 << 6;
     }
 
     void table2()
@@ -64,6 +67,15 @@ private slots:
         QVERIFY2(r.successes() > z.successes(),
                  qPrintable(QString("%1 successes, %2 with the top level at zero").arg(r.successes()).arg(z.successes())));
         QVERIFY2(needed >= needing, qPrintable(QString("%1 successes need the top level, want %2").arg(needed).arg(needing)));
+        // Each level between: the same seeds with its plan held at zero in the last phase.
+        for (int k = 2; k < c.hierarchy.levels; ++k) {
+            Config held = c;
+            held.phases.zero_level = k;
+            const SweepResult m = runSweep(held, seeds, jobs);
+            qInfo("%s: %d/%d with level %d held at zero", qPrintable(preset), m.successes(), experiments, k);
+            QVERIFY2(r.successes() > m.successes(),
+                     qPrintable(QString("%1 successes, %2 with level %3 at zero").arg(r.successes()).arg(m.successes()).arg(k)));
+        }
     }
 };
 

@@ -115,6 +115,7 @@ struct StartParams {
 struct HierarchyParams {
     int levels = 1;              ///< 1: single-level BAC (Table 1); 2: two-level BAC (Table 2)
     int period = 40;             ///< N: steps of the level below per step of a level
+    int period3 = 0;             ///< N_2: steps of level 2 per step of level 3 (0: period)
     int plans = 1;               ///< n_p: components of a plan
     double plan_angle_deg = 4.0; ///< theta_plan for Y = 1 (role track_theta)
     double plan_speed = 0.5;     ///< cart velocity for Y = 1 (role track_x_dot)
@@ -137,6 +138,9 @@ struct PhaseParams {
     double plan_range = 1.0;
     int top_max_trials = 1000;
     TopPolicy top_policy = TopPolicy::Learn;
+    /// A control for a middle level: level k (1-based, below the top) sends a plan of exactly 0
+    /// throughout the top level's control phase; 0: none.
+    int zero_level = 0;
 };
 
 /// Response Induction learning (Sec. 5) for level 1.
