@@ -336,6 +336,42 @@ private slots:
         QCOMPARE(w.phaseStepper()->current(), 2);
     }
 
+    void threeLevelsInTheDocksAndTheLesson()
+    {
+        // The three-level cascade's lesson: six phases in the Phases dock, each described for its
+        // level, the lesson following the run to phase VI, and level 3's networks in the inspector.
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("lessons/6-three-level-cascade.json"), 1));
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.phases.size() == 6 && s.phaseIndex == 0; }));
+        const auto& phases = w.lastSnapshot().phases;
+        QCOMPARE(phases[5].name, std::string("VI"));
+        QVERIFY(QString::fromStdString(phases[3].description).contains("level 2"));
+        QVERIFY(QString::fromStdString(phases[3].description).contains("track_x_dot"));
+        QVERIFY(QString::fromStdString(phases[5].description).startsWith("level 3"));
+        QStringList shown;
+        for (const QLabel* l : w.phaseStepper()->findChildren<QLabel*>())
+            shown << l->text();
+        QVERIFY2(shown.join(" ").contains("Phase VI"), qPrintable(shown.join(" | ")));
+        QTRY_COMPARE_WITH_TIMEOUT(w.lesson()->phase(), QString("I"), 5000);
+        for (int k = 1; k <= 5; ++k) {
+            QTest::mouseClick(w.phaseStepper()->advanceButton(), Qt::LeftButton);
+            QVERIFY(waitFor(w, [k](const Snapshot& s) { return s.phaseIndex == k; }));
+        }
+        QTRY_COMPARE_WITH_TIMEOUT(w.lesson()->phase(), QString("VI"), 5000);
+        QVERIFY(w.lesson()->currentStepText().contains("eq. 22"));
+        QVERIFY(w.phaseStepper()->current() == 5);
+        QVERIFY(w.showPanel("inspector"));
+        NetworkInspector* n = w.inspector();
+        n->setSelection(3, "action");
+        QMetaObject::invokeMethod(w.worker(), "start");
+        QTRY_VERIFY_WITH_TIMEOUT(n->currentView().available && n->currentView().level == 3, 5000);
+        QCOMPARE(n->currentView().levels, 3);
+        QMetaObject::invokeMethod(w.worker(), "pause");
+    }
+
     void plotsReceivePoints()
     {
         MainWindow w;
