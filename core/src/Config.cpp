@@ -406,6 +406,14 @@ std::vector<ParamInfo> buildTable()
     t.push_back(real("ri.k2", FIELD(ri.induction.k2), "", 1e-6, 100.0,
                      "k2 of eqs. 64 and 70: the rate at which the influence is induced (.14 in "
                      "Sec. 5.1; k2 = k1/2 also works)."));
+    t.push_back(real("ri.diversity", FIELD(ri.induction.diversity), "", 0.0, 1000.0,
+                     "Weight k_d of a term that rewards diverse responses to a plan of several "
+                     "components (Sec. 5, n_p > 1) while response induction is on: the action "
+                     "network's cost gains k_d times the mean over pairs of plan inputs of cos^2 "
+                     "between their weight columns (the weights from plan input i to the hidden "
+                     "units). Collinear columns make Y_k act exactly as a multiple of Y_l, the "
+                     "same response trajectory; eq. 64 pushes every column along the same hidden "
+                     "deltas. 0 turns it off."));
     t.push_back(real("ri.exploration", FIELD(ri.exploration), "", 0.0, 10.0,
                      "Weight of a state-space exploration term in level 1's cost while it learns "
                      "(Sec. 5.2): cost = r - w / sqrt(1 + n), n the visits so far to the cell of "

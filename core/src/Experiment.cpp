@@ -267,11 +267,18 @@ std::string number(double v)
     return buf;
 }
 
+bool hasDiversity(const ExperimentResult& r)
+{
+    return r.plans > 1 && r.trialDiversity.size() == r.trialSteps.size();
+}
+
 std::string metricsHeader(const ExperimentResult& r, const char* trialColumns)
 {
     std::string h = std::string("phase,") + trialColumns + ",steps";
     for (int i = 0; i < r.plans; ++i)
         h += ",delta_" + std::to_string(i + 1);
+    if (hasDiversity(r))
+        h += ",diversity";
     return h + "\n";
 }
 
@@ -291,6 +298,8 @@ std::string metricsCsv(const ExperimentResult& r)
         out += phaseName(r, t) + "," + std::to_string(inPhase) + "," + std::to_string(r.trialSteps[t]);
         for (int i = 0; i < r.plans; ++i)
             out.append(",").append(number(r.trialDelta[t * static_cast<std::size_t>(r.plans) + static_cast<std::size_t>(i)]));
+        if (hasDiversity(r))
+            out.append(",").append(number(r.trialDiversity[t]));
         out += "\n";
     }
     return out;
@@ -308,11 +317,16 @@ std::string binnedMetricsCsv(const ExperimentResult& r, int bin)
             ++end;
         for (std::size_t b = t; b < end; b += static_cast<std::size_t>(bin)) {
             const std::size_t e = std::min(end, b + static_cast<std::size_t>(bin));
-            double steps = 0.0;
+            double steps = 0.0, diversity = 0.0;
+            int diversityCount = 0;
             std::vector<double> sum(static_cast<std::size_t>(r.plans), 0.0);
             std::vector<int> cnt(static_cast<std::size_t>(r.plans), 0);
             for (std::size_t k = b; k < e; ++k) {
                 steps += r.trialSteps[k];
+                if (hasDiversity(r) && !std::isnan(r.trialDiversity[k])) {
+                    diversity += r.trialDiversity[k];
+                    ++diversityCount;
+                }
                 for (int i = 0; i < r.plans; ++i) {
                     const double d = r.trialDelta[k * static_cast<std::size_t>(r.plans) + static_cast<std::size_t>(i)];
                     if (!std::isnan(d)) {
@@ -327,6 +341,8 @@ std::string binnedMetricsCsv(const ExperimentResult& r, int bin)
                 const auto ii = static_cast<std::size_t>(i);
                 out.append(",").append(number(cnt[ii] ? sum[ii] / cnt[ii] : std::nan("")));
             }
+            if (hasDiversity(r))
+                out.append(",").append(number(diversityCount ? diversity / diversityCount : std::nan("")));
             out += "\n";
         }
         t = end;
@@ -511,6 +527,8 @@ nlohmann::json resultToJson(const ExperimentResult& r, const std::string& preset
                    {"ended_by", p.endedBy}};
         if (p.modelError >= 0.0)
             pj["model_error"] = p.modelError;
+        if (!std::isnan(p.diversity))
+            pj["diversity"] = p.diversity;
         phases.push_back(pj);
     }
     j["phases"] = phases;

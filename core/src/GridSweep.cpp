@@ -135,18 +135,26 @@ json summarize(const json& runs)
     if (!runs.empty()) {
         const auto& first = runs[0]["phases"];
         for (std::size_t k = 0; k < first.size(); ++k) {
-            double pt = 0.0, ps = 0.0;
-            int ok = 0;
+            double pt = 0.0, ps = 0.0, pd = 0.0;
+            int ok = 0, measured = 0;
             for (const auto& r : runs) {
                 pt += r["phases"][k]["trials"].get<double>();
                 ps += r["phases"][k]["steps"].get<double>();
                 ok += r["phases"][k]["success"].get<bool>() ? 1 : 0;
+                if (r["phases"][k].contains("diversity")) {
+                    pd += r["phases"][k]["diversity"].get<double>();
+                    ++measured;
+                }
             }
             const double m = static_cast<double>(runs.size());
-            phases.push_back({{"name", first[k]["name"]},
-                              {"mean_trials", pt / m},
-                              {"mean_steps", ps / m},
-                              {"successes", ok}});
+            json summary = {{"name", first[k]["name"]},
+                            {"mean_trials", pt / m},
+                            {"mean_steps", ps / m},
+                            {"successes", ok}};
+            // n_p > 1: the mean response diversity at the phase's end, over the runs that measured it.
+            if (measured)
+                summary["mean_diversity"] = pd / measured;
+            phases.push_back(summary);
         }
     }
     cell["phases"] = phases;
@@ -335,6 +343,11 @@ void checkRun(const json& r, std::uint64_t seed, std::size_t phases)
                 integer(p, "trials", 0, 1e9);
                 integer(p, "steps", 0, 9e15);
                 boolean(p, "success");
+                if (p.contains("diversity")) {
+                    const double d = number(p, "diversity");
+                    if (!(d >= 0.0 && d <= 1.0))
+                        fail("diversity", "expected a number in [0, 1]");
+                }
                 return 0;
             });
         return 0;

@@ -107,6 +107,12 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
         L.action = GaussianNet::Vector::Zero(L.actions);
     }
     deltaSum_ = GaussianNet::Vector::Zero(levels_[0].plans);
+    if (levels_[0].plans > 1) {
+        probe_ = GaussianNet::Activity(levels_[0].bac->actionNetwork().net());
+        probeState_ = GaussianNet::Vector::Zero(kStates);
+        responses_.assign(static_cast<std::size_t>(levels_[0].plans),
+                          GaussianNet::Vector::Zero(kStates * levels_[1].period));
+    }
     const int cells = config_.ri.exploration_cells;
     visits_.assign(static_cast<std::size_t>(cells * cells), 0);
     buildPhases();
@@ -195,6 +201,56 @@ double HierarchicalBac::currentDelta(int component) const
     if (deltaCount_ == 0 || component >= deltaSum_.size())
         return std::numeric_limits<double>::quiet_NaN();
     return deltaSum_(component) / deltaCount_;
+}
+
+double HierarchicalBac::responseDiversity()
+{
+    const Level& L = levels_[0];
+    const int np = L.plans;
+    if (np < 2)
+        return std::numeric_limits<double>::quiet_NaN();
+    // Probe states: upright at rest, and three inside the start distribution's range.
+    static constexpr CartPoleState probes[kProbeStates] = {
+        {0.0, 0.0, 0.0, 0.0},
+        {0.5, 0.0, 3.0 * kDeg, 0.0},
+        {-0.5, 0.1, -3.0 * kDeg, 0.1},
+        {0.0, -0.1, 1.5 * kDeg, -0.1},
+    };
+    const GaussianNet& net = L.bac->actionNetwork().net();
+    const int n = levels_[1].period;
+    const double a = config_.phases.plan_range > 0.0 ? config_.phases.plan_range : 1.0;
+    double sum = 0.0;
+    for (const CartPoleState& start : probes) {
+        for (int k = 0; k < np; ++k) {
+            GaussianNet::Vector& r = responses_[static_cast<std::size_t>(k)];
+            for (const double sign : {1.0, -1.0}) {
+                CartPoleState s = start;
+                for (int t = 0; t < n; ++t) {
+                    scaleState(config_.inputs, s, probe_.input);
+                    probe_.input.tail(np).setZero();
+                    probe_.input(kStates + k) = sign * a;
+                    net.forward(probe_);
+                    s = plant_.step(s, plant_.force(probe_.output(0)));
+                    scaleState(config_.inputs, s, probeState_);
+                    if (sign > 0.0)
+                        r.segment(kStates * t, kStates) = probeState_;
+                    else
+                        r.segment(kStates * t, kStates) -= probeState_;
+                }
+            }
+        }
+        double pairs = 0.0;
+        for (int k = 0; k < np; ++k)
+            for (int l = k + 1; l < np; ++l) {
+                const auto& rk = responses_[static_cast<std::size_t>(k)];
+                const auto& rl = responses_[static_cast<std::size_t>(l)];
+                const double norms = std::sqrt(rk.squaredNorm() * rl.squaredNorm());
+                const double d = norms > 1e-12 && std::isfinite(norms) ? 1.0 - std::abs(rk.dot(rl)) / norms : 0.0;
+                pairs += std::clamp(d, 0.0, 1.0);
+            }
+        sum += pairs / (0.5 * np * (np - 1));
+    }
+    return sum / kProbeStates;
 }
 
 double HierarchicalBac::explorationBonus(const CartPoleState& s)
@@ -449,6 +505,7 @@ void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
     trialPhase_.push_back(phase_);
     for (int k = 0; k < levels_[0].plans; ++k)
         trialDelta_.push_back(currentDelta(k));
+    trialDiversity_.push_back(responseDiversity());
     const bool top = ph.level == levelCount() - 1;
     if (ph.kind == PhaseKind::Control && top) {
         if (!poleFailed && !cartFailed && stepInTrial_ >= config_.experiment.success_steps
@@ -570,6 +627,10 @@ ExperimentResult HierarchicalBac::result() const
     r.trialPhase = trialPhase_;
     r.plans = levels_[0].plans;
     r.trialDelta = trialDelta_;
+    r.trialDiversity = trialDiversity_;
+    // Each phase's diversity is that at its last trial's end.
+    for (std::size_t t = 0; t < trialDiversity_.size(); ++t)
+        r.phases[static_cast<std::size_t>(trialPhase_[t])].diversity = trialDiversity_[t];
     return r;
 }
 
@@ -606,6 +667,7 @@ HierarchicalBac::State HierarchicalBac::runState() const
     s.trialSteps = trialSteps_;
     s.trialPhase = trialPhase_;
     s.trialDelta = trialDelta_;
+    s.trialDiversity = trialDiversity_;
     return s;
 }
 
@@ -657,6 +719,15 @@ void HierarchicalBac::setRunState(const State& s)
     if (s.trialDelta.size() != trials * plans)
         fail("trial_delta", "expected " + std::to_string(trials * plans) + " entries (" + std::to_string(plans)
                                 + " per trial), found " + std::to_string(s.trialDelta.size()));
+    if (s.trialDiversity.size() != trials)
+        fail("trial_diversity", "expected " + std::to_string(trials) + " entries (one per trial), found "
+                                    + std::to_string(s.trialDiversity.size()));
+    for (std::size_t t = 0; t < trials; ++t) {
+        const double d = s.trialDiversity[t];
+        if (plans > 1 ? !(std::isnan(d) || (d >= 0.0 && d <= 1.0)) : !std::isnan(d))
+            fail("trial_diversity[" + std::to_string(t) + "]",
+                 plans > 1 ? "expected null or a number in [0, 1]" : "expected null (a plan of one component)");
+    }
     std::int64_t sum = 0;
     for (std::size_t t = 0; t < trials; ++t) {
         const int k = s.trialPhase[t];
@@ -761,6 +832,7 @@ void HierarchicalBac::setRunState(const State& s)
     trialSteps_ = s.trialSteps;
     trialPhase_ = s.trialPhase;
     trialDelta_ = s.trialDelta;
+    trialDiversity_ = s.trialDiversity;
 }
 
 nlohmann::json HierarchicalBac::saveState() const
@@ -830,6 +902,7 @@ void to_json(nlohmann::json& j, const HierarchicalBac::State& s)
     j["trial_steps"] = s.trialSteps;
     j["trial_phase"] = s.trialPhase;
     j["trial_delta"] = nullableNumbers(s.trialDelta);
+    j["trial_diversity"] = nullableNumbers(s.trialDiversity);
 }
 
 void from_json(const nlohmann::json& j, HierarchicalBac::State& s)
@@ -887,6 +960,11 @@ void from_json(const nlohmann::json& j, HierarchicalBac::State& s)
     s.trialSteps = in(j, "trial_steps", [](const json& v) { return ints(v, 0, 2000000000); });
     s.trialPhase = in(j, "trial_phase", [](const json& v) { return ints(v, 0, 64); });
     s.trialDelta = in(j, "trial_delta", [](const json& v) { return nullableNumbersFrom(v); });
+    // Earlier builds did not measure it: unmeasured in each trial.
+    if (j.contains("trial_diversity"))
+        s.trialDiversity = in(j, "trial_diversity", [](const json& v) { return nullableNumbersFrom(v); });
+    else
+        s.trialDiversity.assign(static_cast<std::size_t>(s.totalTrials), std::numeric_limits<double>::quiet_NaN());
 }
 
 } // namespace hbac

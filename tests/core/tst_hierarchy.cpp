@@ -3,6 +3,7 @@
 #include "hbac/DirectBac.hpp"
 #include "hbac/Experiment.hpp"
 #include "hbac/HierarchicalBac.hpp"
+#include "hbac/StateJson.hpp"
 #include "hbac/IndirectBac.hpp"
 
 #include <nlohmann/json.hpp>
@@ -283,6 +284,56 @@ private slots:
         }
         Config two = preset("table2-indirect-erl.json");
         QVERIFY(!errorOf([&] { setParameter(two, "phases.zero_level", "2"); }).empty());
+    }
+
+    void responseDiversityMeasuresTheResponses()
+    {
+        // Level 1's response diversity (n_p > 1): in [0, 1], one per trial, the same whenever it
+        // is measured on the same weights, and measuring it leaves the run as it was; a plan whose
+        // second component's weights are a multiple of the first's has none (the same response
+        // trajectory), independent columns some; one component has none to measure (NaN).
+        Config c = preset("ri-two-plans.json");
+        setParameter(c, "bac.action.init.plan_weight", "1");
+        HierarchicalBac a(c, 5), b(c, 5);
+        a.advancePhase(); // phase II, the low level learning under random plans
+        b.advancePhase();
+        for (int i = 0; i < 3000; ++i) {
+            a.step();
+            b.step();
+            if (i % 97 == 0) {
+                const double d = a.responseDiversity();
+                QVERIFY2(d >= 0.0 && d <= 1.0, qPrintable(QString::number(d)));
+                QCOMPARE(a.responseDiversity(), d);
+            }
+        }
+        QCOMPARE(nlohmann::json(a.runState()).dump(), nlohmann::json(b.runState()).dump());
+        QCOMPARE(a.trialDiversities().size(), static_cast<std::size_t>(a.totalTrials()));
+        QVERIFY(a.totalTrials() > 3);
+        for (double d : a.trialDiversities())
+            QVERIFY(d >= 0.0 && d <= 1.0);
+        auto& W = a.level(0).bac->actionNetwork().net().weights().W;
+        QVERIFY(a.responseDiversity() > 0.01);
+        W.col(5) = W.col(4); // Y_2 acts exactly as Y_1
+        QCOMPARE(a.responseDiversity(), 0.0);
+        W.col(5) = -0.5 * W.col(4); // as -Y_1 / 2: the same trajectory to within the plant's nonlinearity
+        QVERIFY2(a.responseDiversity() < 0.01, qPrintable(QString::number(a.responseDiversity())));
+        HierarchicalBac one(preset("ri-balance.json"), 5);
+        QVERIFY(std::isnan(one.responseDiversity()));
+        // A saved run of an earlier build, without the record, loads with it unmeasured.
+        nlohmann::json old = b.saveState();
+        old.erase("trial_diversity");
+        HierarchicalBac c2(c, 5);
+        c2.restoreState(old);
+        QCOMPARE(c2.trialDiversities().size(), static_cast<std::size_t>(b.totalTrials()));
+        QVERIFY(std::isnan(c2.trialDiversities().front()));
+        nlohmann::json bad = b.saveState();
+        bad["trial_diversity"][0] = 1.5;
+        try {
+            c2.restoreState(bad);
+            QFAIL("a diversity above 1 was loaded");
+        } catch (const StateError& e) {
+            QVERIFY2(QString(e.what()).contains("trial_diversity[0]"), e.what());
+        }
     }
 
     void aSingleLevelControlDoesNotLearn()

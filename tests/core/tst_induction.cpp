@@ -183,6 +183,62 @@ private slots:
         QVERIFY(!riPreset().ri.induction.gradient); // printed stays the default
     }
 
+    void diversityTermIsTheGradientOfItsPenalty()
+    {
+        // ri.diversity: the term added to the gradient is k_d times the gradient of the penalty
+        // (mean cos^2 between the plan inputs' sensitivities at the probe inputs) with respect to
+        // every weight, as a central finite difference gives it; a network whose plan columns are
+        // multiples of each other has the penalty 1 (the components act alike), and one plan has
+        // none.
+        for (int plans : {2, 3}) {
+            GaussianNet net(4 + plans, 7, 1);
+            Rng rng(Rng::mix(11, static_cast<std::uint64_t>(plans)));
+            net.initialize(rng, NetInit{1.0, 1.0, 0.5, -1.0});
+            ResponseInduction ri(net, 4, plans);
+            const double k = 2.5;
+            GaussianNet::Weights grad(4 + plans, 7, 1);
+            grad.setZero();
+            ri.addDiversityGradient(net, k, grad);
+            const double p0 = ri.diversityPenalty(net);
+            QVERIFY(p0 > 0.0 && p0 < 1.0);
+            auto check = [&](double& w, double exact, const char* what) {
+                const double h = 1e-6, keep = w;
+                w = keep + h;
+                const double up = ri.diversityPenalty(net);
+                w = keep - h;
+                const double down = ri.diversityPenalty(net);
+                w = keep;
+                const double numeric = k * (up - down) / (2 * h);
+                QVERIFY2(std::abs(exact - numeric) < 1e-6 * std::abs(numeric) + 1e-9,
+                         qPrintable(QString("%1 (%2 plans): %3 vs %4").arg(what).arg(plans).arg(exact).arg(numeric)));
+            };
+            auto& w = net.weights();
+            for (Eigen::Index j = 0; j < w.W.rows(); ++j) {
+                for (Eigen::Index i = 0; i < w.W.cols(); ++i)
+                    check(w.W(j, i), grad.W(j, i), "W");
+                check(w.b(j), grad.b(j), "b");
+                check(w.V(0, j), grad.V(0, j), "V");
+            }
+            QCOMPARE(grad.c(0), 0.0);
+            // Collinear plan columns: every pair's sensitivities are one multiple of the other.
+            for (int k2 = 1; k2 < plans; ++k2)
+                w.W.col(4 + k2) = (1.0 + k2) * w.W.col(4);
+            QVERIFY(std::abs(ri.diversityPenalty(net) - 1.0) < 1e-12);
+        }
+        GaussianNet one(5, 7, 1);
+        Rng rng(3);
+        one.initialize(rng, NetInit{1.0, 1.0, 0.5, -1.0});
+        ResponseInduction single(one, 4, 1);
+        QCOMPARE(single.diversityPenalty(one), 0.0);
+        // The key reaches the running network, and only with it on does the term act.
+        Config c = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/ri-two-plans.json");
+        QCOMPARE(c.hierarchy.plans, 2);
+        QVERIFY(c.ri.induction.diversity > 0.0);
+        HierarchicalBac h(c, 1);
+        QCOMPARE(h.level(0).bac->actionNetwork().inductionParams.diversity, c.ri.induction.diversity);
+        QCOMPARE(Config{}.ri.induction.diversity, 0.0);
+    }
+
     void riModeFeedsTheExternalReinforcementToTheLowLevel()
     {
         const Config c = riPreset();
@@ -246,22 +302,35 @@ private slots:
         QCOMPARE(r.plans, 2);
         QCOMPARE(r.trialDelta.size(), r.trialSteps.size() * 2);
         const std::string csv = metricsCsv(r);
-        QVERIFY(csv.rfind("phase,trial,steps,delta_1,delta_2\n", 0) == 0);
-        // Phase II trials have both deltas measured; phase I trials none.
+        QVERIFY(csv.rfind("phase,trial,steps,delta_1,delta_2,diversity\n", 0) == 0);
+        // Phase II trials have both deltas measured, phase I trials none; every trial has the
+        // response diversity, in [0, 1], the run's own record of it.
+        QCOMPARE(r.trialDiversity.size(), r.trialSteps.size());
         std::istringstream lines(csv);
         std::string line;
+        std::getline(lines, line);
         int phase2 = 0;
+        std::size_t t = 0;
         while (std::getline(lines, line)) {
-            if (line.rfind("II,", 0) == 0) {
+            std::vector<std::string> f;
+            std::stringstream fields(line + ",");
+            for (std::string x; std::getline(fields, x, ',');)
+                f.push_back(x);
+            QCOMPARE(f.size(), std::size_t(6));
+            if (f[0] == "II") {
                 ++phase2;
-                QVERIFY2(line.find(",,") == std::string::npos && line.back() != ',', line.c_str());
+                QVERIFY2(!f[3].empty() && !f[4].empty(), line.c_str());
             }
-            if (line.rfind("I,", 0) == 0)
-                QVERIFY(line.size() >= 2 && line.substr(line.size() - 2) == ",,");
+            if (f[0] == "I")
+                QVERIFY2(f[3].empty() && f[4].empty(), line.c_str());
+            const double d = std::stod(f[5]);
+            QVERIFY2(d >= 0.0 && d <= 1.0, line.c_str());
+            QVERIFY(std::abs(d - r.trialDiversity[t++]) <= 1e-8);
         }
+        QCOMPARE(t, r.trialSteps.size());
         QCOMPARE(phase2, 60);
         const std::string bins = binnedMetricsCsv(r, 50);
-        QVERIFY(bins.rfind("phase,first_trial,last_trial,steps,delta_1,delta_2\n", 0) == 0);
+        QVERIFY(bins.rfind("phase,first_trial,last_trial,steps,delta_1,delta_2,diversity\n", 0) == 0);
         QVERIFY(bins.find("\nII,1,50,") != std::string::npos);
         QVERIFY(bins.find("\nII,51,60,") != std::string::npos);
     }

@@ -126,6 +126,7 @@ private slots:
         QTest::newRow("two levels, Direct, phase II") << "" << "direct" << 2 << 1;
         QTest::newRow("response induction, phase II") << "ri-indirect.json" << "indirect" << 2 << 1;
         QTest::newRow("response induction, phase IV") << "ri-indirect.json" << "indirect" << 2 << 3;
+        QTest::newRow("two plans, diversity term, phase II") << "ri-two-plans.json" << "indirect" << 2 << 1;
     }
 
     void learningStepsDoNotAllocate()

@@ -6,7 +6,9 @@
 // low level that only balances (presets/ri-balance.json) in at least 10 of 15, at least 10 of them
 // needing the top level. Beyond the paper, the three-level cascade (presets/three-level-cascade.json)
 // in at least 8 of 10, more often than with level 3 held at zero and than with level 2 held at
-// zero (phases.zero_level = 2).
+// zero (phases.zero_level = 2). And with a plan of two components (presets/ri-two-plans.json), the
+// diversity term raises the response diversity at the end of phase II above the same seeds' without
+// it.
 #include "hbac/Sweep.hpp"
 
 #include <QtTest>
@@ -76,6 +78,34 @@ private slots:
             QVERIFY2(r.successes() > m.successes(),
                      qPrintable(QString("%1 successes, %2 with level %3 at zero").arg(r.successes()).arg(m.successes()).arg(k)));
         }
+    }
+
+    void diversityTermRaisesResponseDiversity()
+    {
+        const Config on = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/ri-two-plans.json");
+        QVERIFY(on.ri.induction.diversity > 0.0);
+        Config off = on;
+        off.ri.induction.diversity = 0.0;
+        std::vector<std::uint64_t> seeds;
+        for (std::uint64_t s = 1; s <= 10; ++s)
+            seeds.push_back(s);
+        const int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        const SweepResult a = runSweep(on, seeds, jobs), b = runSweep(off, seeds, jobs);
+        double sumOn = 0.0, sumOff = 0.0;
+        int higher = 0;
+        for (std::size_t k = 0; k < seeds.size(); ++k) {
+            // Phase II is the low level's: its diversity at the end, as the run reports it.
+            const double dOn = a.runs[k].phases[1].diversity, dOff = b.runs[k].phases[1].diversity;
+            QVERIFY(dOn >= 0.0 && dOn <= 1.0 && dOff >= 0.0 && dOff <= 1.0);
+            sumOn += dOn;
+            sumOff += dOff;
+            higher += dOn > dOff;
+        }
+        qInfo("ri-two-plans.json, seeds 1-10: mean diversity at the end of phase II %.4f with the term, "
+              "%.4f without (higher in %d seeds); phase-IV successes %d and %d",
+              sumOn / 10, sumOff / 10, higher, a.successes(), b.successes());
+        QVERIFY2(sumOn > 10.0 * sumOff, "the diversity term did not raise the diversity tenfold");
+        QVERIFY2(higher >= 7, qPrintable(QString("higher in %1 of 10 seeds").arg(higher)));
     }
 };
 

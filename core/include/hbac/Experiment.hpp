@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +36,7 @@ struct PhaseResult {
     std::string kind = "control"; ///< "model" or "control"
     std::string endedBy;        ///< what ended it ("criterion", "budget", "success", ...)
     double modelError = -1.0;   ///< model phases: relative validation error
+    double diversity = std::numeric_limits<double>::quiet_NaN(); ///< n_p > 1: response diversity at the phase's end
 };
 
 struct ExperimentResult {
@@ -51,12 +53,14 @@ struct ExperimentResult {
     std::vector<int> trialPhase;             ///< index into phases of every trial
     int plans = 0;                           ///< plan components measured per trial
     std::vector<double> trialDelta;          ///< trials x plans: mean |delta_i| (NaN: not measured)
+    std::vector<double> trialDiversity;      ///< per trial (hierarchies): response diversity, NaN if n_p = 1
 };
 
-/// Per-trial metrics as CSV: phase,trial,steps[,delta_1,...]; trial counts within its phase.
+/// Per-trial metrics as CSV: phase,trial,steps[,delta_1,...][,diversity]; trial counts within its
+/// phase; diversity for a plan of more than one component.
 std::string metricsCsv(const ExperimentResult& r);
 /// The same in bins of `bin` trials within each phase (Figure 5 uses 50):
-/// phase,first_trial,last_trial,steps[,delta_1,...] with bin means.
+/// phase,first_trial,last_trial,steps[,delta_1,...][,diversity] with bin means.
 std::string binnedMetricsCsv(const ExperimentResult& r, int bin);
 
 /// One control step as seen from outside.
@@ -110,6 +114,7 @@ public:
     const std::vector<int>& trialSteps() const override { return trialSteps_; }
     const std::vector<int>& trialPhases() const override { return trialPhase_; }
     const std::vector<double>& trialDeltas() const override { return trialDelta_; }
+    const std::vector<double>& trialDiversities() const override { return noDiversity_; }
     double planTarget(int) const override { return 0.0; }
     double currentDelta(int) const override;
     Bac& bac() { return *level_.bac; }
@@ -186,6 +191,7 @@ private:
     std::vector<int> trialSteps_;
     std::vector<int> trialPhase_;     ///< all 0
     std::vector<double> trialDelta_;  ///< empty: no plans
+    std::vector<double> noDiversity_; ///< a single level has no plans
     std::vector<Phase> phases_;       ///< the one phase, "learning"
     Pretraining pre_;
 };

@@ -79,6 +79,17 @@ public:
     const std::vector<int>& trialSteps() const override { return trialSteps_; }
     const std::vector<int>& trialPhases() const override { return trialPhase_; }
     const std::vector<double>& trialDeltas() const override { return trialDelta_; }
+    const std::vector<double>& trialDiversities() const override { return trialDiversity_; }
+
+    /// Response diversity of level 1 for a plan of n_p > 1 components (the end of Sec. 5), in
+    /// [0, 1]; NaN for one component. Level 1's response trajectory to component k from a probe
+    /// state is the difference of its noise-free, N-step scaled state trajectories under the plans
+    /// +a e_k and -a e_k (a = phases.plan_range, the other components 0, N the interval a plan
+    /// holds); the diversity is 1 - |cos| between two components' trajectories, averaged over the
+    /// pairs and over kProbeStates fixed probe states (a component with no response at all adds
+    /// no diversity). Deterministic: uses no random numbers and leaves the run as it was.
+    double responseDiversity();
+    static constexpr int kProbeStates = 4;
 
     double planTarget(int i) const override;
     double currentDelta(int component) const override;
@@ -124,6 +135,7 @@ public:
         std::vector<int> trialSteps;
         std::vector<int> trialPhase;
         std::vector<double> trialDelta;
+        std::vector<double> trialDiversity;
     };
     State runState() const;
     /// Checks the state against the configuration and its own invariants (at every point a run
@@ -184,13 +196,19 @@ private:
     std::vector<double> trialDelta_;
     int trackedInRow_ = 0;
     std::vector<int> trialSteps_;
+    std::vector<double> trialDiversity_; ///< per trial: responseDiversity() at its end
+    // Buffers of responseDiversity()
+    GaussianNet::Activity probe_;
+    GaussianNet::Vector probeState_;
+    std::vector<GaussianNet::Vector> responses_;
 };
 
 /// {"rng": {"init", "noise", "start", "plan", "model"}, "state", "step_in_trial",
 /// "total_steps", "total_trials", "finished", "success", "steps_before_trial", "phase",
 /// "phases", "levels", "model_phase": {"train", "validation", "since_check", "best", "stalled",
 /// "target_variance"}, "tracking": {"sq", "in_row", "delta_sum", "delta_count", "visits"},
-/// "trial_steps", "trial_phase", "trial_delta"}; a model sample is [s, y, delta].
+/// "trial_steps", "trial_phase", "trial_delta", "trial_diversity"}; a model sample is [s, y, delta].
+/// A file without "trial_diversity" (earlier builds) loads with it unmeasured (null) for each trial.
 void to_json(nlohmann::json& j, const HierarchicalBac::State& s);
 void from_json(const nlohmann::json& j, HierarchicalBac::State& s);
 

@@ -15,6 +15,18 @@
 //   dE_influence / dw_ji = 2 k1 / (n_p k2^2) delta_i delta_j exp(-delta_i^2 / k2^2),
 // 2 / k2^3 times the printed term (about 729 at k2 = .14). ri.scale = gradient uses it instead.
 //
+// With n_p > 1 the paper asks that each plan component induce a response trajectory of its own
+// (end of Sec. 5). Eq. 64 moves every plan column w_{.i} along the same hidden deltas delta_j, so
+// nothing keeps the components from acting alike: if the action's sensitivity to Y_k,
+//   a_k(x) = dy/dY_k = sum_j v_j g'(net_j) w_jk,   g'(n) = -2 n exp(-n^2),
+// is one multiple of a_l(x) over the states, Y_k acts as a multiple of Y_l and their response
+// trajectories are the same. ri.diversity adds
+//   E_diversity = k_d * mean_{k<l} cos^2(A_k, A_l),   A_k = (a_k(x_1), ..., a_k(x_M))
+// to the action network's cost, over M = 16 fixed probe inputs (every corner of +-0.25 in each
+// scaled state input, the plan 0), and descends its exact gradient with the rest:
+//   d a_k / d v_j = g'(net_j) w_jk,   d a_k / d b_j = v_j g''(net_j) w_jk,
+//   d a_k / d w_ji = v_j g''(net_j) w_jk x_i + [i = k] v_j g'(net_j),   g''(n) = (4 n^2 - 2) exp(-n^2).
+//
 // The variant the paper argues against induces on dy/dY_i (the action output itself) instead:
 // delta_i and delta_j then come from a unit error at the action output.
 //
@@ -32,6 +44,7 @@ struct InductionParams {
     double k1 = 0.35; ///< maximal degree of the plan's influence (eq. 70)
     double k2 = 0.14; ///< rate at which the influence is induced (eq. 70)
     bool gradient = false; ///< ri.scale: eq. 64 as printed (false) or the gradient of eq. 70
+    double diversity = 0.0; ///< ri.diversity: weight of the diversity term (n_p > 1)
 };
 
 class ResponseInduction {
@@ -54,12 +67,24 @@ public:
     static double term(double deltaI, double deltaJ, double k1, double k2, int plans,
                        bool gradient = false);
 
+    /// The diversity penalty E_diversity / k_d of an action network (output 0): the mean over
+    /// pairs of plan inputs of cos^2 between their sensitivities at the probe inputs; 0 for
+    /// fewer than two plans or a plan input without any sensitivity.
+    double diversityPenalty(const GaussianNet& action);
+    /// Adds weight * d(diversityPenalty)/dw to grad (a descent gradient). Allocates nothing.
+    void addDiversityGradient(const GaussianNet& action, double weight, GaussianNet::Weights& grad);
+    static constexpr int kDiversityProbes = 16;
+
 private:
     int planOffset_ = 0;
     int plans_ = 0;
     GaussianNet::Activity unit_; ///< activity for the dy/dY variant
     Vector one_;
     Vector dInUnit_;
+    // Buffers of the diversity term: probe inputs, g' and g'' per probe and hidden unit, the
+    // sensitivities A and the penalty's gradient with respect to them.
+    GaussianNet::Activity probe_;
+    GaussianNet::Matrix probes_, g1_, g2_, sens_, dSens_;
 };
 
 } // namespace hbac

@@ -132,6 +132,9 @@ public:
     virtual const std::vector<int>& trialSteps() const = 0;
     virtual const std::vector<int>& trialPhases() const = 0;
     virtual const std::vector<double>& trialDeltas() const = 0;
+    /// One per trial for a hierarchy: level 1's response diversity at the trial's end (NaN with a
+    /// plan of one component); empty for a single level.
+    virtual const std::vector<double>& trialDiversities() const = 0;
 
     /// The plan in force for level i as the quantity it asks for (rad for track_theta, m/s for
     /// track_x_dot); 0 for the top level.
