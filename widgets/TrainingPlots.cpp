@@ -252,6 +252,18 @@ void TrainingPlots::reset(int plans)
         g->setAdaptiveSampling(true);
         deltaGraphs_.push_back(g);
     }
+    // Several components: how differently each one makes the plant respond, on the right axis.
+    diversityGraph_ = nullptr;
+    delta_->yAxis2->setVisible(plans > 1);
+    if (plans > 1) {
+        diversityGraph_ = delta_->addGraph(delta_->xAxis, delta_->yAxis2);
+        diversityGraph_->setName(tr("response diversity (right)"));
+        QPen pen(seriesColor(plans), 1.2, Qt::DashLine);
+        diversityGraph_->setPen(pen);
+        diversityGraph_->setAdaptiveSampling(true);
+        delta_->yAxis2->setLabel(tr("diversity"));
+        delta_->yAxis2->setRange(0, 1.05);
+    }
     delta_->legend->setVisible(plans > 0);
     // A run without plans (one level) has no δ_i to show and no plan to follow: the δ_i plot
     // is hidden (steps per trial takes the row) and the plan's series leave the legend.
@@ -382,7 +394,7 @@ void TrainingPlots::flushBin(bool partial)
 }
 
 void TrainingPlots::addTrials(const QVector<double>& trial, const QVector<double>& steps,
-                              const QVector<QVector<double>>& deltas)
+                              const QVector<QVector<double>>& deltas, const QVector<double>& diversity)
 {
     if (trial.isEmpty())
         return;
@@ -405,6 +417,15 @@ void TrainingPlots::addTrials(const QVector<double>& trial, const QVector<double
                 maxDelta_ = std::max(maxDelta_, deltas[k][i]);
             }
         deltaGraphs_[k]->addData(x, y, true);
+    }
+    if (diversityGraph_) {
+        QVector<double> x, y;
+        for (int i = 0; i < trial.size() && i < diversity.size(); ++i)
+            if (!std::isnan(diversity[i])) {
+                x.push_back(trial[i]);
+                y.push_back(diversity[i]);
+            }
+        diversityGraph_->addData(x, y, true);
     }
     // Follow the data unless the user has zoomed in.
     if (!follow_)

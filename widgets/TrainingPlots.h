@@ -24,8 +24,11 @@ public:
     void reset(int plans);
     /// Appends trials: their 1-based numbers, lengths and mean |delta_i| (NaN when unmeasured;
     /// deltas[k][i] is component k of trial i).
+    /// With a plan of more than one component, `diversity` is each trial's response diversity,
+    /// drawn on the δ_i plot against its right axis, [0, 1].
     void addTrials(const QVector<double>& trial, const QVector<double>& steps,
-                   const QVector<QVector<double>>& deltas);
+                   const QVector<QVector<double>>& deltas, const QVector<double>& diversity = {});
+    QCPGraph* diversityGraph() const { return diversityGraph_; }
     /// Replaces the per-step traces (time [s], p, r, theta [deg], plan angle [deg] or NaN, and
     /// the plan Y_1 itself, empty without a level above).
     void setTraces(const QVector<double>& t, const QVector<double>& p, const QVector<double>& r,
@@ -123,6 +126,7 @@ private:
     QCPGraph* stepsEach_ = nullptr;
     QCPGraph* stepsBins_ = nullptr;
     QVector<QCPGraph*> deltaGraphs_;
+    QCPGraph* diversityGraph_ = nullptr;
     bool follow_ = true; ///< axes follow the data until the user pans or zooms
     double maxSteps_ = 1.0;
     double maxTrial_ = 1.0;

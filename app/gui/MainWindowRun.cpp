@@ -344,7 +344,7 @@ void MainWindow::showSnapshot(const Snapshot& s)
         QVector<double> trial(s.trialSteps.size());
         for (int i = 0; i < trial.size(); ++i)
             trial[i] = s.firstTrial + i + 1;
-        plots_->addTrials(trial, s.trialSteps, s.trialDeltas);
+        plots_->addTrials(trial, s.trialSteps, s.trialDeltas, s.trialDiversity);
     }
     plots_->setTraces(s.t, s.p, s.r, s.theta, s.plan, s.hierarchical ? s.planY : QVector<double>());
     // Where each phase after the first began, on steps per trial.

@@ -33,6 +33,7 @@ struct Snapshot {
     int firstTrial = 0;
     QVector<double> trialSteps;
     QVector<QVector<double>> trialDeltas; ///< [component][trial]
+    QVector<double> trialDiversity;       ///< plans > 1: response diversity per trial
     // Recent steps: simulated time [s], critic p, reinforcement r, theta [deg], the angle the
     // plan asks for [deg] (NaN without an explicit role), and plan component Y_1.
     QVector<double> t, p, r, theta, plan, planY;

@@ -333,6 +333,8 @@ void TrainingWorker::publish()
         s.trialSteps.push_back(trainer_->trialSteps(i));
         for (int k = 0; k < s.plans; ++k)
             s.trialDeltas[k].push_back(trainer_->trialDelta(i, k));
+        if (s.plans > 1)
+            s.trialDiversity.push_back(trainer_->trialDiversity(i));
     }
     sentTrials_ = n;
     for (const auto& p : trace_) {

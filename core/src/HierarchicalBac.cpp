@@ -226,11 +226,15 @@ double HierarchicalBac::responseDiversity()
             for (const double sign : {1.0, -1.0}) {
                 CartPoleState s = start;
                 for (int t = 0; t < n; ++t) {
-                    scaleState(config_.inputs, s, probe_.input);
-                    probe_.input.tail(np).setZero();
-                    probe_.input(kStates + k) = sign * a;
-                    net.forward(probe_);
-                    s = plant_.step(s, plant_.force(probe_.output(0)));
+                    // A rollout that leaves the bounds stays where it left them: the response
+                    // is what the low level does while it still controls the plant.
+                    if (!plant_.failed(s)) {
+                        scaleState(config_.inputs, s, probe_.input);
+                        probe_.input.tail(np).setZero();
+                        probe_.input(kStates + k) = sign * a;
+                        net.forward(probe_);
+                        s = plant_.step(s, plant_.force(probe_.output(0)));
+                    }
                     scaleState(config_.inputs, s, probeState_);
                     if (sign > 0.0)
                         r.segment(kStates * t, kStates) = probeState_;

@@ -197,6 +197,13 @@ int Trainer::trialPhase(int i) const
     return run_->trialPhases()[static_cast<std::size_t>(i)];
 }
 
+double Trainer::trialDiversity(int i) const
+{
+    const auto& d = run_->trialDiversities();
+    return static_cast<std::size_t>(i) < d.size() ? d[static_cast<std::size_t>(i)]
+                                                   : std::numeric_limits<double>::quiet_NaN();
+}
+
 double Trainer::trialDelta(int i, int k) const
 {
     if (k >= plans())

@@ -372,6 +372,37 @@ private slots:
         QMetaObject::invokeMethod(w.worker(), "pause");
     }
 
+    void responseDiversityIsPlotted()
+    {
+        // A plan of two components: each trial's response diversity is drawn on the δ_i plot
+        // against its right axis, [0, 1], as the engine recorded it; one component draws none.
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("ri-two-plans.json"), 7));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.plans == 2 && !s.phases.empty(); }));
+        QVERIFY(w.plots()->diversityGraph());
+        QVERIFY(w.plots()->deltaPlot()->yAxis2->visible());
+        w.setSpeedText("max");
+        QMetaObject::invokeMethod(w.worker(), "start");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials > 1800; })); // past phase II
+        QMetaObject::invokeMethod(w.worker(), "pause");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.running; }));
+        QCPGraph* g = w.plots()->diversityGraph();
+        QVERIFY(g->dataCount() > 1800);
+        bool someResponse = false;
+        for (auto it = g->data()->constBegin(); it != g->data()->constEnd(); ++it) {
+            QVERIFY(it->value >= 0.0 && it->value <= 1.0);
+            someResponse = someResponse || it->value > 0.0;
+        }
+        QVERIFY(someResponse);
+        QVERIFY(g->valueAxis() == w.plots()->deltaPlot()->yAxis2);
+        QVERIFY(w.plots()->deltaPlot()->legend->hasItemWithPlottable(g));
+        QVERIFY(w.openPreset(preset("ri-indirect.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.plans == 1; }));
+        QTRY_VERIFY_WITH_TIMEOUT(!w.plots()->diversityGraph(), 5000);
+        QVERIFY(!w.plots()->deltaPlot()->yAxis2->visible());
+    }
+
     void plotsReceivePoints()
     {
         MainWindow w;

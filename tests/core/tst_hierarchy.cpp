@@ -315,8 +315,8 @@ private slots:
         QVERIFY(a.responseDiversity() > 0.01);
         W.col(5) = W.col(4); // Y_2 acts exactly as Y_1
         QCOMPARE(a.responseDiversity(), 0.0);
-        W.col(5) = -0.5 * W.col(4); // as -Y_1 / 2: the same trajectory to within the plant's nonlinearity
-        QVERIFY2(a.responseDiversity() < 0.01, qPrintable(QString::number(a.responseDiversity())));
+        W.col(5) = -W.col(4); // as -Y_1: the same trajectory, reversed
+        QCOMPARE(a.responseDiversity(), 0.0);
         HierarchicalBac one(preset("ri-balance.json"), 5);
         QVERIFY(std::isnan(one.responseDiversity()));
         // A saved run of an earlier build, without the record, loads with it unmeasured.

@@ -71,6 +71,8 @@ public:
     int trialSteps(int i) const;
     int trialPhase(int i) const;
     double trialDelta(int i, int k) const; ///< NaN when not measured
+    /// Response diversity at the end of trial i (plans > 1; NaN when not measured).
+    double trialDiversity(int i) const;
 
     ExperimentResult result() const;
 
