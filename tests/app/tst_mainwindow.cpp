@@ -1510,9 +1510,10 @@ private slots:
             if (a->text().remove('&') == "Lessons")
                 lessons = a->menu();
         QVERIFY(lessons);
-        QCOMPARE(lessons->actions().size(), 6);
+        QCOMPARE(lessons->actions().size(), 7);
         QVERIFY(lessons->actions()[4]->text().startsWith("Lesson 5: Roles from time constants"));
         QVERIFY(lessons->actions()[5]->text().startsWith("Lesson 6: Three levels"));
+        QVERIFY(lessons->actions()[6]->text().startsWith("Lesson 7: Two plan components"));
         QVERIFY(lessons->actions()[2]->text().startsWith("Lesson 3: Two levels"));
         lessons->actions()[2]->trigger(); // opens at the lesson's own seed
         QTRY_VERIFY_WITH_TIMEOUT(w.lesson()->hasLesson(), 5000);

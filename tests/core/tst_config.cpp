@@ -242,7 +242,7 @@ private slots:
             QCOMPARE(back.lesson.steps.back().next, c.lesson.steps.back().next);
             ++n;
         }
-        QCOMPARE(n, 6);
+        QCOMPARE(n, 7);
         const Config l1 = loadPreset((dir / "1-single-level-50hz.json").string());
         const Config l2 = loadPreset((dir / "2-single-level-25hz.json").string());
         QCOMPARE(l1.plant.servo_rate_hz, 50.0);
@@ -264,6 +264,13 @@ private slots:
         l6.description = cascade.description;
         l6.lesson = cascade.lesson;
         QCOMPARE(configToJson(l6).dump(), configToJson(cascade).dump());
+        // Lesson 7 is presets/ri-two-plans.json, with its seed.
+        Config l7 = loadPreset((dir / "7-two-plan-components.json").string());
+        const Config twoPlans = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/ri-two-plans.json");
+        QCOMPARE(l7.hierarchy.plans, 2);
+        l7.description = twoPlans.description;
+        l7.lesson = twoPlans.lesson;
+        QCOMPARE(configToJson(l7).dump(), configToJson(twoPlans).dump());
     }
 
     void malformedLessonsNameTheProblem()
