@@ -138,6 +138,8 @@ QString ParameterPanel::label(const QString& key)
         {"k1", tr("k1, the plan's maximal influence")},
         {"k2", tr("k2, the rate of induction")},
         {"period", tr("Period N")},
+        {"period3", tr("Period N₂ of level 3")},
+        {"diversity", tr("k_d, the weight of diverse responses")},
         {"plan_range", tr("Random plans of phase II, ±")},
         {"servo_rate_hz", tr("Servo rate")},
         {"force_max", tr("Force gain")},

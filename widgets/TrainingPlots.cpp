@@ -289,6 +289,7 @@ void TrainingPlots::reset(int plans)
     maxSteps_ = 10.0;
     maxTrial_ = 10.0;
     maxDelta_ = 1e-3;
+    maxDiversity_ = 0.01;
     binCount_ = 0;
     binSum_ = 0.0;
     trialsChanged_ = tracesChanged_ = true;
@@ -426,6 +427,8 @@ void TrainingPlots::addTrials(const QVector<double>& trial, const QVector<double
                 y.push_back(diversity[i]);
             }
         diversityGraph_->addData(x, y, true);
+        for (double v : y)
+            maxDiversity_ = std::max(maxDiversity_, v);
     }
     // Follow the data unless the user has zoomed in.
     if (!follow_)
@@ -434,6 +437,9 @@ void TrainingPlots::addTrials(const QVector<double>& trial, const QVector<double
     steps_->yAxis->setRange(log_->isChecked() ? 1 : 0, stepsUpper());
     delta_->xAxis->setRange(0, maxTrial_ * 1.02 + 1);
     delta_->yAxis->setRange(0, maxDelta_ * 1.1);
+    // The diversity's axis fits its values (often a few hundredths), up to its bound of 1.
+    if (diversityGraph_)
+        delta_->yAxis2->setRange(0, std::min(1.05, maxDiversity_ * 1.1));
 }
 
 void TrainingPlots::setTraces(const QVector<double>& t, const QVector<double>& p,

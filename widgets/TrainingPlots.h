@@ -131,6 +131,7 @@ private:
     double maxSteps_ = 1.0;
     double maxTrial_ = 1.0;
     double maxDelta_ = 1e-3;
+    double maxDiversity_ = 0.01;
     // Current 50-trial bin.
     int binCount_ = 0;
     double binSum_ = 0.0;

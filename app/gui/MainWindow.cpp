@@ -78,6 +78,11 @@ QStringList panelKeys(const hbac::Config& c)
                  "bac2.model.momentum",
                  "bac2.gamma", "bac2.noise", "bac2.model.random_action"};
     }
+    if (c.hierarchy.plans > 1)
+        keys << QStringLiteral("ri.diversity");
+    if (c.hierarchy.levels > 2)
+        keys += {"hierarchy.period3", "bac3.action.learning_rate", "bac3.critic.learning_rate",
+                 "bac3.model.learning_rate", "bac3.gamma", "bac3.noise"};
     keys += {"plant.servo_rate_hz", "plant.force_max", "experiment.success_steps"};
     return keys;
 }

@@ -408,12 +408,13 @@ std::vector<ParamInfo> buildTable()
                      "Sec. 5.1; k2 = k1/2 also works)."));
     t.push_back(real("ri.diversity", FIELD(ri.induction.diversity), "", 0.0, 1000.0,
                      "Weight k_d of a term that rewards diverse responses to a plan of several "
-                     "components (Sec. 5, n_p > 1) while response induction is on: the action "
-                     "network's cost gains k_d times the mean over pairs of plan inputs of cos^2 "
-                     "between their weight columns (the weights from plan input i to the hidden "
-                     "units). Collinear columns make Y_k act exactly as a multiple of Y_l, the "
-                     "same response trajectory; eq. 64 pushes every column along the same hidden "
-                     "deltas. 0 turns it off."));
+                     "components (Sec. 5, n_p > 1) while response induction is on: level 1's "
+                     "action network's cost gains k_d times the mean over pairs of plan "
+                     "components of cos^2 between the action's sensitivities dy/dY_k at 16 probe "
+                     "inputs (every corner of +-0.25 in each scaled state input). Sensitivities "
+                     "that are multiples of each other make Y_k act as a multiple of Y_l, the same "
+                     "response trajectory; eq. 64 alone pushes every plan input along the same "
+                     "hidden deltas. 0 turns it off. Applies live."));
     t.push_back(real("ri.exploration", FIELD(ri.exploration), "", 0.0, 10.0,
                      "Weight of a state-space exploration term in level 1's cost while it learns "
                      "(Sec. 5.2): cost = r - w / sqrt(1 + n), n the visits so far to the cell of "
@@ -786,9 +787,12 @@ void validate(const Config& c)
         throw ConfigError("bac.model.train_steps × (1 + bac.model.epochs) = " + std::to_string(steps)
                           + " pretraining steps; a single level takes at most 100000000");
     if (c.phases.zero_level != 0 && (c.phases.zero_level < 2 || c.phases.zero_level >= c.hierarchy.levels))
-        throw ConfigError("phases.zero_level (" + std::to_string(c.phases.zero_level)
-                          + ") must be 0 or a level between the lowest and the top (2 to hierarchy.levels - 1 = "
-                          + std::to_string(c.hierarchy.levels - 1) + "); the top level's control is phases.top_policy = zero");
+        throw ConfigError(c.hierarchy.levels < 3
+            ? "phases.zero_level = " + std::to_string(c.phases.zero_level) + " holds a level between the lowest "
+              "and the top, which needs hierarchy.levels = 3 (it is " + std::to_string(c.hierarchy.levels)
+              + "); the top level's control is phases.top_policy = zero"
+            : "phases.zero_level (" + std::to_string(c.phases.zero_level) + ") must be 0 or 2 (the level "
+              "between the lowest and the top); the top level's control is phases.top_policy = zero");
     // A role to be found from the time constants must be found: refused here (on opening the
     // preset, on the edit) rather than when the run is built.
     if (c.hierarchy.levels > 1 && c.hierarchy.roles == RoleChoice::Auto)

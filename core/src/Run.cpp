@@ -123,7 +123,18 @@ PolicyRollout rollOutPolicy(Run& run, CartPoleState s, int steps, Rng& rng)
             scaleState(c.inputs, s, in);
             if (i + 1 < n)
                 in.tail(L.plans) = actions[static_cast<std::size_t>(i + 1)];
-            actions[static_cast<std::size_t>(i)] = L.bac->act(in, rng, false);
+            auto& y = actions[static_cast<std::size_t>(i)];
+            // A run held as a control is judged as it runs: the held level gives 0, a random top
+            // level random plans (or forces).
+            if (i + 1 == c.phases.zero_level || (i == n - 1 && c.phases.top_policy == TopPolicy::Zero)) {
+                y.setZero();
+            } else if (i == n - 1 && c.phases.top_policy == TopPolicy::Random) {
+                const double a = n > 1 ? c.phases.plan_range : 1.0;
+                for (Eigen::Index k = 0; k < y.size(); ++k)
+                    y(k) = rng.uniform(-a, a);
+            } else {
+                y = L.bac->act(in, rng, false);
+            }
         }
         s = plant.step(s, plant.force(actions[0](0)));
         if (plant.failed(s)) {

@@ -112,29 +112,30 @@ std::vector<PhaseView> Trainer::phases() const
                 + successBy(c.experiment.success)
                 + ", at most " + std::to_string(c.experiment.max_trials) + " trials";
         } else {
+            const std::string heldNote = c.phases.zero_level > 0
+                ? "; level " + std::to_string(c.phases.zero_level) + " sends a plan of 0 throughout, as a control (phases.zero_level)"
+                : std::string();
             if (p.kind == PhaseKind::Model)
                 v.description = lv + (p.level == 0 ? " model learns the one-step change of state for random actions"
                                                    : " model learns the change of state over its interval for random plans, the levels below frozen");
             else if (p.level == top && c.phases.top_policy != TopPolicy::Learn)
                 v.description = lv + " held as a control (phases.top_policy = " + toString(c.phases.top_policy)
-                    + "): it does not learn, so what the levels below do alone is measured";
+                    + "): it does not learn, so what the levels below do alone is measured" + heldNote;
             else if (p.level == top)
-                v.description = lv + " action and critic learn to keep the cart centred (eq. 22)"
-                    + (c.phases.zero_level > 0 ? "; level " + std::to_string(c.phases.zero_level)
-                               + " held at a plan of 0 as a control (phases.zero_level)"
-                                               : std::string());
+                v.description = lv + " action and critic learn to keep the cart centred (eq. 22)" + heldNote;
             else if (run_->level(p.level).role == LevelRole::Balance)
                 v.description = lv + " action and critic learn to balance the pole (cost (θ/θ_r)², no cart term) under random plans"
-                    + (c.ri.induction.mode != InductionMode::Off ? std::string(", induced to respond to them (eqs. 53-64)")
-                                                                 : std::string());
+                    + (p.level == 0 && c.ri.induction.mode != InductionMode::Off ? std::string(", induced to respond to them (eqs. 53-64)")
+                                                                                 : std::string());
             else if (run_->level(p.level).role == LevelRole::External)
                 v.description = lv + " action and critic learn under random plans with the external "
-                                     "reinforcement" + (c.ri.induction.mode != InductionMode::Off
+                                     "reinforcement" + (p.level == 0 && c.ri.induction.mode != InductionMode::Off
                                                             ? std::string(", induced to respond to them (eqs. 53-64)")
                                                             : std::string());
             else if (run_->level(p.level).role == LevelRole::TrackXDot)
-                v.description = lv + " action and critic learn to give the cart the velocity random plans ask for, "
-                                     "through the pole angle level " + std::to_string(p.level) + " holds (role track_x_dot)";
+                v.description = lv + " action and critic learn to give the cart the velocity random plans ask for"
+                    + (p.level > 0 ? ", through the pole angle level " + std::to_string(p.level) + " holds" : std::string())
+                    + " (role track_x_dot)";
             else
                 v.description = lv + " action and critic learn to follow random plans (explicit role, eq. 40)";
             v.criterion = criterionText(c, p, p.level == top);

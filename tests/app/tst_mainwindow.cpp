@@ -363,6 +363,10 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(w.lesson()->phase(), QString("VI"), 5000);
         QVERIFY(w.lesson()->currentStepText().contains("eq. 22"));
         QVERIFY(w.phaseStepper()->current() == 5);
+        // Level 3's parameters are in the Parameters dock, the level-2 ones as before.
+        for (const char* key : {"hierarchy.period3", "bac3.gamma", "bac3.action.learning_rate", "bac2.gamma"})
+            QVERIFY2(w.parameters()->keys().contains(key), key);
+        QVERIFY(!w.parameters()->keys().contains("ri.diversity"));
         QVERIFY(w.showPanel("inspector"));
         NetworkInspector* n = w.inspector();
         n->setSelection(3, "action");
@@ -382,6 +386,20 @@ private slots:
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.plans == 2 && !s.phases.empty(); }));
         QVERIFY(w.plots()->diversityGraph());
         QVERIFY(w.plots()->deltaPlot()->yAxis2->visible());
+        // Its weight is in the Parameters dock and applies live.
+        QVERIFY(w.parameters()->keys().contains("ri.diversity"));
+        QSignalSpy applied(&w, &MainWindow::parameterApplied);
+        QVERIFY(w.parameters()->enter("ri.diversity", "3"));
+        QTRY_VERIFY_WITH_TIMEOUT(applied.count() > 0, 5000);
+        QCOMPARE(applied.last().at(0).toString(), QString("ri.diversity"));
+        QCOMPARE(applied.last().at(1).toBool(), true); // live
+        QString value;
+        QMetaObject::invokeMethod(w.worker(), "engineParameter", Qt::BlockingQueuedConnection,
+                                  Q_RETURN_ARG(QString, value), Q_ARG(QString, "ri.diversity"));
+        QCOMPARE(value.toDouble(), 3.0);
+        QVERIFY(!w.parameters()->enter("ri.diversity", "-1")); // refused, naming the problem
+        QVERIFY(!w.parameters()->error("ri.diversity").isEmpty());
+        QVERIFY(w.parameters()->enter("ri.diversity", "10"));
         w.setSpeedText("max");
         QMetaObject::invokeMethod(w.worker(), "start");
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials > 1800; })); // past phase II
@@ -401,6 +419,7 @@ private slots:
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.plans == 1; }));
         QTRY_VERIFY_WITH_TIMEOUT(!w.plots()->diversityGraph(), 5000);
         QVERIFY(!w.plots()->deltaPlot()->yAxis2->visible());
+        QVERIFY(!w.parameters()->keys().contains("ri.diversity"));
     }
 
     void plotsReceivePoints()

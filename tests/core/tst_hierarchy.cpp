@@ -336,6 +336,37 @@ private slots:
         }
     }
 
+    void heldLevelsAreJudgedHeld()
+    {
+        // experiment.success = policy judges a control as it runs: a level held at zero gives
+        // 0 in the frozen rollouts too. The same run with the held level's output weights set to
+        // 0 (so that its network gives exactly 0) evaluates the same.
+        struct Case {
+            const char* preset;
+            const char* key;
+            const char* value;
+            int held; // 0-based
+        };
+        for (const Case& k : {Case{"table2-indirect-erl.json", "phases.top_policy", "zero", 1},
+                              Case{"three-level-cascade.json", "phases.zero_level", "2", 1}}) {
+            Config c = preset(k.preset);
+            setParameter(c, k.key, k.value);
+            HierarchicalBac held(c, 2), zeroed(preset(k.preset), 2);
+            const std::string last = held.phases().back().name;
+            while (held.currentPhase().name != last) {
+                held.advancePhase();
+                zeroed.advancePhase();
+            }
+            auto& w = zeroed.level(k.held).bac->actionNetwork().net().weights();
+            w.V.setZero();
+            w.c.setZero();
+            const PolicyEvaluation a = evaluatePolicy(held, 3, 400, 9), b = evaluatePolicy(zeroed, 3, 400, 9);
+            QCOMPARE(a.meanSteps, b.meanSteps);
+            QCOMPARE(a.meanAbsX, b.meanAbsX);
+            QCOMPARE(a.meanAbsThetaDeg, b.meanAbsThetaDeg);
+        }
+    }
+
     void aSingleLevelControlDoesNotLearn()
     {
         // For one level the top level is the level itself: zero applies no force, frozen acts

@@ -86,7 +86,7 @@ public:
     /// state is the difference of its noise-free, N-step scaled state trajectories under the plans
     /// +a e_k and -a e_k (a = phases.plan_range, the other components 0, N the interval a plan
     /// holds); the diversity is 1 - |cos| between two components' trajectories, averaged over the
-    /// pairs and over kProbeStates fixed probe states (a component with no response at all adds
+    /// pairs and over kProbeStates fixed probe states (within the default start distribution's range) (a component with no response at all adds
     /// no diversity; a rollout that leaves the bounds stays at the state where it left them). Deterministic: uses no random numbers and leaves the run as it was.
     double responseDiversity();
     static constexpr int kProbeStates = 4;
