@@ -316,8 +316,9 @@ std::vector<ParamInfo> buildTable()
                        "`auto` from the time constants of the state variables, estimated from "
                        "random-action data as `hbac-cli roles` does (docs/roles.md): the low level "
                        "tracks a set-point of its fastest position variable (track_theta for theta, "
-                       "track_x_dot when only the cart is fast), and the level above sets it. "
-                       "Applies on reset.")));
+                       "track_x_dot when only the cart is fast), and the levels above set it from "
+                       "the slow variables alone (the fast ones are 0 in their inputs). Applies on "
+                       "reset.")));
 
     // Phases (Sec. 4, Conclusion)
     t.push_back(choice("phases.switching", FIELD(phases.switching), {"auto", "budget"},

@@ -28,27 +28,37 @@ const BacParams& levelParams(const Config& c, int i)
 }
 } // namespace
 
-LevelRole roleFromTimeConstants(const Config& config)
+namespace {
+// A property of the plant, not of the run: estimated from the same data for every seed, so that
+// validate() (which refuses a plant whose variables do not separate) and the run agree.
+constexpr std::uint64_t kRoleDataSeed = 1;
+
+bool isFast(const RoleEstimate& e, const char* name)
 {
-    // A property of the plant, not of the run: estimated from the same data for every seed, so
-    // that validate() (which refuses a plant whose variables do not separate) and the run agree.
-    constexpr std::uint64_t kRoleDataSeed = 1;
-    const RoleEstimate e = estimateRoles(config, kRoleDataSeed);
-    auto fast = [&e](const char* name) {
-        for (const auto& v : e.variables)
-            if (v.name == name)
-                return v.fast;
-        return false;
-    };
+    for (const auto& v : e.variables)
+        if (v.name == name)
+            return v.fast;
+    return false;
+}
+
+LevelRole roleFrom(const RoleEstimate& e)
+{
     // The low level holds a set-point of its fastest position variable; the level above sets it.
-    if (fast("theta") && !fast("x"))
+    const bool theta = isFast(e, "theta"), x = isFast(e, "x"), xDot = isFast(e, "x_dot");
+    if (theta && !x)
         return LevelRole::TrackTheta;
-    if (fast("x_dot") && !fast("theta"))
+    if (xDot && !theta)
         return LevelRole::TrackXDot;
     throw ConfigError("hierarchy.roles = auto: the time constants do not separate the pole from the "
-                      "cart (fast: theta " + std::string(fast("theta") ? "yes" : "no") + ", x " +
-                      (fast("x") ? "yes" : "no") + ", x_dot " + (fast("x_dot") ? "yes" : "no") +
+                      "cart (fast: theta " + std::string(theta ? "yes" : "no") + ", x " +
+                      (x ? "yes" : "no") + ", x_dot " + (xDot ? "yes" : "no") +
                       "; no gap of tenfold); set hierarchy.roles = explicit and bac.role instead");
+}
+} // namespace
+
+LevelRole roleFromTimeConstants(const Config& config)
+{
+    return roleFrom(estimateRoles(config, kRoleDataSeed));
 }
 
 HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
@@ -79,8 +89,15 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
         if (L.role == LevelRole::Auto)
             L.role = i == n - 1 ? LevelRole::External
                                 : (i == 0 ? LevelRole::TrackTheta : LevelRole::TrackXDot);
-        if (i == 0 && config_.hierarchy.roles == RoleChoice::Auto)
-            L.role = roleFromTimeConstants(config_);
+        if (i == 0 && config_.hierarchy.roles == RoleChoice::Auto) {
+            // The low level gets the fast variables' set-point to hold; the levels above see
+            // the slow variables only and set it from them.
+            const RoleEstimate e = estimateRoles(config_, kRoleDataSeed);
+            L.role = roleFrom(e);
+            const char* names[kStates] = {"x", "x_dot", "theta", "theta_dot"};
+            for (int k = 0; k < kStates; ++k)
+                upperSees_[static_cast<std::size_t>(k)] = !isFast(e, names[k]);
+        }
         if (config_.architecture == Architecture::Indirect) {
             L.bac = std::make_unique<IndirectBac>(kStates, L.plans, L.actions, p);
         } else {
@@ -142,6 +159,15 @@ void HierarchicalBac::buildPhases()
 void HierarchicalBac::scale(const CartPoleState& s, GaussianNet::Vector& out) const
 {
     scaleState(config_.inputs, s, out);
+}
+
+void HierarchicalBac::scaleForLevel(int i, const CartPoleState& s, GaussianNet::Vector& out) const
+{
+    scaleState(config_.inputs, s, out);
+    if (i > 0)
+        for (int k = 0; k < kStates; ++k)
+            if (!upperSees_[static_cast<std::size_t>(k)])
+                out(k) = 0.0;
 }
 
 void HierarchicalBac::startPhase()
@@ -299,7 +325,7 @@ void HierarchicalBac::decide(int i)
 {
     Level& L = levels_[static_cast<std::size_t>(i)];
     const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
-    scaleState(config_.inputs, state_, L.input);
+    scaleForLevel(i, state_, L.input);
     if (L.plans)
         L.input.tail(L.plans) = levels_[static_cast<std::size_t>(i + 1)].action;
     if (ph.kind == PhaseKind::Control && ph.level == levelCount() - 1 && i + 1 == config_.phases.zero_level) {
@@ -356,7 +382,7 @@ void HierarchicalBac::closeInterval(int i, bool failedForLevel, bool truncated)
         // The reinforcement of a level is the mean per-step cost over its interval; its next
         // input carries the plan that was in force.
         const double r = L.costSum / L.intervalSteps;
-        scaleState(config_.inputs, state_, L.nextInput);
+        scaleForLevel(i, state_, L.nextInput);
         if (L.plans)
             L.nextInput.tail(L.plans) = levels_[static_cast<std::size_t>(i + 1)].action;
         L.bac->learn(L.nextInput, r, failedForLevel);
@@ -373,8 +399,8 @@ void HierarchicalBac::addModelSample(int i)
 {
     Level& L = levels_[static_cast<std::size_t>(i)];
     ModelSample m{GaussianNet::Vector(kStates), L.action, GaussianNet::Vector(kStates)};
-    scaleState(config_.inputs, L.stateAtDecision, m.s);
-    scaleState(config_.inputs, state_, m.delta);
+    scaleForLevel(i, L.stateAtDecision, m.s);
+    scaleForLevel(i, state_, m.delta);
     m.delta -= m.s;
     if (static_cast<int>(validation_.size()) < config_.phases.model_validation_samples) {
         validation_.push_back(std::move(m));

@@ -44,12 +44,19 @@ struct LevelNets {
     LevelRole role = LevelRole::External;
     LevelRole belowRole = LevelRole::External; ///< role of the level this one plans for
     GaussianNet::Vector plan; ///< plan inputs in force (the action of the level above)
+    const Run* run = nullptr;
+    int level = 0;
+    /// The level's state inputs at a plant state, as the run gives them (scaled; a variable the
+    /// level does not see is 0).
+    void scale(const CartPoleState& s, GaussianNet::Vector& out) const { run->scaleForLevel(level, s, out); }
 };
 
 LevelNets levelNets(const Trainer& t, int i)
 {
     LevelNets n;
     const Run& run = t.run();
+    n.run = &run;
+    n.level = i;
     const Level& L = run.level(i);
     const Bac& bac = *L.bac;
     const Phase& ph = run.currentPhase();
@@ -150,7 +157,7 @@ public:
     /// Fills the critic's input for a plant state; returns it.
     const GaussianNet::Vector& input(const CartPoleState& s)
     {
-        scaleState(c_.inputs, s, state_);
+        n_.scale(s, state_);
         in_.head(state_.size()) = state_;
         if (in_.size() > state_.size()) {
             // Direct BAC: the critic sees the noise-free action, clipped (DirectBac::value).
@@ -301,7 +308,7 @@ NetworkView inspect(const Trainer& trainer, const InspectRequest& r)
 
     // The scaled state and plan: the input of the action network and the Indirect critic.
     GaussianNet::Vector statePlan = GaussianNet::Vector::Zero(kStates + n.plans);
-    scaleState(c.inputs, v.state, statePlan);
+    n.scale(v.state, statePlan);
     if (n.plans)
         statePlan.tail(n.plans) = n.plan;
     std::vector<NetworkPort> inPorts = statePorts(c.inputs);

@@ -101,6 +101,11 @@ void Run::run()
         step();
 }
 
+void Run::scaleForLevel(int, const CartPoleState& s, GaussianNet::Vector& out) const
+{
+    scaleState(config().inputs, s, out);
+}
+
 PolicyRollout rollOutPolicy(Run& run, CartPoleState s, int steps, Rng& rng)
 {
     const Config& c = run.config();
@@ -120,7 +125,7 @@ PolicyRollout rollOutPolicy(Run& run, CartPoleState s, int steps, Rng& rng)
             if (out.steps % L.period != 0)
                 continue;
             auto& in = inputs[static_cast<std::size_t>(i)];
-            scaleState(c.inputs, s, in);
+            run.scaleForLevel(i, s, in);
             if (i + 1 < n)
                 in.tail(L.plans) = actions[static_cast<std::size_t>(i + 1)];
             auto& y = actions[static_cast<std::size_t>(i)];

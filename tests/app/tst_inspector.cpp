@@ -122,6 +122,23 @@ private slots:
         qRegisterMetaType<hbac::Config>("hbac::Config");
     }
 
+    void aLevelIsShownWhatItSees()
+    {
+        // hierarchy.roles = auto: the high level sees x and x_dot only; the inspector shows its
+        // networks at the inputs the run gives them (theta, theta_dot 0), the low level's at all four.
+        hbac::Config c = preset("roles-auto.json");
+        hbac::Trainer t(c, 4);
+        for (int k = 0; k < 500; ++k)
+            t.step();
+        QVERIFY(std::abs(t.state().theta) > 0.0);
+        const hbac::NetworkView high = look(t, 2, NetworkKind::Action);
+        QCOMPARE(high.input(0), high.state.x / c.inputs.x);
+        QCOMPARE(high.input(2), 0.0);
+        QCOMPARE(high.input(3), 0.0);
+        checkForwardPass(high);
+        checkStateInputs(look(t, 1, NetworkKind::Action), c);
+    }
+
     void activitiesAreAForwardPassOfTheWeights()
     {
         for (bool direct : {false, true}) {

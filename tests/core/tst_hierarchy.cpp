@@ -36,8 +36,10 @@ class TestHierarchy : public QObject {
     Q_OBJECT
 private slots:
     // hierarchy.roles = auto (Sec. 6): the cart-pole's time constants give the low level the role
-    // Table 2 writes down, track_theta, so the run is Table 2's, step for step; the choice is
-    // read from the time constants, not from the level's position.
+    // Table 2 writes down, track_theta, so the low level's phases are Table 2's, step for step; the
+    // high level sees the slow variables only (x, x_dot; theta and theta_dot are 0 in its inputs,
+    // its model's samples and the frozen rollouts). The choice is read from the time constants,
+    // not from the level's position.
     void rolesFoundFromTimeConstantsAreTable2s()
     {
         const Config automatic = preset("roles-auto.json");
@@ -46,6 +48,33 @@ private slots:
         QVERIFY(roleFromTimeConstants(automatic) == LevelRole::TrackTheta);
         HierarchicalBac a(automatic, 3), b(preset("table2-indirect-erl.json"), 3);
         QVERIFY(a.level(0).role == LevelRole::TrackTheta && a.level(1).role == LevelRole::External);
+        QVERIFY((a.upperSees() == std::array<bool, 4>{true, true, false, false}));
+        QVERIFY((b.upperSees() == std::array<bool, 4>{true, true, true, true}));
+        {
+            // In phases III and IV the high level's inputs and model samples carry no theta.
+            HierarchicalBac h(automatic, 3);
+            h.advancePhase();
+            h.advancePhase();
+            QCOMPARE(h.currentPhase().name, std::string("III"));
+            bool tilted = false;
+            for (int k = 0; k < 3000; ++k) {
+                h.step();
+                QCOMPARE(h.level(1).input(2), 0.0);
+                QCOMPARE(h.level(1).input(3), 0.0);
+                tilted = tilted || h.level(0).input(2) != 0.0;
+            }
+            QVERIFY(tilted); // the low level still sees the pole
+            const auto kept = h.runState();
+            for (const auto* set : {&kept.train, &kept.validation})
+                for (const auto& m : *set)
+                    QVERIFY(m.s(2) == 0.0 && m.s(3) == 0.0 && m.delta(2) == 0.0 && m.delta(3) == 0.0);
+            QVERIFY(!kept.validation.empty());
+            GaussianNet::Vector in(5);
+            h.scaleForLevel(1, CartPoleState{1.0, 0.5, 0.1, 0.2}, in);
+            QVERIFY(in(0) != 0.0 && in(1) != 0.0 && in(2) == 0.0 && in(3) == 0.0);
+            h.scaleForLevel(0, CartPoleState{1.0, 0.5, 0.1, 0.2}, in);
+            QVERIFY(in(2) != 0.0 && in(3) != 0.0);
+        }
         for (int k = 0; k < 30000; ++k) {
             a.step();
             b.step();

@@ -27,6 +27,7 @@
 #include "hbac/Rng.hpp"
 #include "hbac/Run.hpp"
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -80,6 +81,10 @@ public:
     const std::vector<int>& trialPhases() const override { return trialPhase_; }
     const std::vector<double>& trialDeltas() const override { return trialDelta_; }
     const std::vector<double>& trialDiversities() const override { return trialDiversity_; }
+    void scaleForLevel(int i, const CartPoleState& s, GaussianNet::Vector& out) const override;
+    /// Which state variables (x, x_dot, theta, theta_dot) the levels above the first see: all,
+    /// or with hierarchy.roles = auto the slow ones of the time-constant estimate.
+    const std::array<bool, 4>& upperSees() const { return upperSees_; }
 
     /// Response diversity of level 1 for a plan of n_p > 1 components (the end of Sec. 5), in
     /// [0, 1]; NaN for one component. Level 1's response trajectory to component k from a probe
@@ -197,6 +202,7 @@ private:
     int trackedInRow_ = 0;
     std::vector<int> trialSteps_;
     std::vector<double> trialDiversity_; ///< per trial: responseDiversity() at its end
+    std::array<bool, 4> upperSees_{true, true, true, true};
     // Buffers of responseDiversity()
     GaussianNet::Activity probe_;
     GaussianNet::Vector probeState_;

@@ -135,6 +135,10 @@ public:
     /// One per trial for a hierarchy: level 1's response diversity at the trial's end (NaN with a
     /// plan of one component); empty for a single level.
     virtual const std::vector<double>& trialDiversities() const = 0;
+    /// The network input of level i (0-based) at a plant state, scaled: the state variables the
+    /// level sees, the others 0 (hierarchy.roles = auto: a level above the first sees the slow
+    /// variables only).
+    virtual void scaleForLevel(int i, const CartPoleState& s, GaussianNet::Vector& out) const;
 
     /// The plan in force for level i as the quantity it asks for (rad for track_theta, m/s for
     /// track_x_dot); 0 for the top level.
