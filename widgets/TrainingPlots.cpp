@@ -425,10 +425,9 @@ void TrainingPlots::addTrials(const QVector<double>& trial, const QVector<double
             if (!std::isnan(diversity[i])) {
                 x.push_back(trial[i]);
                 y.push_back(diversity[i]);
+                maxDiversity_ = std::max(maxDiversity_, diversity[i]);
             }
         diversityGraph_->addData(x, y, true);
-        for (double v : y)
-            maxDiversity_ = std::max(maxDiversity_, v);
     }
     // Follow the data unless the user has zoomed in.
     if (!follow_)

@@ -249,28 +249,26 @@ private slots:
         QCOMPARE(l2.plant.servo_rate_hz, 25.0);
         QCOMPARE(l1.experiment.seed, l2.experiment.seed); // the same seed at two rates
         QVERIFY(loadPreset((dir / "4-response-induction.json").string()).ri.induction.mode != InductionMode::Off);
+        // A lesson that is another preset's run: the same keys but for its texts.
+        auto sameRun = [](Config lesson, const Config& of) {
+            lesson.description = of.description;
+            lesson.lesson = of.lesson;
+            QCOMPARE(configToJson(lesson).dump(), configToJson(of).dump());
+        };
         // Lesson 5 is Lesson 3 with the role found from data instead of written down.
         Config l5 = loadPreset((dir / "5-roles-from-time-constants.json").string());
         QVERIFY(l5.hierarchy.roles == RoleChoice::Auto);
-        const Config l3 = loadPreset((dir / "3-two-level-phases.json").string());
         l5.hierarchy.roles = RoleChoice::Explicit;
-        l5.description = l3.description;
-        l5.lesson = l3.lesson;
-        QCOMPARE(configToJson(l5).dump(), configToJson(l3).dump());
-        // Lesson 6 is the three-level cascade's preset, with its seed.
-        Config l6 = loadPreset((dir / "6-three-level-cascade.json").string());
-        const Config cascade = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/three-level-cascade.json");
+        sameRun(l5, loadPreset((dir / "3-two-level-phases.json").string()));
+        // Lesson 6 is the three-level cascade's preset, Lesson 7 presets/ri-two-plans.json, each
+        // with its seed.
+        const Config l6 = loadPreset((dir / "6-three-level-cascade.json").string());
         QCOMPARE(l6.hierarchy.levels, 3);
-        l6.description = cascade.description;
-        l6.lesson = cascade.lesson;
-        QCOMPARE(configToJson(l6).dump(), configToJson(cascade).dump());
-        // Lesson 7 is presets/ri-two-plans.json, with its seed.
-        Config l7 = loadPreset((dir / "7-two-plan-components.json").string());
-        const Config twoPlans = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/ri-two-plans.json");
+        sameRun(l6, loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/three-level-cascade.json"));
+        const Config l7 = loadPreset((dir / "7-two-plan-components.json").string());
         QCOMPARE(l7.hierarchy.plans, 2);
-        l7.description = twoPlans.description;
-        l7.lesson = twoPlans.lesson;
-        QCOMPARE(configToJson(l7).dump(), configToJson(twoPlans).dump());
+        sameRun(l7, loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/ri-two-plans.json"));
+        QVERIFY(!QTest::currentTestFailed()); // a failure inside sameRun ends only the lambda
     }
 
     void malformedLessonsNameTheProblem()
