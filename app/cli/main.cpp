@@ -735,9 +735,25 @@ struct SweepOptions {
     std::optional<Shard> shard;
     bool curves = false;
     bool controls = false;
+    std::vector<std::string> control;
     int evaluate = 0;
     std::optional<std::string> out;
 };
+
+/// The controls of --controls (every one that applies) and of each --control NAME, once each,
+/// checked against the preset.
+std::vector<std::string> sweepControls(const hbac::Config& config, bool all, const std::vector<std::string>& named)
+{
+    std::vector<std::string> out;
+    if (all)
+        out = hbac::applicableControls(config);
+    for (const std::string& name : named) {
+        hbac::checkControl(config, name);
+        if (std::find(out.begin(), out.end(), name) == out.end())
+            out.push_back(name);
+    }
+    return out;
+}
 
 int cmdSweep(const SweepOptions& o)
 {
@@ -753,7 +769,7 @@ int cmdSweep(const SweepOptions& o)
         spec.shardCount = o.shard->count;
     }
     spec.curves = o.curves;
-    spec.controls = o.controls;
+    spec.controls = sweepControls(spec.base, o.controls, o.control);
     spec.evaluateStarts = o.evaluate;
     checkOutputs({&o.out});
     const auto t0 = std::chrono::steady_clock::now();
@@ -809,6 +825,17 @@ const CLI::Validator kTable(
     },
     "");
 
+/// An exact p for a table: three significant digits, or "< 0.001".
+std::string pValue(double p)
+{
+    std::ostringstream os;
+    os.imbue(std::locale::classic());
+    if (p < 0.001)
+        return "< 0.001";
+    os << std::setprecision(3) << p;
+    return os.str();
+}
+
 int cmdReproduce(const ReproduceOptions& o, const char* argv0)
 {
     const std::string dir = presetsDirectory(argv0);
@@ -832,7 +859,7 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
     };
     std::ostringstream md;
     md << "| experiment | seeds | paper SR | paper N_ave | paper M_ave | our SR (95 % CI) | our N_ave (median) "
-          "| our M_ave (median) | ours, top level at zero | ours in the paper's setting: SR (95 % CI), N_ave |\n"
+          "| our M_ave (median) | ours beside each control: its successes (ours only : its only, exact p) | ours in the paper's setting: SR (95 % CI), N_ave |\n"
        << "|---|---|---|---|---|---|---|---|---|---|\n";
     json rows = json::array();
     for (const hbac::PaperRow& row : hbac::paperRows()) {
@@ -843,13 +870,22 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
         spec.base = hbac::loadPreset(spec.preset);
         spec.firstSeed = 1;
         spec.lastSeed = static_cast<std::uint64_t>(row.seeds);
-        // The hierarchies beside their control: the same seeds, the top level held at zero.
-        spec.controls = spec.base.hierarchy.levels > 1;
+        // The hierarchies beside their controls on the same seeds: the top level held at zero,
+        // the flat learner at the same budget, and under Response Induction the induction off.
+        spec.controls = hbac::reproductionControls(spec.base);
         const json r = hbac::runGridSweep(spec, o.jobs);
-        const std::string control = spec.controls
-            ? std::to_string(r["successes_without_top_level"].get<int>()) + "/" + std::to_string(row.seeds)
-                + " (" + std::to_string(r["successes_needing_top_level"].get<int>()) + " need it)"
-            : std::string("—");
+        std::string control = "—";
+        if (!spec.controls.empty()) {
+            control.clear();
+            for (const std::string& name : spec.controls) {
+                const json& c = r["paired"][name];
+                if (!control.empty())
+                    control += "; ";
+                control += name + " " + std::to_string(c["control"].get<int>()) + "/" + std::to_string(row.seeds)
+                    + " (" + std::to_string(c["treatment_only"].get<int>()) + " : "
+                    + std::to_string(c["control_only"].get<int>()) + ", p = " + pValue(c["p"].get<double>()) + ")";
+            }
+        }
         const auto ratio = [&row, &percentages](const json& summary) {
             return std::to_string(summary["successes"].get<int>()) + "/" + std::to_string(row.seeds) + " ("
                 + percentages(summary["successes_ci95"]) + ")";
@@ -892,9 +928,11 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
     }
     md << "\nN_ave: trials before the successful one (last phase for hierarchies); M_ave: steps "
           "before the successful trial (all phases for hierarchies); medians in brackets, over the "
-          "successful experiments; SR with its 95 % Wilson score interval; top level at zero: successes "
-          "with the top level held at zero (phases.top_policy = zero), and how many of ours fail "
-          "without it; the paper's setting: the same seeds with only what the paper specifies "
+          "successful experiments; SR with its 95 % Wilson score interval; controls on the same seeds: "
+          "top, the top level held at zero (phases.top_policy = zero); flat, Table 1's single-level "
+          "learner with the hierarchy's plant steps as its budget; induction, ri.mode = off; for each "
+          "its successes, the seeds only ours solved : only the control solved, and the exact two-sided "
+          "McNemar p; the paper's setting: the same seeds with only what the paper specifies "
           "(presets/paper/, docs/results.md). Took "
        << std::llround(seconds) << " s with " << o.jobs << " jobs.\n";
     std::cout << md.str();
@@ -1260,9 +1298,17 @@ CommandLine::CommandLine()
         addFlag(s, "--curves", o.curves,
                 "keep every run's trial lengths (trial_steps), for learning curves across seeds");
         addFlag(s, "--controls", o.controls,
-                "run every seed also with the top level held at zero (phases.top_policy = zero; one "
-                "level: its untrained network, frozen): each run's success_without_top_level, and "
-                "successes_without_top_level and successes_needing_top_level in the summary");
+                "run every seed also beside every control that applies to the preset: top; "
+                "induction under Response Induction; flat and explore for a hierarchy");
+        addRepeatable(s, "--control", o.control,
+                      "run every seed also beside this control (repeatable): top (the top level "
+                      "held at zero; one level: its untrained network, frozen), induction "
+                      "(ri.mode = off), flat (Table 1's single-level learner with the hierarchy's "
+                      "plant steps as its budget), explore (flat with its noise held for N steps), "
+                      "level=K (level K's plan held at zero). Each run's controls, and per control "
+                      "the paired table, the exact McNemar p and the median paired difference of "
+                      "steps to success in the summary")
+            ->type_name("NAME");
         addInteger(s, "--evaluate", o.evaluate, IntegerRange{1, 100000},
                    "run each finished run's frozen policy from K random starts for "
                    "experiment.success_steps steps: each run's frozen_balanced, and "

@@ -106,9 +106,11 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     export_->setToolTip(tr("The table as CSV or Markdown, the curves and heatmaps as PNG, PDF or SVG"));
     controls_ = new QCheckBox(tr("Controls"), this);
     controls_->setObjectName("controls");
-    controls_->setToolTip(tr("Run every seed also with the top level held at zero "
-                             "(phases.top_policy = zero; one level: its untrained network, frozen), "
-                             "and show how many successes need it (hbac-cli sweep --controls)"));
+    controls_->setToolTip(tr("Run every seed also beside every control that applies: the top level "
+                             "held at zero (one level: its untrained network, frozen); Response "
+                             "Induction off; the flat learner at the same step budget, and with its "
+                             "exploration held for N steps. The table shows each control's successes "
+                             "and the exact paired p (hbac-cli sweep --controls)"));
     overlay_ = new QCheckBox(tr("Overlay curves of earlier sweeps"), this);
     overlay_->setObjectName("overlay");
     overlay_->setToolTip(tr("Keep the learning curves already drawn when a new sweep starts, to "
@@ -269,7 +271,8 @@ bool ExperimentsPanel::runSweep(quint64 first, quint64 last, const QString& grid
         return false;
     }
     job.spec.curves = true;
-    job.spec.controls = controls_->isChecked();
+    if (controls_->isChecked())
+        job.spec.controls = hbac::applicableControls(job.spec.base);
     seeds_->setText(first == last ? QString::number(first) : QString("%1-%2").arg(first).arg(last));
     grid_->setText(grid);
     queue_ = {job};
@@ -306,7 +309,7 @@ void ExperimentsPanel::reproducePaper()
         job.spec.lastSeed = static_cast<std::uint64_t>(r.seeds);
         job.spec.curves = true;
         // The hierarchies beside their control, as `hbac-cli reproduce` shows them.
-        job.spec.controls = job.spec.base.hierarchy.levels > 1;
+        job.spec.controls = hbac::reproductionControls(job.spec.base);
         totalAll_ += r.seeds;
         queue_.push_back(job);
         // The same seeds with only what the paper specifies, in the row below.
@@ -577,8 +580,8 @@ QString ExperimentsPanel::commandLineFor(const Job& job)
             values << QString::fromStdString(v);
         words << "--grid" << QString::fromStdString(axis.key) + "=" + values.join(',');
     }
-    if (job.spec.controls)
-        words << "--controls";
+    for (const std::string& name : job.spec.controls)
+        words << "--control" << QString::fromStdString(name);
     words << "--curves";
     return shellLine(words);
 }
@@ -605,7 +608,13 @@ QStringList ExperimentsPanel::sweepCommandLines() const
     } catch (const std::exception&) {
         job.spec.grid.clear(); // a grid that does not parse is not copied
     }
-    job.spec.controls = controls_->isChecked();
+    if (controls_->isChecked()) {
+        try {
+            job.spec.controls = hbac::applicableControls(hbac::loadPreset(job.spec.preset));
+        } catch (const std::exception&) {
+            job.spec.controls = {"top"}; // a preset that does not load is refused when run
+        }
+    }
     return {commandLineFor(job)};
 }
 

@@ -27,7 +27,8 @@ const QStringList& SweepTableModel::columns()
 {
     static const QStringList c{"experiment", "cell", "SR", "SR 95 % CI", "paper SR", "N_ave ± sd", "N_ave median",
                                "paper N_ave", "M_ave ± sd", "M_ave median", "paper M_ave",
-                               "phases: mean trials / steps", "top level at zero"};
+                               "phases: mean trials / steps", "top level at zero",
+                               "controls: successes (ours only : its only, exact p)"};
     return c;
 }
 
@@ -103,6 +104,18 @@ QString SweepTableModel::text(int row, int column) const
                                                 .arg(c.experiments)
                                                 .arg(c.successesNeedingTopLevel.value_or(0))
                                           : QStringLiteral("—");
+    case 13: {
+        QStringList parts;
+        for (const auto& k : c.controls)
+            parts << QString("%1 %2/%3 (%4 : %5, p = %6)")
+                         .arg(QString::fromStdString(k.name))
+                         .arg(k.successes)
+                         .arg(c.experiments)
+                         .arg(k.treatmentOnly)
+                         .arg(k.controlOnly)
+                         .arg(k.p < 0.001 ? QStringLiteral("< 0.001") : QString::number(k.p, 'g', 3));
+        return parts.isEmpty() ? QStringLiteral("—") : parts.join("; ");
+    }
     }
     return {};
 }
@@ -122,6 +135,9 @@ QVariant SweepTableModel::headerData(int section, Qt::Orientation orientation, i
         return columns()[section];
     if (role == Qt::ToolTipRole && section == kIntervalColumn)
         return tr("95 % Wilson score interval of the success ratio (Wilson 1927)");
+    if (role == Qt::ToolTipRole && section == columnCount() - 1)
+        return tr("Each control on the same seeds: its successes, the seeds only ours solved : only the "
+                  "control solved, and the exact two-sided McNemar p of those discordant pairs");
     return {};
 }
 

@@ -2,6 +2,10 @@
 
 #include "hbac/StateJson.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+
 namespace hbac {
 
 Bac::State Bac::state() const
@@ -16,6 +20,9 @@ Bac::State Bac::state() const
     s.input = input_;
     s.clean = clean_;
     s.applied = applied_;
+    s.holdLeft = holdLeft_;
+    if (holdLeft_ > 0)
+        s.held = held_;
     return s;
 }
 
@@ -35,6 +42,15 @@ void Bac::setState(const State& s)
     if (s.clean.size() != 0)
         requireSize(s.clean, actions_, "clean");
     requireSize(s.applied, actions_, "applied");
+    if (s.holdLeft < 0 || s.holdLeft >= std::max(params_.noise_hold, 1))
+        fail("hold_left", "expected an integer in [0, " + std::to_string(std::max(params_.noise_hold, 1) - 1)
+                              + "] (bac.noise_hold = " + std::to_string(params_.noise_hold) + ")");
+    if (s.holdLeft > 0) {
+        requireSize(s.held, actions_, "held_noise");
+        for (Eigen::Index k = 0; k < s.held.size(); ++k)
+            if (!(std::abs(s.held(k)) <= 1e6))
+                fail("held_noise", "expected numbers of magnitude at most 1e6");
+    }
     if (modelNetwork() && !s.model)
         fail("model", "missing");
     if (!modelNetwork() && s.model)
@@ -52,6 +68,8 @@ void Bac::setState(const State& s)
     const Vector& y = actionNetwork().compute(input_);
     clean_ = s.clean.size() != 0 ? s.clean : y;
     applied_ = s.applied;
+    holdLeft_ = s.holdLeft;
+    held_ = s.holdLeft > 0 ? s.held : Vector::Zero(actions_);
     cleanClipped_ = clean_.cwiseMax(-1.0).cwiseMin(1.0);
     restored();
 }
@@ -69,6 +87,10 @@ void to_json(nlohmann::json& j, const Bac::State& s)
     j["input"] = vector(s.input);
     j["clean"] = vector(s.clean);
     j["applied"] = vector(s.applied);
+    if (s.holdLeft > 0) {
+        j["hold_left"] = s.holdLeft;
+        j["held_noise"] = vector(s.held);
+    }
 }
 
 void from_json(const nlohmann::json& j, Bac::State& s)
@@ -88,6 +110,12 @@ void from_json(const nlohmann::json& j, Bac::State& s)
     s.input = vec("input");
     s.clean = j.contains("clean") && j["clean"].is_null() ? GaussianNet::Vector() : vec("clean");
     s.applied = vec("applied");
+    s.holdLeft = 0;
+    s.held = GaussianNet::Vector();
+    if (j.contains("hold_left") || j.contains("held_noise")) {
+        s.holdLeft = static_cast<int>(integer(j, "hold_left", 1, 1e6));
+        s.held = vec("held_noise");
+    }
 }
 
 } // namespace hbac

@@ -152,6 +152,13 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
     t.push_back(real(prefix + ".noise", R(&BacParams::noise), "", 0.0, 10.0,
                      "Standard deviation of the Gaussian noise added to the action of " + level
                          + "; learning feedback uses the noise-free activities (Sec. 2.2)."));
+    t.push_back(onReset(integer(prefix + ".noise_hold", [bac](Config& c) -> int& { return bac(c).noise_hold; }, "steps", 1, 1e6,
+                        "Exploration of " + level + " held: one draw of its action noise is added for "
+                        "this many steps (a trial's start draws anew); 1 draws every step. The "
+                        "temporally extended exploration that Nachum et al. (2019, \"Why does "
+                        "hierarchy (sometimes) work so well in reinforcement learning?\") found to "
+                        "carry much of hierarchy's gains; `sweep --control explore` is the flat "
+                        "learner with it held for N = hierarchy.period steps.")));
     t.push_back(choice(prefix + ".failure_target",
                        [bac](Config& c) -> FailureTarget& { return bac(c).failure_target; },
                        {"forever", "cost", "zero"}, [](FailureTarget f) { return toString(f); },
@@ -441,6 +448,11 @@ std::vector<ParamInfo> buildTable()
     t.push_back(integer("experiment.max_trials", FIELD(experiment.max_trials), "trials", 1, 1e7,
                         "Trial limit: the experiment fails when it is reached (1,200 Indirect, "
                         "3,000 Direct, Table 1)."));
+    t.push_back(integer("experiment.max_steps", FIELD(experiment.max_steps), "steps", 0, 2e9,
+                        "A single level's step budget: the run ends without success once its plant "
+                        "steps, the model's pretraining samples included, reach this many; 0 sets no "
+                        "limit. `sweep --control flat` gives the flat learner the steps of the "
+                        "hierarchy's run on the same seed."));
     t.push_back(integer("experiment.success_steps", FIELD(experiment.success_steps), "steps", 1,
                         1e9, "A trial that lasts this many control steps is a success (20,000 in Sec. 3.2 and Table 1)."));
     t.push_back(onReset(choice("experiment.success", FIELD(experiment.success), {"trial", "policy"},
@@ -787,6 +799,10 @@ void validate(const Config& c)
     if (c.hierarchy.levels <= 1 && c.architecture == Architecture::Indirect && steps > kMaxPretrainSteps)
         throw ConfigError("bac.model.train_steps × (1 + bac.model.epochs) = " + std::to_string(steps)
                           + " pretraining steps; a single level takes at most 100000000");
+    if (c.experiment.max_steps > 0 && c.hierarchy.levels > 1)
+        throw ConfigError("experiment.max_steps (" + std::to_string(c.experiment.max_steps) + ") is a single "
+                          "level's step budget; a hierarchy's phases have budgets of their own "
+                          "(phases.control_budget_steps, phases.top_max_trials)");
     if (c.phases.zero_level != 0 && (c.phases.zero_level < 2 || c.phases.zero_level >= c.hierarchy.levels))
         throw ConfigError(c.hierarchy.levels < 3
             ? "phases.zero_level = " + std::to_string(c.phases.zero_level) + " holds a level between the lowest "

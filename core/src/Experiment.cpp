@@ -144,6 +144,7 @@ void Experiment::startTrial()
     state_ = randomStart(config_.start, startRng_);
     stepInTrial_ = 0;
     stepsBeforeTrial_ = totalSteps_;
+    level_.bac->restartExploration();
 }
 
 const StepInfo& Experiment::step()
@@ -179,7 +180,10 @@ const StepInfo& Experiment::step()
     info_.force = force;
     info_.reinforcement = r;
     info_.failed = failed;
-    info_.trialEnded = failed || stepInTrial_ >= config_.experiment.success_steps;
+    // experiment.max_steps: the budget ends the run, inside a trial or at its end.
+    const bool budgetSpent = config_.experiment.max_steps > 0
+        && totalSteps_ + modelSteps_ >= static_cast<std::int64_t>(config_.experiment.max_steps);
+    info_.trialEnded = failed || stepInTrial_ >= config_.experiment.success_steps || budgetSpent;
     state_ = next;
     if (info_.trialEnded) {
         trialSteps_.push_back(stepInTrial_);
@@ -187,11 +191,12 @@ const StepInfo& Experiment::step()
         ++trial_;
         // experiment.success = policy: a long trial counts only if the frozen policy balances
         // from enough random starts (its own generator: the run's are left alone).
-        const bool succeeded = !failed && longTrialSucceeds(*this, static_cast<std::uint64_t>(trial_));
+        const bool succeeded = !failed && stepInTrial_ >= config_.experiment.success_steps
+            && longTrialSucceeds(*this, static_cast<std::uint64_t>(trial_));
         if (succeeded) {
             success_ = true;
             finished_ = true;
-        } else if (trial_ >= config_.experiment.max_trials) {
+        } else if (trial_ >= config_.experiment.max_trials || budgetSpent) {
             finished_ = true;
         } else {
             startTrial();
@@ -208,7 +213,9 @@ void Experiment::updatePhase()
     ph.steps = totalSteps_;
     ph.finished = finished_;
     ph.success = success_;
-    ph.endedBy = success_ ? "success" : (finished_ ? "trial limit" : "");
+    const bool budgetSpent = config_.experiment.max_steps > 0
+        && totalSteps_ + modelSteps_ >= static_cast<std::int64_t>(config_.experiment.max_steps);
+    ph.endedBy = success_ ? "success" : !finished_ ? "" : budgetSpent ? "step limit" : "trial limit";
 }
 
 double Experiment::currentDelta(int) const

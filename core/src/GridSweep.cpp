@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -62,16 +63,137 @@ std::vector<std::vector<std::pair<std::string, std::string>>> expandGrid(const s
     return cells;
 }
 
+void checkControl(const Config& config, const std::string& name)
+{
+    const int levels = config.hierarchy.levels;
+    const std::string known = "top, induction, flat, explore, level=K";
+    if (name == "top")
+        return;
+    if (name == "induction") {
+        if (config.ri.induction.mode == InductionMode::Off)
+            throw ConfigError("--control induction: this preset has no Response Induction to switch off (ri.mode is off)");
+        return;
+    }
+    if (name == "flat" || name == "explore") {
+        if (levels < 2)
+            throw ConfigError("--control " + name + ": this preset is a single level already (the control is "
+                              "the flat learner beside a hierarchy)");
+        return;
+    }
+    if (name.rfind("level=", 0) == 0) {
+        const std::string k = name.substr(6);
+        if (k.empty() || k.size() > 2 || k[0] == '0' || k.find_first_not_of("0123456789") != std::string::npos)
+            throw ConfigError("--control " + quoted(name) + ": expected level=K with K a level from 2 to "
+                              + std::to_string(levels));
+        const int level = std::stoi(k);
+        if (level < 2 || level > levels)
+            throw ConfigError("--control " + name + ": level " + std::to_string(level) + " has no plan to hold at "
+                              "zero; K goes from 2 to hierarchy.levels (" + std::to_string(levels) + ")");
+        return;
+    }
+    throw ConfigError("--control: unknown control " + quoted(name) + "; expected one of " + known);
+}
+
+std::vector<std::string> applicableControls(const Config& config)
+{
+    std::vector<std::string> out{"top"};
+    if (config.ri.induction.mode != InductionMode::Off)
+        out.push_back("induction");
+    if (config.hierarchy.levels > 1) {
+        out.push_back("flat");
+        out.push_back("explore");
+    }
+    return out;
+}
+
+std::vector<std::string> reproductionControls(const Config& config)
+{
+    std::vector<std::string> out;
+    if (config.hierarchy.levels > 1) {
+        out = {"top", "flat"};
+        if (config.ri.induction.mode != InductionMode::Off)
+            out.push_back("induction");
+    }
+    return out;
+}
+
+Config controlConfig(const Config& config, const std::string& name, std::int64_t budget)
+{
+    checkControl(config, name);
+    Config c = config;
+    const int levels = config.hierarchy.levels;
+    if (name == "top" || name == "level=" + std::to_string(levels)) {
+        c.phases.top_policy = levels > 1 ? TopPolicy::Zero : TopPolicy::Frozen;
+    } else if (name == "induction") {
+        c.ri.induction.mode = InductionMode::Off;
+    } else if (name == "flat" || name == "explore") {
+        Config f; // Table 1's single-level learner
+        f.description = "flat learner beside: " + config.description;
+        f.architecture = config.architecture;
+        f.plant = config.plant;
+        f.reinforcement = config.reinforcement;
+        f.inputs = config.inputs;
+        f.start = config.start;
+        f.experiment.success = config.experiment.success;
+        f.experiment.success_steps = config.experiment.success_steps;
+        f.experiment.seed = config.experiment.seed;
+        f.experiment.max_trials = 10'000'000;
+        f.experiment.max_steps = static_cast<int>(std::clamp<std::int64_t>(budget, 1, 2'000'000'000));
+        if (name == "explore")
+            f.bac.noise_hold = config.hierarchy.period;
+        c = f;
+    } else { // level=K below the top
+        c.phases.zero_level = std::stoi(name.substr(6));
+    }
+    validate(c);
+    return c;
+}
+
+std::int64_t plantStepsToSuccess(const ExperimentResult& r, const Config& config)
+{
+    if (!r.stepsToSuccess)
+        return -1;
+    return *r.stepsToSuccess + (config.hierarchy.levels > 1 ? 0 : r.modelTrainingSteps);
+}
+
 namespace {
+
+/// All plant steps of a run: a hierarchy's steps, a single level's with its model's samples.
+std::int64_t plantSteps(const ExperimentResult& r, const Config& config)
+{
+    return r.steps + (config.hierarchy.levels > 1 ? 0 : r.modelTrainingSteps);
+}
+
+json orNull(std::int64_t v)
+{
+    return v < 0 ? json(nullptr) : json(v);
+}
+
+/// The paired table of two outcomes over the same seeds, with the exact McNemar p.
+json pairedTable(const std::vector<bool>& treatment, const std::vector<bool>& control)
+{
+    int both = 0, onlyT = 0, onlyC = 0, neither = 0;
+    for (std::size_t k = 0; k < treatment.size(); ++k) {
+        both += treatment[k] && control[k];
+        onlyT += treatment[k] && !control[k];
+        onlyC += !treatment[k] && control[k];
+        neither += !treatment[k] && !control[k];
+    }
+    return {{"treatment", both + onlyT}, {"control", both + onlyC}, {"both", both}, {"treatment_only", onlyT},
+            {"control_only", onlyC}, {"neither", neither}, {"p", mcnemarExactP(onlyT, onlyC)}};
+}
 
 json specJson(const GridSweepSpec& s)
 {
     json grid = json::array();
     for (const auto& a : s.grid)
         grid.push_back({{"key", a.key}, {"values", a.values}});
-    return {{"preset", s.preset},
-            {"seeds", std::to_string(s.firstSeed) + "-" + std::to_string(s.lastSeed)},
-            {"grid", grid}};
+    json out = {{"preset", s.preset},
+                {"seeds", std::to_string(s.firstSeed) + "-" + std::to_string(s.lastSeed)},
+                {"grid", grid}};
+    if (!s.controls.empty())
+        out["controls"] = s.controls;
+    return out;
 }
 
 /// A statistic of the successful runs as JSON: null where it is undefined (NaN).
@@ -123,6 +245,34 @@ json summarize(const json& runs)
         }
         cell["successes_without_top_level"] = without;
         cell["successes_needing_top_level"] = needing;
+    }
+    // sweep --control NAME: each control's paired table against the runs.
+    if (!runs.empty() && runs[0].contains("controls")) {
+        json controls = json::object();
+        for (auto it = runs[0]["controls"].begin(); it != runs[0]["controls"].end(); ++it) {
+            const std::string name = it.key();
+            std::vector<bool> t, c, tNeeding, cNeeding;
+            std::vector<double> differences; // treatment - control, where both succeed
+            const bool needing = it.value().contains("success_without_top_level") && runs[0].contains("success_without_top_level");
+            for (const auto& r : runs) {
+                const json& o = r["controls"][name];
+                t.push_back(r["success"].get<bool>());
+                c.push_back(o["success"].get<bool>());
+                if (t.back() && c.back())
+                    differences.push_back(r["plant_steps_to_success"].get<double>()
+                                          - o["plant_steps_to_success"].get<double>());
+                if (needing) {
+                    tNeeding.push_back(t.back() && !r["success_without_top_level"].get<bool>());
+                    cNeeding.push_back(c.back() && !o["success_without_top_level"].get<bool>());
+                }
+            }
+            json summary = pairedTable(t, c);
+            summary["median_paired_steps_difference"] = numberOrNull(median(differences));
+            if (needing)
+                summary["needing_top_level"] = pairedTable(tNeeding, cNeeding);
+            controls[name] = summary;
+        }
+        cell["paired"] = controls;
     }
     // sweep --evaluate K: the runs whose frozen policy balances from at least 9 in 10 starts.
     if (!runs.empty() && runs[0].contains("frozen_balanced")) {
@@ -258,13 +408,36 @@ json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
             r["frozen_starts"] = ev.starts;
             r["frozen_balanced"] = ev.balanced;
         }
-        if (spec.controls) {
-            Config held = config;
-            held.phases.top_policy = config.hierarchy.levels > 1 ? TopPolicy::Zero : TopPolicy::Frozen;
-            Trainer c(held, units[i].seed);
-            if (!runToEnd(c))
-                return;
-            r["success_without_top_level"] = c.result().success;
+        if (!spec.controls.empty()) {
+            const std::int64_t budget = plantSteps(result, config);
+            r["plant_steps"] = budget;
+            r["plant_steps_to_success"] = orNull(plantStepsToSuccess(result, config));
+            const bool withTop = std::find(spec.controls.begin(), spec.controls.end(), "top") != spec.controls.end();
+            json controls = json::object();
+            for (const std::string& name : spec.controls) {
+                const Config cc = controlConfig(config, name, budget);
+                Trainer c(cc, units[i].seed);
+                if (!runToEnd(c))
+                    return;
+                const ExperimentResult cr = c.result();
+                json o = {{"success", cr.success},
+                          {"trials", cr.trials},
+                          {"plant_steps", plantSteps(cr, cc)},
+                          {"plant_steps_to_success", orNull(plantStepsToSuccess(cr, cc))}};
+                if (name == "flat" || name == "explore")
+                    o["budget"] = budget;
+                if (name == "top")
+                    r["success_without_top_level"] = cr.success;
+                // The induction switched off, beside its own top-level control.
+                if (name == "induction" && withTop) {
+                    Trainer ct(controlConfig(cc, "top", 0), units[i].seed);
+                    if (!runToEnd(ct))
+                        return;
+                    o["success_without_top_level"] = ct.result().success;
+                }
+                controls[name] = o;
+            }
+            r["controls"] = controls;
         }
         if (control) {
             SweepControl::Finished f;
@@ -308,7 +481,7 @@ bool twoIntegers(const std::string& text, char sep, std::uint64_t& a, std::uint6
 }
 
 /// One run of a sweep's output, checked against what the sweep's result JSON holds.
-void checkRun(const json& r, std::uint64_t seed, std::size_t phases)
+void checkRun(const json& r, std::uint64_t seed, std::size_t phases, const std::vector<std::string>& controls)
 {
     using namespace statejson;
     if (!r.is_object())
@@ -356,6 +529,66 @@ void checkRun(const json& r, std::uint64_t seed, std::size_t phases)
         in(r, "trial_steps", [](const json& v) { return ints(v, 0, 2000000000); });
     if (r.contains("success_without_top_level"))
         boolean(r, "success_without_top_level");
+    // sweep --control: every control named by the sweep, each outcome consistent in itself and
+    // with the run it is beside.
+    const bool withTop = std::find(controls.begin(), controls.end(), "top") != controls.end();
+    if (!controls.empty() || r.contains("controls") || r.contains("plant_steps")) {
+        if (controls.empty())
+            fail("controls", "the sweep names no controls, but this run has them");
+        // Plant steps: at least the learning steps; to success: at most the plant steps, a number
+        // exactly when the run succeeded.
+        const auto outcome = [](const json& o, std::int64_t minSteps, bool succeeded) {
+            const auto plant = integer(o, "plant_steps", static_cast<double>(minSteps), 9e15);
+            in(o, "plant_steps_to_success", [&](const json& v) -> std::int64_t {
+                if (v.is_null()) {
+                    if (succeeded)
+                        fail("", "a successful run has a value here");
+                    return -1;
+                }
+                if (!succeeded)
+                    fail("", "only a successful run has a value here");
+                return integer(v, 0, static_cast<double>(plant));
+            });
+            return plant;
+        };
+        const auto plant = outcome(r, steps, success);
+        if (success && r["plant_steps_to_success"].get<std::int64_t>() < r["steps_to_success"].get<std::int64_t>())
+            fail("plant_steps_to_success", "is below steps_to_success");
+        if (withTop && !r.contains("success_without_top_level"))
+            fail("success_without_top_level", "missing (the sweep runs the top-level control)");
+        in(r, "controls", [&](const json& all) {
+            if (!all.is_object() || all.size() != controls.size())
+                fail("", "expected an object of the sweep's " + std::to_string(controls.size()) + " controls");
+            for (const std::string& name : controls) {
+                if (!all.contains(name))
+                    fail(name, "missing (the sweep runs this control)");
+                in(all, name, [&](const json& o) {
+                    if (!o.is_object())
+                        fail("", "expected an object");
+                    const bool ok = boolean(o, "success");
+                    integer(o, "trials", 1, 1e9);
+                    const auto used = outcome(o, 1, ok);
+                    if (name == "flat" || name == "explore") {
+                        const auto budget = integer(o, "budget", 0, 9e15);
+                        if (budget != plant)
+                            fail("budget", "expected the run's plant steps (" + std::to_string(plant) + ")");
+                        // The budget ends the run at the step that reaches it; the flat learner's
+                        // model samples come first, so a budget below them still runs one step.
+                        const std::int64_t floor = Config{}.bac.model.train_steps + 1;
+                        if (used > std::max<std::int64_t>(budget, floor))
+                            fail("plant_steps", "exceeds the budget of " + std::to_string(budget) + " steps");
+                    }
+                    if (name == "top" && r.contains("success_without_top_level")
+                        && r["success_without_top_level"].get<bool>() != ok)
+                        fail("success", "differs from the run's success_without_top_level");
+                    if (name == "induction" && withTop)
+                        boolean(o, "success_without_top_level");
+                    return 0;
+                });
+            }
+            return 0;
+        });
+    }
     if (r.contains("frozen_balanced") || r.contains("frozen_starts")) {
         const auto starts = integer(r, "frozen_starts", 1, 100000);
         integer(r, "frozen_balanced", 0, static_cast<double>(starts));
@@ -366,7 +599,7 @@ void checkRun(const json& r, std::uint64_t seed, std::size_t phases)
 int optionalParts(const json& r)
 {
     return (r.contains("trial_steps") ? 1 : 0) | (r.contains("success_without_top_level") ? 2 : 0)
-        | (r.contains("frozen_balanced") ? 4 : 0);
+        | (r.contains("frozen_balanced") ? 4 : 0) | (r.contains("controls") ? 8 : 0);
 }
 
 } // namespace
@@ -390,7 +623,24 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
             || !s.contains("grid") || !s["grid"].is_array())
             bad(i, "not a sweep output (fields 'preset', 'seeds' and 'grid')");
     }
-    const json spec = {{"preset", shards[0]["preset"]}, {"seeds", shards[0]["seeds"]}, {"grid", shards[0]["grid"]}};
+    json spec = {{"preset", shards[0]["preset"]}, {"seeds", shards[0]["seeds"]}, {"grid", shards[0]["grid"]}};
+    std::vector<std::string> controls;
+    if (shards[0].contains("controls")) {
+        const json& list = shards[0]["controls"];
+        if (!list.is_array() || list.empty() || list.size() > 16)
+            bad(0, "field 'controls': expected an array of 1 to 16 control names");
+        for (const auto& v : list) {
+            if (!v.is_string() || v.get<std::string>().size() > 16)
+                bad(0, "field 'controls': expected control names (top, induction, flat, explore, level=K)");
+            const std::string name = v.get<std::string>();
+            if (name != "top" && name != "induction" && name != "flat" && name != "explore" && name.rfind("level=", 0) != 0)
+                bad(0, "field 'controls': unknown control " + quoted(name));
+            if (std::find(controls.begin(), controls.end(), name) != controls.end())
+                bad(0, "field 'controls': " + quoted(name) + " is given twice");
+            controls.push_back(name);
+        }
+        spec["controls"] = list;
+    }
     std::uint64_t first = 0, last = 0;
     if (!twoIntegers(spec["seeds"].get<std::string>(), '-', first, last) || last < first || last - first >= 100000)
         bad(0, "field 'seeds': expected A-B with A <= B, at most 100000 seeds");
@@ -436,8 +686,9 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
             bad(i, "shard " + id + " is given twice");
         seen[static_cast<std::size_t>(k - 1)] = true;
         shardOf[i] = static_cast<int>(k - 1);
-        if (s["preset"] != spec["preset"] || s["seeds"] != spec["seeds"] || s["grid"] != spec["grid"])
-            bad(i, "is from a different sweep (preset, seeds or grid differ from the first shard's)");
+        if (s["preset"] != spec["preset"] || s["seeds"] != spec["seeds"] || s["grid"] != spec["grid"]
+            || s.value("controls", json()) != spec.value("controls", json()))
+            bad(i, "is from a different sweep (preset, seeds, grid or controls differ from the first shard's)");
     }
     for (std::size_t k = 0; k < seen.size(); ++k)
         if (!seen[k])
@@ -481,7 +732,7 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
                     && run["phases"].is_array())
                     phases = run["phases"].size();
                 try {
-                    checkRun(run, first + u, phases);
+                    checkRun(run, first + u, phases, controls);
                 } catch (const StateError& e) {
                     bad(i, "field '" + where + (e.path().empty() ? "" : "." + e.path()) + "': " + e.why());
                 }
@@ -489,13 +740,24 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
                     parts = optionalParts(run);
                 else if (optionalParts(run) != parts)
                     bad(i, "field '" + where + "': its runs are not all of one kind (trial_steps, "
-                           "success_without_top_level, frozen_balanced: all or none)");
+                           "success_without_top_level, frozen_balanced, controls: all or none)");
                 placed[unit] = &run;
                 ++r;
             }
             if (r != runs.size())
                 bad(i, "has " + std::to_string(runs.size() - r) + " runs more than its shard holds"
                            + (grid.empty() ? std::string() : " in cell " + std::to_string(c)));
+            // What the shard says of its runs must be what they give: a doctored count, paired
+            // table or p is refused, not silently replaced (a figure it leaves out is computed).
+            const json stated = grid.empty() ? s : s["cells"][c];
+            const json recomputed = summarize(runs);
+            for (auto it = recomputed.begin(); it != recomputed.end(); ++it) {
+                if (it.key() == "runs")
+                    continue;
+                const std::string where = grid.empty() ? it.key() : "cells[" + std::to_string(c) + "]." + it.key();
+                if (stated.contains(it.key()) && stated[it.key()] != it.value())
+                    bad(i, "field '" + where + "' is not what its runs give (" + it.value().dump() + ")");
+            }
         }
     }
     for (std::size_t unit = 0; unit < placed.size(); ++unit)

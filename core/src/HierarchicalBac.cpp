@@ -204,6 +204,7 @@ void HierarchicalBac::startTrial()
     deltaSum_.setZero();
     deltaCount_ = 0;
     for (auto& L : levels_) {
+        L.bac->restartExploration();
         L.deciding = false;
         L.costSum = 0.0;
         L.intervalSteps = 0;

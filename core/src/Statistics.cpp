@@ -30,6 +30,24 @@ Interval wilsonInterval(int successes, int n, double z)
     return out;
 }
 
+double mcnemarExactP(int b, int c)
+{
+    if (b < 0 || c < 0)
+        throw std::invalid_argument("mcnemarExactP: expected counts >= 0");
+    const int n = b + c;
+    const int k = std::min(b, c);
+    if (n == 0 || 2 * k == n)
+        return 1.0;
+    // P(X <= k) = sum_{i <= k} C(n, i) / 2^n, each term from its logarithm (no overflow for any
+    // n an int holds); the terms grow with i up to k < n / 2, so the sum adds the largest last.
+    const double logHalfN = static_cast<double>(n) * std::log(0.5);
+    const double logNFact = std::lgamma(static_cast<double>(n) + 1.0);
+    double tail = 0.0;
+    for (int i = 0; i <= k; ++i)
+        tail += std::exp(logNFact - std::lgamma(i + 1.0) - std::lgamma(static_cast<double>(n - i) + 1.0) + logHalfN);
+    return std::min(1.0, 2.0 * tail);
+}
+
 double median(std::vector<double> values)
 {
     if (values.empty())

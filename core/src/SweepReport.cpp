@@ -16,7 +16,7 @@ std::string SweepReportRow::cellText() const
 
 namespace {
 
-const nlohmann::json& field(const nlohmann::json& j, const char* key, const std::string& where)
+const nlohmann::json& field(const nlohmann::json& j, const std::string& key, const std::string& where)
 {
     if (!j.is_object() || !j.contains(key))
         throw std::runtime_error("sweep result: " + where + " has no \"" + key + "\"");
@@ -33,7 +33,7 @@ std::optional<double> maybe(const nlohmann::json& j, const char* key, const std:
     return v.get<double>();
 }
 
-SweepReportRow row(const nlohmann::json& cell, const std::string& where)
+SweepReportRow row(const nlohmann::json& cell, const std::string& where, const nlohmann::json& order)
 {
     SweepReportRow r;
     if (cell.contains("params"))
@@ -61,6 +61,26 @@ SweepReportRow row(const nlohmann::json& cell, const std::string& where)
         r.successesWithoutTopLevel = cell["successes_without_top_level"].get<int>();
         r.successesNeedingTopLevel = field(cell, "successes_needing_top_level", where).get<int>();
     }
+    if (cell.contains("paired")) {
+        const nlohmann::json& all = cell["paired"];
+        // In the sweep's order where it names one (the object's keys are sorted).
+        std::vector<std::string> names;
+        for (auto it = all.begin(); it != all.end(); ++it)
+            names.push_back(it.key());
+        if (order.is_array() && order.size() == names.size())
+            names = order.get<std::vector<std::string>>();
+        for (const std::string& name : names) {
+            const nlohmann::json& c = field(all, name, where + ".paired");
+            SweepReportRow::Control k;
+            k.name = name;
+            k.successes = field(c, "control", where + ".paired." + name).get<int>();
+            k.treatmentOnly = field(c, "treatment_only", where + ".paired." + name).get<int>();
+            k.controlOnly = field(c, "control_only", where + ".paired." + name).get<int>();
+            k.p = field(c, "p", where + ".paired." + name).get<double>();
+            k.medianDifference = maybe(c, "median_paired_steps_difference", where + ".paired." + name);
+            r.controls.push_back(k);
+        }
+    }
     return r;
 }
 
@@ -73,9 +93,9 @@ SweepReport sweepReport(const nlohmann::json& sweep)
         if (sweep.contains("cells")) {
             const auto& cells = sweep["cells"];
             for (std::size_t c = 0; c < cells.size(); ++c)
-                report.rows.push_back(row(cells[c], "cells[" + std::to_string(c) + "]"));
+                report.rows.push_back(row(cells[c], "cells[" + std::to_string(c) + "]", sweep.value("controls", nlohmann::json())));
         } else {
-            report.rows.push_back(row(sweep, "the sweep"));
+            report.rows.push_back(row(sweep, "the sweep", sweep.value("controls", nlohmann::json())));
         }
     } catch (const nlohmann::json::exception& e) {
         throw std::runtime_error(std::string("sweep result: ") + e.what());

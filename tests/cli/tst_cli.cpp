@@ -858,6 +858,28 @@ private slots:
             QCOMPARE(r.toObject()["success_without_top_level"].toBool(), false);
             QCOMPARE(r.toObject()["frozen_starts"].toInt(), 2);
         }
+        // --controls is every control that applies: for a hierarchy without induction, the top
+        // level at zero, the flat learner and the flat learner exploring in held steps; each
+        // summarised as a paired table with its exact p.
+        QCOMPARE(j["controls"].toArray(), QJsonArray({"top", "flat", "explore"}));
+        for (const char* name : {"top", "flat", "explore"}) {
+            const QJsonObject c = j["paired"].toObject()[name].toObject();
+            QCOMPARE(c["both"].toInt() + c["treatment_only"].toInt() + c["control_only"].toInt() + c["neither"].toInt(), 2);
+            QVERIFY(c["p"].toDouble() > 0.0 && c["p"].toDouble() <= 1.0);
+            for (const auto& r : j["runs"].toArray())
+                QVERIFY(r.toObject()["controls"].toObject().contains(name));
+        }
+        // --control NAME, repeatable; one that does not apply is refused by name.
+        const Run named = cli({"sweep", "--preset", presetPath("table2-indirect-erl.json"), "--seeds", "1",
+                               "--control", "flat", "--control", "flat", "--control", "level=2"});
+        QCOMPARE(named.code, 0);
+        QCOMPARE(json(named.out)["controls"].toArray(), QJsonArray({"flat", "level=2"}));
+        for (const auto& [control, message] : std::vector<std::pair<QString, QString>>{
+                 {"induction", "no Response Induction"}, {"level=1", "level 1 has no plan"}, {"florp", "unknown control 'florp'"}}) {
+            const Run bad = cli({"sweep", "--preset", presetPath("table2-indirect-erl.json"), "--seeds", "1", "--control", control});
+            QCOMPARE(bad.code, 2);
+            QVERIFY2(bad.err.contains(message), qPrintable(bad.err));
+        }
     }
 
     void stepsBoundThePretraining()
@@ -1160,10 +1182,13 @@ private slots:
         const Run r = cli({"reproduce", "--table", "2", "--jobs", "2"});
         QCOMPARE(r.code, 0);
         QVERIFY(r.out.startsWith("| experiment | seeds | paper SR"));
-        QVERIFY(r.out.contains("| our SR (95 % CI) | our N_ave (median) | our M_ave (median) | ours, top level at zero "
+        QVERIFY(r.out.contains("| our SR (95 % CI) | our N_ave (median) | our M_ave (median) | ours beside each "
+                               "control: its successes (ours only : its only, exact p) "
                                "| ours in the paper's setting: SR (95 % CI), N_ave |\n"));
-        // Table 2 has no paper-setting preset: a dash in that column.
-        QVERIFY2(r.out.contains(QString::fromUtf8("| 0/10 (10 need it) | — |\n")), qPrintable(r.out));
+        // Beside the top level held at zero and the flat learner; Table 2 has no paper-setting
+        // preset: a dash in that column.
+        QVERIFY2(r.out.contains(QString::fromUtf8("| top 0/10 (10 : 0, p = 0.00195); flat ")), qPrintable(r.out));
+        QVERIFY2(r.out.contains(QString::fromUtf8(") | — |\n")), qPrintable(r.out));
         QVERIFY(r.out.contains("| Table 2: two-level Indirect (ERL) | 10 | 9/10 |"));
         QCOMPARE(r.out.count("\n| Table 2"), 2);
     }
@@ -1213,10 +1238,21 @@ private slots:
                   .arg(whole(100.0 * ci[0].toDouble()), whole(100.0 * ci[1].toDouble()))
             + QString("%1 (%2) | ").arg(whole(ours["mean_trials_to_success"]), whole(ours["median_trials_to_success"]))
             + QString("%1 (%2) | ").arg(whole(ours["mean_steps_to_success"]), whole(ours["median_steps_to_success"]))
-            + QString("%1/10 (%2 need it) | ")
-                  .arg(ours["successes_without_top_level"].toInt())
-                  .arg(ours["successes_needing_top_level"].toInt())
-            + QString::fromUtf8("— |\n");
+            + [&ours] {
+                  QStringList parts;
+                  for (const char* name : {"top", "flat"}) {
+                      const QJsonObject c = ours["paired"].toObject()[name].toObject();
+                      const double p = c["p"].toDouble();
+                      parts << QString("%1 %2/10 (%3 : %4, p = %5)")
+                                   .arg(name)
+                                   .arg(c["control"].toInt())
+                                   .arg(c["treatment_only"].toInt())
+                                   .arg(c["control_only"].toInt())
+                                   .arg(p < 0.001 ? QString("< 0.001") : QString::number(p, 'g', 3));
+                  }
+                  return parts.join("; ");
+              }()
+            + QString::fromUtf8(" | — |\n");
         QVERIFY2(md.out.contains(expected), qPrintable(expected + "\nnot in\n" + md.out));
         QVERIFY(row["paper_setting"].isNull());
     }

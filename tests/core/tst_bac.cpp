@@ -2,6 +2,7 @@
 // Indirect (through the model) and Direct (through the critic's action input) forms.
 #include "hbac/DirectBac.hpp"
 #include "hbac/IndirectBac.hpp"
+#include "hbac/StateJson.hpp"
 
 #include <QtTest>
 
@@ -311,6 +312,54 @@ private slots:
         noisy.learn(s, 0.1, false);
         clean.learn(s, 0.1, false);
         QVERIFY((noisy.action().net().weights().W - clean.action().net().weights().W).norm() == 0.0);
+    }
+
+    // bac.noise_hold = H: one noise draw for H exploring steps, then a new one; a trial's start
+    // (restartExploration) draws anew; noise-free steps neither use nor spend the held draw.
+    // H = 1 draws every step, as before the key existed.
+    void heldExplorationKeepsOneDrawForItsSteps()
+    {
+        BacParams bp = testParams();
+        bp.noise = 0.05;
+        bp.noise_hold = 4;
+        DirectBac bac(4, 0, 1, bp);
+        Rng init(3), rng(11);
+        bac.initialize(init);
+        bac.actionLearning = bac.criticLearning = false;
+        const Vector s = input4(0.0, 0.0, 0.0, 0.0);
+        auto noiseOf = [&](bool explore) {
+            const double applied = bac.act(s, rng, explore)(0);
+            return applied - bac.cleanAction()(0);
+        };
+        std::vector<double> n;
+        for (int k = 0; k < 8; ++k)
+            n.push_back(noiseOf(true));
+        for (int k = 1; k < 4; ++k) {
+            QCOMPARE(n[k], n[0]);
+            QCOMPARE(n[4 + k], n[4]);
+        }
+        QVERIFY(n[4] != n[0]);
+        QVERIFY(std::abs(n[0]) > 0.0);
+        const double held = noiseOf(true); // a new draw, one step of four spent
+        QCOMPARE(noiseOf(false), 0.0);     // noise-free: nothing added, nothing spent
+        QCOMPARE(noiseOf(true), held);
+        QCOMPARE(bac.state().holdLeft, 2);
+        bac.restartExploration();
+        QVERIFY(noiseOf(true) != held);
+        QCOMPARE(bac.state().holdLeft, 3);
+        // H = 1: the same draws as a BAC that has no hold at all.
+        bp.noise_hold = 1;
+        DirectBac a(4, 0, 1, bp), b(4, 0, 1, testParams());
+        Rng ia(3), ib(3), ra(5), rb(5);
+        a.initialize(ia);
+        b.params().noise = 0.05;
+        b.initialize(ib);
+        for (int k = 0; k < 5; ++k)
+            QCOMPARE(a.act(s, ra, true)(0), b.act(s, rb, true)(0));
+        // A state that holds more steps than bac.noise_hold allows is refused by name.
+        Bac::State st = bac.state();
+        st.holdLeft = 4;
+        QVERIFY_THROWS_EXCEPTION(StateError, bac.setState(st));
     }
 };
 

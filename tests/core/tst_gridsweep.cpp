@@ -83,7 +83,7 @@ private slots:
         // each finished run's frozen policy from K starts. Both are per run and summarised from
         // the runs, so shards merge to the unsharded sweep; shards of two kinds do not merge.
         GridSweepSpec s = spec("table2-indirect-erl.json", 4);
-        s.controls = true;
+        s.controls = {"top"};
         s.evaluateStarts = 3;
         const json whole = runGridSweep(s, 2);
         int without = 0, needing = 0, working = 0;
@@ -115,8 +115,7 @@ private slots:
         }
         QCOMPARE(mergeSweeps(shards).dump(), whole.dump());
         GridSweepSpec plain = s;
-        plain.controls = false;
-        plain.evaluateStarts = 0;
+        plain.evaluateStarts = 0; // (shards of other controls are of a different sweep: namedControls...)
         plain.shardIndex = 2;
         plain.shardCount = 2;
         try {
@@ -127,10 +126,209 @@ private slots:
         }
         // A single level's control is its untrained network, frozen.
         GridSweepSpec one = spec("table1-case6-direct-17hz.json", 3);
-        one.controls = true;
+        one.controls = {"top"};
         const json single = runGridSweep(one, 2);
         QCOMPARE(single["successes_without_top_level"].get<int>(), 0);
         QCOMPARE(single["successes_needing_top_level"].get<int>(), single["successes"].get<int>());
+    }
+
+    // The exact McNemar test: known values of 2 P(X <= min(b, c)), X ~ Binomial(b + c, 1/2).
+    void mcnemarKnownValues_data()
+    {
+        QTest::addColumn<int>("b");
+        QTest::addColumn<int>("c");
+        QTest::addColumn<double>("p");
+        QTest::newRow("no discordant pair") << 0 << 0 << 1.0;
+        QTest::newRow("one pair") << 1 << 0 << 1.0;         // 2 * 1/2
+        QTest::newRow("5 : 0") << 5 << 0 << 0.0625;         // 2 / 32
+        QTest::newRow("0 : 5") << 0 << 5 << 0.0625;
+        QTest::newRow("6 : 0") << 6 << 0 << 0.03125;        // 2 / 64
+        QTest::newRow("9 : 1") << 9 << 1 << 22.0 / 1024.0;  // 2 (1 + 10) / 2^10
+        QTest::newRow("8 : 2") << 8 << 2 << 112.0 / 1024.0; // 2 (1 + 10 + 45) / 2^10
+        QTest::newRow("3 : 3") << 3 << 3 << 1.0;
+        QTest::newRow("4 : 3") << 4 << 3 << 1.0;            // 2 (1 + 7 + 21 + 35) / 128 = 1
+        QTest::newRow("11 : 1") << 11 << 1 << 26.0 / 4096.0; // 2 (1 + 12) / 2^12
+        QTest::newRow("12 : 0") << 12 << 0 << 2.0 / 4096.0;
+        // 2 P(X <= 10) for n = 40: sum_{i<=10} C(40, i) = 1,221,246,132 (exact), so
+        // p = 2 * 1221246132 / 2^40.
+        QTest::newRow("30 : 10") << 30 << 10 << 2.0 * 1221246132.0 / 1099511627776.0;
+    }
+
+    void mcnemarKnownValues()
+    {
+        QFETCH(int, b);
+        QFETCH(int, c);
+        QFETCH(double, p);
+        const double got = mcnemarExactP(b, c);
+        QVERIFY2(std::abs(got - p) <= 1e-12 * std::max(1.0, p) && std::abs(got - p) / p <= 1e-9,
+                 qPrintable(QString("p(%1, %2) = %3, expected %4").arg(b).arg(c).arg(got, 0, 'g', 17).arg(p, 0, 'g', 17)));
+        QCOMPARE(mcnemarExactP(c, b), got); // symmetric
+        QVERIFY(mcnemarExactP(1000, 1000) == 1.0);
+        QVERIFY(mcnemarExactP(100000, 0) == 0.0 || mcnemarExactP(100000, 0) < 1e-300); // no overflow
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, mcnemarExactP(-1, 3));
+    }
+
+    // sweep --control NAME: each control is its own run (the configuration controlConfig gives),
+    // the flat learners stay inside the hierarchy's budget, the summary's paired tables follow
+    // from the runs, shards merge to the whole, and a doctored outcome or summary is refused.
+    void namedControlsArePairedAndMerge()
+    {
+        GridSweepSpec s = spec("table2-indirect-erl.json", 4);
+        s.controls = {"top", "flat", "explore"};
+        const json whole = runGridSweep(s, 2);
+        QCOMPARE(whole["controls"], json({"top", "flat", "explore"}));
+        for (const std::string& name : s.controls) {
+            int both = 0, onlyT = 0, onlyC = 0, neither = 0;
+            for (const auto& r : whole["runs"]) {
+                const json& o = r["controls"][name];
+                const auto seed = r["seed"].get<std::uint64_t>();
+                const Config cc = controlConfig(s.base, name, r["plant_steps"].get<std::int64_t>());
+                const ExperimentResult res = runAnyExperiment(cc, seed);
+                QCOMPARE(o["success"].get<bool>(), res.success);
+                QCOMPARE(o["trials"].get<int>(), res.trials);
+                QCOMPARE(o["plant_steps_to_success"].is_null(), !res.success);
+                if (name != "top") {
+                    QCOMPARE(cc.hierarchy.levels, 1);
+                    QCOMPARE(cc.bac.noise_hold, name == "explore" ? s.base.hierarchy.period : 1);
+                    QCOMPARE(o["budget"].get<std::int64_t>(), r["steps"].get<std::int64_t>()); // a hierarchy's plant steps
+                    QVERIFY(o["plant_steps"].get<std::int64_t>() <= o["budget"].get<std::int64_t>());
+                    // A failed flat run used its whole budget, or its trial limit.
+                    if (!res.success)
+                        QCOMPARE(res.phases.front().endedBy, std::string("step limit"));
+                }
+                const bool t = r["success"].get<bool>(), c = o["success"].get<bool>();
+                both += t && c;
+                onlyT += t && !c;
+                onlyC += !t && c;
+                neither += !t && !c;
+            }
+            const json& sum = whole["paired"][name];
+            QCOMPARE(sum["both"].get<int>(), both);
+            QCOMPARE(sum["treatment_only"].get<int>(), onlyT);
+            QCOMPARE(sum["control_only"].get<int>(), onlyC);
+            QCOMPARE(sum["neither"].get<int>(), neither);
+            QCOMPARE(sum["p"].get<double>(), mcnemarExactP(onlyT, onlyC));
+            QCOMPARE(sum["median_paired_steps_difference"].is_null(), both == 0);
+        }
+        QCOMPARE(whole["paired"]["top"]["control"].get<int>(), whole["successes_without_top_level"].get<int>());
+        std::vector<json> shards;
+        for (int k = 1; k <= 2; ++k) {
+            GridSweepSpec part = s;
+            part.shardIndex = k;
+            part.shardCount = 2;
+            shards.push_back(runGridSweep(part, 1));
+        }
+        QCOMPARE(mergeSweeps(shards).dump(), whole.dump());
+        const auto refused = [&](const std::function<void(std::vector<json>&)>& doctor, const char* message) {
+            std::vector<json> bad = shards;
+            doctor(bad);
+            try {
+                mergeSweeps(bad, {"a.json", "b.json"});
+                QFAIL(qPrintable(QString("merged a doctored shard (%1)").arg(message)));
+            } catch (const std::runtime_error& e) {
+                QVERIFY2(std::string(e.what()).find(message) != std::string::npos, e.what());
+            }
+        };
+        // A control's outcome changed: the summary no longer follows from the runs.
+        refused([](std::vector<json>& b) {
+            json& o = b[0]["runs"][0]["controls"]["flat"];
+            const bool was = o["success"].get<bool>();
+            o["success"] = !was;
+            o["plant_steps_to_success"] = was ? json(nullptr) : json(1);
+        }, "paired' is not what its runs give");
+        // ... or its summary alone (the p, a paired count).
+        refused([](std::vector<json>& b) { b[1]["paired"]["top"]["p"] = 0.001; }, "paired' is not what its runs give");
+        // A flat learner that spent more than the hierarchy's budget.
+        refused([](std::vector<json>& b) {
+            json& o = b[0]["runs"][0]["controls"]["explore"];
+            o["plant_steps"] = o["budget"].get<std::int64_t>() + 5000;
+        }, "exceeds the budget");
+        refused([](std::vector<json>& b) { b[0]["runs"][0]["controls"]["flat"]["budget"] = 7; }, "expected the run's plant steps");
+        refused([](std::vector<json>& b) { b[0]["runs"][0]["controls"].erase("explore"); }, "controls");
+        refused([](std::vector<json>& b) { b[0]["runs"][0]["success_without_top_level"] = !b[0]["runs"][0]["success_without_top_level"].get<bool>(); },
+                "success_without_top_level");
+        refused([](std::vector<json>& b) { b[1]["controls"] = json({"top", "flat"}); }, "different sweep");
+        // The success counts are checked the same way.
+        refused([](std::vector<json>& b) { b[1]["successes"] = b[1]["successes"].get<int>() + 1; }, "'successes' is not what its runs give");
+    }
+
+    // Response Induction's control beside the top level's: the induction switched off runs with
+    // its own top-level control, and the cell compares the successes that need the top level.
+    void inductionControlComparesWhatTheTopLevelEarns()
+    {
+        GridSweepSpec s = spec("ri-balance.json", 2);
+        s.base.phases.control_budget_steps = 30000;
+        s.base.bac2.model.train_steps = 20000;
+        s.base.phases.top_max_trials = 60;
+        s.controls = {"induction", "top"};
+        const json out = runGridSweep(s, 2);
+        std::vector<bool> t, c;
+        for (const auto& r : out["runs"]) {
+            const auto seed = r["seed"].get<std::uint64_t>();
+            const json& o = r["controls"]["induction"];
+            Config off = s.base;
+            off.ri.induction.mode = InductionMode::Off;
+            QCOMPARE(o["success"].get<bool>(), runAnyExperiment(off, seed).success);
+            off.phases.top_policy = TopPolicy::Zero;
+            QCOMPARE(o["success_without_top_level"].get<bool>(), runAnyExperiment(off, seed).success);
+            t.push_back(r["success"].get<bool>() && !r["success_without_top_level"].get<bool>());
+            c.push_back(o["success"].get<bool>() && !o["success_without_top_level"].get<bool>());
+        }
+        const json& needing = out["paired"]["induction"]["needing_top_level"];
+        QCOMPARE(needing["treatment"].get<int>(), int(std::count(t.begin(), t.end(), true)));
+        QCOMPARE(needing["control"].get<int>(), int(std::count(c.begin(), c.end(), true)));
+        QCOMPARE(out["paired"]["top"].contains("needing_top_level"), false);
+    }
+
+    // A control that does not fit the preset is refused, naming what applies.
+    void controlsAreCheckedAgainstThePreset_data()
+    {
+        QTest::addColumn<QString>("preset");
+        QTest::addColumn<QString>("control");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("unknown") << "table2-indirect-erl.json" << "flatter" << "unknown control 'flatter'";
+        QTest::newRow("no induction") << "table2-indirect-erl.json" << "induction" << "no Response Induction";
+        QTest::newRow("flat beside one level") << "table1-case1-indirect-50hz.json" << "flat" << "single level already";
+        QTest::newRow("level 1") << "table2-indirect-erl.json" << "level=1" << "K goes from 2 to hierarchy.levels (2)";
+        QTest::newRow("level above the top") << "three-level-cascade.json" << "level=4" << "from 2 to hierarchy.levels (3)";
+        QTest::newRow("leading zero") << "three-level-cascade.json" << "level=02" << "expected level=K";
+        QTest::newRow("no number") << "three-level-cascade.json" << "level=" << "expected level=K";
+    }
+
+    void controlsAreCheckedAgainstThePreset()
+    {
+        QFETCH(QString, preset);
+        QFETCH(QString, control);
+        QFETCH(QString, message);
+        const Config c = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + preset.toStdString());
+        try {
+            checkControl(c, control.toStdString());
+            QFAIL("accepted");
+        } catch (const ConfigError& e) {
+            QVERIFY2(QString(e.what()).contains(message), e.what());
+        }
+    }
+
+    void controlConfigurations()
+    {
+        const Config cascade = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/three-level-cascade.json");
+        QCOMPARE(controlConfig(cascade, "level=2", 0).phases.zero_level, 2);
+        QVERIFY(controlConfig(cascade, "level=3", 0).phases.top_policy == TopPolicy::Zero);
+        QVERIFY(controlConfig(cascade, "top", 0).phases.top_policy == TopPolicy::Zero);
+        const Config flat = controlConfig(cascade, "flat", 123456);
+        QCOMPARE(flat.hierarchy.levels, 1);
+        QCOMPARE(flat.experiment.max_steps, 123456);
+        QCOMPARE(flat.plant.servo_rate_hz, cascade.plant.servo_rate_hz);
+        QCOMPARE(flat.bac.gamma, Config{}.bac.gamma); // Table 1's learner, not the tracking level's
+        QVERIFY(flat.bac.role == Config{}.bac.role);
+        QCOMPARE(controlConfig(cascade, "explore", 10).bac.noise_hold, cascade.hierarchy.period);
+        const Config ri = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/ri-indirect.json");
+        QVERIFY(controlConfig(ri, "induction", 0).ri.induction.mode == InductionMode::Off);
+        QCOMPARE(applicableControls(ri), (std::vector<std::string>{"top", "induction", "flat", "explore"}));
+        QCOMPARE(applicableControls(cascade), (std::vector<std::string>{"top", "flat", "explore"}));
+        QCOMPARE(applicableControls(Config{}), std::vector<std::string>{"top"});
+        QCOMPARE(reproductionControls(ri), (std::vector<std::string>{"top", "flat", "induction"}));
+        QVERIFY(reproductionControls(Config{}).empty());
     }
 
     void mergeChecksItsShards_data()
@@ -326,7 +524,8 @@ private slots:
         QVERIFY2(successes >= 2 && failures >= 1, "the sweep should have successes and failures");
 
         // Null where undefined: no median with no success, no sd with fewer than two. The shards'
-        // runs are edited (their stale summaries left as they are): merging summarizes the runs.
+        // runs are edited and their summaries removed (a stale one is refused, as
+        // namedControlsArePairedAndMerge shows): merging summarizes the runs.
         std::vector<json> parts;
         for (int i = 1; i <= 2; ++i) {
             s.shardIndex = i;
@@ -339,9 +538,12 @@ private slots:
             r["steps_to_success"] = nullptr;
         };
         for (json& part : parts)
-            for (json& cell : part["cells"])
+            for (json& cell : part["cells"]) {
                 for (json& r : cell["runs"])
                     fail(r);
+                for (auto it = cell.begin(); it != cell.end();)
+                    it = it.key() == "runs" || it.key() == "params" ? std::next(it) : cell.erase(it);
+            }
         json& one = parts[0]["cells"][1]["runs"][0]; // cell 1, seed 1
         one["success"] = true;
         one["trials_to_success"] = std::max(0, one["trials"].get<int>() - 1);
@@ -436,7 +638,7 @@ private slots:
         GridSweepSpec s = spec("table1-case6-direct-17hz.json", 3);
         s.base.experiment.max_trials = 120;
         s.grid = {parseGridAxis("bac.noise=0.1,0.2")};
-        s.controls = true;
+        s.controls = {"top"};
         const json out = runGridSweep(s, 2);
         const SweepReport report = sweepReport(out);
         QCOMPARE(report.rows.size(), std::size_t(2));

@@ -5,6 +5,7 @@
 // final result and the final agent file of the uninterrupted run byte for byte. Loading a file and
 // saving it again gives the same bytes.
 #include "hbac/AgentFile.hpp"
+#include "hbac/GridSweep.hpp"
 #include "hbac/Rng.hpp"
 
 #include <nlohmann/json.hpp>
@@ -87,8 +88,45 @@ private slots:
         QFETCH(QString, preset);
         QFETCH(int, seed);
         const std::string name = preset.toStdString();
-        const Config c = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + name);
+        resumeAnywhere(loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + name), name, seed);
+    }
 
+    // The flat learners beside a hierarchy (sweep --control flat, explore): a step budget that
+    // ends the run inside a trial, and exploration held for N steps, saved inside a held draw.
+    void resumeTheFlatControlsAnywhere_data()
+    {
+        QTest::addColumn<QString>("control");
+        QTest::addColumn<int>("seed");
+        for (const char* control : {"flat", "explore"})
+            for (int seed : {1, 2})
+                QTest::newRow((std::string(control) + " seed " + std::to_string(seed)).c_str()) << control << seed;
+    }
+
+    void resumeTheFlatControlsAnywhere()
+    {
+        QFETCH(QString, control);
+        QFETCH(int, seed);
+        const Config table2 = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/table2-indirect-erl.json");
+        // A budget the learner spends before it succeeds: the run ends inside a trial.
+        const Config c = controlConfig(table2, control.toStdString(), 9000 + 777 * seed);
+        QCOMPARE(c.bac.noise_hold, control == "explore" ? 40 : 1);
+        Trainer t(c, static_cast<std::uint64_t>(seed));
+        runOn(t);
+        QVERIFY(!t.result().success);
+        QCOMPARE(t.result().phases.front().endedBy, std::string("step limit"));
+        QCOMPARE(t.result().steps + t.result().modelTrainingSteps, std::int64_t(c.experiment.max_steps));
+        // Inside a held draw the file holds it (the random save points of resumeAnywhere fall
+        // inside one 39 times in 40).
+        Trainer mid(c, static_cast<std::uint64_t>(seed));
+        mid.run().finishPretraining();
+        runOn(mid, 17);
+        QCOMPARE(agentToJson(mid).dump().find("\"hold_left\"") != std::string::npos, control == "explore");
+        resumeAnywhere(c, "table2-indirect-erl.json --control " + control.toStdString(), seed);
+    }
+
+private:
+    void resumeAnywhere(const Config& c, const std::string& name, int seed)
+    {
         // The uninterrupted run: its length, and the steps at which the top level is inside an
         // interval (in the last phase, and in any phase).
         Trainer straight(c, static_cast<std::uint64_t>(seed));
@@ -190,6 +228,7 @@ private slots:
         }
     }
 
+private slots:
     void finishedAgentsEvaluate()
     {
         // A finished agent of either kind loads and runs frozen.

@@ -30,7 +30,8 @@ public:
     virtual void initialize(Rng& rng) = 0;
 
     /// The action to apply in `input`: the noise-free action plus N(0, noise^2) per component
-    /// (no noise when explore is false), clipped to [-1, 1]. The noise-free action stays available as cleanAction().
+    /// (no noise when explore is false), clipped to [-1, 1]. With bac.noise_hold = H > 1 one draw
+    /// of the noise is held for H exploring steps (temporally extended exploration). The noise-free action stays available as cleanAction().
     virtual const Vector& act(const Vector& input, Rng& rng, bool explore = true) = 0;
 
     /// Learning after the action of the last act() led to `nextInput` with reinforcement r.
@@ -62,6 +63,10 @@ public:
         Vector input;
         Vector clean; ///< empty: recompute from input (agent files of format 1 lack it)
         Vector applied;
+        /// bac.noise_hold > 1: exploring steps left on the held noise (0: draw at the next), and
+        /// that noise. Absent from files written with nothing held.
+        int holdLeft = 0;
+        Vector held;
     };
     State state() const;
     /// Throws StateError naming the field that does not fit this BAC.
@@ -77,6 +82,10 @@ public:
         keepSizes(actionNetwork().params(), p.action);
     }
 
+    /// The next exploring act() draws new noise (a trial's start: a held draw does not carry
+    /// over from the trial before).
+    void restartExploration() { holdLeft_ = 0; }
+
     /// Which networks learn (phases freeze them).
     bool actionLearning = true;
     bool criticLearning = true;
@@ -91,7 +100,8 @@ protected:
     Bac(int states, int plans, int actions, const BacParams& p)
         : states_(states), plans_(plans), actions_(actions), params_(p),
           input_(Vector::Zero(states + plans)), clean_(Vector::Zero(actions)),
-          applied_(Vector::Zero(actions)), cleanClipped_(Vector::Zero(actions)), dy_(Vector::Zero(actions))
+          applied_(Vector::Zero(actions)), cleanClipped_(Vector::Zero(actions)), dy_(Vector::Zero(actions)),
+          held_(Vector::Zero(actions))
     {
     }
 
@@ -124,9 +134,20 @@ protected:
     void addNoise(Rng& rng, bool explore)
     {
         applied_ = clean_;
-        if (explore && params_.noise > 0.0)
-            for (Eigen::Index k = 0; k < applied_.size(); ++k)
-                applied_(k) += params_.noise * rng.normal();
+        if (explore && params_.noise > 0.0) {
+            if (params_.noise_hold > 1) {
+                if (holdLeft_ <= 0) {
+                    for (Eigen::Index k = 0; k < held_.size(); ++k)
+                        held_(k) = params_.noise * rng.normal();
+                    holdLeft_ = params_.noise_hold;
+                }
+                --holdLeft_;
+                applied_ += held_;
+            } else {
+                for (Eigen::Index k = 0; k < applied_.size(); ++k)
+                    applied_(k) += params_.noise * rng.normal();
+            }
+        }
         applied_ = applied_.cwiseMax(-1.0).cwiseMin(1.0);
         cleanClipped_ = clean_.cwiseMax(-1.0).cwiseMin(1.0);
     }
@@ -147,6 +168,8 @@ protected:
     Vector applied_; ///< action actually applied (noisy, clipped to [-1, 1])
     Vector cleanClipped_; ///< noise-free action clipped to [-1, 1]; learning feedback uses it
     Vector dy_;      ///< dCost/dy scratch
+    Vector held_;    ///< bac.noise_hold > 1: the noise held
+    int holdLeft_ = 0; ///< exploring steps left on held_
 };
 
 /// {"action_learning", "critic_learning", "action", "critic", ["model"], "input", "clean",

@@ -81,6 +81,7 @@ struct BacParams {
     LevelRole role = LevelRole::Auto;
     double gamma = 0.95;        ///< discount factor of eq. 10
     double noise = 0.2;         ///< std. dev. of the Gaussian noise added to the action
+    int noise_hold = 1;         ///< one noise draw held for this many exploring steps
     FailureTarget failure_target = FailureTarget::Forever;
     double failure_value = 1.0; ///< Forever: p after failure = failure_value * max(r, 1) / (1 - gamma)
  double saturation_penalty = 10.0; ///< k of the penalty k/2 |a - clip(a)|^2 on the action
@@ -154,6 +155,9 @@ struct RiParams {
 struct ExperimentParams {
     int max_trials = 1200;      ///< trial limit (1,200 Indirect, 3,000 Direct in Table 1)
     int success_steps = 20000;  ///< a trial of this many control steps is a success
+    /// A single level: the run ends (without success) once its plant steps, model pretraining
+    /// included, reach this many; 0: no limit (sweep --control flat gives the hierarchy's budget).
+    int max_steps = 0;
     SuccessCriterion success = SuccessCriterion::Trial;
     std::int64_t seed = 1;      ///< default seed when none is given on the command line
 };

@@ -4,6 +4,7 @@
 // pair starting at I - 1, and merging the shards' outputs gives exactly the unsharded result.
 
 #include "hbac/Config.hpp"
+#include "hbac/Experiment.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -27,9 +28,9 @@ struct GridSweepSpec {
     std::uint64_t firstSeed = 1, lastSeed = 1;
     int shardIndex = 1, shardCount = 1; ///< 1-based
     bool curves = false;                ///< keep every run's trial lengths ("trial_steps")
-    /// Runs every seed also as its control: the top level held at zero (phases.top_policy =
-    /// zero; one level: its untrained network, frozen), and reports which successes need it.
-    bool controls = false;
+    /// Controls run beside every seed (sweep --control NAME, see controlConfig), in this order;
+    /// each run reports each control's outcome and each cell the paired table and test.
+    std::vector<std::string> controls;
     /// Runs each finished run's frozen policy from this many random starts (0: not at all).
     int evaluateStarts = 0;
 };
@@ -40,6 +41,32 @@ GridAxis parseGridAxis(const std::string& text);
 void checkGrid(const std::vector<GridAxis>& grid);
 /// Every combination of the axes' values, the last axis varying fastest.
 std::vector<std::vector<std::pair<std::string, std::string>>> expandGrid(const std::vector<GridAxis>& grid);
+
+/// The controls a run can be put beside (`sweep --control NAME`):
+/// - `top`: the top level held at zero (phases.top_policy = zero; one level: its untrained
+///   network, frozen);
+/// - `induction`: Response Induction switched off (ri.mode = off); with `top` also run, this
+///   control runs its own top-level control, and the cell compares the successes that need the
+///   top level with induction and without it;
+/// - `flat`: Table 1's single-level learner (the defaults of `bac`) on the preset's plant,
+///   architecture, reinforcement, inputs, starts and success criterion, with the plant steps of
+///   the hierarchy's run on that seed as its budget (experiment.max_steps);
+/// - `explore`: `flat` with its exploration noise held for N = hierarchy.period steps
+///   (bac.noise_hold);
+/// - `level=K`: level K's plan held at zero (K = hierarchy.levels: the same as `top`).
+/// Throws ConfigError naming the control and what applies when `name` does not fit `config`.
+void checkControl(const Config& config, const std::string& name);
+/// The controls `sweep --controls` runs: `top`; `induction` under Response Induction; `flat` and
+/// `explore` for a hierarchy.
+std::vector<std::string> applicableControls(const Config& config);
+/// The controls beside a row of the paper's reproduction (`reproduce`, the Experiments panel):
+/// for a hierarchy `top` and `flat`, and `induction` under Response Induction; none for one level.
+std::vector<std::string> reproductionControls(const Config& config);
+/// The configuration of control `name` beside a run of `config` that used `budget` plant steps.
+Config controlConfig(const Config& config, const std::string& name, std::int64_t budget);
+/// Plant steps before the successful trial: a hierarchy's steps_to_success, a single level's
+/// with its model's pretraining samples added (what a step budget counts).
+std::int64_t plantStepsToSuccess(const ExperimentResult& r, const Config& config);
 
 /// Shared with a caller on another thread: progress, and a request to stop.
 struct SweepControl {
@@ -75,7 +102,8 @@ nlohmann::json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* c
 /// Throws std::runtime_error naming the problem (different sweeps, a missing or repeated shard).
 /// Checks every shard (the sweep-result layout, one sweep's preset, seeds and grid in each, every
 /// (cell, seed) exactly once, numbers finite and in range) and merges them, summarizing every
-/// cell again from its runs (the shards' own summaries are not read); `names` (the files)
+/// cell again from its runs (a summary a shard states, its paired tables included, must be
+/// what its runs give, or the shard is refused); `names` (the files)
 /// name the shard in errors. Throws std::runtime_error naming the shard and the field.
 nlohmann::json mergeSweeps(const std::vector<nlohmann::json>& shards, const std::vector<std::string>& names = {});
 

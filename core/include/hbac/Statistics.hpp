@@ -26,6 +26,16 @@ struct Interval {
 /// Throws std::invalid_argument unless 0 <= successes <= n and z >= 0 is finite.
 Interval wilsonInterval(int successes, int n, double z = kZ95);
 
+/// The exact two-sided McNemar test of paired outcomes (Q. McNemar, "Note on the sampling error
+/// of the difference between correlated proportions or percentages", Psychometrika 12:153–157,
+/// 1947), in its exact (binomial) form: of the n = b + c discordant pairs, b went one way and c
+/// the other; under the null hypothesis each way has probability 1/2, and
+///
+///     p = min(1, 2 · P(X ≤ min(b, c))),  X ~ Binomial(n, 1/2).
+///
+/// 1 when there is no discordant pair. Throws std::invalid_argument for a negative count.
+double mcnemarExactP(int b, int c);
+
 /// The median of `values`: the middle value, or the mean of the two middle values of an even
 /// count. NaN for no values.
 double median(std::vector<double> values);

@@ -28,6 +28,17 @@ struct SweepReportRow {
     std::vector<Phase> phases;
     /// With sweep --controls: successes with the top level held at zero, and those that needed it.
     std::optional<int> successesWithoutTopLevel, successesNeedingTopLevel;
+    /// With sweep --control NAME: each control's paired outcome against the runs, in the
+    /// sweep's order.
+    struct Control {
+        std::string name;
+        int successes = 0;     ///< of the control
+        int treatmentOnly = 0; ///< seeds the runs solved and the control did not
+        int controlOnly = 0;   ///< seeds the control solved and the runs did not
+        double p = 1.0;        ///< exact two-sided McNemar p
+        std::optional<double> medianDifference; ///< plant steps to success, runs − control
+    };
+    std::vector<Control> controls;
 
     /// "key=value key=value" of params, empty without a grid.
     std::string cellText() const;
