@@ -229,6 +229,32 @@ QCustomPlot* TrainingPlots::makePlot(const QString& title)
     return p;
 }
 
+void TrainingPlots::setInductionLevel(double k1)
+{
+    k1_ = std::isfinite(k1) && k1 > 0.0 ? k1 : std::numeric_limits<double>::quiet_NaN();
+    if (!k1Line_) {
+        k1Line_ = new QCPItemStraightLine(delta_);
+        k1Line_->setPen(QPen(palette().color(QPalette::Text), 1, Qt::DashLine));
+        k1Label_ = new QCPItemText(delta_);
+        k1Label_->position->setTypeX(QCPItemPosition::ptAxisRectRatio);
+        k1Label_->setPositionAlignment(Qt::AlignLeft | Qt::AlignBottom);
+        k1Label_->setColor(palette().color(QPalette::Text));
+    }
+    const bool shown = !std::isnan(k1_);
+    k1Line_->setVisible(shown);
+    k1Label_->setVisible(shown);
+    if (shown) {
+        k1Line_->point1->setCoords(0.0, k1_);
+        k1Line_->point2->setCoords(1.0, k1_);
+        k1Label_->position->setCoords(0.01, k1_);
+        k1Label_->setText(QString::fromUtf8("k\u2081 = %1 (maximal induction)").arg(k1_));
+        maxDelta_ = std::max(maxDelta_, k1_);
+        delta_->yAxis->setRange(0, maxDelta_ * 1.1);
+    }
+    trialsChanged_ = true;
+    replot();
+}
+
 void TrainingPlots::reset(int plans)
 {
     steps_->clearGraphs();
@@ -288,7 +314,7 @@ void TrainingPlots::reset(int plans)
     follow_ = true;
     maxSteps_ = 10.0;
     maxTrial_ = 10.0;
-    maxDelta_ = 1e-3;
+    maxDelta_ = std::isnan(k1_) ? 1e-3 : k1_;
     maxDiversity_ = 0.01;
     binCount_ = 0;
     binSum_ = 0.0;
@@ -296,7 +322,7 @@ void TrainingPlots::reset(int plans)
     steps_->xAxis->setRange(0, maxTrial_);
     steps_->yAxis->setRange(log_->isChecked() ? 1 : 0, stepsUpper());
     delta_->xAxis->setRange(0, maxTrial_);
-    delta_->yAxis->setRange(0, 0.1);
+    delta_->yAxis->setRange(0, std::max(0.1, maxDelta_ * 1.1));
     replot();
 }
 

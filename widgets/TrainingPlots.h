@@ -6,6 +6,8 @@
 // learning logic: it is fed by the main window.
 
 #include <QVector>
+
+#include <limits>
 #include <QWidget>
 
 #include <functional>
@@ -13,6 +15,8 @@
 class QCheckBox;
 class QTimer;
 class QCustomPlot;
+class QCPItemStraightLine;
+class QCPItemText;
 class QCPGraph;
 
 class TrainingPlots : public QWidget {
@@ -22,6 +26,11 @@ public:
 
     /// Forgets every point; `plans` delta curves follow.
     void reset(int plans);
+    /// Marks k1, the maximal induction of eq. 70 that delta_i approaches (Figure 5), on the
+    /// delta_i plot; NaN or 0 removes the mark.
+    void setInductionLevel(double k1);
+    /// The k1 marked (NaN: none).
+    double inductionLevel() const { return k1_; }
     /// Appends trials: their 1-based numbers, lengths and mean |delta_i| (NaN when unmeasured;
     /// deltas[k][i] is component k of trial i).
     /// With a plan of more than one component, `diversity` is each trial's response diversity,
@@ -130,6 +139,9 @@ private:
     bool follow_ = true; ///< axes follow the data until the user pans or zooms
     double maxSteps_ = 1.0;
     double maxTrial_ = 1.0;
+    QCPItemStraightLine* k1Line_ = nullptr;
+    QCPItemText* k1Label_ = nullptr;
+    double k1_ = std::numeric_limits<double>::quiet_NaN();
     double maxDelta_ = 1e-3;
     double maxDiversity_ = 0.01;
     // Current 50-trial bin.

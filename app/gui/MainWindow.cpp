@@ -118,7 +118,10 @@ MainWindow::MainWindow(QWidget* parent)
     connect(worker_, &TrainingWorker::loaded, this, &MainWindow::onLoaded);
     connect(worker_, &TrainingWorker::parameterApplied, this, &MainWindow::onParameterApplied);
     connect(worker_, &TrainingWorker::configChanged, this,
-            [this](const hbac::Config& c) { config_ = c; });
+            [this](const hbac::Config& c) {
+                config_ = c;
+                showInductionLevel();
+            });
     connect(worker_, &TrainingWorker::runningChanged, this, [this](bool on) {
         start_->setEnabled(!on && !last_.finished);
         pause_->setEnabled(on);

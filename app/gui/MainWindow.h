@@ -232,6 +232,8 @@ private:
     Snapshot last_;
     quint64 shownGeneration_ = ~0ULL;
     hbac::Config config_;
+    /// k1 on the delta_i plot under Response Induction (Figure 5), nothing otherwise.
+    void showInductionLevel();
     QString presetPath_;
     bool loadedAgent_ = false; ///< presetPath_ is an agent file
     /// The parameters of the preset or agent as opened (what the Parameters dock's "modified"

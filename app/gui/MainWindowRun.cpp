@@ -64,6 +64,7 @@
 #include <QVBoxLayout>
 
 #include <cmath>
+#include <limits>
 
 void MainWindow::buildActions()
 {
@@ -334,11 +335,18 @@ void MainWindow::onParameterApplied(const QString& key, bool live, const QString
                              6000);
 }
 
+void MainWindow::showInductionLevel()
+{
+    const bool induced = config_.hierarchy.levels > 1 && config_.ri.induction.mode != hbac::InductionMode::Off;
+    plots_->setInductionLevel(induced ? config_.ri.induction.k1 : std::numeric_limits<double>::quiet_NaN());
+}
+
 void MainWindow::showSnapshot(const Snapshot& s)
 {
     if (s.generation != shownGeneration_) {
         shownGeneration_ = s.generation;
         plots_->reset(s.plans);
+        showInductionLevel();
     }
     if (!s.trialSteps.isEmpty()) {
         QVector<double> trial(s.trialSteps.size());

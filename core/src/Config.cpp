@@ -404,7 +404,8 @@ std::vector<ParamInfo> buildTable()
                      "k1 of eqs. 64 and 70: the maximal degree of the plan's influence (.35 in "
                      "Sec. 5.1). With k1 = 0 the induction term vanishes. With eq. 64 as printed "
                      "the term is 2/k2^3 times smaller than the gradient of eq. 70 (729 at k2 = "
-                     ".14), so the regime the paper describes needs k1 in the hundreds."));
+                     ".14); the regime the paper describes needs the term about 100 times stronger "
+                     "than printed at k1 = .35, which ri.gain gives without changing what k1 means."));
     t.push_back(choice("ri.scale", FIELD(ri.induction.gradient), {"printed", "gradient"},
                        [](bool g) { return g ? "gradient" : "printed"; },
                        [](const std::string& v) { return v == "gradient"; },
@@ -414,6 +415,16 @@ std::vector<ParamInfo> buildTable()
     t.push_back(real("ri.k2", FIELD(ri.induction.k2), "", 1e-6, 100.0,
                      "k2 of eqs. 64 and 70: the rate at which the influence is induced (.14 in "
                      "Sec. 5.1; k2 = k1/2 also works)."));
+    t.push_back(real("ri.gain", FIELD(ri.induction.gain), "", 0.0, 1e6,
+                     "The induction term's rate relative to the action network's: eq. 64 gives "
+                     "both the one eta; here the induction term is multiplied by ri.gain. 1 is eq. "
+                     "64 as printed. Our critic predicts discounted cost (up to failure_value "
+                     "max(r, 1) / (1 - gamma), 20 at gamma = .95) and at gain 1 the critic's own "
+                     "feedback, which rejects a random plan as a disturbance, outruns the "
+                     "induction: delta_i peaks near k2 and decays. At gain 100 (the RI presets, "
+                     "chosen on seeds 101-120) delta_i rises to about k1 once the low level is "
+                     "moderately stable, as in Figure 5, with k1 = .35 and k2 = .14 keeping their "
+                     "meaning (docs/results.md, Response Induction)."));
     t.push_back(real("ri.diversity", FIELD(ri.induction.diversity), "", 0.0, 1000.0,
                      "Weight k_d of a term that rewards diverse responses to a plan of several "
                      "components (Sec. 5, n_p > 1) while response induction is on: level 1's "

@@ -66,7 +66,7 @@ std::vector<std::vector<std::pair<std::string, std::string>>> expandGrid(const s
 void checkControl(const Config& config, const std::string& name)
 {
     const int levels = config.hierarchy.levels;
-    const std::string known = "top, induction, flat, explore, level=K";
+    const std::string known = "top, induction, flat, explore, level=K, KEY=VALUE";
     if (name == "top")
         return;
     if (name == "induction") {
@@ -89,6 +89,17 @@ void checkControl(const Config& config, const std::string& name)
         if (level < 2 || level > levels)
             throw ConfigError("--control " + name + ": level " + std::to_string(level) + " has no plan to hold at "
                               "zero; K goes from 2 to hierarchy.levels (" + std::to_string(levels) + ")");
+        return;
+    }
+    // KEY=VALUE: the same run with one parameter changed.
+    if (name.find('=') != std::string::npos) {
+        Config probe = config;
+        try {
+            applyAssignment(probe, name);
+            validate(probe);
+        } catch (const ConfigError& e) {
+            throw ConfigError("--control " + quoted(name) + ": " + e.what());
+        }
         return;
     }
     throw ConfigError("--control: unknown control " + quoted(name) + "; expected one of " + known);
@@ -142,8 +153,10 @@ Config controlConfig(const Config& config, const std::string& name, std::int64_t
         if (name == "explore")
             f.bac.noise_hold = config.hierarchy.period;
         c = f;
-    } else { // level=K below the top
+    } else if (name.rfind("level=", 0) == 0) { // level=K below the top
         c.phases.zero_level = std::stoi(name.substr(6));
+    } else { // KEY=VALUE
+        applyAssignment(c, name);
     }
     validate(c);
     return c;
@@ -630,10 +643,10 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
         if (!list.is_array() || list.empty() || list.size() > 16)
             bad(0, "field 'controls': expected an array of 1 to 16 control names");
         for (const auto& v : list) {
-            if (!v.is_string() || v.get<std::string>().size() > 16)
-                bad(0, "field 'controls': expected control names (top, induction, flat, explore, level=K)");
+            if (!v.is_string() || v.get<std::string>().empty() || v.get<std::string>().size() > 200)
+                bad(0, "field 'controls': expected control names (top, induction, flat, explore, level=K, KEY=VALUE)");
             const std::string name = v.get<std::string>();
-            if (name != "top" && name != "induction" && name != "flat" && name != "explore" && name.rfind("level=", 0) != 0)
+            if (name != "top" && name != "induction" && name != "flat" && name != "explore" && name.find('=') == std::string::npos)
                 bad(0, "field 'controls': unknown control " + quoted(name));
             if (std::find(controls.begin(), controls.end(), name) != controls.end())
                 bad(0, "field 'controls': " + quoted(name) + " is given twice");

@@ -122,11 +122,11 @@ void ResponseInduction::apply(const GaussianNet& action, GaussianNet::Activity& 
         delta(i) = (*dIn)(planOffset_ + i);
     if (p.mode == InductionMode::Off)
         return;
-    if (p.k1 != 0.0)
+    if (p.k1 != 0.0 && p.gain != 0.0)
         for (int i = 0; i < plans_; ++i) {
             const Eigen::Index col = planOffset_ + i;
             for (Eigen::Index j = 0; j < grad.W.rows(); ++j)
-                grad.W(j, col) -= term(delta(i), (*hiddenDelta)(j), p.k1, p.k2, plans_, p.gradient);
+                grad.W(j, col) -= p.gain * term(delta(i), (*hiddenDelta)(j), p.k1, p.k2, plans_, p.gradient);
         }
     addDiversityGradient(action, p.diversity, grad);
 }

@@ -840,7 +840,7 @@ private slots:
         const QString line = QGuiApplication::clipboard()->text();
         QVERIFY(w.events().last().contains(line)); // and in the event log
         QCOMPARE(line, QString("hbac-cli sweep --preset %1 --seeds 1-3 --set bac.critic.learning_rate=0.025 "
-                               "--grid bac.noise=0.1,0.2 --controls --curves")
+                               "--grid bac.noise=0.1,0.2 --control top --curves")
                            .arg(preset("table1-case6-direct-17hz.json")));
         QStringList args = QProcess::splitCommand(line);
         QCOMPARE(args.takeFirst(), QString("hbac-cli"));
@@ -1355,6 +1355,13 @@ private slots:
         QCOMPARE(e->tableModel()->text(e->tableModel()->rowCount() - 1, 12),
                  QString("%1/4 (%2 need it)").arg(held["successes_without_top_level"].get<int>())
                      .arg(held["successes_needing_top_level"].get<int>()));
+        // ... and the next each control with its paired test (a single level has only `top`).
+        const auto& top = held["paired"]["top"];
+        const double p = top["p"].get<double>();
+        QCOMPARE(e->tableModel()->text(e->tableModel()->rowCount() - 1, 13),
+                 QString("top %1/4 (%2 : %3, p = %4)").arg(top["control"].get<int>())
+                     .arg(top["treatment_only"].get<int>()).arg(top["control_only"].get<int>())
+                     .arg(p < 0.001 ? QString("< 0.001") : QString::number(p, 'g', 3)));
     }
 
     void experimentsPanelDrawsCurvesAndAHeatmapThatOpensCells()

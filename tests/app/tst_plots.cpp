@@ -106,6 +106,38 @@ private slots:
         QCOMPARE(plots.stepsPlot()->itemCount(), 0);
     }
 
+    // Under Response Induction the delta_i plot marks k1, the level delta_i approaches (Figure 5):
+    // a horizontal line inside the axis range from the start, through a reset, gone with 0.
+    void inductionLevelIsMarkedOnTheDeltaPlot()
+    {
+        TrainingPlots plots;
+        plots.reset(1);
+        auto k1Line = [&plots]() -> QCPItemStraightLine* {
+            for (int i = 0; i < plots.deltaPlot()->itemCount(); ++i)
+                if (auto* line = qobject_cast<QCPItemStraightLine*>(plots.deltaPlot()->item(i)))
+                    if (line->visible())
+                        return line;
+            return nullptr;
+        };
+        QVERIFY(!k1Line());
+        plots.setInductionLevel(0.35);
+        QCOMPARE(plots.inductionLevel(), 0.35);
+        for (int pass = 0; pass < 2; ++pass) { // before and after a reset
+            QCPItemStraightLine* line = k1Line();
+            QVERIFY(line);
+            QCOMPARE(line->point1->coords().y(), 0.35);
+            QCOMPARE(line->point2->coords().y(), 0.35);
+            QVERIFY(plots.deltaPlot()->yAxis->range().upper > 0.35); // in view before any trial
+            plots.reset(1);
+        }
+        QVector<double> trial{1, 2}, steps{10, 20};
+        plots.addTrials(trial, steps, {{0.01, 0.9}});
+        QVERIFY(plots.deltaPlot()->yAxis->range().upper >= 0.9);
+        plots.setInductionLevel(0.0);
+        QVERIFY(!k1Line());
+        QVERIFY(std::isnan(plots.inductionLevel()));
+    }
+
     // The longest trial (a success) is drawn whole: its marker below the top of the axes, on the
     // log and the linear axis, whatever the longest trial is.
     void theLongestTrialIsFullyVisible()

@@ -882,6 +882,56 @@ private slots:
         }
     }
 
+    // figure5: phase II of each seed in bins, drawn, and read for what the figure shows; its
+    // CSVs are train --binned's, its final delta_i the mean over phase II's last bin-size trials.
+    void figure5DrawsAndReadsPhaseTwo()
+    {
+        QTemporaryDir dir;
+        const QStringList sets{"--set", "phases.control_budget_steps=20000", "--set", "bac2.model.train_steps=4000",
+                               "--set", "phases.top_max_trials=3"};
+        const QString png = dir.filePath("f5.png"), prefix = dir.filePath("seed");
+        const Run r = cli(QStringList{"figure5", "--preset", presetPath("ri-indirect.json"), "--seeds", "1-2", "--bin-size",
+                                      "20", "--out", png, "--csv", prefix, "--jobs", "2"} + sets);
+        QCOMPARE(r.code, 0);
+        QVERIFY(QImage(png).width() == 1000 && QImage(png).height() == 700);
+        const QJsonObject j = json(r.out);
+        QCOMPARE(j["k1"].toDouble(), 0.35);
+        QCOMPARE(j["bin"].toInt(), 20);
+        const QJsonArray seeds = j["seeds"].toArray();
+        QCOMPARE(seeds.size(), 2);
+        int inBand = 0;
+        for (const auto& v : seeds) {
+            const QJsonObject s = v.toObject();
+            const QString seed = QString::number(s["seed"].toInt());
+            const QString binned = dir.filePath("binned" + seed + ".csv"), metrics = dir.filePath("metrics" + seed + ".csv");
+            QCOMPARE(cli(QStringList{"train", "--preset", presetPath("ri-indirect.json"), "--seed", seed, "--binned", binned,
+                                     "--bin-size", "20", "--metrics", metrics} + sets).code, 0);
+            QFile a(prefix + seed + ".csv"), b(binned), m(metrics);
+            QVERIFY(a.open(QIODevice::ReadOnly) && b.open(QIODevice::ReadOnly) && m.open(QIODevice::ReadOnly));
+            QCOMPARE(a.readAll(), b.readAll());
+            std::vector<double> deltas; // phase II's trials, in order
+            for (const QByteArray& line : m.readAll().split('\n'))
+                if (line.startsWith("II,"))
+                    deltas.push_back(line.split(',')[3].toDouble());
+            QCOMPARE(s["phase_ii_trials"].toDouble(), double(deltas.size()));
+            double sum = 0.0;
+            const std::size_t from = deltas.size() - std::min<std::size_t>(20, deltas.size());
+            for (std::size_t k = from; k < deltas.size(); ++k)
+                sum += deltas[k];
+            const double last = sum / static_cast<double>(deltas.size() - from);
+            QVERIFY2(std::abs(s["final_delta"].toDouble() - last) <= 1e-6 * std::max(1.0, last),
+                     qPrintable(QString("%1 against %2").arg(s["final_delta"].toDouble()).arg(last)));
+            const bool band = last >= 0.175 && last <= 0.525;
+            QCOMPARE(s["within_band"].toBool(), band);
+            inBand += band;
+        }
+        QCOMPARE(j["within_band"].toInt(), inBand);
+        // Figure 5 is of response induction: a preset without it is refused by name.
+        const Run bad = cli({"figure5", "--preset", presetPath("table2-indirect-erl.json"), "--out", png});
+        QCOMPARE(bad.code, 2);
+        QVERIFY2(bad.err.contains("needs a Response Induction preset"), qPrintable(bad.err));
+    }
+
     void stepsBoundThePretraining()
     {
         // The single level's model pretraining runs as steps, so --steps bounds it however large

@@ -293,6 +293,9 @@ private slots:
         QTest::newRow("level above the top") << "three-level-cascade.json" << "level=4" << "from 2 to hierarchy.levels (3)";
         QTest::newRow("leading zero") << "three-level-cascade.json" << "level=02" << "expected level=K";
         QTest::newRow("no number") << "three-level-cascade.json" << "level=" << "expected level=K";
+        QTest::newRow("a key that is not one") << "ri-indirect.json" << "ri.k3=1" << "--control 'ri.k3=1': unknown key 'ri.k3'";
+        QTest::newRow("a value out of range") << "ri-indirect.json" << "ri.k2=-1" << "--control 'ri.k2=-1'";
+        QTest::newRow("an edit the preset cannot take") << "ri-indirect.json" << "experiment.max_steps=10" << "single level's step budget";
     }
 
     void controlsAreCheckedAgainstThePreset()
@@ -329,6 +332,12 @@ private slots:
         QCOMPARE(applicableControls(Config{}), std::vector<std::string>{"top"});
         QCOMPARE(reproductionControls(ri), (std::vector<std::string>{"top", "flat", "induction"}));
         QVERIFY(reproductionControls(Config{}).empty());
+        // KEY=VALUE: the same run with that one key changed.
+        const Config edited = controlConfig(ri, "ri.diversity=0.5", 0);
+        QCOMPARE(edited.ri.induction.diversity, 0.5);
+        Config back = edited;
+        back.ri.induction.diversity = ri.ri.induction.diversity;
+        QCOMPARE(configToJson(back), configToJson(ri));
     }
 
     void mergeChecksItsShards_data()

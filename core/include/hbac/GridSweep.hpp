@@ -53,7 +53,8 @@ std::vector<std::vector<std::pair<std::string, std::string>>> expandGrid(const s
 ///   the hierarchy's run on that seed as its budget (experiment.max_steps);
 /// - `explore`: `flat` with its exploration noise held for N = hierarchy.period steps
 ///   (bac.noise_hold);
-/// - `level=K`: level K's plan held at zero (K = hierarchy.levels: the same as `top`).
+/// - `level=K`: level K's plan held at zero (K = hierarchy.levels: the same as `top`);
+/// - `KEY=VALUE` (any other key): the same run with that one parameter changed.
 /// Throws ConfigError naming the control and what applies when `name` does not fit `config`.
 void checkControl(const Config& config, const std::string& name);
 /// The controls `sweep --controls` runs: `top`; `induction` under Response Induction; `flat` and

@@ -7,7 +7,8 @@
 // obtained by backpropagating the critic's feedback through model (Indirect) and action network:
 // delta_i = sum_j delta_j w_ji, with delta_j the hidden deltas of that feedback (Rumelhart et al.).
 // The weights from plan input i to the hidden units get, on top of their usual update,
-//   Delta w_ji += eta k1 k2 delta_i delta_j exp(-delta_i^2 / k2^2) / n_p                  (eq. 64)
+//   Delta w_ji += g eta k1 k2 delta_i delta_j exp(-delta_i^2 / k2^2) / n_p                (eq. 64)
+// with g = ri.gain (1: eq. 64 as printed; the RI presets use 100, docs/results.md)
 // (eq. 64 is written for one plan input, n_p = 1; the 1/n_p follows eq. 70). The term increases
 // |delta_i|: the plan is induced to influence the critic's prediction, without saying how.
 //
@@ -44,6 +45,7 @@ struct InductionParams {
     double k1 = 0.35; ///< maximal degree of the plan's influence (eq. 70)
     double k2 = 0.14; ///< rate at which the influence is induced (eq. 70)
     bool gradient = false; ///< ri.scale: eq. 64 as printed (false) or the gradient of eq. 70
+    double gain = 1.0;     ///< ri.gain: the induction term's rate relative to the action network's
     double diversity = 0.0; ///< ri.diversity: weight of the diversity term (n_p > 1)
 };
 
