@@ -19,6 +19,7 @@
 #include "hbac/Run.hpp"
 #include "hbac/PaperTables.hpp"
 #include "hbac/Sweep.hpp"
+#include "hbac/SweepReport.hpp"
 #include "hbac/Version.hpp"
 
 #include "ResultPlot.h"
@@ -34,6 +35,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <iomanip>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -737,6 +739,7 @@ struct SweepOptions {
     bool controls = false;
     std::vector<std::string> control;
     int evaluate = 0;
+    bool markdown = false;
     std::optional<std::string> out;
 };
 
@@ -775,6 +778,12 @@ int cmdSweep(const SweepOptions& o)
     const auto t0 = std::chrono::steady_clock::now();
     const json out = hbac::runGridSweep(spec, o.jobs);
     std::cerr << "hbac-cli sweep: " << secondsSince(t0) << " s\n";
+    if (o.markdown) { // the table on stdout, the whole result in --out
+        if (o.out)
+            writeFileAtomically(*o.out, out.dump(2) + "\n");
+        std::cout << hbac::sweepMarkdown(out) << std::flush;
+        return 0;
+    }
     emit(out, o.out);
     return 0;
 }
@@ -825,17 +834,6 @@ const CLI::Validator kTable(
     },
     "");
 
-/// An exact p for a table: three significant digits, or "< 0.001".
-std::string pValue(double p)
-{
-    std::ostringstream os;
-    os.imbue(std::locale::classic());
-    if (p < 0.001)
-        return "< 0.001";
-    os << std::setprecision(3) << p;
-    return os.str();
-}
-
 int cmdReproduce(const ReproduceOptions& o, const char* argv0)
 {
     const std::string dir = presetsDirectory(argv0);
@@ -883,7 +881,7 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
                     control += "; ";
                 control += name + " " + std::to_string(c["control"].get<int>()) + "/" + std::to_string(row.seeds)
                     + " (" + std::to_string(c["treatment_only"].get<int>()) + " : "
-                    + std::to_string(c["control_only"].get<int>()) + ", p = " + pValue(c["p"].get<double>()) + ")";
+                    + std::to_string(c["control_only"].get<int>()) + ", p = " + hbac::formatP(c["p"].get<double>()) + ")";
             }
         }
         const auto ratio = [&row, &percentages](const json& summary) {
@@ -947,6 +945,7 @@ struct Figure5Options {
     std::optional<std::string> csv;
     PlotSize plotSize{1000, 700};
     int jobs = defaultJobs();
+    bool markdown = false;
 };
 
 /// Figure 5 of one seed: phase II of a run in bins, and what the figure is read for.
@@ -1042,6 +1041,23 @@ int cmdFigure5(const Figure5Options& o)
     const std::string err = plotFigure5(series, k1, title, *o.out, o.plotSize.width, o.plotSize.height);
     if (!err.empty())
         throw std::runtime_error(err);
+    if (o.markdown) {
+        std::ostringstream md;
+        md.imbue(std::locale::classic());
+        md << "| seed | phase II trials | final mean \\|δ_i\\| | / k1 | in [k1/2, 3 k1/2] | steps per trial ×4 by trial | δ_i ≥ k1/2 by trial | run |\n"
+           << "|---|---|---|---|---|---|---|---|\n";
+        const auto trialOf = [](const json& v) { return v.is_null() ? std::string("never") : std::to_string(v.get<long long>()); };
+        for (const json& s : list)
+            md << "| " << s["seed"].get<std::uint64_t>() << " | " << s["phase_ii_trials"].get<long long>() << " | "
+               << std::fixed << std::setprecision(3) << s["final_delta"].get<double>() << " | " << std::setprecision(2)
+               << s["final_delta_over_k1"].get<double>() << " | " << (s["within_band"].get<bool>() ? "yes" : "no") << " | "
+               << trialOf(s["steps_rise_trial"]) << " | " << trialOf(s["delta_rise_trial"]) << " | "
+               << (s["success"].get<bool>() ? "success" : "failure") << " |\n";
+        md << "\n" << inBand << " of " << list.size() << " seeds end phase II with δ_i within [k1/2, 3 k1/2] (k1 = "
+           << std::defaultfloat << k1 << ").\n";
+        std::cout << md.str() << std::flush;
+        return 0;
+    }
     emit(json{{"preset", o.preset}, {"k1", k1}, {"k2", c.ri.induction.k2}, {"gain", c.ri.induction.gain},
               {"bin", o.bin}, {"band", {0.5 * k1, 1.5 * k1}}, {"seeds", list}, {"within_band", inBand}},
          std::nullopt);
@@ -1427,6 +1443,9 @@ CommandLine::CommandLine()
                    "experiment.success_steps steps: each run's frozen_balanced, and "
                    "runs_working_frozen (at least 9 in 10 starts) in the summary")
             ->type_name("K");
+        addFlag(s, "--markdown", o.markdown,
+                "print the summary as a Markdown table (each control with its paired test) instead of "
+                "JSON; --out still writes the JSON");
         addFile(s, "--out", o.out, "also write the summary to FILE");
     }
 
@@ -1505,6 +1524,7 @@ CommandLine::CommandLine()
             ->type_name("PREFIX");
         addValue(s, "--plot-size", o.plotSize, plotSizeValue, "size in pixels, default 1000x700")->type_name("WxH");
         addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024}, "runs at once, default one per core")->type_name("J");
+        addFlag(s, "--markdown", o.markdown, "print the seeds' figures as a Markdown table instead of JSON");
         s.footer("The JSON gives per seed the mean |delta_i| over phase II's last bin-size trials against k1 "
                  "(within_band: in [k1/2, 3 k1/2]), the trial at which steps per trial first reach four "
                  "times the first bin's and the trial at which delta_i first reaches k1/2.");

@@ -2,6 +2,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <iomanip>
+#include <locale>
+#include <sstream>
 #include <stdexcept>
 
 namespace hbac {
@@ -78,6 +82,14 @@ SweepReportRow row(const nlohmann::json& cell, const std::string& where, const n
             k.controlOnly = field(c, "control_only", where + ".paired." + name).get<int>();
             k.p = field(c, "p", where + ".paired." + name).get<double>();
             k.medianDifference = maybe(c, "median_paired_steps_difference", where + ".paired." + name);
+            if (c.contains("needing_top_level")) {
+                const nlohmann::json& n = c["needing_top_level"];
+                const std::string at = where + ".paired." + name + ".needing_top_level";
+                k.needingTopLevel = SweepReportRow::Control::Needing{
+                    field(n, "treatment", at).get<int>(), field(n, "control", at).get<int>(),
+                    field(n, "treatment_only", at).get<int>(), field(n, "control_only", at).get<int>(),
+                    field(n, "p", at).get<double>()};
+            }
             r.controls.push_back(k);
         }
     }
@@ -85,6 +97,71 @@ SweepReportRow row(const nlohmann::json& cell, const std::string& where, const n
 }
 
 } // namespace
+
+std::string formatP(double p)
+{
+    if (p < 0.001)
+        return "< 0.001";
+    std::ostringstream os;
+    os.imbue(std::locale::classic());
+    os << std::setprecision(3) << p;
+    return os.str();
+}
+
+namespace {
+std::string whole(double v)
+{
+    std::ostringstream os;
+    os.imbue(std::locale::classic());
+    os << static_cast<long long>(std::llround(v));
+    return os.str();
+}
+
+std::string meanMedian(const std::optional<double>& mean, const std::optional<double>& median)
+{
+    return mean ? whole(*mean) + " (" + whole(median.value_or(*mean)) + ")" : std::string("—");
+}
+} // namespace
+
+std::string sweepMarkdown(const nlohmann::json& sweep)
+{
+    const SweepReport report = sweepReport(sweep);
+    const bool grid = !report.rows.empty() && !report.rows.front().params.empty();
+    std::vector<std::string> controls;
+    if (!report.rows.empty())
+        for (const auto& c : report.rows.front().controls)
+            controls.push_back(c.name);
+    std::string out = "|";
+    if (grid)
+        out += " cell |";
+    out += " SR (95 % CI) | N_ave (median) | M_ave (median) |";
+    for (const std::string& name : controls)
+        out += " `" + name + "`: SR, ours only : its only, p, median Δ steps |";
+    out += "\n|";
+    for (std::size_t k = 0; k < (grid ? 4 : 3) + controls.size(); ++k)
+        out += "---|";
+    out += "\n";
+    for (const SweepReportRow& r : report.rows) {
+        out += "|";
+        if (grid)
+            out += " " + r.cellText() + " |";
+        out += " " + std::to_string(r.successes) + "/" + std::to_string(r.experiments) + " (" + whole(100.0 * r.ciLow)
+            + "–" + whole(100.0 * r.ciHigh) + " %) | " + meanMedian(r.meanTrials, r.medianTrials) + " | "
+            + meanMedian(r.meanSteps, r.medianSteps) + " |";
+        for (const auto& c : r.controls) {
+            out += " " + std::to_string(c.successes) + "/" + std::to_string(r.experiments) + ", "
+                + std::to_string(c.treatmentOnly) + " : " + std::to_string(c.controlOnly) + ", p = " + formatP(c.p)
+                + ", " + (c.medianDifference ? (*c.medianDifference > 0 ? "+" : "") + whole(*c.medianDifference) : std::string("—"));
+            if (c.needingTopLevel)
+                out += "; needing the top level " + std::to_string(c.needingTopLevel->treatment) + " against "
+                    + std::to_string(c.needingTopLevel->control) + " (" + std::to_string(c.needingTopLevel->treatmentOnly)
+                    + " : " + std::to_string(c.needingTopLevel->controlOnly) + ", p = " + formatP(c.needingTopLevel->p) + ")";
+            out += " |";
+        }
+        out += "\n";
+    }
+    return out;
+}
 
 SweepReport sweepReport(const nlohmann::json& sweep)
 {

@@ -1,15 +1,19 @@
 // Acceptance for Table 2 (Jameson 1990), each beside its control (the same seeds with the top
 // level held at zero, phases.top_policy = zero): the two-level Indirect BAC with the explicit role
 // succeeds in at least 9 of 10 seeded experiments, as in the paper, and at least 9 of them need the
-// top level; the Direct form at least once; the Response Induction experiment of Sec. 5.1 in at
-// least 5 of 15, as in the paper, and more often than its control; and Response Induction with a
-// low level that only balances (presets/ri-balance.json) in at least 10 of 15, at least 10 of them
-// needing the top level. Beyond the paper, the three-level cascade (presets/three-level-cascade.json)
+// top level; the Direct form at least once. Response Induction (Sec. 5.1, presets/ri-indirect.json
+// and ri-balance.json) on seeds 1-30 beside its own controls through the shipped grid sweep: the
+// induction switched off (ri.mode = off) and the top level held at zero, each with the other; with
+// induction more successes need the top level than without it, in ri-indirect.json with an exact
+// paired p below 0.05 (docs/results.md). Beyond the paper, the three-level cascade (presets/three-level-cascade.json)
 // in at least 8 of 10, more often than with level 3 held at zero and than with level 2 held at
 // zero (phases.zero_level = 2). And with a plan of two components (presets/ri-two-plans.json), the
 // diversity term raises the response diversity at the end of phase II above the same seeds' without
 // it.
+#include "hbac/GridSweep.hpp"
 #include "hbac/Sweep.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <QtTest>
 
@@ -28,8 +32,6 @@ private slots:
         QTest::addColumn<int>("needing"); ///< successes that fail with the top level at zero
         QTest::newRow("indirect ERL") << "table2-indirect-erl.json" << 9 << 10 << 9;
         QTest::newRow("direct ERL") << "table2-direct-erl.json" << 1 << 10 << 1;
-        QTest::newRow("response induction") << "ri-indirect.json" << 5 << 15 << 1;
-        QTest::newRow("response induction, balancing low level") << "ri-balance.json" << 10 << 15 << 10;
         QTest::newRow("three-level cascade") << "three-level-cascade.json" << 8 << 10 << 6;
     }
 
@@ -80,12 +82,50 @@ private slots:
         }
     }
 
+    void responseInductionEarnsTheTopLevelItsSuccesses_data()
+    {
+        QTest::addColumn<QString>("preset");
+        QTest::addColumn<int>("successes"); ///< at least
+        QTest::addColumn<int>("needing");   ///< at least: successes that fail with the top level at zero
+        QTest::addColumn<int>("needingOff"); ///< at most: the same with induction off
+        QTest::addColumn<double>("p");      ///< the exact paired p of those two, at most
+        QTest::newRow("ri-indirect") << "ri-indirect.json" << 20 << 19 << 7 << 0.05;
+        QTest::newRow("ri-balance") << "ri-balance.json" << 23 << 23 << 16 << 0.1;
+    }
+
+    void responseInductionEarnsTheTopLevelItsSuccesses()
+    {
+        QFETCH(QString, preset);
+        QFETCH(int, successes);
+        QFETCH(int, needing);
+        QFETCH(int, needingOff);
+        QFETCH(double, p);
+        GridSweepSpec s;
+        s.preset = std::string(HBAC_SOURCE_DIR) + "/presets/" + preset.toStdString();
+        s.base = loadPreset(s.preset);
+        s.firstSeed = 1;
+        s.lastSeed = 30;
+        s.controls = {"induction", "top"};
+        const int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        const nlohmann::json out = runGridSweep(s, jobs);
+        const nlohmann::json& n = out["paired"]["induction"]["needing_top_level"];
+        qInfo("%s, seeds 1-30: %d successes; needing the top level %d with induction, %d without (%d : %d, p = %.3g)",
+              qPrintable(preset), out["successes"].get<int>(), n["treatment"].get<int>(), n["control"].get<int>(),
+              n["treatment_only"].get<int>(), n["control_only"].get<int>(), n["p"].get<double>());
+        QVERIFY(out["successes"].get<int>() >= successes);
+        QVERIFY(n["treatment"].get<int>() >= needing);
+        QVERIFY(n["control"].get<int>() <= needingOff);
+        QVERIFY(n["p"].get<double>() < p);
+        QVERIFY(out["successes_without_top_level"].get<int>() <= 1);
+    }
+
     void diversityTermRaisesResponseDiversity()
     {
-        const Config on = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/ri-two-plans.json");
-        QVERIFY(on.ri.induction.diversity > 0.0);
-        Config off = on;
-        off.ri.induction.diversity = 0.0;
+        // The preset ships with the term off (it costs successes, docs/results.md); on is 10.
+        const Config off = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/ri-two-plans.json");
+        QCOMPARE(off.ri.induction.diversity, 0.0);
+        Config on = off;
+        on.ri.induction.diversity = 10.0;
         std::vector<std::uint64_t> seeds;
         for (std::uint64_t s = 1; s <= 10; ++s)
             seeds.push_back(s);

@@ -37,6 +37,13 @@ struct SweepReportRow {
         int controlOnly = 0;   ///< seeds the control solved and the runs did not
         double p = 1.0;        ///< exact two-sided McNemar p
         std::optional<double> medianDifference; ///< plant steps to success, runs − control
+        /// `induction` beside `top`: the successes that need the top level, with induction
+        /// (the runs) and without it (this control), their discordant seeds and exact p.
+        struct Needing {
+            int treatment = 0, control = 0, treatmentOnly = 0, controlOnly = 0;
+            double p = 1.0;
+        };
+        std::optional<Needing> needingTopLevel;
     };
     std::vector<Control> controls;
 
@@ -52,5 +59,14 @@ struct SweepReport {
 /// The report of a sweep's output (runGridSweep or mergeSweeps). Throws std::runtime_error
 /// naming the field when the output lacks one it needs.
 SweepReport sweepReport(const nlohmann::json& sweep);
+
+/// A sweep's summary as a Markdown table (`sweep --markdown`, the generated tables of
+/// docs/results.md): per cell its successes with the 95 % Wilson interval, N_ave and M_ave as
+/// mean (median), and beside each control its successes, the discordant seeds (ours only : its
+/// only), the exact McNemar p and the median paired difference of plant steps to success.
+std::string sweepMarkdown(const nlohmann::json& sweep);
+
+/// An exact p as tables print it: three significant digits, "< 0.001" below.
+std::string formatP(double p);
 
 } // namespace hbac
