@@ -881,7 +881,7 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
                     control += "; ";
                 control += name + " " + std::to_string(c["control"].get<int>()) + "/" + std::to_string(row.seeds)
                     + " (" + std::to_string(c["treatment_only"].get<int>()) + " : "
-                    + std::to_string(c["control_only"].get<int>()) + ", p = " + hbac::formatP(c["p"].get<double>()) + ")";
+                    + std::to_string(c["control_only"].get<int>()) + ", " + hbac::formatP(c["p"].get<double>()) + ")";
             }
         }
         const auto ratio = [&row, &percentages](const json& summary) {
@@ -1003,8 +1003,8 @@ int cmdFigure5(const Figure5Options& o)
     const hbac::Config c = configFrom(o.preset, o.set);
     if (c.hierarchy.levels < 2 || c.ri.induction.mode == hbac::InductionMode::Off)
         throw UsageError("figure5 needs a Response Induction preset (hierarchy.levels >= 2, ri.mode not off)");
-    if (o.seeds.last - o.seeds.first >= 12)
-        throw UsageError("--seeds: Figure 5 draws at most 12 seeds");
+    if (o.seeds.last - o.seeds.first >= 20)
+        throw UsageError("--seeds: Figure 5 draws at most 20 seeds");
     checkOutputs({&o.out});
     if (o.csv)
         for (std::uint64_t s = o.seeds.first; s <= o.seeds.last; ++s)
@@ -1038,9 +1038,11 @@ int cmdFigure5(const Figure5Options& o)
     }
     const std::string title = "Response induction, phase II (" + std::filesystem::path(resolvePreset(o.preset)).filename().string()
         + "), " + std::to_string(o.bin) + "-trial bins";
-    const std::string err = plotFigure5(series, k1, title, *o.out, o.plotSize.width, o.plotSize.height);
-    if (!err.empty())
-        throw std::runtime_error(err);
+    if (o.out) {
+        const std::string err = plotFigure5(series, k1, title, *o.out, o.plotSize.width, o.plotSize.height);
+        if (!err.empty())
+            throw std::runtime_error(err);
+    }
     if (o.markdown) {
         std::ostringstream md;
         md.imbue(std::locale::classic());
@@ -1513,13 +1515,13 @@ CommandLine::CommandLine()
         s.add_option("--preset", o.preset, std::string("a Response Induction preset: ") + kPresetHelp)
             ->type_name("FILE")
             ->required();
-        addValue(s, "--seeds", o.seeds, seedsValue, "seed A, or seeds A to B (at most 12), default 1-3")->type_name("A-B");
+        addValue(s, "--seeds", o.seeds, seedsValue, "seed A, or seeds A to B (at most 20), default 1-3")->type_name("A-B");
         addRepeatable(s, "--set", o.set, "override a preset key by its dotted path (repeatable)")
             ->type_name("KEY=VALUE")
             ->check(kKeyValue);
         addInteger(s, "--bin-size", o.bin, IntegerRange{1, 1000000}, "trials per bin, default 50 (the paper's)")
             ->type_name("N");
-        addFile(s, "--out", o.out, "the figure: .png, .pdf or .svg")->check(kPlotFile)->required();
+        addFile(s, "--out", o.out, "the figure: .png, .pdf or .svg (none without it)")->check(kPlotFile);
         addFile(s, "--csv", o.csv, "also write each seed's binned metrics to PREFIX<seed>.csv (train --binned)")
             ->type_name("PREFIX");
         addValue(s, "--plot-size", o.plotSize, plotSizeValue, "size in pixels, default 1000x700")->type_name("WxH");

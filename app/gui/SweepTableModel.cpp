@@ -107,13 +107,13 @@ QString SweepTableModel::text(int row, int column) const
     case 13: {
         QStringList parts;
         for (const auto& k : c.controls)
-            parts << QString("%1 %2/%3 (%4 : %5, p = %6)")
+            parts << QString("%1 %2/%3 (%4 : %5, %6)")
                          .arg(QString::fromStdString(k.name))
                          .arg(k.successes)
                          .arg(c.experiments)
                          .arg(k.treatmentOnly)
                          .arg(k.controlOnly)
-                         .arg(k.p < 0.001 ? QStringLiteral("< 0.001") : QString::number(k.p, 'g', 3));
+                         .arg(QString::fromStdString(hbac::formatP(k.p)));
         return parts.isEmpty() ? QStringLiteral("—") : parts.join("; ");
     }
     }

@@ -101,10 +101,10 @@ SweepReportRow row(const nlohmann::json& cell, const std::string& where, const n
 std::string formatP(double p)
 {
     if (p < 0.001)
-        return "< 0.001";
+        return "p < 0.001";
     std::ostringstream os;
     os.imbue(std::locale::classic());
-    os << std::setprecision(3) << p;
+    os << "p = " << std::setprecision(3) << p;
     return os.str();
 }
 
@@ -150,12 +150,12 @@ std::string sweepMarkdown(const nlohmann::json& sweep)
             + meanMedian(r.meanSteps, r.medianSteps) + " |";
         for (const auto& c : r.controls) {
             out += " " + std::to_string(c.successes) + "/" + std::to_string(r.experiments) + ", "
-                + std::to_string(c.treatmentOnly) + " : " + std::to_string(c.controlOnly) + ", p = " + formatP(c.p)
+                + std::to_string(c.treatmentOnly) + " : " + std::to_string(c.controlOnly) + ", " + formatP(c.p)
                 + ", " + (c.medianDifference ? (*c.medianDifference > 0 ? "+" : "") + whole(*c.medianDifference) : std::string("—"));
             if (c.needingTopLevel)
                 out += "; needing the top level " + std::to_string(c.needingTopLevel->treatment) + " against "
                     + std::to_string(c.needingTopLevel->control) + " (" + std::to_string(c.needingTopLevel->treatmentOnly)
-                    + " : " + std::to_string(c.needingTopLevel->controlOnly) + ", p = " + formatP(c.needingTopLevel->p) + ")";
+                    + " : " + std::to_string(c.needingTopLevel->controlOnly) + ", " + formatP(c.needingTopLevel->p) + ")";
             out += " |";
         }
         out += "\n";

@@ -1359,9 +1359,9 @@ private slots:
         const auto& top = held["paired"]["top"];
         const double p = top["p"].get<double>();
         QCOMPARE(e->tableModel()->text(e->tableModel()->rowCount() - 1, 13),
-                 QString("top %1/4 (%2 : %3, p = %4)").arg(top["control"].get<int>())
+                 QString("top %1/4 (%2 : %3, %4)").arg(top["control"].get<int>())
                      .arg(top["treatment_only"].get<int>()).arg(top["control_only"].get<int>())
-                     .arg(p < 0.001 ? QString("< 0.001") : QString::number(p, 'g', 3)));
+                     .arg(p < 0.001 ? QString("p < 0.001") : "p = " + QString::number(p, 'g', 3)));
     }
 
     void experimentsPanelDrawsCurvesAndAHeatmapThatOpensCells()

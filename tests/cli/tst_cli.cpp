@@ -932,6 +932,52 @@ private slots:
         QVERIFY2(bad.err.contains("needs a Response Induction preset"), qPrintable(bad.err));
     }
 
+    // The generated tables of the docs are what their commands print: docs/generate.sh --check
+    // reruns the cheap one (Table 1 case 4 at 1,000 steps) and compares; a doctored copy fails.
+    void docsTablesAreWhatTheirCommandsPrint()
+    {
+        auto generate = [](const QStringList& args) {
+            QProcess p;
+            QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+            env.insert("HBAC_CLI", QStringLiteral(HBAC_CLI));
+            env.insert("ONLY", "table1-case4-direct-50hz.json --seeds 1-30 --set experiment.success_steps=1000");
+            p.setProcessEnvironment(env);
+            p.start("bash", QStringList{QStringLiteral(HBAC_SOURCE_DIR) + "/docs/generate.sh"} + args);
+            if (!p.waitForFinished(300000))
+                qFatal("generate.sh did not finish");
+            return std::make_pair(p.exitCode(), QString::fromUtf8(p.readAllStandardError()));
+        };
+        const QString results = QStringLiteral(HBAC_SOURCE_DIR) + "/docs/results.md";
+        const auto [code, err] = generate({"--check", results});
+        QVERIFY2(code == 0, qPrintable(err));
+        QVERIFY2(err.contains("1 blocks checked"), qPrintable(err));
+        QTemporaryDir dir;
+        const QString copy = dir.filePath("results.md");
+        QVERIFY(QFile::copy(results, copy));
+        QFile f(copy);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QString text = QString::fromUtf8(f.readAll());
+        f.close();
+        const int at = text.indexOf("experiment.success_steps=1000 --jobs 2 --markdown -->");
+        QVERIFY(at > 0);
+        const int row = text.indexOf("\n| ", text.indexOf("|---|", at)) + 1; // the block's first row
+        QVERIFY2(row > at, "the block does not hold its row");
+        text.insert(row + 2, "9"); // "| 28/30" becomes "| 928/30"
+
+        QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+        f.write(text.toUtf8());
+        f.close();
+        const auto [bad, why] = generate({"--check", copy});
+        QCOMPARE(bad, 1);
+        QVERIFY2(why.contains("differ from what their commands print") && why.contains("-| 9"), qPrintable(why));
+        // Without --check it writes the block back as the command prints it.
+        QCOMPARE(generate({copy}).first, 0);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QFile original(results);
+        QVERIFY(original.open(QIODevice::ReadOnly));
+        QVERIFY2(f.readAll() == original.readAll(), "regenerating the doctored copy did not give the docs back");
+    }
+
     void stepsBoundThePretraining()
     {
         // The single level's model pretraining runs as steps, so --steps bounds it however large
@@ -1293,12 +1339,12 @@ private slots:
                   for (const char* name : {"top", "flat"}) {
                       const QJsonObject c = ours["paired"].toObject()[name].toObject();
                       const double p = c["p"].toDouble();
-                      parts << QString("%1 %2/10 (%3 : %4, p = %5)")
+                      parts << QString("%1 %2/10 (%3 : %4, %5)")
                                    .arg(name)
                                    .arg(c["control"].toInt())
                                    .arg(c["treatment_only"].toInt())
                                    .arg(c["control_only"].toInt())
-                                   .arg(p < 0.001 ? QString("< 0.001") : QString::number(p, 'g', 3));
+                                   .arg(p < 0.001 ? QString("p < 0.001") : "p = " + QString::number(p, 'g', 3));
                   }
                   return parts.join("; ");
               }()

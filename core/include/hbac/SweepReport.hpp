@@ -66,7 +66,7 @@ SweepReport sweepReport(const nlohmann::json& sweep);
 /// only), the exact McNemar p and the median paired difference of plant steps to success.
 std::string sweepMarkdown(const nlohmann::json& sweep);
 
-/// An exact p as tables print it: three significant digits, "< 0.001" below.
+/// An exact p as tables print it: "p = " and three significant digits, or "p < 0.001".
 std::string formatP(double p);
 
 } // namespace hbac
