@@ -256,7 +256,7 @@ private slots:
         QCOMPARE(engine("ri.k1").toDouble(), 150.0);
         // Revert one, then all; both undoable.
         p->revert("ri.k2");
-        QCOMPARE(engine("ri.k2").toDouble(), 0.14);
+        QCOMPARE(engine("ri.k2").toDouble(), 0.2); // the preset's
         QVERIFY(!p->isModified("ri.k2"));
         w.findChild<QAction*>("revertParameters")->trigger();
         QCOMPARE(engine("ri.k1").toDouble(), 0.35);

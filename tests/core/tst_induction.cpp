@@ -233,7 +233,8 @@ private slots:
         // The key reaches the running network, and only with it on does the term act.
         Config c = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/ri-two-plans.json");
         QCOMPARE(c.hierarchy.plans, 2);
-        QVERIFY(c.ri.induction.diversity > 0.0);
+        QCOMPARE(c.ri.induction.diversity, 0.0); // the preset ships with it off (docs/results.md)
+        c.ri.induction.diversity = 10.0;
         HierarchicalBac h(c, 1);
         QCOMPARE(h.level(0).bac->actionNetwork().inductionParams.diversity, c.ri.induction.diversity);
         QCOMPARE(Config{}.ri.induction.diversity, 0.0);
