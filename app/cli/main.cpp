@@ -931,9 +931,10 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
           "learner with the hierarchy's plant steps as its budget; induction, ri.mode = off; for each "
           "its successes, the seeds only ours solved : only the control solved, and the exact two-sided "
           "McNemar p; the paper's setting: the same seeds with only what the paper specifies "
-          "(presets/paper/, docs/results.md). Took "
-       << std::llround(seconds) << " s with " << o.jobs << " jobs.\n";
-    std::cout << md.str();
+          "(presets/paper/, docs/results.md).\n";
+    std::cout << md.str() << std::flush;
+    // The time on stderr: the table is the same on every machine (docs/generate.sh checks it).
+    std::cerr << "hbac-cli reproduce: " << std::llround(seconds) << " s with " << o.jobs << " jobs\n";
     return 0;
 }
 struct Figure5Options {
