@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -50,8 +51,10 @@ Experiment::Experiment(const Config& config, std::uint64_t seed, bool pretrain)
     level_.bac->initialize(initRng_);
     if (config_.architecture == Architecture::Indirect && pretrain)
         startPretraining(0, true);
-    trialSteps_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
-    trialPhase_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
+    // The history of up to 100,000 trials without reallocation (a step budget's run, sweep
+    // --control flat, has a trial limit of 10,000,000 it never reaches).
+    trialSteps_.reserve(static_cast<std::size_t>(std::min(config_.experiment.max_trials, 100000)));
+    trialPhase_.reserve(static_cast<std::size_t>(std::min(config_.experiment.max_trials, 100000)));
     Phase learning;
     learning.name = "learning";
     phases_.push_back(learning);
@@ -440,9 +443,9 @@ void Experiment::setRunState(const State& s)
     modelSteps_ = s.modelSteps;
     modelError_ = s.modelError;
     trialSteps_ = s.trialSteps;
-    trialSteps_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
+    trialSteps_.reserve(static_cast<std::size_t>(std::min(config_.experiment.max_trials, 100000)));
     trialPhase_.assign(trialSteps_.size(), 0);
-    trialPhase_.reserve(static_cast<std::size_t>(config_.experiment.max_trials));
+    trialPhase_.reserve(static_cast<std::size_t>(std::min(config_.experiment.max_trials, 100000)));
     if (done < units) {
         // The samples and shuffles so far are replayed (they do not depend on the model, whose
         // state the file holds); the model's updates are not.
