@@ -57,7 +57,7 @@ std::string plotResult(const hbac::ExperimentResult& r, const std::string& path,
     return {};
 }
 
-std::string plotFigure5(const std::vector<Figure5Series>& series, double k1, const std::string& title,
+std::string plotFigure5(const std::vector<Figure5Series>& series, double k1, int bin, const std::string& title,
                         const std::string& path, int width, int height)
 {
     const auto app = ensureApplication();
@@ -127,7 +127,7 @@ std::string plotFigure5(const std::vector<Figure5Series>& series, double k1, con
     top->axis(QCPAxis::atLeft)->setRange(0.0, maxDelta * 1.05);
     top->axis(QCPAxis::atBottom)->setRange(0.0, lastTrial * 1.02);
     bottom->axis(QCPAxis::atBottom)->setRange(0.0, lastTrial * 1.02);
-    bottom->axis(QCPAxis::atBottom)->setLabel("trials in phase II (end of each 50-trial bin)");
+    bottom->axis(QCPAxis::atBottom)->setLabel(QString("trials in phase II (end of each %1-trial bin)").arg(bin));
     QCPAxis* steps = bottom->axis(QCPAxis::atLeft);
     steps->setScaleType(QCPAxis::stLogarithmic);
     steps->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));

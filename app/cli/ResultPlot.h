@@ -21,5 +21,5 @@ struct Figure5Series {
 
 /// `hbac-cli figure5`: Figure 5's layout, delta_i above steps per trial (log scale) against
 /// trials, one line per seed, k1 and the band [k1/2, 3 k1/2] marked; .png, .pdf or .svg.
-std::string plotFigure5(const std::vector<Figure5Series>& series, double k1, const std::string& title,
+std::string plotFigure5(const std::vector<Figure5Series>& series, double k1, int bin, const std::string& title,
                         const std::string& path, int width, int height);

@@ -872,18 +872,7 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
         // the flat learner at the same budget, and under Response Induction the induction off.
         spec.controls = hbac::reproductionControls(spec.base);
         const json r = hbac::runGridSweep(spec, o.jobs);
-        std::string control = "—";
-        if (!spec.controls.empty()) {
-            control.clear();
-            for (const std::string& name : spec.controls) {
-                const json& c = r["paired"][name];
-                if (!control.empty())
-                    control += "; ";
-                control += name + " " + std::to_string(c["control"].get<int>()) + "/" + std::to_string(row.seeds)
-                    + " (" + std::to_string(c["treatment_only"].get<int>()) + " : "
-                    + std::to_string(c["control_only"].get<int>()) + ", " + hbac::formatP(c["p"].get<double>()) + ")";
-            }
-        }
+        const std::string control = hbac::controlsSummary(hbac::sweepReport(r).rows.front());
         const auto ratio = [&row, &percentages](const json& summary) {
             return std::to_string(summary["successes"].get<int>()) + "/" + std::to_string(row.seeds) + " ("
                 + percentages(summary["successes_ci95"]) + ")";
@@ -1040,7 +1029,7 @@ int cmdFigure5(const Figure5Options& o)
     const std::string title = "Response induction, phase II (" + std::filesystem::path(resolvePreset(o.preset)).filename().string()
         + "), " + std::to_string(o.bin) + "-trial bins";
     if (o.out) {
-        const std::string err = plotFigure5(series, k1, title, *o.out, o.plotSize.width, o.plotSize.height);
+        const std::string err = plotFigure5(series, k1, o.bin, title, *o.out, o.plotSize.width, o.plotSize.height);
         if (!err.empty())
             throw std::runtime_error(err);
     }

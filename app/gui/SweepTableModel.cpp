@@ -104,18 +104,8 @@ QString SweepTableModel::text(int row, int column) const
                                                 .arg(c.experiments)
                                                 .arg(c.successesNeedingTopLevel.value_or(0))
                                           : QStringLiteral("—");
-    case 13: {
-        QStringList parts;
-        for (const auto& k : c.controls)
-            parts << QString("%1 %2/%3 (%4 : %5, %6)")
-                         .arg(QString::fromStdString(k.name))
-                         .arg(k.successes)
-                         .arg(c.experiments)
-                         .arg(k.treatmentOnly)
-                         .arg(k.controlOnly)
-                         .arg(QString::fromStdString(hbac::formatP(k.p)));
-        return parts.isEmpty() ? QStringLiteral("—") : parts.join("; ");
-    }
+    case 13:
+        return QString::fromStdString(hbac::controlsSummary(c));
     }
     return {};
 }

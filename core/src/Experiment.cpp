@@ -184,8 +184,7 @@ const StepInfo& Experiment::step()
     info_.reinforcement = r;
     info_.failed = failed;
     // experiment.max_steps: the budget ends the run, inside a trial or at its end.
-    const bool budgetSpent = config_.experiment.max_steps > 0
-        && totalSteps_ + modelSteps_ >= static_cast<std::int64_t>(config_.experiment.max_steps);
+    const bool budgetSpent = stepBudgetSpent();
     info_.trialEnded = failed || stepInTrial_ >= config_.experiment.success_steps || budgetSpent;
     state_ = next;
     if (info_.trialEnded) {
@@ -216,9 +215,13 @@ void Experiment::updatePhase()
     ph.steps = totalSteps_;
     ph.finished = finished_;
     ph.success = success_;
-    const bool budgetSpent = config_.experiment.max_steps > 0
+    ph.endedBy = success_ ? "success" : !finished_ ? "" : stepBudgetSpent() ? "step limit" : "trial limit";
+}
+
+bool Experiment::stepBudgetSpent() const
+{
+    return config_.experiment.max_steps > 0
         && totalSteps_ + modelSteps_ >= static_cast<std::int64_t>(config_.experiment.max_steps);
-    ph.endedBy = success_ ? "success" : !finished_ ? "" : budgetSpent ? "step limit" : "trial limit";
 }
 
 double Experiment::currentDelta(int) const

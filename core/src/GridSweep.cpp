@@ -162,20 +162,29 @@ Config controlConfig(const Config& config, const std::string& name, std::int64_t
     return c;
 }
 
-std::int64_t plantStepsToSuccess(const ExperimentResult& r, const Config& config)
-{
-    if (!r.stepsToSuccess)
-        return -1;
-    return *r.stepsToSuccess + (config.hierarchy.levels > 1 ? 0 : r.modelTrainingSteps);
-}
-
 namespace {
+
+/// The plant steps a run spent outside its counted steps: a single level's model pretraining
+/// samples (a hierarchy counts its model phases among its steps).
+std::int64_t uncountedPlantSteps(const ExperimentResult& r, const Config& config)
+{
+    return config.hierarchy.levels > 1 ? 0 : r.modelTrainingSteps;
+}
 
 /// All plant steps of a run: a hierarchy's steps, a single level's with its model's samples.
 std::int64_t plantSteps(const ExperimentResult& r, const Config& config)
 {
-    return r.steps + (config.hierarchy.levels > 1 ? 0 : r.modelTrainingSteps);
+    return r.steps + uncountedPlantSteps(r, config);
 }
+
+} // namespace
+
+std::int64_t plantStepsToSuccess(const ExperimentResult& r, const Config& config)
+{
+    return r.stepsToSuccess ? *r.stepsToSuccess + uncountedPlantSteps(r, config) : -1;
+}
+
+namespace {
 
 json orNull(std::int64_t v)
 {
@@ -493,6 +502,22 @@ bool twoIntegers(const std::string& text, char sep, std::uint64_t& a, std::uint6
     return true;
 }
 
+/// obj[key]: null when the run did not succeed, else an integer in [0, hi]; -1 for null.
+std::int64_t nullUnlessSucceeded(const json& obj, const char* key, bool succeeded, double hi)
+{
+    using namespace statejson;
+    return in(obj, key, [&](const json& v) -> std::int64_t {
+        if (v.is_null()) {
+            if (succeeded)
+                fail("", "a successful run has a value here");
+            return -1;
+        }
+        if (!succeeded)
+            fail("", "only a successful run has a value here");
+        return integer(v, 0, hi);
+    });
+}
+
 /// One run of a sweep's output, checked against what the sweep's result JSON holds.
 void checkRun(const json& r, std::uint64_t seed, std::size_t phases, const std::vector<std::string>& controls)
 {
@@ -507,20 +532,8 @@ void checkRun(const json& r, std::uint64_t seed, std::size_t phases, const std::
     const auto steps = integer(r, "steps", 0, 9e15);
     integer(r, "model_training_steps", 0, 9e15);
     number(r, "model_error");
-    const auto nullOr = [&](const char* key, double hi) {
-        return in(r, key, [&](const json& v) -> std::int64_t {
-            if (v.is_null()) {
-                if (success)
-                    fail("", "a successful run has a value here");
-                return -1;
-            }
-            if (!success)
-                fail("", "only a successful run has a value here");
-            return integer(v, 0, hi);
-        });
-    };
-    nullOr("trials_to_success", static_cast<double>(std::max<std::int64_t>(trials - 1, 0)));
-    nullOr("steps_to_success", static_cast<double>(steps));
+    nullUnlessSucceeded(r, "trials_to_success", success, static_cast<double>(std::max<std::int64_t>(trials - 1, 0)));
+    nullUnlessSucceeded(r, "steps_to_success", success, static_cast<double>(steps));
     in(r, "phases", [&](const json& a) {
         array(a, phases);
         for (std::size_t k = 0; k < a.size(); ++k)
@@ -552,16 +565,7 @@ void checkRun(const json& r, std::uint64_t seed, std::size_t phases, const std::
         // exactly when the run succeeded.
         const auto outcome = [](const json& o, std::int64_t minSteps, bool succeeded) {
             const auto plant = integer(o, "plant_steps", static_cast<double>(minSteps), 9e15);
-            in(o, "plant_steps_to_success", [&](const json& v) -> std::int64_t {
-                if (v.is_null()) {
-                    if (succeeded)
-                        fail("", "a successful run has a value here");
-                    return -1;
-                }
-                if (!succeeded)
-                    fail("", "only a successful run has a value here");
-                return integer(v, 0, static_cast<double>(plant));
-            });
+            nullUnlessSucceeded(o, "plant_steps_to_success", succeeded, static_cast<double>(plant));
             return plant;
         };
         const auto plant = outcome(r, steps, success);

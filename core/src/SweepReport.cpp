@@ -108,6 +108,20 @@ std::string formatP(double p)
     return os.str();
 }
 
+std::string controlsSummary(const SweepReportRow& row)
+{
+    if (row.controls.empty())
+        return "—";
+    std::ostringstream out;
+    out.imbue(std::locale::classic());
+    for (std::size_t k = 0; k < row.controls.size(); ++k) {
+        const auto& c = row.controls[k];
+        out << (k ? "; " : "") << c.name << " " << c.successes << "/" << row.experiments << " (" << c.treatmentOnly
+            << " : " << c.controlOnly << ", " << formatP(c.p) << ")";
+    }
+    return out.str();
+}
+
 namespace {
 std::string whole(double v)
 {
@@ -131,36 +145,37 @@ std::string sweepMarkdown(const nlohmann::json& sweep)
     if (!report.rows.empty())
         for (const auto& c : report.rows.front().controls)
             controls.push_back(c.name);
-    std::string out = "|";
-    if (grid)
-        out += " cell |";
-    out += " SR (95 % CI) | N_ave (median) | M_ave (median) |";
+    std::ostringstream out;
+    out.imbue(std::locale::classic());
+    out << "|" << (grid ? " cell |" : "") << " SR (95 % CI) | N_ave (median) | M_ave (median) |";
     for (const std::string& name : controls)
-        out += " `" + name + "`: SR, ours only : its only, p, median Δ steps |";
-    out += "\n|";
+        out << " `" << name << "`: SR, ours only : its only, p, median Δ steps |";
+    out << "\n|";
     for (std::size_t k = 0; k < (grid ? 4 : 3) + controls.size(); ++k)
-        out += "---|";
-    out += "\n";
+        out << "---|";
+    out << "\n";
     for (const SweepReportRow& r : report.rows) {
-        out += "|";
+        out << "|";
         if (grid)
-            out += " " + r.cellText() + " |";
-        out += " " + std::to_string(r.successes) + "/" + std::to_string(r.experiments) + " (" + whole(100.0 * r.ciLow)
-            + "–" + whole(100.0 * r.ciHigh) + " %) | " + meanMedian(r.meanTrials, r.medianTrials) + " | "
-            + meanMedian(r.meanSteps, r.medianSteps) + " |";
+            out << " " << r.cellText() << " |";
+        out << " " << r.successes << "/" << r.experiments << " (" << whole(100.0 * r.ciLow) << "–"
+            << whole(100.0 * r.ciHigh) << " %) | " << meanMedian(r.meanTrials, r.medianTrials) << " | "
+            << meanMedian(r.meanSteps, r.medianSteps) << " |";
         for (const auto& c : r.controls) {
-            out += " " + std::to_string(c.successes) + "/" + std::to_string(r.experiments) + ", "
-                + std::to_string(c.treatmentOnly) + " : " + std::to_string(c.controlOnly) + ", " + formatP(c.p)
-                + ", " + (c.medianDifference ? (*c.medianDifference > 0 ? "+" : "") + whole(*c.medianDifference) : std::string("—"));
-            if (c.needingTopLevel)
-                out += "; needing the top level " + std::to_string(c.needingTopLevel->treatment) + " against "
-                    + std::to_string(c.needingTopLevel->control) + " (" + std::to_string(c.needingTopLevel->treatmentOnly)
-                    + " : " + std::to_string(c.needingTopLevel->controlOnly) + ", " + formatP(c.needingTopLevel->p) + ")";
-            out += " |";
+            out << " " << c.successes << "/" << r.experiments << ", " << c.treatmentOnly << " : " << c.controlOnly
+                << ", " << formatP(c.p) << ", ";
+            if (c.medianDifference)
+                out << (*c.medianDifference > 0 ? "+" : "") << whole(*c.medianDifference);
+            else
+                out << "—";
+            if (const auto& n = c.needingTopLevel)
+                out << "; needing the top level " << n->treatment << " against " << n->control << " ("
+                    << n->treatmentOnly << " : " << n->controlOnly << ", " << formatP(n->p) << ")";
+            out << " |";
         }
-        out += "\n";
+        out << "\n";
     }
-    return out;
+    return out.str();
 }
 
 SweepReport sweepReport(const nlohmann::json& sweep)

@@ -30,6 +30,19 @@ GridSweepSpec spec(const char* preset, std::uint64_t last)
     s.lastSeed = last;
     return s;
 }
+
+/// The outputs of `spec` run as shards 1..count of count, one job each.
+std::vector<json> shardsOf(const GridSweepSpec& spec, int count)
+{
+    std::vector<json> shards;
+    for (int k = 1; k <= count; ++k) {
+        GridSweepSpec part = spec;
+        part.shardIndex = k;
+        part.shardCount = count;
+        shards.push_back(runGridSweep(part, 1));
+    }
+    return shards;
+}
 } // namespace
 
 class TestGridSweep : public QObject {
@@ -106,13 +119,7 @@ private slots:
         for (const auto& r : whole["runs"])
             QCOMPARE(r["success_without_top_level"].get<bool>(),
                      runAnyExperiment(zero, r["seed"].get<std::uint64_t>()).success);
-        std::vector<json> shards;
-        for (int k = 1; k <= 2; ++k) {
-            GridSweepSpec part = s;
-            part.shardIndex = k;
-            part.shardCount = 2;
-            shards.push_back(runGridSweep(part, 1));
-        }
+        const std::vector<json> shards = shardsOf(s, 2);
         QCOMPARE(mergeSweeps(shards).dump(), whole.dump());
         GridSweepSpec plain = s;
         plain.evaluateStarts = 0; // (shards of other controls are of a different sweep: namedControls...)
@@ -211,13 +218,7 @@ private slots:
             QCOMPARE(sum["median_paired_steps_difference"].is_null(), both == 0);
         }
         QCOMPARE(whole["paired"]["top"]["control"].get<int>(), whole["successes_without_top_level"].get<int>());
-        std::vector<json> shards;
-        for (int k = 1; k <= 2; ++k) {
-            GridSweepSpec part = s;
-            part.shardIndex = k;
-            part.shardCount = 2;
-            shards.push_back(runGridSweep(part, 1));
-        }
+        const std::vector<json> shards = shardsOf(s, 2);
         QCOMPARE(mergeSweeps(shards).dump(), whole.dump());
         const auto refused = [&](const std::function<void(std::vector<json>&)>& doctor, const char* message) {
             std::vector<json> bad = shards;

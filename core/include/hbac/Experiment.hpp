@@ -166,6 +166,8 @@ private:
     void pretrainUnit(bool learn);
     void startTrial();
     void updatePhase();
+    /// experiment.max_steps reached: plant steps, the model's pretraining samples included.
+    bool stepBudgetSpent() const;
 
     Config config_;
     std::optional<Config> pendingReset_;

@@ -66,6 +66,11 @@ SweepReport sweepReport(const nlohmann::json& sweep);
 /// only), the exact McNemar p and the median paired difference of plant steps to success.
 std::string sweepMarkdown(const nlohmann::json& sweep);
 
+/// Each control of a row as the reproduction and the Experiments table show it, "; " between
+/// them: "top 0/10 (10 : 0, p = 0.00195)" (its successes, ours only : its only, the exact p);
+/// "—" without controls.
+std::string controlsSummary(const SweepReportRow& row);
+
 /// An exact p as tables print it: "p = " and three significant digits, or "p < 0.001".
 std::string formatP(double p);
 
