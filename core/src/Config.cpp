@@ -460,8 +460,10 @@ std::vector<ParamInfo> buildTable()
                         "Trial limit: the experiment fails when it is reached (1,200 Indirect, "
                         "3,000 Direct, Table 1)."));
     t.push_back(integer("experiment.max_steps", FIELD(experiment.max_steps), "steps", 0, 2e9,
-                        "A single level's step budget: the run ends without success once its plant "
-                        "steps, the model's pretraining samples included, reach this many; 0 sets no "
+                        "The run's step budget: the run ends without success once its plant "
+                        "steps (a single level's model pretraining samples included; a hierarchy's "
+                        "phases of every level) reach this many, inside a trial or at its end; a "
+                        "hierarchy then ends in the phase it was in, the later phases not run. 0 sets no "
                         "limit. `sweep --control flat` gives the flat learner the steps of the "
                         "hierarchy's run on the same seed."));
     t.push_back(integer("experiment.success_steps", FIELD(experiment.success_steps), "steps", 1,
@@ -810,10 +812,6 @@ void validate(const Config& c)
     if (c.hierarchy.levels <= 1 && c.architecture == Architecture::Indirect && steps > kMaxPretrainSteps)
         throw ConfigError("bac.model.train_steps × (1 + bac.model.epochs) = " + std::to_string(steps)
                           + " pretraining steps; a single level takes at most 100000000");
-    if (c.experiment.max_steps > 0 && c.hierarchy.levels > 1)
-        throw ConfigError("experiment.max_steps (" + std::to_string(c.experiment.max_steps) + ") is a single "
-                          "level's step budget; a hierarchy's phases have budgets of their own "
-                          "(phases.control_budget_steps, phases.top_max_trials)");
     if (c.phases.zero_level != 0 && (c.phases.zero_level < 2 || c.phases.zero_level >= c.hierarchy.levels))
         throw ConfigError(c.hierarchy.levels < 3
             ? "phases.zero_level = " + std::to_string(c.phases.zero_level) + " holds a level between the lowest "

@@ -491,6 +491,43 @@ void HierarchicalBac::endPhase(const std::string& endedBy, bool success)
     startPhase();
 }
 
+void HierarchicalBac::stopAtStepBudget()
+{
+    // experiment.max_steps: the trial under way is cut and recorded as a single level's is; the
+    // phase ends unsuccessful and the phases after it end without having run.
+    if (stepInTrial_ > 0) {
+        Phase& ph = phases_[static_cast<std::size_t>(phase_)];
+        ++ph.trials;
+        ++totalTrials_;
+        trialSteps_.push_back(stepInTrial_);
+        trialPhase_.push_back(phase_);
+        for (int k = 0; k < levels_[0].plans; ++k)
+            trialDelta_.push_back(currentDelta(k));
+        trialDiversity_.push_back(responseDiversity());
+    }
+    for (std::size_t k = static_cast<std::size_t>(phase_); k < phases_.size(); ++k) {
+        Phase& ph = phases_[k];
+        ph.finished = true;
+        ph.success = false;
+        ph.endedBy = "step limit";
+        if (ph.kind == PhaseKind::Model && static_cast<int>(k) == phase_)
+            ph.modelError = validationError(ph.level);
+    }
+    for (auto& L : levels_) {
+        L.bac->actionLearning = false;
+        L.bac->criticLearning = false;
+    }
+    phase_ = static_cast<int>(phases_.size()) - 1;
+    finished_ = true;
+    success_ = false;
+    // As a phase change would: a model phase's samples are kept only while it runs.
+    train_.clear();
+    validation_.clear();
+    samplesSinceCheck_ = 0;
+    bestValidation_ = std::numeric_limits<double>::infinity();
+    stalledChecks_ = 0;
+}
+
 bool HierarchicalBac::setParameter(const std::string& key, const std::string& value)
 {
     Config edited = config_;
@@ -624,6 +661,9 @@ const StepInfo& HierarchicalBac::step()
         endTrial(poleFailed, cartFailed);
     else if (ph.kind == PhaseKind::Model && modelPhaseDone())
         startTrial();
+    if (!finished_ && config_.experiment.max_steps > 0
+        && totalSteps_ >= static_cast<std::int64_t>(config_.experiment.max_steps))
+        stopAtStepBudget();
     return info_;
 }
 

@@ -296,7 +296,7 @@ private slots:
         QTest::newRow("no number") << "three-level-cascade.json" << "level=" << "expected level=K";
         QTest::newRow("a key that is not one") << "ri-indirect.json" << "ri.k3=1" << "--control 'ri.k3=1': unknown key 'ri.k3'";
         QTest::newRow("a value out of range") << "ri-indirect.json" << "ri.k2=-1" << "--control 'ri.k2=-1'";
-        QTest::newRow("an edit the preset cannot take") << "ri-indirect.json" << "experiment.max_steps=10" << "single level's step budget";
+        QTest::newRow("an edit the preset cannot take") << "ri-indirect.json" << "phases.zero_level=2" << "needs hierarchy.levels = 3";
     }
 
     void controlsAreCheckedAgainstThePreset()

@@ -495,6 +495,75 @@ private slots:
         QCOMPARE(h.phases()[1].endedBy, std::string("budget"));
     }
 
+    // experiment.max_steps ends a hierarchy where the budget falls: inside a trial of any phase or
+    // on the step that ends one. The run is then finished, in its last phase, unsuccessful; the
+    // phase it was in and every later one say "step limit"; its state saves and loads (the
+    // invariants of a finished run hold) and the run up to the budget is the unbudgeted run's.
+    void stepBudgetEndsAHierarchyInItsPhase()
+    {
+        const Config free = preset("table2-indirect-erl.json");
+        HierarchicalBac straight(free, 3);
+        std::vector<std::int64_t> budgets, trialEnds;
+        std::vector<std::int64_t> phaseStart(straight.phases().size(), -1);
+        std::int64_t steps = 0;
+        while (!straight.finished() && straight.phaseIndex() < 3) {
+            const int before = straight.phaseIndex();
+            const bool ended = straight.step().trialEnded;
+            ++steps;
+            if (ended && straight.phaseIndex() == before && trialEnds.size() < 3 && before == 1)
+                trialEnds.push_back(steps);
+            if (straight.phaseIndex() != before)
+                phaseStart[static_cast<std::size_t>(straight.phaseIndex())] = steps;
+        }
+        QVERIFY(phaseStart[3] > 0);
+        // Inside phases I, II and III, at the first step of phase IV, inside it, and on the
+        // step that ends a trial of phase II.
+        budgets = {1, phaseStart[1] / 2, (phaseStart[1] + phaseStart[2]) / 2,
+                   (phaseStart[2] + phaseStart[3]) / 2, phaseStart[3] + 1, phaseStart[3] + 5000,
+                   trialEnds.at(2)};
+        for (const std::int64_t budget : budgets) {
+            Config c = free;
+            c.experiment.max_steps = static_cast<int>(budget);
+            validate(c);
+            HierarchicalBac h(c, 3);
+            HierarchicalBac reference(free, 3);
+            std::int64_t n = 0;
+            while (!h.finished()) {
+                const auto& a = h.step();
+                const auto& b = reference.step();
+                QCOMPARE(a.state.x, b.state.x);
+                QCOMPARE(a.action, b.action);
+                ++n;
+            }
+            QCOMPARE(n, budget);
+            const auto r = h.result();
+            QVERIFY(!r.success);
+            QCOMPARE(r.steps, budget);
+            QCOMPARE(h.phaseIndex(), static_cast<int>(r.phases.size()) - 1);
+            int cut = 0;
+            while (cut < static_cast<int>(r.phases.size()) && r.phases[static_cast<std::size_t>(cut)].endedBy != "step limit")
+                ++cut;
+            QVERIFY2(cut < static_cast<int>(r.phases.size()), std::to_string(budget).c_str());
+            QVERIFY(budget > (cut == 0 ? 0 : phaseStart[static_cast<std::size_t>(cut)] - 1));
+            for (std::size_t k = static_cast<std::size_t>(cut); k < r.phases.size(); ++k) {
+                QCOMPARE(r.phases[k].endedBy, std::string("step limit"));
+                QVERIFY(!r.phases[k].success);
+                if (k > static_cast<std::size_t>(cut))
+                    QCOMPARE(r.phases[k].steps, std::int64_t(0));
+            }
+            // The cut trial is recorded after those the unbudgeted run had recorded by then.
+            std::vector<int> expected = reference.result().trialSteps;
+            if (reference.runState().stepInTrial > 0)
+                expected.push_back(reference.runState().stepInTrial);
+            QCOMPARE(r.trialSteps, expected);
+            QCOMPARE(r.trials, static_cast<int>(expected.size()));
+            HierarchicalBac loaded(c, 3);
+            loaded.setRunState(nlohmann::json(h.runState()).get<HierarchicalBac::State>());
+            QVERIFY(loaded.finished());
+            QCOMPARE(nlohmann::json(loaded.runState()).dump(), nlohmann::json(h.runState()).dump());
+        }
+    }
+
     void resultListsEveryPhase()
     {
         Config c = preset("table2-direct-erl.json");

@@ -124,6 +124,20 @@ private slots:
         resumeAnywhere(c, "table2-indirect-erl.json --control " + control.toStdString(), seed);
     }
 
+    // A hierarchy with a step budget (a study's learners): the run ends inside phase II, the
+    // later phases not run; saved and resumed anywhere, at the budget's step too.
+    void resumeABudgetedHierarchyAnywhere()
+    {
+        Config c = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/table2-indirect-erl.json");
+        c.experiment.max_steps = 41234;
+        Trainer t(c, 2);
+        runOn(t);
+        QVERIFY(!t.result().success);
+        QCOMPARE(t.result().steps, std::int64_t(41234));
+        QCOMPARE(t.result().phases[1].endedBy, std::string("step limit"));
+        resumeAnywhere(c, "table2-indirect-erl.json --set experiment.max_steps=41234", 2);
+    }
+
 private:
     void resumeAnywhere(const Config& c, const std::string& name, int seed)
     {

@@ -153,6 +153,8 @@ private:
     void buildPhases();
     void startPhase();
     void endPhase(const std::string& endedBy, bool success);
+    /// experiment.max_steps reached: the run ends in the phase it is in (see Config.cpp).
+    void stopAtStepBudget();
     void startTrial();
     void decide(int i);
     /// `ph` is the top level's control phase, run as a control (phases.top_policy other than
