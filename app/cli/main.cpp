@@ -1185,6 +1185,11 @@ int cmdRoles(const RolesOptions& o)
         {"samples", e.samples},
         {"control_interval_s", e.tau},
         {"fit_rms", e.fitRms},
+        {"time_scales", {{"fast_s", e.fastTime},
+                         {"slow_s", e.slowTime},
+                         {"slow_over_fast", e.timeScaleRatio()},
+                         {"slow_is", "the track's crossing time sqrt(2 x_limit / (g tan theta_limit)); "
+                                     "the cart's modes are an integrator's (docs/roles.md)"}}},
         {"variables", variables},
         {"modes", modes},
         {"assignment", {{"low", low}, {"high", high}}}};

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace hbac {
 
@@ -99,7 +100,22 @@ RoleEstimate estimateRoles(const Config& config, std::uint64_t seed, int samples
     // no variable is fast.
     for (auto& v : out.variables)
         v.fast = gap >= std::log(kRoleSeparation) && std::log(v.timeConstant) < cut;
+    double fastest = kSlowestTimeConstant;
+    for (const auto& v : out.variables) {
+        fastest = std::min(fastest, v.timeConstant);
+        if (v.fast)
+            out.fastTime = std::max(out.fastTime, v.timeConstant);
+    }
+    if (out.fastTime == 0.0)
+        out.fastTime = fastest;
+    out.slowTime = trackTime(config.plant);
     return out;
+}
+
+double trackTime(const CartPoleParams& plant)
+{
+    const double a = plant.gravity * std::tan(plant.theta_limit_deg * 3.14159265358979323846 / 180.0);
+    return a > 0.0 ? std::sqrt(2.0 * plant.x_limit / a) : std::numeric_limits<double>::infinity();
 }
 
 } // namespace hbac

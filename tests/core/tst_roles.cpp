@@ -89,6 +89,36 @@ private slots:
         }
     }
 
+    // The two time scales of the time-scale study: the fast one is the pole's time constant
+    // (the fast variables'), the slow one the track's crossing time, sqrt(2 x_limit / (g tan
+    // theta_limit)) = 1.518 s for the default plant, whatever the servo rate; the ratio falls
+    // as 1/sqrt(L) with the pole's length and grows as sqrt(x_limit) with the track's.
+    void timeScalesAreThePolesAndTheTracks()
+    {
+        Config c = preset("table1-case1-indirect-50hz.json");
+        const RoleEstimate base = estimateRoles(c, 1);
+        QCOMPARE(base.fastTime, variable(base, "theta").timeConstant);
+        QVERIFY(std::abs(base.slowTime - 1.5183) < 1e-3);
+        QVERIFY(std::abs(base.timeScaleRatio() - base.slowTime / base.fastTime) < 1e-12);
+        for (double hz : {17.0, 200.0}) {
+            Config d = c;
+            d.plant.servo_rate_hz = hz;
+            const RoleEstimate e = estimateRoles(d, 1);
+            QCOMPARE(e.slowTime, base.slowTime);
+            QVERIFY(std::abs(e.fastTime / base.fastTime - 1.0) < 0.05);
+        }
+        Config longPole = c;
+        longPole.plant.pole_length = 16.0;
+        const double r = estimateRoles(longPole, 1).timeScaleRatio() / base.timeScaleRatio();
+        QVERIFY2(std::abs(r - 0.25) < 0.05, qPrintable(QString::number(r)));
+        Config longTrack = c;
+        longTrack.plant.x_limit = 4 * 2.4;
+        QVERIFY(std::abs(trackTime(longTrack.plant) / base.slowTime - 2.0) < 1e-9);
+        Config noGravity = c;
+        noGravity.plant.gravity = 0.0;
+        QVERIFY(std::isinf(trackTime(noGravity.plant)));
+    }
+
     void deterministicAndRefusesTooFewSamples()
     {
         const Config c = preset("table1-case1-indirect-50hz.json");

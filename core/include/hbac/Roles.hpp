@@ -41,7 +41,21 @@ struct RoleEstimate {
     int samples = 0;
     double fitRms = 0.0;        ///< root mean square of the fit's residuals, over all variables
     double tau = 0.0;           ///< the control interval [s]
+    /// The fast time scale: the longest time constant among the fast variables (with none fast,
+    /// the shortest of all) [s].
+    double fastTime = 0.0;
+    /// The slow time scale [s]. The cart's modes are an integrator's: their estimated time constant
+    /// is set by the noise of the data (tens to thousands of seconds), not by the plant. The time
+    /// on which the slow variables matter to the task is the track's: from rest at the centre to
+    /// the end of the track (x_limit) at the largest acceleration a balanced pole allows, g tan
+    /// theta_limit (the pole held at its failure angle), T = sqrt(2 x_limit / (g tan theta_limit)).
+    double slowTime = 0.0;
+    /// slowTime / fastTime: how far apart the two time scales are (the time-scale study's axis).
+    double timeScaleRatio() const { return slowTime / fastTime; }
 };
+
+/// The track's time scale of `plant` (RoleEstimate::slowTime) [s]; infinite with gravity 0.
+double trackTime(const CartPoleParams& plant);
 
 /// Fast and slow are told apart only by a gap of at least this factor between time constants;
 /// without one, no variable is fast.
