@@ -20,6 +20,7 @@ add_library(hbac_core STATIC
   src/Run.cpp
   src/StateJson.cpp
   src/Statistics.cpp
+  src/Study.cpp
   src/Sweep.cpp
   src/SweepReport.cpp
   src/Trainer.cpp

@@ -6,6 +6,7 @@ add_library(hbac_widgets STATIC
   ParameterPanel.cpp ParameterPanel.h
   PhaseStepper.cpp PhaseStepper.h
   PlotStyle.cpp PlotStyle.h
+  StudyChart.cpp StudyChart.h
   SweepCharts.cpp SweepCharts.h
   TrainingPlots.cpp TrainingPlots.h
 )

@@ -1,6 +1,9 @@
 #include "ResultPlot.h"
 
+#include "StudyChart.h"
 #include "TrainingPlots.h"
+
+#include <nlohmann/json.hpp>
 
 #include <QApplication>
 #include <qcustomplot.h>
@@ -138,5 +141,19 @@ std::string plotFigure5(const std::vector<Figure5Series>& series, double k1, int
     QString error;
     if (!TrainingPlots::exportPlot(&plot, file, width, height, &error))
         return error.toStdString();
+    return {};
+}
+
+std::string plotStudy(const nlohmann::json& study, const std::string& prefix, int width, int height)
+{
+    const auto app = ensureApplication();
+    StudyChart chart;
+    QString error;
+    if (!chart.setStudy(study, &error))
+        return error.toStdString();
+    chart.resize(width, height);
+    for (const char* ext : {".png", ".svg"})
+        if (!TrainingPlots::exportPlot(chart.plot(), QString::fromStdString(prefix + ext), width, height, &error))
+            return error.toStdString();
     return {};
 }

@@ -5,6 +5,8 @@
 
 #include "hbac/Experiment.hpp"
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -23,3 +25,6 @@ struct Figure5Series {
 /// trials, one line per seed, k1 and the band [k1/2, 3 k1/2] marked; .png, .pdf or .svg.
 std::string plotFigure5(const std::vector<Figure5Series>& series, double k1, int bin, const std::string& title,
                         const std::string& path, int width, int height);
+
+/// `hbac-cli study --figure PREFIX`: the study's figure (StudyChart) as PREFIX.png and PREFIX.svg.
+std::string plotStudy(const nlohmann::json& study, const std::string& prefix, int width, int height);

@@ -215,6 +215,8 @@ json specJson(const GridSweepSpec& s)
                 {"grid", grid}};
     if (!s.controls.empty())
         out["controls"] = s.controls;
+    if (s.plantSteps)
+        out["plant_steps"] = true;
     return out;
 }
 
@@ -430,10 +432,12 @@ json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
             r["frozen_starts"] = ev.starts;
             r["frozen_balanced"] = ev.balanced;
         }
+        if (!spec.controls.empty() || spec.plantSteps) {
+            r["plant_steps"] = plantSteps(result, config);
+            r["plant_steps_to_success"] = orNull(plantStepsToSuccess(result, config));
+        }
         if (!spec.controls.empty()) {
             const std::int64_t budget = plantSteps(result, config);
-            r["plant_steps"] = budget;
-            r["plant_steps_to_success"] = orNull(plantStepsToSuccess(result, config));
             const bool withTop = std::find(spec.controls.begin(), spec.controls.end(), "top") != spec.controls.end();
             json controls = json::object();
             for (const std::string& name : spec.controls) {
@@ -519,7 +523,8 @@ std::int64_t nullUnlessSucceeded(const json& obj, const char* key, bool succeede
 }
 
 /// One run of a sweep's output, checked against what the sweep's result JSON holds.
-void checkRun(const json& r, std::uint64_t seed, std::size_t phases, const std::vector<std::string>& controls)
+void checkRun(const json& r, std::uint64_t seed, std::size_t phases, const std::vector<std::string>& controls,
+              bool plantStepsAlways)
 {
     using namespace statejson;
     if (!r.is_object())
@@ -558,8 +563,11 @@ void checkRun(const json& r, std::uint64_t seed, std::size_t phases, const std::
     // sweep --control: every control named by the sweep, each outcome consistent in itself and
     // with the run it is beside.
     const bool withTop = std::find(controls.begin(), controls.end(), "top") != controls.end();
-    if (!controls.empty() || r.contains("controls") || r.contains("plant_steps")) {
-        if (controls.empty())
+    if (!controls.empty() || plantStepsAlways || r.contains("controls") || r.contains("plant_steps")) {
+        if (controls.empty() && !plantStepsAlways)
+            fail(r.contains("controls") ? "controls" : "plant_steps",
+                 "the sweep names no controls, but this run has them");
+        if (controls.empty() && r.contains("controls"))
             fail("controls", "the sweep names no controls, but this run has them");
         // Plant steps: at least the learning steps; to success: at most the plant steps, a number
         // exactly when the run succeeded.
@@ -573,7 +581,8 @@ void checkRun(const json& r, std::uint64_t seed, std::size_t phases, const std::
             fail("plant_steps_to_success", "is below steps_to_success");
         if (withTop && !r.contains("success_without_top_level"))
             fail("success_without_top_level", "missing (the sweep runs the top-level control)");
-        in(r, "controls", [&](const json& all) {
+        if (!controls.empty())
+          in(r, "controls", [&](const json& all) {
             if (!all.is_object() || all.size() != controls.size())
                 fail("", "expected an object of the sweep's " + std::to_string(controls.size()) + " controls");
             for (const std::string& name : controls) {
@@ -641,6 +650,11 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
             bad(i, "not a sweep output (fields 'preset', 'seeds' and 'grid')");
     }
     json spec = {{"preset", shards[0]["preset"]}, {"seeds", shards[0]["seeds"]}, {"grid", shards[0]["grid"]}};
+    const bool plantStepsAlways = shards[0].value("plant_steps", json(false)) == json(true);
+    if (shards[0].contains("plant_steps") && !plantStepsAlways)
+        bad(0, "field 'plant_steps': expected true or no field");
+    if (plantStepsAlways)
+        spec["plant_steps"] = true;
     std::vector<std::string> controls;
     if (shards[0].contains("controls")) {
         const json& list = shards[0]["controls"];
@@ -704,7 +718,8 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
         seen[static_cast<std::size_t>(k - 1)] = true;
         shardOf[i] = static_cast<int>(k - 1);
         if (s["preset"] != spec["preset"] || s["seeds"] != spec["seeds"] || s["grid"] != spec["grid"]
-            || s.value("controls", json()) != spec.value("controls", json()))
+            || s.value("controls", json()) != spec.value("controls", json())
+            || s.value("plant_steps", json()) != spec.value("plant_steps", json()))
             bad(i, "is from a different sweep (preset, seeds, grid or controls differ from the first shard's)");
     }
     for (std::size_t k = 0; k < seen.size(); ++k)
@@ -749,7 +764,7 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
                     && run["phases"].is_array())
                     phases = run["phases"].size();
                 try {
-                    checkRun(run, first + u, phases, controls);
+                    checkRun(run, first + u, phases, controls, plantStepsAlways);
                 } catch (const StateError& e) {
                     bad(i, "field '" + where + (e.path().empty() ? "" : "." + e.path()) + "': " + e.why());
                 }

@@ -31,6 +31,8 @@ struct GridSweepSpec {
     /// Controls run beside every seed (sweep --control NAME, see controlConfig), in this order;
     /// each run reports each control's outcome and each cell the paired table and test.
     std::vector<std::string> controls;
+    /// Every run with plant_steps and plant_steps_to_success (as with controls; a study's runs).
+    bool plantSteps = false;
     /// Runs each finished run's frozen policy from this many random starts (0: not at all).
     int evaluateStarts = 0;
 };
