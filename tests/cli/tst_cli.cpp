@@ -958,9 +958,9 @@ private slots:
         QVERIFY(f.open(QIODevice::ReadOnly));
         QString text = QString::fromUtf8(f.readAll());
         f.close();
-        const int at = text.indexOf("experiment.success_steps=1000 --jobs 2 --markdown -->");
+        const qsizetype at = text.indexOf("experiment.success_steps=1000 --jobs 2 --markdown -->");
         QVERIFY(at > 0);
-        const int row = text.indexOf("\n| ", text.indexOf("|---|", at)) + 1; // the block's first row
+        const qsizetype row = text.indexOf("\n| ", text.indexOf("|---|", at)) + 1; // the block's first row
         QVERIFY2(row > at, "the block does not hold its row");
         text.insert(row + 2, "9"); // "| 28/30" becomes "| 928/30"
 
@@ -1254,6 +1254,103 @@ private slots:
         bad = cli({"merge", files[0], files[0], files[1]});
         QCOMPARE(bad.code, 2);
         QVERIFY(bad.err.contains("twice"));
+    }
+
+    // The shipped time-scale study, --quick: JSON, CSV, the figure as PNG and SVG, the Markdown
+    // table; the same read back with --result; in two shards merged (bit for bit); bad specs and
+    // misuse refused by name.
+    void quickStudyWritesEveryOutput()
+    {
+        QTemporaryDir dir;
+        const QString spec = presetPath("studies/time-scales.json");
+        const QString out = dir.filePath("study.json"), csv = dir.filePath("study.csv"), fig = dir.filePath("fig");
+        const Run r = cli({"study", "--spec", spec, "--quick", "--jobs", "2", "--out", out, "--csv", csv, "--figure", fig,
+                           "--plot-size", "1200x700"});
+        QCOMPARE(r.code, 0);
+        QVERIFY2(r.err.contains("hbac-cli study: "), qPrintable(r.err));
+        QFile f(out);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QByteArray written = f.readAll();
+        QCOMPARE(QString::fromUtf8(written), r.out);
+        const QJsonObject j = json(r.out);
+        QVERIFY(j["study"].toObject()["quick"].toBool());
+        QCOMPARE(j["budget"].toInt(), 20000);
+        const QJsonArray learners = j["learners"].toArray(), cells = j["cells"].toArray();
+        QCOMPARE(learners.size(), 6);
+        QCOMPARE(cells.size(), 4); // each axis's first and last value
+        // The ratio spans 1.5 decades in the shipped grid's corners.
+        double lo = 1e300, hi = 0.0;
+        for (const auto& c : cells) {
+            lo = std::min(lo, c.toObject()["ratio"].toDouble());
+            hi = std::max(hi, c.toObject()["ratio"].toDouble());
+        }
+        QVERIFY2(std::log10(hi / lo) >= 1.45, qPrintable(QString("%1 to %2").arg(lo).arg(hi)));
+        for (const auto& l : learners)
+            for (const auto& c : l.toObject()["sweep"].toObject()["cells"].toArray())
+                for (const auto& run : c.toObject()["runs"].toArray())
+                    QVERIFY(run.toObject()["plant_steps"].toInteger() <= 20000);
+        QFile c(csv);
+        QVERIFY(c.open(QIODevice::ReadOnly));
+        const QList<QByteArray> rows = c.readAll().trimmed().split('\n');
+        QCOMPARE(rows.size(), 1 + 4 * 6);
+        QVERIFY(rows[0].startsWith("plant.pole_length,plant.servo_rate_hz,tau_fast_s,tau_slow_s,ratio,learner"));
+        QCOMPARE(QImage(fig + ".png").size(), QSize(1200, 700));
+        QFile svg(fig + ".svg");
+        QVERIFY(svg.open(QIODevice::ReadOnly) && svg.readAll().contains("<svg"));
+        // Read back: the same table and CSV from the file; a doctored file is refused.
+        const Run md = cli({"study", "--result", out, "--markdown"});
+        QCOMPARE(md.code, 0);
+        QVERIFY2(md.out.startsWith("| plant.pole_length | plant.servo_rate_hz | τ_slow/τ_fast | flat |"), qPrintable(md.out));
+        QCOMPARE(md.out.count('\n'), 2 + 4 + 2);
+        QJsonObject doctored = j;
+        QJsonArray dc = doctored["cells"].toArray();
+        QJsonObject c0 = dc[0].toObject();
+        QJsonObject ls = c0["learners"].toObject();
+        QJsonObject flat = ls["flat"].toObject();
+        flat["successes"] = 2;
+        ls["flat"] = flat;
+        c0["learners"] = ls;
+        dc[0] = c0;
+        doctored["cells"] = dc;
+        QFile d(dir.filePath("doctored.json"));
+        QVERIFY(d.open(QIODevice::WriteOnly));
+        d.write(QJsonDocument(doctored).toJson());
+        d.close();
+        Run bad = cli({"study", "--result", d.fileName(), "--markdown"});
+        QCOMPARE(bad.code, 2);
+        QVERIFY2(bad.err.contains("field 'cells' is not what its runs give"), qPrintable(bad.err));
+        // Two shards merge into the whole.
+        QStringList shards;
+        for (int i = 1; i <= 2; ++i) {
+            shards << dir.filePath(QString("s%1.json").arg(i));
+            QCOMPARE(cli({"study", "--spec", spec, "--quick", "--shard", QString("%1/2").arg(i), "--out", shards.back()}).code, 0);
+        }
+        const Run merged = cli({"merge", shards[1], shards[0]});
+        QCOMPARE(merged.code, 0);
+        QCOMPARE(merged.out, r.out);
+        bad = cli({"merge", shards[0]});
+        QCOMPARE(bad.code, 2);
+        QVERIFY2(bad.err.contains("2/2 is missing"), qPrintable(bad.err));
+        // Misuse and bad specs.
+        bad = cli({"study"});
+        QCOMPARE(bad.code, 2);
+        QVERIFY2(bad.err.contains("--spec FILE") && bad.err.contains("--result FILE"), qPrintable(bad.err));
+        bad = cli({"study", "--result", out, "--quick"});
+        QCOMPARE(bad.code, 2);
+        QVERIFY2(bad.err.contains("go with --spec"), qPrintable(bad.err));
+        QFile broken(dir.filePath("broken.json"));
+        QVERIFY(broken.open(QIODevice::WriteOnly));
+        broken.write("{\"learners\": [], \"grid\": [], \"seeds\": [1, 2], \"success\": \"policy\", \"budget\": 10}");
+        broken.close();
+        bad = cli({"study", "--spec", broken.fileName()});
+        QCOMPARE(bad.code, 2);
+        QVERIFY2(bad.err.contains("learners: expected an array of 1 to 32 learners"), qPrintable(bad.err));
+        bad = cli({"study", "--spec", dir.filePath("none.json")});
+        QCOMPARE(bad.code, 2);
+        QVERIFY2(bad.err.contains("none.json"), qPrintable(bad.err));
+        bad = cli({"study", "--result", presetPath("table2-indirect-erl.json")});
+        QCOMPARE(bad.code, 2);
+        QVERIFY2(bad.err.contains("is not a study's output"), qPrintable(bad.err));
     }
 
     void gridExpandsEveryCombination()
