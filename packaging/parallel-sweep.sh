@@ -4,12 +4,19 @@
 # unsharded sweep prints. Extra sweep options follow the seeds (values without spaces):
 #   packaging/parallel-sweep.sh 4 presets/table1-case1-indirect-50hz.json 1-300 > sweep.json
 #   packaging/parallel-sweep.sh 8 presets/ri-indirect.json 1-40 --grid ri.k1=0.2,0.35 > grid.json
+# or one hbac-cli study (its shards, the same way), extra study options after the spec:
+#   packaging/parallel-sweep.sh 8 --study presets/studies/time-scales.json > study.json
 # hbac-cli is build/app/hbac-cli under the current folder if it is there, else the one on PATH
 # (the installed package); HBAC_CLI=/path/to/hbac-cli chooses another.
 set -euo pipefail
-usage="usage: parallel-sweep.sh N PRESET SEEDS [SWEEP OPTIONS...]"
+usage="usage: parallel-sweep.sh N PRESET SEEDS [SWEEP OPTIONS...] or N --study SPEC [STUDY OPTIONS...]"
 (($# >= 3)) || { echo "$usage" >&2; exit 2; }
-n=$1 preset=$2 seeds=$3
+n=$1
+if [ "$2" = --study ]; then
+  command=(study --spec "$3")
+else
+  command=(sweep --preset "$2" --seeds "$3")
+fi
 shift 3
 [[ $n =~ ^[1-9][0-9]*$ ]] || { echo "parallel-sweep: N must be a positive integer, not '$n'" >&2; exit 2; }
 command -v parallel >/dev/null || { echo "parallel-sweep: GNU parallel is not installed" >&2; exit 2; }
@@ -23,5 +30,5 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 # Every value goes to hbac-cli as one word, whatever it holds (parallel's --quote).
 seq 1 "$n" | parallel --will-cite --halt now,fail=1 --quote \
-  "$cli" sweep --preset "$preset" --seeds "$seeds" "$@" --jobs 1 --shard "{}/$n" --out "$out/shard-{}.json"  > /dev/null
+  "$cli" "${command[@]}" "$@" --jobs 1 --shard "{}/$n" --out "$out/shard-{}.json"  > /dev/null
 "$cli" merge "$out"/shard-*.json

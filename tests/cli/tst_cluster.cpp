@@ -43,8 +43,8 @@ Result shell(const QString& line, const QString& dir, const QProcessEnvironment&
     return r;
 }
 
-/// The lines of the README's "```sh cluster" blocks, in order.
-QStringList readmeClusterLines()
+/// The lines of the README's "```sh cluster" blocks (or those of another tag), in order.
+QStringList readmeClusterLines(const QString& tag = QStringLiteral("cluster"))
 {
     QFile f(kSource + "/README.md");
     if (!f.open(QIODevice::ReadOnly | QIODevice::Text))
@@ -53,7 +53,7 @@ QStringList readmeClusterLines()
     bool in = false;
     for (const QString& line : QString::fromUtf8(f.readAll()).split('\n')) {
         if (line.startsWith("```")) {
-            in = !in && line.trimmed() == "```sh cluster";
+            in = !in && line.trimmed() == "```sh " + tag;
             continue;
         }
         if (in && !line.trimmed().isEmpty() && !line.startsWith('#'))
@@ -206,6 +206,36 @@ private slots:
         for (const QString& log : logs)
             QVERIFY2(readAll(other.filePath(log)).contains("cannot open preset"), qPrintable(log));
         QVERIFY(QDir(work2 + "/sweep-shards").isEmpty());
+    }
+
+    // The README's study on the cluster, with --quick: the array's shards merge into exactly
+    // the unsharded study, and the merged result draws; the same with GNU parallel.
+    void readmeStudyOnSlurmEqualsTheUnshardedStudy()
+    {
+        const QStringList lines = readmeClusterLines("cluster-study");
+        QCOMPARE(lines.size(), 3);
+        const QString sbatch = lines[0], merge = lines[1], draw = lines[2];
+        QVERIFY2(sbatch.startsWith("sbatch --array=1-8 packaging/slurm-sweep.sh --study "), qPrintable(sbatch));
+        const QString spec = QString(sbatch).remove("sbatch --array=1-8 packaging/slurm-sweep.sh --study ");
+        QTemporaryDir dir;
+        const QString work = workFolder(dir, true);
+        const QStringList tasks = submitAndWait(QString(sbatch).replace("--array=1-8", "--array=1-3") + " --quick", work, env_);
+        QCOMPARE(tasks, QStringList({"COMPLETED 0:0", "COMPLETED 0:0", "COMPLETED 0:0"}));
+        const Result merged = shell(merge, work, env_);
+        QVERIFY2(merged.code == 0, qPrintable(merged.err));
+        const Result unsharded = shell("build/app/hbac-cli study --spec " + spec + " --quick", work, env_);
+        QVERIFY2(unsharded.code == 0, qPrintable(unsharded.err));
+        const QByteArray study = readAll(dir.filePath("study.json"));
+        QVERIFY(study.contains("\"time_scales\""));
+        QCOMPARE(study, unsharded.out.toUtf8());
+        const Result drawn = shell(draw, work, env_);
+        QVERIFY2(drawn.code == 0, qPrintable(drawn.err));
+        QVERIFY(drawn.out.startsWith("| plant.pole_length |"));
+        QVERIFY(QFileInfo(dir.filePath("study.png")).size() > 0 && QFileInfo(dir.filePath("study.svg")).size() > 0);
+        QVERIFY(readAll(dir.filePath("study.csv")).startsWith("plant.pole_length,plant.servo_rate_hz,"));
+        const Result parallel = shell("packaging/parallel-sweep.sh 3 --study " + spec + " --quick", work, env_);
+        QVERIFY2(parallel.code == 0, qPrintable(parallel.err));
+        QCOMPARE(parallel.out, unsharded.out);
     }
 
     void readmeParallelSweepEqualsTheUnshardedSweep()
