@@ -851,7 +851,7 @@ int cmdStudy(const StudyOptions& o)
     checkOutputs({&o.out, &o.csv, &png, &svg});
     json out;
     if (o.spec) {
-        hbac::StudySpec spec = hbac::loadStudySpec(*o.spec);
+        hbac::StudySpec spec = hbac::loadStudySpec(resolvePreset(*o.spec));
         if (o.quick)
             spec = hbac::quickStudy(std::move(spec));
         if (o.shard) {

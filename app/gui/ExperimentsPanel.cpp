@@ -1,4 +1,8 @@
 #include "ExperimentsPanel.h"
+
+#include "StudyChart.h"
+#include "hbac/Files.hpp"
+#include "hbac/Study.hpp"
 #include "ShellWord.h"
 #include "SweepTableModel.h"
 
@@ -21,6 +25,9 @@
 #include <QComboBox>
 #include <QDir>
 #include <QFileDialog>
+#include <QFrame>
+#include <QMessageBox>
+#include <QScrollArea>
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -101,6 +108,11 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     tune_->setObjectName("riTuning");
     tune_->setToolTip(tr("Fill in a grid for Response Induction tuning: %1, 5 seeds per cell. "
                          "Run it on an RI preset (ri-indirect).").arg(riTuningGrid()));
+    openStudy_ = new QPushButton(tr("Open study…"), this);
+    openStudy_->setObjectName("openStudy");
+    openStudy_->setToolTip(tr("Show the result of a study (hbac-cli study --out FILE, or merge of its "
+                              "shards): success and steps to success of each learner against the "
+                              "plant's time scales"));
     export_ = new QPushButton(tr("Export"), this);
     export_->setObjectName("exportSweep");
     export_->setToolTip(tr("The table as CSV or Markdown, the curves and heatmaps as PNG, PDF or SVG"));
@@ -173,6 +185,7 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     buttons->addWidget(controls_);
     buttons->addWidget(overlay_);
     buttons->addWidget(copyLine_);
+    buttons->addWidget(openStudy_);
     buttons->addWidget(export_);
     auto* status = new QHBoxLayout;
     status->addWidget(progress_, 1);
@@ -197,7 +210,43 @@ ExperimentsPanel::ExperimentsPanel(QWidget* parent)
     views_->addTab(tablePage, tr("Table"));
     views_->addTab(curves_, tr("Learning curves"));
     views_->addTab(heatmap_, tr("Heatmap"));
+    // A study opens in a window of its own, sized for its panels (the dock is too small for them).
+    studyWindow_ = new QDialog(this, Qt::Window);
+    studyWindow_->setObjectName("studyWindow");
+    auto* sv = new QVBoxLayout(studyWindow_);
+    study_ = new StudyChart(studyWindow_);
+    study_->plot()->setObjectName(QStringLiteral("study"));
+    studyTable_ = new QLabel(studyWindow_);
+    studyTable_->setObjectName("studyTable");
+    studyTable_->setWordWrap(true);
+    studyTable_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    auto* tableScroll = new QScrollArea(studyWindow_);
+    tableScroll->setWidget(studyTable_);
+    tableScroll->setWidgetResizable(true);
+    tableScroll->setFrameShape(QFrame::NoFrame);
+    auto* studyButtons = new QDialogButtonBox(QDialogButtonBox::Close, studyWindow_);
+    auto* studyExport = studyButtons->addButton(tr("Export figure…"), QDialogButtonBox::ActionRole);
+    connect(studyButtons, &QDialogButtonBox::rejected, studyWindow_, &QDialog::close);
+    connect(studyExport, &QPushButton::clicked, this, [this] {
+        const QString path = QFileDialog::getSaveFileName(studyWindow_, tr("Export study figure"), "study.png",
+                                                          tr("Figures (*.png *.pdf *.svg)"));
+        QString error;
+        if (!path.isEmpty() && !TrainingPlots::exportPlot(study_->plot(), path, 1500, 800, &error))
+            QMessageBox::warning(studyWindow_, tr("Export study figure"), error);
+    });
+    sv->addWidget(study_, 3);
+    sv->addWidget(tableScroll, 1);
+    sv->addWidget(studyButtons);
     v->addWidget(views_, 1);
+    connect(openStudy_, &QPushButton::clicked, this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Open study result"), QString(),
+                                                          tr("Study results (*.json)"));
+        if (path.isEmpty())
+            return;
+        QString error;
+        if (!openStudy(path, &error))
+            QMessageBox::warning(this, tr("Open study"), error);
+    });
 
     connect(tune_, &QPushButton::clicked, this, [this] {
         grid_->setText(riTuningGrid());
@@ -800,7 +849,56 @@ QList<QCustomPlot*> ExperimentsPanel::chartPlots() const
     QList<QCustomPlot*> plots{curves_->plot()};
     if (heatmap_->hasGrid())
         plots << heatmap_->plots();
+    if (studyShown_)
+        plots << study_->plot();
     return plots;
+}
+
+bool ExperimentsPanel::openStudy(const QString& path, QString* error)
+{
+    const auto fail = [error](const QString& why) {
+        if (error)
+            *error = why;
+        return false;
+    };
+    nlohmann::json j;
+    try {
+        j = hbac::readJsonFile(path.toStdString(), "study result");
+    } catch (const hbac::FileError& e) {
+        return fail(QString::fromStdString(e.what()));
+    }
+    const QString name = QFileInfo(path).fileName();
+    if (!hbac::isStudyResult(j))
+        return fail(tr("%1 is not a study's output (no fields 'study' and 'learners'): a sweep's "
+                       "results open in the table, a preset with File → Open").arg(name));
+    try {
+        if (!j.contains("cells") || j["cells"] != hbac::studySummary(j))
+            return fail(tr("%1: its summary ('cells') is not what its runs give").arg(name));
+    } catch (const std::exception& e) {
+        return fail(tr("%1: %2").arg(name, QString::fromStdString(e.what())));
+    }
+    QString why;
+    if (!study_->setStudy(j, &why))
+        return fail(tr("%1: %2").arg(name, why));
+    const std::string description = j["study"].value("description", std::string());
+    studyTable_->setTextFormat(Qt::MarkdownText);
+    studyTable_->setText(QString::fromStdString("**" + name.toStdString() + "** — " + description + "\n\n"
+                                                + hbac::studyMarkdown(j)));
+    studyShown_ = true;
+    studyWindow_->setWindowTitle(tr("Study — %1").arg(name));
+    if (const QScreen* screen = studyWindow_->screen()) {
+        const QRect area = screen->availableGeometry();
+        studyWindow_->resize(area.width() * 9 / 10, area.height() * 9 / 10);
+        studyWindow_->move(area.center() - QPoint(studyWindow_->width() / 2, studyWindow_->height() / 2));
+    }
+    studyWindow_->show();
+    studyWindow_->raise();
+    return true;
+}
+
+QString ExperimentsPanel::studyTable() const
+{
+    return studyShown_ ? studyTable_->text() : QString();
 }
 
 QString ExperimentsPanel::tableCsv() const

@@ -22,6 +22,7 @@
 class CurveBandPlot;
 class QCustomPlot;
 class QCheckBox;
+class QDialog;
 class QLabel;
 class QLineEdit;
 class QProgressBar;
@@ -32,6 +33,7 @@ class QTableView;
 class SweepTableModel;
 class QTimer;
 class SweepHeatmap;
+class StudyChart;
 
 class ExperimentsPanel : public QWidget {
     Q_OBJECT
@@ -76,6 +78,16 @@ public:
     QCheckBox* controlsBox() const { return controls_; }
     QPushButton* runButton() const { return run_; }
     QPushButton* cancelButton() const { return cancel_; }
+    /// Opens a study's output (hbac-cli study, or merge of its shards) and shows its figure and
+    /// table in a window of its own (studyWindow()); false with the problem (named) in *error for a file that is not
+    /// one, or whose summary is not what its runs give.
+    bool openStudy(const QString& path, QString* error = nullptr);
+    StudyChart* studyChart() const { return study_; }
+    QDialog* studyWindow() const { return studyWindow_; }
+    /// The study's table as shown under its figure (Markdown), empty before one is opened.
+    QString studyTable() const;
+    QPushButton* openStudyButton() const { return openStudy_; }
+
     /// The JSON results shown in the table, one per sweep (a reproduction makes several).
     const std::vector<nlohmann::json>& results() const { return results_; }
 
@@ -168,6 +180,11 @@ private:
     SweepTableModel* model_;
     CurveBandPlot* curves_;
     SweepHeatmap* heatmap_;
+    QDialog* studyWindow_ = nullptr;
+    StudyChart* study_ = nullptr;
+    class QLabel* studyTable_ = nullptr;
+    QPushButton* openStudy_ = nullptr;
+    bool studyShown_ = false;
     Job heatmapJob_;                          ///< the sweep the heatmap shows
     std::size_t heatmapCells_ = 0;            ///< cells in the result the heatmap shows
     QTimer* tick_;

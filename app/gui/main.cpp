@@ -125,11 +125,12 @@ int main(int argc, char** argv)
     QCommandLineOption gridOpt("grid", "with --sweep: a grid, e.g. \"ri.k1=0.2,0.35 ri.k2=0.07,0.14\"",
                                "AXES");
     QCommandLineOption reproduceOpt("reproduce", "run the paper's experiments in the Experiments panel");
+    QCommandLineOption studyOpt("study", "open a study's result (hbac-cli study --out FILE) in the Experiments panel", "FILE");
     QCommandLineOption presenterOpt("presenter", "start in presenter mode (large text and lines)");
     QCommandLineOption themeOpt("theme", "system, light or dark", "THEME");
     QCommandLineOption zoomOpt("zoom", "zoom factor of text and lines, 0.5 to 3", "FACTOR");
     cli.addOptions({presetOpt, seedOpt, autostartOpt, speedOpt, shotOpt, afterOpt, quitOpt,
-                    benchOpt, secondsOpt, versionOpt, panelOpt, sweepOpt, gridOpt, reproduceOpt, presenterOpt,
+                    benchOpt, secondsOpt, versionOpt, panelOpt, sweepOpt, gridOpt, reproduceOpt, studyOpt, presenterOpt,
                     themeOpt, zoomOpt});
     cli.process(app);
 
@@ -231,6 +232,14 @@ int main(int argc, char** argv)
             std::cerr << "hbac: --reproduce: " << w.experiments()->lastError().toStdString() << "\n";
             return 2;
         }
+    }
+    if (cli.isSet(studyOpt)) {
+        QString why;
+        if (!w.experiments()->openStudy(cli.value(studyOpt), &why)) {
+            std::cerr << "hbac: --study: " << why.toStdString() << "\n";
+            return 2;
+        }
+        w.showPanel(QStringLiteral("experiments"));
     }
     if (cli.isSet(sweepOpt)) {
         const QStringList ab = cli.value(sweepOpt).split('-');

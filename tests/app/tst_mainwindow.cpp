@@ -4,6 +4,7 @@
 #include "ExperimentsPanel.h"
 #include "LessonPanel.h"
 #include "NetworkInspector.h"
+#include "StudyChart.h"
 #include "SweepCharts.h"
 #include "SweepTableModel.h"
 #include "MainWindow.h"
@@ -989,6 +990,47 @@ private slots:
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps == 0; }));
         QVERIFY(!QFile::exists(target));
         QCOMPARE(asked.size(), 4);
+    }
+
+    // The Experiments panel opens a study's result (hbac-cli study --out) in a window of its own:
+    // one panel per servo rate, a line per learner, the table beneath; its figure exports with
+    // the panel's charts. What is not a study, or a doctored one, is refused by name.
+    void experimentsPanelOpensAStudy()
+    {
+        QTemporaryDir dir;
+        const QString out = dir.filePath("study.json");
+        QProcess cli;
+        cli.start(QStringLiteral(HBAC_CLI), {"study", "--spec", QStringLiteral(HBAC_SOURCE_DIR "/presets/studies/time-scales.json"),
+                                             "--quick", "--out", out});
+        QVERIFY(cli.waitForFinished(300000));
+        QCOMPARE(cli.exitCode(), 0);
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        ExperimentsPanel* e = w.experiments();
+        QVERIFY(!e->studyWindow()->isVisible());
+        QString error;
+        QVERIFY2(e->openStudy(out, &error), qPrintable(error));
+        QVERIFY(e->studyWindow()->isVisible());
+        QVERIFY(e->studyWindow()->windowTitle().contains("study.json"));
+        QCOMPARE(e->studyChart()->panelTitles(), QStringList({"plant.servo_rate_hz = 17", "plant.servo_rate_hz = 200"}));
+        QCOMPARE(e->studyChart()->learners().size(), 6);
+        QCOMPARE(e->studyChart()->learners().front(), QString("flat"));
+        // Two panels of two rows, a success line and a steps line per learner in each.
+        QCOMPARE(e->studyChart()->plot()->graphCount(), 2 * 2 * 6);
+        QVERIFY2(e->studyTable().contains(QString::fromUtf8("τ_slow/τ_fast")), qPrintable(e->studyTable()));
+        const QStringList files = e->exportAll(dir.filePath("export"), &error);
+        QVERIFY2(files.contains(dir.filePath("export/study.png")), qPrintable(files.join(' ') + error));
+
+        QFile doctored(dir.filePath("doctored.json")), source(out);
+        QVERIFY(source.open(QIODevice::ReadOnly) && doctored.open(QIODevice::WriteOnly));
+        doctored.write(source.readAll().replace("\"successes\": 0", "\"successes\": 1"));
+        doctored.close();
+        QVERIFY(!e->openStudy(doctored.fileName(), &error));
+        QVERIFY2(error.contains("doctored.json: its summary ('cells') is not what its runs give"), qPrintable(error));
+        QVERIFY(!e->openStudy(preset("table2-indirect-erl.json"), &error));
+        QVERIFY2(error.contains("table2-indirect-erl.json is not a study's output"), qPrintable(error));
+        QVERIFY(!e->openStudy(dir.filePath("none.json"), &error));
+        QVERIFY2(error.contains("none.json"), qPrintable(error));
     }
 
     // Sweeps accumulate in a history: a new one does not lose the last, each can be shown again
