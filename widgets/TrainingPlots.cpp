@@ -23,6 +23,8 @@
 #include <QSvgGenerator>
 #include <QTextStream>
 #include <QGridLayout>
+#include <QHBoxLayout>
+#include <QLabel>
 #include <QTimer>
 #include <QRegularExpression>
 #include <QVBoxLayout>
@@ -184,6 +186,11 @@ TrainingPlots::TrainingPlots(QWidget* parent)
     log_->setChecked(true);
     log_->setToolTip(tr("Show steps per trial on a logarithmic axis"));
     connect(log_, &QCheckBox::toggled, this, &TrainingPlots::setLogSteps);
+    follow_button_ = new QPushButton(tr("Follow"), this);
+    follow_button_->setObjectName("followPlots");
+    follow_button_->setToolTip(tr("Show the whole run again and follow it as it grows"));
+    follow_button_->setVisible(false);
+    connect(follow_button_, &QPushButton::clicked, this, [this] { setFollowing(true); });
 
     auto* grid = new QGridLayout;
     grid_ = grid;
@@ -194,7 +201,11 @@ TrainingPlots::TrainingPlots(QWidget* parent)
     auto* v = new QVBoxLayout(this);
     v->setContentsMargins(2, 2, 2, 2);
     v->addLayout(grid, 1);
-    v->addWidget(log_);
+    auto* below = new QHBoxLayout;
+    below->addWidget(log_);
+    below->addStretch(1);
+    below->addWidget(follow_button_);
+    v->addLayout(below);
     reset(0);
     setLogSteps(true);
 }
@@ -213,20 +224,74 @@ QCustomPlot* TrainingPlots::makePlot(const QString& title)
     connect(p, &QWidget::customContextMenuRequested, this,
             [this, p](const QPoint& at) { showExportMenu(p, at); });
     if (title.startsWith(tr("Steps")) || title.startsWith(tr("Response"))) {
-        connect(p, &QCustomPlot::mousePress, this, [this] { follow_ = false; });
-        connect(p, &QCustomPlot::mouseWheel, this, [this] { follow_ = false; });
-        connect(p, &QCustomPlot::mouseDoubleClick, this, [this] {
-            follow_ = true;
-            addTrials({}, {}, {});
-            steps_->xAxis->setRange(0, maxTrial_ * 1.02 + 1);
-            steps_->yAxis->setRange(log_->isChecked() ? 1 : 0, stepsUpper());
-            delta_->xAxis->setRange(0, maxTrial_ * 1.02 + 1);
-            delta_->yAxis->setRange(0, maxDelta_ * 1.1);
-            trialsChanged_ = true;
-            replot();
+        // Only a pan (a drag with the left button) or a zoom (the wheel) holds the view; a click,
+        // a right-click or its context menu leave following alone.
+        connect(p, &QCustomPlot::mouseMove, this, [this](QMouseEvent* e) {
+            if (e->buttons() & Qt::LeftButton)
+                setFollowing(false);
         });
+        connect(p, &QCustomPlot::mouseWheel, this, [this] { setFollowing(false); });
+        connect(p, &QCustomPlot::mouseDoubleClick, this, [this] { setFollowing(true); });
+        // A label over the plot (a widget: never drawn into an export).
+        auto* held = new QLabel(tr("view held — double-click or Follow to resume"), p);
+        held->setObjectName(QStringLiteral("heldView"));
+        held->setStyleSheet(QStringLiteral("QLabel { background: rgba(255, 243, 205, 235); color: #5a3c00; "
+                                           "border: 1px solid #c9a227; padding: 1px 4px; }"));
+        held->setAttribute(Qt::WA_TransparentForMouseEvents);
+        held->setVisible(false);
+        connect(p, &QCustomPlot::afterLayout, held, [p, held] {
+            held->adjustSize();
+            const QRect r = p->axisRect()->rect();
+            held->move(r.center().x() - held->width() / 2, r.top() + 2);
+        });
+        heldLabels_.push_back(held);
     }
     return p;
+}
+
+void TrainingPlots::setFollowing(bool on)
+{
+    if (follow_ == on)
+        return;
+    follow_ = on;
+    for (QLabel* t : heldLabels_)
+        t->setVisible(!on);
+    follow_button_->setVisible(!on);
+    if (on)
+        fitWholeRun();
+    trialsChanged_ = true;
+    replot();
+}
+
+void TrainingPlots::fitWholeRun()
+{
+    steps_->xAxis->setRange(0, maxTrial_ * 1.02 + 1);
+    steps_->yAxis->setRange(log_->isChecked() ? 1 : 0, stepsUpper());
+    delta_->xAxis->setRange(0, maxTrial_ * 1.02 + 1);
+    delta_->yAxis->setRange(0, maxDelta_ * 1.1);
+    // The diversity's axis fits its values (often a few hundredths), up to its bound of 1.
+    if (diversityGraph_)
+        delta_->yAxis2->setRange(0, std::min(1.05, maxDiversity_ * 1.1));
+}
+
+bool TrainingPlots::withWholeRun(QCustomPlot* plot, const std::function<bool()>& write)
+{
+    // An export is of the whole run: a held view is put back afterwards.
+    if (follow_ || (plot != steps_ && plot != delta_))
+        return write();
+    QList<QCPRange> kept;
+    for (QCustomPlot* p : {steps_, delta_})
+        for (QCPAxis* a : {p->xAxis, p->yAxis, p->yAxis2})
+            kept << a->range();
+    fitWholeRun();
+    const bool ok = write();
+    int k = 0;
+    for (QCustomPlot* p : {steps_, delta_})
+        for (QCPAxis* a : {p->xAxis, p->yAxis, p->yAxis2})
+            a->setRange(kept[k++]);
+    for (QCustomPlot* p : {steps_, delta_})
+        p->replot();
+    return ok;
 }
 
 void TrainingPlots::setInductionLevel(double k1)
@@ -312,6 +377,9 @@ void TrainingPlots::reset(int plans)
     steps_->clearItems();
     phaseMarks_.clear();
     follow_ = true;
+    for (QLabel* t : heldLabels_)
+        t->setVisible(false);
+    follow_button_->setVisible(false);
     maxSteps_ = 10.0;
     maxTrial_ = 10.0;
     maxDelta_ = std::isnan(k1_) ? 1e-3 : k1_;
@@ -455,16 +523,9 @@ void TrainingPlots::addTrials(const QVector<double>& trial, const QVector<double
             }
         diversityGraph_->addData(x, y, true);
     }
-    // Follow the data unless the user has zoomed in.
-    if (!follow_)
-        return;
-    steps_->xAxis->setRange(0, maxTrial_ * 1.02 + 1);
-    steps_->yAxis->setRange(log_->isChecked() ? 1 : 0, stepsUpper());
-    delta_->xAxis->setRange(0, maxTrial_ * 1.02 + 1);
-    delta_->yAxis->setRange(0, maxDelta_ * 1.1);
-    // The diversity's axis fits its values (often a few hundredths), up to its bound of 1.
-    if (diversityGraph_)
-        delta_->yAxis2->setRange(0, std::min(1.05, maxDiversity_ * 1.1));
+    // Follow the data unless the user has panned or zoomed (the plots then say so).
+    if (follow_)
+        fitWholeRun();
 }
 
 void TrainingPlots::setTraces(const QVector<double>& t, const QVector<double>& p,
@@ -703,7 +764,7 @@ QStringList TrainingPlots::exportEvery(const QString& folder, QString* error,
         const QString stem = dir.filePath(plotName(p));
         for (const char* ext : {"png", "pdf", "svg"}) {
             const QString f = stem + "." + ext;
-            if (!image(p, f, error))
+            if (!withWholeRun(p, [&] { return image(p, f, error); }))
                 return {};
             written << f;
         }
@@ -756,9 +817,15 @@ void TrainingPlots::showExportMenu(QCustomPlot* plot, const QPoint& at)
             const QString path = QFileDialog::getSaveFileName(
                 this, tr("Export plot"), plotName(plot) + "." + ext, QString("*.%1").arg(ext));
             if (!path.isEmpty())
-                exportPlot(plot, path, w, h);
+                withWholeRun(plot, [&] { return exportPlot(plot, path, w, h); });
         });
     }
+    if (!follow_ && (plot == steps_ || plot == delta_))
+        menu.addAction(tr("Export the held view as PNG…"), this, [=, this] {
+            const QString path = QFileDialog::getSaveFileName(this, tr("Export plot"), plotName(plot) + "-view.png", "*.png");
+            if (!path.isEmpty())
+                exportPlot(plot, path, 1200, 700);
+        });
     menu.addAction(tr("Export data as CSV…"), this, [=, this] {
         const QString path = QFileDialog::getSaveFileName(this, tr("Export data"),
                                                           plotName(plot) + ".csv", "*.csv");

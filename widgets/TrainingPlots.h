@@ -44,6 +44,13 @@ public:
                    const QVector<double>& theta, const QVector<double>& plan,
                    const QVector<double>& planY = {});
     void setLogSteps(bool on);
+    /// Whether steps per trial and δ_i follow the whole run. A pan or zoom holds the view (both
+    /// plots then say so, and a Follow button shows); a double-click or Follow resumes.
+    bool following() const { return follow_; }
+    void setFollowing(bool on);
+    class QPushButton* followButton() const { return follow_button_; }
+    /// The "view held" notes over steps per trial and δ_i (shown while the view is held).
+    QVector<class QLabel*> heldNotes() const { return heldLabels_; }
     /// Compact (presenter mode): only the plots of the whole run, steps per trial and δ_i; the
     /// recent steps' plots hidden.
     void setCompact(bool on);
@@ -113,6 +120,11 @@ private:
     QStringList exportEvery(const QString& folder, QString* error,
                             const std::function<bool(QCustomPlot*, const QString&, QString*)>& image);
     QCustomPlot* makePlot(const QString& title);
+    void fitWholeRun();
+    /// Runs `write` (an export of `plot`) with steps per trial and δ_i showing the whole run.
+    bool withWholeRun(QCustomPlot* plot, const std::function<bool()>& write);
+    QVector<class QLabel*> heldLabels_;
+    class QPushButton* follow_button_ = nullptr;
     void showExportMenu(QCustomPlot* plot, const QPoint& at);
     void flushBin(bool partial);
     double stepsUpper() const;

@@ -17,6 +17,9 @@
 #include <qcustomplot.h>
 
 #include <QtTest>
+#include <QContextMenuEvent>
+#include <QWheelEvent>
+#include <QTimer>
 
 #include <QDoubleSpinBox>
 #include <QDockWidget>
@@ -990,6 +993,84 @@ private slots:
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps == 0; }));
         QVERIFY(!QFile::exists(target));
         QCOMPARE(asked.size(), 4);
+    }
+
+    // Steps per trial follows the whole run: a right-click (and its menu, closed with Esc) does
+    // not stop it; a zoom holds the view, says so and shows Follow, which brings it back; an
+    // export while held is of the whole run.
+    void plotsFollowTheRunUnlessHeld()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.openPreset(preset("table1-case6-direct-17hz.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        w.showPanel("plots");
+        TrainingPlots* plots = w.plots();
+        QCustomPlot* steps = plots->stepsPlot();
+        w.setSpeedText("max");
+        QMetaObject::invokeMethod(w.worker(), "start");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials >= 20; }, 60000));
+        const QPoint centre = steps->axisRect()->rect().center();
+        bool menuClosed = false;
+        QTimer closer;
+        connect(&closer, &QTimer::timeout, &closer, [&] {
+            if (QWidget* menu = QApplication::activePopupWidget()) {
+                QTest::keyClick(menu, Qt::Key_Escape);
+                menuClosed = true;
+            }
+        });
+        closer.start(5);
+        QTest::mousePress(steps, Qt::RightButton, {}, centre);
+        QTest::mouseRelease(steps, Qt::RightButton, {}, centre);
+        QContextMenuEvent menuEvent(QContextMenuEvent::Mouse, centre, steps->mapToGlobal(centre));
+        QApplication::sendEvent(steps, &menuEvent);
+        QTRY_VERIFY(menuClosed);
+        closer.stop();
+        QVERIFY(plots->following());
+        const int before = w.lastSnapshot().trials;
+        QVERIFY(waitFor(w, [before](const Snapshot& s) { return s.trials >= before + 50 || !s.running; }, 120000));
+        QMetaObject::invokeMethod(w.worker(), "pause");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.running; }));
+        const int last = w.lastSnapshot().trials;
+        QTRY_VERIFY2(steps->xAxis->range().upper >= last && steps->xAxis->range().lower <= 1,
+                     qPrintable(QString("x from %1 to %2, last trial %3").arg(steps->xAxis->range().lower)
+                                    .arg(steps->xAxis->range().upper).arg(last)));
+        QVERIFY(!plots->followButton()->isVisible());
+
+        // A zoom holds the view, and both plots of the whole run say so.
+        QWheelEvent wheel(centre, steps->mapToGlobal(centre), QPoint(), QPoint(0, 120), Qt::NoButton, Qt::NoModifier,
+                          Qt::NoScrollPhase, false);
+        QApplication::sendEvent(steps, &wheel);
+        QVERIFY(!plots->following());
+        QVERIFY(plots->followButton()->isVisible());
+        QVERIFY(plots->heldNotes().front()->isVisible());
+        for (QLabel* note : plots->heldNotes()) // over every plot of the whole run that shows
+            QCOMPARE(note->isVisibleTo(plots), note->parentWidget()->isVisibleTo(plots));
+        QVERIFY(plots->heldNotes().front()->text().contains("view held"));
+        const QCPRange held = steps->xAxis->range();
+        QVERIFY(held.upper < last);
+        QMetaObject::invokeMethod(w.worker(), "start");
+        QVERIFY(waitFor(w, [last](const Snapshot& s) { return s.trials >= last + 10 || !s.running; }, 120000));
+        QMetaObject::invokeMethod(w.worker(), "pause");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.running; }));
+        QCOMPARE(steps->xAxis->range(), held);
+        // An export while held is of the whole run; the view stays held.
+        QTemporaryDir dir;
+        QString error;
+        QVERIFY2(!plots->exportAll(dir.path(), 600, 400, &error).isEmpty(), qPrintable(error));
+        QCOMPARE(steps->xAxis->range(), held);
+        QFile csv(dir.filePath(TrainingPlots::plotName(steps) + ".csv"));
+        QVERIFY(csv.open(QIODevice::ReadOnly));
+        QVERIFY(csv.readAll().count('\n') > static_cast<qsizetype>(held.upper));
+        // Follow brings the whole run back.
+        QTest::mouseClick(plots->followButton(), Qt::LeftButton);
+        QVERIFY(plots->following());
+        QVERIFY(!plots->followButton()->isVisible());
+        QVERIFY(!plots->heldNotes().front()->isVisible());
+        QVERIFY(steps->xAxis->range().upper >= w.lastSnapshot().trials);
     }
 
     // The Experiments panel opens a study's result (hbac-cli study --out) in a window of its own:
