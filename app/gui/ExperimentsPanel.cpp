@@ -740,7 +740,8 @@ void ExperimentsPanel::showHeatmap(const Job& job, const nlohmann::json& result,
                 ratio[at] = static_cast<double>(ok) / n;
             if (!cell["mean_trials_to_success"].is_null())
                 trials[at] = cell["mean_trials_to_success"].get<double>();
-            text[at] = QString("%1/%2").arg(ok).arg(n);
+            // A cell a cancel never reached: no experiment ran, so no ratio to show.
+            text[at] = n == 0 ? tr("not run") : n < of ? tr("%1/%2 (cancelled)").arg(ok).arg(n) : QString("%1/%2").arg(ok).arg(n);
         }
     heatmapJob_ = job;
     heatmapCells_ = cells.size();

@@ -3,12 +3,14 @@
 #include <cmath>
 
 namespace {
-/// "mean ± sd" over the successful runs: "—" without a success, an sd of 0 for a single one.
+/// "mean ± sd" over the successful runs: "—" without a success; a single one has no spread
+/// ("mean ± —").
 QString meanSd(const std::optional<double>& mean, const std::optional<double>& sd)
 {
     if (!mean)
         return QStringLiteral("—");
-    return QString("%1 ± %2").arg(std::llround(*mean)).arg(sd ? std::llround(*sd) : 0);
+    return sd ? QString("%1 ± %2").arg(std::llround(*mean)).arg(std::llround(*sd))
+              : QString("%1 ± —").arg(std::llround(*mean));
 }
 
 /// A median, rounded like the means; "—" without a success.

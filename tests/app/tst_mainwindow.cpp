@@ -7,6 +7,7 @@
 #include "StudyChart.h"
 #include "SweepCharts.h"
 #include "SweepTableModel.h"
+#include "hbac/SweepReport.hpp"
 #include "MainWindow.h"
 #include "ParameterPanel.h"
 #include "RolesDialog.h"
@@ -822,6 +823,31 @@ private slots:
         QVERIFY(e->results().at(0)["cells"][1]["experiments"].get<int>() < 20);
         e->showHistory(0);
         QCOMPARE(h->cellTexts().value(0), QString("0/20"));
+        // The cell the cancel cut short says so (or "not run" when none of its seeds ran).
+        const auto& cut = e->results().at(0)["cells"][1];
+        const int ran = cut["experiments"].get<int>();
+        QCOMPARE(h->cellTexts().value(1), ran == 0 ? QString("not run")
+                                                   : QString("%1/%2 (cancelled)").arg(cut["successes"].get<int>()).arg(ran));
+    }
+
+    // The table's spread: "—" for no success, "mean ± —" for one (a single value has none).
+    void aSingleSuccessHasNoSpread()
+    {
+        const auto cell = [](int successes, nlohmann::json mean, nlohmann::json sd) {
+            return nlohmann::json{{"experiments", 3}, {"successes", successes}, {"successes_ci95", {0.0, 1.0}},
+                                  {"mean_trials_to_success", mean}, {"sd_trials_to_success", sd},
+                                  {"median_trials_to_success", mean}, {"mean_steps_to_success", mean},
+                                  {"sd_steps_to_success", sd}, {"median_steps_to_success", mean}};
+        };
+        SweepTableModel model;
+        SweepTableModel::Source source;
+        source.experiment = "x";
+        for (const auto& c : {cell(0, nullptr, nullptr), cell(1, 12.0, nullptr), cell(2, 12.0, 3.0)})
+            model.add(source, hbac::sweepReport(c));
+        const int n = static_cast<int>(SweepTableModel::columns().indexOf("N_ave ± sd"));
+        QCOMPARE(model.text(0, n), QString("—"));
+        QCOMPARE(model.text(1, n), QString("12 ± —"));
+        QCOMPARE(model.text(2, n), QString("12 ± 3"));
     }
 
     // Two sweeps of the history side by side, each table as it was; the sweep's command line,
