@@ -343,6 +343,9 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
         edits_.clear();
         editStep_.clear();
         experiments_->setPreset(path, overrides);
+        // A lesson is watched in real time: it starts at 1×, whatever the last run's speed was.
+        if (!c.lesson.empty())
+            setSpeedText(QStringLiteral("1"));
         emit loadRequested(c, seed);
         return true;
     } catch (const std::exception& e) {

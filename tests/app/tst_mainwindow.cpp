@@ -830,6 +830,23 @@ private slots:
                                                    : QString("%1/%2 (cancelled)").arg(cut["successes"].get<int>()).arg(ran));
     }
 
+    // A lesson starts in real time (1×) whatever speed the last run had; a preset keeps it.
+    void aLessonStartsAtOneTimes()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        auto* speed = w.findChild<QComboBox*>("speed");
+        QVERIFY(speed);
+        const QString oneTimes = speed->currentText();
+        QVERIFY(w.openPreset(preset("table2-indirect-erl.json"), 1));
+        w.setSpeedText("max");
+        QCOMPARE(speed->currentIndex(), speed->count() - 1);
+        QVERIFY(w.openPreset(preset("table1-case1-indirect-50hz.json"), 1));
+        QCOMPARE(speed->currentIndex(), speed->count() - 1);
+        QVERIFY(w.openPreset(preset("lessons/6-three-level-cascade.json"), 1));
+        QCOMPARE(speed->currentText(), oneTimes);
+    }
+
     // The table's spread: "—" for no success, "mean ± —" for one (a single value has none).
     void aSingleSuccessHasNoSpread()
     {
