@@ -101,6 +101,24 @@ std::string number(double v, int precision)
     return o.str();
 }
 
+/// A count of steps to two significant figures: 6.7k, 83k, 1.1M.
+std::string steps(double v)
+{
+    if (!(v >= 1000.0))
+        return number(std::round(v), 3);
+    const double digits = std::floor(std::log10(v)) - 1.0;
+    const double r = std::round(v / std::pow(10.0, digits)) * std::pow(10.0, digits);
+    const bool millions = r >= 1e6;
+    const double q = r / (millions ? 1e6 : 1e3);
+    std::ostringstream o;
+    if (q >= 10.0)
+        o << std::llround(q);
+    else
+        o << std::fixed << std::setprecision(1) << q;
+    o << (millions ? "M" : "k");
+    return o.str();
+}
+
 std::string csvField(const std::string& s)
 {
     if (s.find_first_of(",\"\n") == std::string::npos)
@@ -483,7 +501,7 @@ std::string studyMarkdown(const json& study)
             const json& s = cell["learners"][l.at("name").get<std::string>()];
             o << " " << s["successes"].get<int>() << "/" << s["experiments"].get<int>();
             if (!s["median_plant_steps_to_success"].is_null())
-                o << ", " << number(s["median_plant_steps_to_success"].get<double>(), 2);
+                o << ", " << steps(s["median_plant_steps_to_success"].get<double>());
             if (s.contains("paired")) {
                 const json& q = s["paired"];
                 o << " (" << q["treatment_only"].get<int>() << ":" << q["control_only"].get<int>() << ", "
@@ -494,7 +512,7 @@ std::string studyMarkdown(const json& study)
         o << "\n";
     }
     const std::string first = study.at("learners")[0].at("name").get<std::string>();
-    o << "\nEach entry: successes / experiments, the median plant steps to success, and (a:b, p) beside "
+    o << "\nEach entry: successes / experiments, the median plant steps to success (k: thousand, M: million), and (a:b, p) beside "
       << first << " on the same seeds: a seeds on which only this learner succeeded, b on which only "
       << first << " did, McNemar's exact p.\n";
     return o.str();
