@@ -1489,7 +1489,9 @@ private slots:
                     mean += x / static_cast<double>(v.size());
                 for (double x : v)
                     ss += (x - mean) * (x - mean);
-                const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
+                if (v.size() == 1) // one value has no spread
+                    return QString("%1 ± —").arg(std::llround(mean));
+                const double sd = std::sqrt(ss / static_cast<double>(v.size() - 1));
                 return QString("%1 ± %2").arg(std::llround(mean)).arg(std::llround(sd));
             };
             QCOMPARE(e->tableModel()->text(row, 5), meanSd(n));

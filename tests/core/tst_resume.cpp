@@ -73,8 +73,10 @@ private slots:
         QTest::addColumn<int>("seed");
         const std::filesystem::path dir = std::filesystem::path(HBAC_SOURCE_DIR) / "presets";
         std::set<std::string> files;
+        // Every preset, the lessons' and the paper's too (presets/studies/ holds studies, whose
+        // learners are presets resumed here).
         for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
-            if (e.path().extension() == ".json")
+            if (e.path().extension() == ".json" && e.path().parent_path().filename() != "studies")
                 files.insert(std::filesystem::relative(e.path(), dir).string());
         QVERIFY(files.size() >= 14);
         for (const auto& f : files)
