@@ -135,7 +135,7 @@ MainWindow::MainWindow(QWidget* parent)
             logEvent(tr("saved agent to %1 (%2)").arg(path, successCriterionText()));
             statusBar()->showMessage(tr("Agent saved to %1 at trial %2, step %L3 — %4")
                                          .arg(path)
-                                         .arg(last_.trials)
+                                         .arg(last_.trialShown())
                                          .arg(last_.totalSteps)
                                          .arg(successCriterionText()),
                                      15000);
@@ -167,7 +167,7 @@ MainWindow::MainWindow(QWidget* parent)
         const auto answer = QMessageBox::question(
             this, tr("Unsaved training"),
             tr("The agent has unsaved training (trial %1, %L2 steps). Save it before: %3?")
-                .arg(last_.trials + 1)
+                .arg(last_.trialShown())
                 .arg(last_.totalSteps)
                 .arg(what.toLower()),
             QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
@@ -180,14 +180,22 @@ MainWindow::MainWindow(QWidget* parent)
                                             suggestedAgentPath(), tr("Agents (*.json)"));
     };
     confirmDiscard = [this](const QString& what) {
+        // The prompt names the state it would save: the run pauses first (and goes on if the
+        // answer is to keep it), so the prompt, the suggested name and the file agree.
+        const bool wasRunning = pauseAndShow();
+        const auto keep = [this, wasRunning] {
+            if (wasRunning)
+                emit startRequested();
+            return false;
+        };
         const UnsavedAnswer answer = askUnsaved ? askUnsaved(what) : UnsavedAnswer::Cancel;
         if (answer == UnsavedAnswer::Discard)
             return true;
         if (answer != UnsavedAnswer::Save)
-            return false;
+            return keep();
         const QString path = askSavePath ? askSavePath() : QString();
         if (path.isEmpty())
-            return false;
+            return keep();
         // Saved before going on: the worker writes it now. A save that fails (a read-only file, a
         // full disk) goes no further: the training is not discarded.
         QString error;
@@ -196,7 +204,7 @@ MainWindow::MainWindow(QWidget* parent)
         if (!error.isEmpty()) {
             if (showError)
                 showError(tr("Agent not saved"), tr("%1 was not saved: %2\nThe run is kept.").arg(path, error));
-            return false;
+            return keep();
         }
         return true;
     };
@@ -320,6 +328,15 @@ QString MainWindow::successCriterionText() const
     return tr("%1 (%2)").arg(criterion, state);
 }
 
+bool MainWindow::pauseAndShow()
+{
+    const bool wasRunning = last_.running;
+    QMetaObject::invokeMethod(worker_, &TrainingWorker::pause, Qt::BlockingQueuedConnection);
+    // The worker's snapshot of the paused state is queued to this thread: show it now.
+    QCoreApplication::sendPostedEvents(this, QEvent::MetaCall);
+    return wasRunning;
+}
+
 void MainWindow::saveAgent(const QString& path)
 {
     emit agentSaveRequested(path);
@@ -421,7 +438,7 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
 
 void MainWindow::logEvent(const QString& what)
 {
-    const QString line = tr("[trial %1, step %2] %3").arg(last_.trials).arg(last_.totalSteps).arg(what);
+    const QString line = tr("[trial %1, step %2] %3").arg(last_.trialShown()).arg(last_.totalSteps).arg(what);
     events_ << line;
     if (eventLog_)
         eventLog_->appendPlainText(line);

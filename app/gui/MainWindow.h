@@ -50,6 +50,9 @@ public:
     void openAgent(const QString& path, bool interactive = false);
     /// Saves the agent (asynchronously; agentSaved follows).
     void saveAgent(const QString& path);
+    /// Pauses the run and shows the paused state at once (the worker's last snapshot); whether
+    /// it was running.
+    bool pauseAndShow();
     /// Writes every plot (PNG, PDF, SVG), its data (CSV), the per-trial metrics (metrics.csv)
     /// and a frame of the cart-pole view (cart-pole.png) into a folder.
     QStringList exportAll(const QString& folder, int width = 1200, int height = 700);

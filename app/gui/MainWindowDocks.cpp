@@ -181,6 +181,7 @@ void MainWindow::buildDocks()
     statusBar()->addPermanentWidget(statusState_);
     statusPhase_ = new QLabel(this);
     statusTrial_ = new QLabel(this);
+    statusTrial_->setObjectName("statusTrial");
     statusStep_ = new QLabel(this);
     statusRate_ = new QLabel(this);
     for (auto* l : {statusPhase_, statusTrial_, statusStep_, statusRate_})

@@ -146,8 +146,8 @@ void MainWindow::fillPresetsMenu()
 QString MainWindow::suggestedAgentPath() const
 {
     const QString base = QFileInfo(presetPath_).completeBaseName();
-    const QString name = loadedAgent_ ? QString("%1-trial%2.json").arg(base).arg(last_.trials)
-                                      : QString("%1-seed%2-trial%3.json").arg(base).arg(seed_).arg(last_.trials);
+    const QString name = loadedAgent_ ? QString("%1-trial%2.json").arg(base).arg(last_.trialShown())
+                                      : QString("%1-seed%2-trial%3.json").arg(base).arg(seed_).arg(last_.trialShown());
     const QString folder = QSettings().value("files/last").toString();
     return folder.isEmpty() || !QFileInfo(folder).isDir() ? name : QDir(folder).filePath(name);
 }

@@ -85,10 +85,9 @@ void MainWindow::buildActions()
     fillRecentMenu();
     file->addSeparator();
     QAction* save = file->addAction(tr("&Save agent as…"), this, [this] {
-        // The agent saved is the one shown when the dialog opened: the run pauses meanwhile.
-        const bool wasRunning = last_.running;
-        if (wasRunning)
-            QMetaObject::invokeMethod(worker_, &TrainingWorker::pause, Qt::BlockingQueuedConnection);
+        // The agent saved is the one shown when the dialog opened: the run pauses meanwhile, and
+        // the window shows the paused state before the dialog names it.
+        const bool wasRunning = pauseAndShow();
         const QString path = QFileDialog::getSaveFileName(this, tr("Save agent — %1").arg(successCriterionText()),
                                                           suggestedAgentPath(), tr("Agents (*.json)"));
         if (!path.isEmpty()) {
@@ -381,7 +380,7 @@ void MainWindow::showSnapshot(const Snapshot& s)
     f.theta = s.state.theta;
     f.force = s.force;
     f.planAngle = s.planAngle;
-    f.trial = s.trials + (s.finished ? 0 : 1);
+    f.trial = s.trialShown();
     f.step = s.stepInTrial;
     f.phase = s.hierarchical ? phaseName : QString();
     if (s.pretrainingLeft > 0)

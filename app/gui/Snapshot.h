@@ -37,6 +37,10 @@ struct Snapshot {
     // Recent steps: simulated time [s], critic p, reinforcement r, theta [deg], the angle the
     // plan asks for [deg] (NaN without an explicit role), and plan component Y_1.
     QVector<double> t, p, r, theta, plan, planY;
+
+    /// The one trial figure every part of the window shows (view, status bar, event log,
+    /// prompts, suggested file names): the trial under way, 1-based; a finished run's last trial.
+    int trialShown() const { return trials + (finished ? 0 : 1); }
 };
 
 Q_DECLARE_METATYPE(Snapshot)

@@ -775,8 +775,8 @@ private slots:
         QVERIFY(w.commandLine().contains(QRegularExpression("bac.gamma=0.9 at plant step [1-9]")));
     }
 
-    // Save agent suggests <preset>-seed<N>-trial<T>.json in the folder last used, and says which
-    // trial it saved.
+    // Save agent suggests <preset>-seed<N>-trial<T>.json in the folder last used, T the trial the
+    // view shows (the one under way: trial 2, step 0 after one trial), and says which trial it saved.
     void saveAgentSuggestsANameAndSaysTheTrial()
     {
         QTemporaryDir dir;
@@ -787,13 +787,14 @@ private slots:
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         QMetaObject::invokeMethod(w.worker(), "stepTrial");
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials == 1; }));
-        QCOMPARE(w.suggestedAgentPath(), dir.filePath("table1-case3-indirect-17hz-seed4-trial1.json"));
+        QCOMPARE(w.view()->frame().trial, 2);
+        QCOMPARE(w.suggestedAgentPath(), dir.filePath("table1-case3-indirect-17hz-seed4-trial2.json"));
         QSignalSpy saved(&w, &MainWindow::agentSaved);
         w.saveAgent(w.suggestedAgentPath());
         QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 5000);
-        QVERIFY2(w.statusBar()->currentMessage().contains("at trial 1, step "), qPrintable(w.statusBar()->currentMessage()));
+        QVERIFY2(w.statusBar()->currentMessage().contains("at trial 2, step "), qPrintable(w.statusBar()->currentMessage()));
         QSettings().remove("files/last");
-        QCOMPARE(w.suggestedAgentPath(), QString("table1-case3-indirect-17hz-seed4-trial1.json"));
+        QCOMPARE(w.suggestedAgentPath(), QString("table1-case3-indirect-17hz-seed4-trial2.json"));
     }
 
     // While a grid sweep runs its heatmap fills in cell by cell; a sweep cancelled then is kept in
@@ -970,6 +971,84 @@ private slots:
         QCOMPARE(d->variables()->item(2, 2)->text(), QString("fast")); // theta
         QCOMPARE(d->variables()->item(0, 2)->text(), QString("slow")); // x
         d->close();
+    }
+
+    // One trial figure everywhere: saved from the unsaved-training prompt at two phase
+    // boundaries, at 20 points where the running run happens to be, and after the last trial, the view, the status
+    // bar, the prompt, the suggested file name, the event log and the file itself (reopened)
+    // name the same trial. The prompt pauses the run first; Cancel lets it go on.
+    void oneTrialFigureEverywhere()
+    {
+        QTemporaryDir dir;
+        MainWindow w;
+        QString shownError;
+        w.showError = [&shownError](const QString& title, const QString& message) { shownError = title + ": " + message; };
+        const QStringList quick{"bac.model.train_steps=2000", "phases.control_budget_trials=60",
+                                "bac2.model.train_steps=5000", "phases.top_max_trials=2000"};
+        QVERIFY(w.openPreset(preset("table2-indirect-erl.json"), 4, false, quick));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.phases.size() == 4; }));
+        w.setSpeedText("max");
+        auto* status = w.findChild<QLabel*>("statusTrial");
+        QVERIFY(status);
+        int promptTrial = -1, saves = 0;
+        MainWindow::UnsavedAnswer answer = MainWindow::UnsavedAnswer::Save;
+        w.askUnsaved = [&](const QString&) {
+            promptTrial = w.lastSnapshot().trialShown();
+            // The run is paused while the prompt is up.
+            [&] { QVERIFY(!w.lastSnapshot().running); }();
+            return answer;
+        };
+        QString suggested;
+        w.askSavePath = [&] {
+            suggested = QFileInfo(w.suggestedAgentPath()).fileName();
+            return dir.filePath(QString("agent%1.json").arg(++saves));
+        };
+        const auto checkSave = [&](const char* where) {
+            const int before = saves;
+            QVERIFY2(w.confirmDiscard("Reset"), qPrintable(QString(where) + ": " + shownError));
+            QCOMPARE(saves, before + 1);
+            const Snapshot& s = w.lastSnapshot();
+            const int trial = s.trialShown();
+            QCOMPARE(promptTrial, trial);
+            QCOMPARE(w.view()->frame().trial, trial);
+            QCOMPARE(status->text(), QString("trial %1").arg(trial));
+            QVERIFY2(suggested.endsWith(QString("-trial%1.json").arg(trial)), qPrintable(suggested));
+            QTRY_VERIFY(!w.events().isEmpty() && w.events().last().contains("saved agent"));
+            QVERIFY2(w.events().last().contains(QString("[trial %1,").arg(trial)), qPrintable(w.events().last()));
+            const auto t = hbac::loadAgent(dir.filePath(QString("agent%1.json").arg(saves)).toStdString());
+            QCOMPARE(t->result().trials + (t->finished() ? 0 : 1), trial);
+            QCOMPARE(static_cast<qint64>(t->result().steps), static_cast<qint64>(s.totalSteps));
+        };
+        // At the first two phase boundaries: trial by trial until the phase changes.
+        for (int boundary = 1; boundary <= 2; ++boundary) {
+            while (w.lastSnapshot().phaseIndex < boundary) {
+                const int before = w.lastSnapshot().trials;
+                QMetaObject::invokeMethod(w.worker(), "stepTrial");
+                QVERIFY(waitFor(w, [before](const Snapshot& s) { return s.trials > before && !s.running; }));
+            }
+            checkSave("at a phase boundary");
+        }
+        // At 20 points where a running run happens to be when the prompt comes.
+        for (int k = 0; k < 20 && !w.lastSnapshot().finished; ++k) {
+            const qint64 from = w.lastSnapshot().totalSteps;
+            QMetaObject::invokeMethod(w.worker(), "start");
+            QVERIFY(waitFor(w, [from](const Snapshot& s) { return (s.running && s.totalSteps > from) || s.finished; }, 60000));
+            checkSave("while running");
+        }
+        QVERIFY2(saves == 22 || w.lastSnapshot().finished, qPrintable(QString::number(saves)));
+        // Cancel: the run goes on from where it paused.
+        if (!w.lastSnapshot().finished) {
+            answer = MainWindow::UnsavedAnswer::Cancel;
+            QMetaObject::invokeMethod(w.worker(), "start");
+            QVERIFY(waitFor(w, [](const Snapshot& s) { return s.running; }));
+            QVERIFY(!w.confirmDiscard("Reset"));
+            QVERIFY(waitFor(w, [](const Snapshot& s) { return s.running || s.finished; }));
+            answer = MainWindow::UnsavedAnswer::Save;
+        }
+        // After the last trial.
+        QMetaObject::invokeMethod(w.worker(), "start");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.finished; }, 300000));
+        checkSave("after the last trial");
     }
 
     // Unsaved training before Reset: Cancel keeps the run, Save writes the agent first (a save
@@ -1209,7 +1288,7 @@ private slots:
         QVERIFY(w.parameters()->enter("bac.noise", "0.1"));
         QTRY_VERIFY_WITH_TIMEOUT(applied.count() == 1, 5000);
         QVERIFY(w.events().last().contains("edited Exploration noise σ (bac.noise): 0.2 → 0.1"));
-        QVERIFY(w.events().last().startsWith("[trial 0, step 0]"));
+        QVERIFY(w.events().last().startsWith("[trial 1, step 0]"));
         QMetaObject::invokeMethod(w.worker(), "advancePhase");
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.phaseIndex == 1; }));
         QTRY_VERIFY_WITH_TIMEOUT(w.events().last().contains("phase II started"), 5000);
