@@ -39,6 +39,8 @@ void TrainingWorker::load(const hbac::Config& config, quint64 seed)
     steps_ = 0;
     trace_.clear();
     rate_ = 0.0;
+    lastForce_ = 0.0; // a new run has pushed nothing yet
+
     emit loaded(config, seed);
     publish();
 }
@@ -85,6 +87,8 @@ void TrainingWorker::loadAgent(const QString& path)
     steps_ = trainer_->totalSteps();
     trace_.clear();
     rate_ = 0.0;
+    lastForce_ = 0.0; // the file holds no force: nothing is shown pushing until it runs
+
     emit loaded(resetConfig_, seed_);
     publish();
 }

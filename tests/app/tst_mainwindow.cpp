@@ -831,6 +831,43 @@ private slots:
                                                    : QString("%1/%2 (cancelled)").arg(cut["successes"].get<int>()).arg(ran));
     }
 
+    // A new run shows nothing of the old one: after a reset, an open and a load the force and
+    // its arrow are 0 until the new run pushes.
+    void aNewRunClearsTheForce()
+    {
+        QTemporaryDir dir;
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("table1-case6-direct-17hz.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        const auto pushed = [&w] {
+            const qint64 from = w.lastSnapshot().totalSteps;
+            QMetaObject::invokeMethod(w.worker(), "stepOnce");
+            return waitFor(w, [from](const Snapshot& s) { return s.totalSteps > from && s.force != 0.0; })
+                && w.view()->frame().force != 0.0;
+        };
+        QVERIFY(pushed());
+        QString saved = dir.filePath("a.json");
+        w.saveAgent(saved);
+        QTRY_VERIFY(QFileInfo::exists(saved));
+        quint64 generation0 = w.lastSnapshot().generation;
+        QMetaObject::invokeMethod(w.worker(), "reset");
+        QVERIFY(waitFor(w, [generation0](const Snapshot& s) { return s.generation != generation0; }));
+        QCOMPARE(w.lastSnapshot().force, 0.0);
+        QCOMPARE(w.view()->frame().force, 0.0);
+        QVERIFY(pushed());
+        generation0 = w.lastSnapshot().generation;
+        QVERIFY(w.openPreset(preset("table1-case5-direct-25hz.json"), 1));
+        QVERIFY(waitFor(w, [generation0](const Snapshot& s) { return s.generation != generation0; }));
+        QCOMPARE(w.view()->frame().force, 0.0);
+        QVERIFY(pushed());
+        const quint64 generation = w.lastSnapshot().generation;
+        w.openAgent(saved);
+        QVERIFY(waitFor(w, [generation](const Snapshot& s) { return s.generation != generation; }));
+        QCOMPARE(w.lastSnapshot().totalSteps, qint64(1));
+        QCOMPARE(w.view()->frame().force, 0.0);
+    }
+
     // A lesson starts in real time (1×) whatever speed the last run had; a preset keeps it.
     void aLessonStartsAtOneTimes()
     {
