@@ -119,6 +119,7 @@ ParameterPanel::ParameterPanel(QWidget* parent)
     bar->addWidget(revertAll_);
     v->addLayout(bar);
     groups_ = new QVBoxLayout;
+    groups_->setSpacing(2);
     v->addLayout(groups_);
     v->addStretch(1);
 }
@@ -201,7 +202,12 @@ void ParameterPanel::setKeys(const QStringList& keys, const nlohmann::json& conf
             current = group;
             box = new QGroupBox(group, this);
             grid = new QGridLayout(box);
-            grid->setColumnStretch(1, 1);
+            // Compact rows, the labels given the room (so that they do not wrap): a small
+            // screen's dock shows six fields or more.
+            grid->setContentsMargins(6, 2, 6, 2);
+            grid->setVerticalSpacing(2);
+            grid->setColumnStretch(0, 3);
+            grid->setColumnStretch(1, 2);
             groups_->addWidget(box);
         }
         const QString unit = QString::fromStdString(info->unit);

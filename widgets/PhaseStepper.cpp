@@ -5,14 +5,25 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QTimer>
+#include <QHBoxLayout>
 #include <QVBoxLayout>
 
 PhaseStepper::PhaseStepper(QWidget* parent)
     : QWidget(parent)
 {
+    // The controls above, always in view; the phases below them scroll (vertically only).
     auto* v = new QVBoxLayout(this);
-    list_ = new QVBoxLayout;
-    v->addLayout(list_);
+    v->setContentsMargins(4, 4, 4, 4);
+    auto* cards = new QWidget;
+    list_ = new QVBoxLayout(cards);
+    list_->setContentsMargins(0, 0, 0, 0);
+    list_->addStretch(1);
+    scroll_ = new QScrollArea(this);
+    scroll_->setObjectName("phaseList");
+    scroll_->setWidget(cards);
+    scroll_->setWidgetResizable(true);
+    scroll_->setFrameShape(QFrame::NoFrame);
+    scroll_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     advance_ = new QPushButton(tr("Advance to next phase"), this);
     advance_->setObjectName("advancePhase");
     advance_->setToolTip(tr("End the running phase now, freeze what it trained, and start the "
@@ -22,9 +33,11 @@ PhaseStepper::PhaseStepper(QWidget* parent)
     auto_->setToolTip(tr("Let the engine end a phase when its criterion is met (the model's "
                          "validation error has stopped improving; the low level tracks random "
                          "plans for K trials in a row). Otherwise phases end at their budgets."));
-    v->addWidget(advance_);
-    v->addWidget(auto_);
-    v->addStretch(1);
+    auto* controls = new QHBoxLayout;
+    controls->addWidget(advance_);
+    controls->addWidget(auto_, 1);
+    v->addLayout(controls);
+    v->addWidget(scroll_, 1);
     connect(advance_, &QPushButton::clicked, this, &PhaseStepper::advanceRequested);
     connect(auto_, &QCheckBox::toggled, this, &PhaseStepper::automaticChanged);
 }
@@ -32,12 +45,12 @@ PhaseStepper::PhaseStepper(QWidget* parent)
 void PhaseStepper::setPhases(const QVector<Row>& rows, int current, bool automatic, bool canAdvance)
 {
     while (labels_.size() < rows.size()) {
-        auto* l = new QLabel(this);
+        auto* l = new QLabel;
         l->setWordWrap(true);
         l->setTextFormat(Qt::RichText);
         l->setFrameShape(QFrame::StyledPanel);
         l->setMargin(6);
-        list_->addWidget(l);
+        list_->insertWidget(list_->count() - 1, l); // above the stretch
         labels_.push_back(l);
     }
     while (labels_.size() > rows.size())
@@ -69,14 +82,10 @@ void PhaseStepper::setPhases(const QVector<Row>& rows, int current, bool automat
         labels_[i]->setPalette(pal);
     }
     if (current != current_ && current >= 0 && current < labels_.size()) {
-        // Inside a scroll area (viewport, then the area): keep the running phase in view.
-        // Once laid out: a label made just now has no geometry yet.
+        // Keep the running phase in view, once laid out (a label made just now has no geometry).
         QTimer::singleShot(0, this, [this, current] {
-            if (current >= labels_.size())
-                return;
-            if (QWidget* viewport = parentWidget())
-                if (auto* area = qobject_cast<QScrollArea*>(viewport->parentWidget()))
-                    area->ensureWidgetVisible(labels_[current]);
+            if (current < labels_.size())
+                scroll_->ensureWidgetVisible(labels_[current]);
         });
     }
     current_ = current;

@@ -38,6 +38,7 @@ signals:
 
 private:
     QVBoxLayout* list_;
+    class QScrollArea* scroll_ = nullptr;
     QVector<QLabel*> labels_;
     QPushButton* advance_;
     QCheckBox* auto_;

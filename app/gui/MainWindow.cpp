@@ -408,7 +408,8 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
     lessonDock_->setVisible(!c.lesson.empty());
     if (!c.lesson.empty()) {
         lessonDock_->raise();
-        if (auto* desc = findChild<QDockWidget*>("presetDock"); desc && !lessonDock_->isFloating())
+        if (auto* desc = findChild<QDockWidget*>("presetDock");
+            desc && !lessonDock_->isFloating() && !tabifiedDockWidgets(lessonDock_).contains(desc))
             resizeDocks({desc, lessonDock_}, {110, 460}, Qt::Vertical);
     }
     view_->setLimits(c.plant.x_limit, c.plant.theta_limit_deg * M_PI / 180.0, c.plant.force_max,

@@ -128,10 +128,8 @@ void MainWindow::buildDocks()
     phases_ = new PhaseStepper(this);
     auto* phaseDock = new QDockWidget(tr("Phases"), this);
     phaseDock->setObjectName("phasesDock");
-    auto* phaseScroll = new QScrollArea;
-    phaseScroll->setWidget(phases_);
-    phaseScroll->setWidgetResizable(true);
-    phaseDock->setWidget(phaseScroll);
+    // The stepper scrolls its phases itself; its buttons stay in view.
+    phaseDock->setWidget(phases_);
     addDockWidget(Qt::RightDockWidgetArea, phaseDock);
     connect(phases_, &PhaseStepper::advanceRequested, worker_, &TrainingWorker::advancePhase);
     connect(phases_, &PhaseStepper::automaticChanged, this, [this](bool on) {
@@ -168,13 +166,25 @@ void MainWindow::buildDocks()
     lessonDock_->setObjectName("lessonDock");
     lessonDock_->setWidget(lesson_);
     addDockWidget(Qt::RightDockWidgetArea, lessonDock_);
-    splitDockWidget(descDock, lessonDock_, Qt::Vertical);
-    splitDockWidget(lessonDock_, phaseDock, Qt::Vertical);
+    // On a screen of 900 px or less (a 1024×768 projector, a 1280×720 laptop) the right column
+    // has room for one panel to be read: Preset, Lesson, Phases and Parameters are tabs of it,
+    // each the column's whole height. On a larger one the three are stacked.
+    const QScreen* screen = this->screen();
+    const bool small = screen && screen->availableGeometry().height() <= 900;
+    if (small) {
+        tabifyDockWidget(descDock, lessonDock_);
+        tabifyDockWidget(lessonDock_, phaseDock);
+    } else {
+        splitDockWidget(descDock, lessonDock_, Qt::Vertical);
+        splitDockWidget(lessonDock_, phaseDock, Qt::Vertical);
+    }
     tabifyDockWidget(phaseDock, paramDock);
     phaseDock->raise();
     resizeDocks({descDock, lessonDock_, phaseDock}, {120, 200, 420}, Qt::Vertical);
     resizeDocks({phaseDock}, {460}, Qt::Horizontal);
-    resizeDocks({plotDock}, {420}, Qt::Vertical);
+    // On a small screen the plots take half the height: the other half is the cart-pole and the
+    // panel beside it, with room for eight lines of a lesson.
+    resizeDocks({plotDock}, {small ? screen->availableGeometry().height() / 2 - 15 : 420}, Qt::Vertical);
 
     statusState_ = new QLabel(this);
     statusState_->setObjectName("runState");

@@ -170,7 +170,8 @@ void MainWindow::arrangeForPresenter()
         }
         if (desc && !desc->isFloating())
             resizeDocks({desc}, {static_cast<int>(width() * 0.3)}, Qt::Horizontal);
-        if (desc && phases && !desc->isFloating() && !lessonDock_->isFloating() && !phases->isFloating())
+        if (desc && phases && !desc->isFloating() && !lessonDock_->isFloating() && !phases->isFloating()
+            && !tabifiedDockWidgets(lessonDock_).contains(desc))
             resizeDocks({desc, lessonDock_, phases},
                         {height() / 12, height() / 2, height() / 6}, Qt::Vertical);
         fitToScreen();

@@ -3,6 +3,8 @@
 // mode never makes the window larger than the screen and gives the cart-pole view more room,
 // and leaving it restores the layout as it was.
 #include "CartPoleView.h"
+#include "LessonPanel.h"
+#include "ParameterPanel.h"
 #include "MainWindow.h"
 #include "TrainingPlots.h"
 #include "TrainingWorker.h"
@@ -12,6 +14,12 @@
 #include <QtTest>
 
 #include <QAction>
+#include <QAbstractSpinBox>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QTextBrowser>
 #include <QDockWidget>
 #include <QScreen>
 #include <QSettings>
@@ -98,6 +106,64 @@ private slots:
             }
         // The cart-pole view is the window's centre, not a strip.
         QVERIFY2(w.view()->height() >= screen.height() / 4, qPrintable(QString::number(w.view()->height())));
+    }
+
+    // The normal layout can be read on a small screen (900 px tall or less: 1024×768, 1280×720):
+    // the right column's panels are tabs of it, the lesson shows at least 8 lines, the Parameters
+    // dock at least 6 whole fields, and the phase buttons are in view, not scrolled away (Lessons
+    // 3, 4 and 6). On a larger screen the Preset, Lesson and Phases panels are stacked, all in view.
+    void normalLayoutCanBeRead_data()
+    {
+        QTest::addColumn<QString>("lesson");
+        QTest::newRow("lesson 3") << "lessons/3-two-level-phases.json";
+        QTest::newRow("lesson 4") << "lessons/4-response-induction.json";
+        QTest::newRow("lesson 6") << "lessons/6-three-level-cascade.json";
+    }
+
+    void normalLayoutCanBeRead()
+    {
+        QFETCH(QString, lesson);
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.openPreset(preset(lesson.toLatin1().constData()), 1));
+        QVERIFY(settled(w));
+        auto* presetDock = w.findChild<QDockWidget*>("presetDock");
+        auto* lessonDock = w.findChild<QDockWidget*>("lessonDock");
+        auto* phasesDock = w.findChild<QDockWidget*>("phasesDock");
+        if (w.screen()->availableGeometry().height() > 900) {
+            QVERIFY(w.tabifiedDockWidgets(lessonDock).isEmpty());
+            for (QDockWidget* d : {presetDock, lessonDock, phasesDock})
+                QVERIFY2(!d->visibleRegion().isEmpty(), qPrintable(d->objectName()));
+            return;
+        }
+        QCOMPARE(w.tabifiedDockWidgets(lessonDock).size(), 3); // Preset, Phases, Parameters
+        auto* lessonPanel = w.findChild<LessonPanel*>();
+        QVERIFY(lessonPanel);
+        QTextBrowser* text = lessonPanel->browser();
+        QTRY_VERIFY(text->isVisible() && !text->visibleRegion().isEmpty());
+        const int lines = text->viewport()->visibleRegion().boundingRect().height() / QFontMetrics(text->font()).lineSpacing();
+        QVERIFY2(lines >= 8, qPrintable(QString("the lesson shows %1 lines; %2").arg(lines).arg(describe(w))));
+        // The phase buttons, whole and in view.
+        phasesDock->raise();
+        auto* advance = w.findChild<QPushButton*>("advancePhase");
+        auto* automatic = w.findChild<QCheckBox*>("autoSwitch");
+        QTRY_VERIFY(advance->isVisible());
+        for (QWidget* b : {static_cast<QWidget*>(advance), static_cast<QWidget*>(automatic)})
+            QTRY_VERIFY2(b->visibleRegion().boundingRect() == b->rect(),
+                         qPrintable(b->objectName() + " is not whole in view: " + describe(w)));
+        // Six whole fields of the Parameters dock.
+        w.findChild<QDockWidget*>("parametersDock")->raise();
+        const auto wholeFields = [&w] {
+            int n = 0;
+            for (QWidget* f : w.findChild<ParameterPanel*>()->findChildren<QWidget*>())
+                if ((qobject_cast<QAbstractSpinBox*>(f) || qobject_cast<QLineEdit*>(f) || qobject_cast<QComboBox*>(f))
+                    && f->isVisible() && f->visibleRegion().boundingRect() == f->rect())
+                    ++n;
+            return n;
+        };
+        QTRY_VERIFY2(wholeFields() >= 6, qPrintable(QString("%1 whole fields; %2").arg(wholeFields()).arg(describe(w))));
     }
 
     // Presenter mode keeps the window within the screen, gives the view more room, and leaving it
