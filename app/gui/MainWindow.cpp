@@ -294,7 +294,23 @@ bool MainWindow::openFile(const QString& path, bool interactive, quint64 seed)
         // The loaders read it again and say what is wrong; here only its kind matters.
         const nlohmann::json j = hbac::readJsonFile(QFile::encodeName(path).toStdString(), "file");
         agent = j.is_object() && j.contains("format") && j["format"] == "hbac-agent";
-    } catch (const hbac::FileError&) {
+    } catch (const hbac::FileError& e) {
+        // Not JSON at all (cut short, not text, missing): neither a preset nor an agent, and
+        // said in words first, the reader's text after it.
+        const QString detail = QString::fromUtf8(e.what());
+        const QString name = QFileInfo(path).fileName();
+        const QString why = !QFileInfo::exists(path) ? tr("there is no such file")
+                          : detail.contains("parse error") ? tr("it is not complete JSON — a preset or an agent file cut "
+                                                                "short (a copy or a save that stopped), or not one at all")
+                                                           : tr("it cannot be read");
+        statusBar()->showMessage(tr("%1 not opened: %2").arg(name, why), 10000);
+        logEvent(tr("%1 not opened: %2 (%3)").arg(path, why, detail));
+        emit presetRejected(detail);
+        if (interactive && showError)
+            showError(tr("Cannot open %1").arg(name),
+                      tr("%1 cannot be opened: %2.\n\nThe current run goes on unchanged.\n\nDetail: %3")
+                          .arg(name, why, detail));
+        return false;
     }
     if (agent) {
         openAgent(path, interactive);

@@ -1391,6 +1391,21 @@ private slots:
         QCOMPARE(w.presetPath(), good);
         QVERIFY(w.windowTitle().contains("good-agent"));
         QCOMPARE(shown.size(), 2);
+        // Cut short (a copy that stopped): said in words, as neither a preset nor an agent,
+        // the reader's text only as the detail; the run goes on.
+        QFile whole(good), cut(dir.filePath("cut-agent.json"));
+        QVERIFY(whole.open(QIODevice::ReadOnly) && cut.open(QIODevice::WriteOnly));
+        const QByteArray bytes = whole.readAll();
+        cut.write(bytes.left(bytes.size() / 2));
+        cut.close();
+        QVERIFY(!w.openFile(cut.fileName(), true));
+        QCOMPARE(shown.size(), 4);
+        QCOMPARE(shown[2], QString("Cannot open cut-agent.json"));
+        QVERIFY2(shown[3].startsWith("cut-agent.json cannot be opened: it is not complete JSON") && shown[3].contains("cut short")
+                     && shown[3].contains("The current run goes on unchanged") && shown[3].contains("Detail: "),
+                 qPrintable(shown[3]));
+        QVERIFY(!shown[3].contains("preset '"));
+        QCOMPARE(w.presetPath(), good);
     }
 
     void settingsAreValidatedLikeAnyInput()
