@@ -10,6 +10,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QPushButton>
+#include <QSettings>
 #include <QCoreApplication>
 #include <QDialog>
 #include <QDialogButtonBox>
@@ -815,27 +816,39 @@ void TrainingPlots::showExportMenu(QCustomPlot* plot, const QPoint& at)
             if (!askSize(w, h))
                 return;
             const QString path = QFileDialog::getSaveFileName(
-                this, tr("Export plot"), plotName(plot) + "." + ext, QString("*.%1").arg(ext));
-            if (!path.isEmpty())
-                withWholeRun(plot, [&] { return exportPlot(plot, path, w, h); });
+                this, tr("Export plot"), suggestedExportPath(plotName(plot) + "." + ext), QString("*.%1").arg(ext));
+            if (!path.isEmpty() && withWholeRun(plot, [&] { return exportPlot(plot, path, w, h); }))
+                rememberExportFolder(path);
         });
     }
     if (!follow_ && (plot == steps_ || plot == delta_))
         menu.addAction(tr("Export the held view as PNG…"), this, [=, this] {
-            const QString path = QFileDialog::getSaveFileName(this, tr("Export plot"), plotName(plot) + "-view.png", "*.png");
-            if (!path.isEmpty())
-                exportPlot(plot, path, 1200, 700);
+            const QString path = QFileDialog::getSaveFileName(this, tr("Export plot"),
+                                                              suggestedExportPath(plotName(plot) + "-view.png"), "*.png");
+            if (!path.isEmpty() && exportPlot(plot, path, 1200, 700))
+                rememberExportFolder(path);
         });
     menu.addAction(tr("Export data as CSV…"), this, [=, this] {
         const QString path = QFileDialog::getSaveFileName(this, tr("Export data"),
-                                                          plotName(plot) + ".csv", "*.csv");
-        if (!path.isEmpty())
-            exportCsv(plot, path);
+                                                          suggestedExportPath(plotName(plot) + ".csv"), "*.csv");
+        if (!path.isEmpty() && exportCsv(plot, path))
+            rememberExportFolder(path);
     });
     menu.addSeparator();
     menu.addAction(tr("Export all…"), this, &TrainingPlots::exportAllRequested);
     menu.addAction(tr("Export for print…"), this, &TrainingPlots::exportForPrintRequested);
     menu.exec(plot->mapToGlobal(at));
+}
+
+QString TrainingPlots::suggestedExportPath(const QString& name)
+{
+    const QString folder = QSettings().value(QStringLiteral("export/folder")).toString();
+    return folder.isEmpty() || !QFileInfo(folder).isDir() ? name : QDir(folder).filePath(name);
+}
+
+void TrainingPlots::rememberExportFolder(const QString& file)
+{
+    QSettings().setValue(QStringLiteral("export/folder"), QFileInfo(file).absolutePath());
 }
 
 bool TrainingPlots::askPrintSize(QWidget* parent, PrintSize& size)

@@ -92,6 +92,10 @@ public:
     /// Asks for a print size (width and height in mm or inches, dpi, text size, and a "journal
     /// column" preset); false when cancelled.
     static bool askPrintSize(QWidget* parent, PrintSize& size);
+    /// Where an export dialog starts: `name` in the folder of the last export (the window's
+    /// Export all… and each plot's own exports share it, "export/folder" in the settings).
+    static QString suggestedExportPath(const QString& name);
+    static void rememberExportFolder(const QString& file);
     /// exportAll for print: every plot as PNG, PDF and SVG of that size, and its data as CSV.
     QStringList exportAllForPrint(const QString& folder, const PrintSize& size, QString* error = nullptr);
     /// Writes a plot's data as CSV: series, x and y, the header naming the axes with units.

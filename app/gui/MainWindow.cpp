@@ -166,7 +166,7 @@ MainWindow::MainWindow(QWidget* parent)
     askUnsaved = [this](const QString& what) {
         const auto answer = QMessageBox::question(
             this, tr("Unsaved training"),
-            tr("The agent has unsaved training (trial %1, %L2 steps). Save it before: %3?")
+            tr("The agent has unsaved training (trial %1, %L2 steps). Save it before you %3?")
                 .arg(last_.trialShown())
                 .arg(last_.totalSteps)
                 .arg(what.toLower()),

@@ -14,6 +14,7 @@
 #include <QtTest>
 
 #include <QDir>
+#include <QSettings>
 #include <QFileInfo>
 #include <QTemporaryDir>
 #include <QImage>
@@ -37,6 +38,23 @@ int arrowPixels(const QImage& image)
 class TestPlots : public QObject {
     Q_OBJECT
 private slots:
+    // A plot's own export starts in the folder of the last export (and a folder that is gone is
+    // not suggested).
+    void exportsRememberTheirFolder()
+    {
+        QCoreApplication::setOrganizationName("hbac-workbench-plot-tests");
+        QSettings().remove("export/folder");
+        QCOMPARE(TrainingPlots::suggestedExportPath("steps.png"), QString("steps.png"));
+        QTemporaryDir dir;
+        TrainingPlots::rememberExportFolder(dir.filePath("a.svg"));
+        QCOMPARE(TrainingPlots::suggestedExportPath("steps.png"), QDir(dir.path()).filePath("steps.png"));
+        const QString gone = dir.path();
+        dir.remove();
+        QCOMPARE(TrainingPlots::suggestedExportPath("steps.png"), QString("steps.png"));
+        QSettings().remove("export/folder");
+        QVERIFY(!gone.isEmpty());
+    }
+
     void initTestCase() { QLocale::setDefault(QLocale::c()); }
 
     // A two-level run's plots, filled with random trials and traces at random sizes: no legend
