@@ -144,10 +144,12 @@ void MainWindow::buildDocks()
     scroll->setWidgetResizable(true);
     paramDock->setWidget(scroll);
     addDockWidget(Qt::RightDockWidgetArea, paramDock);
-    connect(params_, &ParameterPanel::edited, this, [this](const QString& k, const QString& v) {
+    connect(params_, &ParameterPanel::edited, this, &MainWindow::parameterRequested);
+    // Every edit, from any panel (a number field, the phase stepper's switch, a text key), is
+    // logged with the value it replaces.
+    connect(this, &MainWindow::parameterRequested, this, [this](const QString& k, const QString&) {
         if (const hbac::ParamInfo* info = hbac::findParameter(k.toStdString()))
             editBefore_[k] = ParameterPanel::formatValue(info->get(config_));
-        emit parameterRequested(k, v);
     });
 
     description_ = new QLabel(this);

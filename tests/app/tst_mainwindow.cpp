@@ -1326,6 +1326,12 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(applied.count() == 1, 5000);
         QVERIFY(w.events().last().contains("edited Exploration noise σ (bac.noise): 0.2 → 0.1"));
         QVERIFY(w.events().last().startsWith("[trial 1, step 0]"));
+        // A text key edited from the phase stepper names its old value too.
+        auto* automatic = w.findChild<QCheckBox*>("autoSwitch");
+        const bool wasAuto = automatic->isChecked();
+        automatic->click();
+        const QString expected = QString("(phases.switching): ") + (wasAuto ? "auto → budget" : "budget → auto");
+        QTRY_VERIFY2_WITH_TIMEOUT(w.events().last().contains(expected), qPrintable(w.events().last()), 5000);
         QMetaObject::invokeMethod(w.worker(), "advancePhase");
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.phaseIndex == 1; }));
         QTRY_VERIFY_WITH_TIMEOUT(w.events().last().contains("phase II started"), 5000);
