@@ -71,8 +71,11 @@ QStringList panelKeys(const hbac::Config& c)
                      "bac.model.learning_rate",  "bac.action.momentum",
                      "bac.critic.momentum",      "bac.model.momentum", "bac.gamma",
                      "bac.noise"};
+    // Response Induction's keys only where it induces (Lesson 3's explicit role has none).
+    if (c.hierarchy.levels > 1 && c.ri.induction.mode != hbac::InductionMode::Off)
+        keys += {"ri.k1", "ri.k2", "ri.gain"};
     if (c.hierarchy.levels > 1) {
-        keys += {"ri.k1", "ri.k2", "hierarchy.period", "phases.plan_range",
+        keys += {"hierarchy.period", "phases.plan_range",
                  "bac2.action.learning_rate", "bac2.critic.learning_rate",
                  "bac2.model.learning_rate", "bac2.action.momentum", "bac2.critic.momentum",
                  "bac2.model.momentum",

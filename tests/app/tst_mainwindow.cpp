@@ -868,6 +868,21 @@ private slots:
         QCOMPARE(w.view()->frame().force, 0.0);
     }
 
+    // The Parameters dock shows what the preset uses: Response Induction's k1, k2 and gain only
+    // where it induces (not on Lesson 3's explicit role).
+    void parametersShowWhatThePresetUses()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(preset("lessons/3-two-level-phases.json"), 1));
+        QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("hierarchy.period") != nullptr, 5000);
+        for (const char* key : {"ri.k1", "ri.k2", "ri.gain"})
+            QVERIFY2(!w.parameters()->editor(key), key);
+        QVERIFY(w.openPreset(preset("lessons/4-response-induction.json"), 1));
+        QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("ri.gain") != nullptr, 5000);
+        QVERIFY(w.parameters()->editor("ri.k1") && w.parameters()->editor("ri.k2"));
+    }
+
     // A lesson starts in real time (1×) whatever speed the last run had; a preset keeps it.
     void aLessonStartsAtOneTimes()
     {
