@@ -1035,8 +1035,10 @@ private slots:
         MainWindow w;
         QString shownError;
         w.showError = [&shownError](const QString& title, const QString& message) { shownError = title + ": " + message; };
+        // Short phases, and the whole run bounded (a slow machine reaches its end too).
         const QStringList quick{"bac.model.train_steps=2000", "phases.control_budget_trials=60",
-                                "bac2.model.train_steps=5000", "phases.top_max_trials=2000"};
+                                "bac2.model.train_steps=5000", "phases.top_max_trials=2000",
+                                "experiment.max_steps=5000000"};
         QVERIFY(w.openPreset(preset("table2-indirect-erl.json"), 4, false, quick));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.phases.size() == 4; }));
         w.setSpeedText("max");
@@ -1065,8 +1067,11 @@ private slots:
             QCOMPARE(w.view()->frame().trial, trial);
             QCOMPARE(status->text(), QString("trial %1").arg(trial));
             QVERIFY2(suggested.endsWith(QString("-trial%1.json").arg(trial)), qPrintable(suggested));
-            QTRY_VERIFY(!w.events().isEmpty() && w.events().last().contains("saved agent"));
-            QVERIFY2(w.events().last().contains(QString("[trial %1,").arg(trial)), qPrintable(w.events().last()));
+            const QString file = QString("agent%1.json").arg(saves);
+            QTRY_VERIFY(!w.events().isEmpty() && w.events().last().contains("saved agent") && w.events().last().contains(file));
+            QVERIFY2(w.events().last().contains(QString("[trial %1,").arg(trial)),
+                     qPrintable(w.events().last() + QString(" / shown: trial %1, trials %2, step in trial %3, total %4, finished %5")
+                                    .arg(trial).arg(s.trials).arg(s.stepInTrial).arg(s.totalSteps).arg(s.finished)));
             const auto t = hbac::loadAgent(dir.filePath(QString("agent%1.json").arg(saves)).toStdString());
             QCOMPARE(t->result().trials + (t->finished() ? 0 : 1), trial);
             QCOMPARE(static_cast<qint64>(t->result().steps), static_cast<qint64>(s.totalSteps));
@@ -1080,14 +1085,16 @@ private slots:
             }
             checkSave("at a phase boundary");
         }
-        // At 20 points where a running run happens to be when the prompt comes.
+        // At 20 points where a running run happens to be when the prompt comes (in real time, 4×:
+        // a few steps apart, inside trials).
+        w.setSpeedText("4");
         for (int k = 0; k < 20 && !w.lastSnapshot().finished; ++k) {
             const qint64 from = w.lastSnapshot().totalSteps;
             QMetaObject::invokeMethod(w.worker(), "start");
             QVERIFY(waitFor(w, [from](const Snapshot& s) { return (s.running && s.totalSteps > from) || s.finished; }, 60000));
             checkSave("while running");
         }
-        QVERIFY2(saves == 22 || w.lastSnapshot().finished, qPrintable(QString::number(saves)));
+        QCOMPARE(saves, 22);
         // Cancel: the run goes on from where it paused.
         if (!w.lastSnapshot().finished) {
             answer = MainWindow::UnsavedAnswer::Cancel;
@@ -1098,6 +1105,7 @@ private slots:
             answer = MainWindow::UnsavedAnswer::Save;
         }
         // After the last trial.
+        w.setSpeedText("max");
         QMetaObject::invokeMethod(w.worker(), "start");
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.finished; }, 300000));
         checkSave("after the last trial");
