@@ -495,16 +495,8 @@ void HierarchicalBac::stopAtStepBudget()
 {
     // experiment.max_steps: the trial under way is cut and recorded as a single level's is; the
     // phase ends unsuccessful and the phases after it end without having run.
-    if (stepInTrial_ > 0) {
-        Phase& ph = phases_[static_cast<std::size_t>(phase_)];
-        ++ph.trials;
-        ++totalTrials_;
-        trialSteps_.push_back(stepInTrial_);
-        trialPhase_.push_back(phase_);
-        for (int k = 0; k < levels_[0].plans; ++k)
-            trialDelta_.push_back(currentDelta(k));
-        trialDiversity_.push_back(responseDiversity());
-    }
+    if (stepInTrial_ > 0)
+        recordTrial();
     for (std::size_t k = static_cast<std::size_t>(phase_); k < phases_.size(); ++k) {
         Phase& ph = phases_[k];
         ph.finished = true;
@@ -564,16 +556,21 @@ bool HierarchicalBac::advancePhase()
     return true;
 }
 
-void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
+void HierarchicalBac::recordTrial()
 {
-    Phase& ph = phases_[static_cast<std::size_t>(phase_)];
-    ++ph.trials;
+    ++phases_[static_cast<std::size_t>(phase_)].trials;
     ++totalTrials_;
     trialSteps_.push_back(stepInTrial_);
     trialPhase_.push_back(phase_);
     for (int k = 0; k < levels_[0].plans; ++k)
         trialDelta_.push_back(currentDelta(k));
     trialDiversity_.push_back(responseDiversity());
+}
+
+void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
+{
+    recordTrial();
+    Phase& ph = phases_[static_cast<std::size_t>(phase_)];
     const bool top = ph.level == levelCount() - 1;
     if (ph.kind == PhaseKind::Control && top) {
         if (!poleFailed && !cartFailed && stepInTrial_ >= config_.experiment.success_steps

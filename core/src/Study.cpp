@@ -119,6 +119,16 @@ std::string steps(double v)
     return o.str();
 }
 
+/// The grid's keys, as the cells' settings name them.
+std::vector<std::string> gridKeys(const json& cells)
+{
+    std::vector<std::string> keys;
+    if (!cells.empty())
+        for (auto it = cells[0]["params"].begin(); it != cells[0]["params"].end(); ++it)
+            keys.push_back(it.key());
+    return keys;
+}
+
 std::string csvField(const std::string& s)
 {
     if (s.find_first_of(",\"\n") == std::string::npos)
@@ -443,10 +453,7 @@ std::string studyCsv(const json& study)
 {
     std::ostringstream o;
     const json& cells = study.at("cells");
-    std::vector<std::string> keys;
-    if (!cells.empty())
-        for (auto it = cells[0]["params"].begin(); it != cells[0]["params"].end(); ++it)
-            keys.push_back(it.key());
+    const std::vector<std::string> keys = gridKeys(cells);
     for (const auto& k : keys)
         o << csvField(k) << ",";
     o << "tau_fast_s,tau_slow_s,ratio,learner,successes,experiments,ratio_low,ratio_high,median_plant_steps_to_success,"
@@ -478,10 +485,7 @@ std::string studyMarkdown(const json& study)
 {
     std::ostringstream o;
     const json& cells = study.at("cells");
-    std::vector<std::string> keys;
-    if (!cells.empty())
-        for (auto it = cells[0]["params"].begin(); it != cells[0]["params"].end(); ++it)
-            keys.push_back(it.key());
+    const std::vector<std::string> keys = gridKeys(cells);
     o << "|";
     for (const auto& k : keys)
         o << " " << k << " |";

@@ -166,6 +166,8 @@ private:
     }
     void closeInterval(int i, bool failedForLevel, bool truncated);
     void endTrial(bool poleFailed, bool cartFailed);
+    /// The trial just ended (or cut) joins the record: its length, phase, δ_i and diversity.
+    void recordTrial();
     void addModelSample(int i);
     bool modelPhaseDone();
     double validationError(int i);
