@@ -223,9 +223,11 @@ MainWindow::MainWindow(QWidget* parent)
         settings.setValue("recent/files", recent);
     restoreGeometry(settings.value("window/geometry").toByteArray());
     fitToScreen();
-    if (!restoreState(settings.value("window/state").toByteArray()))
+    if (!restoreState(settings.value("window/state").toByteArray())) {
         if (auto* plots = findChild<QDockWidget*>("plotsDock"))
             plots->raise();
+        defaultLayout_ = true; // sized to the window once it is shown (showEvent)
+    }
     // Settings are input like any other: a zoom that is not a number in range is the default.
     const double zoom = settings.value("view/zoom", 1.0).toDouble();
     zoom_ = std::isfinite(zoom) ? std::clamp(zoom, 0.5, 3.0) : 1.0;

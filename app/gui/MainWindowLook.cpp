@@ -122,6 +122,12 @@ void MainWindow::showEvent(QShowEvent* e)
     if (!shownOnce_) {
         shownOnce_ = true;
         fitToScreen(); // now with the window manager's frame
+        // The default layout on a small screen: the plots half of the window's final height
+        // (set here, once it has it: sized before, the split depends on when the window shrank).
+        auto* plots = findChild<QDockWidget*>("plotsDock");
+        auto* lesson = findChild<QDockWidget*>("lessonDock");
+        if (defaultLayout_ && plots && lesson && !tabifiedDockWidgets(lesson).isEmpty())
+            resizeDocks({plots}, {height() / 2 - 15}, Qt::Vertical);
     }
 }
 

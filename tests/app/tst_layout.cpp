@@ -183,7 +183,7 @@ private slots:
         QAction* presenter = w.findChild<QAction*>("presenterMode");
         QVERIFY(presenter);
         presenter->trigger();
-        QTest::qWait(300);
+        QVERIFY(settled(w)); // the new layout, whatever the machine's load
         if (qEnvironmentVariableIsSet("HBAC_LAYOUT_DEBUG")) {
             qInfo() << "presenter window" << w.geometry() << "min" << w.minimumSizeHint();
             for (const QWidget* c : w.findChildren<QWidget*>())
@@ -207,7 +207,7 @@ private slots:
                                                  .arg(w.plots()->width()).arg(w.plots()->height()).arg(w.plots()->minimumSizeHint().height())),
                                   2000);
         presenter->trigger();
-        QTest::qWait(300);
+        QVERIFY(settled(w)); // the new layout, whatever the machine's load
         QVERIFY(!w.plots()->compact() && w.plots()->valuePlot()->isVisible());
         QVERIFY2(screen.contains(w.frameGeometry()), qPrintable(describe(w)));
         // Restored once the layout has settled (within four seconds even under the sanitizers).
