@@ -13,9 +13,9 @@ usage="usage: parallel-sweep.sh N PRESET SEEDS [SWEEP OPTIONS...] or N --study S
 (($# >= 3)) || { echo "$usage" >&2; exit 2; }
 n=$1
 if [ "$2" = --study ]; then
-  command=(study --spec "$3")
+  job=(study --spec "$3")
 else
-  command=(sweep --preset "$2" --seeds "$3")
+  job=(sweep --preset "$2" --seeds "$3")
 fi
 shift 3
 [[ $n =~ ^[1-9][0-9]*$ ]] || { echo "parallel-sweep: N must be a positive integer, not '$n'" >&2; exit 2; }
@@ -30,5 +30,5 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 # Every value goes to hbac-cli as one word, whatever it holds (parallel's --quote).
 seq 1 "$n" | parallel --will-cite --halt now,fail=1 --quote \
-  "$cli" "${command[@]}" "$@" --jobs 1 --shard "{}/$n" --out "$out/shard-{}.json"  > /dev/null
+  "$cli" "${job[@]}" "$@" --jobs 1 --shard "{}/$n" --out "$out/shard-{}.json"  > /dev/null
 "$cli" merge "$out"/shard-*.json

@@ -22,9 +22,9 @@ first=${1:?$usage}
 second=${2:?$usage}
 extra=${3:-}
 if [ "$first" = --study ]; then
-  command=(study --spec "$second")
+  job=(study --spec "$second")
 else
-  command=(sweep --preset "$first" --seeds "$second")
+  job=(sweep --preset "$first" --seeds "$second")
 fi
 n=${SLURM_ARRAY_TASK_COUNT:?run this with sbatch --array=1-N}
 i=${SLURM_ARRAY_TASK_ID:?run this with sbatch --array=1-N}
@@ -38,5 +38,5 @@ fi
 mkdir -p sweep-shards
 # The shard is written whole or not at all (hbac-cli replaces files only once complete).
 # shellcheck disable=SC2086 # the extra options are meant to be split into words
-"$cli" "${command[@]}" $extra \
+"$cli" "${job[@]}" $extra \
   --jobs "${SLURM_CPUS_PER_TASK:-1}" --shard "$i/$n" --out "sweep-shards/shard-$i.json" > /dev/null

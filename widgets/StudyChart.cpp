@@ -64,7 +64,8 @@ bool StudyChart::setStudy(const json& study, QString* error)
     const json& cells = study["cells"];
     try {
         for (const auto& c : cells) {
-            c.at("params").items();
+            if (!c.at("params").is_object())
+                return fail(tr("a cell's settings ('params') are not an object"));
             if (!(c.at("ratio").get<double>() > 0.0))
                 return fail(tr("a cell's ratio is not a positive number"));
         }

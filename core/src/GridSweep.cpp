@@ -191,19 +191,6 @@ json orNull(std::int64_t v)
     return v < 0 ? json(nullptr) : json(v);
 }
 
-/// The paired table of two outcomes over the same seeds, with the exact McNemar p.
-json pairedTable(const std::vector<bool>& treatment, const std::vector<bool>& control)
-{
-    int both = 0, onlyT = 0, onlyC = 0, neither = 0;
-    for (std::size_t k = 0; k < treatment.size(); ++k) {
-        both += treatment[k] && control[k];
-        onlyT += treatment[k] && !control[k];
-        onlyC += !treatment[k] && control[k];
-        neither += !treatment[k] && !control[k];
-    }
-    return {{"treatment", both + onlyT}, {"control", both + onlyC}, {"both", both}, {"treatment_only", onlyT},
-            {"control_only", onlyC}, {"neither", neither}, {"p", mcnemarExactP(onlyT, onlyC)}};
-}
 
 json specJson(const GridSweepSpec& s)
 {
@@ -629,6 +616,19 @@ int optionalParts(const json& r)
 }
 
 } // namespace
+
+json pairedTable(const std::vector<bool>& treatment, const std::vector<bool>& control)
+{
+    int both = 0, onlyT = 0, onlyC = 0, neither = 0;
+    for (std::size_t k = 0; k < treatment.size(); ++k) {
+        both += treatment[k] && control[k];
+        onlyT += treatment[k] && !control[k];
+        onlyC += !treatment[k] && control[k];
+        neither += !treatment[k] && !control[k];
+    }
+    return {{"treatment", both + onlyT}, {"control", both + onlyC}, {"both", both}, {"treatment_only", onlyT},
+            {"control_only", onlyC}, {"neither", neither}, {"p", mcnemarExactP(onlyT, onlyC)}};
+}
 
 json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>& names)
 {

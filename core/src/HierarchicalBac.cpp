@@ -183,17 +183,22 @@ void HierarchicalBac::startPhase()
     }
     trackedInRow_ = 0;
     std::fill(visits_.begin(), visits_.end(), 0);
-    train_.clear();
-    validation_.clear();
-    samplesSinceCheck_ = 0;
-    bestValidation_ = std::numeric_limits<double>::infinity();
-    stalledChecks_ = 0;
+    clearModelSamples();
     if (ph.kind == PhaseKind::Model) {
         const Level& L = levels_[static_cast<std::size_t>(ph.level)];
         const auto budget = levelParams(config_, ph.level).model.train_steps;
         train_.reserve(static_cast<std::size_t>(std::min(budget / L.period + 1, 200000)));
         validation_.reserve(static_cast<std::size_t>(config_.phases.model_validation_samples));
     }
+}
+
+void HierarchicalBac::clearModelSamples()
+{
+    train_.clear();
+    validation_.clear();
+    samplesSinceCheck_ = 0;
+    bestValidation_ = std::numeric_limits<double>::infinity();
+    stalledChecks_ = 0;
 }
 
 void HierarchicalBac::startTrial()
@@ -513,11 +518,7 @@ void HierarchicalBac::stopAtStepBudget()
     finished_ = true;
     success_ = false;
     // As a phase change would: a model phase's samples are kept only while it runs.
-    train_.clear();
-    validation_.clear();
-    samplesSinceCheck_ = 0;
-    bestValidation_ = std::numeric_limits<double>::infinity();
-    stalledChecks_ = 0;
+    clearModelSamples();
 }
 
 bool HierarchicalBac::setParameter(const std::string& key, const std::string& value)

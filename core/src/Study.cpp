@@ -271,7 +271,7 @@ StudySpec quickStudy(StudySpec spec)
     return spec;
 }
 
-json runStudy(const StudySpec& spec, int jobs, SweepControl* control)
+json runStudy(const StudySpec& spec, int jobs)
 {
     json learners = json::array();
     for (const StudyLearner& l : spec.learners) {
@@ -293,10 +293,8 @@ json runStudy(const StudySpec& spec, int jobs, SweepControl* control)
                 // without it, flat beside a flat one) is not run beside it.
             }
         }
-        json sweep = runGridSweep(s, jobs, control);
+        json sweep = runGridSweep(s, jobs);
         learners.push_back({{"name", l.name}, {"preset", l.preset}, {"set", l.set}, {"sweep", std::move(sweep)}});
-        if (control && control->cancel)
-            break;
     }
     json out = {{"study", spec.source},
                 {"budget", spec.budget},
@@ -305,8 +303,6 @@ json runStudy(const StudySpec& spec, int jobs, SweepControl* control)
                 {"learners", learners}};
     if (spec.shardCount > 1)
         out["shard"] = std::to_string(spec.shardIndex) + "/" + std::to_string(spec.shardCount);
-    if (control && control->cancel)
-        out["cancelled"] = true;
     out["cells"] = studySummary(out);
     return out;
 }
@@ -351,15 +347,9 @@ json studySummary(const json& study)
                 reference = outcome;
             } else if (outcome.size() == reference.size()) {
                 // Beside the first learner on the same seeds: the paired table and McNemar's exact p.
-                int both = 0, only = 0, refOnly = 0, neither = 0;
-                for (std::size_t k = 0; k < outcome.size(); ++k) {
-                    both += outcome[k] && reference[k];
-                    only += outcome[k] && !reference[k];
-                    refOnly += !outcome[k] && reference[k];
-                    neither += !outcome[k] && !reference[k];
-                }
-                entry["paired"] = {{"against", all[0].at("name")}, {"both", both}, {"treatment_only", only},
-                                   {"control_only", refOnly}, {"neither", neither}, {"p", mcnemarExactP(only, refOnly)}};
+                const json t = pairedTable(outcome, reference);
+                entry["paired"] = {{"against", all[0].at("name")}, {"both", t["both"]}, {"treatment_only", t["treatment_only"]},
+                                   {"control_only", t["control_only"]}, {"neither", t["neither"]}, {"p", t["p"]}};
             }
             learners[l.at("name").get<std::string>()] = std::move(entry);
         }

@@ -71,6 +71,10 @@ Config controlConfig(const Config& config, const std::string& name, std::int64_t
 /// with its model's pretraining samples added (what a step budget counts).
 std::int64_t plantStepsToSuccess(const ExperimentResult& r, const Config& config);
 
+/// The paired table of two outcomes over the same seeds: treatment, control, both,
+/// treatment_only, control_only, neither, and McNemar's exact p.
+nlohmann::json pairedTable(const std::vector<bool>& treatment, const std::vector<bool>& control);
+
 /// Shared with a caller on another thread: progress, and a request to stop.
 struct SweepControl {
     std::atomic<bool> cancel{false};  ///< set to stop: running experiments stop within ~4,096 steps

@@ -155,6 +155,8 @@ private:
     void endPhase(const std::string& endedBy, bool success);
     /// experiment.max_steps reached: the run ends in the phase it is in (see Config.cpp).
     void stopAtStepBudget();
+    /// Forgets a model phase's samples and its stopping checks (a phase ends, or the run).
+    void clearModelSamples();
     void startTrial();
     void decide(int i);
     /// `ph` is the top level's control phase, run as a control (phases.top_policy other than

@@ -61,9 +61,8 @@ StudySpec quickStudy(StudySpec spec);
 /// Runs this shard of the study on `jobs` threads (deterministic for any `jobs`) and returns its
 /// JSON: "study" (the spec as read, with "quick" when cut down), "learners" (each its name,
 /// preset, edits and its grid sweep's output, every run with plant_steps and
-/// plant_steps_to_success), and "cells" (studySummary). Cancelled through `control`, it returns
-/// what finished and "cancelled": true.
-nlohmann::json runStudy(const StudySpec& spec, int jobs, SweepControl* control = nullptr);
+/// plant_steps_to_success), and "cells" (studySummary).
+nlohmann::json runStudy(const StudySpec& spec, int jobs);
 
 /// Per grid cell: its settings; the plant's two time scales and their ratio (estimateRoles at the
 /// cell's plant: the pole's time constant and the track's crossing time); per learner its
