@@ -16,6 +16,7 @@ add_library(hbac_core STATIC
   src/Inspect.cpp
   src/LearningCurve.cpp
   src/ResponseInduction.cpp
+  src/ResultTable.cpp
   src/Roles.cpp
   src/Run.cpp
   src/StateJson.cpp

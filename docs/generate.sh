@@ -5,7 +5,13 @@
 #   ...what `build/app/hbac-cli ARGS` prints...
 #   <!-- end generated -->
 #
-# so every such figure sits beside the command that prints it and is never typed.
+# so every such figure sits beside the command that prints it and is never typed. A block
+#
+#   <!-- measured: ARGS -->
+#
+# is the same for a timing (`bench`): it is written like the others, but as a timing differs from
+# run to run and from machine to machine, --check leaves it alone. ARGS that begin with `hbac `
+# run the workbench (HBAC_GUI, default build/app/hbac) on the offscreen platform.
 #
 #   bash docs/generate.sh [--check] [FILE...]     (default: docs/results.md README.md)
 #
@@ -22,9 +28,11 @@ fi
 files=("$@")
 ((${#files[@]})) || files=(docs/results.md README.md)
 cli=${HBAC_CLI:-build/app/hbac-cli}
-begin='^<!-- generated: (.*) -->$'
+gui=${HBAC_GUI:-build/app/hbac}
+begin='^<!-- (generated|measured): (.*) -->$'
 status=0
 blocks=0
+timings=0
 for f in "${files[@]}"; do
   [[ -f $f ]] || { echo "generate.sh: no file $f" >&2; exit 2; }
   new=$(mktemp)
@@ -42,15 +50,22 @@ for f in "${files[@]}"; do
     fi
     printf '%s\n' "$line" >>"$new"
     if [[ $line =~ $begin ]]; then
-      args=${BASH_REMATCH[1]}
-      if [[ -n ${ONLY:-} && ! $args =~ $ONLY ]]; then
+      kind=${BASH_REMATCH[1]}
+      args=${BASH_REMATCH[2]}
+      if [[ -n ${ONLY:-} && ! $args =~ $ONLY ]] || [[ $kind == measured && $check == 1 ]]; then
+        [[ $kind == measured ]] && timings=$((timings + 1))
         mode=keep
         continue
       fi
       read -ra argv <<<"$args"
-      echo "generate.sh: hbac-cli $args" >&2
-      if ! "$cli" "${argv[@]}" >>"$new" 2>/dev/null; then
-        echo "generate.sh: $f: 'hbac-cli $args' failed" >&2
+      program=("$cli")
+      if [[ ${argv[0]} == hbac ]]; then
+        program=(env QT_QPA_PLATFORM=offscreen "$gui")
+        argv=("${argv[@]:1}")
+      fi
+      echo "generate.sh: $args" >&2
+      if ! "${program[@]}" "${argv[@]}" >>"$new" 2>/dev/null; then
+        echo "generate.sh: $f: '$args' failed" >&2
         exit 2
       fi
       blocks=$((blocks + 1))
@@ -71,5 +86,5 @@ for f in "${files[@]}"; do
   fi
   rm -f "$new"
 done
-echo "generate.sh: $blocks blocks $( ((check)) && echo checked || echo written)" >&2
+echo "generate.sh: $blocks blocks $( ((check)) && echo checked || echo written)$( ((timings)) && echo ", $timings timings left as they are")" >&2
 exit $status

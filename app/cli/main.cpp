@@ -18,6 +18,7 @@
 #include "hbac/Roles.hpp"
 #include "hbac/Run.hpp"
 #include "hbac/PaperTables.hpp"
+#include "hbac/ResultTable.hpp"
 #include "hbac/Sweep.hpp"
 #include "hbac/Study.hpp"
 #include "hbac/SweepReport.hpp"
@@ -822,6 +823,20 @@ int cmdMerge(const MergeOptions& o)
     return 0;
 }
 
+struct TableOptions {
+    std::optional<std::string> spec;
+    int jobs = defaultJobs();
+};
+
+/// A results table of the docs from the sweeps its spec names (hbac/ResultTable.hpp), as Markdown.
+int cmdTable(const TableOptions& o)
+{
+    if (!o.spec)
+        throw UsageError("table needs --spec FILE");
+    std::cout << hbac::resultTable(resolvePreset(*o.spec), o.jobs) << std::flush;
+    return 0;
+}
+
 struct StudyOptions {
     std::optional<std::string> spec;
     std::optional<std::string> result;
@@ -1193,6 +1208,7 @@ BenchFigure benchTwoLevel(double seconds, int repeats)
 
 struct BenchOptions {
     double seconds = 5.0;
+    bool markdown = false;
 };
 
 int cmdBench(const BenchOptions& o)
@@ -1214,6 +1230,19 @@ int cmdBench(const BenchOptions& o)
     j["threads"] = 1;
     j["configuration"] = "defaults (50 Hz, rk4 with 4 sub-steps, 7 hidden units per network); "
                          "two-level: Indirect, N = 40, phase IV, low-level steps";
+    if (o.markdown) {
+        // The targets of the brief: millions of learning steps per second in C++.
+        auto row = [](const char* form, const BenchFigure& f, const char* target) {
+            std::cout << "| " << form << " | " << hbac::groupedNumber(f.best) << " | " << hbac::groupedNumber(f.median) << " | " << target
+                      << " |\n";
+        };
+        std::cout << "| form | best of " << repeats << " | median of " << repeats << " | target |\n|---|---|---|---|\n";
+        row("Direct BAC", d, "1,000,000");
+        row("Indirect BAC", i, "500,000");
+        row("two-level Indirect, phase IV (low-level steps)", t, "400,000");
+        std::cout << std::flush;
+        return 0;
+    }
     std::cout << j.dump(2) << "\n";
     return 0;
 }
@@ -1333,6 +1362,8 @@ private:
     CLI::App* figure5Command_ = nullptr;
     CLI::App* studyCommand_ = nullptr;
     StudyOptions study_;
+    CLI::App* tableCommand_ = nullptr;
+    TableOptions table_;
     Figure5Options figure5_;
 };
 
@@ -1553,6 +1584,7 @@ CommandLine::CommandLine()
     addNumber(*benchCommand_, "--seconds", bench_.seconds, numbersUpTo(0.0, true, 600.0, "seconds"),
               "time measured in all, default 5")
         ->type_name("S");
+    addFlag(*benchCommand_, "--markdown", bench_.markdown, "print a table (Markdown) instead of JSON");
     benchCommand_->footer("Prints the best and the median of 5 timed stretches, as JSON.");
 
     // keys
@@ -1632,6 +1664,20 @@ CommandLine::CommandLine()
                  "median plant steps to success. `merge` combines the shards.");
     }
 
+    // table
+    tableCommand_ = app_.add_subcommand("table", "Print a results table of the docs from the sweeps its spec "
+                                                 "names, as Markdown");
+    {
+        CLI::App& s = *tableCommand_;
+        addFile(s, "--spec", table_.spec, "the table: header, rows of cells, each a text, a sweep (preset, edits, "
+                                          "seeds) or a time-scale estimate with its format (docs/tables/)");
+        addInteger(s, "--jobs", table_.jobs, IntegerRange{1, 1024},
+                   "experiments run at once, default one per core; the table is the same for any J")
+            ->type_name("J");
+        s.footer("The spec's format is in core/include/hbac/ResultTable.hpp; docs/generate.sh prints the "
+                 "tables of docs/results.md with it.");
+    }
+
     // Set last: a subcommand takes over its parent's footer when it is made.
     app_.footer(std::string("A preset is ") + kPresetHelp + ".\n"
                 "`hbac-cli COMMAND --help` lists the options of a command.\n"
@@ -1668,6 +1714,8 @@ int CommandLine::run() const
         return cmdFigure5(figure5_);
     if (c == studyCommand_)
         return cmdStudy(study_);
+    if (c == tableCommand_)
+        return cmdTable(table_);
     if (c == rolesCommand_)
         return cmdRoles(roles_);
     throw UsageError("no command given");

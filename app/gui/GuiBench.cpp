@@ -4,6 +4,7 @@
 #include "TrainingPlots.h"
 #include "TrainingWorker.h"
 
+#include "hbac/SweepReport.hpp"
 #include "hbac/Trainer.hpp"
 
 #include <nlohmann/json.hpp>
@@ -28,7 +29,7 @@ hbac::Config benchConfig()
 }
 } // namespace
 
-int runGuiBench(double seconds)
+int runGuiBench(double seconds, bool markdown)
 {
     if (!(seconds > 0.0 && seconds <= 600.0))
         seconds = 6.0;
@@ -88,13 +89,14 @@ int runGuiBench(double seconds)
     qint64 startSteps = 0, stretchSteps = 0;
     double gui = 0.0;
     QElapsedTimer clock, stretchClock;
-    QObject::connect(&stretch, &QTimer::timeout, [&] {
+    auto endStretch = [&] {
         const qint64 n = w.worker()->stepsDone();
         gui = std::max(gui, static_cast<double>(n - stretchSteps)
                                 / (static_cast<double>(stretchClock.nsecsElapsed()) * 1e-9));
         stretchSteps = n;
         stretchClock.restart();
-    });
+    };
+    QObject::connect(&stretch, &QTimer::timeout, endStretch);
     warm.setSingleShot(true);
     done.setSingleShot(true);
     QObject::connect(&warm, &QTimer::timeout, [&] {
@@ -108,7 +110,13 @@ int runGuiBench(double seconds)
         probe.start();
         done.start(static_cast<int>(seconds / 3 * 2 * 1000));
     });
-    QObject::connect(&done, &QTimer::timeout, &loop, &QEventLoop::quit);
+    // The last stretch counts too (the timers need not fire in the order they were due), unless
+    // it is too short to measure.
+    QObject::connect(&done, &QTimer::timeout, &loop, [&] {
+        if (static_cast<double>(stretchClock.nsecsElapsed()) * 1e-9 > seconds / 3 * 2 / kStretches / 2)
+            endStretch();
+        loop.quit();
+    });
     QMetaObject::invokeMethod(w.worker(), &TrainingWorker::start, Qt::QueuedConnection);
     warm.start(500);
     loop.exec();
@@ -138,6 +146,16 @@ int runGuiBench(double seconds)
     j["trials_plotted"] = plotted;
     j["configuration"] = "Direct BAC, 50 Hz, maximum speed; 100,000 trials preloaded in the plot; "
                          "steps/s are the fastest of three stretches each";
+    if (markdown) {
+        const auto n = [](double v, int digits = 0) { return hbac::groupedNumber(v, digits); };
+        std::cout << "| headless steps/s | window open steps/s (fastest / mean) | ratio | GUI timer latency p50 / p99 / max |\n"
+                     "|---|---|---|---|\n"
+                  << "| " << n(headless) << " | " << n(gui) << " / " << n(guiMean) << " | "
+                  << n(j["gui_over_headless"].get<double>(), 2) << " | " << n(pct(0.5), 2) << " / " << n(pct(0.99), 1)
+                  << " / " << n(j["timer_latency_max_ms"].get<double>(), 1) << " ms |\n"
+                  << std::flush;
+        return 0;
+    }
     std::cout << j.dump(2) << "\n";
     return 0;
 }

@@ -118,6 +118,7 @@ int main(int argc, char** argv)
     QCommandLineOption benchOpt("bench", "measure training speed with the window open and the GUI "
                                          "thread's responsiveness; prints JSON");
     QCommandLineOption secondsOpt("seconds", "length of the bench", "S", "6");
+    QCommandLineOption markdownOpt("markdown", "with --bench: print a table (Markdown) instead of JSON");
     QCommandLineOption versionOpt("version", "print the version");
     QCommandLineOption panelOpt("panel", "bring a panel to the front: " + MainWindow::panelNames().join(", "),
                                 "NAME");
@@ -130,7 +131,7 @@ int main(int argc, char** argv)
     QCommandLineOption themeOpt("theme", "system, light or dark", "THEME");
     QCommandLineOption zoomOpt("zoom", "zoom factor of text and lines, 0.5 to 3", "FACTOR");
     cli.addOptions({presetOpt, seedOpt, autostartOpt, speedOpt, shotOpt, afterOpt, quitOpt,
-                    benchOpt, secondsOpt, versionOpt, panelOpt, sweepOpt, gridOpt, reproduceOpt, studyOpt, presenterOpt,
+                    benchOpt, secondsOpt, markdownOpt, versionOpt, panelOpt, sweepOpt, gridOpt, reproduceOpt, studyOpt, presenterOpt,
                     themeOpt, zoomOpt});
     cli.process(app);
 
@@ -150,7 +151,7 @@ int main(int argc, char** argv)
         QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, scriptedSettings.path());
     }
     if (cli.isSet(benchOpt))
-        return runGuiBench(cli.value(secondsOpt).toDouble());
+        return runGuiBench(cli.value(secondsOpt).toDouble(), cli.isSet(markdownOpt));
     MainWindow w;
     const QString defaultPreset = resolvePreset(QString::fromLatin1(kDefaultPreset), MainWindow::presetsDirectory());
     QString preset = defaultPreset;

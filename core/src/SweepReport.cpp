@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <locale>
@@ -97,6 +98,21 @@ SweepReportRow row(const nlohmann::json& cell, const std::string& where, const n
 }
 
 } // namespace
+
+std::string groupedNumber(double v, int digits)
+{
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(digits) << std::abs(v);
+    const std::string s = o.str();
+    const std::size_t whole = std::min(s.find('.'), s.size());
+    std::string out = v < 0 && std::stod(s) != 0.0 ? "\u2212" : "";
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        if (k > 0 && k < whole && (whole - k) % 3 == 0)
+            out += ',';
+        out += s[k];
+    }
+    return out;
+}
 
 std::string formatP(double p)
 {

@@ -933,14 +933,17 @@ private slots:
     }
 
     // The generated tables of the docs are what their commands print: docs/generate.sh --check
-    // reruns the cheap one (Table 1 case 4 at 1,000 steps) and compares; a doctored copy fails.
+    // reruns two cheap ones (Table 1 case 4 at 1,000 steps, a sweep's table; Table 2's phases,
+    // `hbac-cli table`) and compares; a doctored copy fails; timings are left alone.
     void docsTablesAreWhatTheirCommandsPrint()
     {
-        auto generate = [](const QStringList& args) {
+        const QString cheap = "table1-case4-direct-50hz.json --seeds 1-30 --set experiment.success_steps=1000|"
+                              "tables/table2-phases.json";
+        auto generate = [](const QStringList& args, const QString& only) {
             QProcess p;
             QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
             env.insert("HBAC_CLI", QStringLiteral(HBAC_CLI));
-            env.insert("ONLY", "table1-case4-direct-50hz.json --seeds 1-30 --set experiment.success_steps=1000");
+            env.insert("ONLY", only);
             p.setProcessEnvironment(env);
             p.start("bash", QStringList{QStringLiteral(HBAC_SOURCE_DIR) + "/docs/generate.sh"} + args);
             if (!p.waitForFinished(300000))
@@ -948,9 +951,10 @@ private slots:
             return std::make_pair(p.exitCode(), QString::fromUtf8(p.readAllStandardError()));
         };
         const QString results = QStringLiteral(HBAC_SOURCE_DIR) + "/docs/results.md";
-        const auto [code, err] = generate({"--check", results});
+        // With --check a timing is not rerun even when ONLY names it.
+        const auto [code, err] = generate({"--check", results}, cheap + "|bench");
         QVERIFY2(code == 0, qPrintable(err));
-        QVERIFY2(err.contains("1 blocks checked"), qPrintable(err));
+        QVERIFY2(err.contains("2 blocks checked, 2 timings left as they are"), qPrintable(err));
         QTemporaryDir dir;
         const QString copy = dir.filePath("results.md");
         QVERIFY(QFile::copy(results, copy));
@@ -963,15 +967,21 @@ private slots:
         const qsizetype row = text.indexOf("\n| ", text.indexOf("|---|", at)) + 1; // the block's first row
         QVERIFY2(row > at, "the block does not hold its row");
         text.insert(row + 2, "9"); // "| 28/30" becomes "| 928/30"
+        const qsizetype phases = text.indexOf("tables/table2-phases.json");
+        QVERIFY(phases > 0);
+        const qsizetype phaseRow = text.indexOf("\n| Indirect BAC", phases) + 1;
+        QVERIFY(phaseRow > phases);
+        text.insert(text.indexOf(" |\n", phaseRow), "9"); // phase I done "10/10" becomes "10/109"
 
         QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
         f.write(text.toUtf8());
         f.close();
-        const auto [bad, why] = generate({"--check", copy});
+        const auto [bad, why] = generate({"--check", copy}, cheap);
         QCOMPARE(bad, 1);
-        QVERIFY2(why.contains("differ from what their commands print") && why.contains("-| 9"), qPrintable(why));
-        // Without --check it writes the block back as the command prints it.
-        QCOMPARE(generate({copy}).first, 0);
+        QVERIFY2(why.contains("differ from what their commands print") && why.contains("-| 9") && why.contains("10/109 |"),
+                 qPrintable(why));
+        // Without --check it writes the blocks back as their commands print them.
+        QCOMPARE(generate({copy}, cheap).first, 0);
         QVERIFY(f.open(QIODevice::ReadOnly));
         QFile original(results);
         QVERIFY(original.open(QIODevice::ReadOnly));

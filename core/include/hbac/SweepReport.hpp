@@ -71,6 +71,10 @@ std::string sweepMarkdown(const nlohmann::json& sweep);
 /// "—" without controls.
 std::string controlsSummary(const SweepReportRow& row);
 
+/// A number as the docs' tables print it: rounded to `digits` decimals, thousands grouped by
+/// commas, a minus sign (U+2212) when negative: 120,321 and 0.91.
+std::string groupedNumber(double v, int digits = 0);
+
 /// An exact p as tables print it: "p = " and three significant digits, or "p < 0.001".
 std::string formatP(double p);
 
