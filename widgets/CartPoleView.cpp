@@ -38,8 +38,23 @@ double CartPoleView::pixelsPerMetre() const
 {
     // The whole track and a little margin across; the pole must fit above the track.
     const double byWidth = width() / (2.0 * xLimit_ + 1.2);
-    const double byHeight = (height() * 0.62) / (poleLength_ + 0.35);
+    // The pole, upright on its cart, below the counters' two lines of text (at their largest).
+    const double byHeight = std::min(height() * 0.62, trackY() - textBottom()) / (poleLength_ + 0.22 + 0.1);
     return std::max(1.0, std::min(byWidth, byHeight));
+}
+
+double CartPoleView::textBottom() const
+{
+    QFont big = font(), small = font();
+    big.setPointSizeF(big.pointSizeF() * 1.5);
+    big.setBold(true);
+    small.setPointSizeF(small.pointSizeF() * 1.1);
+    return 12.0 + QFontMetricsF(big).height() + QFontMetricsF(small).height();
+}
+
+double CartPoleView::poleLengthPixels() const
+{
+    return poleLength_ * pixelsPerMetre();
 }
 
 double CartPoleView::trackY() const
@@ -153,18 +168,22 @@ void CartPoleView::paintEvent(QPaintEvent*)
     }
 
     // Counters.
+    // Half as large again as the text, or as large as fits the view's width (down to the text's
+    // own size), and only then cut short.
     QFont big = font();
-    big.setPointSizeF(big.pointSizeF() * 1.5);
     big.setBold(true);
+    const QString text = heading();
+    const double room = width() - 24.0;
+    for (double factor = 1.5; factor >= 0.99; factor -= 0.05) {
+        big.setPointSizeF(font().pointSizeF() * factor);
+        if (QFontMetricsF(big).horizontalAdvance(text) <= room)
+            break;
+    }
     g.setFont(big);
     g.setPen(ink);
-    QString text = tr("trial %1   step %2").arg(frame_.trial).arg(frame_.step);
-    if (!frame_.phase.isEmpty())
-        text = tr("phase %1   ").arg(frame_.phase) + text;
-    if (!frame_.note.isEmpty())
-        text = frame_.note;
     const QFontMetricsF bigMetrics(big);
-    g.drawText(QRectF(12, 8, width() - 24, bigMetrics.height()), Qt::AlignLeft | Qt::AlignTop, text);
+    shownHeading_ = bigMetrics.elidedText(text, Qt::ElideRight, room);
+    g.drawText(QRectF(12, 8, room, bigMetrics.height()), Qt::AlignLeft | Qt::AlignTop, shownHeading_);
     QFont small = font();
     small.setPointSizeF(small.pointSizeF() * 1.1);
     g.setFont(small);
@@ -174,7 +193,15 @@ void CartPoleView::paintEvent(QPaintEvent*)
                               .arg(frame_.force, 0, 'f', 1)
                               .replace('-', QChar(0x2212));
     // Beside the counters when there is room, else on the line below them.
-    const bool room = bigMetrics.horizontalAdvance(text) + QFontMetricsF(small).horizontalAdvance(state) + 60 < width();
-    g.drawText(QRectF(12, room ? 8 : 8 + bigMetrics.height(), width() - 24, bigMetrics.height()),
+    const bool beside = bigMetrics.horizontalAdvance(shownHeading_) + QFontMetricsF(small).horizontalAdvance(state) + 60 < width();
+    g.drawText(QRectF(12, beside ? 8 : 8 + bigMetrics.height(), width() - 24, bigMetrics.height()),
                Qt::AlignRight | Qt::AlignTop, state);
+}
+
+QString CartPoleView::heading() const
+{
+    if (!frame_.note.isEmpty())
+        return frame_.note;
+    const QString text = tr("trial %1   step %2").arg(frame_.trial).arg(frame_.step);
+    return frame_.phase.isEmpty() ? text : tr("phase %1   ").arg(frame_.phase) + text;
 }

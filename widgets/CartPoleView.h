@@ -25,6 +25,15 @@ public:
 
     void setFrame(const Frame& f);
     const Frame& frame() const { return frame_; }
+    /// The heading over the cart-pole: its note, or the phase, trial and step.
+    QString heading() const;
+    /// The heading as last drawn: heading() itself, or cut short ("…") when even at the text's
+    /// own size it did not fit the view's width.
+    const QString& shownHeading() const { return shownHeading_; }
+    /// Where the counters' text ends, at most: an upright pole's tip stays below it [px].
+    double textBottom() const;
+    /// The pole's length as drawn [px].
+    double poleLengthPixels() const;
     void setLimits(double xLimit, double thetaLimitRad, double forceMax, double poleLength);
     /// Scales text and lines (presenter mode).
     void setScale(double s);
@@ -44,6 +53,7 @@ private:
     double trackY() const;
 
     Frame frame_;
+    QString shownHeading_;
     double xLimit_ = 2.4;
     double thetaLimit_ = 12.0 * M_PI / 180.0;
     double forceMax_ = 10.0;

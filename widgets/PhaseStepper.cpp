@@ -33,9 +33,11 @@ PhaseStepper::PhaseStepper(QWidget* parent)
     auto_->setToolTip(tr("Let the engine end a phase when its criterion is met (the model's "
                          "validation error has stopped improving; the low level tracks random "
                          "plans for K trials in a row). Otherwise phases end at their budgets."));
-    auto* controls = new QHBoxLayout;
-    controls->addWidget(advance_);
-    controls->addWidget(auto_, 1);
+    // One above the other: side by side they would set the panel's least width (at projector
+    // text size, more than a third of a 1024 px screen).
+    auto* controls = new QVBoxLayout;
+    controls->addWidget(advance_, 0, Qt::AlignLeft);
+    controls->addWidget(auto_);
     v->addLayout(controls);
     v->addWidget(scroll_, 1);
     connect(advance_, &QPushButton::clicked, this, &PhaseStepper::advanceRequested);

@@ -70,6 +70,31 @@ protected:
     }
 };
 
+/// The title of a plot made by TrainingPlots::makePlot (its first text element).
+QCPTextElement* titleOf(QCustomPlot* plot)
+{
+    QList<QCPLayoutElement*> todo{plot->plotLayout()};
+    while (!todo.isEmpty()) {
+        QCPLayoutElement* e = todo.takeFirst();
+        if (auto* t = qobject_cast<QCPTextElement*>(e))
+            return t;
+        if (auto* g = qobject_cast<QCPLayoutGrid*>(e))
+            for (int i = 0; i < g->elementCount(); ++i)
+                if (g->elementAt(i))
+                    todo << g->elementAt(i);
+    }
+    return nullptr;
+}
+
+/// A number in subscript digits (δ₅), as the paper writes indices.
+QString subscript(int n)
+{
+    QString out;
+    for (const QChar c : QString::number(n))
+        out += QChar(0x2080 + (c.unicode() - '0'));
+    return out;
+}
+
 /// Keeps a plot's legend out of the data: beside the title when the title row has room for both,
 /// else in a row of its own under the axes; its entries side by side. Decided again before every
 /// replot, as the plot's width changes.
@@ -126,10 +151,19 @@ void fitTickCounts(QCustomPlot* plot, int axisHeight)
     }
 }
 
+/// Tick labels along the bottom no closer than two label widths ("1000" at the plot's text size).
+void fitBottomTicks(QCustomPlot* plot, int axisWidth)
+{
+    const int label = QFontMetrics(plot->xAxis->tickLabelFont()).horizontalAdvance(QStringLiteral("10000"));
+    plot->xAxis->ticker()->setTickCount(std::clamp(axisWidth / std::max(1, 2 * label), 2, 6));
+}
+
 /// Both, for the plot drawn at width x height (on screen or in an export).
 void fitToSize(QCustomPlot* plot, int width, int height)
 {
     placeLegend(plot, width);
+    const int em = QFontMetrics(plot->yAxis->tickLabelFont()).height();
+    fitBottomTicks(plot, width - 6 * em);
     // The axes get what the title, legend, tick labels and axis label leave: about six lines.
     const int line = QFontMetrics(plot->xAxis->tickLabelFont()).height();
     fitTickCounts(plot, height - 6 * line);
@@ -146,9 +180,9 @@ TrainingPlots::TrainingPlots(QWidget* parent)
     steps_ = makePlot(tr("Steps per trial"));
     steps_->xAxis->setLabel(tr("trial"));
     steps_->yAxis->setLabel(tr("steps per trial"));
-    delta_ = makePlot(tr("Response induction δ_i (Fig. 5)"));
+    delta_ = makePlot(tr("Response induction δᵢ (Fig. 5)"));
     delta_->xAxis->setLabel(tr("trial"));
-    delta_->yAxis->setLabel(tr("mean |δ_i|"));
+    delta_->yAxis->setLabel(tr("mean |δᵢ|"));
     value_ = makePlot(tr("Critic and reinforcement, recent steps"));
     value_->xAxis->setLabel(tr("time [s]"));
     value_->yAxis->setLabel(tr("p [cost]"));
@@ -171,9 +205,9 @@ TrainingPlots::TrainingPlots(QWidget* parent)
     g->setName(tr("θ planned"));
     g->setPen(QPen(seriesColor(2), 1.5, Qt::DashLine));
     g = angle_->addGraph(angle_->xAxis, angle_->yAxis2);
-    g->setName(tr("plan Y_1"));
+    g->setName(tr("plan Y₁"));
     g->setPen(QPen(seriesColor(3), 1.2));
-    angle_->yAxis2->setLabel(tr("plan Y_1"));
+    angle_->yAxis2->setLabel(tr("plan Y₁"));
     angle_->yAxis2->setRange(-1.05, 1.05);
     for (auto* p : {steps_, delta_, value_, angle_}) {
         p->legend->setVisible(true);
@@ -313,10 +347,12 @@ void TrainingPlots::setInductionLevel(double k1)
         k1Line_->point1->setCoords(0.0, k1_);
         k1Line_->point2->setCoords(1.0, k1_);
         k1Label_->position->setCoords(0.01, k1_);
-        k1Label_->setText(QString::fromUtf8("k\u2081 = %1 (maximal induction)").arg(k1_));
+        k1Label_->setText(compact_ ? QString::fromUtf8("k\u2081 = %1").arg(k1_)
+                                   : QString::fromUtf8("k\u2081 = %1 (maximal induction)").arg(k1_));
         maxDelta_ = std::max(maxDelta_, k1_);
         delta_->yAxis->setRange(0, maxDelta_ * 1.1);
     }
+    arrange();
     trialsChanged_ = true;
     replot();
 }
@@ -338,7 +374,7 @@ void TrainingPlots::reset(int plans)
     deltaGraphs_.clear();
     for (int k = 0; k < plans; ++k) {
         auto* g = delta_->addGraph();
-        g->setName(tr("δ_%1 (plan component %2)").arg(4 + k + 1).arg(k + 1));
+        g->setName(tr("δ%1 (plan component %2)").arg(subscript(4 + k + 1)).arg(k + 1));
         g->setPen(QPen(seriesColor(k), 1.2));
         g->setLineStyle(QCPGraph::lsLine);
         g->setAdaptiveSampling(true);
@@ -401,13 +437,28 @@ void TrainingPlots::setCompact(bool on)
         return;
     compact_ = on;
     arrange();
+    // The phase labels in their compact or full form.
+    const QVector<PhaseMark> marks = phaseMarks_;
+    phaseMarks_.clear();
+    setPhaseMarks(marks);
+    if (k1Label_)
+        setInductionLevel(k1_);
 }
 
 void TrainingPlots::arrange()
 {
-    delta_->setVisible(plans_ > 0);
+    // δ_i is Response Induction's: shown with a plan and a k1 to approach, not for a hierarchy
+    // without induction (Table 2), where it measures nothing the lesson speaks of.
+    const bool delta = plans_ > 0 && !std::isnan(k1_);
+    delta_->setVisible(delta);
     grid_->removeWidget(steps_);
-    grid_->addWidget(steps_, 0, 0, 1, plans_ > 0 ? 1 : 2);
+    grid_->addWidget(steps_, 0, 0, 1, delta ? 1 : 2);
+    // For a projector the titles say what is drawn; a legend under a plot of that text size
+    // would be cut.
+    steps_->legend->setVisible(!compact_);
+    delta_->legend->setVisible(!compact_ && plans_ > 0);
+    if (QCPTextElement* t = titleOf(delta_))
+        t->setText(compact_ ? tr("δᵢ (Fig. 5)") : delta_->objectName());
     value_->setVisible(!compact_);
     angle_->setVisible(!compact_);
 }
@@ -438,7 +489,8 @@ void TrainingPlots::setPhaseMarks(const QVector<PhaseMark>& marks)
         text->position->setTypeY(QCPItemPosition::ptAxisRectRatio);
         text->position->setCoords(m.trial, 0.0);
         text->setPositionAlignment(Qt::AlignLeft | Qt::AlignTop);
-        text->setText(m.label);
+        // Compact: the phase's numeral alone ("II" for "phase II").
+        text->setText(compact_ ? m.label.section(QLatin1Char(' '), -1) : m.label);
         text->setFont(look.font);
         text->setColor(ink);
         text->setPadding(QMargins(3, 1, 3, 1));
@@ -607,6 +659,7 @@ QString TrainingPlots::plotName(QCustomPlot* plot)
 {
     QString n = plot->objectName().toLower();
     n.replace(QString::fromUtf8("δ"), "delta-"); // "response-induction-delta-i-fig-5"
+    n.replace(QString::fromUtf8("ᵢ"), "i");
     n.replace(QRegularExpression("[^a-z0-9]+"), "-");
     n.remove(QRegularExpression("^-+|-+$"));
     return n.isEmpty() ? QStringLiteral("plot") : n;
@@ -627,18 +680,24 @@ bool drawPlot(QCustomPlot* plot, const QString& path, int width, int height, dou
     bool ok = false;
     // The live plots' legend and ticks for the exported size, and back for the screen afterwards
     // (other plots, the sweep charts, are drawn as they are).
+    // An export has its legend even where the screen leaves it out (presenter mode).
     const bool refits = plot->property("hbacFitsItsSize").toBool();
-    if (refits)
+    const bool legendShown = plot->legend->visible();
+    if (refits) {
+        plot->legend->setVisible(plot->legend->itemCount() > 0);
         fitToSize(plot, width, height);
+    }
     struct Refit {
         QCustomPlot* p;
-        bool on;
+        bool on, legend;
         ~Refit()
         {
-            if (on)
+            if (on) {
+                p->legend->setVisible(legend);
                 fitToSize(p, p->width(), p->height());
+            }
         }
-    } refit{plot, refits};
+    } refit{plot, refits, legendShown};
     if (ext == "png") {
         ok = plot->savePng(part, width, height, scale, -1, dpi, QCP::ruDotsPerInch);
     } else if (ext == "pdf") {

@@ -27,7 +27,8 @@ public:
     /// Forgets every point; `plans` delta curves follow.
     void reset(int plans);
     /// Marks k1, the maximal induction of eq. 70 that delta_i approaches (Figure 5), on the
-    /// delta_i plot; NaN or 0 removes the mark.
+    /// delta_i plot; NaN or 0 removes the mark, and the delta_i plot with it (it is shown only
+    /// for a run with a plan and induction).
     void setInductionLevel(double k1);
     /// The k1 marked (NaN: none).
     double inductionLevel() const { return k1_; }

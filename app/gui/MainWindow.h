@@ -93,6 +93,8 @@ public:
 
     /// Presenter mode: fonts, lines and the cart-pole view scaled up for a projector.
     void setPresenterMode(bool on);
+    /// The least height of each live plot in presenter mode [px].
+    static constexpr int kPresenterPlotHeight = 220;
     bool presenterMode() const { return presenter_; }
     /// Zoom of the whole window's text and lines (Ctrl +/-), 1 = the system's size.
     void setZoom(double zoom);
@@ -166,6 +168,7 @@ private:
     void applyLook();
     void arrangeForPresenter();
     void restoreLayoutBeforePresenter();
+    void shortDockTitles(bool on);
     /// Shrinks the window to the available geometry of its screen and moves it inside.
     void fitToScreen();
     /// The per-trial metrics (metrics.csv) of an export into `folder`, added to `files`; the
@@ -233,6 +236,7 @@ private:
     QAction* step_;
     QAction* stepTrial_;
     QAction* reset_;
+    QAction* advance_ = nullptr; ///< Run → Advance phase, on the toolbar too
     Snapshot last_;
     quint64 shownGeneration_ = ~0ULL;
     hbac::Config config_;

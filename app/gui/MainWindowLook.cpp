@@ -57,6 +57,7 @@
 #include <QScreen>
 #include <QScrollArea>
 #include <QStatusBar>
+#include <QTabBar>
 #include <QTimer>
 #include <QToolBar>
 #include <QVBoxLayout>
@@ -79,12 +80,20 @@ void MainWindow::setPresenterMode(bool on)
         layoutBeforePresenter_ = saveState();
         geometryBeforePresenter_ = geometry();
         presenterLayout_ = true;
+        // The right column the window's whole height (the lesson gets room to be read) and the
+        // plots under the cart-pole only.
+        setCorner(Qt::TopRightCorner, Qt::RightDockWidgetArea);
+        setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+        shortDockTitles(true);
         applyLook();
         QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
         fitToScreen();
         QTimer::singleShot(0, this, &MainWindow::arrangeForPresenter); // once laid out and shown
     } else if (!on && presenterLayout_) {
         presenterLayout_ = false;
+        setCorner(Qt::TopRightCorner, Qt::TopDockWidgetArea);
+        setCorner(Qt::BottomRightCorner, Qt::BottomDockWidgetArea);
+        shortDockTitles(false);
         applyLook();
         // The window and the docks as they were, once the smaller text is laid out (its minimum
         // sizes would otherwise clamp the docks). On a slow machine some of the text's layout
@@ -96,6 +105,18 @@ void MainWindow::setPresenterMode(bool on)
     } else {
         applyLook();
     }
+}
+
+void MainWindow::shortDockTitles(bool on)
+{
+    // The bottom tabs share the left column's width in presenter mode: each title one word, so
+    // that at projector text size none is cut.
+    static const std::pair<const char*, const char*> titles[] = {
+        {"inspectorDock", QT_TR_NOOP("Network inspector")}, {"eventLogDock", QT_TR_NOOP("Event log")}};
+    static const char* const shortTitles[] = {QT_TR_NOOP("Networks"), QT_TR_NOOP("Log")};
+    for (std::size_t k = 0; k < std::size(titles); ++k)
+        if (auto* d = findChild<QDockWidget*>(titles[k].first))
+            d->setWindowTitle(tr(on ? shortTitles[k] : titles[k].second));
 }
 
 void MainWindow::restoreLayoutBeforePresenter()
@@ -161,27 +182,34 @@ void MainWindow::fitToScreen()
 
 void MainWindow::arrangeForPresenter()
 {
-    {
-        // For a projector: most of the height to the cart-pole, and room to read the lesson.
-        auto* plots = findChild<QDockWidget*>("plotsDock");
-        auto* desc = findChild<QDockWidget*>("presetDock");
-        auto* phases = findChild<QDockWidget*>("phasesDock");
-        // The plots as small as they can be read, the lesson the most of the right column.
-        if (plots && !plots->isFloating()) {
-            // At least what the compact plots need whole (with the dock's title and frame).
-            const int title = plots->titleBarWidget() ? plots->titleBarWidget()->sizeHint().height()
-                                                      : style()->pixelMetric(QStyle::PM_TitleBarHeight, nullptr, plots);
-            const int whole = plots_->minimumSizeHint().height() + title + 8;
-            resizeDocks({plots}, {std::max(static_cast<int>(height() * 0.28), whole)}, Qt::Vertical);
-        }
-        if (desc && !desc->isFloating())
-            resizeDocks({desc}, {static_cast<int>(width() * 0.3)}, Qt::Horizontal);
-        if (desc && phases && !desc->isFloating() && !lessonDock_->isFloating() && !phases->isFloating()
-            && !tabifiedDockWidgets(lessonDock_).contains(desc))
-            resizeDocks({desc, lessonDock_, phases},
-                        {height() / 12, height() / 2, height() / 6}, Qt::Vertical);
-        fitToScreen();
+    // For a projector: the cart-pole and the plots of the whole run in the left column, the
+    // lesson (Preset, Phases and Parameters a tab away on a small screen) the right column's
+    // whole height.
+    auto* plots = findChild<QDockWidget*>("plotsDock");
+    auto* desc = findChild<QDockWidget*>("presetDock");
+    auto* phases = findChild<QDockWidget*>("phasesDock");
+    lessonDock_->raise();
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    if (!lessonDock_->isFloating()) {
+        // About a third of the width, or what the column's tabs need whole (at most 45 %).
+        int column = static_cast<int>(width() * 0.36);
+        for (const QTabBar* bar : findChildren<QTabBar*>(Qt::FindDirectChildrenOnly))
+            for (int i = 0; i < bar->count(); ++i)
+                if (bar->isVisible() && bar->tabText(i) == lessonDock_->windowTitle())
+                    column = std::max(column, bar->sizeHint().width() + 8);
+        resizeDocks({lessonDock_}, {std::min(column, static_cast<int>(width() * 0.45))}, Qt::Horizontal);
     }
+    if (plots && !plots->isFloating()) {
+        // The plots whole (with the dock's title and frame), and at least 45 % of the height.
+        const int title = plots->titleBarWidget() ? plots->titleBarWidget()->sizeHint().height()
+                                                  : style()->pixelMetric(QStyle::PM_TitleBarHeight, nullptr, plots);
+        const int whole = plots_->minimumSizeHint().height() + title + 8;
+        resizeDocks({plots}, {std::max(static_cast<int>(height() * 0.45), whole)}, Qt::Vertical);
+    }
+    if (desc && phases && !desc->isFloating() && !lessonDock_->isFloating() && !phases->isFloating()
+        && !tabifiedDockWidgets(lessonDock_).contains(desc))
+        resizeDocks({desc, lessonDock_, phases}, {height() / 12, height() / 2, height() / 6}, Qt::Vertical);
+    fitToScreen();
 }
 
 void MainWindow::setZoom(double zoom)
@@ -260,9 +288,10 @@ void MainWindow::applyLook()
         stylePlot(p, f, lines, pal);
     // A live plot stays tall enough to read at any text size; on a small screen the Plots dock
     // scrolls instead of squeezing them.
+    // In presenter mode at least 220 px: a plot read from the back of a room.
     const int lineHeight = QFontMetrics(f).height();
     for (QCustomPlot* p : plots_->findChildren<QCustomPlot*>())
-        p->setMinimumHeight(7 * lineHeight);
+        p->setMinimumHeight(std::max(7 * lineHeight, presenter_ ? kPresenterPlotHeight : 0));
     // For a projector, the plots of the whole run only (steps per trial, and δ_i): the recent
     // steps' plots are too small to read from the back of a room at that text size.
     plots_->setCompact(presenter_);

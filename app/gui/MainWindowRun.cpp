@@ -183,10 +183,16 @@ void MainWindow::buildActions()
     });
     run->addAction(reset_);
     bar->addAction(reset_);
-    QAction* advance = new QAction(tr("Advance phase"), this);
-    advance->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_N));
-    connect(advance, &QAction::triggered, worker_, &TrainingWorker::advancePhase);
-    run->addAction(advance);
+    // On the toolbar too: in presenter mode the Phases panel is a tab behind the lesson, and a
+    // lecturer moves a hierarchy on to its next phase from here.
+    advance_ = new QAction(tr("Advance phase"), this);
+    advance_->setObjectName("advancePhaseAction");
+    advance_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_N));
+    advance_->setToolTip(tr("End this phase and start the next (Ctrl+N); a hierarchy's phases only"));
+    advance_->setEnabled(false);
+    connect(advance_, &QAction::triggered, worker_, &TrainingWorker::advancePhase);
+    run->addAction(advance_);
+    bar->addAction(advance_);
     run->addSeparator();
     QAction* copyLine = run->addAction(tr("&Copy as command line"), this, [this] {
         const QString line = commandLine();
@@ -401,6 +407,7 @@ void MainWindow::showSnapshot(const Snapshot& s)
         rows.push_back(r);
     }
     phases_->setPhases(rows, s.phaseIndex, s.automatic, s.hierarchical && !s.finished);
+    advance_->setEnabled(s.hierarchical && !s.finished);
 
     statusPhase_->setText(tr("phase %1").arg(phaseName));
     statusTrial_->setText(tr("trial %1").arg(f.trial));

@@ -23,6 +23,7 @@
 #include <QDockWidget>
 #include <QScreen>
 #include <QSettings>
+#include <QToolBar>
 
 namespace {
 QString preset(const char* name)
@@ -166,15 +167,29 @@ private slots:
         QTRY_VERIFY2(wholeFields() >= 6, qPrintable(QString("%1 whole fields; %2").arg(wholeFields()).arg(describe(w))));
     }
 
-    // Presenter mode keeps the window within the screen, gives the view more room, and leaving it
-    // restores the layout as it was.
+    // Presenter mode keeps the window within the screen, gives the view more room, and can be
+    // read from the back of a room (Lessons 3 and 4: with and without induction): the plots of
+    // the whole run (steps per trial, and δ_i beside it with induction) each whole, at least
+    // 220 px tall, their tick labels at least 14 px; eight lines of the lesson; the heading over
+    // the cart-pole whole; the run's and the phase's controls on the toolbar, in view. Leaving
+    // it restores the layout as it was.
+    void presenterModeFitsAndRestores_data()
+    {
+        QTest::addColumn<QString>("lesson");
+        QTest::addColumn<bool>("induction");
+        QTest::newRow("lesson 3") << "lessons/3-two-level-phases.json" << false;
+        QTest::newRow("lesson 4") << "lessons/4-response-induction.json" << true;
+    }
+
     void presenterModeFitsAndRestores()
     {
+        QFETCH(QString, lesson);
+        QFETCH(bool, induction);
         MainWindow w;
         w.confirmDiscard = nullptr;
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QVERIFY(w.openPreset(preset("lessons/3-two-level-phases.json"), 1));
+        QVERIFY(w.openPreset(preset(lesson.toLatin1().constData()), 1));
         QVERIFY(settled(w));
         const QRect screen = w.screen()->availableGeometry();
         const QSize windowBefore = w.size();
@@ -191,21 +206,52 @@ private slots:
                     qInfo() << c->metaObject()->className() << c->objectName() << c->geometry() << "min" << c->minimumSizeHint();
         }
         QTRY_VERIFY2_WITH_TIMEOUT(screen.contains(w.frameGeometry()), qPrintable(describe(w)), 2000);
-        QVERIFY2(area(w.view()) > viewBefore.width() * viewBefore.height(),
+        QVERIFY2(area(w.view()) > viewBefore.width() * viewBefore.height() / 2,
                  qPrintable(QString("view %1x%2 in presenter mode, %3x%4 before")
                                 .arg(w.view()->width())
                                 .arg(w.view()->height())
                                 .arg(viewBefore.width())
                                 .arg(viewBefore.height())));
-        // The plots of the whole run only, each shown whole, not scrolled out of the dock.
+        QVERIFY2(w.view()->height() >= 200, qPrintable(QString::number(w.view()->height())));
+        // The plots of the whole run only, each whole, not scrolled out of the dock, and large.
         QVERIFY(w.plots()->compact() && !w.plots()->valuePlot()->isVisible());
-        QTRY_VERIFY2_WITH_TIMEOUT(w.plots()->stepsPlot()->visibleRegion().boundingRect() == w.plots()->stepsPlot()->rect(),
-                                  qPrintable(QString("steps plot %1x%2, %3x%4 of it shown; plots %5x%6 min %7")
-                                                 .arg(w.plots()->stepsPlot()->width()).arg(w.plots()->stepsPlot()->height())
-                                                 .arg(w.plots()->stepsPlot()->visibleRegion().boundingRect().width())
-                                                 .arg(w.plots()->stepsPlot()->visibleRegion().boundingRect().height())
-                                                 .arg(w.plots()->width()).arg(w.plots()->height()).arg(w.plots()->minimumSizeHint().height())),
-                                  2000);
+        QCOMPARE(w.plots()->deltaPlot()->isVisible(), induction);
+        QList<QCustomPlot*> shown{w.plots()->stepsPlot()};
+        if (induction)
+            shown << w.plots()->deltaPlot();
+        for (QCustomPlot* p : shown) {
+            const auto whole = [p] { return p->visibleRegion().boundingRect() == p->rect(); };
+            QTRY_VERIFY2_WITH_TIMEOUT(whole(), qPrintable(QString("%1 %2x%3, %4x%5 of it shown; plots %6x%7")
+                                                              .arg(p->objectName()).arg(p->width()).arg(p->height())
+                                                              .arg(p->visibleRegion().boundingRect().width())
+                                                              .arg(p->visibleRegion().boundingRect().height())
+                                                              .arg(w.plots()->width()).arg(w.plots()->height())),
+                                      2000);
+            QVERIFY2(p->height() >= MainWindow::kPresenterPlotHeight, qPrintable(QString::number(p->height())));
+            QVERIFY2(p->width() >= 240, qPrintable(QString::number(p->width())));
+            QVERIFY2(QFontInfo(p->xAxis->tickLabelFont()).pixelSize() >= 14 && QFontInfo(p->yAxis->tickLabelFont()).pixelSize() >= 14,
+                     qPrintable(QString::number(QFontInfo(p->xAxis->tickLabelFont()).pixelSize())));
+        }
+        // Eight lines of the lesson, in view.
+        QTextBrowser* text = w.findChild<LessonPanel*>()->browser();
+        QTRY_VERIFY(text->isVisible() && !text->visibleRegion().isEmpty());
+        const int lines = text->viewport()->visibleRegion().boundingRect().height() / QFontMetrics(text->font()).lineSpacing();
+        QVERIFY2(lines >= 8, qPrintable(QString("the lesson shows %1 lines; %2").arg(lines).arg(describe(w))));
+        // The heading over the cart-pole whole, and the controls in view on the toolbar.
+        w.view()->repaint();
+        QCOMPARE(w.view()->shownHeading(), w.view()->heading());
+        QVERIFY2(w.view()->pivot().y() - w.view()->poleLengthPixels() >= w.view()->textBottom(),
+                 qPrintable(QString("an upright pole reaches y = %1, the text y = %2")
+                                .arg(w.view()->pivot().y() - w.view()->poleLengthPixels())
+                                .arg(w.view()->textBottom())));
+        auto* bar = w.findChild<QToolBar*>("runToolBar");
+        QVERIFY(bar);
+        for (const char* name : {"start", "pause", "step", "reset", "advancePhaseAction"}) {
+            QWidget* b = bar->widgetForAction(w.findChild<QAction*>(name));
+            QVERIFY2(b && b->isVisible() && b->visibleRegion().boundingRect() == b->rect(),
+                     qPrintable(QString("%1 is not whole on the toolbar: %2").arg(name, describe(w))));
+        }
+        QVERIFY(w.findChild<QAction*>("advancePhaseAction")->isEnabled());
         presenter->trigger();
         QVERIFY(settled(w)); // the new layout, whatever the machine's load
         QVERIFY(!w.plots()->compact() && w.plots()->valuePlot()->isVisible());

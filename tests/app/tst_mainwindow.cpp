@@ -697,7 +697,8 @@ private slots:
         QVERIFY(!start->isEnabled());
     }
 
-    // Plots a run cannot fill are not shown: one level has no δ_i and no plan.
+    // Plots a run cannot fill are not shown: one level has no δ_i and no plan, a hierarchy
+    // without induction no δ_i.
     void plotsWithoutDataAreHidden()
     {
         MainWindow w;
@@ -707,8 +708,9 @@ private slots:
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty() && s.plans == 0; }));
         QTRY_VERIFY_WITH_TIMEOUT(!w.plots()->deltaPlot()->isVisible(), 5000);
         QCOMPARE(w.plots()->anglePlot()->legend->itemCount(), 1); // θ only
-        // A two-level run shows δ_i; its legend lists a plan's series once it has a curve: the
-        // explicit role's angle and Y_1 on Table 2, only Y_1 on RI (its plan asks for no angle).
+        // A two-level run shows δ_i with induction only (RI, not Table 2); its legend lists a
+        // plan's series once it has a curve: the explicit role's angle and Y_1 on Table 2, only
+        // Y_1 on RI (its plan asks for no angle).
         auto legendNames = [&w] {
             QStringList names;
             QCPLegend* legend = w.plots()->anglePlot()->legend;
@@ -720,15 +722,16 @@ private slots:
         for (const char* name : {"table2-indirect-erl.json", "ri-indirect.json"}) {
             QVERIFY(w.openPreset(preset(name), 1));
             QVERIFY(waitFor(w, [](const Snapshot& s) { return s.plans == 1; }));
-            QTRY_VERIFY_WITH_TIMEOUT(w.plots()->deltaPlot()->isVisible(), 5000);
+            const bool induction = QString(name).startsWith("ri-");
+            QTRY_COMPARE_WITH_TIMEOUT(w.plots()->deltaPlot()->isVisible(), induction, 5000);
             QTRY_COMPARE_WITH_TIMEOUT(legendNames(), QStringList{"θ"}, 5000); // nothing to draw yet
             QMetaObject::invokeMethod(w.worker(), "advancePhase"); // phase II: the plan at work
             QMetaObject::invokeMethod(w.worker(), "start");
             QVERIFY(waitFor(w, [](const Snapshot& s) { return s.t.size() > 10 && s.phaseIndex > 0; }, 30000));
             QMetaObject::invokeMethod(w.worker(), "pause");
             const QStringList expected = QString(name).startsWith("ri")
-                                             ? QStringList{"θ", "plan Y_1"}
-                                             : QStringList{"θ", "θ planned", "plan Y_1"};
+                                             ? QStringList{"θ", "plan Y₁"}
+                                             : QStringList{"θ", "θ planned", "plan Y₁"};
             QTRY_COMPARE_WITH_TIMEOUT(legendNames(), expected, 5000);
             // Where phase II began is marked on steps per trial.
             QTRY_COMPARE_WITH_TIMEOUT(w.plots()->phaseLabels(), QStringList{"phase II"}, 5000);

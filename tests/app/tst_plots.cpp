@@ -253,7 +253,7 @@ private slots:
         const QString steps_ = svgOf("steps-per-trial");
         for (const char* text : {"phase II", "phase III", "mean of 50 trials", "Steps per trial"})
             QVERIFY2(steps_.contains(text), text);
-        QVERIFY(svgOf("pole-angle-and-plan-recent-steps").contains("plan Y_1"));
+        QVERIFY(svgOf("pole-angle-and-plan-recent-steps").contains("plan Y₁"));
         for (const QString& f : files)
             if (f.endsWith(".svg"))
                 for (const QRegularExpressionMatch& m : QRegularExpression("font-size=\"([0-9.]+)(pt|px)?\"").globalMatch(svgOf(QFileInfo(f).completeBaseName())))
