@@ -26,6 +26,6 @@ shot inspector     --preset table1-case2-indirect-25hz --autostart --speed max -
 shot table         --preset table1-case1-indirect-50hz --reproduce --after 0.5 --panel table
 shot curves        --preset table1-case2-indirect-25hz --sweep 1-30 --grid "bac.noise=0.1,0.2,0.4" --after 0.5 --panel curves
 shot heatmap       --preset ri-indirect --sweep 1-15 --grid "ri.k1=0.2,0.35,0.5 ri.k2=0.07,0.14,0.28" --after 0.5 --panel heatmap
-SCREEN=1024x768 shot presenter --preset lessons/1-single-level-50hz --autostart --speed 1 --after 4 --presenter --panel plots
+SCREEN=1024x768 shot presenter --preset lessons/4-response-induction --autostart --speed max --after 3 --presenter --panel plots
 shot dark          --preset lessons/4-response-induction --autostart --speed max --after 2 --theme dark --panel plots
 ls -l "$out"
