@@ -123,7 +123,8 @@ void placeLegend(QCustomPlot* plot, int width)
     }
     const int titleWidth = title ? QFontMetrics(title->font()).horizontalAdvance(title->text()) + 12 : 0;
     const int needed = titleWidth + legend->minimumOuterSizeHint().width() + 16;
-    const bool beside = width >= needed;
+    // A hidden legend (presenter mode) goes under the axes, where it takes no room from the title.
+    const bool beside = legend->visible() && width >= needed;
     QCPLayoutGrid* want = beside ? head : layout;
     if (legend->layout() == want)
         return;

@@ -1,7 +1,11 @@
 #include "LessonPanel.h"
 
 #include <QLabel>
+#include <QAbstractTextDocumentLayout>
+#include <QEvent>
 #include <QRegularExpression>
+#include <QScrollBar>
+#include <QTextDocument>
 #include <QTextBrowser>
 #include <QVBoxLayout>
 
@@ -153,6 +157,9 @@ void LessonPanel::render()
     };
     for (const hbac::LessonStep& s : lesson_.steps) {
         const bool now = &s == current;
+        // Presenting: the running step alone, or the last one once the run has ended.
+        if (presenting_ && (current ? !now : &s != &lesson_.steps.back()))
+            continue;
         const QString name = s.phase == "learning" ? tr("Learning") : tr("Phase %1").arg(QString::fromStdString(s.phase));
         html += now ? QString("<table width='100%' cellpadding='6' style='background-color:%1'><tr><td>").arg(hiBg)
                     : QString("<table width='100%' cellpadding='6'><tr><td>");
@@ -170,4 +177,49 @@ void LessonPanel::render()
     text_->setHtml(html);
     if (current)
         text_->scrollToAnchor("current");
+    fitText();
+}
+
+void LessonPanel::setPresenting(bool on)
+{
+    if (on == presenting_)
+        return;
+    presenting_ = on;
+    text_->setVerticalScrollBarPolicy(on ? Qt::ScrollBarAlwaysOff : Qt::ScrollBarAsNeeded);
+    render();
+}
+
+void LessonPanel::resizeEvent(QResizeEvent* e)
+{
+    QWidget::resizeEvent(e);
+    fitText();
+}
+
+void LessonPanel::changeEvent(QEvent* e)
+{
+    QWidget::changeEvent(e);
+    if (e->type() == QEvent::FontChange)
+        fitText();
+}
+
+void LessonPanel::fitText()
+{
+    if (fitting_)
+        return;
+    fitting_ = true;
+    // The panel's own font, shrunk in steps of 5 % while presenting and the step does not fit
+    // the browser's height (never below the size of the normal layout's text, 1/1.6 of it).
+    QFont f = font();
+    const double base = f.pointSizeF();
+    double scale = 1.0;
+    QTextDocument* doc = text_->document();
+    for (;; scale -= 0.05) {
+        f.setPointSizeF(base * scale);
+        doc->setDefaultFont(f);
+        doc->setTextWidth(text_->viewport()->width());
+        if (!presenting_ || scale <= 0.65 || doc->size().height() <= text_->viewport()->height())
+            break;
+    }
+    textScale_ = scale;
+    fitting_ = false;
 }

@@ -34,9 +34,23 @@ public:
     /// The text of the step shown for the running phase (empty when none).
     QString currentStepText() const;
     QTextBrowser* browser() const { return text_; }
+    /// For a projector: only the running phase's step (the last one once the run has ended),
+    /// its text as large as fits the panel without a scroll bar, down to the panel's own size.
+    void setPresenting(bool on);
+    bool presenting() const { return presenting_; }
+    /// The lesson text's size against the panel's font: 1 unless presenting shrank it to fit.
+    double textScale() const { return textScale_; }
+
+protected:
+    void resizeEvent(QResizeEvent* e) override;
+    void changeEvent(QEvent* e) override;
 
 private:
     void render();
+    void fitText();
+    bool presenting_ = false;
+    double textScale_ = 1.0;
+    bool fitting_ = false;
     hbac::Lesson lesson_;
     QString phase_;
     bool finished_ = false;

@@ -257,6 +257,10 @@ void MainWindow::stopWorker()
 MainWindow::~MainWindow()
 {
     stopWorker();
+    // The application's font as it was before this window scaled it (zoom, presenter mode): a
+    // window made after this one starts from the desktop's size, not from this one's.
+    applyingLook_ = true;
+    QApplication::setFont(baseFont_);
 }
 
 void MainWindow::closeEvent(QCloseEvent* e)

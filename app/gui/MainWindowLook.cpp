@@ -62,6 +62,7 @@
 #include <QToolBar>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 
 double MainWindow::scale() const
@@ -188,6 +189,17 @@ void MainWindow::arrangeForPresenter()
     auto* plots = findChild<QDockWidget*>("plotsDock");
     auto* desc = findChild<QDockWidget*>("presetDock");
     auto* phases = findChild<QDockWidget*>("phasesDock");
+    auto* params = findChild<QDockWidget*>("parametersDock");
+    // On any screen the right column's panels are tabs of it, the lesson in front: stacked, each
+    // would get a strip too small to read from the back of a room.
+    const QList<QDockWidget*> panels{desc, lessonDock_, phases, params};
+    if (std::all_of(panels.begin(), panels.end(), [this](QDockWidget* d) {
+            return d && !d->isFloating() && dockWidgetArea(d) == Qt::RightDockWidgetArea;
+        })) {
+        for (int i = 1; i < panels.size(); ++i)
+            if (!tabifiedDockWidgets(panels[0]).contains(panels[i]))
+                tabifyDockWidget(panels[i - 1], panels[i]);
+    }
     lessonDock_->raise();
     QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
     if (!lessonDock_->isFloating()) {
@@ -206,9 +218,6 @@ void MainWindow::arrangeForPresenter()
         const int whole = plots_->minimumSizeHint().height() + title + 8;
         resizeDocks({plots}, {std::max(static_cast<int>(height() * 0.45), whole)}, Qt::Vertical);
     }
-    if (desc && phases && !desc->isFloating() && !lessonDock_->isFloating() && !phases->isFloating()
-        && !tabifiedDockWidgets(lessonDock_).contains(desc))
-        resizeDocks({desc, lessonDock_, phases}, {height() / 12, height() / 2, height() / 6}, Qt::Vertical);
     fitToScreen();
 }
 
@@ -295,8 +304,10 @@ void MainWindow::applyLook()
     // For a projector, the plots of the whole run only (steps per trial, and δ_i): the recent
     // steps' plots are too small to read from the back of a room at that text size.
     plots_->setCompact(presenter_);
-    if (lesson_)
+    if (lesson_) {
+        lesson_->setPresenting(presenter_);
         lesson_->refresh(); // its highlight follows the palette
+    }
 }
 
 void MainWindow::changeEvent(QEvent* e)

@@ -23,6 +23,10 @@
 #include <QDockWidget>
 #include <QScreen>
 #include <QSettings>
+#include <QAbstractScrollArea>
+#include <QScrollBar>
+#include <QTabBar>
+#include <QLabel>
 #include <QToolBar>
 
 namespace {
@@ -165,6 +169,63 @@ private slots:
             return n;
         };
         QTRY_VERIFY2(wholeFields() >= 6, qPrintable(QString("%1 whole fields; %2").arg(wholeFields()).arg(describe(w))));
+    }
+
+    // Nothing cut or scrolled, in the normal layout and in presenter mode (Lessons 3, 4 and 6):
+    // every visible label shows its whole text (or wraps it), every tab bar its whole tab titles,
+    // every dock its whole title; in presenter mode no visible scroll area shows a scroll bar.
+    void nothingIsCutOrScrolled_data()
+    {
+        QTest::addColumn<QString>("lesson");
+        QTest::addColumn<bool>("presenting");
+        for (const char* l : {"lessons/3-two-level-phases.json", "lessons/4-response-induction.json",
+                              "lessons/6-three-level-cascade.json"})
+            for (bool p : {false, true})
+                QTest::addRow("%s%s", l + 8, p ? ", presenter" : "") << QString(l) << p;
+    }
+
+    void nothingIsCutOrScrolled()
+    {
+        QFETCH(QString, lesson);
+        QFETCH(bool, presenting);
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.openPreset(preset(lesson.toLatin1().constData()), 1));
+        QVERIFY(settled(w));
+        if (presenting) {
+            w.findChild<QAction*>("presenterMode")->trigger();
+            QVERIFY(settled(w));
+        }
+        const auto shown = [](const QWidget* c) { return c->isVisible() && !c->visibleRegion().isEmpty(); };
+        QStringList cut;
+        for (const QLabel* l : w.findChildren<QLabel*>()) {
+            if (!shown(l) || l->wordWrap() || l->text().isEmpty() || Qt::mightBeRichText(l->text()))
+                continue;
+            const int needed = l->fontMetrics().horizontalAdvance(l->text());
+            if (needed > l->contentsRect().width() + 1)
+                cut << QString("label '%1' needs %2 px, has %3").arg(l->text()).arg(needed).arg(l->contentsRect().width());
+        }
+        // A tab is cut when it is narrower than its title (the style elides it) or off the bar.
+        for (const QTabBar* b : w.findChildren<QTabBar*>())
+            for (int i = 0; shown(b) && i < b->count(); ++i) {
+                const int needed = b->fontMetrics().horizontalAdvance(b->tabText(i)) + 8;
+                if (b->tabRect(i).width() < needed || b->tabRect(i).right() > b->width())
+                    cut << QString("tab '%1' needs %2 px, has %3").arg(b->tabText(i)).arg(needed).arg(b->tabRect(i).width());
+            }
+        for (QDockWidget* d : w.findChildren<QDockWidget*>()) {
+            if (!shown(d) || !w.tabifiedDockWidgets(d).isEmpty())
+                continue; // a tab's title is its tab
+            const int needed = d->fontMetrics().horizontalAdvance(d->windowTitle()) + 3 * d->fontMetrics().height();
+            if (needed > d->width())
+                cut << QString("dock title '%1' needs %2 px, has %3").arg(d->windowTitle()).arg(needed).arg(d->width());
+        }
+        if (presenting)
+            for (const QAbstractScrollArea* a : w.findChildren<QAbstractScrollArea*>())
+                if (shown(a) && (a->verticalScrollBar()->isVisible() || a->horizontalScrollBar()->isVisible()))
+                    cut << QString("%1 '%2' scrolls").arg(a->metaObject()->className(), a->objectName());
+        QVERIFY2(cut.isEmpty(), qPrintable(cut.join("; ") + "; " + describe(w)));
     }
 
     // Presenter mode keeps the window within the screen, gives the view more room, and can be
