@@ -136,11 +136,11 @@ QString ParameterPanel::label(const QString& key)
         {"gamma", tr("Discount γ")},
         {"noise", tr("Exploration noise σ")},
         {"model.random_action", tr("Random actions of the model phase, ±")},
-        {"k1", tr("k1, the plan's maximal influence")},
-        {"k2", tr("k2, the rate of induction")},
+        {"k1", tr("k₁, the plan's maximal influence")},
+        {"k2", tr("k₂, the rate of induction")},
         {"period", tr("Period N")},
         {"period3", tr("Period N₂ of level 3")},
-        {"diversity", tr("k_d, the weight of diverse responses")},
+        {"diversity", tr("Weight of diverse responses")},
         {"plan_range", tr("Random plans of phase II, ±")},
         {"servo_rate_hz", tr("Servo rate")},
         {"force_max", tr("Force gain")},
@@ -220,12 +220,18 @@ void ParameterPanel::setKeys(const QStringList& keys, const nlohmann::json& conf
                           : tr("\nAn edit applies when the run is reset (Ctrl+R).");
         Row row;
         row.range = range;
-        QString text = label(key);
+        // The label, then the key a lesson or the command line names it by (in grey).
+        QString text = label(key).toHtmlEscaped();
+        if (key.endsWith(".diversity"))
+            text = tr("k<sub>d</sub>, the weight of diverse responses");
         if (!unit.isEmpty())
-            text += QString(" [%1]").arg(unit);
+            text += QString(" [%1]").arg(unit.toHtmlEscaped());
         if (!info->live)
             text += tr(" (on reset)");
+        text += QString(" <span style='color:gray'>%1</span>").arg(key.toHtmlEscaped());
         row.label = new QLabel(text, box);
+        row.label->setTextFormat(Qt::RichText);
+        row.label->setObjectName("label:" + key);
         row.label->setToolTip(tip);
         row.label->setWordWrap(true);
         row.edit = new QLineEdit(box);

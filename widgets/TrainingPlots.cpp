@@ -338,7 +338,7 @@ void TrainingPlots::setInductionLevel(double k1)
         k1Line_->setPen(QPen(palette().color(QPalette::Text), 1, Qt::DashLine));
         k1Label_ = new QCPItemText(delta_);
         k1Label_->position->setTypeX(QCPItemPosition::ptAxisRectRatio);
-        k1Label_->setPositionAlignment(Qt::AlignLeft | Qt::AlignBottom);
+        k1Label_->setPositionAlignment(Qt::AlignLeft | Qt::AlignTop); // under its line: never cut off above
         k1Label_->setColor(palette().color(QPalette::Text));
     }
     const bool shown = !std::isnan(k1_);
@@ -490,7 +490,9 @@ void TrainingPlots::setPhaseMarks(const QVector<PhaseMark>& marks)
         text->position->setTypeY(QCPItemPosition::ptAxisRectRatio);
         text->position->setCoords(m.trial, 0.0);
         text->setPositionAlignment(Qt::AlignLeft | Qt::AlignTop);
-        // Compact: the phase's numeral alone ("II" for "phase II").
+        // Compact: the phase's numeral alone ("II" for "phase II"); placePhaseLabels may
+        // shorten it too.
+        text->setProperty("hbacPhaseLabel", m.label);
         text->setText(compact_ ? m.label.section(QLatin1Char(' '), -1) : m.label);
         text->setFont(look.font);
         text->setColor(ink);
@@ -499,7 +501,7 @@ void TrainingPlots::setPhaseMarks(const QVector<PhaseMark>& marks)
         paper.setAlpha(210); // readable over the trials it is drawn on
         text->setBrush(paper);
         text->setProperty("hbacPaletteText", true); // stylePlot recolours it (theme, print)
-        text->setClipToAxisRect(true);
+        text->setClipToAxisRect(false); // drawn above the axes (placePhaseLabels)
     }
     trialsChanged_ = true;
     replot();
@@ -507,30 +509,57 @@ void TrainingPlots::setPhaseMarks(const QVector<PhaseMark>& marks)
 
 void TrainingPlots::placePhaseLabels()
 {
-    // Each label right of its line, or left of it where it would leave the axes; one line lower
-    // than the label before it where they would overlap.
+    // Above the axes, never over a point: each label right of its line, or left of it where it
+    // would leave the axes. Where two would overlap, every label is the phase's numeral alone
+    // ("IV"), and where they still do, one line higher than the label before it. The axes' top
+    // margin is the band the labels need.
     const QRect area = steps_->axisRect()->rect();
-    double previousRight = -1e9;
-    int row = 0;
-    for (int i = 0; i < steps_->itemCount(); ++i) {
-        auto* t = qobject_cast<QCPItemText*>(steps_->item(i));
-        if (!t)
-            continue;
-        const double x = steps_->xAxis->coordToPixel(t->position->coords().x());
-        const int width = QFontMetrics(t->font()).horizontalAdvance(t->text()) + 6;
-        const bool left = x + width > area.right();
-        const double from = left ? x - width : x;
-        row = from < previousRight ? row + 1 : 0;
-        previousRight = from + width;
-        t->setPositionAlignment((left ? Qt::AlignRight : Qt::AlignLeft) | Qt::AlignTop);
-        const double lineRatio = (QFontMetrics(t->font()).height() + 2.0) / std::max(1, area.height());
-        t->position->setCoords(t->position->coords().x(), row * lineRatio);
+    QList<QCPItemText*> labels;
+    for (int i = 0; i < steps_->itemCount(); ++i)
+        if (auto* t = qobject_cast<QCPItemText*>(steps_->item(i))) {
+            // Unclipped above the axes: a phase whose line is out of view (a zoom) has no label.
+            const double x = steps_->xAxis->coordToPixel(t->position->coords().x());
+            t->setVisible(x >= area.left() && x <= area.right());
+            if (t->visible())
+                labels << t;
+        }
+    int rows = 0, lineHeight = 0;
+    for (const bool numerals : {false, true}) {
+        double previousRight = -1e9;
+        int row = 0;
+        rows = 0;
+        for (QCPItemText* t : labels) {
+            const QString full = t->property("hbacPhaseLabel").toString();
+            t->setText(numerals || compact_ ? full.section(QLatin1Char(' '), -1) : full);
+            const double x = steps_->xAxis->coordToPixel(t->position->coords().x());
+            const int width = QFontMetrics(t->font()).horizontalAdvance(t->text()) + 6;
+            lineHeight = QFontMetrics(t->font()).height() + 2;
+            const bool left = x + width > area.right();
+            const double from = left ? x - width : x;
+            row = from < previousRight ? row + 1 : 0;
+            rows = std::max(rows, row + 1);
+            previousRight = from + width;
+            t->setPositionAlignment((left ? Qt::AlignRight : Qt::AlignLeft) | Qt::AlignBottom);
+            t->position->setCoords(t->position->coords().x(),
+                                   -row * lineHeight / std::max(1.0, static_cast<double>(area.height())));
+        }
+        if (rows <= 1)
+            break;
     }
+    QMargins m = steps_->axisRect()->minimumMargins();
+    m.setTop(rows * lineHeight);
+    if (m != steps_->axisRect()->minimumMargins())
+        steps_->axisRect()->setMinimumMargins(m);
 }
 
 QStringList TrainingPlots::phaseLabels() const
 {
-    return itemTexts(steps_);
+    // As the phases name them ("phase IV"), whether drawn in full or as the numeral alone.
+    QStringList out;
+    for (int i = 0; i < steps_->itemCount(); ++i)
+        if (auto* t = qobject_cast<QCPItemText*>(steps_->item(i)))
+            out << t->property("hbacPhaseLabel").toString();
+    return out;
 }
 
 void TrainingPlots::flushBin(bool partial)

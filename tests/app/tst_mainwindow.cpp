@@ -18,6 +18,7 @@
 #include <qcustomplot.h>
 
 #include <QtTest>
+#include <QTextDocument>
 #include <QContextMenuEvent>
 #include <QWheelEvent>
 #include <QTimer>
@@ -288,6 +289,24 @@ private slots:
         QCOMPARE(ParameterPanel::label("bac2.gamma"), QString::fromUtf8("Discount γ"));
         QVERIFY(p->editor("hierarchy.period")->toolTip().contains("when the run is reset"));
         QVERIFY(!p->editor("ri.k1")->toolTip().contains("when the run is reset"));
+        // Each row shows its key beside its label (lessons and the command line use keys), and
+        // no literal underscore outside it: k₁, not k1 or k_1.
+        int rows = 0;
+        for (const QLabel* l : p->findChildren<QLabel*>()) {
+            if (!l->objectName().startsWith("label:"))
+                continue;
+            const QString key = l->objectName().mid(6);
+            QTextDocument doc;
+            doc.setHtml(l->text());
+            const QString shown = doc.toPlainText();
+            QVERIFY2(shown.endsWith(" " + key), qPrintable(shown));
+            QVERIFY2(!shown.chopped(key.size()).contains('_'), qPrintable(shown));
+            ++rows;
+        }
+        QVERIFY(rows >= 6);
+        QTextDocument k1;
+        k1.setHtml(p->findChild<QLabel*>("label:ri.k1")->text());
+        QVERIFY2(k1.toPlainText().contains(QString::fromUtf8("k₁, the plan")), qPrintable(k1.toPlainText()));
     }
 
     // A sweep after edits in the Parameters dock runs what the window runs: the same as

@@ -119,6 +119,30 @@ private slots:
                 QVERIFY(line->point1->coords().x() == line->point2->coords().x()); // vertical
             }
         QCOMPARE(lines, 3);
+        // The labels above the axes, none over the data, none over another (close phases stack),
+        // all inside the plot.
+        plots.resize(900, 700);
+        plots.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&plots));
+        plots.stepsPlot()->xAxis->setRange(0, 50); // every boundary in view
+        plots.stepsPlot()->replot();
+        plots.stepsPlot()->replot(); // once more: the first sizes the band the labels asked for
+        const QRect axes = plots.stepsPlot()->axisRect()->rect();
+        QList<QRectF> boxes;
+        for (int i = 0; i < plots.stepsPlot()->itemCount(); ++i)
+            if (auto* label = qobject_cast<QCPItemText*>(plots.stepsPlot()->item(i))) {
+                const QPointF at = label->position->pixelPosition();
+                const double w = QFontMetricsF(label->font()).horizontalAdvance(label->text()) + 6;
+                const double h = QFontMetricsF(label->font()).height();
+                const bool right = label->positionAlignment() & Qt::AlignRight;
+                const QRectF box(right ? at.x() - w : at.x(), at.y() - h, w, h);
+                QVERIFY2(box.bottom() <= axes.top() + 1, qPrintable(QString("%1 at y %2 (ratio %4), axes from %3").arg(label->text()).arg(box.bottom()).arg(axes.top()).arg(label->position->coords().y())));
+                QVERIFY2(box.top() >= 0 && box.left() >= 0 && box.right() <= plots.stepsPlot()->width(), qPrintable(QString("%1: %2,%3 %4x%5 in %6x%7").arg(label->text()).arg(box.x()).arg(box.y()).arg(box.width()).arg(box.height()).arg(plots.stepsPlot()->width()).arg(plots.stepsPlot()->height())));
+                for (const QRectF& other : boxes)
+                    QVERIFY2(!other.adjusted(1, 1, -1, -1).intersects(box.adjusted(1, 1, -1, -1)), qPrintable(label->text()));
+                boxes << box;
+            }
+        QCOMPARE(boxes.size(), 3);
         plots.reset(1);
         QVERIFY(plots.phaseLabels().isEmpty());
         QCOMPARE(plots.stepsPlot()->itemCount(), 0);
