@@ -121,6 +121,22 @@ void placeLegend(QCustomPlot* plot, int width)
     } else {
         title = qobject_cast<QCPTextElement*>(head->element(0, 0));
     }
+    // For print (a journal column) the legend goes inside the axes, top right, on white: a row of
+    // its own under axes that narrow would take a third of the figure.
+    QCPLayoutInset* inset = plot->axisRect()->insetLayout();
+    if (plot->property("hbacLegendInside").toBool()) {
+        if (legend->layout() != inset) {
+            legend->layout()->take(legend);
+            if (auto* g = qobject_cast<QCPLayoutGrid*>(legend->layout()))
+                g->simplify();
+            layout->simplify();
+            head->simplify();
+            legend->setFillOrder(QCPLegend::foRowsFirst);
+            inset->addElement(legend, Qt::AlignTop | Qt::AlignRight);
+        }
+        return;
+    }
+    legend->setFillOrder(QCPLegend::foColumnsFirst); // side by side outside the axes
     const int titleWidth = title ? QFontMetrics(title->font()).horizontalAdvance(title->text()) + 12 : 0;
     const int needed = titleWidth + legend->minimumOuterSizeHint().width() + 16;
     // A hidden legend (presenter mode) goes under the axes, where it takes no room from the title.
@@ -489,7 +505,7 @@ void TrainingPlots::setPhaseMarks(const QVector<PhaseMark>& marks)
         auto* text = new QCPItemText(steps_);
         text->position->setTypeY(QCPItemPosition::ptAxisRectRatio);
         text->position->setCoords(m.trial, 0.0);
-        text->setPositionAlignment(Qt::AlignLeft | Qt::AlignTop);
+        text->setPositionAlignment(Qt::AlignLeft | Qt::AlignBottom); // above the axes, before any placing
         // Compact: the phase's numeral alone ("II" for "phase II"); placePhaseLabels may
         // shorten it too.
         text->setProperty("hbacPhaseLabel", m.label);
@@ -716,6 +732,7 @@ bool drawPlot(QCustomPlot* plot, const QString& path, int width, int height, dou
     if (refits) {
         plot->legend->setVisible(plot->legend->itemCount() > 0);
         fitToSize(plot, width, height);
+        plot->replot(QCustomPlot::rpImmediateRefresh); // its items placed (phase labels, their band)
     }
     struct Refit {
         QCustomPlot* p;
@@ -790,7 +807,10 @@ bool TrainingPlots::exportPlotForPrint(QCustomPlot* plot, const QString& path, c
     paper.setColor(QPalette::Mid, QColor(170, 170, 170));
     stylePlot(plot, font, 1.0, paper);
     const QSize pt = size.points();
+    plot->setProperty("hbacLegendInside", true);
     const bool ok = drawPlot(plot, path, pt.width(), pt.height(), size.dpi / 72.0, size.dpi, 72, error);
+    plot->setProperty("hbacLegendInside", false);
+    fitToSize(plot, plot->width(), plot->height());
     stylePlot(plot, before.font, before.lineScale, before.palette);
     plot->replot(QCustomPlot::rpQueuedReplot);
     return ok;

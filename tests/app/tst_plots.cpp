@@ -270,6 +270,17 @@ private slots:
         QString error;
         const QStringList files = plots.exportAllForPrint(dir.path(), TrainingPlots::PrintSize{}, &error);
         QVERIFY2(files.size() == 16, qPrintable(error));
+        // A journal column (85 x 60 mm): each legend inside the axes, none cut at the page's
+        // edge (its last rows of pixels white), and the plots look as before afterwards.
+        for (const char* name : {"steps-per-trial", "critic-and-reinforcement-recent-steps", "pole-angle-and-plan-recent-steps"}) {
+            const QImage png(dir.filePath(QString(name) + ".png"));
+            QVERIFY(!png.isNull());
+            for (int y = png.height() - 3; y < png.height(); ++y)
+                for (int x = 0; x < png.width(); ++x)
+                    QVERIFY2(QColor(png.pixel(x, y)) == QColor(Qt::white), qPrintable(QString("%1 at %2,%3").arg(name).arg(x).arg(y)));
+        }
+        for (QCustomPlot* p : plots.plots())
+            QVERIFY2(p->legend->layout() != p->axisRect()->insetLayout(), qPrintable(p->objectName()));
         auto svgOf = [&dir](const QString& name) {
             QFile f(dir.filePath(name + ".svg"));
             return f.open(QIODevice::ReadOnly) ? QString::fromUtf8(f.readAll()) : QString();
