@@ -39,10 +39,15 @@ QString LessonPanel::mathHtml(const QString& text)
         {QRegularExpression(R"((?<![A-Za-z])Delta(?![A-Za-z]))"), QStringLiteral("\u0394")},
         {QRegularExpression(R"((?<![A-Za-z])theta(?![A-Za-z]))"), QStringLiteral("\u03b8")},
         {QRegularExpression(R"((?<![A-Za-z])eta(?![A-Za-z]))"), QStringLiteral("\u03b7")},
+        {QRegularExpression(R"((?<![A-Za-z])mu(?![A-Za-z]))"), QStringLiteral("\u03bc")},
+        {QRegularExpression(R"((?<![A-Za-z])tau(?![A-Za-z]))"), QStringLiteral("\u03c4")},
+        {QRegularExpression(R"((?<![A-Za-z])lambda(?![A-Za-z]))"), QStringLiteral("\u03bb")},
+        {QRegularExpression(R"((?<![A-Za-z])Phi(?![A-Za-z]))"), QStringLiteral("\u03a6")},
+        {QRegularExpression(R"((?<![A-Za-z])Gamma(?![A-Za-z]))"), QStringLiteral("\u0393")},
         {QRegularExpression(R"(\bk([12])\b)"), QStringLiteral("k<sub>\\1</sub>")},
         // x_(t+1) and x_t: subscripts; a^(b) and a^b: superscripts.
         {QRegularExpression(R"(_\(([^()]*)\))"), QStringLiteral("<sub>\\1</sub>")},
-        {QRegularExpression(R"((?<=[\w\x{3b3}\x{3b4}\x{3b8}\x{3b7}\x{302}])_([A-Za-z0-9]+))"), QStringLiteral("<sub>\\1</sub>")},
+        {QRegularExpression(R"((?<=[\w\x{3b3}\x{3b4}\x{3b8}\x{3b7}\x{3bc}\x{3c4}\x{3bb}\x{302}])_([A-Za-z0-9]+))"), QStringLiteral("<sub>\\1</sub>")},
         {QRegularExpression(R"(\^\(([^()]*)\))"), QStringLiteral("<sup>\\1</sup>")},
         {QRegularExpression(R"(\^([A-Za-z0-9]+))"), QStringLiteral("<sup>\\1</sup>")},
         // A minus sign, not a hyphen, between terms and before a term.

@@ -8,6 +8,7 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 
 namespace {
@@ -24,6 +25,18 @@ QTableWidget* table(const QStringList& header, QWidget* parent)
     t->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     t->verticalHeader()->setVisible(false);
     return t;
+}
+
+/// The table as large as its cells: every row and column in view without a scroll bar.
+void fitToContents(QTableWidget* t)
+{
+    t->resizeColumnsToContents();
+    t->resizeRowsToContents();
+    t->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    t->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    const int frame = 2 * t->frameWidth();
+    t->setMinimumWidth(t->horizontalHeader()->length() + frame + 2);
+    t->setFixedHeight(t->horizontalHeader()->sizeHint().height() + t->verticalHeader()->length() + frame + 2);
 }
 
 void addRow(QTableWidget* t, const QStringList& cells)
@@ -77,7 +90,12 @@ RolesDialog::RolesDialog(const hbac::Config& config, quint64 seed, QWidget* pare
                         seconds(mode.timeConstant), mode.growing ? tr("grows") : tr("decays")});
     }
     v->addWidget(modes_);
+    fitToContents(variables_);
+    fitToContents(modes_);
+    // The text as wide as the tables (it wraps), the dialog as large as its content.
+    head->setMaximumWidth(std::max(variables_->minimumWidth(), modes_->minimumWidth()) + 40);
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, this);
     connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::close);
     v->addWidget(buttons);
+    v->setSizeConstraint(QLayout::SetFixedSize);
 }

@@ -19,6 +19,8 @@
 
 #include <QtTest>
 #include <QTextDocument>
+#include <QHeaderView>
+#include <QScrollBar>
 #include <QContextMenuEvent>
 #include <QWheelEvent>
 #include <QTimer>
@@ -1044,6 +1046,17 @@ private slots:
         }
         QCOMPARE(d->variables()->item(2, 2)->text(), QString("fast")); // theta
         QCOMPARE(d->variables()->item(0, 2)->text(), QString("slow")); // x
+        // Sized to its content: no table scrolls, every cell whole, the dialog on the screen.
+        for (QTableWidget* t : {d->variables(), d->modes()}) {
+            QTRY_VERIFY(t->isVisible());
+            QVERIFY(!t->horizontalScrollBar()->isVisible() && !t->verticalScrollBar()->isVisible());
+            QVERIFY2(t->viewport()->width() >= t->horizontalHeader()->length()
+                         && t->viewport()->height() >= t->verticalHeader()->length(),
+                     qPrintable(QString("%1: %2x%3 for %4x%5").arg(t->objectName()).arg(t->viewport()->width())
+                                    .arg(t->viewport()->height()).arg(t->horizontalHeader()->length())
+                                    .arg(t->verticalHeader()->length())));
+        }
+        QVERIFY(d->screen()->availableGeometry().contains(d->frameGeometry()));
         d->close();
     }
 

@@ -371,7 +371,9 @@ private slots:
         const QDir dir(QStringLiteral(HBAC_SOURCE_DIR "/presets/lessons"));
         const QStringList files = dir.entryList({"*.json"});
         QVERIFY(files.size() >= 4);
-        static const QRegularExpression plain(R"((\^|\b(gamma|delta|theta|eta|sqrt)\b|[A-Za-z)]_[A-Za-z0-9(]))");
+        QCOMPARE(LessonPanel::mathHtml("s_(t+1) = Phi s_t + Gamma y_t; T = tau / |ln |mu||, lambda"),
+                 QString::fromUtf8("s<sub>t+1</sub> = Φ s<sub>t</sub> + Γ y<sub>t</sub>; T = τ / |ln |μ||, λ"));
+        static const QRegularExpression plain(R"((\^|\b(gamma|delta|theta|eta|sqrt|mu|tau|lambda|Phi|Gamma)\b|[A-Za-z)]_[A-Za-z0-9(]))");
         static const QRegularExpression key(R"((?<![\w.])[A-Za-z]\w*(?:\.\w+)+)");
         for (const QString& f : files) {
             const hbac::Config c = hbac::loadPreset(dir.filePath(f).toStdString());
