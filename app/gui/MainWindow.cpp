@@ -182,6 +182,17 @@ MainWindow::MainWindow(QWidget* parent)
         return QFileDialog::getSaveFileName(this, tr("Save agent — %1").arg(successCriterionText()),
                                             suggestedAgentPath(), tr("Agents (*.json)"));
     };
+    confirmLoseSweeps = [this](int sweeps) {
+        QMessageBox box(QMessageBox::Question, tr("Quit"),
+                        tr("This session ran %n sweep(s). They are in the Experiments panel only and are not "
+                           "kept after quitting; export the tables and figures you need first "
+                           "(Experiments → Export).", nullptr, sweeps),
+                        QMessageBox::NoButton, this);
+        QPushButton* quit = box.addButton(tr("Quit without them"), QMessageBox::DestructiveRole);
+        box.addButton(tr("Keep working"), QMessageBox::RejectRole);
+        box.exec();
+        return box.clickedButton() == quit;
+    };
     confirmDiscard = [this](const QString& what) {
         // The prompt names the state it would save: the run pauses first (and goes on if the
         // answer is to keep it), so the prompt, the suggested name and the file agree.
@@ -266,6 +277,13 @@ MainWindow::~MainWindow()
 void MainWindow::closeEvent(QCloseEvent* e)
 {
     if (!workerStopped_ && hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Quit"))) {
+        e->ignore();
+        return;
+    }
+    // The session's sweeps live in the Experiments panel only: quitting says so first (an
+    // interactive window; scripted runs and tests ask nothing).
+    const int sweeps = experiments_->historyCount();
+    if (sweeps > 0 && confirmDiscard && confirmLoseSweeps && !confirmLoseSweeps(sweeps)) {
         e->ignore();
         return;
     }

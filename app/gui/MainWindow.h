@@ -62,6 +62,9 @@ public:
     /// Asked before unsaved training is discarded; returns whether to go on. Replaceable for
     /// tests and scripted runs.
     std::function<bool(const QString& what)> confirmDiscard;
+    /// Asked on quitting a session that ran sweeps (they are not kept): whether to quit.
+    /// Asked only while confirmDiscard is set (an interactive window). Replaceable for tests.
+    std::function<bool(int sweeps)> confirmLoseSweeps;
     /// confirmDiscard's question and, after Save, where to save (tests replace them).
     enum class UnsavedAnswer { Save, Discard, Cancel };
     std::function<UnsavedAnswer(const QString& what)> askUnsaved;

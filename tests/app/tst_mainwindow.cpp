@@ -1027,6 +1027,42 @@ private slots:
         QVERIFY(w.events().last().contains(ParameterPanel::label("bac.noise")));
     }
 
+    // The session's sweeps are not kept: quitting a window that ran one says so, and "Keep
+    // working" keeps the window open; with no sweep, or once the answer is to quit, it closes.
+    void quittingSaysTheSweepsAreNotKept()
+    {
+        MainWindow w;
+        w.confirmDiscard = [](const QString&) { return true; }; // an interactive window
+        QList<int> asked;
+        bool quit = false;
+        w.confirmLoseSweeps = [&](int sweeps) {
+            asked << sweeps;
+            return quit;
+        };
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        ExperimentsPanel* e = w.experiments();
+        QSignalSpy done(e, &ExperimentsPanel::finished);
+        QVERIFY(e->runSweep(1, 2, "experiment.max_trials=2"));
+        QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 30000);
+        QVERIFY(!w.close());
+        QCOMPARE(asked, QList<int>{1});
+        QVERIFY(w.isVisible());
+        quit = true;
+        QVERIFY(w.close());
+        QCOMPARE(asked, (QList<int>{1, 1}));
+        // A window that ran no sweep closes without the question.
+        MainWindow plain;
+        plain.confirmDiscard = [](const QString&) { return true; };
+        plain.confirmLoseSweeps = w.confirmLoseSweeps;
+        plain.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&plain));
+        QVERIFY(plain.close());
+        QCOMPARE(asked.size(), 2);
+    }
+
     // Run → Roles of the state variables: the open preset's estimate, as hbac-cli roles gives it.
     void rolesDialogShowsTheEstimate()
     {
