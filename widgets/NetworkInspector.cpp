@@ -9,6 +9,7 @@
 #include <QLabel>
 #include <QMouseEvent>
 #include <QPainter>
+#include <QRegularExpression>
 #include <QSplitter>
 #include <QStackedWidget>
 #include <QTimer>
@@ -36,9 +37,18 @@ QString fmt(double v)
     return QString::number(v, 'g', 4);
 }
 
+/// The engine's text for the screen: an index written "_1" (Y_1) in subscript digits (Y₁).
 QString qs(const std::string& s)
 {
-    return QString::fromStdString(s);
+    QString out = QString::fromStdString(s);
+    static const QRegularExpression index(QStringLiteral("(?<=\\w)_(\\d+)\\b"));
+    for (auto m = index.match(out); m.hasMatch(); m = index.match(out)) {
+        QString digits;
+        for (const QChar c : m.captured(1))
+            digits += QChar(0x2080 + (c.unicode() - '0'));
+        out.replace(m.capturedStart(), m.capturedLength(), digits);
+    }
+    return out;
 }
 
 double segmentDistance(const QPointF& p, const QPointF& a, const QPointF& b)
@@ -518,10 +528,21 @@ void NetworkDiagram::paintEvent(QPaintEvent*)
         p.drawText(QRectF(c.x() - r, c.y() - r, 2 * r, 2 * r), Qt::AlignCenter, name);
         p.setFont(font());
     };
+    // A value beside its node: the network's value and the physical one on two lines where the
+    // column leaves room for two, the physical one alone where it leaves one, none where it
+    // leaves less (large text: hovering still shows it).
+    auto pitchOf = [](const QVector<QPointF>& nodes) {
+        return nodes.size() > 1 ? nodes[1].y() - nodes[0].y() : 1e9;
+    };
+    const double inPitch = pitchOf(g.in), outPitch = pitchOf(g.out);
     auto valueLabel = [&](const QPointF& c, bool left, double value, const hbac::NetworkPort& port) {
+        const double pitch = left ? inPitch : outPitch;
+        if (pitch < fm.height() * 1.05)
+            return;
         QString s = fmt(value);
         if (port.toPhysical != 0.0)
-            s += "\n" + fmt(value * port.toPhysical) + " " + qs(port.unit);
+            s = pitch >= fm.height() * 2.1 ? s + "\n" + fmt(value * port.toPhysical) + " " + qs(port.unit)
+                                           : fmt(value * port.toPhysical) + " " + qs(port.unit);
         const double w = std::max(fm.horizontalAdvance(s.section('\n', 0, 0)),
                                   fm.horizontalAdvance(s.section('\n', -1)));
         const double x = left ? c.x() - g.r - em * 0.3 - w : c.x() + g.r + em * 0.3;

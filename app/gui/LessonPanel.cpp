@@ -71,10 +71,7 @@ LessonPanel::LessonPanel(QWidget* parent)
     title_->setObjectName("lessonTitle");
     title_->setWordWrap(true);
     title_->setMargin(4);
-    QFont f = title_->font();
-    f.setBold(true);
-    f.setPointSizeF(f.pointSizeF() * 1.15);
-    title_->setFont(f);
+    fitTitle();
     auto* v = new QVBoxLayout(this);
     v->setContentsMargins(2, 2, 2, 2);
     v->setSpacing(2);
@@ -203,8 +200,19 @@ void LessonPanel::resizeEvent(QResizeEvent* e)
 void LessonPanel::changeEvent(QEvent* e)
 {
     QWidget::changeEvent(e);
-    if (e->type() == QEvent::FontChange)
+    if (e->type() == QEvent::FontChange) {
+        fitTitle();
         fitText();
+    }
+}
+
+void LessonPanel::fitTitle()
+{
+    // Bold and 15 % larger than the panel's text, whatever its size (zoom, presenter mode).
+    QFont f = font();
+    f.setBold(true);
+    f.setPointSizeF(f.pointSizeF() * 1.15);
+    title_->setFont(f);
 }
 
 void LessonPanel::fitText()

@@ -48,6 +48,7 @@ protected:
 private:
     void render();
     void fitText();
+    void fitTitle();
     bool presenting_ = false;
     double textScale_ = 1.0;
     bool fitting_ = false;

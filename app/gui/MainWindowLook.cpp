@@ -289,6 +289,14 @@ void MainWindow::applyLook()
         f.setPixelSize(std::max(6, static_cast<int>(std::lround(baseFont_.pixelSize() * s))));
     applyingLook_ = true;
     QApplication::setFont(f);
+    // A dock draws its title in the platform's dock-title font, read once when the dock is made,
+    // unless the dock's own font differs from the application's: each dock is given the scaled
+    // font, marked (a style strategy that changes no glyph) so that it differs, and the title
+    // scales with the text.
+    QFont titled = f;
+    titled.setStyleStrategy(QFont::StyleStrategy(f.styleStrategy() | QFont::PreferQuality));
+    for (QDockWidget* d : findChildren<QDockWidget*>())
+        d->setFont(titled);
     applyingLook_ = false;
     const double lines = presenter_ ? 1.8 * zoom_ : zoom_; // presenter lines thicker than its text
     view_->setScale(lines); // lines; its text follows the font

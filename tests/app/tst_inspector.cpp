@@ -422,7 +422,7 @@ private slots:
         w.setView(look(two, 1, NetworkKind::Action));
         QCOMPARE(d->inputNodes(), 5);
         QVERIFY(!w.sliceShown());
-        QVERIFY(d->toolTipAt(d->inputCentre(4)).contains(QStringLiteral("Y_1")));
+        QVERIFY(d->toolTipAt(d->inputCentre(4)).contains(QString::fromUtf8("Y₁")));
         if (!shot.isEmpty())
             settle(), w.grab().save(shot + "-action.png");
 

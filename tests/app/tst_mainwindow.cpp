@@ -1063,6 +1063,30 @@ private slots:
         QCOMPARE(asked.size(), 2);
     }
 
+    // Zoom scales every text: the docks' titles (drawn in a font of their own) and the lesson's
+    // title with the rest, and back at 100 %.
+    void zoomScalesEveryText()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        w.setPersistView(false);
+        QVERIFY(w.openPreset(preset("lessons/3-two-level-phases.json"), 1));
+        auto* dock = w.findChild<QDockWidget*>("plotsDock");
+        auto* title = w.findChild<QLabel*>("lessonTitle");
+        QVERIFY(dock && title);
+        w.setZoom(1.0);
+        const double text = QApplication::font().pointSizeF();
+        const double dockTitle = dock->font().pointSizeF(), lessonTitle = title->font().pointSizeF();
+        w.setZoom(2.0);
+        QCOMPARE(QApplication::font().pointSizeF(), 2 * text);
+        QCOMPARE(dock->font().pointSizeF(), 2 * dockTitle);
+        QTRY_COMPARE(title->font().pointSizeF(), 2 * lessonTitle);
+        QVERIFY(dock->font() != QApplication::font("QDockWidget")); // so the dock draws its title in it
+        w.setZoom(1.0);
+        QCOMPARE(dock->font().pointSizeF(), dockTitle);
+        QTRY_COMPARE(title->font().pointSizeF(), lessonTitle);
+    }
+
     // Run → Roles of the state variables: the open preset's estimate, as hbac-cli roles gives it.
     void rolesDialogShowsTheEstimate()
     {
