@@ -53,6 +53,7 @@
 #include <QUndoStack>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QSizeGrip>
 #include <QScreen>
 #include <QScrollArea>
 #include <QStatusBar>
@@ -136,14 +137,14 @@ MainWindow::MainWindow(QWidget* parent)
             savedGeneration_ = last_.generation;
             addRecent(path);
             logEvent(tr("saved agent to %1 (%2)").arg(path, successCriterionText()));
-            statusBar()->showMessage(tr("Agent saved to %1 at trial %2, step %L3 — %4")
+            showStatus(tr("Agent saved to %1 at trial %2, step %L3 — %4")
                                          .arg(path)
                                          .arg(last_.trialShown())
                                          .arg(last_.totalSteps)
                                          .arg(successCriterionText()),
                                      15000);
         } else {
-            statusBar()->showMessage(tr("Agent not saved: %1").arg(err), 10000);
+            showStatus(tr("Agent not saved: %1").arg(err), 10000);
             logEvent(tr("agent not saved: %1").arg(err));
         }
         emit agentSaved(path, err);
@@ -152,7 +153,7 @@ MainWindow::MainWindow(QWidget* parent)
         // The run that was there goes on; the window still shows it and says why.
         const bool interactive = pendingAgentInteractive_;
         pendingAgent_.clear();
-        statusBar()->showMessage(tr("Agent not loaded: %1").arg(err), 10000);
+        showStatus(tr("Agent not loaded: %1").arg(err), 10000);
         logEvent(tr("agent %1 not loaded: %2").arg(path, err));
         emit agentRejected(err);
         if (interactive && showError)
@@ -274,6 +275,20 @@ MainWindow::~MainWindow()
     QApplication::setFont(baseFont_);
 }
 
+void MainWindow::showStatus(const QString& message, int ms)
+{
+    QStatusBar* bar = statusBar();
+    int room = bar->width() - 24;
+    for (QWidget* w : bar->findChildren<QWidget*>(Qt::FindDirectChildrenOnly))
+        if (w->isVisible() && !qobject_cast<QSizeGrip*>(w))
+            room -= w->width() + bar->layout()->spacing();
+    // Laid out only once shown: a window not on screen (a scripted run) keeps the whole text.
+    const QString shown = bar->isVisible() ? bar->fontMetrics().elidedText(message, Qt::ElideRight, std::max(room, 80))
+                                           : message;
+    bar->setToolTip(shown == message ? QString() : message);
+    bar->showMessage(shown, ms);
+}
+
 void MainWindow::closeEvent(QCloseEvent* e)
 {
     if (!workerStopped_ && hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Quit"))) {
@@ -330,7 +345,7 @@ bool MainWindow::openFile(const QString& path, bool interactive, quint64 seed)
                           : detail.contains("parse error") ? tr("it is not complete JSON — a preset or an agent file cut "
                                                                 "short (a copy or a save that stopped), or not one at all")
                                                            : tr("it cannot be read");
-        statusBar()->showMessage(tr("%1 not opened: %2").arg(name, why), 10000);
+        showStatus(tr("%1 not opened: %2").arg(name, why), 10000);
         logEvent(tr("%1 not opened: %2 (%3)").arg(path, why, detail));
         emit presetRejected(detail);
         if (interactive && showError)
@@ -410,7 +425,7 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
         return true;
     } catch (const std::exception& e) {
         const QString msg = QString::fromUtf8(e.what());
-        statusBar()->showMessage(tr("Preset not loaded: %1").arg(msg), 10000);
+        showStatus(tr("Preset not loaded: %1").arg(msg), 10000);
         logEvent(tr("preset %1 not loaded: %2").arg(path, msg));
         emit presetRejected(msg);
         if (interactive && showError)

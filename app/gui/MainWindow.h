@@ -73,6 +73,9 @@ public:
     /// naming the problem. Replaceable for tests.
     std::function<void(const QString& title, const QString& message)> showError;
     bool hasUnsavedTraining() const;
+    /// A message in the status bar for `ms` milliseconds (0: until the next): cut short with
+    /// "…" where it would not fit beside the run's figures, whole in the bar's tooltip.
+    void showStatus(const QString& message, int ms = 0);
     void setSpeedText(const QString& text); ///< "max" or a factor such as "1" or "0.5"
 
     TrainingWorker* worker() const { return worker_; }

@@ -119,7 +119,7 @@ void MainWindow::buildDocks()
             [this, plotDock](const QString& preset, const QStringList& overrides, quint64 seed) {
                 if (openPreset(preset, seed, true, overrides)) {
                     plotDock->raise();
-                    statusBar()->showMessage(tr("Opened %1 with %2 — press Start")
+                    showStatus(tr("Opened %1 with %2 — press Start")
                                                  .arg(QFileInfo(preset).completeBaseName(), overrides.join(", ")),
                                              10000);
                 }

@@ -167,14 +167,14 @@ QStringList MainWindow::exportAll(const QString& folder, int width, int height)
     QString error;
     QStringList files = plots_->exportAll(folder, width, height, &error);
     if (files.isEmpty()) {
-        statusBar()->showMessage(tr("Export failed: %1").arg(error), 10000);
+        showStatus(tr("Export failed: %1").arg(error), 10000);
         return {};
     }
     const QString frame = QDir(folder).filePath("cart-pole.png");
     if (view_->grab().save(frame, "PNG"))
         files << frame;
     exportMetricsInto(folder, files);
-    statusBar()->showMessage(tr("Exported %1 files to %2").arg(files.size()).arg(folder), 6000);
+    showStatus(tr("Exported %1 files to %2").arg(files.size()).arg(folder), 6000);
     return files;
 }
 
@@ -183,11 +183,11 @@ QStringList MainWindow::exportForPrint(const QString& folder, const TrainingPlot
     QString error;
     QStringList files = plots_->exportAllForPrint(folder, size, &error);
     if (files.isEmpty()) {
-        statusBar()->showMessage(tr("Export failed: %1").arg(error), 10000);
+        showStatus(tr("Export failed: %1").arg(error), 10000);
         return {};
     }
     exportMetricsInto(folder, files);
-    statusBar()->showMessage(tr("Exported %1 files for print (%2 × %3 mm, %4 dpi, %5 pt text) to %6")
+    showStatus(tr("Exported %1 files for print (%2 × %3 mm, %4 dpi, %5 pt text) to %6")
                                  .arg(files.size())
                                  .arg(size.widthMm, 0, 'f', 0)
                                  .arg(size.heightMm, 0, 'f', 0)

@@ -122,7 +122,7 @@ void MainWindow::buildActions()
         const QString path = QFileDialog::getSaveFileName(this, tr("Export event log"), "events.txt", "*.txt");
         QString error;
         if (!path.isEmpty() && !exportEvents(path, &error))
-            statusBar()->showMessage(tr("Event log not written: %1").arg(error), 10000);
+            showStatus(tr("Event log not written: %1").arg(error), 10000);
     })->setObjectName("exportEventLog");
     file->addAction(tr("Export cart-pole &frame…"), this, [this] {
         const QString path = QFileDialog::getSaveFileName(this, tr("Export frame"), "cart-pole.png",
@@ -198,7 +198,7 @@ void MainWindow::buildActions()
         const QString line = commandLine();
         QGuiApplication::clipboard()->setText(line);
         logEvent(tr("copied the command line: %1").arg(line));
-        statusBar()->showMessage(tr("Copied: %1").arg(line), 10000);
+        showStatus(tr("Copied: %1").arg(line), 10000);
     });
     copyLine->setObjectName("copyCommandLine");
     QAction* roles = run->addAction(tr("&Roles of the state variables…"), this, [this] {
@@ -311,7 +311,7 @@ void MainWindow::onParameterApplied(const QString& key, bool live, const QString
     if (!error.isEmpty()) {
         // Named as the form names it, the key beside it.
         const QString named = tr("%1 (%2) not applied: %3").arg(ParameterPanel::label(key), key, error);
-        statusBar()->showMessage(named, 10000);
+        showStatus(named, 10000);
         params_->setValues(hbac::configToJson(config_)); // show the values in force again
         params_->setError(key, tr("Not applied: %1").arg(error));
         logEvent(tr("edit of %1 refused: %2").arg(ParameterPanel::label(key), error));
@@ -334,7 +334,7 @@ void MainWindow::onParameterApplied(const QString& key, bool live, const QString
     logEvent(tr("edited %1 (%2): %3 → %4%5")
                  .arg(ParameterPanel::label(key), key, editBefore_.value(key), value,
                       live ? QString() : tr(", applies on reset")));
-    statusBar()->showMessage(live ? tr("%1 = %2 applied at the next step").arg(ParameterPanel::label(key), value)
+    showStatus(live ? tr("%1 = %2 applied at the next step").arg(ParameterPanel::label(key), value)
                                   : tr("%1 = %2 will apply when the run is reset (Ctrl+R)")
                                         .arg(ParameterPanel::label(key), value),
                              6000);

@@ -1063,6 +1063,28 @@ private slots:
         QCOMPARE(asked.size(), 2);
     }
 
+    // A status message never cut mid-word: too long for the room beside the run's figures, it
+    // ends in "…" and the bar's tooltip holds it whole; a short one is shown as it is.
+    void statusMessagesAreElidedNotCut()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        w.resize(800, 600);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.openPreset(preset("lessons/3-two-level-phases.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        const QString longer = "Agent saved to /home/someone/a/very/long/folder/of/experiments/" + QString(60, 'x') + ".json at trial 1234";
+        w.showStatus(longer, 60000);
+        QStatusBar* bar = w.statusBar();
+        QVERIFY(bar->currentMessage().endsWith(QChar(0x2026)));
+        QVERIFY(bar->fontMetrics().horizontalAdvance(bar->currentMessage()) < bar->width());
+        QCOMPARE(bar->toolTip(), longer);
+        w.showStatus("Saved.", 60000);
+        QCOMPARE(bar->currentMessage(), QString("Saved."));
+        QVERIFY(bar->toolTip().isEmpty());
+    }
+
     // Zoom scales every text: the docks' titles (drawn in a font of their own) and the lesson's
     // title with the rest, and back at 100 %.
     void zoomScalesEveryText()
