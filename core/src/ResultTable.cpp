@@ -104,11 +104,8 @@ Config presetWithEdits(const Context& c, const std::string& preset, const std::v
         refuse(c, where, e.what());
     }
     for (std::size_t s = 0; s < set.size(); ++s) {
-        const auto eq = set[s].find('=');
         try {
-            if (eq == std::string::npos || eq == 0)
-                throw ConfigError("expected KEY=VALUE, got " + hbac::quoted(set[s]));
-            setParameter(config, set[s].substr(0, eq), set[s].substr(eq + 1));
+            applyAssignment(config, set[s]);
         } catch (const ConfigError& e) {
             refuse(c, where + ".set[" + std::to_string(s) + "]", e.what());
         }

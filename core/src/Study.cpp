@@ -214,12 +214,8 @@ StudySpec parseStudySpec(const json& j, const std::string& path)
         }
         Config& c = learner.config;
         for (std::size_t s = 0; s < learner.set.size(); ++s) {
-            const std::string& edit = learner.set[s];
-            const auto eq = edit.find('=');
             try {
-                if (eq == std::string::npos || eq == 0)
-                    throw ConfigError("expected KEY=VALUE, got " + hbac::quoted(edit));
-                setParameter(c, edit.substr(0, eq), edit.substr(eq + 1));
+                applyAssignment(c, learner.set[s]);
             } catch (const ConfigError& e) {
                 refuse(path, where + ".set[" + std::to_string(s) + "]", e.what());
             }

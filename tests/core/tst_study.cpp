@@ -97,7 +97,7 @@ private slots:
         QTest::newRow("learner field") << "/learners/1/sets" << "[]" << "learners[1].sets: unknown field";
         QTest::newRow("learner preset") << "/learners/0/preset" << "\"nowhere.json\"" << "learners[0].preset";
         QTest::newRow("learner edit") << "/learners/1/set/0" << "\"bac.gamma=2\"" << "learners[1].set[0]";
-        QTest::newRow("learner edit form") << "/learners/1/set/0" << "\"gamma\"" << "expected KEY=VALUE";
+        QTest::newRow("learner edit form") << "/learners/1/set/0" << "\"gamma\"" << "is not of the form key=value";
         QTest::newRow("learner name twice") << "/learners/1/name" << "\"flat\"" << "learners[1].name: 'flat' is given twice";
         QTest::newRow("control") << "/controls" << "[\"flatter\"]" << "controls: unknown control 'flatter'";
     }
