@@ -478,7 +478,8 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
                               .arg(overrides_.isEmpty()
                                        ? QString()
                                        : QString(" with <b>%1</b>").arg(overrides_.join(", ").toHtmlEscaped()))
-                              .arg(QString::fromStdString(c.description).toHtmlEscaped()));
+                              // Notation as the lessons write it: δᵢ, θ_r, not delta_i.
+                              .arg(LessonPanel::mathHtml(QString::fromStdString(c.description))));
     setWindowTitle(tr("HBAC Workbench — %1").arg(QFileInfo(presetPath_).completeBaseName()));
     loggedPhase_ = -1;
     loggedFinish_ = false;
