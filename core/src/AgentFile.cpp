@@ -128,10 +128,35 @@ void writeFileAtomically(const std::string& path, const std::string& text)
     writeFile(path, text);
 }
 
+namespace {
+/// The JSON pointer of the first number in `j` that is not finite (JSON writes it as null, and
+/// no loader could read it back), or empty.
+std::string firstNonFinite(const json& j, const std::string& at = "")
+{
+    if (j.is_number_float())
+        return std::isfinite(j.get<double>()) ? std::string() : (at.empty() ? "/" : at);
+    if (j.is_object()) {
+        for (auto it = j.begin(); it != j.end(); ++it)
+            if (std::string w = firstNonFinite(it.value(), at + "/" + it.key()); !w.empty())
+                return w;
+    } else if (j.is_array()) {
+        for (std::size_t k = 0; k < j.size(); ++k)
+            if (std::string w = firstNonFinite(j[k], at + "/" + std::to_string(k)); !w.empty())
+                return w;
+    }
+    return {};
+}
+} // namespace
+
 void saveAgent(const Trainer& t, const std::string& path)
 {
+    const json j = agentToJson(t);
+    // A diverged run is not an agent: nothing is written, and a file already there stays as it was.
+    if (const std::string where = firstNonFinite(j); !where.empty())
+        throw AgentError("agent not saved to " + quoted(path) + ": " + where
+                         + " is not a finite number (the run has diverged); the file is left as it was");
     try {
-        writeFileAtomically(path, agentToJson(t).dump() + "\n");
+        writeFileAtomically(path, j.dump() + "\n");
     } catch (const std::runtime_error& e) {
         throw AgentError(e.what());
     }

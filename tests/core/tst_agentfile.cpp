@@ -172,6 +172,34 @@ private slots:
         QVERIFY_THROWS_EXCEPTION(AgentError, saveAgent(t, tempPath("no-such-dir/agent.json")));
     }
 
+    // A run that diverged (an action learning rate of 0.3 on Table 1 case 6 makes the weights
+    // NaN within 2,000 steps) is not saved: the error names the first non-finite field by its JSON
+    // pointer, and the agent saved before it, at the same path, is left as it was.
+    void divergedRunIsNotSaved()
+    {
+        Config c = preset("table1-case6-direct-17hz.json");
+        c.bac.action.learning_rate = 0.3;
+        Trainer t(c, 1);
+        const std::string path = tempPath("diverged.json");
+        saveAgent(t, path);
+        const std::string old = readAll(path);
+        QVERIFY(agentToJson(t).dump().find("null") == std::string::npos);
+        for (int i = 0; i < 2000; ++i)
+            t.step();
+        QVERIFY2(agentToJson(t).dump().find("null") != std::string::npos, "the run did not diverge");
+        std::string why;
+        try {
+            saveAgent(t, path);
+        } catch (const AgentError& e) {
+            why = e.what();
+        }
+        QVERIFY2(why.find("is not a finite number") != std::string::npos && why.find("/engine/") != std::string::npos
+                     && why.find("left as it was") != std::string::npos,
+                 why.c_str());
+        QCOMPARE(readAll(path), old);
+        QVERIFY(loadAgent(path) != nullptr);
+    }
+
     void badFilesNameTheProblem_data()
     {
         QTest::addColumn<QString>("what");

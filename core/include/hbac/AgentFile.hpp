@@ -34,7 +34,9 @@ nlohmann::json agentToJson(const Trainer& t);
 /// A trainer restored from JSON. Throws AgentError.
 std::unique_ptr<Trainer> agentFromJson(const nlohmann::json& j);
 
-/// Writes the agent atomically. Throws AgentError when the file cannot be written.
+/// Writes the agent atomically. Throws AgentError when the file cannot be written, or when any
+/// of its numbers is not finite (a diverged run: the error names the field by its JSON pointer,
+/// and nothing is written).
 void saveAgent(const Trainer& t, const std::string& path);
 /// Reads an agent file. Throws AgentError (not JSON, wrong version, bad field, ...).
 std::unique_ptr<Trainer> loadAgent(const std::string& path);
