@@ -71,6 +71,14 @@ bool settled(MainWindow& w)
     }
     return same >= 5;
 }
+
+// A window on this screen with `name` open (a path under presets/), its layout settled.
+[[nodiscard]] bool showWith(MainWindow& w, const QString& name)
+{
+    w.confirmDiscard = nullptr;
+    w.show();
+    return QTest::qWaitForWindowExposed(&w) && w.openPreset(preset(name.toLatin1().constData()), 1) && settled(w);
+}
 } // namespace
 
 class TestLayout : public QObject {
@@ -89,11 +97,7 @@ private slots:
     void firstLaunchFitsTheScreen()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QVERIFY(w.openPreset(preset("lessons/3-two-level-phases.json"), 1));
-        QVERIFY(settled(w));
+        QVERIFY(showWith(w, "lessons/3-two-level-phases.json"));
         const QRect screen = w.screen()->availableGeometry();
         if (qEnvironmentVariableIsSet("HBAC_LAYOUT_DEBUG")) {
             qInfo() << "window" << w.geometry() << "min" << w.minimumSizeHint() << w.minimumSize();
@@ -129,11 +133,7 @@ private slots:
     {
         QFETCH(QString, lesson);
         MainWindow w;
-        w.confirmDiscard = nullptr;
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QVERIFY(w.openPreset(preset(lesson.toLatin1().constData()), 1));
-        QVERIFY(settled(w));
+        QVERIFY(showWith(w, lesson));
         auto* presetDock = w.findChild<QDockWidget*>("presetDock");
         auto* lessonDock = w.findChild<QDockWidget*>("lessonDock");
         auto* phasesDock = w.findChild<QDockWidget*>("phasesDock");
@@ -189,11 +189,7 @@ private slots:
         QFETCH(QString, lesson);
         QFETCH(bool, presenting);
         MainWindow w;
-        w.confirmDiscard = nullptr;
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QVERIFY(w.openPreset(preset(lesson.toLatin1().constData()), 1));
-        QVERIFY(settled(w));
+        QVERIFY(showWith(w, lesson));
         if (presenting) {
             w.findChild<QAction*>("presenterMode")->trigger();
             QVERIFY(settled(w));
@@ -247,11 +243,7 @@ private slots:
         QFETCH(QString, lesson);
         QFETCH(bool, induction);
         MainWindow w;
-        w.confirmDiscard = nullptr;
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QVERIFY(w.openPreset(preset(lesson.toLatin1().constData()), 1));
-        QVERIFY(settled(w));
+        QVERIFY(showWith(w, lesson));
         const QRect screen = w.screen()->availableGeometry();
         const QSize windowBefore = w.size();
         const QSize viewBefore = w.view()->size();
