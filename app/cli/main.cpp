@@ -939,10 +939,6 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
     auto meanMedian = [&whole](const json& mean, const json& median) {
         return mean.is_null() ? whole(mean) : whole(mean) + " (" + whole(median) + ")";
     };
-    // The Wilson interval [lo, hi] of the success ratio in whole percentages, "70–95 %".
-    auto percentages = [&whole](const json& interval) {
-        return whole(100.0 * interval[0].get<double>()) + "–" + whole(100.0 * interval[1].get<double>()) + " %";
-    };
     std::ostringstream md;
     md << "| experiment | seeds | paper SR | paper N_ave | paper M_ave | our SR (95 % CI) | our N_ave (median) "
           "| our M_ave (median) | ours beside each control: its successes (ours only : its only, exact p) | ours in the paper's setting: SR (95 % CI), N_ave |\n"
@@ -961,9 +957,9 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
         spec.controls = hbac::reproductionControls(spec.base);
         const json r = hbac::runGridSweep(spec, o.jobs);
         const std::string control = hbac::controlsSummary(hbac::sweepReport(r).rows.front());
-        const auto ratio = [&row, &percentages](const json& summary) {
-            return std::to_string(summary["successes"].get<int>()) + "/" + std::to_string(row.seeds) + " ("
-                + percentages(summary["successes_ci95"]) + ")";
+        const auto ratio = [&row](const json& summary) {
+            return hbac::successRatio(summary["successes"].get<int>(), row.seeds, summary["successes_ci95"][0].get<double>(),
+                                      summary["successes_ci95"][1].get<double>());
         };
         const std::string ours = ratio(r);
         // The same seeds with only what the paper specifies (presets/paper/).

@@ -10,11 +10,9 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <iomanip>
 #include <map>
 #include <optional>
 #include <set>
-#include <sstream>
 
 namespace hbac {
 
@@ -136,11 +134,8 @@ Fields sweepFields(const json& s, const std::vector<std::string>& controls)
     f.numbers["experiments"] = n;
     f.numbers["successes"] = k;
     f.texts["sr"] = std::to_string(k) + "/" + std::to_string(n);
-    const auto ci = s["successes_ci95"];
-    std::ostringstream o;
-    o << k << "/" << n << " (" << std::llround(100.0 * ci[0].get<double>()) << "–"
-      << std::llround(100.0 * ci[1].get<double>()) << " %)";
-    f.texts["sr_ci"] = o.str();
+    const auto& ci = s["successes_ci95"];
+    f.texts["sr_ci"] = successRatio(k, n, ci[0].get<double>(), ci[1].get<double>());
     f.numbers["mean_trials"] = numberOf(s["mean_trials_to_success"]);
     f.numbers["median_trials"] = numberOf(s["median_trials_to_success"]);
     f.numbers["mean_steps"] = numberOf(s["mean_steps_to_success"]);
@@ -174,15 +169,11 @@ Fields sweepFields(const json& s, const std::vector<std::string>& controls)
         f.numbers[c + "_ours_only"] = p["treatment_only"].get<double>();
         f.numbers[c + "_its_only"] = p["control_only"].get<double>();
         f.texts[c + "_p"] = formatP(p["p"].get<double>());
+        // Beside `top`: the successes without the top level are the control's, and those that
+        // need it the ones only the runs have.
         if (c == "top") {
-            int without = 0, needing = 0;
-            for (const auto& r : s["runs"]) {
-                const bool alone = r["controls"]["top"]["success"].get<bool>();
-                without += alone;
-                needing += r["success"].get<bool>() && !alone;
-            }
-            f.numbers["without_top"] = without;
-            f.numbers["needing_top"] = needing;
+            f.numbers["without_top"] = p["control"].get<double>();
+            f.numbers["needing_top"] = p["treatment_only"].get<double>();
         }
     }
     return f;
@@ -293,6 +284,30 @@ const Fields& fieldsOf(Context& c, const json& cell, const std::string& where)
     return c.done[key] = sweepFields(runGridSweep(spec, c.jobs), controls);
 }
 
+/// The fields of the two cells of `row` that the cell at `where` names by their columns, its
+/// `key` ("ratio" or "paired": [I, J], 0-based): each a sweep of this row or, where `estimates`,
+/// also a time-scale estimate.
+std::pair<const Fields*, const Fields*> namedColumns(Context& c, const json& row, const json& cell, const char* key,
+                                                     bool estimates, const std::string& where)
+{
+    const json& r = cell[key];
+    auto usable = [&](const json& v) {
+        if (!whole(v) || v.get<std::size_t>() >= row.size())
+            return false;
+        const json& named = row[v.get<std::size_t>()];
+        return named.is_object() && (named.contains("preset") || (estimates && named.contains("roles")));
+    };
+    if (!r.is_array() || r.size() != 2 || !usable(r[0]) || !usable(r[1]))
+        refuse(c, where + "." + key, "expected [I, J], the 0-based columns of two sweeps of this row");
+    const std::string rowWhere = where.substr(0, where.rfind('['));
+    auto fields = [&](const json& v) {
+        const std::size_t col = v.get<std::size_t>();
+        return &fieldsOf(c, row[col], rowWhere + "[" + std::to_string(col) + "]");
+    };
+    const Fields* a = fields(r[0]);
+    return {a, fields(r[1])};
+}
+
 std::string cellText(Context& c, const json& row, std::size_t k, const std::string& where)
 {
     const json& cell = row[k];
@@ -302,12 +317,6 @@ std::string cellText(Context& c, const json& row, std::size_t k, const std::stri
         refuse(c, where, "expected a text or an object (a sweep, \"roles\", \"ratio\" or \"paired\")");
     if (cell.contains("ratio")) {
         onlyKeys(c, cell, {"ratio", "of", "digits"}, where);
-        const json& r = cell["ratio"];
-        if (!r.is_array() || r.size() != 2 || !whole(r[0]) || !whole(r[1])
-            || r[0].get<std::size_t>() >= row.size() || r[1].get<std::size_t>() >= row.size()
-            || !row[r[0].get<std::size_t>()].is_object() || !row[r[1].get<std::size_t>()].is_object()
-            || row[r[0].get<std::size_t>()].contains("ratio") || row[r[1].get<std::size_t>()].contains("ratio"))
-            refuse(c, where + ".ratio", "expected [I, J], the 0-based columns of two sweeps of this row");
         const std::string of = text(c, cell.value("of", json()), where + ".of");
         int digits = 2;
         if (cell.contains("digits")) {
@@ -315,31 +324,24 @@ std::string cellText(Context& c, const json& row, std::size_t k, const std::stri
                 refuse(c, where + ".digits", "expected 0..6");
             digits = cell["digits"].get<int>();
         }
-        auto value = [&](std::size_t col) -> std::optional<double> {
-            const Fields& f = fieldsOf(c, row[col], where.substr(0, where.rfind('[')) + "[" + std::to_string(col) + "]");
+        const auto [first, second] = namedColumns(c, row, cell, "ratio", true, where);
+        auto value = [&](const Fields& f, std::size_t column) -> std::optional<double> {
             const auto it = f.numbers.find(of);
             if (it == f.numbers.end())
-                refuse(c, where + ".of", "no number " + hbac::quoted(of) + " in column " + std::to_string(col));
+                refuse(c, where + ".of", "no number " + hbac::quoted(of) + " in column " + std::to_string(column));
             return it->second;
         };
-        const auto a = value(r[0].get<std::size_t>()), b = value(r[1].get<std::size_t>());
+        const auto a = value(*first, cell["ratio"][0].get<std::size_t>()),
+                   b = value(*second, cell["ratio"][1].get<std::size_t>());
         if (!a || !b || *b == 0.0)
             return "—";
         return groupedNumber(*a / *b, digits);
     }
     if (cell.contains("paired")) {
         onlyKeys(c, cell, {"paired", "format"}, where);
-        const json& r = cell["paired"];
-        auto sweepColumn = [&](const json& v) {
-            return whole(v) && v.get<std::size_t>() < row.size() && row[v.get<std::size_t>()].is_object()
-                && row[v.get<std::size_t>()].contains("preset");
-        };
-        if (!r.is_array() || r.size() != 2 || !sweepColumn(r[0]) || !sweepColumn(r[1]))
-            refuse(c, where + ".paired", "expected [I, J], the 0-based columns of two sweeps of this row");
-        const std::string rowWhere = where.substr(0, where.rfind('['));
-        const std::size_t i = r[0].get<std::size_t>(), j = r[1].get<std::size_t>();
-        const Fields& a = fieldsOf(c, row[i], rowWhere + "[" + std::to_string(i) + "]");
-        const Fields& b = fieldsOf(c, row[j], rowWhere + "[" + std::to_string(j) + "]");
+        const auto [pa, pb] = namedColumns(c, row, cell, "paired", false, where);
+        const Fields& a = *pa;
+        const Fields& b = *pb;
         if (a.seeds != b.seeds || a.success.size() != b.success.size())
             refuse(c, where + ".paired", "the two sweeps do not run the same seeds");
         const json t = pairedTable(a.success, b.success);

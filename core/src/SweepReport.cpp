@@ -153,6 +153,12 @@ std::string meanMedian(const std::optional<double>& mean, const std::optional<do
 }
 } // namespace
 
+std::string successRatio(int successes, int experiments, double lo, double hi)
+{
+    return std::to_string(successes) + "/" + std::to_string(experiments) + " (" + whole(100.0 * lo) + "\u2013"
+        + whole(100.0 * hi) + " %)";
+}
+
 std::string sweepMarkdown(const nlohmann::json& sweep)
 {
     const SweepReport report = sweepReport(sweep);
@@ -174,8 +180,8 @@ std::string sweepMarkdown(const nlohmann::json& sweep)
         out << "|";
         if (grid)
             out << " " << r.cellText() << " |";
-        out << " " << r.successes << "/" << r.experiments << " (" << whole(100.0 * r.ciLow) << "–"
-            << whole(100.0 * r.ciHigh) << " %) | " << meanMedian(r.meanTrials, r.medianTrials) << " | "
+        out << " " << successRatio(r.successes, r.experiments, r.ciLow, r.ciHigh) << " | "
+            << meanMedian(r.meanTrials, r.medianTrials) << " | "
             << meanMedian(r.meanSteps, r.medianSteps) << " |";
         for (const auto& c : r.controls) {
             out << " " << c.successes << "/" << r.experiments << ", " << c.treatmentOnly << " : " << c.controlOnly

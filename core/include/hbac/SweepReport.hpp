@@ -71,6 +71,10 @@ std::string sweepMarkdown(const nlohmann::json& sweep);
 /// "—" without controls.
 std::string controlsSummary(const SweepReportRow& row);
 
+/// A success ratio with its 95 % Wilson interval [lo, hi] (proportions) in whole percentages, as
+/// every table prints it: "26/30 (70–95 %)".
+std::string successRatio(int successes, int experiments, double lo, double hi);
+
 /// A number as the docs' tables print it: rounded to `digits` decimals, thousands grouped by
 /// commas, a minus sign (U+2212) when negative: 120,321 and 0.91.
 std::string groupedNumber(double v, int digits = 0);
