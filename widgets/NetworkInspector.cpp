@@ -1,4 +1,5 @@
 #include "NetworkInspector.h"
+#include "PlotStyle.h"
 
 #include <qcustomplot.h>
 
@@ -42,12 +43,8 @@ QString qs(const std::string& s)
 {
     QString out = QString::fromStdString(s);
     static const QRegularExpression index(QStringLiteral("(?<=\\w)_(\\d+)\\b"));
-    for (auto m = index.match(out); m.hasMatch(); m = index.match(out)) {
-        QString digits;
-        for (const QChar c : m.captured(1))
-            digits += QChar(0x2080 + (c.unicode() - '0'));
-        out.replace(m.capturedStart(), m.capturedLength(), digits);
-    }
+    for (auto m = index.match(out); m.hasMatch(); m = index.match(out))
+        out.replace(m.capturedStart(), m.capturedLength(), subscriptDigits(m.captured(1)));
     return out;
 }
 

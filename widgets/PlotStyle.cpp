@@ -61,6 +61,14 @@ QColor seriesColor(int i)
     return colors[((i % n) + n) % n];
 }
 
+QString subscriptDigits(const QString& digits)
+{
+    QString out;
+    for (const QChar c : digits)
+        out += QChar(0x2080 + (c.unicode() - '0'));
+    return out;
+}
+
 QCPTextElement* addPlotTitle(QCustomPlot* plot, const QString& title, const QFont& base)
 {
     plot->plotLayout()->insertRow(0);

@@ -11,6 +11,9 @@
 class QCPTextElement;
 class QCustomPlot;
 
+/// Decimal digits as subscript digits ("15" → "₁₅"), as the paper writes indices (δ₅, Y₁).
+QString subscriptDigits(const QString& digits);
+
 /// The colour of series i of a plot (a qualitative palette, repeating after ten).
 QColor seriesColor(int i);
 /// Puts a bold title in `base`'s family and size above the plot.

@@ -86,15 +86,6 @@ QCPTextElement* titleOf(QCustomPlot* plot)
     return nullptr;
 }
 
-/// A number in subscript digits (δ₅), as the paper writes indices.
-QString subscript(int n)
-{
-    QString out;
-    for (const QChar c : QString::number(n))
-        out += QChar(0x2080 + (c.unicode() - '0'));
-    return out;
-}
-
 /// Keeps a plot's legend out of the data: beside the title when the title row has room for both,
 /// else in a row of its own under the axes; its entries side by side. Decided again before every
 /// replot, as the plot's width changes.
@@ -168,7 +159,7 @@ void fitTickCounts(QCustomPlot* plot, int axisHeight)
     }
 }
 
-/// Tick labels along the bottom no closer than two label widths ("1000" at the plot's text size).
+/// Tick labels along the bottom no closer than two label widths ("10000" at the plot's text size).
 void fitBottomTicks(QCustomPlot* plot, int axisWidth)
 {
     const int label = QFontMetrics(plot->xAxis->tickLabelFont()).horizontalAdvance(QStringLiteral("10000"));
@@ -391,7 +382,7 @@ void TrainingPlots::reset(int plans)
     deltaGraphs_.clear();
     for (int k = 0; k < plans; ++k) {
         auto* g = delta_->addGraph();
-        g->setName(tr("δ%1 (plan component %2)").arg(subscript(4 + k + 1)).arg(k + 1));
+        g->setName(tr("δ%1 (plan component %2)").arg(subscriptDigits(QString::number(4 + k + 1))).arg(k + 1));
         g->setPen(QPen(seriesColor(k), 1.2));
         g->setLineStyle(QCPGraph::lsLine);
         g->setAdaptiveSampling(true);
@@ -453,13 +444,14 @@ void TrainingPlots::setCompact(bool on)
     if (compact_ == on)
         return;
     compact_ = on;
-    arrange();
-    // The phase labels in their compact or full form.
-    const QVector<PhaseMark> marks = phaseMarks_;
-    phaseMarks_.clear();
-    setPhaseMarks(marks);
-    if (k1Label_)
+    // The phase labels take their compact or full form when next placed (placePhaseLabels);
+    // the k1 mark's label now (setInductionLevel arranges and replots).
+    if (k1Label_) {
         setInductionLevel(k1_);
+    } else {
+        arrange();
+        replot();
+    }
 }
 
 void TrainingPlots::arrange()
@@ -506,10 +498,9 @@ void TrainingPlots::setPhaseMarks(const QVector<PhaseMark>& marks)
         text->position->setTypeY(QCPItemPosition::ptAxisRectRatio);
         text->position->setCoords(m.trial, 0.0);
         text->setPositionAlignment(Qt::AlignLeft | Qt::AlignBottom); // above the axes, before any placing
-        // Compact: the phase's numeral alone ("II" for "phase II"); placePhaseLabels may
-        // shorten it too.
+        // In full or as the numeral alone, as placePhaseLabels decides before each replot.
         text->setProperty("hbacPhaseLabel", m.label);
-        text->setText(compact_ ? m.label.section(QLatin1Char(' '), -1) : m.label);
+        text->setText(m.label);
         text->setFont(look.font);
         text->setColor(ink);
         text->setPadding(QMargins(3, 1, 3, 1));
@@ -714,8 +705,9 @@ QString TrainingPlots::plotName(QCustomPlot* plot)
 namespace {
 /// Draws `plot` into `path` by its extension at width x height logical units; a PNG has
 /// `scale` pixels per unit and `dpi` in its header, an SVG `svgResolution` units per inch.
+/// `legendInside`: the legend inside the axes while drawn (print: placeLegend).
 bool drawPlot(QCustomPlot* plot, const QString& path, int width, int height, double scale, int dpi,
-              int svgResolution, QString* error)
+              int svgResolution, QString* error, bool legendInside = false)
 {
     const QString ext = QFileInfo(path).suffix().toLower();
     // Drawn into a temporary file of its own, then written to the target by hbac::writeFile (an
@@ -730,6 +722,7 @@ bool drawPlot(QCustomPlot* plot, const QString& path, int width, int height, dou
     const bool refits = plot->property("hbacFitsItsSize").toBool();
     const bool legendShown = plot->legend->visible();
     if (refits) {
+        plot->setProperty("hbacLegendInside", legendInside);
         plot->legend->setVisible(plot->legend->itemCount() > 0);
         fitToSize(plot, width, height);
         plot->replot(QCustomPlot::rpImmediateRefresh); // its items placed (phase labels, their band)
@@ -740,6 +733,7 @@ bool drawPlot(QCustomPlot* plot, const QString& path, int width, int height, dou
         ~Refit()
         {
             if (on) {
+                p->setProperty("hbacLegendInside", false);
                 p->legend->setVisible(legend);
                 fitToSize(p, p->width(), p->height());
             }
@@ -807,10 +801,7 @@ bool TrainingPlots::exportPlotForPrint(QCustomPlot* plot, const QString& path, c
     paper.setColor(QPalette::Mid, QColor(170, 170, 170));
     stylePlot(plot, font, 1.0, paper);
     const QSize pt = size.points();
-    plot->setProperty("hbacLegendInside", true);
-    const bool ok = drawPlot(plot, path, pt.width(), pt.height(), size.dpi / 72.0, size.dpi, 72, error);
-    plot->setProperty("hbacLegendInside", false);
-    fitToSize(plot, plot->width(), plot->height());
+    const bool ok = drawPlot(plot, path, pt.width(), pt.height(), size.dpi / 72.0, size.dpi, 72, error, true);
     stylePlot(plot, before.font, before.lineScale, before.palette);
     plot->replot(QCustomPlot::rpQueuedReplot);
     return ok;
