@@ -43,13 +43,24 @@ double CartPoleView::pixelsPerMetre() const
     return std::max(1.0, std::min(byWidth, byHeight));
 }
 
+QFont CartPoleView::headingFont(double factor) const
+{
+    QFont f = font();
+    f.setPointSizeF(f.pointSizeF() * factor);
+    f.setBold(true);
+    return f;
+}
+
+QFont CartPoleView::stateFont() const
+{
+    QFont f = font();
+    f.setPointSizeF(f.pointSizeF() * 1.1);
+    return f;
+}
+
 double CartPoleView::textBottom() const
 {
-    QFont big = font(), small = font();
-    big.setPointSizeF(big.pointSizeF() * 1.5);
-    big.setBold(true);
-    small.setPointSizeF(small.pointSizeF() * 1.1);
-    return 12.0 + QFontMetricsF(big).height() + QFontMetricsF(small).height();
+    return 12.0 + QFontMetricsF(headingFont(kHeadingScale)).height() + QFontMetricsF(stateFont()).height();
 }
 
 double CartPoleView::poleLengthPixels() const
@@ -170,12 +181,11 @@ void CartPoleView::paintEvent(QPaintEvent*)
     // Counters.
     // Half as large again as the text, or as large as fits the view's width (down to the text's
     // own size), and only then cut short.
-    QFont big = font();
-    big.setBold(true);
     const QString text = heading();
     const double room = width() - 24.0;
-    for (double factor = 1.5; factor >= 0.99; factor -= 0.05) {
-        big.setPointSizeF(font().pointSizeF() * factor);
+    QFont big;
+    for (double factor = kHeadingScale; factor >= 0.99; factor -= 0.05) {
+        big = headingFont(factor);
         if (QFontMetricsF(big).horizontalAdvance(text) <= room)
             break;
     }
@@ -184,8 +194,7 @@ void CartPoleView::paintEvent(QPaintEvent*)
     const QFontMetricsF bigMetrics(big);
     shownHeading_ = bigMetrics.elidedText(text, Qt::ElideRight, room);
     g.drawText(QRectF(12, 8, room, bigMetrics.height()), Qt::AlignLeft | Qt::AlignTop, shownHeading_);
-    QFont small = font();
-    small.setPointSizeF(small.pointSizeF() * 1.1);
+    const QFont small = stateFont();
     g.setFont(small);
     const QString state = tr("θ = %1°   x = %2 m   F = %3 N")
                               .arg(frame_.theta * 180.0 / M_PI, 0, 'f', 2)

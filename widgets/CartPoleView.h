@@ -52,6 +52,11 @@ private:
     double pixelsPerMetre() const;
     double trackY() const;
 
+    /// The heading's font at `factor` times the text's size (kHeadingScale at most), bold; the
+    /// state line's font.
+    static constexpr double kHeadingScale = 1.5;
+    QFont headingFont(double factor) const;
+    QFont stateFont() const;
     Frame frame_;
     QString shownHeading_;
     double xLimit_ = 2.4;

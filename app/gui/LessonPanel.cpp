@@ -1,10 +1,8 @@
 #include "LessonPanel.h"
 
 #include <QLabel>
-#include <QAbstractTextDocumentLayout>
 #include <QEvent>
 #include <QRegularExpression>
-#include <QScrollBar>
 #include <QTextDocument>
 #include <QTextBrowser>
 #include <QVBoxLayout>

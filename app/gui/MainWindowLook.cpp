@@ -112,12 +112,16 @@ void MainWindow::shortDockTitles(bool on)
 {
     // The bottom tabs share the left column's width in presenter mode: each title one word, so
     // that at projector text size none is cut.
-    static const std::pair<const char*, const char*> titles[] = {
-        {"inspectorDock", QT_TR_NOOP("Network inspector")}, {"eventLogDock", QT_TR_NOOP("Event log")}};
-    static const char* const shortTitles[] = {QT_TR_NOOP("Networks"), QT_TR_NOOP("Log")};
-    for (std::size_t k = 0; k < std::size(titles); ++k)
-        if (auto* d = findChild<QDockWidget*>(titles[k].first))
-            d->setWindowTitle(tr(on ? shortTitles[k] : titles[k].second));
+    struct Title {
+        const char* dock;
+        const char* full;
+        const char* brief;
+    };
+    static const Title titles[] = {{"inspectorDock", QT_TR_NOOP("Network inspector"), QT_TR_NOOP("Networks")},
+                                   {"eventLogDock", QT_TR_NOOP("Event log"), QT_TR_NOOP("Log")}};
+    for (const Title& t : titles)
+        if (auto* d = findChild<QDockWidget*>(t.dock))
+            d->setWindowTitle(tr(on ? t.brief : t.full));
 }
 
 void MainWindow::restoreLayoutBeforePresenter()
