@@ -469,12 +469,16 @@ using hbac::writeFileAtomically;
 
 /// Prints the result, then writes it to `out`: a result whose file cannot be written is still
 /// shown (and the exit status says the write failed).
+/// `train` exit status for a run that ended "diverged" (README).
+constexpr int kExitDiverged = 3;
+
 void emit(const json& j, const std::optional<std::string>& out)
 {
+    // The file first: a standard output closed early (`| head`) never costs it.
     const std::string text = j.dump(2) + "\n";
-    std::cout << text << std::flush;
     if (out)
         writeFileAtomically(*out, text);
+    std::cout << text << std::flush;
 }
 
 /// Every output file the options name can be written: checked before any work starts.
@@ -684,6 +688,15 @@ int cmdTrain(const TrainOptions& o)
     json j = hbac::resultToJson(r, preset, secondsSince(t0));
     j["finished"] = t->finished();
     attempt([&] { emit(j, o.out); });
+    if (r.diverged) {
+        // The agent's refusal (first of the failures) is part of the divergence, not a write
+        // that failed: the exit status is the divergence's.
+        if (!failed.empty())
+            std::cerr << "hbac-cli train: " << failed << "\n";
+        std::cerr << "hbac-cli train: the run diverged: " << r.diverged->what << " was not a finite number at step "
+                  << r.diverged->step << "\n";
+        return kExitDiverged;
+    }
     if (!failed.empty())
         throw std::runtime_error(failed);
     return 0;

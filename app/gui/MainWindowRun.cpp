@@ -420,9 +420,12 @@ void MainWindow::showSnapshot(const Snapshot& s)
     QString state;
     if (s.running)
         state = tr("Running");
+    else if (s.finished && s.success)
+        state = tr("Finished: success in trial %1").arg(s.trials);
+    else if (s.finished && !s.divergence.isEmpty())
+        state = tr("Stopped: the run diverged (%1)").arg(s.divergence);
     else if (s.finished)
-        state = s.success ? tr("Finished: success in trial %1").arg(s.trials)
-                          : tr("Finished: no success, trial limit reached (%1 trials)").arg(s.trials);
+        state = tr("Finished: no success, %1 reached (%2 trials)").arg(s.endedBy).arg(s.trials);
     else
         state = s.totalSteps == 0 && s.trials == 0 ? tr("Paused (not started)") : tr("Paused");
     statusState_->setText("<b>" + state.toHtmlEscaped() + "</b>");
@@ -440,7 +443,13 @@ void MainWindow::showSnapshot(const Snapshot& s)
     }
     if (s.finished && !loggedFinish_) {
         loggedFinish_ = true;
-        logEvent(s.success ? tr("finished: success") : tr("finished: no success (trial limit)"));
+        if (!s.divergence.isEmpty()) {
+            logEvent(tr("diverged: %1").arg(s.divergence));
+            showStatus(tr("The run diverged: %1. Its agent cannot be saved; lower a learning rate and "
+                          "Reset (Ctrl+R).").arg(s.divergence), 0);
+        } else {
+            logEvent(s.success ? tr("finished: success") : tr("finished: no success (%1)").arg(s.endedBy));
+        }
     }
     emit snapshotShown(s);
 }

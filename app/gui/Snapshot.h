@@ -29,6 +29,8 @@ struct Snapshot {
     bool running = false;
     bool finished = false;
     bool success = false;
+    QString endedBy;    ///< a finished run's: "success", "trial limit", "step limit", "diverged", ...
+    QString divergence; ///< endedBy "diverged": what was not finite, and at which step
     // Trials [firstTrial, firstTrial + trialSteps.size()) finished since the last snapshot.
     int firstTrial = 0;
     QVector<double> trialSteps;

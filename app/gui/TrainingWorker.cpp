@@ -328,7 +328,15 @@ void TrainingWorker::publish()
     s.stepsPerSecond = running_ ? rate_ : 0.0;
     s.running = running_;
     s.finished = trainer_->finished();
-    s.success = s.finished && trainer_->result().success;
+    if (s.finished) {
+        const hbac::ExperimentResult r = trainer_->result();
+        s.success = r.success;
+        s.endedBy = QString::fromStdString(r.endedBy());
+        if (r.diverged)
+            s.divergence = QObject::tr("%1 not finite at step %L2")
+                               .arg(QString::fromStdString(r.diverged->what))
+                               .arg(r.diverged->step);
+    }
     s.firstTrial = sentTrials_;
     const int n = trainer_->trials();
     s.trialSteps.reserve(n - sentTrials_);

@@ -150,6 +150,9 @@ std::string firstNonFinite(const json& j, const std::string& at = "")
 
 void saveAgent(const Trainer& t, const std::string& path)
 {
+    if (const auto& d = t.run().divergence())
+        throw AgentError("agent not saved to " + quoted(path) + ": the run diverged (" + d->what
+                         + " not finite at step " + std::to_string(d->step) + "); the file is left as it was");
     const json j = agentToJson(t);
     // A diverged run is not an agent: nothing is written, and a file already there stays as it was.
     if (const std::string where = firstNonFinite(j); !where.empty())

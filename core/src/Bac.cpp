@@ -8,6 +8,17 @@
 
 namespace hbac {
 
+const char* Bac::nonFiniteNetwork() const
+{
+    if (!actionNetwork().net().allFinite())
+        return "action network weights";
+    if (!criticNetwork().net().allFinite())
+        return "critic network weights";
+    if (modelNetwork() && !modelNetwork()->net().allFinite())
+        return "model network weights";
+    return nullptr;
+}
+
 Bac::State Bac::state() const
 {
     State s;

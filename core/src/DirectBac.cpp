@@ -62,7 +62,7 @@ void DirectBac::learn(const Vector& nextInput, double r, bool failed)
         }
         criticIn_.head(n) = input_;
         criticIn_.tail(actions_) = applied_;
-        critic_.learn(criticIn_, target);
+        tdError_ = critic_.learn(criticIn_, target);
     }
 }
 

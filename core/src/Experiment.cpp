@@ -29,6 +29,28 @@ CartPoleState randomStart(const StartParams& p, Rng& rng)
     return s;
 }
 
+const char* nonFiniteState(const CartPoleState& s)
+{
+    if (!std::isfinite(s.x))
+        return "plant state x";
+    if (!std::isfinite(s.x_dot))
+        return "plant state x_dot";
+    if (!std::isfinite(s.theta))
+        return "plant state theta";
+    if (!std::isfinite(s.theta_dot))
+        return "plant state theta_dot";
+    return nullptr;
+}
+
+std::string ExperimentResult::endedBy() const
+{
+    if (diverged)
+        return "diverged";
+    if (success)
+        return "success";
+    return phases.empty() ? std::string() : phases.back().endedBy;
+}
+
 Experiment::Experiment(const Config& config, std::uint64_t seed, bool pretrain)
     : config_(config)
     , seed_(seed)
@@ -134,6 +156,8 @@ void Experiment::pretrainUnit(bool learn)
             err += level_.model()->error(pre_.inputs.col(t), pre_.actions.col(t), pre_.deltas.col(t));
         modelError_ = err / n;
         modelSteps_ = n;
+        if (learn && (level_.bac->nonFiniteNetwork() || !std::isfinite(modelError_)))
+            diverge("model network weights (pretraining)");
         // The samples are not needed any more: their memory goes back.
         pre_.inputs.resize(0, 0);
         pre_.actions.resize(0, 0);
@@ -171,13 +195,28 @@ const StepInfo& Experiment::step()
     const CartPoleState next = plant_.step(state_, force);
     const bool failed = plant_.failed(next);
     const double r = reinforcement(config_.reinforcement, next, failed);
-    scale(next, nextInput_);
-    if (policy == TopPolicy::Learn)
-        bac.learn(nextInput_, r, failed);
-
     ++stepInTrial_;
     ++totalSteps_;
     ++phases_.front().steps;
+    // The first non-finite number ends the run before anything learns from it.
+    const char* bad = !std::isfinite(y(0)) || !bac.cleanAction().allFinite() ? "level 1 action"
+        : !std::isfinite(force)                                             ? "force"
+        : nonFiniteState(next)                                              ? nonFiniteState(next)
+        : !std::isfinite(r)                                                 ? "reinforcement"
+                                                                            : nullptr;
+    if (bad) {
+        diverge(bad);
+        return info_;
+    }
+    scale(next, nextInput_);
+    if (policy == TopPolicy::Learn) {
+        bac.learn(nextInput_, r, failed);
+        if (!std::isfinite(bac.lastTdError())) {
+            diverge("critic output");
+            return info_;
+        }
+    }
+
     info_.state = next;
     info_.action = y(0);
     info_.force = force;
@@ -188,6 +227,10 @@ const StepInfo& Experiment::step()
     info_.trialEnded = failed || stepInTrial_ >= config_.experiment.success_steps || budgetSpent;
     state_ = next;
     if (info_.trialEnded) {
+        if (const char* net = bac.nonFiniteNetwork()) {
+            diverge(net);
+            return info_;
+        }
         trialSteps_.push_back(stepInTrial_);
         trialPhase_.push_back(0);
         ++trial_;
@@ -215,7 +258,26 @@ void Experiment::updatePhase()
     ph.steps = totalSteps_;
     ph.finished = finished_;
     ph.success = success_;
-    ph.endedBy = success_ ? "success" : !finished_ ? "" : stepBudgetSpent() ? "step limit" : "trial limit";
+    ph.endedBy = success_ ? "success"
+        : !finished_      ? ""
+        : divergence_     ? "diverged"
+        : stepBudgetSpent() ? "step limit"
+                            : "trial limit";
+}
+
+void Experiment::diverge(const char* what)
+{
+    divergence_ = Divergence{what, totalSteps_};
+    // The trial under way is cut and recorded, as a step budget cuts it.
+    if (stepInTrial_ > 0) {
+        trialSteps_.push_back(stepInTrial_);
+        trialPhase_.push_back(0);
+        ++trial_;
+    }
+    success_ = false;
+    finished_ = true;
+    info_.trialEnded = true;
+    updatePhase();
 }
 
 bool Experiment::stepBudgetSpent() const
@@ -267,6 +329,7 @@ ExperimentResult Experiment::result() const
     r.phases.push_back(learning);
     r.trialSteps = trialSteps_;
     r.trialPhase.assign(trialSteps_.size(), 0);
+    r.diverged = divergence_;
     return r;
 }
 
@@ -527,6 +590,9 @@ nlohmann::json resultToJson(const ExperimentResult& r, const std::string& preset
     j["preset"] = preset;
     j["seed"] = r.seed;
     j["success"] = r.success;
+    j["ended_by"] = r.endedBy();
+    if (r.diverged)
+        j["diverged"] = {{"what", r.diverged->what}, {"step", r.diverged->step}};
     j["trials"] = r.trials;
     j["steps"] = r.steps;
     j["trials_to_success"] = r.trialsToSuccess ? json(*r.trialsToSuccess) : json(nullptr);

@@ -223,10 +223,11 @@ json meanOrNull(double sum, int n)
 json summarize(const json& runs)
 {
     json cell;
-    int successes = 0, n = 0;
+    int successes = 0, n = 0, diverged = 0;
     double trials = 0.0, steps = 0.0;
     std::vector<double> trialsEach, stepsEach; // of the successful runs, in seed order
     for (const auto& r : runs) {
+        diverged += r.value("ended_by", "") == "diverged";
         if (r["success"].get<bool>()) {
             ++successes;
             trialsEach.push_back(r["trials_to_success"].get<double>());
@@ -238,6 +239,7 @@ json summarize(const json& runs)
     }
     cell["experiments"] = runs.size();
     cell["successes"] = successes;
+    cell["diverged"] = diverged;
     const Interval ci = wilsonInterval(successes, static_cast<int>(runs.size()), kZ95);
     cell["successes_ci95"] = json::array({ci.lo, ci.hi});
     cell["mean_trials_to_success"] = meanOrNull(trials, n);
@@ -525,6 +527,19 @@ void checkRun(const json& r, std::uint64_t seed, std::size_t phases, const std::
     integer(r, "model_training_steps", 0, 9e15);
     number(r, "model_error");
     nullUnlessSucceeded(r, "trials_to_success", success, static_cast<double>(std::max<std::int64_t>(trials - 1, 0)));
+    // What ended it, and a divergence's first non-finite value and its step.
+    const std::string endedBy = in(r, "ended_by", [](const json& v) { return string(v); });
+    if (success != (endedBy == "success"))
+        fail("ended_by", success ? "a successful run ends \"success\"" : "only a successful run ends \"success\"");
+    if ((endedBy == "diverged") != r.contains("diverged"))
+        fail("diverged", endedBy == "diverged" ? "missing (the run ended \"diverged\")"
+                                               : "present, but the run did not end \"diverged\"");
+    if (r.contains("diverged"))
+        in(r, "diverged", [&](const json& d) {
+            in(d, "what", [](const json& v) { return string(v); });
+            integer(d, "step", 0, static_cast<double>(steps));
+            return 0;
+        });
     nullUnlessSucceeded(r, "steps_to_success", success, static_cast<double>(steps));
     in(r, "phases", [&](const json& a) {
         array(a, phases);

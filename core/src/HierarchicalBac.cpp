@@ -500,14 +500,28 @@ void HierarchicalBac::stopAtStepBudget()
 {
     // experiment.max_steps: the trial under way is cut and recorded as a single level's is; the
     // phase ends unsuccessful and the phases after it end without having run.
+    stopRun("step limit", true);
+}
+
+void HierarchicalBac::diverge(std::string what)
+{
+    divergence_ = Divergence{std::move(what), totalSteps_};
+    info_.trialEnded = true;
+    // The trial under way is cut and recorded without measuring what non-finite numbers would
+    // make meaningless (its δ_i and diversity).
+    stopRun("diverged", false);
+}
+
+void HierarchicalBac::stopRun(const char* endedBy, bool measure)
+{
     if (stepInTrial_ > 0)
-        recordTrial();
+        recordTrial(measure);
     for (std::size_t k = static_cast<std::size_t>(phase_); k < phases_.size(); ++k) {
         Phase& ph = phases_[k];
         ph.finished = true;
         ph.success = false;
-        ph.endedBy = "step limit";
-        if (ph.kind == PhaseKind::Model && static_cast<int>(k) == phase_)
+        ph.endedBy = endedBy;
+        if (measure && ph.kind == PhaseKind::Model && static_cast<int>(k) == phase_)
             ph.modelError = validationError(ph.level);
     }
     for (auto& L : levels_) {
@@ -519,6 +533,16 @@ void HierarchicalBac::stopAtStepBudget()
     success_ = false;
     // As a phase change would: a model phase's samples are kept only while it runs.
     clearModelSamples();
+}
+
+bool HierarchicalBac::divergedNetworks()
+{
+    for (int i = 0; i < levelCount(); ++i)
+        if (const char* net = levels_[static_cast<std::size_t>(i)].bac->nonFiniteNetwork()) {
+            diverge(std::string(net) + " of level " + std::to_string(i + 1));
+            return true;
+        }
+    return false;
 }
 
 bool HierarchicalBac::setParameter(const std::string& key, const std::string& value)
@@ -557,19 +581,22 @@ bool HierarchicalBac::advancePhase()
     return true;
 }
 
-void HierarchicalBac::recordTrial()
+void HierarchicalBac::recordTrial(bool measure)
 {
     ++phases_[static_cast<std::size_t>(phase_)].trials;
     ++totalTrials_;
     trialSteps_.push_back(stepInTrial_);
     trialPhase_.push_back(phase_);
+    constexpr double unmeasured = std::numeric_limits<double>::quiet_NaN();
     for (int k = 0; k < levels_[0].plans; ++k)
-        trialDelta_.push_back(currentDelta(k));
-    trialDiversity_.push_back(responseDiversity());
+        trialDelta_.push_back(measure ? currentDelta(k) : unmeasured);
+    trialDiversity_.push_back(measure ? responseDiversity() : unmeasured);
 }
 
 void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
 {
+    if (divergedNetworks())
+        return;
     recordTrial();
     Phase& ph = phases_[static_cast<std::size_t>(phase_)];
     const bool top = ph.level == levelCount() - 1;
@@ -617,6 +644,18 @@ const StepInfo& HierarchicalBac::step()
     ++stepInTrial_;
     ++totalSteps_;
     ++ph.steps;
+    // The first non-finite number ends the run before anything learns from it.
+    for (int i = 0; i < n; ++i) {
+        const Level& L = levels_[static_cast<std::size_t>(i)];
+        if (!L.action.allFinite() || !L.bac->cleanAction().allFinite()) {
+            diverge("level " + std::to_string(i + 1) + " action");
+            return info_;
+        }
+    }
+    if (const char* bad = !std::isfinite(force) ? "force" : nonFiniteState(next)) {
+        diverge(bad);
+        return info_;
+    }
     const bool poleFailed = !(std::abs(next.theta) <= plant_.thetaLimit());
     const bool cartFailed = !(std::abs(next.x) <= config_.plant.x_limit);
     for (int i = 0; i < n; ++i) {
@@ -655,9 +694,18 @@ const StepInfo& HierarchicalBac::step()
     info_.reinforcement = roleCost(0, next);
     info_.failed = poleFailed || cartFailed;
     info_.trialEnded = trialEnd;
+    if (!std::isfinite(info_.reinforcement)) {
+        diverge("reinforcement");
+        return info_;
+    }
+    for (int i = 0; i < n; ++i)
+        if (!std::isfinite(levels_[static_cast<std::size_t>(i)].bac->lastTdError())) {
+            diverge("critic output of level " + std::to_string(i + 1));
+            return info_;
+        }
     if (trialEnd)
         endTrial(poleFailed, cartFailed);
-    else if (ph.kind == PhaseKind::Model && modelPhaseDone())
+    else if (ph.kind == PhaseKind::Model && modelPhaseDone() && !divergedNetworks())
         startTrial();
     if (!finished_ && config_.experiment.max_steps > 0
         && totalSteps_ >= static_cast<std::int64_t>(config_.experiment.max_steps))
@@ -697,6 +745,7 @@ ExperimentResult HierarchicalBac::result() const
     r.plans = levels_[0].plans;
     r.trialDelta = trialDelta_;
     r.trialDiversity = trialDiversity_;
+    r.diverged = divergence_;
     // Each phase's diversity is that at its last trial's end.
     for (std::size_t t = 0; t < trialDiversity_.size(); ++t)
         r.phases[static_cast<std::size_t>(trialPhase_[t])].diversity = trialDiversity_[t];

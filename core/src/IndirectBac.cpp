@@ -40,8 +40,8 @@ void IndirectBac::learn(const Vector& nextInput, double r, bool failed)
         action_.learn(dy_);
     }
     if (criticLearning) {
-        critic_.learn(input_, failed ? failureTarget(r)
-                                     : Critic::target(r, params_.gamma, critic_.predict(nextInput)));
+        tdError_ = critic_.learn(input_, failed ? failureTarget(r)
+                                                : Critic::target(r, params_.gamma, critic_.predict(nextInput)));
     }
 }
 

@@ -110,6 +110,14 @@ bool boolean(const json& j, const std::string& key)
     return in(j, key, [](const json& v) { return boolean(v); });
 }
 
+double bounded(const json& v)
+{
+    const double d = number(v);
+    if (!(std::abs(d) <= kMaxStateMagnitude))
+        fail("", "magnitude above 1e6, which no trained network's weight and no plant state reaches");
+    return d;
+}
+
 json vector(const GaussianNet::Vector& v)
 {
     json a = json::array();
@@ -125,7 +133,7 @@ GaussianNet::Vector vectorFrom(const json& v)
         fail("", "too many entries");
     GaussianNet::Vector out(static_cast<Eigen::Index>(a.size()));
     for (std::size_t i = 0; i < a.size(); ++i)
-        out(static_cast<Eigen::Index>(i)) = at(a, i, [](const json& x) { return number(x); });
+        out(static_cast<Eigen::Index>(i)) = at(a, i, [](const json& x) { return bounded(x); });
     return out;
 }
 
@@ -151,7 +159,7 @@ Eigen::MatrixXd matrixFrom(const json& v)
     Eigen::MatrixXd m(rows, cols);
     in(v, "data", [&](const json&) {
         for (Eigen::Index i = 0; i < m.size(); ++i)
-            m.data()[i] = at(d, static_cast<std::size_t>(i), [](const json& x) { return number(x); });
+            m.data()[i] = at(d, static_cast<std::size_t>(i), [](const json& x) { return bounded(x); });
         return 0;
     });
     return m;
@@ -167,7 +175,7 @@ CartPoleState stateFrom(const json& v)
     array(v, 4);
     double x[4];
     for (std::size_t i = 0; i < 4; ++i)
-        x[i] = at(v, i, [](const json& e) { return number(e); });
+        x[i] = at(v, i, [](const json& e) { return bounded(e); });
     return CartPoleState{x[0], x[1], x[2], x[3]};
 }
 

@@ -46,6 +46,8 @@ SweepReportRow row(const nlohmann::json& cell, const std::string& where, const n
             r.params.emplace_back(it.key(), it.value().is_string() ? it.value().get<std::string>() : it.value().dump());
     r.experiments = field(cell, "experiments", where).get<int>();
     r.successes = field(cell, "successes", where).get<int>();
+    if (cell.contains("diverged"))
+        r.diverged = field(cell, "diverged", where).get<int>();
     const nlohmann::json& ci = field(cell, "successes_ci95", where);
     if (!ci.is_array() || ci.size() != 2)
         throw std::runtime_error("sweep result: " + where + ".successes_ci95 is not [low, high]");
@@ -180,7 +182,8 @@ std::string sweepMarkdown(const nlohmann::json& sweep)
         out << "|";
         if (grid)
             out << " " << r.cellText() << " |";
-        out << " " << successRatio(r.successes, r.experiments, r.ciLow, r.ciHigh) << " | "
+        out << " " << successRatio(r.successes, r.experiments, r.ciLow, r.ciHigh)
+            << (r.diverged > 0 ? ", " + std::to_string(r.diverged) + " diverged" : "") << " | "
             << meanMedian(r.meanTrials, r.medianTrials) << " | "
             << meanMedian(r.meanSteps, r.medianSteps) << " |";
         for (const auto& c : r.controls) {

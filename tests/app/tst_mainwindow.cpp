@@ -714,6 +714,40 @@ private slots:
         QVERIFY(!start->isEnabled());
     }
 
+    // A run that diverges stops, says what went non-finite and where, shows the last finite
+    // state, and its agent is refused with the file left as it was.
+    void divergedRunStopsAndSaysSo()
+    {
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        auto* state = w.findChild<QLabel*>("runState");
+        QVERIFY(state);
+        QVERIFY(w.openPreset(preset("table1-case4-direct-50hz.json"), 1, false, {"bac.action.learning_rate=0.3"}));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QTemporaryDir dir;
+        const QString path = dir.filePath("agent.json");
+        QFile old(path);
+        QVERIFY(old.open(QIODevice::WriteOnly));
+        old.write("kept");
+        old.close();
+        w.setSpeedText("max");
+        w.findChild<QAction*>("start")->trigger();
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.finished; }, 60000));
+        const Snapshot s = w.lastSnapshot();
+        QCOMPARE(s.endedBy, QStringLiteral("diverged"));
+        QVERIFY2(s.divergence.startsWith("critic output not finite at step "), qPrintable(s.divergence));
+        QVERIFY(!s.running);
+        QVERIFY(std::isfinite(s.state.x) && std::isfinite(s.state.theta));
+        QTRY_VERIFY_WITH_TIMEOUT(state->text().contains("Stopped: the run diverged (critic output not finite at step"), 5000);
+        QVERIFY(w.statusBar()->currentMessage().contains("diverged") || w.statusBar()->toolTip().contains("diverged"));
+        QSignalSpy saved(&w, &MainWindow::agentSaved);
+        w.saveAgent(path);
+        QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 5000);
+        QVERIFY2(saved.at(0).at(1).toString().contains("diverged"), qPrintable(saved.at(0).at(1).toString()));
+        QVERIFY(old.open(QIODevice::ReadOnly));
+        QCOMPARE(old.readAll(), QByteArray("kept"));
+    }
+
     // Plots a run cannot fill are not shown: one level has no δ_i and no plan, a hierarchy
     // without induction no δ_i.
     void plotsWithoutDataAreHidden()

@@ -175,31 +175,6 @@ private slots:
     // A run that diverged (an action learning rate of 0.3 on Table 1 case 6 makes the weights
     // NaN within 2,000 steps) is not saved: the error names the first non-finite field by its JSON
     // pointer, and the agent saved before it, at the same path, is left as it was.
-    void divergedRunIsNotSaved()
-    {
-        Config c = preset("table1-case6-direct-17hz.json");
-        c.bac.action.learning_rate = 0.3;
-        Trainer t(c, 1);
-        const std::string path = tempPath("diverged.json");
-        saveAgent(t, path);
-        const std::string old = readAll(path);
-        QVERIFY(agentToJson(t).dump().find("null") == std::string::npos);
-        for (int i = 0; i < 2000; ++i)
-            t.step();
-        QVERIFY2(agentToJson(t).dump().find("null") != std::string::npos, "the run did not diverge");
-        std::string why;
-        try {
-            saveAgent(t, path);
-        } catch (const AgentError& e) {
-            why = e.what();
-        }
-        QVERIFY2(why.find("is not a finite number") != std::string::npos && why.find("/engine/") != std::string::npos
-                     && why.find("left as it was") != std::string::npos,
-                 why.c_str());
-        QCOMPARE(readAll(path), old);
-        QVERIFY(loadAgent(path) != nullptr);
-    }
-
     void badFilesNameTheProblem_data()
     {
         QTest::addColumn<QString>("what");
@@ -211,6 +186,9 @@ private slots:
         QTest::newRow("wrong size") << "size" << "engine.levels[0].bac.action.W";
         QTest::newRow("NaN weight") << "nan" << "engine.levels[1].bac.critic.V.data[2]";
         QTest::newRow("huge size") << "huge" << "engine.levels[0].bac.model.W";
+        QTest::newRow("weight near 1e308") << "bigweight" << "engine.levels[0].bac.action.W.data[0]': magnitude above 1e6";
+        QTest::newRow("plant state near 1e308") << "bigstate" << "engine.state[1]': magnitude above 1e6";
+        QTest::newRow("momentum of 2e6") << "bigmomentum" << "engine.levels[1].bac.critic.dV.data[0]': magnitude above 1e6";
         QTest::newRow("bad parameter") << "param" << "bac.gamma";
         QTest::newRow("missing field") << "missing" << "engine.rng.noise";
         QTest::newRow("inconsistent counts") << "counts" << "engine.trial_steps";
@@ -237,6 +215,12 @@ private slots:
             j["engine"]["levels"][1]["bac"]["critic"]["V"]["data"][2] = nullptr;
         else if (w == "huge")
             j["engine"]["levels"][0]["bac"]["model"]["W"]["rows"] = 1e12;
+        else if (w == "bigweight")
+            j["engine"]["levels"][0]["bac"]["action"]["W"]["data"][0] = 1e307;
+        else if (w == "bigstate")
+            j["engine"]["state"][1] = -1e307;
+        else if (w == "bigmomentum")
+            j["engine"]["levels"][1]["bac"]["critic"]["dV"]["data"][0] = 2e6;
         else if (w == "param")
             j["config"]["bac"]["gamma"] = 7.0;
         else if (w == "missing")

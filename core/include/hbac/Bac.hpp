@@ -41,6 +41,8 @@ public:
     virtual double value(const Vector& input) = 0;
 
     const Vector& cleanAction() const { return clean_; }
+    /// The critic's TD error r_hat (eq. 20) at the last learn() that trained it (0 before).
+    double lastTdError() const { return tdError_; }
 
     /// The action and critic networks (both forms have them) and the model network (the
     /// Indirect form only: null for the Direct form).
@@ -85,6 +87,10 @@ public:
     /// The next exploring act() draws new noise (a trial's start: a held draw does not carry
     /// over from the trial before).
     void restartExploration() { holdLeft_ = 0; }
+
+    /// The first network holding a non-finite weight or momentum term ("action network weights",
+    /// "critic network weights", "model network weights"), or null when all are finite.
+    const char* nonFiniteNetwork() const;
 
     /// Which networks learn (phases freeze them).
     bool actionLearning = true;
@@ -170,6 +176,7 @@ protected:
     Vector dy_;      ///< dCost/dy scratch
     Vector held_;    ///< bac.noise_hold > 1: the noise held
     int holdLeft_ = 0; ///< exploring steps left on held_
+    double tdError_ = 0.0; ///< of the last critic update: a non-finite one means divergence
 };
 
 /// {"action_learning", "critic_learning", "action", "critic", ["model"], "input", "clean",

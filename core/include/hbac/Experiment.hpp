@@ -39,6 +39,17 @@ struct PhaseResult {
     double diversity = std::numeric_limits<double>::quiet_NaN(); ///< n_p > 1: response diversity at the phase's end
 };
 
+/// What ended a run that went numerically wrong: the first non-finite value ("plant state x",
+/// "level 1 action", "critic network weights of level 2", ...) and the control step that gave it
+/// (1-based, counted as ExperimentResult::steps; 0 for the model's pretraining).
+struct Divergence {
+    std::string what;
+    std::int64_t step = 0;
+};
+
+/// The name of the first non-finite variable of a plant state ("plant state x", ...), or null.
+const char* nonFiniteState(const CartPoleState& s);
+
 struct ExperimentResult {
     std::uint64_t seed = 0;
     bool success = false;
@@ -54,6 +65,10 @@ struct ExperimentResult {
     int plans = 0;                           ///< plan components measured per trial
     std::vector<double> trialDelta;          ///< trials x plans: mean |delta_i| (NaN: not measured)
     std::vector<double> trialDiversity;      ///< per trial (hierarchies): response diversity, NaN if n_p = 1
+    std::optional<Divergence> diverged;      ///< the run ended "diverged"
+    /// What ended the run: "success", "diverged", or the last phase's reason ("trial limit",
+    /// "step limit", "budget", ...); "" while it runs.
+    std::string endedBy() const;
 };
 
 /// Per-trial metrics as CSV: phase,trial,steps[,delta_1,...][,diversity]; trial counts within its
@@ -95,6 +110,7 @@ public:
     bool setParameter(const std::string& key, const std::string& value) override;
 
     ExperimentResult result() const override;
+    const std::optional<Divergence>& divergence() const override { return divergence_; }
 
     const Config& config() const override { return config_; }
     const Config& configForReset() const override { return pendingReset_ ? *pendingReset_ : config_; }
@@ -166,6 +182,8 @@ private:
     void pretrainUnit(bool learn);
     void startTrial();
     void updatePhase();
+    /// Ends the run: `what` was the first non-finite value, at the current control step.
+    void diverge(const char* what);
     /// experiment.max_steps reached: plant steps, the model's pretraining samples included.
     bool stepBudgetSpent() const;
 
@@ -196,6 +214,7 @@ private:
     std::vector<double> noDiversity_; ///< a single level has no plans
     std::vector<Phase> phases_;       ///< the one phase, "learning"
     Pretraining pre_;
+    std::optional<Divergence> divergence_;
 };
 
 /// {"rng": {"init", "noise", "start"}, "state", "trial", "step_in_trial", "total_steps",

@@ -43,6 +43,7 @@ public:
         Weights() = default;
         Weights(int inputs, int hidden, int outputs);
         void setZero();
+        bool allFinite() const { return W.allFinite() && b.allFinite() && V.allFinite() && c.allFinite(); }
     };
 
     /// Activities of one forward pass, plus the backpropagated deltas of one backward pass.
@@ -93,6 +94,8 @@ public:
     const Weights& weights() const { return w_; }
     Weights& momentumTerms() { return dw_; }
     const Weights& momentumTerms() const { return dw_; }
+    /// Whether every weight and momentum term is a finite number.
+    bool allFinite() const { return w_.allFinite() && dw_.allFinite(); }
 
 private:
     Weights w_;

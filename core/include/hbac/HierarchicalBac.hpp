@@ -104,6 +104,7 @@ public:
     double roleCost(int i, const CartPoleState& s) const;
 
     ExperimentResult result() const override;
+    const std::optional<Divergence>& divergence() const override { return divergence_; }
     void scale(const CartPoleState& s, GaussianNet::Vector& out) const;
 
     /// One sample of a model phase: scaled state, action, observed change of the scaled state.
@@ -155,6 +156,13 @@ private:
     void endPhase(const std::string& endedBy, bool success);
     /// experiment.max_steps reached: the run ends in the phase it is in (see Config.cpp).
     void stopAtStepBudget();
+    /// Ends the run: `what` was the first non-finite value, at the current control step.
+    void diverge(std::string what);
+    /// Ends the phase under way and those after it unsuccessful, `endedBy`, cutting the trial
+    /// under way (its δ_i and diversity measured when `measure`).
+    void stopRun(const char* endedBy, bool measure);
+    /// Ends the run "diverged" when a level's network holds a non-finite number.
+    bool divergedNetworks();
     /// Forgets a model phase's samples and its stopping checks (a phase ends, or the run).
     void clearModelSamples();
     void startTrial();
@@ -169,7 +177,7 @@ private:
     void closeInterval(int i, bool failedForLevel, bool truncated);
     void endTrial(bool poleFailed, bool cartFailed);
     /// The trial just ended (or cut) joins the record: its length, phase, δ_i and diversity.
-    void recordTrial();
+    void recordTrial(bool measure = true);
     void addModelSample(int i);
     bool modelPhaseDone();
     double validationError(int i);
@@ -190,6 +198,7 @@ private:
     bool finished_ = false;
     bool success_ = false;
     std::int64_t stepsBeforeTrial_ = 0;  ///< all phases' steps before the current trial
+    std::optional<Divergence> divergence_;
 
     // Model phases
     std::vector<ModelSample> train_, validation_;

@@ -16,12 +16,14 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace hbac {
 
 struct ExperimentResult;
+struct Divergence;
 struct StepInfo;
 
 enum class PhaseKind { Model, Control };
@@ -35,7 +37,8 @@ struct Phase {
     std::int64_t steps = 0; ///< plant steps
     bool success = false;
     bool finished = false;
-    std::string endedBy;    ///< "criterion", "budget", "caller", "success", "trial limit"
+    std::string endedBy;    ///< "criterion", "budget", "caller", "success", "trial limit",
+                            ///< "step limit", "diverged"
     double modelError = 0.0; ///< model phases: validation error relative to the targets' variance
     std::string description() const;
 };
@@ -147,6 +150,9 @@ public:
     virtual double currentDelta(int component) const = 0;
 
     virtual ExperimentResult result() const = 0;
+    /// Set once a step or a trial's end found a non-finite number (the run is then finished,
+    /// unsuccessful, its phases "diverged").
+    virtual const std::optional<Divergence>& divergence() const = 0;
 
     /// The whole state, as JSON (the engine part of an agent file).
     virtual nlohmann::json saveState() const = 0;

@@ -38,6 +38,10 @@ using nlohmann::json;
 
 /// At most this many entries in one array of a state (trials, samples).
 inline constexpr std::size_t kMaxEntries = 100'000'000;
+/// No network weight, momentum term, network input or action, model sample or plant state
+/// variable of a run that has not diverged comes near this (the largest in the shipped presets'
+/// trained agents is about 200); a file with more is refused before a step could overflow.
+inline constexpr double kMaxStateMagnitude = 1e6;
 
 [[noreturn]] void fail(const std::string& path, const std::string& why);
 
@@ -72,6 +76,7 @@ auto at(const json& a, std::size_t k, F&& f) -> decltype(f(a))
 }
 
 double number(const json& v);                       ///< a finite number
+double bounded(const json& v);                      ///< a number within ±kMaxStateMagnitude
 double nullableNumber(const json& v);               ///< a number, null (NaN) or "inf"/"-inf"
 json nullable(double v);                            ///< NaN as null, infinities as "inf"/"-inf"
 std::int64_t integer(const json& v, double lo, double hi);

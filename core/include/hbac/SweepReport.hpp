@@ -17,6 +17,7 @@ struct SweepReportRow {
     std::vector<std::pair<std::string, std::string>> params;
     int experiments = 0;
     int successes = 0;
+    int diverged = 0; ///< failures that ended "diverged" (a non-finite number), apart from the others
     double ciLow = 0.0, ciHigh = 1.0; ///< 95 % Wilson interval of successes / experiments
     /// Over the successful experiments; empty without a success (sd: with fewer than two).
     std::optional<double> meanTrials, sdTrials, medianTrials;
