@@ -481,12 +481,35 @@ void emit(const json& j, const std::optional<std::string>& out)
     std::cout << text << std::flush;
 }
 
-/// Every output file the options name can be written: checked before any work starts.
-void checkOutputs(std::initializer_list<const std::optional<std::string>*> outputs)
+/// A file a command reads or writes, by the option that names it.
+struct PathOption {
+    std::string option; ///< "--out", "--preset", ...
+    std::optional<std::string> path;
+};
+
+/// Checked before any work starts: every output file the options name can be written, no two
+/// outputs are one file, and no output is one of the inputs (symbolic links, hard links, `.` and
+/// `..` resolved; devices such as /dev/null may take several) — except `allowed`, a pair of an
+/// input and an output options that may name one file (`--resume F --save-agent F`).
+void checkOutputs(const std::vector<PathOption>& outputs, const std::vector<PathOption>& inputs = {},
+                  const std::pair<std::string, std::string>& allowed = {})
 {
-    for (const std::optional<std::string>* o : outputs)
-        if (*o)
-            hbac::checkWritable(**o);
+    for (const PathOption& o : outputs)
+        if (o.path)
+            hbac::checkWritable(*o.path);
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+        if (!outputs[i].path)
+            continue;
+        for (std::size_t k = i + 1; k < outputs.size(); ++k)
+            if (outputs[k].path && hbac::sameFile(*outputs[i].path, *outputs[k].path))
+                throw UsageError(outputs[i].option + " and " + outputs[k].option + " name the same file ("
+                                 + hbac::quoted(*outputs[k].path) + "): each output needs a file of its own");
+        for (const PathOption& in : inputs)
+            if (in.path && hbac::sameFile(*outputs[i].path, *in.path)
+                && !(in.option == allowed.first && outputs[i].option == allowed.second))
+                throw UsageError(outputs[i].option + " " + hbac::quoted(*outputs[i].path) + " is the input of "
+                                 + in.option + ": writing it would destroy what is read");
+    }
 }
 
 std::string presetsDirectory(const char* argv0)
@@ -616,6 +639,12 @@ void writeMetrics(const TrainOptions& o, const hbac::ExperimentResult& r)
         writeFileAtomically(*o.binned, hbac::binnedMetricsCsv(r, o.binSize));
 }
 
+std::vector<PathOption> trainOutputs(const TrainOptions& o)
+{
+    return {{"--out", o.out},       {"--save-agent", o.saveAgent}, {"--metrics", o.metrics},
+            {"--binned", o.binned}, {"--plot", o.plot},        {"--trace", o.trace}};
+}
+
 int cmdTrain(const TrainOptions& o)
 {
     // Everything is checked before the run is built (building one trains the single level's
@@ -626,7 +655,7 @@ int cmdTrain(const TrainOptions& o)
         if (o.preset || !o.set.empty() || o.seed)
             throw UsageError("--resume continues an agent as it was saved; it takes no --preset, "
                              "--set or --seed");
-        checkOutputs({&o.out, &o.saveAgent, &o.metrics, &o.binned, &o.plot, &o.trace});
+        checkOutputs(trainOutputs(o), {{"--resume", o.resume}}, {"--resume", "--save-agent"});
         try {
             t = hbac::loadAgent(*o.resume);
         } catch (const hbac::AgentError& e) {
@@ -639,7 +668,7 @@ int cmdTrain(const TrainOptions& o)
             throw UsageError("--preset is required (or --resume AGENT.json to continue a saved agent)");
         const hbac::Config c = configFrom(*o.preset, o.set);
         const std::uint64_t seed = o.seed.value_or(static_cast<std::uint64_t>(c.experiment.seed));
-        checkOutputs({&o.out, &o.saveAgent, &o.metrics, &o.binned, &o.plot, &o.trace});
+        checkOutputs(trainOutputs(o), {{"--preset", resolvePreset(*o.preset)}});
         t = std::make_unique<hbac::Trainer>(c, seed);
         preset = *o.preset;
         t->setPreset(preset);
@@ -712,7 +741,7 @@ struct EvaluateOptions {
 
 int cmdEvaluate(const EvaluateOptions& o)
 {
-    checkOutputs({&o.out});
+    checkOutputs({{"--out", o.out}}, {{"--agent", o.agent}});
     std::unique_ptr<hbac::Trainer> t;
     try {
         t = hbac::loadAgent(o.agent);
@@ -789,7 +818,7 @@ int cmdSweep(const SweepOptions& o)
     spec.curves = o.curves;
     spec.controls = sweepControls(spec.base, o.controls, o.control);
     spec.evaluateStarts = o.evaluate;
-    checkOutputs({&o.out});
+    checkOutputs({{"--out", o.out}}, {{"--preset", resolvePreset(spec.preset)}});
     const auto t0 = std::chrono::steady_clock::now();
     const json out = hbac::runGridSweep(spec, o.jobs);
     std::cerr << "hbac-cli sweep: " << secondsSince(t0) << " s\n";
@@ -824,7 +853,10 @@ int cmdMerge(const MergeOptions& o)
     }
     if (shards.empty())
         throw UsageError("merge needs the output files of `sweep --shard I/N`");
-    checkOutputs({&o.out});
+    std::vector<PathOption> inputs;
+    for (const std::string& name : o.shards)
+        inputs.push_back({"the shard", name});
+    checkOutputs({{"--out", o.out}}, inputs);
     json merged;
     try {
         merged = hbac::isStudyResult(shards.front()) ? hbac::mergeStudies(shards, o.shards)
@@ -876,7 +908,8 @@ int cmdStudy(const StudyOptions& o)
         png = *o.figure + ".png";
         svg = *o.figure + ".svg";
     }
-    checkOutputs({&o.out, &o.csv, &png, &svg});
+    checkOutputs({{"--out", o.out}, {"--csv", o.csv}, {"--figure (.png)", png}, {"--figure (.svg)", svg}},
+                 {{"--spec", o.spec ? std::optional(resolvePreset(*o.spec)) : std::nullopt}, {"--result", o.result}});
     json out;
     if (o.spec) {
         hbac::StudySpec spec = hbac::loadStudySpec(resolvePreset(*o.spec));
@@ -1092,10 +1125,11 @@ int cmdFigure5(const Figure5Options& o)
         throw UsageError("figure5 needs a Response Induction preset (hierarchy.levels >= 2, ri.mode not off)");
     if (o.seeds.last - o.seeds.first >= 20)
         throw UsageError("--seeds: Figure 5 draws at most 20 seeds");
-    checkOutputs({&o.out});
+    std::vector<PathOption> outputs{{"--out", o.out}};
     if (o.csv)
         for (std::uint64_t s = o.seeds.first; s <= o.seeds.last; ++s)
-            hbac::checkWritable(*o.csv + std::to_string(s) + ".csv");
+            outputs.push_back({"--csv (seed " + std::to_string(s) + ")", *o.csv + std::to_string(s) + ".csv"});
+    checkOutputs(outputs, {{"--preset", resolvePreset(o.preset)}});
     std::vector<std::uint64_t> seeds;
     for (std::uint64_t s = o.seeds.first; s <= o.seeds.last; ++s)
         seeds.push_back(s);
@@ -1273,7 +1307,7 @@ int cmdRoles(const RolesOptions& o)
 {
     const hbac::Config c = configFrom(o.preset, o.set);
     const std::uint64_t seed = o.seed.value_or(static_cast<std::uint64_t>(c.experiment.seed));
-    checkOutputs({&o.out});
+    checkOutputs({{"--out", o.out}}, {{"--preset", resolvePreset(o.preset)}});
     const hbac::RoleEstimate e = hbac::estimateRoles(c, seed, static_cast<int>(o.samples));
     nlohmann::json variables = nlohmann::json::array(), modes = nlohmann::json::array();
     nlohmann::json low = nlohmann::json::array(), high = nlohmann::json::array();

@@ -240,6 +240,28 @@ json readJsonFile(const std::string& path, const std::string& kind)
     return parseJson(readFile(path, kind), kind + " " + quoted(path));
 }
 
+bool sameFile(const std::string& a, const std::string& b)
+{
+    namespace fs = std::filesystem;
+    std::error_code ea, eb;
+    const fs::file_status sa = fs::status(a, ea), sb = fs::status(b, eb);
+    const bool existA = !ea && fs::exists(sa), existB = !eb && fs::exists(sb);
+    if ((existA && !fs::is_regular_file(sa) && !fs::is_directory(sa))
+        || (existB && !fs::is_regular_file(sb) && !fs::is_directory(sb)))
+        return false;
+    if (existA && existB) {
+        std::error_code e;
+        const bool same = fs::equivalent(a, b, e);
+        return !e && same;
+    }
+    if (existA != existB)
+        return false;
+    std::error_code e1, e2;
+    const fs::path ra = fs::weakly_canonical(fs::absolute(a, e1), e1);
+    const fs::path rb = fs::weakly_canonical(fs::absolute(b, e2), e2);
+    return !e1 && !e2 ? ra == rb : fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal();
+}
+
 void checkWritable(const std::string& path)
 {
     if (path.empty())

@@ -51,6 +51,12 @@ void writeFile(const std::string& path, const std::string& text);
 /// or a read-only file. Throws FileError naming the reason.
 void checkWritable(const std::string& path);
 
+/// Whether two paths name one regular file: the same file (symbolic links, hard links, `.` and
+/// `..` resolved) when both exist, else the same place once the existing part of each is
+/// resolved. Devices, FIFOs and sockets (`/dev/null`) are never "one file": several outputs may
+/// go to them.
+bool sameFile(const std::string& a, const std::string& b);
+
 /// Removes the temporary files of writes in progress; async-signal-safe (for SIGINT and SIGTERM
 /// handlers).
 void removeTemporaryFiles() noexcept;
