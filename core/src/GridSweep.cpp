@@ -1,4 +1,5 @@
 #include "hbac/GridSweep.hpp"
+#include "hbac/Version.hpp"
 
 #include "hbac/Experiment.hpp"
 #include "hbac/Run.hpp"
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -192,6 +194,20 @@ json orNull(std::int64_t v)
 }
 
 
+/// 64-bit FNV-1a of the configuration's compact JSON (keys sorted), as 16 hex digits: what a
+/// sweep's output and merge call its `config_hash`.
+std::string configHash(const json& config)
+{
+    std::uint64_t h = 14695981039346656037ull;
+    for (const unsigned char c : config.dump()) {
+        h ^= c;
+        h *= 1099511628211ull;
+    }
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
 json specJson(const GridSweepSpec& s)
 {
     json grid = json::array();
@@ -204,6 +220,10 @@ json specJson(const GridSweepSpec& s)
         out["controls"] = s.controls;
     if (s.plantSteps)
         out["plant_steps"] = true;
+    // What was run: the configuration in force (the preset with every --set), and by what.
+    out["config"] = configToJson(s.base);
+    out["config_hash"] = configHash(out["config"]);
+    out["program_version"] = kVersion;
     return out;
 }
 
@@ -490,6 +510,8 @@ bool twoIntegers(const std::string& text, char sep, std::uint64_t& a, std::uint6
     if (l.find_first_not_of("0123456789") != std::string::npos || r.find_first_not_of("0123456789") != std::string::npos
         || l.size() > 16 || r.size() > 16)
         return false;
+    if ((l.size() > 1 && l[0] == '0') || (r.size() > 1 && r[0] == '0')) // one spelling of each number
+        return false;
     a = std::stoull(l);
     b = std::stoull(r);
     return true;
@@ -525,8 +547,17 @@ void checkRun(const json& r, std::uint64_t seed, std::size_t phases, const std::
     const auto trials = integer(r, "trials", 0, 1e9);
     const auto steps = integer(r, "steps", 0, 9e15);
     integer(r, "model_training_steps", 0, 9e15);
-    number(r, "model_error");
+    // A model's error is a mean of squares (null when its pretraining diverged).
+    in(r, "model_error", [&](const json& v) {
+        if (v.is_null() && r.value("ended_by", json()) == "diverged")
+            return 0.0;
+        const double e = number(v);
+        if (e < 0.0)
+            fail("", "expected a number >= 0 (a mean of squares)");
+        return e;
+    });
     nullUnlessSucceeded(r, "trials_to_success", success, static_cast<double>(std::max<std::int64_t>(trials - 1, 0)));
+    nullUnlessSucceeded(r, "steps_to_success", success, static_cast<double>(steps));
     // What ended it, and a divergence's first non-finite value and its step.
     const std::string endedBy = in(r, "ended_by", [](const json& v) { return string(v); });
     if (success != (endedBy == "success"))
@@ -540,15 +571,22 @@ void checkRun(const json& r, std::uint64_t seed, std::size_t phases, const std::
             integer(d, "step", 0, static_cast<double>(steps));
             return 0;
         });
-    nullUnlessSucceeded(r, "steps_to_success", success, static_cast<double>(steps));
+    // The phases add up to the run, and a success is its last phase's.
     in(r, "phases", [&](const json& a) {
         array(a, phases);
+        std::int64_t phaseTrials = 0, phaseSteps = 0;
         for (std::size_t k = 0; k < a.size(); ++k)
             at(a, k, [&](const json& p) {
                 in(p, "name", [](const json& v) { return string(v); });
-                integer(p, "trials", 0, 1e9);
-                integer(p, "steps", 0, 9e15);
-                boolean(p, "success");
+                phaseTrials += integer(p, "trials", 0, 1e9);
+                phaseSteps += integer(p, "steps", 0, 9e15);
+                const bool ok = boolean(p, "success");
+                if (k + 1 == a.size() && ok != success)
+                    fail("success", success ? "the run succeeded, but not its last phase" : "the run failed, but its last phase succeeded");
+                if (p.contains("ended_by"))
+                    in(p, "ended_by", [](const json& v) { return string(v); });
+                if (p.contains("model_error") && !(number(p, "model_error") >= 0.0))
+                    fail("model_error", "expected a number >= 0 (a mean of squares)");
                 if (p.contains("diversity")) {
                     const double d = number(p, "diversity");
                     if (!(d >= 0.0 && d <= 1.0))
@@ -556,10 +594,27 @@ void checkRun(const json& r, std::uint64_t seed, std::size_t phases, const std::
                 }
                 return 0;
             });
+        if (phaseTrials != trials)
+            fail("", "its phases' trials add up to " + std::to_string(phaseTrials) + ", not the run's " + std::to_string(trials));
+        if (phaseSteps != steps)
+            fail("", "its phases' steps add up to " + std::to_string(phaseSteps) + ", not the run's " + std::to_string(steps));
         return 0;
     });
+    // One length per trial, at least a step each; one level's trials hold every step, a
+    // hierarchy's all but those of a trial cut when a model phase ends.
     if (r.contains("trial_steps"))
-        in(r, "trial_steps", [](const json& v) { return ints(v, 0, 2000000000); });
+        in(r, "trial_steps", [&](const json& v) {
+            const std::vector<int> each = ints(v, 1, 2000000000);
+            if (static_cast<std::int64_t>(each.size()) != trials)
+                fail("", "expected " + std::to_string(trials) + " entries (one per trial), found " + std::to_string(each.size()));
+            std::int64_t sum = 0;
+            for (int n : each)
+                sum += n;
+            if (phases == 1 ? sum != steps : sum > steps)
+                fail("", "its steps add up to " + std::to_string(sum) + (phases == 1 ? ", not " : ", more than ")
+                             + "the run's " + std::to_string(steps));
+            return 0;
+        });
     if (r.contains("success_without_top_level"))
         boolean(r, "success_without_top_level");
     // sweep --control: every control named by the sweep, each outcome consistent in itself and
@@ -665,6 +720,36 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
             bad(i, "not a sweep output (fields 'preset', 'seeds' and 'grid')");
     }
     json spec = {{"preset", shards[0]["preset"]}, {"seeds", shards[0]["seeds"]}, {"grid", shards[0]["grid"]}};
+    // What was run, and by what: the same in every shard, the hash the configuration's own.
+    for (std::size_t i = 0; i < shards.size(); ++i) {
+        const json& s = shards[i];
+        if (!s.contains("config") || !s["config"].is_object() || !s.contains("config_hash")
+            || !s["config_hash"].is_string() || !s.contains("program_version") || !s["program_version"].is_string())
+            bad(i, "fields 'config', 'config_hash' and 'program_version' are missing (not a sweep output of "
+                   "this program; rerun the shard)");
+        if (s["config_hash"].get<std::string>() != configHash(s["config"]))
+            bad(i, "field 'config_hash' " + s["config_hash"].dump() + " is not the hash of its 'config' ("
+                       + configHash(s["config"]) + ")");
+        if (s["program_version"] != shards[0]["program_version"])
+            bad(i, "was written by version " + s["program_version"].get<std::string>() + ", the first shard by "
+                       + shards[0]["program_version"].get<std::string>());
+        if (s["config"] != shards[0]["config"]) {
+            std::string key;
+            const json a = s["config"].flatten(), b = shards[0]["config"].flatten();
+            for (auto it = a.begin(); it != a.end() && key.empty(); ++it)
+                if (!b.contains(it.key()) || b[it.key()] != it.value())
+                    key = it.key();
+            for (auto it = b.begin(); it != b.end() && key.empty(); ++it)
+                if (!a.contains(it.key()))
+                    key = it.key();
+            bad(i, "is from a different experiment: its configuration differs from the first shard's (at "
+                       + key + ", config_hash " + s["config_hash"].get<std::string>() + " against "
+                       + shards[0]["config_hash"].get<std::string>() + ")");
+        }
+    }
+    spec["config"] = shards[0]["config"];
+    spec["config_hash"] = shards[0]["config_hash"];
+    spec["program_version"] = shards[0]["program_version"];
     const bool plantStepsAlways = shards[0].value("plant_steps", json(false)) == json(true);
     if (shards[0].contains("plant_steps") && !plantStepsAlways)
         bad(0, "field 'plant_steps': expected true or no field");

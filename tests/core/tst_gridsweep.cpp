@@ -355,6 +355,18 @@ private slots:
         QTest::newRow("shard index not a number") << "index" << "is not I/N";
         QTest::newRow("NaN model error") << "nan" << "model_error': expected a number";
         QTest::newRow("success without its figures") << "success" << "trials_to_success': a successful run has a value";
+        QTest::newRow("success against its phase") << "phase" << "runs[0].phases[0].success': the run succeeded, but not its last phase";
+        QTest::newRow("ended_by against success") << "ended" << "runs[0].ended_by': a successful run ends";
+        QTest::newRow("trials against its phases") << "trials" << "its phases' trials add up to";
+        QTest::newRow("steps against its phases") << "phasesteps" << "its phases' steps add up to";
+        QTest::newRow("trial_steps too short") << "curvelength" << "trial_steps': expected 40 entries";
+        QTest::newRow("trial_steps of another sum") << "curvesum" << "trial_steps': its steps add up to";
+        QTest::newRow("negative model error") << "negative" << "model_error': expected a number >= 0";
+        QTest::newRow("shard with a leading zero") << "zero" << "is not I/N";
+        QTest::newRow("another configuration") << "config" << "different experiment: its configuration differs from the first shard's (at /plant/servo_rate_hz";
+        QTest::newRow("a hash not its configuration's") << "hash" << "'config_hash' \"0000000000000000\" is not the hash of its 'config'";
+        QTest::newRow("another version") << "version" << "was written by version 0.0.1";
+        QTest::newRow("no configuration") << "noconfig" << "fields 'config', 'config_hash' and 'program_version' are missing";
     }
 
     void mergeChecksItsShards()
@@ -364,6 +376,7 @@ private slots:
         GridSweepSpec s = spec("table1-case3-indirect-17hz.json", 4);
         s.base.experiment.max_trials = 40;
         s.grid = {parseGridAxis("bac.gamma=0.9,0.95")};
+        s.curves = true;
         std::vector<json> parts;
         for (int i = 1; i <= 2; ++i) {
             s.shardIndex = i;
@@ -372,7 +385,35 @@ private slots:
         }
         QVERIFY(mergeSweeps(parts).is_object()); // as made, they merge
         json& run = parts[0]["cells"][0]["runs"][0];
+        QVERIFY(!run["success"].get<bool>() && run["trials"] == 40);
         const std::string e = edit.toStdString();
+        if (e == "phase" || e == "ended") {
+            run["success"] = true;
+            run["trials_to_success"] = 39;
+            run["steps_to_success"] = 0;
+            if (e == "phase")
+                run["ended_by"] = "success";
+        } else if (e == "trials")
+            run["trials"] = 999;
+        else if (e == "phasesteps")
+            run["phases"][0]["steps"] = run["phases"][0]["steps"].get<int>() + 1;
+        else if (e == "curvelength")
+            run["trial_steps"].erase(0);
+        else if (e == "curvesum")
+            run["trial_steps"][0] = run["trial_steps"][0].get<int>() + 1;
+        else if (e == "negative")
+            run["model_error"] = -5;
+        else if (e == "zero")
+            parts[1]["shard"] = "02/2";
+        else if (e == "config") {
+            s.base.plant.servo_rate_hz = 50;
+            parts[1] = runGridSweep(s, 1);
+        } else if (e == "hash")
+            parts[1]["config_hash"] = "0000000000000000";
+        else if (e == "version")
+            parts[1]["program_version"] = "0.0.1";
+        else if (e == "noconfig")
+            parts[0].erase("config");
         if (e == "seed")
             run["seed"] = 999;
         else if (e == "steps")
@@ -544,6 +585,8 @@ private slots:
         }
         auto fail = [](json& r) {
             r["success"] = false;
+            r["ended_by"] = "trial limit";
+            r["phases"].back()["success"] = false;
             r["trials_to_success"] = nullptr;
             r["steps_to_success"] = nullptr;
         };
@@ -556,6 +599,8 @@ private slots:
             }
         json& one = parts[0]["cells"][1]["runs"][0]; // cell 1, seed 1
         one["success"] = true;
+        one["ended_by"] = "success";
+        one["phases"].back()["success"] = true;
         one["trials_to_success"] = std::max(0, one["trials"].get<int>() - 1);
         one["steps_to_success"] = 0;
         const json merged = mergeSweeps(parts);
