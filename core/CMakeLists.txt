@@ -15,6 +15,7 @@ add_library(hbac_core STATIC
   src/IndirectBac.cpp
   src/Inspect.cpp
   src/LearningCurve.cpp
+  src/Numbers.cpp
   src/ResponseInduction.cpp
   src/ResultTable.cpp
   src/Roles.cpp

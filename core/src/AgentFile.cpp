@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -48,12 +49,39 @@ json upgradeFormat1(json engine, const Config& c)
     return engine;
 }
 
+/// The first key of `given` (a dotted path from `at`) that `known` does not have, comparing
+/// objects key by key and arrays element by element where their elements are objects or arrays.
+std::string firstUnknownKey(const json& given, const json& known, const std::string& at)
+{
+    if (given.is_object() && known.is_object()) {
+        for (auto it = given.begin(); it != given.end(); ++it) {
+            const std::string here = at.empty() ? it.key() : at + "." + it.key();
+            const auto k = known.find(it.key());
+            if (k == known.end())
+                return here;
+            if (std::string w = firstUnknownKey(it.value(), *k, here); !w.empty())
+                return w;
+        }
+    } else if (given.is_array() && known.is_array()) {
+        for (std::size_t i = 0; i < given.size() && i < known.size(); ++i)
+            if (given[i].is_structured())
+                if (std::string w = firstUnknownKey(given[i], known[i], at + "[" + std::to_string(i) + "]"); !w.empty())
+                    return w;
+    }
+    return {};
+}
+
 std::unique_ptr<Trainer> agentFromJsonUnchecked(const json& j)
 {
     if (!j.is_object())
         throw AgentError("an agent file must be a JSON object");
     if (!j.contains("format") || j["format"] != "hbac-agent")
         throw AgentError("agent field 'format': this is not an HBAC agent file");
+    for (auto it = j.begin(); it != j.end(); ++it)
+        if (it.key() != "format" && it.key() != "format_version" && it.key() != "program_version" && it.key() != "seed"
+            && it.key() != "preset" && it.key() != "config" && it.key() != "engine")
+            throw AgentError("agent field '" + it.key() + "': unknown key (an agent has format, format_version, "
+                             "program_version, seed, preset, config and engine)");
     std::int64_t version = 0;
     std::uint64_t seed = 0;
     std::string preset;
@@ -65,8 +93,8 @@ std::unique_ptr<Trainer> agentFromJsonUnchecked(const json& j)
                              + std::to_string(kAgentFormatVersion) + "; it was written by a newer "
                              "HBAC Workbench");
         seed = statejson::in(j, "seed", [](const json& v) {
-            if (!v.is_number_unsigned())
-                statejson::fail("", "expected a non-negative integer");
+            if (!v.is_number_unsigned() || v.get<std::uint64_t>() > (std::uint64_t{1} << 53))
+                statejson::fail("", "expected an integer in [0, 2^53] (the seeds the command line takes)");
             return v.get<std::uint64_t>();
         });
         if (j.contains("preset"))
@@ -82,9 +110,27 @@ std::unique_ptr<Trainer> agentFromJsonUnchecked(const json& j)
     } catch (const ConfigError& e) {
         throw AgentError(std::string("agent field 'config': ") + e.what());
     }
+    // From format 4 an agent states its whole configuration (earlier ones took the defaults of
+    // keys added since, which are what those files ran with) and where each level belongs.
+    if (version >= 4) {
+        const json given = j["config"].flatten(), known = configToJson(c).flatten();
+        for (auto it = known.begin(); it != known.end(); ++it)
+            if (!given.contains(it.key())) {
+                std::string dotted = it.key().substr(1);
+                std::replace(dotted.begin(), dotted.end(), '/', '.');
+                throw AgentError("agent field 'config." + dotted + "': missing (an agent of format " + std::to_string(version)
+                                 + " states every key of its configuration)");
+            }
+    }
     if (!j.contains("engine"))
         throw AgentError("agent field 'engine': missing");
     const json engine = version == 1 ? upgradeFormat1(j["engine"], c) : j["engine"];
+    if (version >= 4 && c.hierarchy.levels > 1 && engine.is_object() && engine.contains("levels") && engine["levels"].is_array())
+        for (std::size_t k = 0; k < engine["levels"].size(); ++k)
+            for (const char* key : {"level", "role"})
+                if (engine["levels"][k].is_object() && !engine["levels"][k].contains(key))
+                    throw AgentError("agent field 'engine.levels[" + std::to_string(k) + "]." + key
+                                     + "': missing (an agent of format 4 states each level's place and role)");
     auto t = std::make_unique<Trainer>(c, seed, true);
     try {
         t->restoreState(engine);
@@ -92,6 +138,9 @@ std::unique_ptr<Trainer> agentFromJsonUnchecked(const json& j)
         e.prepend("engine");
         throw AgentError("agent field '" + e.path() + "': " + e.why());
     }
+    // Nothing is read loosely: a key the state does not have is refused, not ignored.
+    if (const std::string w = firstUnknownKey(engine, t->saveState(), "engine"); !w.empty())
+        throw AgentError("agent field '" + w + "': unknown key");
     t->setPreset(preset);
     return t;
 }
@@ -129,19 +178,23 @@ void writeFileAtomically(const std::string& path, const std::string& text)
 }
 
 namespace {
-/// The JSON pointer of the first number in `j` that is not finite (JSON writes it as null, and
-/// no loader could read it back), or empty.
-std::string firstNonFinite(const json& j, const std::string& at = "")
+/// The JSON pointer of the first number in `j` that no loader would read back: not finite (JSON
+/// writes it as null) or, under "engine", beyond the loader's bound kMaxStateMagnitude (a run
+/// about to diverge); empty when there is none.
+std::string firstUnreadable(const json& j, const std::string& at = "")
 {
-    if (j.is_number_float())
-        return std::isfinite(j.get<double>()) ? std::string() : (at.empty() ? "/" : at);
+    if (j.is_number_float()) {
+        const double v = j.get<double>();
+        const bool bounded = at.rfind("/engine/", 0) != 0 || std::abs(v) <= statejson::kMaxStateMagnitude;
+        return std::isfinite(v) && bounded ? std::string() : (at.empty() ? "/" : at);
+    }
     if (j.is_object()) {
         for (auto it = j.begin(); it != j.end(); ++it)
-            if (std::string w = firstNonFinite(it.value(), at + "/" + it.key()); !w.empty())
+            if (std::string w = firstUnreadable(it.value(), at + "/" + it.key()); !w.empty())
                 return w;
     } else if (j.is_array()) {
         for (std::size_t k = 0; k < j.size(); ++k)
-            if (std::string w = firstNonFinite(j[k], at + "/" + std::to_string(k)); !w.empty())
+            if (std::string w = firstUnreadable(j[k], at + "/" + std::to_string(k)); !w.empty())
                 return w;
     }
     return {};
@@ -155,9 +208,14 @@ void saveAgent(const Trainer& t, const std::string& path)
                          + " not finite at step " + std::to_string(d->step) + "); the file is left as it was");
     const json j = agentToJson(t);
     // A diverged run is not an agent: nothing is written, and a file already there stays as it was.
-    if (const std::string where = firstNonFinite(j); !where.empty())
+    if (const std::string where = firstUnreadable(j); !where.empty()) {
+        const json& v = j.at(json::json_pointer(where));
+        const bool finite = v.is_number() && std::isfinite(v.get<double>());
         throw AgentError("agent not saved to " + quoted(path) + ": " + where
-                         + " is not a finite number (the run has diverged); the file is left as it was");
+                         + (finite ? " is " + v.dump() + ", beyond the 1e6 no trained network reaches (the run is diverging)"
+                                   : " is not a finite number (the run has diverged)")
+                         + "; the file is left as it was");
+    }
     try {
         writeFileAtomically(path, j.dump() + "\n");
     } catch (const std::runtime_error& e) {
@@ -169,7 +227,9 @@ std::unique_ptr<Trainer> loadAgent(const std::string& path)
 {
     json j;
     try {
-        j = readJsonFile(path, "agent file");
+        j = readJsonFile(path, "agent file",
+                         JsonShape{JsonShape{}.maxValues,
+                                   {"format", "format_version", "program_version", "seed", "preset", "config", "engine"}});
     } catch (const FileError& e) {
         throw AgentError(e.what());
     }

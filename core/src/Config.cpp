@@ -1,4 +1,5 @@
 #include "hbac/Config.hpp"
+#include "hbac/Numbers.hpp"
 #include "hbac/HierarchicalBac.hpp"
 
 #include "hbac/Files.hpp"
@@ -552,6 +553,17 @@ void checkAndSet(const ParamInfo& p, Config& c, const json& v)
     case Type::Integer: {
         if (!v.is_number())
             fail("value " + shown(v) + " is not a number");
+        // An integer is compared exactly (2^53 + 1 is not 2^53); the ranges are whole numbers.
+        if (v.is_number_unsigned() || v.is_number_integer()) {
+            const bool below = v.is_number_unsigned() ? p.min > 0 && v.get<std::uint64_t>() < static_cast<std::uint64_t>(p.min)
+                                                      : static_cast<long double>(v.get<std::int64_t>()) < static_cast<long double>(p.min);
+            const bool above = v.is_number_unsigned()
+                ? p.max < 0 || (p.max < 1.8e19 && v.get<std::uint64_t>() > static_cast<std::uint64_t>(p.max))
+                : static_cast<long double>(v.get<std::int64_t>()) > static_cast<long double>(p.max);
+            if (below || above)
+                fail("value " + shown(v) + " is out of range");
+            break;
+        }
         const double d = v.get<double>();
         if (!std::isfinite(d))
             fail("value is not finite");
@@ -680,6 +692,13 @@ Config configFromJson(const json& input, Config base)
     }
     std::vector<std::pair<std::string, json>> leaves;
     flatten(j, "", leaves);
+    // One key, one value: "plant.servo_rate_hz" beside "plant": {"servo_rate_hz"} is refused.
+    std::vector<std::string> keys;
+    for (const auto& leaf : leaves)
+        keys.push_back(leaf.first);
+    std::sort(keys.begin(), keys.end());
+    if (const auto twice = std::adjacent_find(keys.begin(), keys.end()); twice != keys.end())
+        throw ConfigError("key " + hbac::quoted(*twice) + " is given twice (once dotted, once nested); give it once");
     for (const auto& [key, value] : leaves) {
         const ParamInfo* p = findParameter(key);
         if (!p)
@@ -743,18 +762,20 @@ void setParameter(Config& c, const std::string& key, const std::string& value)
     if (!p)
         throw ConfigError("unknown key " + quoted(key) + "; valid keys: " + validKeysText());
     json v;
-    if (p->type == Type::Real || p->type == Type::Integer) {
-        std::size_t used = 0;
-        double d = 0.0;
-        try {
-            d = std::stod(value, &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        if (used == 0 || used != value.size())
-            throw ConfigError("parameter " + quoted(key) + ": " + quoted(value) + " is not a number; expected "
+    if (p->type == Type::Integer) {
+        // The one number grammar (hbac/Numbers.hpp): decimal, exact, no spaces, no hexadecimal.
+        const Reading<std::int64_t> r = readDecimalInteger(value, std::numeric_limits<std::int64_t>::min(),
+                                                           std::numeric_limits<std::int64_t>::max());
+        if (!r.problem.empty())
+            throw ConfigError("parameter " + quoted(key) + ": " + quoted(value) + " " + r.problem + "; expected "
                               + rangeText(*p));
-        v = d;
+        v = r.value;
+    } else if (p->type == Type::Real) {
+        const Reading<double> r = readDecimalNumber(value);
+        if (!r.problem.empty())
+            throw ConfigError("parameter " + quoted(key) + ": " + quoted(value) + " " + r.problem + "; expected "
+                              + rangeText(*p));
+        v = r.value;
     } else {
         v = value;
     }

@@ -30,7 +30,6 @@ std::string quoted(const std::string& text)
 
 namespace {
 
-struct TooDeep {};
 
 std::string cut(const std::string& s)
 {
@@ -179,19 +178,82 @@ void onSignal(int sig)
 
 } // namespace
 
-json parseJson(const std::string& text, const std::string& what)
-{
-    const json::parser_callback_t depthLimit = [](int depth, json::parse_event_t event, json&) {
-        if (depth >= kMaxJsonDepth
-            && (event == json::parse_event_t::object_start || event == json::parse_event_t::array_start))
-            throw TooDeep{};
+namespace {
+/// A first pass over JSON text that builds nothing: it counts values and depth and checks the
+/// top-level keys, so a document that would be refused costs about its size, not the tens of
+/// times more its tree would take.
+class Bounds final : public nlohmann::json_sax<json> {
+public:
+    Bounds(const JsonShape& shape, std::string& problem) : shape_(shape), problem_(problem) {}
+    bool null() override { return value(); }
+    bool boolean(bool) override { return value(); }
+    bool number_integer(number_integer_t) override { return value(); }
+    bool number_unsigned(number_unsigned_t) override { return value(); }
+    bool number_float(number_float_t, const string_t&) override { return value(); }
+    bool string(string_t&) override { return value(); }
+    bool binary(binary_t&) override { return value(); }
+    bool start_object(std::size_t) override { return open(); }
+    bool end_object() override { return close(); }
+    bool start_array(std::size_t) override { return open(); }
+    bool end_array() override { return close(); }
+    bool key(string_t& k) override
+    {
+        if (depth_ == 1 && !shape_.topKeys.empty()
+            && std::find(shape_.topKeys.begin(), shape_.topKeys.end(), k) == shape_.topKeys.end())
+            return refuse("has an unknown key " + hbac::quoted(k) + " (it takes " + list() + ")");
         return true;
-    };
+    }
+    bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override
+    {
+        return refuse("is not valid JSON: " + cut(e.what()));
+    }
+
+private:
+    bool value()
+    {
+        if (++values_ > shape_.maxValues)
+            return refuse("holds more than " + std::to_string(shape_.maxValues) + " values");
+        return true;
+    }
+    bool open()
+    {
+        if (++depth_ > kMaxJsonDepth)
+            return refuse("nests arrays or objects more than " + std::to_string(kMaxJsonDepth) + " levels deep");
+        return value();
+    }
+    bool close()
+    {
+        --depth_;
+        return true;
+    }
+    bool refuse(const std::string& why)
+    {
+        if (problem_.empty())
+            problem_ = why;
+        return false;
+    }
+    std::string list() const
+    {
+        std::string out;
+        for (const auto& k : shape_.topKeys)
+            out += (out.empty() ? "" : ", ") + k;
+        return out;
+    }
+    const JsonShape& shape_;
+    std::string& problem_;
+    std::size_t values_ = 0;
+    int depth_ = 0;
+};
+} // namespace
+
+json parseJson(const std::string& text, const std::string& what, const JsonShape& shape)
+{
+    std::string problem;
+    Bounds bounds(shape, problem);
+    if (!json::sax_parse(text, &bounds) || !problem.empty())
+        throw FileError(what + " " + (problem.empty() ? std::string("is not valid JSON") : problem));
     try {
-        return json::parse(text, depthLimit);
-    } catch (const TooDeep&) {
-        throw FileError(what + " nests arrays or objects more than " + std::to_string(kMaxJsonDepth)
-                        + " levels deep");
+        return json::parse(text);
     } catch (const json::exception& e) {
         throw FileError(what + " is not valid JSON: " + cut(e.what()));
     }
@@ -207,11 +269,21 @@ std::string readFile(const std::string& path, const std::string& kind)
         throw FileError("cannot open " + what + ": " + reason(errno));
     if (S_ISDIR(st.st_mode))
         throw FileError(what + " is a directory, not a file");
-    if (S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > kMaxJsonFileBytes)
+    // A FIFO or a device could block for ever or never end: only regular files are read.
+    if (!S_ISREG(st.st_mode))
+        throw FileError(what + " is not a regular file (" + (S_ISFIFO(st.st_mode) ? "a FIFO" : S_ISSOCK(st.st_mode) ? "a socket" : "a device")
+                        + "): give a file");
+    if (static_cast<std::size_t>(st.st_size) > kMaxJsonFileBytes)
         throw FileError(what + " is larger than " + std::to_string(kMaxJsonFileBytes >> 20) + " MiB");
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    // O_NONBLOCK: a file replaced by a FIFO since the check still does not block the open.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0)
         throw FileError("cannot open " + what + ": " + reason(errno));
+    struct stat opened {};
+    if (::fstat(fd, &opened) != 0 || !S_ISREG(opened.st_mode)) {
+        ::close(fd);
+        throw FileError(what + " is not a regular file: give a file");
+    }
     std::string text;
     char buf[65536];
     for (;;) {
@@ -235,9 +307,9 @@ std::string readFile(const std::string& path, const std::string& kind)
     return text;
 }
 
-json readJsonFile(const std::string& path, const std::string& kind)
+json readJsonFile(const std::string& path, const std::string& kind, const JsonShape& shape)
 {
-    return parseJson(readFile(path, kind), kind + " " + quoted(path));
+    return parseJson(readFile(path, kind), kind + " " + quoted(path), shape);
 }
 
 bool sameFile(const std::string& a, const std::string& b)
@@ -373,8 +445,11 @@ void removeTemporaryFilesOnSignals()
     sa.sa_handler = onSignal;
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = SA_RESETHAND;
-    ::sigaction(SIGINT, &sa, nullptr);
-    ::sigaction(SIGTERM, &sa, nullptr);
+    // Every signal whose default ends the process and that a handler may catch; SIGPIPE too:
+    // a closed standard output ends the program, but not with a temporary left behind.
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGPIPE, SIGALRM, SIGVTALRM, SIGPROF,
+                          SIGXCPU, SIGXFSZ, SIGPOLL})
+        ::sigaction(sig, &sa, nullptr);
 }
 
 } // namespace hbac

@@ -6,6 +6,7 @@
 #include "hbac/StateJson.hpp"
 #include "hbac/Statistics.hpp"
 #include "hbac/Sweep.hpp"
+#include "hbac/SweepReport.hpp"
 #include "hbac/Files.hpp"
 #include "hbac/Trainer.hpp"
 
@@ -390,6 +391,17 @@ json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
     if (spec.shardCount < 1 || spec.shardIndex < 1 || spec.shardIndex > spec.shardCount)
         throw ConfigError("--shard: expected I/N with 1 <= I <= N");
     checkGrid(spec.grid);
+    // A bound on the work before anything is built: each cell holds a configuration and each
+    // experiment its result.
+    double cellCount = 1.0;
+    for (const auto& a : spec.grid)
+        cellCount *= static_cast<double>(a.values.size());
+    const double seeds = static_cast<double>(spec.lastSeed - spec.firstSeed) + 1.0;
+    if (cellCount * seeds > static_cast<double>(kMaxSweepExperiments))
+        throw ConfigError("the sweep has " + groupedNumber(cellCount) + " grid cells x " + groupedNumber(seeds)
+                          + " seeds = " + groupedNumber(cellCount * seeds) + " experiments (about "
+                          + groupedNumber(cellCount * seeds * 2e3 / 1e9, 1) + " GB of results); a sweep runs at most "
+                          + groupedNumber(static_cast<double>(kMaxSweepExperiments)) + ": narrow the grid or the seeds");
     const auto cells = expandGrid(spec.grid);
     std::vector<Config> configs;
     for (const auto& cell : cells) {
@@ -794,10 +806,13 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
     } catch (const ConfigError& e) {
         bad(0, e.what());
     }
-    const auto cells = expandGrid(grid);
+    double cellCount = 1.0;
+    for (const auto& a : grid)
+        cellCount *= static_cast<double>(a.values.size());
     const std::size_t perCell = static_cast<std::size_t>(last - first + 1);
-    if (cells.size() * perCell > 10'000'000)
-        bad(0, "too many experiments");
+    if (cellCount * static_cast<double>(perCell) > static_cast<double>(kMaxSweepExperiments))
+        bad(0, "too many experiments (a sweep runs at most " + groupedNumber(static_cast<double>(kMaxSweepExperiments)) + ")");
+    const auto cells = expandGrid(grid);
     std::uint64_t count = 0;
     std::vector<int> shardOf(shards.size(), 0);
     std::vector<bool> seen;

@@ -769,8 +769,11 @@ HierarchicalBac::State HierarchicalBac::runState() const
     s.stepsBeforeTrial = stepsBeforeTrial_;
     s.phase = phase_;
     s.phases = phases_;
-    for (const auto& L : levels_)
+    for (const auto& L : levels_) {
         s.levels.push_back(L.state());
+        s.levels.back().number = static_cast<int>(s.levels.size());
+        s.levels.back().role = toString(L.role);
+    }
     s.train = train_;
     s.validation = validation_;
     s.samplesSinceCheck = samplesSinceCheck_;
@@ -902,6 +905,15 @@ void HierarchicalBac::setRunState(const State& s)
     if (s.samplesSinceCheck < 0 || s.stalledChecks < 0 || s.deltaCount < 0 || s.trackedInRow < 0)
         fail("tracking", "counters must not be negative");
     for (std::size_t i = 0; i < levels_.size(); ++i) {
+        // A level's state belongs to its place and role, not only to a network of its size.
+        const std::string at = "levels[" + std::to_string(i) + "]";
+        const Level::State& L = s.levels[i];
+        if (L.number != 0 && L.number != static_cast<int>(i) + 1)
+            fail(at + ".level", "is the state of level " + std::to_string(L.number) + ", found in the place of level "
+                                    + std::to_string(i + 1));
+        if (L.number != 0 && L.role != toString(levels_[i].role))
+            fail(at + ".role", "is \"" + L.role + "\"; level " + std::to_string(i + 1) + " of this configuration is \""
+                                   + toString(levels_[i].role) + "\"");
         try {
             levels_[i].setState(s.levels[i]);
         } catch (StateError& e) {

@@ -81,6 +81,10 @@ void to_json(nlohmann::json& j, const Level::State& s)
          {"cost_sum", s.costSum},
          {"interval_steps", s.intervalSteps},
          {"deciding", s.deciding}};
+    if (s.number > 0) {
+        j["level"] = s.number;
+        j["role"] = s.role;
+    }
 }
 
 void from_json(const nlohmann::json& j, Level::State& s)
@@ -93,6 +97,10 @@ void from_json(const nlohmann::json& j, Level::State& s)
     s.costSum = number(j, "cost_sum");
     s.intervalSteps = static_cast<int>(integer(j, "interval_steps", 0, 2e9));
     s.deciding = boolean(j, "deciding");
+    if (j.contains("level") || j.contains("role")) {
+        s.number = static_cast<int>(integer(j, "level", 1, 64));
+        s.role = in(j, "role", [](const json& v) { return string(v); });
+    }
 }
 
 void Run::run()

@@ -8,10 +8,23 @@
 #include <QFile>
 #include <QProcess>
 #include <QRegularExpression>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QTemporaryDir>
 #include <QThread>
 
 namespace {
+
+/// The runs of a sweep's output, over all its cells.
+int runsIn(const QByteArray& sweep)
+{
+    const QJsonObject o = QJsonDocument::fromJson(sweep).object();
+    int n = o.value("runs").toArray().size();
+    for (const auto& cell : o.value("cells").toArray())
+        n += cell.toObject().value("runs").toArray().size();
+    return n;
+}
 
 struct Result {
     int code = -1;
@@ -174,7 +187,7 @@ private slots:
         QCOMPARE(sweep, unsharded.out.toUtf8());
         QCOMPARE(merged.out.toUtf8(), unsharded.out.toUtf8());
         // 3 grid cells × 8 seeds, each run once.
-        QCOMPARE(sweep.count("\"seed\":"), 24);
+        QCOMPARE(runsIn(sweep), 24);
     }
 
     void installedPackageOnPathAndAFailingTask()
@@ -258,7 +271,7 @@ private slots:
                                        work, env);
         QVERIFY2(unsharded.code == 0, qPrintable(unsharded.err));
         const QByteArray grid = readAll(dir.filePath("grid.json"));
-        QCOMPARE(grid.count("\"seed\":"), 24);
+        QCOMPARE(runsIn(grid), 24);
         QCOMPARE(grid, unsharded.out.toUtf8());
         QVERIFY2(QDir(tmp.path()).isEmpty(), "the shards' folder was left behind");
 

@@ -123,12 +123,33 @@ private slots:
         const ExperimentResult w = whole.result();
         QVERIFY(w.diverged.has_value());
         Trainer first(c, 2);
-        for (std::int64_t k = 0; k + 1 < w.diverged->step; ++k)
+        for (std::int64_t k = 0; k < w.diverged->step / 2; ++k)
             first.step();
         QVERIFY(!first.finished());
         QTemporaryDir dir;
         const std::string path = dir.filePath("before.json").toStdString();
         saveAgent(first, path);
+        // On the way to the divergence every save either is refused or loads: a file that
+        // cannot be read back is never written.
+        {
+            Trainer near(c, 2);
+            const std::string probe = dir.filePath("near.json").toStdString();
+            int refused = 0, loaded = 0;
+            for (std::int64_t k = 0; !near.finished(); ++k) {
+                near.step();
+                if (k % 10 != 0 && k + 50 < w.diverged->step)
+                    continue;
+                try {
+                    saveAgent(near, probe);
+                } catch (const AgentError& e) {
+                    ++refused;
+                    continue;
+                }
+                QVERIFY(loadAgent(probe) != nullptr);
+                ++loaded;
+            }
+            QVERIFY2(refused > 0 && loaded > 0, qPrintable(QString("%1 refused, %2 loaded").arg(refused).arg(loaded)));
+        }
         auto resumed = loadAgent(path);
         while (!resumed->finished())
             resumed->step();

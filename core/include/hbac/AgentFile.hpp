@@ -19,10 +19,12 @@
 
 namespace hbac {
 
-/// Format 3: the configuration and the run's State (Run::saveState), with each BAC's last input
-/// and actions, the preset's name and (one level) how far the model's pretraining has run.
-/// Format 1 and 2 files still load (format 2's runs were saved after pretraining).
-inline constexpr int kAgentFormatVersion = 3;
+/// Format 4: the configuration, every key of it, and the run's State (Run::saveState), with each
+/// BAC's last input and actions, each level's place and role, the preset's name and (one level)
+/// how far the model's pretraining has run. Read strictly: an unknown key anywhere, a missing
+/// configuration key or a seed above 2^53 is refused. Format 1, 2 and 3 files still load (format
+/// 2's runs were saved after pretraining; keys added since take their defaults).
+inline constexpr int kAgentFormatVersion = 4;
 
 class AgentError : public std::runtime_error {
 public:

@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace hbac {
 
@@ -33,12 +34,20 @@ public:
 /// `text` in single quotes, cut to kMaxQuoted characters ("..." and the full length after it).
 std::string quoted(const std::string& text);
 
+/// What a JSON document may hold, checked in a pass that builds nothing before the document is
+/// built: at most `maxValues` values (numbers, strings, arrays, objects...), nesting at most
+/// kMaxJsonDepth deep, and, when `topKeys` is not empty, only those keys at the top level.
+struct JsonShape {
+    std::size_t maxValues = 100'000'000; ///< an agent of 10,000,000 trials holds about 40,000,000
+    std::vector<std::string> topKeys;
+};
+
 /// Parses JSON text; `what` names it in errors ("preset 'x.json'"). Throws FileError.
-nlohmann::json parseJson(const std::string& text, const std::string& what);
+nlohmann::json parseJson(const std::string& text, const std::string& what, const JsonShape& shape = {});
 
 /// Reads and parses a JSON file; `kind` names what it is ("preset", "agent file", ...).
 /// Throws FileError.
-nlohmann::json readJsonFile(const std::string& path, const std::string& kind);
+nlohmann::json readJsonFile(const std::string& path, const std::string& kind, const JsonShape& shape = {});
 
 /// Reads a whole file (at most kMaxJsonFileBytes). Throws FileError.
 std::string readFile(const std::string& path, const std::string& kind);

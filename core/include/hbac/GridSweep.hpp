@@ -21,6 +21,10 @@ struct GridAxis {
     std::vector<std::string> values;
 };
 
+/// The most experiments (grid cells x seeds) one sweep runs, all shards together: about 2 kB of
+/// results each, so a sweep's output stays within a few GB.
+inline constexpr long long kMaxSweepExperiments = 1'000'000;
+
 struct GridSweepSpec {
     std::string preset;                 ///< path, as given
     Config base;

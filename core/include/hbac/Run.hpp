@@ -75,13 +75,18 @@ struct Level {
         double costSum = 0.0;
         int intervalSteps = 0;
         bool deciding = false;
+        /// Where the state belongs: its level (1-based, from the plant up) and role ("external",
+        /// "track_theta", ...); 0 and empty in files before format 4, which did not state them.
+        int number = 0;
+        std::string role;
     };
     State state() const;
     /// Throws StateError naming the field that does not fit the level.
     void setState(const State& s);
 };
 
-/// {"bac", "input", "action", "state_at_decision", "cost_sum", "interval_steps", "deciding"}.
+/// {"bac", "input", "action", "state_at_decision", "cost_sum", "interval_steps", "deciding",
+/// ["level", "role"]}.
 void to_json(nlohmann::json& j, const Level::State& s);
 void from_json(const nlohmann::json& j, Level::State& s);
 
