@@ -68,5 +68,5 @@ if(BUILD_TESTING AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   add_test(NAME tst_package
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check-package.sh ${CMAKE_BINARY_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/tst_package)
-  set_tests_properties(tst_package PROPERTIES TIMEOUT 300)
+  set_tests_properties(tst_package PROPERTIES TIMEOUT 1800)
 endif()

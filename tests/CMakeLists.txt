@@ -11,7 +11,10 @@ function(hbac_add_test name)
   add_test(NAME ${name} COMMAND ${name})
   # QtTest's own limit of one test function (300 s by default) is lifted to CTest's: under the
   # sanitizers the README's examples alone take longer than that.
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen;QTEST_FUNCTION_TIMEOUT=1500000")
+  # A wide margin for a shared machine: the longest test takes about 210 s alone, about 600 s
+  # beside two busy processes; CTest's default of 1500 s was once too little with three.
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen;QTEST_FUNCTION_TIMEOUT=1500000"
+                                          TIMEOUT 3600)
 endfunction()
 
 hbac_add_test(tst_cartpole SOURCES core/tst_cartpole.cpp)
@@ -44,7 +47,7 @@ set_tests_properties(tst_layout PROPERTIES ENVIRONMENT
   "QT_QPA_PLATFORM=offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/app/screens/1024x768.json;QTEST_FUNCTION_TIMEOUT=1500000")
 foreach(screen 1280x720 1920x1080)
   add_test(NAME tst_layout_${screen} COMMAND tst_layout)
-  set_tests_properties(tst_layout_${screen} PROPERTIES ENVIRONMENT
+  set_tests_properties(tst_layout_${screen} PROPERTIES TIMEOUT 3600 ENVIRONMENT
     "QT_QPA_PLATFORM=offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/app/screens/${screen}.json;QTEST_FUNCTION_TIMEOUT=1500000")
 endforeach()
 add_dependencies(tst_cli hbac-cli hbac)
@@ -57,3 +60,4 @@ add_dependencies(tst_cluster hbac-cli)
 add_executable(fuzz_replay fuzz/replay_main.cpp fuzz/fuzz_loaders.cpp)
 target_link_libraries(fuzz_replay PRIVATE hbac_core hbac_warnings)
 add_test(NAME tst_fuzz_replay COMMAND fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus 20000)
+set_tests_properties(tst_fuzz_replay PROPERTIES TIMEOUT 3600)

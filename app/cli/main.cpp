@@ -109,23 +109,6 @@ struct NumberRange {
     }
 };
 
-/// The numbers > low.
-NumberRange numbersAbove(double low)
-{
-    NumberRange r;
-    r.low = low;
-    r.lowOpen = true;
-    return r;
-}
-
-/// The numbers >= low.
-NumberRange numbersFrom(double low)
-{
-    NumberRange r;
-    r.low = low;
-    return r;
-}
-
 /// The numbers in [low, high] (or (low, high] when `lowOpen`), in `unit`.
 NumberRange numbersUpTo(double low, bool lowOpen, double high, std::string unit)
 {
@@ -176,9 +159,8 @@ double numberValue(const std::string& option, const std::string& text, const Num
 /// Comma-separated numbers ("0,0.1,-3"); `count` of them unless it is 0. `form` shows them
 /// ("x,xdot,theta,thetadot").
 std::vector<double> numberListValue(const std::string& option, const std::string& text,
-                                    std::size_t count, const std::string& form)
+                                    std::size_t count, const std::string& form, const NumberRange& any = NumberRange())
 {
-    const NumberRange any;
     const std::string expected = "; expected "
         + (count > 0 ? std::to_string(count) + " numbers " : std::string("numbers ")) + form;
     if (text.empty())
@@ -383,9 +365,6 @@ using hbac::writeFileAtomically;
 
 /// Prints the result, then writes it to `out`: a result whose file cannot be written is still
 /// shown (and the exit status says the write failed).
-/// `train` exit status for a run that ended "diverged" (README).
-constexpr int kExitDiverged = 3;
-
 void emit(const json& j, const std::optional<std::string>& out)
 {
     // The file first: a standard output closed early (`| head`) never costs it.
@@ -468,6 +447,9 @@ int defaultJobs()
     return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
+/// The exit status of a run that diverged (`train`) or a plant that did (`simulate`): README.
+constexpr int kExitDiverged = 3;
+
 struct SimulateOptions {
     hbac::CartPoleParams plant;
     std::vector<double> state;
@@ -485,6 +467,12 @@ int cmdSimulate(const SimulateOptions& o)
     row(0.0, st);
     for (std::size_t k = 0; k < o.forces.size(); ++k) {
         st = plant.step(st, o.forces[k]);
+        if (const char* bad = hbac::nonFiniteState(st)) {
+            std::fflush(stdout);
+            std::cerr << "hbac-cli simulate: " << bad << " is not a finite number after step " << k + 1
+                      << "; no row is printed for it\n";
+            return kExitDiverged;
+        }
         row(static_cast<double>(k + 1) * plant.tau(), st);
     }
     return 0;
@@ -1339,13 +1327,19 @@ CommandLine::CommandLine()
         CLI::App& s = *simulateCommand_;
         hbac::CartPoleParams& p = simulate_.plant;
         const hbac::CartPoleParams d;
-        addNumber(s, "--rate", p.servo_rate_hz, numbersUpTo(1.0, false, 1000.0, "Hz"),
+        // The parameter table's ranges, as a preset's plant takes them.
+        const auto table = [](const char* key) {
+            const hbac::ParamInfo* info = hbac::findParameter(key);
+            return numbersUpTo(info->min, false, info->max, info->unit);
+        };
+        addNumber(s, "--rate", p.servo_rate_hz, table("plant.servo_rate_hz"),
                   "control (servo) rate; the force is held for 1/HZ s")
             ->type_name("HZ")
             ->required();
         addValue(s, "--state", simulate_.state,
                  [](const std::string& option, const std::string& text) {
-                     return numberListValue(option, text, 4, "x,xdot,theta,thetadot");
+                     return numberListValue(option, text, 4, "x,xdot,theta,thetadot",
+                                            numbersUpTo(-1e6, false, 1e6, "(a plant state's bound, as agent files')"));
                  },
                  "initial state: cart position [m] and velocity [m/s], pole angle [rad] and rate "
                  "[rad/s]")
@@ -1353,7 +1347,9 @@ CommandLine::CommandLine()
             ->required();
         addValue(s, "--forces", simulate_.forces,
                  [](const std::string& option, const std::string& text) {
-                     return numberListValue(option, text, 0, "f1,f2,...");
+                     const hbac::ParamInfo* force = hbac::findParameter("plant.force_max");
+                     return numberListValue(option, text, 0, "f1,f2,...",
+                                            numbersUpTo(-force->max, false, force->max, "N (plant.force_max's range)"));
                  },
                  "the force [N] of each control step, one output row each")
             ->type_name("F1,F2,...")
@@ -1368,17 +1364,16 @@ CommandLine::CommandLine()
                  },
                  "rk4 (fourth-order Runge-Kutta, the default) or euler")
             ->type_name("rk4|euler");
-        const NumberRange positive = numbersAbove(0.0);
-        addNumber(s, "--cart-mass", p.cart_mass, positive,
+        addNumber(s, "--cart-mass", p.cart_mass, table("plant.cart_mass"),
                   "cart mass m_c [kg], default " + shortest(d.cart_mass))
             ->type_name("M");
-        addNumber(s, "--pole-mass", p.pole_mass, positive,
+        addNumber(s, "--pole-mass", p.pole_mass, table("plant.pole_mass"),
                   "pole mass m_p [kg], default " + shortest(d.pole_mass))
             ->type_name("M");
-        addNumber(s, "--pole-length", p.pole_length, positive,
+        addNumber(s, "--pole-length", p.pole_length, table("plant.pole_length"),
                   "pole length L of eqs. cp1-cp2 [m], default " + shortest(d.pole_length))
             ->type_name("L");
-        addNumber(s, "--gravity", p.gravity, numbersFrom(0.0),
+        addNumber(s, "--gravity", p.gravity, table("plant.gravity"),
                   "gravity g [m/s^2], default " + shortest(d.gravity))
             ->type_name("G");
         s.footer("Prints CSV t,x,x_dot,theta,theta_dot: the initial state, then one row per control "

@@ -246,6 +246,73 @@ private:
 };
 } // namespace
 
+namespace {
+/// Keeps the string value of one top-level key; builds nothing.
+class TopLevelString final : public nlohmann::json_sax<json> {
+public:
+    explicit TopLevelString(const std::string& key) : key_(key) {}
+    bool null() override { return value(); }
+    bool boolean(bool) override { return value(); }
+    bool number_integer(number_integer_t) override { return value(); }
+    bool number_unsigned(number_unsigned_t) override { return value(); }
+    bool number_float(number_float_t, const string_t&) override { return value(); }
+    bool string(string_t& v) override
+    {
+        if (depth_ == 1 && atKey_)
+            found = v;
+        return value();
+    }
+    bool binary(binary_t&) override { return value(); }
+    bool start_object(std::size_t) override { return open(); }
+    bool end_object() override { return close(); }
+    bool start_array(std::size_t) override { return open(); }
+    bool end_array() override { return close(); }
+    bool key(string_t& k) override
+    {
+        atKey_ = depth_ == 1 && k == key_;
+        return true;
+    }
+    bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override
+    {
+        error = e.what();
+        return false;
+    }
+    std::optional<std::string> found;
+    std::string error;
+
+private:
+    bool value()
+    {
+        if (depth_ == 1)
+            atKey_ = false;
+        return true;
+    }
+    bool open()
+    {
+        value();
+        return ++depth_ <= kMaxJsonDepth;
+    }
+    bool close()
+    {
+        --depth_;
+        return true;
+    }
+    const std::string& key_;
+    int depth_ = 0;
+    bool atKey_ = false;
+};
+} // namespace
+
+std::optional<std::string> topLevelString(const std::string& text, const std::string& key, const std::string& what)
+{
+    TopLevelString scan(key);
+    if (!json::sax_parse(text, &scan))
+        throw FileError(what + (scan.error.empty() ? " nests arrays or objects more than " + std::to_string(kMaxJsonDepth)
+                                                         + " levels deep"
+                                                   : " is not valid JSON: " + cut(scan.error)));
+    return scan.found;
+}
+
 json parseJson(const std::string& text, const std::string& what, const JsonShape& shape)
 {
     std::string problem;

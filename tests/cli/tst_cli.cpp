@@ -726,11 +726,10 @@ private slots:
             {"--metrics", dir.filePath("no/such/m.csv")},
         };
         for (const QStringList& extra : bad) {
-            QElapsedTimer clock;
-            clock.start();
             const Run r = cli(QStringList{"train", "--preset", p, "--save-agent", agent, "--out", result} + extra);
             QVERIFY2(r.code != 0, qPrintable(extra.join(' ')));
-            QVERIFY2(clock.elapsed() < 5000, qPrintable(extra.join(' ') + " trained first"));
+            // A run that trained first would print its result before the write failed.
+            QVERIFY2(r.out.isEmpty(), qPrintable(extra.join(' ') + " trained first"));
             QVERIFY(!QFile::exists(agent));
             QVERIFY(!QFile::exists(result));
         }
@@ -755,7 +754,9 @@ private slots:
         // 100,000 nested arrays: refused at once, in a short message.
         QFile deep(dir.filePath("deep.json"));
         QVERIFY(deep.open(QIODevice::WriteOnly));
-        deep.write("{\"description\": " + QByteArray(100000, '[') + QByteArray(100000, ']') + "}");
+        // Under a key every kind of file may have at its top ("engine" for an agent), so that the
+        // depth is what is refused.
+        deep.write("{\"engine\": " + QByteArray(100000, '[') + QByteArray(100000, ']') + "}");
         deep.close();
         for (const QStringList& args : QList<QStringList>{{"train", "--preset", deep.fileName()},
                                                            {"evaluate", "--agent", deep.fileName()},

@@ -116,6 +116,31 @@ private slots:
         QCOMPARE(cli(d, {"train", "--preset", "p.json", "--steps", "10", "--out", "/dev/null", "--metrics", "/dev/null"}).code, 0);
     }
 
+    // simulate takes the parameter table's ranges and a force within plant.force_max's: what
+    // printed "-nan" rows before is refused, naming the option.
+    void simulateTakesThePlantsRanges_data()
+    {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("huge forces") << QStringList{"--forces", "1e308,-1e308"} << "--forces";
+        QTest::newRow("huge pole mass") << QStringList{"--forces", "1", "--pole-mass", "1e300"} << "--pole-mass";
+        QTest::newRow("hexadecimal") << QStringList{"--forces", "0x10"} << "--forces";
+        QTest::newRow("huge state") << QStringList{"--forces", "1", "--state", "0,1e300,0,0"} << "--state";
+    }
+
+    void simulateTakesThePlantsRanges()
+    {
+        QFETCH(QStringList, args);
+        QFETCH(QString, message);
+        QStringList all{"simulate", "--rate", "50"};
+        if (!args.contains("--state"))
+            all << "--state" << "0,0,0.1,0";
+        const Result r = cli(dir_.path(), all + args);
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains(message) && r.err.contains("out of range") != r.err.contains("not a number"),
+                 qPrintable(r.err));
+    }
+
     // `sweep ... --out F | head -c1`: the file is written before standard output, so a reader
     // that stops early costs nothing.
     void closedStandardOutputLosesNoFile()

@@ -16,6 +16,7 @@
 
 #include <cstddef>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,12 @@ nlohmann::json parseJson(const std::string& text, const std::string& what, const
 /// Reads and parses a JSON file; `kind` names what it is ("preset", "agent file", ...).
 /// Throws FileError.
 nlohmann::json readJsonFile(const std::string& path, const std::string& kind, const JsonShape& shape = {});
+
+/// The string value of a top-level key of a JSON document, found in a pass that builds nothing
+/// (what kind of file it is, for a caller that must not build a large document to know);
+/// nullopt when the document has no such key or it is not a string. Throws FileError when the
+/// text is not JSON.
+std::optional<std::string> topLevelString(const std::string& text, const std::string& key, const std::string& what);
 
 /// Reads a whole file (at most kMaxJsonFileBytes). Throws FileError.
 std::string readFile(const std::string& path, const std::string& kind);
