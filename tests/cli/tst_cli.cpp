@@ -311,10 +311,10 @@ private slots:
         };
         const QList<Spec> specs = {
             {simulate, "--rate", "0.5", "a number in [1, 1000] Hz", false},
-            {simulate, "--cart-mass", "0", "a number > 0", false},
-            {simulate, "--pole-mass", "-0.1", "a number > 0", false},
-            {simulate, "--pole-length", "0", "a number > 0", false},
-            {simulate, "--gravity", "-9.8", "a number >= 0", false},
+            {simulate, "--cart-mass", "0", "a number in [0.001, 1000] kg", false},
+            {simulate, "--pole-mass", "-0.1", "a number in [1e-04, 1000] kg", false},
+            {simulate, "--pole-length", "0", "a number in [0.001, 100] m", false},
+            {simulate, "--gravity", "-9.8", "a number in [0, 100] m/s^2", false},
             {simulate, "--state", "0,0,0", "expected 4 values x,xdot,theta,thetadot", false},
             {simulate, "--forces", "0,1e999", "is out of range", false},
             {train, "--seed", "9007199254740993", "an integer in [0, 9007199254740992]", true},
