@@ -422,7 +422,8 @@ const char* g_argv0 = "hbac-cli";
 std::string resolvePreset(const std::string& name)
 {
     const std::string bundled = hbac::bundledPresetPath(name, presetsDirectory(g_argv0));
-    return std::filesystem::exists(bundled) ? bundled : name;
+    std::error_code e; // a name too long for the file system is no bundled preset; the loader says why
+    return std::filesystem::exists(bundled, e) ? bundled : name;
 }
 
 /// The preset with every --set applied, in order.

@@ -141,6 +141,25 @@ private slots:
                  qPrintable(r.err));
     }
 
+    // A name longer than the file system takes: a sentence naming it, exit 2 for an input and 1
+    // for an output, as for any file that cannot be opened or written.
+    void longNamesAreSaidInWords()
+    {
+        const QString d = dir_.path();
+        const QString name = QString(300, 'a');
+        for (const QStringList& args : QList<QStringList>{{"train", "--preset", name},
+                                                           {"evaluate", "--agent", name},
+                                                           {"merge", name},
+                                                           {"sweep", "--preset", name, "--seeds", "1-1"}}) {
+            const Result r = cli(d, args);
+            QCOMPARE(r.code, 2);
+            QVERIFY2(r.err.contains("cannot open") && r.err.contains("(300 characters): File name too long"), qPrintable(r.err));
+        }
+        const Result out = cli(d, {"train", "--preset", "p.json", "--out", name + ".json"});
+        QCOMPARE(out.code, 1);
+        QVERIFY2(out.err.contains("cannot write") && out.err.contains("File name too long"), qPrintable(out.err));
+    }
+
     // `sweep ... --out F | head -c1`: the file is written before standard output, so a reader
     // that stops early costs nothing.
     void closedStandardOutputLosesNoFile()
