@@ -9,6 +9,10 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include <csignal>
+#include <cstring>
+
+#include <signal.h>
 #include <unistd.h>
 
 namespace {
@@ -158,6 +162,41 @@ private slots:
         const Result out = cli(d, {"train", "--preset", "p.json", "--out", name + ".json"});
         QCOMPARE(out.code, 1);
         QVERIFY2(out.err.contains("cannot write") && out.err.contains("File name too long"), qPrintable(out.err));
+    }
+
+    // Every signal that ends the program and can be caught, delivered while a save is half
+    // done (the new file complete, not yet in place): the old file stays, the temporary goes.
+    void everySignalCleansItsTemporary_data()
+    {
+        QTest::addColumn<int>("signal");
+        for (const int sig : {SIGHUP, SIGUSR1, SIGUSR2, SIGPIPE, SIGALRM, SIGQUIT, SIGXCPU})
+            QTest::newRow(strsignal(sig)) << sig;
+    }
+
+    void everySignalCleansItsTemporary()
+    {
+        QFETCH(int, signal);
+        QTemporaryDir dir;
+        const QString a = dir.filePath("agent.json");
+        QFile f(a);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("old");
+        f.close();
+        QProcess p;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("HBAC_TEST_WRITE_PAUSE_MS", "60000"); // the write waits: the signal ends it
+        p.setProcessEnvironment(env);
+        p.start(QStringLiteral(HBAC_CLI), {"train", "--preset", QStringLiteral(HBAC_SOURCE_DIR "/presets/table1-case4-direct-50hz.json"),
+                                           "--steps", "100", "--save-agent", a});
+        QVERIFY(p.waitForStarted());
+        const QString tmp = dir.filePath(".agent.json.tmp-" + QString::number(p.processId()));
+        QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(tmp), 600000);
+        QCOMPARE(::kill(static_cast<pid_t>(p.processId()), signal), 0);
+        QVERIFY(p.waitForFinished(-1));
+        QCOMPARE(p.exitStatus(), QProcess::CrashExit);
+        QVERIFY(!QFile::exists(tmp));
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QCOMPARE(f.readAll(), QByteArray("old"));
     }
 
     // `sweep ... --out F | head -c1`: the file is written before standard output, so a reader
