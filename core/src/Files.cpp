@@ -179,18 +179,23 @@ void onSignal(int sig)
 } // namespace
 
 namespace {
-/// A first pass over JSON text that builds nothing: it counts values and depth and checks the
-/// top-level keys, so a document that would be refused costs about its size, not the tens of
-/// times more its tree would take.
-class Bounds final : public nlohmann::json_sax<json> {
+/// A pass over JSON text that builds nothing: it counts values and depth, checks the top-level
+/// keys, and keeps the string value of one top-level key, so a document that would be refused
+/// costs about its size, not the tens of times more its tree would take.
+class Scan final : public nlohmann::json_sax<json> {
 public:
-    Bounds(const JsonShape& shape, std::string& problem) : shape_(shape), problem_(problem) {}
+    Scan(const JsonShape& shape, std::string keep = {}) : shape_(shape), keep_(std::move(keep)) {}
     bool null() override { return value(); }
     bool boolean(bool) override { return value(); }
     bool number_integer(number_integer_t) override { return value(); }
     bool number_unsigned(number_unsigned_t) override { return value(); }
     bool number_float(number_float_t, const string_t&) override { return value(); }
-    bool string(string_t&) override { return value(); }
+    bool string(string_t& v) override
+    {
+        if (depth_ == 1 && atKept_)
+            kept = v;
+        return value();
+    }
     bool binary(binary_t&) override { return value(); }
     bool start_object(std::size_t) override { return open(); }
     bool end_object() override { return close(); }
@@ -198,8 +203,10 @@ public:
     bool end_array() override { return close(); }
     bool key(string_t& k) override
     {
-        if (depth_ == 1 && !shape_.topKeys.empty()
-            && std::find(shape_.topKeys.begin(), shape_.topKeys.end(), k) == shape_.topKeys.end())
+        if (depth_ != 1)
+            return true;
+        atKept_ = !keep_.empty() && k == keep_;
+        if (!shape_.topKeys.empty() && std::find(shape_.topKeys.begin(), shape_.topKeys.end(), k) == shape_.topKeys.end())
             return refuse("has an unknown key " + hbac::quoted(k) + " (it takes " + list() + ")");
         return true;
     }
@@ -208,18 +215,25 @@ public:
         return refuse("is not valid JSON: " + cut(e.what()));
     }
 
+    std::string problem;             ///< why the text is refused; empty when it is not
+    std::optional<std::string> kept; ///< the kept key's string value
+
 private:
     bool value()
     {
+        if (depth_ == 1)
+            atKept_ = false;
         if (++values_ > shape_.maxValues)
             return refuse("holds more than " + std::to_string(shape_.maxValues) + " values");
         return true;
     }
     bool open()
     {
+        if (!value())
+            return false;
         if (++depth_ > kMaxJsonDepth)
             return refuse("nests arrays or objects more than " + std::to_string(kMaxJsonDepth) + " levels deep");
-        return value();
+        return true;
     }
     bool close()
     {
@@ -228,8 +242,8 @@ private:
     }
     bool refuse(const std::string& why)
     {
-        if (problem_.empty())
-            problem_ = why;
+        if (problem.empty())
+            problem = why;
         return false;
     }
     std::string list() const
@@ -240,85 +254,32 @@ private:
         return out;
     }
     const JsonShape& shape_;
-    std::string& problem_;
+    std::string keep_;
     std::size_t values_ = 0;
     int depth_ = 0;
+    bool atKept_ = false;
 };
-} // namespace
 
-namespace {
-/// Keeps the string value of one top-level key; builds nothing.
-class TopLevelString final : public nlohmann::json_sax<json> {
-public:
-    explicit TopLevelString(const std::string& key) : key_(key) {}
-    bool null() override { return value(); }
-    bool boolean(bool) override { return value(); }
-    bool number_integer(number_integer_t) override { return value(); }
-    bool number_unsigned(number_unsigned_t) override { return value(); }
-    bool number_float(number_float_t, const string_t&) override { return value(); }
-    bool string(string_t& v) override
-    {
-        if (depth_ == 1 && atKey_)
-            found = v;
-        return value();
-    }
-    bool binary(binary_t&) override { return value(); }
-    bool start_object(std::size_t) override { return open(); }
-    bool end_object() override { return close(); }
-    bool start_array(std::size_t) override { return open(); }
-    bool end_array() override { return close(); }
-    bool key(string_t& k) override
-    {
-        atKey_ = depth_ == 1 && k == key_;
-        return true;
-    }
-    bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override
-    {
-        error = e.what();
-        return false;
-    }
-    std::optional<std::string> found;
-    std::string error;
-
-private:
-    bool value()
-    {
-        if (depth_ == 1)
-            atKey_ = false;
-        return true;
-    }
-    bool open()
-    {
-        value();
-        return ++depth_ <= kMaxJsonDepth;
-    }
-    bool close()
-    {
-        --depth_;
-        return true;
-    }
-    const std::string& key_;
-    int depth_ = 0;
-    bool atKey_ = false;
-};
+/// Runs `scan` over `text`; throws FileError naming `what` when it refuses the text.
+void run(Scan& scan, const std::string& text, const std::string& what)
+{
+    if (!json::sax_parse(text, &scan) || !scan.problem.empty())
+        throw FileError(what + " " + (scan.problem.empty() ? std::string("is not valid JSON") : scan.problem));
+}
 } // namespace
 
 std::optional<std::string> topLevelString(const std::string& text, const std::string& key, const std::string& what)
 {
-    TopLevelString scan(key);
-    if (!json::sax_parse(text, &scan))
-        throw FileError(what + (scan.error.empty() ? " nests arrays or objects more than " + std::to_string(kMaxJsonDepth)
-                                                         + " levels deep"
-                                                   : " is not valid JSON: " + cut(scan.error)));
-    return scan.found;
+    const JsonShape any;
+    Scan scan(any, key);
+    run(scan, text, what);
+    return scan.kept;
 }
 
 json parseJson(const std::string& text, const std::string& what, const JsonShape& shape)
 {
-    std::string problem;
-    Bounds bounds(shape, problem);
-    if (!json::sax_parse(text, &bounds) || !problem.empty())
-        throw FileError(what + " " + (problem.empty() ? std::string("is not valid JSON") : problem));
+    Scan scan(shape);
+    run(scan, text, what);
     try {
         return json::parse(text);
     } catch (const json::exception& e) {
