@@ -423,7 +423,7 @@ void MainWindow::showSnapshot(const Snapshot& s)
     else if (s.finished && s.success)
         state = tr("Finished: success in trial %1").arg(s.trials);
     else if (s.finished && !s.divergence.isEmpty())
-        state = tr("Stopped: the run diverged (%1)").arg(s.divergence);
+        state = tr("Diverged: %1").arg(s.divergence);
     else if (s.finished)
         state = tr("Finished: no success, %1 reached (%2 trials)").arg(s.endedBy).arg(s.trials);
     else
@@ -445,8 +445,7 @@ void MainWindow::showSnapshot(const Snapshot& s)
         loggedFinish_ = true;
         if (!s.divergence.isEmpty()) {
             logEvent(tr("diverged: %1").arg(s.divergence));
-            showStatus(tr("The run diverged: %1. Its agent cannot be saved; lower a learning rate and "
-                          "Reset (Ctrl+R).").arg(s.divergence), 0);
+            showStatus(tr("Lower a learning rate and Reset (Ctrl+R): a diverged run's agent cannot be saved"), 0);
         } else {
             logEvent(s.success ? tr("finished: success") : tr("finished: no success (%1)").arg(s.endedBy));
         }

@@ -738,8 +738,8 @@ private slots:
         QVERIFY2(s.divergence.startsWith("critic output not finite at step "), qPrintable(s.divergence));
         QVERIFY(!s.running);
         QVERIFY(std::isfinite(s.state.x) && std::isfinite(s.state.theta));
-        QTRY_VERIFY_WITH_TIMEOUT(state->text().contains("Stopped: the run diverged (critic output not finite at step"), 5000);
-        QVERIFY(w.statusBar()->currentMessage().contains("diverged") || w.statusBar()->toolTip().contains("diverged"));
+        QTRY_VERIFY_WITH_TIMEOUT(state->text().contains("Diverged: critic output not finite at step"), 5000);
+        QVERIFY(w.statusBar()->currentMessage().contains("diverged run's agent cannot be saved"));
         QSignalSpy saved(&w, &MainWindow::agentSaved);
         w.saveAgent(path);
         QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 5000);
