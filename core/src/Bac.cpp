@@ -8,13 +8,16 @@
 
 namespace hbac {
 
-const char* Bac::nonFiniteNetwork() const
+const char* Bac::nonFiniteNetwork(bool learning, bool modelLearns) const
 {
-    if (!actionNetwork().net().allFinite())
+    const auto bad = [learning](const GaussianNet& n, bool learns) {
+        return learning ? learns && !n.weights().allFinite() : !n.allFinite();
+    };
+    if (bad(actionNetwork().net(), actionLearning))
         return "action network weights";
-    if (!criticNetwork().net().allFinite())
+    if (bad(criticNetwork().net(), criticLearning))
         return "critic network weights";
-    if (modelNetwork() && !modelNetwork()->net().allFinite())
+    if (modelNetwork() && bad(modelNetwork()->net(), modelLearns))
         return "model network weights";
     return nullptr;
 }

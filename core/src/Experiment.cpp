@@ -227,7 +227,7 @@ const StepInfo& Experiment::step()
     info_.trialEnded = failed || stepInTrial_ >= config_.experiment.success_steps || budgetSpent;
     state_ = next;
     if (info_.trialEnded) {
-        if (const char* net = bac.nonFiniteNetwork()) {
+        if (const char* net = bac.nonFiniteNetwork(true)) {
             diverge(net);
             return info_;
         }

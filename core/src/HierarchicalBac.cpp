@@ -537,11 +537,12 @@ void HierarchicalBac::stopRun(const char* endedBy, bool measure)
 
 bool HierarchicalBac::divergedNetworks()
 {
-    for (int i = 0; i < levelCount(); ++i)
-        if (const char* net = levels_[static_cast<std::size_t>(i)].bac->nonFiniteNetwork()) {
-            diverge(std::string(net) + " of level " + std::to_string(i + 1));
-            return true;
-        }
+    // Only the level the phase trains changes its weights, and only its learning networks.
+    const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
+    if (const char* net = levels_[static_cast<std::size_t>(ph.level)].bac->nonFiniteNetwork(true, ph.kind == PhaseKind::Model)) {
+        diverge(std::string(net) + " of level " + std::to_string(ph.level + 1));
+        return true;
+    }
     return false;
 }
 

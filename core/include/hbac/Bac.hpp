@@ -89,8 +89,11 @@ public:
     void restartExploration() { holdLeft_ = 0; }
 
     /// The first network holding a non-finite weight or momentum term ("action network weights",
-    /// "critic network weights", "model network weights"), or null when all are finite.
-    const char* nonFiniteNetwork() const;
+    /// "critic network weights", "model network weights"), or null when all are finite. With
+    /// `learning`, only the weights of the networks that learn now (the action and critic
+    /// networks by their flags, the model when `modelLearns`): what a trial can have changed,
+    /// checked at its end at a cost the step rate does not feel.
+    const char* nonFiniteNetwork(bool learning = false, bool modelLearns = false) const;
 
     /// Which networks learn (phases freeze them).
     bool actionLearning = true;

@@ -161,7 +161,7 @@ private:
     /// Ends the phase under way and those after it unsuccessful, `endedBy`, cutting the trial
     /// under way (its δ_i and diversity measured when `measure`).
     void stopRun(const char* endedBy, bool measure);
-    /// Ends the run "diverged" when a level's network holds a non-finite number.
+    /// Ends the run "diverged" when a weight of a network the phase trains is not finite.
     bool divergedNetworks();
     /// Forgets a model phase's samples and its stopping checks (a phase ends, or the run).
     void clearModelSamples();
