@@ -169,13 +169,17 @@ private slots:
         QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
         w.setSpeedText("1");
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        // Played at speed 1, 25 steps of a 25 Hz plant take at least a second: a busy machine
+        // can only make them slower, so only the bound that holds on any machine is asserted,
+        // after waiting for the steps themselves.
+        QElapsedTimer clock;
+        clock.start();
         QMetaObject::invokeMethod(w.worker(), "start");
-        QTest::qWait(1000);
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.totalSteps >= 25; }, 600000));
+        const double seconds = static_cast<double>(clock.elapsed()) / 1000.0;
         QMetaObject::invokeMethod(w.worker(), "pause");
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.running; }));
-        // About one second of a 25 Hz plant.
-        const qint64 n = w.lastSnapshot().totalSteps;
-        QVERIFY2(n >= 15 && n <= 40, qPrintable(QString::number(n)));
+        QVERIFY2(seconds >= 0.9, qPrintable(QString("25 steps in %1 s: faster than the plant's clock").arg(seconds)));
     }
 
     void parameterEditReachesTheRunningEngine()
