@@ -729,9 +729,12 @@ int cmdSweep(const SweepOptions& o)
         if (o.out)
             writeFileAtomically(*o.out, out.dump(2) + "\n");
         std::cout << hbac::sweepMarkdown(out) << std::flush;
-        return 0;
+    } else {
+        emit(out, o.out);
     }
-    emit(out, o.out);
+    // What finished is written; the exit status says that not everything did.
+    if (out.contains("error"))
+        throw std::runtime_error(out["error"].get<std::string>());
     return 0;
 }
 

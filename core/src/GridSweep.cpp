@@ -15,6 +15,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
+#include <atomic>
+#include <new>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -424,7 +427,16 @@ json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
                 units.push_back(Unit{c, s, {}});
     if (control)
         control->total = static_cast<int>(units.size());
+    // An experiment that runs out of memory is left out and said so in the output (its
+    // "error"), the others still run: never an abort. HBAC_TEST_OUT_OF_MEMORY_AT=K makes unit K
+    // fail so (tests).
+    std::atomic<int> outOfMemory{0};
+    const char* failAt = std::getenv("HBAC_TEST_OUT_OF_MEMORY_AT");
+    const long long failUnit = failAt ? std::atoll(failAt) : -1;
     parallelFor(units.size(), jobs, [&](std::size_t i) {
+      try {
+        if (static_cast<long long>(i) == failUnit)
+            throw std::bad_alloc();
         if (control && control->cancel)
             return;
         // Runs `t` to its end; false when the sweep was cancelled first (the unit is left out).
@@ -497,6 +509,10 @@ json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
         units[i].result = std::move(r);
         if (control)
             ++control->finished;
+      } catch (const std::bad_alloc&) {
+        units[i].result = json();
+        ++outOfMemory;
+      }
     });
     std::vector<json> runsPerCell(cells.size(), json::array());
     for (auto& u : units)
@@ -505,6 +521,9 @@ json runGridSweep(const GridSweepSpec& spec, int jobs, SweepControl* control)
     json out = assemble(specJson(spec), cells, runsPerCell);
     if (control && control->cancel)
         out["cancelled"] = true;
+    if (outOfMemory > 0)
+        out["error"] = "out of memory in " + std::to_string(outOfMemory.load()) + " of " + std::to_string(units.size())
+            + " experiments, which are left out: run fewer at once (--jobs) or with a smaller configuration";
     if (spec.shardCount > 1)
         out["shard"] = std::to_string(spec.shardIndex) + "/" + std::to_string(spec.shardCount);
     return out;
@@ -727,6 +746,8 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
         const json& s = shards[i];
         if (!s.is_object() || !s.contains("shard") || !s["shard"].is_string())
             bad(i, "not the output of `sweep --shard I/N` (no field 'shard')");
+        if (s.contains("error"))
+            bad(i, "is incomplete: " + (s["error"].is_string() ? s["error"].get<std::string>() : s["error"].dump()));
         if (!s.contains("preset") || !s["preset"].is_string() || !s.contains("seeds") || !s["seeds"].is_string()
             || !s.contains("grid") || !s["grid"].is_array())
             bad(i, "not a sweep output (fields 'preset', 'seeds' and 'grid')");

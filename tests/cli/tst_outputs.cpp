@@ -5,6 +5,7 @@
 #include <QCryptographicHash>
 #include <QFile>
 #include <QJsonDocument>
+#include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -197,6 +198,26 @@ private slots:
         QVERIFY(!QFile::exists(tmp));
         QVERIFY(f.open(QIODevice::ReadOnly));
         QCOMPARE(f.readAll(), QByteArray("old"));
+    }
+
+    // An experiment that runs out of memory: exit 1 naming it, the rest of the sweep written.
+    void outOfMemoryIsAnErrorAndKeepsTheRest()
+    {
+        QProcess p;
+        p.setWorkingDirectory(dir_.path());
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("HBAC_TEST_OUT_OF_MEMORY_AT", "0");
+        p.setProcessEnvironment(env);
+        p.start(QStringLiteral(HBAC_CLI), {"sweep", "--preset", "p.json", "--seeds", "1-3", "--set", "experiment.max_trials=5",
+                                           "--out", "partial.json"});
+        QVERIFY(p.waitForFinished(-1));
+        QCOMPARE(p.exitCode(), 1);
+        QVERIFY(QString::fromUtf8(p.readAllStandardError()).contains("out of memory in 1 of 3 experiments"));
+        QFile f(dir_.filePath("partial.json"));
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(f.readAll()).object();
+        QCOMPARE(o.value("experiments").toInt(), 2);
+        QVERIFY(o.value("error").toString().contains("left out"));
     }
 
     // `sweep ... --out F | head -c1`: the file is written before standard output, so a reader

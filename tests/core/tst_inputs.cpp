@@ -84,6 +84,30 @@ private slots:
         QCOMPARE(other, std::string("named"));
     }
 
+    // An experiment of a sweep that runs out of memory is left out and said so; the others
+    // finish, and merge refuses the incomplete shard.
+    void sweepOutOfMemoryKeepsTheRest()
+    {
+        GridSweepSpec spec;
+        spec.preset = "table1-case4-direct-50hz";
+        spec.base = preset("table1-case4-direct-50hz");
+        spec.base.experiment.max_trials = 5;
+        spec.firstSeed = 1;
+        spec.lastSeed = 4;
+        spec.shardCount = 2;
+        qputenv("HBAC_TEST_OUT_OF_MEMORY_AT", "1");
+        const json out = runGridSweep(spec, 2);
+        qunsetenv("HBAC_TEST_OUT_OF_MEMORY_AT");
+        QCOMPARE(out["runs"].size(), std::size_t{1});
+        QCOMPARE(out["runs"][0]["seed"].get<int>(), 1);
+        QVERIFY2(out["error"].get<std::string>().find("out of memory in 1 of 2 experiments") != std::string::npos,
+                 out["error"].dump().c_str());
+        spec.shardIndex = 2;
+        const json other = runGridSweep(spec, 2);
+        QVERIFY(!other.contains("error"));
+        QVERIFY(errorOf([&] { mergeSweeps({out, other}); }).find("is incomplete: out of memory") != std::string::npos);
+    }
+
     void agentsAreReadStrictly_data()
     {
         QTest::addColumn<QString>("edit");
