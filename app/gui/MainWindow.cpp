@@ -397,8 +397,24 @@ bool MainWindow::pauseAndShow()
     return wasRunning;
 }
 
+QString MainWindow::overwritesInput(const QString& path, bool agent) const
+{
+    // Saving an agent over the agent it was loaded from is the documented resume in place.
+    if (presetPath_.isEmpty() || (agent && loadedAgent_))
+        return {};
+    if (!hbac::sameFile(QFile::encodeName(path).toStdString(), QFile::encodeName(presetPath_).toStdString()))
+        return {};
+    return tr("%1 is the %2 this run was opened from: writing it would destroy it; choose another file")
+        .arg(QFileInfo(path).fileName(), loadedAgent_ ? tr("agent file") : tr("preset"));
+}
+
 void MainWindow::saveAgent(const QString& path)
 {
+    if (const QString why = overwritesInput(path, true); !why.isEmpty()) {
+        showStatus(tr("Agent not saved: %1").arg(why), 10000);
+        emit agentSaved(path, why);
+        return;
+    }
     emit agentSaveRequested(path);
 }
 

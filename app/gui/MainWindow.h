@@ -86,6 +86,10 @@ public:
     ExperimentsPanel* experiments() const { return experiments_; }
     const Snapshot& lastSnapshot() const { return last_; }
     QString presetPath() const { return presetPath_; }
+    /// Why writing `path` would destroy the file this run was opened from (the preset, or the
+    /// agent file unless `agent`: an agent saved over its own file is the resume in place);
+    /// empty when it would not.
+    QString overwritesInput(const QString& path, bool agent) const;
     /// The recent files the settings hold, validated: at most kMaxRecent existing files, by
     /// absolute path.
     static QStringList recentFiles();

@@ -200,5 +200,10 @@ QStringList MainWindow::exportForPrint(const QString& folder, const TrainingPlot
 
 bool MainWindow::exportEvents(const QString& path, QString* error) const
 {
+    if (const QString why = overwritesInput(path, false); !why.isEmpty()) {
+        if (error)
+            *error = why;
+        return false;
+    }
     return TrainingPlots::writeBytes(path, (events_.join('\n') + '\n').toUtf8(), error);
 }

@@ -127,7 +127,11 @@ void MainWindow::buildActions()
     file->addAction(tr("Export cart-pole &frame…"), this, [this] {
         const QString path = QFileDialog::getSaveFileName(this, tr("Export frame"), "cart-pole.png",
                                                           "*.png");
-        if (!path.isEmpty())
+        if (path.isEmpty())
+            return;
+        if (const QString why = overwritesInput(path, false); !why.isEmpty())
+            showStatus(tr("Frame not written: %1").arg(why), 10000);
+        else
             view_->grab().save(path, "PNG");
     });
     file->addSeparator();

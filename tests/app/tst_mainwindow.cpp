@@ -718,6 +718,49 @@ private slots:
         QVERIFY(!start->isEnabled());
     }
 
+    // The window's outputs never destroy the file the run was opened from: an agent or the
+    // event log over the preset is refused and the preset kept; an agent over its own agent
+    // file is the resume in place.
+    void outputsNeverOverwriteTheOpenedFile()
+    {
+        QTemporaryDir dir;
+        const QString p = dir.filePath("mine.json");
+        QVERIFY(QFile::copy(preset("table1-case4-direct-50hz.json"), p));
+        QFile f(p);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QByteArray original = f.readAll();
+        f.close();
+        MainWindow w;
+        w.confirmDiscard = nullptr;
+        QVERIFY(w.openPreset(p, 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QSignalSpy saved(&w, &MainWindow::agentSaved);
+        w.saveAgent(dir.path() + "/./mine.json");
+        QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 5000);
+        QVERIFY2(saved.at(0).at(1).toString().contains("is the preset this run was opened from"),
+                 qPrintable(saved.at(0).at(1).toString()));
+        QString error;
+        QVERIFY(!w.exportEvents(p, &error));
+        QVERIFY2(error.contains("preset"), qPrintable(error));
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QCOMPARE(f.readAll(), original);
+        f.close();
+        // An agent file: saved over itself, as documented.
+        const QString agent = dir.filePath("agent.json");
+        w.saveAgent(agent);
+        QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 2, 5000);
+        QVERIFY(saved.at(1).at(1).toString().isEmpty());
+        QSignalSpy loaded(w.worker(), &TrainingWorker::loaded);
+        w.openFile(agent);
+        QTRY_VERIFY_WITH_TIMEOUT(loaded.count() == 1, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.presetPath() == agent, 5000);
+        w.saveAgent(agent);
+        QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 3, 5000);
+        QVERIFY2(saved.at(2).at(1).toString().isEmpty(), qPrintable(saved.at(2).at(1).toString()));
+        QVERIFY(!w.exportEvents(agent, &error));
+        QVERIFY2(error.contains("agent file"), qPrintable(error));
+    }
+
     // A run that diverges stops, says what went non-finite and where, shows the last finite
     // state, and its agent is refused with the file left as it was.
     void divergedRunStopsAndSaysSo()
