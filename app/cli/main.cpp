@@ -18,6 +18,7 @@
 #include "hbac/Numbers.hpp"
 #include "hbac/Roles.hpp"
 #include "hbac/Run.hpp"
+#include "hbac/StateJson.hpp"
 #include "hbac/PaperTables.hpp"
 #include "hbac/ResultTable.hpp"
 #include "hbac/Sweep.hpp"
@@ -1343,7 +1344,8 @@ CommandLine::CommandLine()
         addValue(s, "--state", simulate_.state,
                  [](const std::string& option, const std::string& text) {
                      return numberListValue(option, text, 4, "x,xdot,theta,thetadot",
-                                            numbersUpTo(-1e6, false, 1e6, "(a plant state's bound, as agent files')"));
+                                            numbersUpTo(-hbac::statejson::kMaxStateMagnitude, false, hbac::statejson::kMaxStateMagnitude,
+                                                        "(a plant state's bound, as agent files')"));
                  },
                  "initial state: cart position [m] and velocity [m/s], pole angle [rad] and rate "
                  "[rad/s]")

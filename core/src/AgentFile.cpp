@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 #include <unistd.h>
 
@@ -49,6 +50,15 @@ json upgradeFormat1(json engine, const Config& c)
     return engine;
 }
 
+/// The keys an agent file has at its top level (read twice: by the pass that builds nothing and
+/// by the loader).
+const std::vector<std::string>& agentKeys()
+{
+    static const std::vector<std::string> keys{"format", "format_version", "program_version", "seed",
+                                               "preset", "config", "engine"};
+    return keys;
+}
+
 /// The first key of `given` (a dotted path from `at`) that `known` does not have, comparing
 /// objects key by key and arrays element by element where their elements are objects or arrays.
 std::string firstUnknownKey(const json& given, const json& known, const std::string& at)
@@ -78,8 +88,7 @@ std::unique_ptr<Trainer> agentFromJsonUnchecked(const json& j)
     if (!j.contains("format") || j["format"] != "hbac-agent")
         throw AgentError("agent field 'format': this is not an HBAC agent file");
     for (auto it = j.begin(); it != j.end(); ++it)
-        if (it.key() != "format" && it.key() != "format_version" && it.key() != "program_version" && it.key() != "seed"
-            && it.key() != "preset" && it.key() != "config" && it.key() != "engine")
+        if (std::find(agentKeys().begin(), agentKeys().end(), it.key()) == agentKeys().end())
             throw AgentError("agent field '" + it.key() + "': unknown key (an agent has format, format_version, "
                              "program_version, seed, preset, config and engine)");
     std::int64_t version = 0;
@@ -228,8 +237,7 @@ std::unique_ptr<Trainer> loadAgent(const std::string& path)
     json j;
     try {
         j = readJsonFile(path, "agent file",
-                         JsonShape{JsonShape{}.maxValues,
-                                   {"format", "format_version", "program_version", "seed", "preset", "config", "engine"}});
+                         JsonShape{JsonShape{}.maxValues, agentKeys()});
     } catch (const FileError& e) {
         throw AgentError(e.what());
     }

@@ -199,9 +199,10 @@ const StepInfo& Experiment::step()
     ++totalSteps_;
     ++phases_.front().steps;
     // The first non-finite number ends the run before anything learns from it.
+    const char* state = nonFiniteState(next);
     const char* bad = !std::isfinite(y(0)) || !bac.cleanAction().allFinite() ? "level 1 action"
         : !std::isfinite(force)                                             ? "force"
-        : nonFiniteState(next)                                              ? nonFiniteState(next)
+        : state                                                             ? state
         : !std::isfinite(r)                                                 ? "reinforcement"
                                                                             : nullptr;
     if (bad) {
