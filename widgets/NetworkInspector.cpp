@@ -700,6 +700,7 @@ NetworkInspector::NetworkInspector(QWidget* parent)
     v->addWidget(context_);
     v->addWidget(stack_, 1);
 
+    timer_->setObjectName("refreshTimer");
     timer_->setInterval(250);
     connect(timer_, &QTimer::timeout, this, &NetworkInspector::onTimer);
     connect(level_, &QComboBox::currentIndexChanged, this, &NetworkInspector::selectionChanged);

@@ -5,6 +5,8 @@
 #include "TrainingWorker.h"
 
 #include "hbac/SweepReport.hpp"
+#include "hbac/AgentFile.hpp"
+#include "hbac/Config.hpp"
 #include "hbac/Trainer.hpp"
 
 #include <nlohmann/json.hpp>
@@ -12,6 +14,9 @@
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QEventLoop>
+#include <QFile>
+#include <QFileInfo>
+#include <QTemporaryDir>
 #include <QTimer>
 
 #include <algorithm>
@@ -158,4 +163,85 @@ int runGuiBench(double seconds, bool markdown)
     }
     std::cout << j.dump(2) << "\n";
     return 0;
+}
+
+int runOpenBench(QString path, bool markdown)
+{
+    // Without a file, the agent of docs/results.md: Table 2's Indirect hierarchy, seed 1, stopped
+    // in phase I with its 200,000 model samples and 60,000 held out, about 50 MB.
+    QTemporaryDir scratch;
+    if (path.isEmpty()) {
+        hbac::Config c = hbac::loadPreset(MainWindow::presetsDirectory().toStdString() + "/table2-indirect-erl.json");
+        hbac::setParameter(c, "bac.model.train_steps", "1000000");
+        hbac::setParameter(c, "phases.switching", "budget");
+        hbac::setParameter(c, "phases.model_validation_samples", "60000");
+        hbac::Trainer t(c, 1);
+        for (int i = 0; i < 270000 && !t.finished(); ++i)
+            t.step();
+        path = scratch.filePath("large-agent.json");
+        hbac::saveAgent(t, QFile::encodeName(path).toStdString());
+    }
+    MainWindow w;
+    w.confirmDiscard = nullptr;
+    w.setPersistView(false);
+    w.show();
+    QApplication::processEvents();
+
+    std::vector<double> latencies;
+    QElapsedTimer tick;
+    QTimer probe;
+    probe.setTimerType(Qt::PreciseTimer);
+    probe.setInterval(10);
+    QObject::connect(&probe, &QTimer::timeout, [&] {
+        if (tick.isValid())
+            latencies.push_back(std::max(0.0, static_cast<double>(tick.nsecsElapsed()) * 1e-6 - 10.0));
+        tick.restart();
+    });
+    QEventLoop loop;
+    QString refused;
+    bool shown = false;
+    QObject::connect(&w, &MainWindow::agentLoaded, &loop, [&] { shown = true; loop.quit(); });
+    QObject::connect(&w, &MainWindow::agentRejected, &loop, [&](const QString& m) { refused = m; loop.quit(); });
+    QObject::connect(&w, &MainWindow::presetRejected, &loop, [&](const QString& m) { refused = m; loop.quit(); });
+    QElapsedTimer clock;
+    clock.start();
+    probe.start();
+    // Asked from the event loop, as a menu or a drop would: the latency covers the request too.
+    QTimer::singleShot(0, &w, [&] {
+        if (!w.openFile(path) && refused.isEmpty()) {
+            refused = "not opened";
+            loop.quit();
+        }
+    });
+    loop.exec();
+    // The first snapshot of the loaded run reaches the window.
+    QApplication::processEvents();
+    const double seconds = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
+    probe.stop();
+    w.close();
+    std::sort(latencies.begin(), latencies.end());
+    nlohmann::json j;
+    j["file"] = scratch.isValid() && path.startsWith(scratch.path()) ? std::string("(generated) large-agent.json")
+                                                                     : path.toStdString();
+    j["bytes"] = QFileInfo(path).size();
+    j["opened"] = shown && refused.isEmpty();
+    if (!refused.isEmpty())
+        j["error"] = refused.toStdString();
+    j["seconds_to_shown"] = seconds;
+    j["timer_latency_p99_ms"] = latencies.empty() ? 0.0
+        : latencies[std::min(latencies.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(latencies.size())))];
+    j["timer_latency_max_ms"] = latencies.empty() ? 0.0 : latencies.back();
+    j["timer_samples"] = latencies.size();
+    if (markdown) {
+        const auto n = [](double v, int digits = 0) { return hbac::groupedNumber(v, digits); };
+        std::cout << "| agent file | opened | request to run shown | GUI timer latency p99 / max |\n"
+                     "|---|---|---|---|\n"
+                  << "| " << n(static_cast<double>(j["bytes"].get<qint64>()) / 1e6, 1) << " MB | "
+                  << (j["opened"].get<bool>() ? "yes" : "no") << " | " << n(seconds, 1) << " s | "
+                  << n(j["timer_latency_p99_ms"].get<double>(), 1) << " / "
+                  << n(j["timer_latency_max_ms"].get<double>(), 1) << " ms |\n" << std::flush;
+    } else {
+        std::cout << j.dump(2) << "\n";
+    }
+    return j["opened"].get<bool>() ? 0 : 1;
 }

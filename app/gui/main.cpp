@@ -1,6 +1,6 @@
 // hbac: the HBAC Workbench desktop program.
 //   hbac [FILE] [--preset NAME] [--seed N] [--autostart] [--speed max|X]
-//        [--screenshot PNG --after SECONDS] [--quit-after SECONDS] [--bench [--seconds S]]
+//        [--screenshot PNG --after SECONDS] [--quit-after SECONDS] [--bench [--seconds S]] [--bench-open [FILE]]
 // Without a display (no DISPLAY, WAYLAND_DISPLAY or QT_QPA_PLATFORM) it runs the preset headless
 // and prints its result as JSON, as `hbac-cli train` does.
 
@@ -117,8 +117,11 @@ int main(int argc, char** argv)
     QCommandLineOption quitOpt("quit-after", "quit after this many seconds", "SECONDS");
     QCommandLineOption benchOpt("bench", "measure training speed with the window open and the GUI "
                                          "thread's responsiveness; prints JSON");
+    QCommandLineOption benchOpenOpt("bench-open", "measure how long the window takes to open the agent "
+                                                  "FILE (without FILE: a 50 MB agent it writes first) and its "
+                                                  "responsiveness meanwhile; prints JSON");
     QCommandLineOption secondsOpt("seconds", "length of the bench", "S", "6");
-    QCommandLineOption markdownOpt("markdown", "with --bench: print a table (Markdown) instead of JSON");
+    QCommandLineOption markdownOpt("markdown", "with --bench or --bench-open: print a table (Markdown) instead of JSON");
     QCommandLineOption versionOpt("version", "print the version");
     QCommandLineOption panelOpt("panel", "bring a panel to the front: " + MainWindow::panelNames().join(", "),
                                 "NAME");
@@ -131,7 +134,7 @@ int main(int argc, char** argv)
     QCommandLineOption themeOpt("theme", "system, light or dark", "THEME");
     QCommandLineOption zoomOpt("zoom", "zoom factor of text and lines, 0.5 to 3", "FACTOR");
     cli.addOptions({presetOpt, seedOpt, autostartOpt, speedOpt, shotOpt, afterOpt, quitOpt,
-                    benchOpt, secondsOpt, markdownOpt, versionOpt, panelOpt, sweepOpt, gridOpt, reproduceOpt, studyOpt, presenterOpt,
+                    benchOpt, benchOpenOpt, secondsOpt, markdownOpt, versionOpt, panelOpt, sweepOpt, gridOpt, reproduceOpt, studyOpt, presenterOpt,
                     themeOpt, zoomOpt});
     cli.process(app);
 
@@ -146,10 +149,12 @@ int main(int argc, char** argv)
     // it ends), and never opens a dialog.
     const bool scripted = cli.isSet(shotOpt) || cli.isSet(quitOpt);
     QTemporaryDir scriptedSettings;
-    if (scripted || cli.isSet(benchOpt)) {
+    if (scripted || cli.isSet(benchOpt) || cli.isSet(benchOpenOpt)) {
         QSettings::setDefaultFormat(QSettings::IniFormat);
         QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, scriptedSettings.path());
     }
+    if (cli.isSet(benchOpenOpt))
+        return runOpenBench(cli.positionalArguments().value(0), cli.isSet(markdownOpt));
     if (cli.isSet(benchOpt))
         return runGuiBench(cli.value(secondsOpt).toDouble(), cli.isSet(markdownOpt));
     MainWindow w;

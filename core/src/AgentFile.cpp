@@ -215,6 +215,9 @@ void saveAgent(const Trainer& t, const std::string& path)
     if (const auto& d = t.run().divergence())
         throw AgentError("agent not saved to " + quoted(path) + ": the run diverged (" + d->what
                          + " not finite at step " + std::to_string(d->step) + "); the file is left as it was");
+    if (const std::string why = t.run().plant().beyondReach(t.run().state()); !why.empty())
+        throw AgentError("agent not saved to " + quoted(path) + ": the plant state's " + why
+                         + "; the file is left as it was");
     const json j = agentToJson(t);
     // A diverged run is not an agent: nothing is written, and a file already there stays as it was.
     if (const std::string where = firstUnreadable(j); !where.empty()) {

@@ -1,5 +1,7 @@
 #include "hbac/CartPole.hpp"
 
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -125,6 +127,22 @@ double CartPole::force(double y) const
 bool CartPole::failed(const State& s) const
 {
     return !(std::abs(s.theta) <= thetaLimit_ && std::abs(s.x) <= p_.x_limit);
+}
+
+std::string CartPole::beyondReach(const State& s) const
+{
+    auto text = [](double v) {
+        std::ostringstream o;
+        o << v;
+        return o.str();
+    };
+    if (!(std::abs(s.x) <= kReachFactor * p_.x_limit))
+        return "x = " + text(s.x) + " is beyond " + text(kReachFactor) + " x plant.x_limit (" + text(p_.x_limit)
+            + "), where no trial reaches";
+    if (!(std::abs(s.theta) <= kReachFactor * thetaLimit_))
+        return "theta = " + text(s.theta) + " rad is beyond " + text(kReachFactor) + " x plant.theta_limit_deg ("
+            + text(thetaLimit_) + " rad), where no trial reaches";
+    return {};
 }
 
 double CartPole::energy(const State& s) const

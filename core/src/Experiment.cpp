@@ -451,6 +451,8 @@ Experiment::State Experiment::runState() const
 void Experiment::setRunState(const State& s)
 {
     using statejson::fail;
+    if (const std::string why = plant_.beyondReach(s.state); !why.empty())
+        fail("state", why);
     // The invariants of every point a run can be saved at: before its first step, within a
     // trial, and after its last trial (success or the trial limit). The limits themselves
     // (experiment.success_steps, max_trials) can be edited while a run goes on, so a state is

@@ -796,6 +796,8 @@ HierarchicalBac::State HierarchicalBac::runState() const
 void HierarchicalBac::setRunState(const State& s)
 {
     using statejson::fail;
+    if (const std::string why = plant_.beyondReach(s.state); !why.empty())
+        fail("state", why);
     using statejson::requireSize;
     const auto nPhases = phases_.size();
     // The invariants of every point a run can be saved at, from before its first step to after

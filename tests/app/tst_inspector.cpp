@@ -65,7 +65,8 @@ hbac::NetworkView look(const hbac::Trainer& t, int level, NetworkKind kind, int 
 /// Lets pending layout requests run (before a screenshot).
 void settle()
 {
-    QTest::qWait(30);
+    QCoreApplication::sendPostedEvents();
+    QCoreApplication::processEvents();
 }
 
 bool sameState(const hbac::CartPoleState& a, const hbac::CartPoleState& b)
@@ -403,11 +404,13 @@ private slots:
             w.setPalette(light);
             w.setSliceAxes("theta-x");
         }
+        // Hidden, it asks for nothing: its refresh timer is stopped, and shown again it runs.
+        auto* refresh = w.findChild<QTimer*>("refreshTimer");
+        QVERIFY(refresh && refresh->isActive());
         w.hide();
-        const int before = static_cast<int>(requests.count());
-        QTest::qWait(200);
-        QCOMPARE(static_cast<int>(requests.count()), before);
+        QVERIFY(!refresh->isActive());
         w.show();
+        QVERIFY(refresh->isActive());
 
         // The action network of a hierarchy's level 1: the plan input makes five.
         hbac::Trainer two(twoLevel(), 6);

@@ -88,6 +88,23 @@ bool waitFor(MainWindow& w, const std::function<bool(const Snapshot&)>& pred, in
     }
     return pred(w.lastSnapshot());
 }
+/// Waits for every call already queued to the worker to have run and for what it sent back to
+/// have been delivered: after it, a check that something did *not* happen is not a race.
+void drain(MainWindow& w)
+{
+    for (int round = 0; round < 2; ++round) {
+        QMetaObject::invokeMethod(w.worker(), [] {}, Qt::BlockingQueuedConnection);
+        QCoreApplication::sendPostedEvents();
+        QCoreApplication::processEvents();
+    }
+}
+
+/// Lets pending layout, palette and paint requests run (no timer involved).
+void flushEvents()
+{
+    QCoreApplication::sendPostedEvents();
+    QCoreApplication::processEvents();
+}
 } // namespace
 
 class TestMainWindow : public QObject {
@@ -132,7 +149,7 @@ private slots:
         QTest::mouseClick(buttonFor(w, "pause"), Qt::LeftButton);
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.running; }));
         const qint64 paused = w.lastSnapshot().totalSteps;
-        QTest::qWait(200);
+        drain(w);
         QCOMPARE(w.worker()->stepsDone(), paused);
 
         QTest::mouseClick(buttonFor(w, "reset"), Qt::LeftButton);
@@ -519,7 +536,7 @@ private slots:
         QVERIFY(w.hasUnsavedTraining());
         w.findChild<QAction*>("reset")->trigger();
         QCOMPARE(asked, 1);
-        QTest::qWait(100);
+        drain(w);
         QCOMPARE(w.lastSnapshot().trials, 1); // not reset
         QTemporaryDir dir;
         QSignalSpy saved(&w, &MainWindow::agentSaved);
@@ -609,7 +626,7 @@ private slots:
         w.openFile(bad.fileName());
         QTRY_VERIFY_WITH_TIMEOUT(rejected.count() == 1, 5000);
         QVERIFY(rejected.first().at(0).toString().contains("engine"));
-        QTest::qWait(50);
+        drain(w);
         QCOMPARE(w.lastSnapshot().totalSteps, steps);
     }
 
@@ -1333,7 +1350,7 @@ private slots:
         w.askSavePath = [&target] { return target; };
 
         reset->trigger(); // Cancel
-        QTest::qWait(300);
+        drain(w);
         QCOMPARE(asked, QStringList{"Reset"});
         QCOMPARE(w.lastSnapshot().totalSteps, steps);
 
@@ -1346,7 +1363,7 @@ private slots:
         }
         QFile::setPermissions(target, QFileDevice::ReadOwner | QFileDevice::ReadGroup);
         reset->trigger();
-        QTest::qWait(300);
+        drain(w);
         QCOMPARE(w.lastSnapshot().totalSteps, steps);
         QVERIFY2(shown.size() == 2 && shown[1].contains("read-only.json") && shown[1].contains("kept"), qPrintable(shown.join(" | ")));
         {
@@ -1594,7 +1611,7 @@ private slots:
         QVERIFY2(shown[1].contains("bad-agent.json") && shown[1].contains("bac.gamma")
                      && shown[1].contains("The current run goes on"),
                  qPrintable(shown[1]));
-        QTest::qWait(50);
+        drain(w);
         QCOMPARE(w.presetPath(), preset("table1-case2-indirect-25hz.json"));
         QCOMPARE(w.windowTitle(), title);
         QCOMPARE(w.lastSnapshot().totalSteps, steps);
@@ -1660,7 +1677,7 @@ private slots:
             QSignalSpy loaded(w.worker(), &TrainingWorker::loaded);
             w.openFile(agent);
             QTRY_VERIFY_WITH_TIMEOUT(loaded.count() == 1, 5000);
-            QTest::qWait(50);
+            drain(w);
             QCOMPARE(QSettings().value("files/lastPreset").toString(), QFileInfo(p).absoluteFilePath());
             const QStringList recent = MainWindow::recentFiles();
             QVERIFY(recent.size() <= MainWindow::kMaxRecent);
@@ -1954,7 +1971,7 @@ private slots:
         // Clicking a cell opens its configuration in the interactive run.
         QVERIFY(w.showPanel("heatmap"));
         QCOMPARE(e->views()->currentWidget(), static_cast<QWidget*>(h));
-        QTest::qWait(50);
+        flushEvents();
         h->successPlot()->replot();
         QSignalSpy opened(e, &ExperimentsPanel::configurationRequested);
         // A cell opens any of its seeds: the list names each with its outcome.
@@ -2136,7 +2153,7 @@ private slots:
         auto lightness = [](QWidget* widget) { return widget->grab().toImage().pixelColor(3, 3).lightness(); };
         QVERIFY(lightness(w.view()) > 200);
         QVERIFY(w.setTheme("dark"));
-        QTest::qWait(50);
+        flushEvents();
         QVERIFY(lightness(w.view()) < 60);
         w.plots()->stepsPlot()->replot();
         QVERIFY(lightness(w.plots()->stepsPlot()) < 60);
@@ -2144,7 +2161,7 @@ private slots:
         QVERIFY(!w.setTheme("purple"));
         QCOMPARE(w.theme(), QString("dark"));
         QVERIFY(w.setTheme("light"));
-        QTest::qWait(50);
+        flushEvents();
         QVERIFY(lightness(w.view()) > 200);
         QVERIFY(w.setTheme("system"));
     }

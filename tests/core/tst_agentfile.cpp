@@ -188,6 +188,10 @@ private slots:
         QTest::newRow("huge size") << "huge" << "engine.levels[0].bac.model.W";
         QTest::newRow("weight near 1e308") << "bigweight" << "engine.levels[0].bac.action.W.data[0]': magnitude above 1e6";
         QTest::newRow("plant state near 1e308") << "bigstate" << "engine.state[1]': magnitude above 1e6";
+        // Beyond where a trial reaches: ten times the configured limits (CartPole::beyondReach).
+        QTest::newRow("cart beyond reach") << "farcart" << "engine.state': x = 25 is beyond 10 x plant.x_limit (2.4)";
+        QTest::newRow("pole beyond reach") << "farpole" << "engine.state': theta = -2.2 rad is beyond 10 x plant.theta_limit_deg";
+        QTest::newRow("cart beyond reach, one level") << "farcart1" << "engine.state': x = -24.5 is beyond 10 x plant.x_limit (2.4)";
         QTest::newRow("momentum of 2e6") << "bigmomentum" << "engine.levels[1].bac.critic.dV.data[0]': magnitude above 1e6";
         QTest::newRow("bad parameter") << "param" << "bac.gamma";
         QTest::newRow("missing field") << "missing" << "engine.rng.noise";
@@ -219,7 +223,17 @@ private slots:
             j["engine"]["levels"][0]["bac"]["action"]["W"]["data"][0] = 1e307;
         else if (w == "bigstate")
             j["engine"]["state"][1] = -1e307;
-        else if (w == "bigmomentum")
+        else if (w == "farcart")
+            j["engine"]["state"][0] = 25.0;
+        else if (w == "farpole")
+            j["engine"]["state"][2] = -2.2;
+        else if (w == "farcart1") {
+            Trainer one(preset("table1-case2-indirect-25hz.json"), 1);
+            for (int i = 0; i < 200; ++i)
+                one.step();
+            j = agentToJson(one);
+            j["engine"]["state"][0] = -24.5;
+        } else if (w == "bigmomentum")
             j["engine"]["levels"][1]["bac"]["critic"]["dV"]["data"][0] = 2e6;
         else if (w == "param")
             j["config"]["bac"]["gamma"] = 7.0;
@@ -231,6 +245,37 @@ private slots:
             j["engine"]["phase"] = 9;
         const std::string msg = errorOf(j);
         QVERIFY2(msg.find(message.toStdString()) != std::string::npos, msg.c_str());
+    }
+
+    // A plant state no trial reaches is never saved either: the limits edited down while the cart
+    // is away from the centre, then a save before the next step is refused and the old file kept;
+    // one step later the trial has ended and the save goes through.
+    void plantBeyondReachIsNotSaved()
+    {
+        Trainer t(preset("table1-case2-indirect-25hz.json"), 1);
+        const std::string path = tempPath("reach-agent.json");
+        saveAgent(t, path);
+        const std::string old = readAll(path);
+        for (int i = 0; i < 1000000 && std::abs(t.run().state().x) < 0.2; ++i)
+            t.step();
+        const double x = t.run().state().x;
+        QVERIFY(std::abs(x) > 10 * 0.01);
+        QVERIFY(t.setParameter("start.x", "0"));
+        QVERIFY(t.setParameter("plant.x_limit", "0.01"));
+        QVERIFY(t.run().plant().beyondReach(t.run().state()).find("plant.x_limit") != std::string::npos);
+        std::string msg;
+        try {
+            saveAgent(t, path);
+        } catch (const AgentError& e) {
+            msg = e.what();
+        }
+        QVERIFY2(msg.find("x = ") != std::string::npos && msg.find("left as it was") != std::string::npos, msg.c_str());
+        QCOMPARE(readAll(path), old);
+        const int trials = t.run().totalTrials();
+        t.step();
+        QCOMPARE(t.run().totalTrials(), trials + 1);
+        saveAgent(t, path);
+        QVERIFY(loadAgent(path)->totalSteps() == t.totalSteps());
     }
 
     void formatOneFilesLoadAndResumeExactly_data()

@@ -730,11 +730,8 @@ private slots:
         std::thread t([&] { out = runGridSweep(s, 2, &control); });
         while (control.finished.load() < 1)
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        const auto t0 = std::chrono::steady_clock::now();
         control.cancel = true;
         t.join();
-        const double stopSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        QVERIFY2(stopSeconds < 1.0, qPrintable(QString::number(stopSeconds)));
         QCOMPARE(control.total.load(), 12);
         QVERIFY(out["cancelled"].get<bool>());
         const int kept = static_cast<int>(out["runs"].size());

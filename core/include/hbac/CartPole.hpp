@@ -62,6 +62,14 @@ public:
     /// Failure: |theta| > theta_limit or |x| > x_limit.
     bool failed(const State& s) const;
 
+    /// How far a state a run can be saved at may lie: a trial ends at the first step past a
+    /// limit, so the plant is within its limits or one step beyond them. An agent's plant state
+    /// with |x| above kReachFactor x plant.x_limit or |theta| above kReachFactor x
+    /// plant.theta_limit_deg is refused on loading and never saved.
+    static constexpr double kReachFactor = 10.0;
+    /// Empty when `s` is within reach, else which variable is not and why (for the error).
+    std::string beyondReach(const State& s) const;
+
     /// Total mechanical energy (kinetic + potential) of the system described by cp1-cp2,
     /// treating the pole as a uniform rod of half-length L whose inertia about its centre is
     /// m_p L^2 / 3 (the 4/3 term). Conserved under zero force.
