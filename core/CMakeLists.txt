@@ -23,7 +23,7 @@ add_library(hbac_core STATIC
   src/StateJson.cpp
   src/Statistics.cpp
   src/Study.cpp
-  src/Sweep.cpp
+  src/Parallel.cpp
   src/SweepReport.cpp
   src/Trainer.cpp
 )

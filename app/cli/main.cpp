@@ -21,7 +21,7 @@
 #include "hbac/StateJson.hpp"
 #include "hbac/PaperTables.hpp"
 #include "hbac/ResultTable.hpp"
-#include "hbac/Sweep.hpp"
+#include "hbac/Parallel.hpp"
 #include "hbac/Study.hpp"
 #include "hbac/SweepReport.hpp"
 #include "hbac/Version.hpp"

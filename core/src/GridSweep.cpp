@@ -5,7 +5,7 @@
 #include "hbac/Run.hpp"
 #include "hbac/StateJson.hpp"
 #include "hbac/Statistics.hpp"
-#include "hbac/Sweep.hpp"
+#include "hbac/Parallel.hpp"
 #include "hbac/SweepReport.hpp"
 #include "hbac/Files.hpp"
 #include "hbac/Trainer.hpp"

@@ -1,7 +1,7 @@
 // Experiments and sweeps: determinism, counting, model training, and learning on fixed seeds.
 #include "hbac/Experiment.hpp"
 #include "hbac/IndirectBac.hpp"
-#include "hbac/Sweep.hpp"
+#include "hbac/GridSweep.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +13,19 @@ namespace {
 Config preset(const char* name)
 {
     return loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + name);
+}
+
+/// The shipped grid sweep of `c` over seeds [first, last] on `jobs` threads, with every run's
+/// trial lengths.
+nlohmann::json sweep(const Config& c, std::uint64_t first, std::uint64_t last, int jobs)
+{
+    GridSweepSpec s;
+    s.preset = "p";
+    s.base = c;
+    s.firstSeed = first;
+    s.lastSeed = last;
+    s.curves = true;
+    return runGridSweep(s, jobs);
 }
 } // namespace
 
@@ -35,10 +48,10 @@ private slots:
     {
         Config c = preset("table1-case6-direct-17hz.json");
         c.experiment.max_trials = 150;
-        const std::vector<std::uint64_t> seeds{1, 2, 3, 4, 5};
-        const auto one = sweepToJson(runSweep(c, seeds, 1), "p", 0);
-        const auto two = sweepToJson(runSweep(c, seeds, 2), "p", 0);
-        const auto four = sweepToJson(runSweep(c, seeds, 4), "p", 0);
+        const auto one = sweep(c, 1, 5, 1);
+        const auto two = sweep(c, 1, 5, 2);
+        const auto four = sweep(c, 1, 5, 4);
+        QCOMPARE(one["runs"].size(), std::size_t{5});
         QCOMPARE(one.dump(), two.dump());
         QCOMPARE(one.dump(), four.dump());
     }
@@ -107,18 +120,18 @@ private slots:
         // Case 2 (25 Hz) on fixed seeds: trials get much longer than a random controller's, and
         // most seeds succeed.
         const Config c = preset("table1-case2-indirect-25hz.json");
-        const auto s = runSweep(c, {1, 2, 3, 4, 5, 6}, 2);
-        QVERIFY2(s.successes() >= 5, qPrintable(QString("%1 of 6").arg(s.successes())));
-        for (const auto& r : s.runs)
-            if (r.success)
-                QCOMPARE(r.trialSteps.back(), 20000);
+        const auto s = sweep(c, 1, 6, 2);
+        QVERIFY2(s["successes"].get<int>() >= 5, qPrintable(QString("%1 of 6").arg(s["successes"].get<int>())));
+        for (const auto& r : s["runs"])
+            if (r["success"].get<bool>())
+                QCOMPARE(r["trial_steps"].back().get<int>(), 20000);
     }
 
     void directLearnsToBalance()
     {
         const Config c = preset("table1-case6-direct-17hz.json");
-        const auto s = runSweep(c, {1, 2, 3, 4, 5, 6}, 2);
-        QVERIFY2(s.successes() >= 3, qPrintable(QString("%1 of 6").arg(s.successes())));
+        const auto s = sweep(c, 1, 6, 2);
+        QVERIFY2(s["successes"].get<int>() >= 3, qPrintable(QString("%1 of 6").arg(s["successes"].get<int>())));
     }
 
     void liveEditsReachTheRunningBac()

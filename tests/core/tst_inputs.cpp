@@ -5,7 +5,7 @@
 #include "hbac/AgentFile.hpp"
 #include "hbac/Files.hpp"
 #include "hbac/GridSweep.hpp"
-#include "hbac/Sweep.hpp"
+#include "hbac/Parallel.hpp"
 #include "hbac/Trainer.hpp"
 
 #include <nlohmann/json.hpp>

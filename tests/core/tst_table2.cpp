@@ -1,17 +1,17 @@
-// Acceptance for Table 2 (Jameson 1990), each beside its control (the same seeds with the top
-// level held at zero, phases.top_policy = zero): the two-level Indirect BAC with the explicit role
-// succeeds in at least 9 of 10 seeded experiments, as in the paper, and at least 9 of them need the
-// top level; the Direct form at least once. Response Induction (Sec. 5.1, presets/ri-indirect.json
-// and ri-balance.json) on seeds 1-30 beside its own controls through the shipped grid sweep: the
-// induction switched off (ri.mode = off) and the top level held at zero, each with the other; with
-// induction more successes need the top level than without it, in ri-indirect.json with an exact
-// paired p below 0.05 (docs/results.md). Beyond the paper, the three-level cascade (presets/three-level-cascade.json)
-// in at least 8 of 10, more often than with level 3 held at zero and than with level 2 held at
-// zero (phases.zero_level = 2). And with a plan of two components (presets/ri-two-plans.json), the
-// diversity term raises the response diversity at the end of phase II above the same seeds' without
-// it.
+// Acceptance for Table 2 (Jameson 1990) through the shipped grid sweep, each beside its control
+// (the same seeds with the top level held at zero, phases.top_policy = zero). The runs are
+// deterministic, so each must give what its runs give (docs/results.md), less at most one: the
+// two-level Indirect BAC with the explicit role 10 of 10, every success needing the top level; the
+// Direct form 8 of 10, the same; beyond the paper, the three-level cascade
+// (presets/three-level-cascade.json) 9 of 10 on seeds 1-10, 7 needing level 3, and more than
+// with level 2's plan held at zero. Response Induction (Sec. 5.1, presets/ri-indirect.json and
+// ri-balance.json) on seeds 1-30 beside its own controls: the induction switched off
+// (ri.mode = off) and the top level held at zero, each with the other; with induction more
+// successes need the top level than without it, in ri-indirect.json with an exact paired p below
+// 0.05 (docs/results.md). And with a plan of two components (presets/ri-two-plans.json), the
+// diversity term raises the response diversity at the end of phase II above the same seeds'
+// without it.
 #include "hbac/GridSweep.hpp"
-#include "hbac/Sweep.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -27,58 +27,54 @@ private slots:
     void table2_data()
     {
         QTest::addColumn<QString>("preset");
-        QTest::addColumn<int>("minimum");
-        QTest::addColumn<int>("experiments");
-        QTest::addColumn<int>("needing"); ///< successes that fail with the top level at zero
-        QTest::newRow("indirect ERL") << "table2-indirect-erl.json" << 9 << 10 << 9;
-        QTest::newRow("direct ERL") << "table2-direct-erl.json" << 1 << 10 << 1;
-        QTest::newRow("three-level cascade") << "three-level-cascade.json" << 8 << 10 << 6;
+        QTest::addColumn<int>("successes"); ///< of seeds 1-10, as the runs give them
+        QTest::addColumn<int>("needing");   ///< successes that fail with the top level at zero
+        // Table 2's two rows as docs/results.md's reproduce table reports them (10/10 and 8/10,
+        // every success needing the top level); the cascade on seeds 1-10 as it runs.
+        QTest::newRow("indirect ERL") << "table2-indirect-erl.json" << 10 << 10;
+        QTest::newRow("direct ERL") << "table2-direct-erl.json" << 8 << 8;
+        QTest::newRow("three-level cascade") << "three-level-cascade.json" << 9 << 7;
     }
 
     void table2()
     {
+        // Through the shipped grid sweep, each beside its control (the same seeds with the top
+        // level held at zero) and, with three levels, level 2's plan held at zero. The runs are
+        // deterministic: the counts must be what they give, less at most one.
         QFETCH(QString, preset);
-        QFETCH(int, minimum);
-        QFETCH(int, experiments);
+        QFETCH(int, successes);
         QFETCH(int, needing);
-        const Config c =
-            loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + preset.toStdString());
-        std::vector<std::uint64_t> seeds;
-        for (std::uint64_t s = 1; s <= static_cast<std::uint64_t>(experiments); ++s)
-            seeds.push_back(s);
+        GridSweepSpec s;
+        s.preset = std::string(HBAC_SOURCE_DIR) + "/presets/" + preset.toStdString();
+        s.base = loadPreset(s.preset);
+        s.firstSeed = 1;
+        s.lastSeed = 10;
+        s.curves = true;
+        s.controls = {"top"};
+        for (int k = 2; k < s.base.hierarchy.levels; ++k)
+            s.controls.push_back("level=" + std::to_string(k));
         const int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-        const SweepResult r = runSweep(c, seeds, jobs);
-        for (const auto& run : r.runs) {
-            QCOMPARE(run.phases.back().success, run.success);
-            if (run.success)
-                QCOMPARE(run.trialSteps.back(), c.experiment.success_steps);
+        const nlohmann::json out = runGridSweep(s, jobs);
+        for (const auto& run : out["runs"]) {
+            QCOMPARE(run["phases"].back()["success"].get<bool>(), run["success"].get<bool>());
+            if (run["success"].get<bool>())
+                QCOMPARE(run["trial_steps"].back().get<int>(), s.base.experiment.success_steps);
         }
-        qInfo("%s: %d/%d successes, mean steps to success over all phases %.0f",
-              qPrintable(preset), r.successes(), experiments, r.meanStepsToSuccess());
-        QVERIFY2(r.successes() >= minimum, qPrintable(QString("%1/%2 successes, need %3")
-                                                          .arg(r.successes())
-                                                          .arg(experiments)
-                                                          .arg(minimum)));
-        // The control: the same seeds, the top level held at zero in its control phase.
-        Config zero = c;
-        zero.phases.top_policy = TopPolicy::Zero;
-        const SweepResult z = runSweep(zero, seeds, jobs);
-        int needed = 0;
-        for (std::size_t k = 0; k < seeds.size(); ++k)
-            needed += r.runs[k].success && !z.runs[k].success;
-        qInfo("%s: %d/%d with the top level held at zero; %d successes need it", qPrintable(preset),
-              z.successes(), experiments, needed);
-        QVERIFY2(r.successes() > z.successes(),
-                 qPrintable(QString("%1 successes, %2 with the top level at zero").arg(r.successes()).arg(z.successes())));
-        QVERIFY2(needed >= needing, qPrintable(QString("%1 successes need the top level, want %2").arg(needed).arg(needing)));
-        // Each level between: the same seeds with its plan held at zero in the last phase.
-        for (int k = 2; k < c.hierarchy.levels; ++k) {
-            Config held = c;
-            held.phases.zero_level = k;
-            const SweepResult m = runSweep(held, seeds, jobs);
-            qInfo("%s: %d/%d with level %d held at zero", qPrintable(preset), m.successes(), experiments, k);
-            QVERIFY2(r.successes() > m.successes(),
-                     qPrintable(QString("%1 successes, %2 with level %3 at zero").arg(r.successes()).arg(m.successes()).arg(k)));
+        const int got = out["successes"].get<int>();
+        const nlohmann::json& top = out["paired"]["top"];
+        qInfo("%s: %d/10 successes; with the top level at zero %d, needing it %d (%d : %d, p = %.3g)",
+              qPrintable(preset), got, top["control"].get<int>(), out["successes_needing_top_level"].get<int>(),
+              top["treatment_only"].get<int>(), top["control_only"].get<int>(), top["p"].get<double>());
+        QVERIFY2(got >= successes - 1, qPrintable(QString("%1/10 successes, the runs give %2").arg(got).arg(successes)));
+        const int needed = out["successes_needing_top_level"].get<int>();
+        QVERIFY2(needed >= needing - 1, qPrintable(QString("%1 successes need the top level, the runs give %2").arg(needed).arg(needing)));
+        QVERIFY2(got > top["control"].get<int>(),
+                 qPrintable(QString("%1 successes, %2 with the top level at zero").arg(got).arg(top["control"].get<int>())));
+        for (int k = 2; k < s.base.hierarchy.levels; ++k) {
+            const nlohmann::json& held = out["paired"]["level=" + std::to_string(k)];
+            qInfo("%s: %d/10 with level %d held at zero", qPrintable(preset), held["control"].get<int>(), k);
+            QVERIFY2(got > held["control"].get<int>(),
+                     qPrintable(QString("%1 successes, %2 with level %3 at zero").arg(got).arg(held["control"].get<int>()).arg(k)));
         }
     }
 
@@ -126,16 +122,23 @@ private slots:
         QCOMPARE(off.ri.induction.diversity, 0.0);
         Config on = off;
         on.ri.induction.diversity = 10.0;
-        std::vector<std::uint64_t> seeds;
-        for (std::uint64_t s = 1; s <= 10; ++s)
-            seeds.push_back(s);
         const int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-        const SweepResult a = runSweep(on, seeds, jobs), b = runSweep(off, seeds, jobs);
+        auto sweep = [jobs](const Config& c) {
+            GridSweepSpec g;
+            g.preset = "ri-two-plans.json";
+            g.base = c;
+            g.firstSeed = 1;
+            g.lastSeed = 10;
+            return runGridSweep(g, jobs);
+        };
+        const nlohmann::json a = sweep(on), b = sweep(off);
+        const std::size_t seeds = 10;
         double sumOn = 0.0, sumOff = 0.0;
         int higher = 0, lower = 0;
-        for (std::size_t k = 0; k < seeds.size(); ++k) {
+        for (std::size_t k = 0; k < seeds; ++k) {
             // Phase II is the low level's: its diversity at the end, as the run reports it.
-            const double dOn = a.runs[k].phases[1].diversity, dOff = b.runs[k].phases[1].diversity;
+            const double dOn = a["runs"][k]["phases"][1]["diversity"].get<double>();
+            const double dOff = b["runs"][k]["phases"][1]["diversity"].get<double>();
             QVERIFY(dOn >= 0.0 && dOn <= 1.0 && dOff >= 0.0 && dOff <= 1.0);
             sumOn += dOn;
             sumOff += dOff;
@@ -144,7 +147,7 @@ private slots:
         }
         qInfo("ri-two-plans.json, seeds 1-10: mean diversity at the end of phase II %.4f with the term, "
               "%.4f without (higher in %d seeds, lower in %d); phase-IV successes %d and %d",
-              sumOn / 10, sumOff / 10, higher, lower, a.successes(), b.successes());
+              sumOn / 10, sumOff / 10, higher, lower, a["successes"].get<int>(), b["successes"].get<int>());
         QVERIFY2(sumOn > 10.0 * sumOff, "the diversity term did not raise the diversity tenfold");
         QVERIFY2(higher > lower, qPrintable(QString("higher in %1 of 10 seeds, lower in %2").arg(higher).arg(lower)));
     }
