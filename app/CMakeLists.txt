@@ -1,7 +1,10 @@
 # The command line reads its arguments with CLI11 (header-only).
 find_package(CLI11 CONFIG REQUIRED)
 
-add_executable(hbac-cli cli/main.cpp cli/ResultPlot.cpp cli/ResultPlot.h)
+add_executable(hbac-cli cli/main.cpp cli/Command.hpp cli/Support.hpp cli/ResultPlot.cpp cli/ResultPlot.h
+  cli/commands/simulate.cpp cli/commands/train.cpp cli/commands/evaluate.cpp cli/commands/sweep.cpp
+  cli/commands/merge.cpp cli/commands/reproduce.cpp cli/commands/bench.cpp cli/commands/keys.cpp
+  cli/commands/roles.cpp cli/commands/figure5.cpp cli/commands/study.cpp cli/commands/table.cpp)
 target_link_libraries(hbac-cli PRIVATE hbac_core hbac_widgets hbac_warnings CLI11::CLI11)
 target_compile_definitions(hbac-cli PRIVATE HBAC_SOURCE_PRESETS="${PROJECT_SOURCE_DIR}/presets")
 install(TARGETS hbac-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

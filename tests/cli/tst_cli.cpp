@@ -951,7 +951,7 @@ private slots:
         // With --check a timing is not rerun even when ONLY names it.
         const auto [code, err] = generate({"--check", results}, cheap + "|bench");
         QVERIFY2(code == 0, qPrintable(err));
-        QVERIFY2(err.contains("2 blocks checked, 2 timings left as they are"), qPrintable(err));
+        QVERIFY2(err.contains("2 blocks checked, 3 timings left as they are"), qPrintable(err));
         QTemporaryDir dir;
         const QString copy = dir.filePath("results.md");
         QVERIFY(QFile::copy(results, copy));

@@ -1,0 +1,44 @@
+// hbac-cli table: its options, their help, and what it does.
+#include "../Command.hpp"
+
+namespace cli {
+namespace {
+
+struct TableOptions {
+    std::optional<std::string> spec;
+    int jobs = defaultJobs();
+};
+
+/// A results table of the docs from the sweeps its spec names (hbac/ResultTable.hpp), as Markdown.
+int cmdTable(const TableOptions& o)
+{
+    if (!o.spec)
+        throw UsageError("table needs --spec FILE");
+    std::cout << hbac::resultTable(resolvePreset(*o.spec), o.jobs) << std::flush;
+    return 0;
+}
+
+
+} // namespace
+
+Command addTable(CLI::App& app)
+{
+    auto opts = std::make_shared<TableOptions>();
+    // table
+    CLI::App* sub = app.add_subcommand("table", "Print a results table of the docs from the sweeps its spec "
+                                                 "names, as Markdown");
+    {
+        CLI::App& s = *sub;
+        addFile(s, "--spec", opts->spec, "the table: header, rows of cells, each a text, a sweep (preset, edits, "
+                                          "seeds) or a time-scale estimate with its format (docs/tables/)");
+        addInteger(s, "--jobs", opts->jobs, IntegerRange{1, 1024},
+                   "experiments run at once, default one per core; the table is the same for any J")
+            ->type_name("J");
+        s.footer("The spec's format is in core/include/hbac/ResultTable.hpp; docs/generate.sh prints the "
+                 "tables of docs/results.md with it.");
+    }
+
+    return Command{sub, [opts] { return cmdTable(*opts); }};
+}
+
+} // namespace cli
