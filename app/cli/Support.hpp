@@ -362,7 +362,7 @@ inline const char* kPresetHelp = "a FILE, or the name of a bundled preset such a
 // The commands.
 // ---------------------------------------------------------------------------------------------
 
-using hbac::writeFileAtomically;
+using hbac::writeFile;
 
 /// Prints the result, then writes it to `out`: a result whose file cannot be written is still
 /// shown (and the exit status says the write failed).
@@ -371,7 +371,7 @@ inline void emit(const json& j, const std::optional<std::string>& out)
     // The file first: a standard output closed early (`| head`) never costs it.
     const std::string text = j.dump(2) + "\n";
     if (out)
-        writeFileAtomically(*out, text);
+        writeFile(*out, text);
     std::cout << text << std::flush;
 }
 

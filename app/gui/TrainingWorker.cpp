@@ -1,6 +1,7 @@
 #include "TrainingWorker.h"
 
 #include "hbac/AgentFile.hpp"
+#include "hbac/Files.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -98,7 +99,7 @@ void TrainingWorker::exportMetrics(const QString& path)
     if (!trainer_)
         return;
     try {
-        hbac::writeFileAtomically(path.toStdString(), hbac::metricsCsv(trainer_->result()));
+        hbac::writeFile(path.toStdString(), hbac::metricsCsv(trainer_->result()));
         emit metricsExported(path, QString());
     } catch (const std::exception& e) {
         emit metricsExported(path, QString::fromUtf8(e.what()));

@@ -181,10 +181,6 @@ std::unique_ptr<Trainer> agentFromJson(const json& j)
     }
 }
 
-void writeFileAtomically(const std::string& path, const std::string& text)
-{
-    writeFile(path, text);
-}
 
 namespace {
 /// The JSON pointer of the first number in `j` that no loader would read back: not finite (JSON
@@ -229,7 +225,7 @@ void saveAgent(const Trainer& t, const std::string& path)
                          + "; the file is left as it was");
     }
     try {
-        writeFileAtomically(path, j.dump() + "\n");
+        writeFile(path, j.dump() + "\n");
     } catch (const std::runtime_error& e) {
         throw AgentError(e.what());
     }

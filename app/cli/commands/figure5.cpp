@@ -104,7 +104,7 @@ int cmdFigure5(const Figure5Options& o)
                         {"delta_rise_trial", orNull(f.deltaRise)},
                         {"delta_rises_after_steps", f.stepsRise && f.deltaRise && *f.deltaRise >= *f.stepsRise}});
         if (o.csv)
-            writeFileAtomically(*o.csv + std::to_string(seeds[i]) + ".csv", f.csv);
+            writeFile(*o.csv + std::to_string(seeds[i]) + ".csv", f.csv);
     }
     const std::string title = "Response induction, phase II (" + std::filesystem::path(resolvePreset(o.preset)).filename().string()
         + "), " + std::to_string(o.bin) + "-trial bins";

@@ -51,7 +51,7 @@ int cmdRoles(const RolesOptions& o)
     const std::string text = result.dump(2) + "\n";
     std::cout << text;
     if (o.out)
-        writeFileAtomically(*o.out, text);
+        writeFile(*o.out, text);
     return 0;
 }
 

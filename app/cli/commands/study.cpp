@@ -61,7 +61,7 @@ int cmdStudy(const StudyOptions& o)
         }
     }
     if (o.csv)
-        writeFileAtomically(*o.csv, hbac::studyCsv(out));
+        writeFile(*o.csv, hbac::studyCsv(out));
     if (o.figure) {
         const std::string err = plotStudy(out, *o.figure, o.plotSize.width, o.plotSize.height);
         if (!err.empty())
@@ -69,7 +69,7 @@ int cmdStudy(const StudyOptions& o)
     }
     if (o.markdown) {
         if (o.out)
-            writeFileAtomically(*o.out, out.dump(2) + "\n");
+            writeFile(*o.out, out.dump(2) + "\n");
         std::cout << hbac::studyMarkdown(out) << std::flush;
         return 0;
     }

@@ -56,7 +56,7 @@ int cmdSweep(const SweepOptions& o)
     std::cerr << "hbac-cli sweep: " << secondsSince(t0) << " s\n";
     if (o.markdown) { // the table on stdout, the whole result in --out
         if (o.out)
-            writeFileAtomically(*o.out, out.dump(2) + "\n");
+            writeFile(*o.out, out.dump(2) + "\n");
         std::cout << hbac::sweepMarkdown(out) << std::flush;
     } else {
         emit(out, o.out);

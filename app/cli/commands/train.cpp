@@ -63,9 +63,9 @@ void appendTraceRow(hbac::Trainer& t, const TracePlace& at, const hbac::StepInfo
 void writeMetrics(const TrainOptions& o, const hbac::ExperimentResult& r)
 {
     if (o.metrics)
-        writeFileAtomically(*o.metrics, hbac::metricsCsv(r));
+        writeFile(*o.metrics, hbac::metricsCsv(r));
     if (o.binned)
-        writeFileAtomically(*o.binned, hbac::binnedMetricsCsv(r, o.binSize));
+        writeFile(*o.binned, hbac::binnedMetricsCsv(r, o.binSize));
 }
 
 std::vector<PathOption> trainOutputs(const TrainOptions& o)
@@ -136,7 +136,7 @@ int cmdTrain(const TrainOptions& o)
         attempt([&] { hbac::saveAgent(*t, *o.saveAgent); });
     attempt([&] { writeMetrics(o, r); });
     if (o.trace)
-        attempt([&] { writeFileAtomically(*o.trace, trace); });
+        attempt([&] { writeFile(*o.trace, trace); });
     if (o.plot)
         attempt([&] {
             const std::string err = plotResult(r, *o.plot, o.plotSize.width, o.plotSize.height);

@@ -43,9 +43,6 @@ void saveAgent(const Trainer& t, const std::string& path);
 /// Reads an agent file. Throws AgentError (not JSON, wrong version, bad field, ...).
 std::unique_ptr<Trainer> loadAgent(const std::string& path);
 
-/// Writes text to a file (hbac::writeFile, Files.hpp: a regular file is replaced only once the new
-/// one is complete). Throws FileError, a std::runtime_error, when it cannot.
-void writeFileAtomically(const std::string& path, const std::string& text);
 
 /// Runs the agent frozen (see Trainer::evaluate).
 Evaluation evaluateAgent(Trainer& t, int steps, std::uint64_t seed);
