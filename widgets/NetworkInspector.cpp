@@ -844,8 +844,8 @@ void NetworkInspector::applyFonts()
 
 void NetworkInspector::setView(const hbac::NetworkView& view)
 {
-    if (view.level != level() || qs(hbac::toString(view.kind)) != kind()
-        || (view.slice && qs(hbac::toString(view.slice->axes)) != sliceAxes()))
+    if (view.level != level() || qs(hbac::nameOf(view.kind)) != kind()
+        || (view.slice && qs(hbac::nameOf(view.slice->axes)) != sliceAxes()))
         return; // an answer to an earlier selection
     awaiting_ = false;
     view_ = view;

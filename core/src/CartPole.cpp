@@ -158,18 +158,4 @@ double CartPole::energy(const State& s) const
     return kinetic + potential;
 }
 
-Integrator integratorFromString(const std::string& name)
-{
-    if (name == "rk4")
-        return Integrator::Rk4;
-    if (name == "euler")
-        return Integrator::Euler;
-    throw std::invalid_argument("unknown integrator '" + name + "' (valid: rk4, euler)");
-}
-
-std::string toString(Integrator i)
-{
-    return i == Integrator::Euler ? "euler" : "rk4";
-}
-
 } // namespace hbac

@@ -58,6 +58,22 @@ ParamInfo choice(std::string key, Access access, std::vector<std::string> choice
     return p;
 }
 
+/// A parameter that takes one of the names of an enum (its HBAC_NAMES table, in that order).
+template <class Access>
+ParamInfo choice(std::string key, Access access, std::string doc)
+{
+    using E = std::remove_cvref_t<decltype(access(std::declval<Config&>()))>;
+    ParamInfo p{std::move(key), Type::Choice, "", 0, 0, namesOf<E>(), std::move(doc), {}, {}};
+    p.get = [access](const Config& c) { return json(nameOf(access(const_cast<Config&>(c)))); };
+    p.set = [access, key = p.key](Config& c, const json& v) {
+        const std::optional<E> e = fromString<E>(v.get<std::string>());
+        if (!e)
+            throw ConfigError("parameter " + quoted(key) + ": unknown value " + quoted(v.get<std::string>()));
+        access(c) = *e;
+    };
+    return p;
+}
+
 /// A parameter whose edit applies on reset (ParamInfo::live).
 ParamInfo onReset(ParamInfo p)
 {
@@ -66,24 +82,6 @@ ParamInfo onReset(ParamInfo p)
 }
 
 #define FIELD(expr) [](Config & c) -> auto& { return c.expr; }
-
-Architecture architectureFromString(const std::string& s)
-{
-    if (s == "indirect")
-        return Architecture::Indirect;
-    if (s == "direct")
-        return Architecture::Direct;
-    throw ConfigError("unknown architecture " + quoted(s));
-}
-
-ReinforcementKind reinforcementFromString(const std::string& s)
-{
-    if (s == "distance")
-        return ReinforcementKind::Distance;
-    if (s == "failure")
-        return ReinforcementKind::Failure;
-    throw ConfigError("unknown reinforcement kind " + quoted(s));
-}
 
 using BacAccess = std::function<BacParams&(Config&)>;
 
@@ -115,21 +113,6 @@ void addNet(std::vector<ParamInfo>& t, const std::string& prefix,
                                 + " network are uniform in [-a, a]; output biases start at 0.")));
 }
 
-LevelRole roleFromString(const std::string& s)
-{
-    if (s == "auto")
-        return LevelRole::Auto;
-    if (s == "external")
-        return LevelRole::External;
-    if (s == "track_theta")
-        return LevelRole::TrackTheta;
-    if (s == "track_x_dot")
-        return LevelRole::TrackXDot;
-    if (s == "balance")
-        return LevelRole::Balance;
-    throw ConfigError("unknown role " + quoted(s));
-}
-
 /// Every key of one level's BAC, under `prefix` ("bac" for level 1, "bac2", "bac3" above it).
 void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
             const std::string& level)
@@ -138,8 +121,6 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
         return [bac, m](Config& c) -> double& { return bac(c).*m; };
     };
     t.push_back(onReset(choice(prefix + ".role", [bac](Config& c) -> LevelRole& { return bac(c).role; },
-                       {"auto", "external", "track_theta", "track_x_dot", "balance"},
-                       [](LevelRole r) { return toString(r); }, roleFromString,
                        "Reinforcement of " + level + ": `external` is eq. 22; `track_theta` is the "
                        "explicit low-level role r' = ((theta - theta_plan) / theta_r)^2 of eq. 40 "
                        "with theta_plan = Y * hierarchy.plan_angle_deg; `track_x_dot` tracks a cart "
@@ -162,8 +143,6 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                         "learner with it held for N = hierarchy.period steps.")));
     t.push_back(choice(prefix + ".failure_target",
                        [bac](Config& c) -> FailureTarget& { return bac(c).failure_target; },
-                       {"forever", "cost", "zero"}, [](FailureTarget f) { return toString(f); },
-                       failureTargetFromString,
                        "Critic target of " + level + " when a trial fails: `forever`, r + gamma * "
                        "failure_value * max(r, 1) / (1 - gamma), the cost of staying at the failing "
                        "state forever, so failing early never looks cheap; `cost`, r alone (the "
@@ -227,8 +206,7 @@ std::vector<ParamInfo> buildTable()
                           "What the preset is for, shown to the user.",
                           [](const Config& c) { return json(c.description); },
                           [](Config& c, const json& v) { c.description = v.get<std::string>(); }}));
-    t.push_back(onReset(choice("architecture", FIELD(architecture), {"indirect", "direct"},
-                       [](Architecture a) { return toString(a); }, architectureFromString,
+    t.push_back(onReset(choice("architecture", FIELD(architecture),
                        "BAC form: `indirect` (action, model and critic networks, Sec. 2.2) or "
                        "`direct` (critic input = state + action, no model, Sec. 2.3).")));
 
@@ -252,9 +230,7 @@ std::vector<ParamInfo> buildTable()
     t.push_back(real("plant.force_max", FIELD(plant.force_max), "N", 1e-3, 1e4,
                      "Force gain: the force on the cart is force_max * clip(y, -1, 1) for action y "
                      "(\"force proportional to y\", Sec. 3.1)."));
-    t.push_back(choice("plant.integrator", FIELD(plant.integrator), {"rk4", "euler"},
-                       [](Integrator i) { return toString(i); },
-                       [](const std::string& s) { return integratorFromString(s); },
+    t.push_back(choice("plant.integrator", FIELD(plant.integrator),
                        "`rk4`: classic Runge-Kutta with sub-steps of at most rk4_max_substep; "
                        "`euler`: the one-step explicit Euler of pole.c / Gymnasium."));
     t.push_back(real("plant.rk4_max_substep", FIELD(plant.rk4_max_substep), "s", 1e-5, 1.0,
@@ -262,8 +238,7 @@ std::vector<ParamInfo> buildTable()
                      "ceil(tau / rk4_max_substep) equal sub-steps."));
 
     // Reinforcement (eq. 22)
-    t.push_back(choice("reinforcement.kind", FIELD(reinforcement.kind), {"distance", "failure"},
-                       [](ReinforcementKind k) { return toString(k); }, reinforcementFromString,
+    t.push_back(choice("reinforcement.kind", FIELD(reinforcement.kind),
                        "`distance`: r = sqrt((theta/theta_r)^2 + (x/x_r)^2) (eq. 22), a cost; "
                        "`failure`: r = 1 on failure, 0 otherwise (the failure-driven alternative, "
                        "Sec. 3.1, with the sign of a cost)."));
@@ -308,18 +283,11 @@ std::vector<ParamInfo> buildTable()
     t.push_back(real("hierarchy.plan_speed", FIELD(hierarchy.plan_speed), "m/s", 0.001, 100.0,
                      "Cart velocity asked for by the plan Y = 1 (role track_x_dot)."));
     t.push_back(choice("hierarchy.cart_limit", FIELD(hierarchy.cart_limit),
-                       {"failure", "truncation"},
-                       [](CartLimit l) { return l == CartLimit::Failure ? "failure" : "truncation"; },
-                       [](const std::string& v) {
-                           return v == "failure" ? CartLimit::Failure : CartLimit::Truncation;
-                       },
                        "While a lower level learns to follow random plans, hitting the end of the "
                        "track is not its fault: `truncation` ends the trial without the failure "
                        "target for that level; `failure` treats it as a failure."));
 
-    t.push_back(onReset(choice("hierarchy.roles", FIELD(hierarchy.roles), {"explicit", "auto"},
-                       [](RoleChoice r) { return r == RoleChoice::Auto ? "auto" : "explicit"; },
-                       [](const std::string& v) { return v == "auto" ? RoleChoice::Auto : RoleChoice::Explicit; },
+    t.push_back(onReset(choice("hierarchy.roles", FIELD(hierarchy.roles),
                        "How the low level's role is chosen (Sec. 6): `explicit` as bac.role says; "
                        "`auto` from the time constants of the state variables, estimated from "
                        "random-action data as `hbac-cli roles` does (docs/roles.md): the low level "
@@ -329,11 +297,7 @@ std::vector<ParamInfo> buildTable()
                        "reset.")));
 
     // Phases (Sec. 4, Conclusion)
-    t.push_back(choice("phases.switching", FIELD(phases.switching), {"auto", "budget"},
-                       [](PhaseSwitching w) { return w == PhaseSwitching::Auto ? "auto" : "budget"; },
-                       [](const std::string& v) {
-                           return v == "auto" ? PhaseSwitching::Auto : PhaseSwitching::Budget;
-                       },
+    t.push_back(choice("phases.switching", FIELD(phases.switching),
                        "How a phase other than the last ends: `budget` after its budget of steps "
                        "or trials, as the paper's experimenter did; `auto` when the engine detects "
                        "that it is done (criteria below), or at its budget at the latest."));
@@ -370,8 +334,7 @@ std::vector<ParamInfo> buildTable()
     t.push_back(integer("phases.top_max_trials", FIELD(phases.top_max_trials), "trials", 1, 1e7,
                         "Trial limit of the last phase (the top level learning to centre the cart; "
                         "Sec. 5.1 halts at 700)."));
-    t.push_back(onReset(choice("phases.top_policy", FIELD(phases.top_policy), {"learn", "zero", "frozen", "random"},
-                       [](TopPolicy p) { return toString(p); }, topPolicyFromString,
+    t.push_back(onReset(choice("phases.top_policy", FIELD(phases.top_policy),
                        "What the top level does in its control phase: `learn` (the experiment); or, as "
                        "a control for what it earns, `zero` (a plan of exactly 0 throughout), "
                        "`frozen` (its initial network, noise-free, not learning) or `random` "
@@ -385,17 +348,7 @@ std::vector<ParamInfo> buildTable()
                         "above it earn through it is measured (k = 2 in a three-level stack); 0: "
                         "none. The top level's own control is phases.top_policy. Applies on reset.")));
     // Response induction (Sec. 5)
-    t.push_back(choice("ri.mode", FIELD(ri.induction.mode), {"off", "critic", "action"},
-                       [](InductionMode m) {
-                           return m == InductionMode::Critic ? "critic"
-                               : m == InductionMode::Action  ? "action"
-                                                             : "off";
-                       },
-                       [](const std::string& v) {
-                           return v == "critic" ? InductionMode::Critic
-                               : v == "action"  ? InductionMode::Action
-                                                : InductionMode::Off;
-                       },
+    t.push_back(choice("ri.mode", FIELD(ri.induction.mode),
                        "Response induction on level 1's action network (eqs. 53-64): `critic` "
                        "induces on delta_i = dp/dY_i as the paper does, `action` on dy/dY_i (the "
                        "variant the paper found much less effective), `off` not at all. Use with "
@@ -469,11 +422,7 @@ std::vector<ParamInfo> buildTable()
                         "hierarchy's run on the same seed."));
     t.push_back(integer("experiment.success_steps", FIELD(experiment.success_steps), "steps", 1,
                         1e9, "A trial that lasts this many control steps is a success (20,000 in Sec. 3.2 and Table 1)."));
-    t.push_back(onReset(choice("experiment.success", FIELD(experiment.success), {"trial", "policy"},
-                       [](SuccessCriterion s) { return s == SuccessCriterion::Policy ? "policy" : "trial"; },
-                       [](const std::string& v) {
-                           return v == "policy" ? SuccessCriterion::Policy : SuccessCriterion::Trial;
-                       },
+    t.push_back(onReset(choice("experiment.success", FIELD(experiment.success),
                        "What ends a run with success: `trial`, one trial of success_steps (the "
                        "paper's criterion, reached while the controller still learns); `policy`, "
                        "such a trial and then the frozen, noise-free policy balancing from at "
@@ -914,85 +863,6 @@ std::string presetReferenceMarkdown()
            << " |\n";
     }
     return os.str();
-}
-
-std::string toString(Architecture a)
-{
-    return a == Architecture::Direct ? "direct" : "indirect";
-}
-
-std::string toString(TopPolicy p)
-{
-    switch (p) {
-    case TopPolicy::Zero:
-        return "zero";
-    case TopPolicy::Frozen:
-        return "frozen";
-    case TopPolicy::Random:
-        return "random";
-    case TopPolicy::Learn:
-        break;
-    }
-    return "learn";
-}
-
-std::string toString(FailureTarget t)
-{
-    switch (t) {
-    case FailureTarget::Cost:
-        return "cost";
-    case FailureTarget::Zero:
-        return "zero";
-    case FailureTarget::Forever:
-        break;
-    }
-    return "forever";
-}
-
-FailureTarget failureTargetFromString(const std::string& s)
-{
-    if (s == "forever")
-        return FailureTarget::Forever;
-    if (s == "cost")
-        return FailureTarget::Cost;
-    if (s == "zero")
-        return FailureTarget::Zero;
-    throw ConfigError("unknown failure target " + quoted(s) + " (forever, cost or zero)");
-}
-
-TopPolicy topPolicyFromString(const std::string& s)
-{
-    if (s == "learn")
-        return TopPolicy::Learn;
-    if (s == "zero")
-        return TopPolicy::Zero;
-    if (s == "frozen")
-        return TopPolicy::Frozen;
-    if (s == "random")
-        return TopPolicy::Random;
-    throw ConfigError("unknown top policy " + quoted(s) + " (learn, zero, frozen or random)");
-}
-
-std::string toString(LevelRole r)
-{
-    switch (r) {
-    case LevelRole::Balance:
-        return "balance";
-    case LevelRole::External:
-        return "external";
-    case LevelRole::TrackTheta:
-        return "track_theta";
-    case LevelRole::TrackXDot:
-        return "track_x_dot";
-    case LevelRole::Auto:
-        break;
-    }
-    return "auto";
-}
-
-std::string toString(ReinforcementKind k)
-{
-    return k == ReinforcementKind::Failure ? "failure" : "distance";
 }
 
 } // namespace hbac

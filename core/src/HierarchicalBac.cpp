@@ -733,7 +733,7 @@ ExperimentResult HierarchicalBac::result() const
         p.steps = ph.steps;
         p.success = ph.success;
         p.level = ph.level + 1;
-        p.kind = ph.kind == PhaseKind::Model ? "model" : "control";
+        p.kind = nameOf(ph.kind);
         p.endedBy = ph.endedBy;
         if (ph.kind == PhaseKind::Model) {
             p.modelError = ph.modelError;
@@ -773,7 +773,7 @@ HierarchicalBac::State HierarchicalBac::runState() const
     for (const auto& L : levels_) {
         s.levels.push_back(L.state());
         s.levels.back().number = static_cast<int>(s.levels.size());
-        s.levels.back().role = toString(L.role);
+        s.levels.back().role = nameOf(L.role);
     }
     s.train = train_;
     s.validation = validation_;
@@ -914,9 +914,9 @@ void HierarchicalBac::setRunState(const State& s)
         if (L.number != 0 && L.number != static_cast<int>(i) + 1)
             fail(at + ".level", "is the state of level " + std::to_string(L.number) + ", found in the place of level "
                                     + std::to_string(i + 1));
-        if (L.number != 0 && L.role != toString(levels_[i].role))
+        if (L.number != 0 && L.role != nameOf(levels_[i].role))
             fail(at + ".role", "is \"" + L.role + "\"; level " + std::to_string(i + 1) + " of this configuration is \""
-                                   + toString(levels_[i].role) + "\"");
+                                   + nameOf(levels_[i].role) + "\"");
         try {
             levels_[i].setState(s.levels[i]);
         } catch (StateError& e) {

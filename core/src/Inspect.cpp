@@ -228,31 +228,10 @@ CriticSlice makeSlice(const Config& c, const LevelNets& n, const CartPoleState& 
 
 } // namespace
 
-std::string toString(NetworkKind k)
-{
-    switch (k) {
-    case NetworkKind::Action:
-        return "action";
-    case NetworkKind::Model:
-        return "model";
-    case NetworkKind::Critic:
-        break;
-    }
-    return "critic";
-}
-
 std::optional<NetworkKind> networkKindFromString(const std::string& s)
 {
     const std::string l = lower(s);
-    for (NetworkKind k : {NetworkKind::Action, NetworkKind::Model, NetworkKind::Critic})
-        if (l == toString(k))
-            return k;
-    return std::nullopt;
-}
-
-std::string toString(SliceAxes a)
-{
-    return a == SliceAxes::ThetaX ? "theta-x" : "theta-theta_dot";
+    return fromString<NetworkKind>(l);
 }
 
 std::optional<SliceAxes> sliceAxesFromString(const std::string& s)
@@ -272,10 +251,10 @@ NetworkView inspect(const Trainer& trainer, const InspectRequest& r)
     v.level = r.level;
     v.kind = r.kind;
     v.levels = trainer.levels();
-    v.architecture = toString(c.architecture);
+    v.architecture = nameOf(c.architecture);
     v.totalSteps = trainer.totalSteps();
     v.state = trainer.state();
-    std::string kindName = toString(r.kind);
+    std::string kindName = nameOf(r.kind);
     v.title = "Level " + std::to_string(r.level) + " " + kindName + " network";
 
     if (r.level < 1 || r.level > v.levels) {

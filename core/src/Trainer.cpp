@@ -103,10 +103,10 @@ std::vector<PhaseView> Trainer::phases() const
         v.name = p.name;
         const std::string lv = "level " + std::to_string(p.level + 1);
         if (top == 0) {
-            v.description = std::string("single-level ") + toString(c.architecture)
+            v.description = std::string("single-level ") + nameOf(c.architecture)
                 + (c.phases.top_policy == TopPolicy::Learn
                        ? " BAC learns to balance the pole and centre the cart"
-                       : " BAC held as a control (phases.top_policy = " + toString(c.phases.top_policy)
+                       : " BAC held as a control (phases.top_policy = " + nameOf(c.phases.top_policy)
                              + "): it does not learn");
             v.criterion = "a trial of " + std::to_string(c.experiment.success_steps) + " steps"
                 + successBy(c.experiment.success)
@@ -119,7 +119,7 @@ std::vector<PhaseView> Trainer::phases() const
                 v.description = lv + (p.level == 0 ? " model learns the one-step change of state for random actions"
                                                    : " model learns the change of state over its interval for random plans, the levels below frozen");
             else if (p.level == top && c.phases.top_policy != TopPolicy::Learn)
-                v.description = lv + " held as a control (phases.top_policy = " + toString(c.phases.top_policy)
+                v.description = lv + " held as a control (phases.top_policy = " + nameOf(c.phases.top_policy)
                     + "): it does not learn, so what the levels below do alone is measured" + heldNote;
             else if (p.level == top)
                 v.description = lv + " action and critic learn to keep the cart centred (eq. 22)" + heldNote;

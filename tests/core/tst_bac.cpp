@@ -172,8 +172,8 @@ private slots:
         QFETCH(QString, target);
         BacParams bp = testParams();
         bp.failure_value = 2.0;
-        bp.failure_target = failureTargetFromString(target.toStdString());
-        QCOMPARE(QString::fromStdString(toString(bp.failure_target)), target);
+        bp.failure_target = fromString<FailureTarget>(target.toStdString()).value();
+        QCOMPARE(QString::fromStdString(nameOf(bp.failure_target)), target);
         const double r = 0.5;
         const double expected = target == "forever" ? r + bp.gamma * (2.0 * 1.0 / (1.0 - bp.gamma))
                               : target == "cost"    ? r
@@ -204,7 +204,7 @@ private slots:
             IndirectBac bac(4, 0, 1, bp);
             check(bac, [&](IndirectBac& b, double) { return b.critic().predict(s); });
         }
-        QVERIFY_THROWS_EXCEPTION(ConfigError, failureTargetFromString("none"));
+        QVERIFY(!fromString<FailureTarget>("none"));
     }
 
     void indirectActionDescendsCriticThroughModel()

@@ -182,9 +182,10 @@ private slots:
 
     void integratorNames()
     {
-        QVERIFY(hbac::integratorFromString("euler") == hbac::Integrator::Euler);
-        QCOMPARE(hbac::toString(hbac::Integrator::Rk4), std::string("rk4"));
-        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, hbac::integratorFromString("verlet"));
+        QVERIFY(hbac::fromString<hbac::Integrator>("euler") == hbac::Integrator::Euler);
+        QCOMPARE(hbac::nameOf(hbac::Integrator::Rk4), std::string("rk4"));
+        QVERIFY(!hbac::fromString<hbac::Integrator>("verlet"));
+        QVERIFY(hbac::namesOf<hbac::Integrator>() == (std::vector<std::string>{"rk4", "euler"}));
     }
 };
 

@@ -75,11 +75,9 @@ Command addSimulate(CLI::App& app)
             ->required();
         addValue(s, "--integrator", p.integrator,
                  [](const std::string& option, const std::string& text) {
-                     try {
-                         return hbac::integratorFromString(text);
-                     } catch (const std::invalid_argument& e) {
-                         throw CLI::ValidationError(option, e.what());
-                     }
+                     if (const auto i = hbac::fromString<hbac::Integrator>(text))
+                         return *i;
+                     throw CLI::ValidationError(option, "unknown integrator " + hbac::quoted(text) + " (valid: rk4, euler)");
                  },
                  "rk4 (fourth-order Runge-Kutta, the default) or euler")
             ->type_name("rk4|euler");

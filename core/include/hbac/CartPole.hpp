@@ -9,11 +9,14 @@
 // 0.5 m, which is one parameter change away). The force is held constant over one control
 // interval tau = 1 / servo_rate_hz.
 
+#include "hbac/Names.hpp"
+
 #include <string>
 
 namespace hbac {
 
 enum class Integrator { Rk4, Euler };
+HBAC_NAMES(Integrator, {Integrator::Rk4, "rk4"}, {Integrator::Euler, "euler"});
 
 struct CartPoleParams {
     double cart_mass = 1.0;      ///< m_c [kg]
@@ -85,7 +88,5 @@ private:
     double totalMass_;
 };
 
-Integrator integratorFromString(const std::string& name); // throws std::invalid_argument
-std::string toString(Integrator i);
 
 } // namespace hbac

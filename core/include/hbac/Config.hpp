@@ -9,6 +9,8 @@
 // (eq. 10) and the action network is trained to *decrease* it ("increase p" in the paper is read as
 // "improve p").
 
+#include "hbac/Names.hpp"
+
 #include "hbac/CartPole.hpp"
 #include "hbac/GaussianNet.hpp"
 #include "hbac/ResponseInduction.hpp"
@@ -24,25 +26,36 @@
 namespace hbac {
 
 enum class Architecture { Indirect, Direct };
+HBAC_NAMES(Architecture, {Architecture::Indirect, "indirect"}, {Architecture::Direct, "direct"});
 enum class ReinforcementKind { Distance, Failure };
+HBAC_NAMES(ReinforcementKind, {ReinforcementKind::Distance, "distance"}, {ReinforcementKind::Failure, "failure"});
 /// What a level's reinforcement is (Sec. 4): the external one, or an explicit role set by the
 /// plan of the level above.
 enum class LevelRole { Auto, External, TrackTheta, TrackXDot, Balance };
+HBAC_NAMES(LevelRole, {LevelRole::Auto, "auto"}, {LevelRole::External, "external"}, {LevelRole::TrackTheta, "track_theta"},
+           {LevelRole::TrackXDot, "track_x_dot"}, {LevelRole::Balance, "balance"});
 enum class CartLimit { Failure, Truncation };
+HBAC_NAMES(CartLimit, {CartLimit::Failure, "failure"}, {CartLimit::Truncation, "truncation"});
 /// How the low level's role is chosen: as each level's bac.role says (explicit), or from the
 /// time constants of the plant's state variables (auto, Sec. 6: hbac/Roles.hpp).
 enum class RoleChoice { Explicit, Auto };
+HBAC_NAMES(RoleChoice, {RoleChoice::Explicit, "explicit"}, {RoleChoice::Auto, "auto"});
 /// The critic's target when a trial fails: the cost of staying at the failing state forever
 /// (the default), the failing step's cost alone (the trial treated as ending there), or 0.
 enum class FailureTarget { Forever, Cost, Zero };
+HBAC_NAMES(FailureTarget, {FailureTarget::Forever, "forever"}, {FailureTarget::Cost, "cost"}, {FailureTarget::Zero, "zero"});
 enum class PhaseSwitching { Auto, Budget };
+HBAC_NAMES(PhaseSwitching, {PhaseSwitching::Auto, "auto"}, {PhaseSwitching::Budget, "budget"});
 /// What the top level does in its control phase: learn, or a control for it (a plan of 0, its
 /// initial network frozen and noise-free, uniform random plans).
 enum class TopPolicy { Learn, Zero, Frozen, Random };
+HBAC_NAMES(TopPolicy, {TopPolicy::Learn, "learn"}, {TopPolicy::Zero, "zero"}, {TopPolicy::Frozen, "frozen"},
+           {TopPolicy::Random, "random"});
 /// What ends a run with success: one trial of experiment.success_steps (the paper's), or that
 /// trial and then the frozen policy balancing from at least kPolicyBalanced of kPolicyStarts
 /// random starts for as long.
 enum class SuccessCriterion { Trial, Policy };
+HBAC_NAMES(SuccessCriterion, {SuccessCriterion::Trial, "trial"}, {SuccessCriterion::Policy, "policy"});
 inline constexpr int kPolicyStarts = 10;
 inline constexpr int kPolicyBalanced = 9;
 
@@ -253,12 +266,5 @@ void validate(const Config& c);
 /// The preset reference in Markdown (docs/preset-reference.md is generated from this).
 std::string presetReferenceMarkdown();
 
-std::string toString(Architecture a);
-std::string toString(ReinforcementKind k);
-std::string toString(LevelRole r);
-std::string toString(TopPolicy p);
-std::string toString(FailureTarget t);
-TopPolicy topPolicyFromString(const std::string& s);
-FailureTarget failureTargetFromString(const std::string& s);
 
 } // namespace hbac

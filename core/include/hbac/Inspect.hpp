@@ -19,6 +19,8 @@
 // pathway of the Indirect BAC runs it with (Sec. 2.2); the Direct critic likewise sees the action
 // its own action network would take, as in DirectBac::value.
 
+#include "hbac/Names.hpp"
+
 #include "hbac/CartPole.hpp"
 #include "hbac/GaussianNet.hpp"
 
@@ -33,16 +35,14 @@ namespace hbac {
 class Trainer;
 
 enum class NetworkKind { Action, Model, Critic };
-/// "action", "model", "critic".
-std::string toString(NetworkKind k);
+HBAC_NAMES(NetworkKind, {NetworkKind::Action, "action"}, {NetworkKind::Model, "model"}, {NetworkKind::Critic, "critic"});
 /// The inverse of toString (case-insensitive); nullopt for anything else.
 std::optional<NetworkKind> networkKindFromString(const std::string& s);
 
 /// The two state-space slices of the critic: theta on the horizontal axis, and x or theta_dot on
 /// the vertical one.
 enum class SliceAxes { ThetaX, ThetaThetaDot };
-/// "theta-x", "theta-theta_dot".
-std::string toString(SliceAxes a);
+HBAC_NAMES(SliceAxes, {SliceAxes::ThetaX, "theta-x"}, {SliceAxes::ThetaThetaDot, "theta-theta_dot"});
 /// The inverse of toString; also accepts "x" and "theta_dot" for the vertical variable alone.
 std::optional<SliceAxes> sliceAxesFromString(const std::string& s);
 

@@ -34,11 +34,14 @@
 // Sign convention: p is a cost here (Config.hpp), so delta_j = dp/dnet_j and the usual update is
 // -eta delta_j Y_i; the induction term depends on delta_i delta_j only and has the same meaning.
 
+#include "hbac/Names.hpp"
+
 #include "hbac/GaussianNet.hpp"
 
 namespace hbac {
 
 enum class InductionMode { Off, Critic, Action };
+HBAC_NAMES(InductionMode, {InductionMode::Off, "off"}, {InductionMode::Critic, "critic"}, {InductionMode::Action, "action"});
 
 struct InductionParams {
     InductionMode mode = InductionMode::Off;

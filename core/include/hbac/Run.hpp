@@ -7,6 +7,8 @@
 // decides every `period` plant steps. Its whole state is a value: saveState() gives it as JSON
 // and restoreState() puts it back, after which the run goes on exactly as if it had not stopped.
 
+#include "hbac/Names.hpp"
+
 #include "hbac/Bac.hpp"
 #include "hbac/CartPole.hpp"
 #include "hbac/Config.hpp"
@@ -27,6 +29,7 @@ struct Divergence;
 struct StepInfo;
 
 enum class PhaseKind { Model, Control };
+HBAC_NAMES(PhaseKind, {PhaseKind::Model, "model"}, {PhaseKind::Control, "control"});
 
 /// One phase of learning, and what happened in it.
 struct Phase {
