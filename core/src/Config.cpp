@@ -1,6 +1,6 @@
 #include "hbac/Config.hpp"
 #include "hbac/Numbers.hpp"
-#include "hbac/HierarchicalBac.hpp"
+#include "hbac/Roles.hpp"
 
 #include "hbac/Files.hpp"
 

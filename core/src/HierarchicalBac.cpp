@@ -28,39 +28,6 @@ const BacParams& levelParams(const Config& c, int i)
 }
 } // namespace
 
-namespace {
-// A property of the plant, not of the run: estimated from the same data for every seed, so that
-// validate() (which refuses a plant whose variables do not separate) and the run agree.
-constexpr std::uint64_t kRoleDataSeed = 1;
-
-bool isFast(const RoleEstimate& e, const char* name)
-{
-    for (const auto& v : e.variables)
-        if (v.name == name)
-            return v.fast;
-    return false;
-}
-
-LevelRole roleFrom(const RoleEstimate& e)
-{
-    // The low level holds a set-point of its fastest position variable; the level above sets it.
-    const bool theta = isFast(e, "theta"), x = isFast(e, "x"), xDot = isFast(e, "x_dot");
-    if (theta && !x)
-        return LevelRole::TrackTheta;
-    if (xDot && !theta)
-        return LevelRole::TrackXDot;
-    throw ConfigError("hierarchy.roles = auto: the time constants do not separate the pole from the "
-                      "cart (fast: theta " + std::string(theta ? "yes" : "no") + ", x " +
-                      (x ? "yes" : "no") + ", x_dot " + (xDot ? "yes" : "no") +
-                      "; no gap of tenfold); set hierarchy.roles = explicit and bac.role instead");
-}
-} // namespace
-
-LevelRole roleFromTimeConstants(const Config& config)
-{
-    return roleFrom(estimateRoles(config, kRoleDataSeed));
-}
-
 HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
     : config_(config)
     , seed_(seed)
@@ -93,7 +60,7 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
             // The low level gets the fast variables' set-point to hold; the levels above see
             // the slow variables only and set it from them.
             const RoleEstimate e = estimateRoles(config_, kRoleDataSeed);
-            L.role = roleFrom(e);
+            L.role = lowLevelRole(e);
             const char* names[kStates] = {"x", "x_dot", "theta", "theta_dot"};
             for (int k = 0; k < kStates; ++k)
                 upperSees_[static_cast<std::size_t>(k)] = !isFast(e, names[k]);

@@ -118,4 +118,30 @@ double trackTime(const CartPoleParams& plant)
     return a > 0.0 ? std::sqrt(2.0 * plant.x_limit / a) : std::numeric_limits<double>::infinity();
 }
 
+bool isFast(const RoleEstimate& e, const std::string& name)
+{
+    for (const auto& v : e.variables)
+        if (v.name == name)
+            return v.fast;
+    return false;
+}
+
+LevelRole lowLevelRole(const RoleEstimate& e)
+{
+    // The low level holds a set-point of its fastest position variable; the level above sets it.
+    const bool theta = isFast(e, "theta"), x = isFast(e, "x"), xDot = isFast(e, "x_dot");
+    if (theta && !x)
+        return LevelRole::TrackTheta;
+    if (xDot && !theta)
+        return LevelRole::TrackXDot;
+    throw ConfigError("hierarchy.roles = auto: the time constants do not separate the pole from the "
+                      "cart (fast: theta " + std::string(theta ? "yes" : "no") + ", x " +
+                      (x ? "yes" : "no") + ", x_dot " + (xDot ? "yes" : "no") +
+                      "; no gap of tenfold); set hierarchy.roles = explicit and bac.role instead");
+}
+LevelRole roleFromTimeConstants(const Config& config)
+{
+    return lowLevelRole(estimateRoles(config, kRoleDataSeed));
+}
+
 } // namespace hbac

@@ -3,6 +3,7 @@
 #include "hbac/DirectBac.hpp"
 #include "hbac/Experiment.hpp"
 #include "hbac/HierarchicalBac.hpp"
+#include "hbac/Roles.hpp"
 #include "hbac/StateJson.hpp"
 #include "hbac/IndirectBac.hpp"
 

@@ -36,11 +36,6 @@
 
 namespace hbac {
 
-/// The low level's role from the time constants of the state variables (hierarchy.roles = auto,
-/// Sec. 6), estimated from one fixed set of random-action data: track_theta when the pole is fast
-/// and the cart slow. Throws ConfigError when they do not separate (validate() says so first).
-LevelRole roleFromTimeConstants(const Config& config);
-
 class HierarchicalBac final : public Run {
 public:
     /// At most this many samples of a model phase are stored for replay (about 200 bytes each:

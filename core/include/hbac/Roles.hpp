@@ -70,4 +70,22 @@ constexpr double kSlowestTimeConstant = 1.0e6;
 /// Deterministic for a seed. Throws ConfigError for fewer than 100 samples.
 RoleEstimate estimateRoles(const Config& config, std::uint64_t seed, int samples = 5000);
 
+/// The seed of the random-action data the roles are estimated from: a property of the plant, not
+/// of the run, so the same for every seed, and validate() (which refuses a plant whose variables
+/// do not separate) and the run agree.
+constexpr std::uint64_t kRoleDataSeed = 1;
+
+/// Whether the variable `name` ("x", "x_dot", "theta", "theta_dot") is fast in `e`.
+bool isFast(const RoleEstimate& e, const std::string& name);
+/// The low level's role from an estimate: it holds a set-point of its fastest position variable
+/// (track_theta, or track_x_dot when only the cart is fast). Throws ConfigError when the
+/// variables do not separate.
+LevelRole lowLevelRole(const RoleEstimate& e);
+
+/// The low level's role from the time constants of the state variables (hierarchy.roles = auto,
+/// Sec. 6), estimated from the kRoleDataSeed data: track_theta when the pole is fast and the cart
+/// slow, track_x_dot when only the cart's velocity is. Throws ConfigError when they do not
+/// separate (validate() says so first).
+LevelRole roleFromTimeConstants(const Config& config);
+
 } // namespace hbac
