@@ -22,6 +22,8 @@ hbac_add_test(tst_gaussiannet SOURCES core/tst_gaussiannet.cpp)
 hbac_add_test(tst_bac SOURCES core/tst_bac.cpp)
 hbac_add_test(tst_config SOURCES core/tst_config.cpp)
 hbac_add_test(tst_experiment SOURCES core/tst_experiment.cpp)
+# The bench's hand-fused Direct BAC step (app/cli/commands/FusedDirectBac.hpp), checked against the engine.
+target_include_directories(tst_experiment PRIVATE ${PROJECT_SOURCE_DIR}/app/cli/commands)
 hbac_add_test(tst_noalloc SOURCES core/tst_noalloc.cpp)
 hbac_add_test(tst_table1 SOURCES core/tst_table1.cpp)
 hbac_add_test(tst_hierarchy SOURCES core/tst_hierarchy.cpp)

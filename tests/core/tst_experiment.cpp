@@ -1,6 +1,9 @@
 // Experiments and sweeps: determinism, counting, model training, and learning on fixed seeds.
 #include "hbac/Experiment.hpp"
 #include "hbac/IndirectBac.hpp"
+#include "hbac/Run.hpp"
+
+#include "FusedDirectBac.hpp"
 #include "hbac/GridSweep.hpp"
 
 #include <nlohmann/json.hpp>
@@ -54,6 +57,33 @@ private slots:
         QCOMPARE(one["runs"].size(), std::size_t{5});
         QCOMPARE(one.dump(), two.dump());
         QCOMPARE(one.dump(), four.dump());
+    }
+
+    // `hbac-cli bench` prints the engine's speed as a ratio to the same Direct BAC step fused by
+    // hand; the ratio means something only if the two do the same arithmetic. They do: over
+    // 100,000 steps (hundreds of trials, from the first random start to a learned pole) the
+    // plant state, the trial count and the networks' weights agree bit for bit.
+    void fusedBenchLoopIsTheEngine()
+    {
+        Config c;
+        c.architecture = Architecture::Direct;
+        c.experiment.max_trials = 1000000000;
+        c.experiment.success_steps = 1000000000;
+        const auto run = makeRun(c, 1);
+        cli::FusedDirectBac fused(c, 1);
+        for (int i = 1; i <= 100000; ++i) {
+            run->step();
+            fused.step();
+            const CartPoleState& a = run->state();
+            const CartPoleState& b = fused.state();
+            if (a.x != b.x || a.x_dot != b.x_dot || a.theta != b.theta || a.theta_dot != b.theta_dot)
+                QFAIL(qPrintable(QString("the plant states differ at step %1").arg(i)));
+        }
+        QCOMPARE(fused.steps(), run->totalSteps());
+        QCOMPARE(fused.trials(), run->totalTrials());
+        QVERIFY(run->totalTrials() > 100);
+        QVERIFY(run->level(0).bac->actionNetwork().net().weights().W == fused.actionW());
+        QVERIFY(run->level(0).bac->criticNetwork().net().weights().W == fused.criticW());
     }
 
     void countsAreConsistent()

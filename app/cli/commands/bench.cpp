@@ -1,5 +1,6 @@
 // hbac-cli bench: its options, their help, and what it does.
 #include "../Command.hpp"
+#include "FusedDirectBac.hpp"
 
 namespace cli {
 namespace {
@@ -30,22 +31,57 @@ BenchFigure timeStretches(Step step, double seconds, int repeats)
     return BenchFigure{rates.back(), rates[rates.size() / 2]};
 }
 
+/// The bench's single-level configuration: learning never stops during the measurement (no
+/// trial limit and no success criterion), so the time is spent in learning steps.
+hbac::Config benchConfig(hbac::Architecture arch)
+{
+    hbac::Config c;
+    c.architecture = arch;
+    c.experiment.max_trials = 1000000000;
+    c.experiment.success_steps = 1000000000;
+    return c;
+}
+
 /// Learning steps per second of one experiment of the given form, on this thread: `repeats`
 /// timed stretches of `seconds / repeats` each, after a warm-up. On a shared machine the fastest
 /// stretch is the best estimate of what the code does; the median shows the spread.
 BenchFigure benchOne(hbac::Architecture arch, double seconds, int repeats)
 {
-    hbac::Config c;
-    c.architecture = arch;
-    // Learning never stops during the measurement: no trial limit and no success criterion, so
-    // the time is spent in learning steps, not in setting up new experiments.
-    c.experiment.max_trials = 1000000000;
-    c.experiment.success_steps = 1000000000;
+    const hbac::Config c = benchConfig(arch);
     const auto run = hbac::makeRun(c, 1);
     run->finishPretraining(); // the Indirect BAC's model first: not learning control steps
     for (int i = 0; i < 20000; ++i)
         run->step();
     return timeStretches([&run] { run->step(); }, seconds, repeats);
+}
+
+/// The Direct BAC's engine beside the same step hand-fused (FusedDirectBac.hpp), in turns:
+/// `repeats` pairs of stretches, each of `seconds / (2 repeats)`, so that both see the machine
+/// alike. The ratio is the median of the pairs' engine / fused.
+struct BesideFused {
+    BenchFigure engine, fused;
+    double ratio = 0.0;
+};
+
+BesideFused benchDirectBesideFused(double seconds, int repeats)
+{
+    const hbac::Config c = benchConfig(hbac::Architecture::Direct);
+    const auto run = hbac::makeRun(c, 1);
+    FusedDirectBac fused(c, 1);
+    for (int i = 0; i < 20000; ++i)
+        run->step(), fused.step();
+    std::vector<double> engine, loop, ratios;
+    for (int r = 0; r < repeats; ++r) {
+        engine.push_back(timeStretches([&run] { run->step(); }, seconds / 2 / repeats, 1).best);
+        loop.push_back(timeStretches([&fused] { fused.step(); }, seconds / 2 / repeats, 1).best);
+        ratios.push_back(engine.back() / loop.back());
+    }
+    auto figure = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return BenchFigure{v.back(), v[v.size() / 2]};
+    };
+    std::sort(ratios.begin(), ratios.end());
+    return BesideFused{figure(engine), figure(loop), ratios[ratios.size() / 2]};
 }
 
 /// Plant (low-level) steps per second of the two-level Indirect BAC in phase IV: the earlier
@@ -75,7 +111,8 @@ int cmdBench(const BenchOptions& o)
 {
     const double seconds = o.seconds;
     const int repeats = 5;
-    const BenchFigure d = benchOne(hbac::Architecture::Direct, seconds / 3, repeats);
+    const BesideFused df = benchDirectBesideFused(seconds / 3, repeats);
+    const BenchFigure& d = df.engine;
     const BenchFigure i = benchOne(hbac::Architecture::Indirect, seconds / 3, repeats);
     const BenchFigure t = benchTwoLevel(seconds / 3, repeats);
     json j;
@@ -83,6 +120,9 @@ int cmdBench(const BenchOptions& o)
     j["indirect_bac_steps_per_s"] = i.best;
     j["direct_bac_median_steps_per_s"] = d.median;
     j["indirect_bac_median_steps_per_s"] = i.median;
+    j["fused_direct_bac_steps_per_s"] = df.fused.best;
+    j["fused_direct_bac_median_steps_per_s"] = df.fused.median;
+    j["direct_bac_over_fused"] = df.ratio;
     j["two_level_steps_per_s"] = t.best;
     j["two_level_median_steps_per_s"] = t.median;
     j["repetitions"] = repeats;
@@ -98,9 +138,11 @@ int cmdBench(const BenchOptions& o)
         };
         std::cout << "| form | best of " << repeats << " | median of " << repeats << " | target |\n|---|---|---|---|\n";
         row("Direct BAC", d, "1,000,000");
+        row("Direct BAC, the same step hand-fused (FusedDirectBac.hpp)", df.fused, "—");
         row("Indirect BAC", i, "500,000");
         row("two-level Indirect, phase IV (low-level steps)", t, "400,000");
-        std::cout << std::flush;
+        std::cout << "\nThe Direct BAC's engine runs at " << hbac::groupedNumber(df.ratio, 2)
+                  << " of the hand-fused loop (median of " << repeats << " stretches in turns).\n" << std::flush;
         return 0;
     }
     std::cout << j.dump(2) << "\n";
@@ -120,7 +162,8 @@ Command addBench(CLI::App& app)
               "time measured in all, default 5")
         ->type_name("S");
     addFlag(*sub, "--markdown", opts->markdown, "print a table (Markdown) instead of JSON");
-    sub->footer("Prints the best and the median of 5 timed stretches, as JSON.");
+    sub->footer("Prints the best and the median of 5 timed stretches, as JSON; the Direct BAC is timed in "
+                "turns with the same step hand-fused (direct_bac_over_fused: the engine's ratio to it).");
 
     return Command{sub, [opts] { return cmdBench(*opts); }};
 }
