@@ -24,6 +24,7 @@ add_library(hbac_core STATIC
   src/Statistics.cpp
   src/Study.cpp
   src/Parallel.cpp
+  src/Records.cpp
   src/SweepReport.cpp
   src/Trainer.cpp
 )

@@ -3,7 +3,7 @@
 // measured response induction, the delta_i plot beside it as FILE-delta.EXT), drawn with the
 // workbench's own plot widget on the offscreen platform when there is no display.
 
-#include "hbac/Experiment.hpp"
+#include "hbac/Records.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 

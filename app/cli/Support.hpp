@@ -12,7 +12,7 @@
 #include "hbac/AgentFile.hpp"
 #include "hbac/CartPole.hpp"
 #include "hbac/Config.hpp"
-#include "hbac/Experiment.hpp"
+#include "hbac/Records.hpp"
 #include "hbac/Files.hpp"
 #include "hbac/GridSweep.hpp"
 #include "hbac/Numbers.hpp"

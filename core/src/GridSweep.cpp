@@ -1,7 +1,7 @@
 #include "hbac/GridSweep.hpp"
 #include "hbac/Version.hpp"
 
-#include "hbac/Experiment.hpp"
+#include "hbac/Records.hpp"
 #include "hbac/Run.hpp"
 #include "hbac/StateJson.hpp"
 #include "hbac/Statistics.hpp"

@@ -1,6 +1,6 @@
 #include "hbac/Inspect.hpp"
 
-#include "hbac/Experiment.hpp"
+#include "hbac/Records.hpp"
 #include "hbac/Run.hpp"
 #include "hbac/Trainer.hpp"
 

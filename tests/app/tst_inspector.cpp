@@ -8,7 +8,7 @@
 #include "hbac/Config.hpp"
 #include "hbac/DirectBac.hpp"
 #include "hbac/IndirectBac.hpp"
-#include "hbac/Experiment.hpp"
+#include "hbac/Records.hpp"
 #include "hbac/Inspect.hpp"
 #include "hbac/Trainer.hpp"
 

@@ -2,7 +2,7 @@
 // cancelling a running sweep.
 #include "hbac/GridSweep.hpp"
 #include "hbac/LearningCurve.hpp"
-#include "hbac/Experiment.hpp"
+#include "hbac/Records.hpp"
 #include "hbac/Run.hpp"
 #include "hbac/Statistics.hpp"
 #include "hbac/SweepReport.hpp"

@@ -4,7 +4,7 @@
 // (__libc_malloc, ...); under AddressSanitizer it installs the sanitizer's allocation hook. The
 // per-trial records grow by amortised doubling; that is what the bound of 0.01 per step allows.
 #include "hbac/Config.hpp"
-#include "hbac/Experiment.hpp"
+#include "hbac/Records.hpp"
 #include "hbac/Run.hpp"
 
 #include <QtTest>

@@ -4,7 +4,7 @@
 // pair starting at I - 1, and merging the shards' outputs gives exactly the unsharded result.
 
 #include "hbac/Config.hpp"
-#include "hbac/Experiment.hpp"
+#include "hbac/Records.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 

@@ -22,7 +22,7 @@
 #include "hbac/Bac.hpp"
 #include "hbac/CartPole.hpp"
 #include "hbac/Config.hpp"
-#include "hbac/Experiment.hpp"
+#include "hbac/Records.hpp"
 #include "hbac/ModelNet.hpp"
 #include "hbac/Rng.hpp"
 #include "hbac/Run.hpp"

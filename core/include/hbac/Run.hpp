@@ -13,6 +13,7 @@
 #include "hbac/CartPole.hpp"
 #include "hbac/Config.hpp"
 #include "hbac/GaussianNet.hpp"
+#include "hbac/Records.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -24,9 +25,6 @@
 
 namespace hbac {
 
-struct ExperimentResult;
-struct Divergence;
-struct StepInfo;
 
 enum class PhaseKind { Model, Control };
 HBAC_NAMES(PhaseKind, {PhaseKind::Model, "model"}, {PhaseKind::Control, "control"});

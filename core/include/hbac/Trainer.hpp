@@ -3,7 +3,7 @@
 // command line that steps it and shows what it does.
 
 #include "hbac/Config.hpp"
-#include "hbac/Experiment.hpp"
+#include "hbac/Records.hpp"
 #include "hbac/Run.hpp"
 
 #include <nlohmann/json_fwd.hpp>
