@@ -64,7 +64,7 @@ int runGuiBench(double seconds, bool markdown)
 
     // With the window open, at maximum speed, and 100,000 trials already in the plots.
     MainWindow w;
-    w.confirmDiscard = nullptr; // a measurement never asks
+    w.setQuestions(nullptr); // a measurement never asks
     w.setPersistView(false);
     QMetaObject::invokeMethod(w.worker(), [worker = w.worker(), c] { worker->load(c, 1); },
                               Qt::BlockingQueuedConnection);
@@ -182,7 +182,7 @@ int runOpenBench(QString path, bool markdown)
         hbac::saveAgent(t, QFile::encodeName(path).toStdString());
     }
     MainWindow w;
-    w.confirmDiscard = nullptr;
+    w.setQuestions(nullptr);
     w.setPersistView(false);
     w.show();
     QApplication::processEvents();

@@ -92,6 +92,54 @@ QStringList panelKeys(const hbac::Config& c)
 }
 } // namespace
 
+/// The questions asked with dialogs, as a user at the window sees them.
+class MainWindow::DialogQuestions final : public MainWindow::Questions {
+public:
+    explicit DialogQuestions(MainWindow* w) : w_(w) {}
+
+    UnsavedAnswer askUnsaved(const QString& what) override
+    {
+        const auto answer = QMessageBox::question(
+            w_, tr("Unsaved training"),
+            tr("The agent has unsaved training (trial %1, %L2 steps). Save it before you %3?")
+                .arg(w_->last_.trialShown())
+                .arg(w_->last_.totalSteps)
+                .arg(what.toLower()),
+            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+        return answer == QMessageBox::Save ? UnsavedAnswer::Save
+             : answer == QMessageBox::Discard ? UnsavedAnswer::Discard
+                                              : UnsavedAnswer::Cancel;
+    }
+    QString askSavePath() override
+    {
+        return QFileDialog::getSaveFileName(w_, tr("Save agent — %1").arg(w_->successCriterionText()),
+                                            w_->suggestedAgentPath(), tr("Agents (*.json)"));
+    }
+    bool confirmLoseSweeps(int sweeps) override
+    {
+        QMessageBox box(QMessageBox::Question, tr("Quit"),
+                        tr("This session ran %n sweep(s). They are in the Experiments panel only and are not "
+                           "kept after quitting; export the tables and figures you need first "
+                           "(Experiments → Export).", nullptr, sweeps),
+                        QMessageBox::NoButton, w_);
+        QPushButton* quit = box.addButton(tr("Quit without them"), QMessageBox::DestructiveRole);
+        box.addButton(tr("Keep working"), QMessageBox::RejectRole);
+        box.exec();
+        return box.clickedButton() == quit;
+    }
+    void showError(const QString& title, const QString& message) override
+    {
+        QMessageBox::warning(w_, title, message);
+    }
+
+private:
+    static QString tr(const char* text, const char* disambiguation = nullptr, int n = -1)
+    {
+        return MainWindow::tr(text, disambiguation, n);
+    }
+    MainWindow* w_;
+};
+
 MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent)
     , worker_(new TrainingWorker)
@@ -156,73 +204,15 @@ MainWindow::MainWindow(QWidget* parent)
         showStatus(tr("Agent not loaded: %1").arg(err), 10000);
         logEvent(tr("agent %1 not loaded: %2").arg(path, err));
         emit agentRejected(err);
-        if (interactive && showError)
-            showError(tr("Cannot open agent"),
+        if (interactive && questions_)
+            questions_->showError(tr("Cannot open agent"),
                       tr("%1 was not loaded: %2\n\nThe current run goes on unchanged.")
                           .arg(QFileInfo(path).fileName(), err));
     });
     thread_.setObjectName("training");
     thread_.start();
     setAcceptDrops(true);
-    showError = [this](const QString& title, const QString& message) {
-        QMessageBox::warning(this, title, message);
-    };
-    askUnsaved = [this](const QString& what) {
-        const auto answer = QMessageBox::question(
-            this, tr("Unsaved training"),
-            tr("The agent has unsaved training (trial %1, %L2 steps). Save it before you %3?")
-                .arg(last_.trialShown())
-                .arg(last_.totalSteps)
-                .arg(what.toLower()),
-            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
-        return answer == QMessageBox::Save ? UnsavedAnswer::Save
-             : answer == QMessageBox::Discard ? UnsavedAnswer::Discard
-                                              : UnsavedAnswer::Cancel;
-    };
-    askSavePath = [this] {
-        return QFileDialog::getSaveFileName(this, tr("Save agent — %1").arg(successCriterionText()),
-                                            suggestedAgentPath(), tr("Agents (*.json)"));
-    };
-    confirmLoseSweeps = [this](int sweeps) {
-        QMessageBox box(QMessageBox::Question, tr("Quit"),
-                        tr("This session ran %n sweep(s). They are in the Experiments panel only and are not "
-                           "kept after quitting; export the tables and figures you need first "
-                           "(Experiments → Export).", nullptr, sweeps),
-                        QMessageBox::NoButton, this);
-        QPushButton* quit = box.addButton(tr("Quit without them"), QMessageBox::DestructiveRole);
-        box.addButton(tr("Keep working"), QMessageBox::RejectRole);
-        box.exec();
-        return box.clickedButton() == quit;
-    };
-    confirmDiscard = [this](const QString& what) {
-        // The prompt names the state it would save: the run pauses first (and goes on if the
-        // answer is to keep it), so the prompt, the suggested name and the file agree.
-        const bool wasRunning = pauseAndShow();
-        const auto keep = [this, wasRunning] {
-            if (wasRunning)
-                emit startRequested();
-            return false;
-        };
-        const UnsavedAnswer answer = askUnsaved ? askUnsaved(what) : UnsavedAnswer::Cancel;
-        if (answer == UnsavedAnswer::Discard)
-            return true;
-        if (answer != UnsavedAnswer::Save)
-            return keep();
-        const QString path = askSavePath ? askSavePath() : QString();
-        if (path.isEmpty())
-            return keep();
-        // Saved before going on: the worker writes it now. A save that fails (a read-only file, a
-        // full disk) goes no further: the training is not discarded.
-        QString error;
-        QMetaObject::invokeMethod(worker_, [&error, w = worker_, path] { error = w->saveAgentNow(path); },
-                                  Qt::BlockingQueuedConnection);
-        if (!error.isEmpty()) {
-            if (showError)
-                showError(tr("Agent not saved"), tr("%1 was not saved: %2\nThe run is kept.").arg(path, error));
-            return keep();
-        }
-        return true;
-    };
+    questions_ = std::make_unique<DialogQuestions>(this);
     // The first launch fits the screen it opens on; a saved geometry is fitted too (the
     // projector may be smaller than the screen it was saved on).
     resize(1500, 950);
@@ -291,14 +281,14 @@ void MainWindow::showStatus(const QString& message, int ms)
 
 void MainWindow::closeEvent(QCloseEvent* e)
 {
-    if (!workerStopped_ && hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Quit"))) {
+    if (!workerStopped_ && hasUnsavedTraining() && !confirmDiscard(tr("Quit"))) {
         e->ignore();
         return;
     }
     // The session's sweeps live in the Experiments panel only: quitting says so first (an
     // interactive window; scripted runs and tests ask nothing).
     const int sweeps = experiments_->historyCount();
-    if (sweeps > 0 && confirmDiscard && confirmLoseSweeps && !confirmLoseSweeps(sweeps)) {
+    if (sweeps > 0 && questions_ && !questions_->confirmLoseSweeps(sweeps)) {
         e->ignore();
         return;
     }
@@ -329,6 +319,43 @@ void MainWindow::dropEvent(QDropEvent* e)
         }
 }
 
+void MainWindow::setQuestions(std::unique_ptr<Questions> questions)
+{
+    questions_ = std::move(questions);
+}
+
+bool MainWindow::confirmDiscard(const QString& what)
+{
+    if (!questions_)
+        return true;
+    // The prompt names the state it would save: the run pauses first (and goes on if the
+    // answer is to keep it), so the prompt, the suggested name and the file agree.
+    const bool wasRunning = pauseAndShow();
+    const auto keep = [this, wasRunning] {
+        if (wasRunning)
+            emit startRequested();
+        return false;
+    };
+    const UnsavedAnswer answer = questions_->askUnsaved(what);
+    if (answer == UnsavedAnswer::Discard)
+        return true;
+    if (answer != UnsavedAnswer::Save)
+        return keep();
+    const QString path = questions_->askSavePath();
+    if (path.isEmpty())
+        return keep();
+    // Saved before going on: the worker writes it now. A save that fails (a read-only file, a
+    // full disk) goes no further: the training is not discarded.
+    QString error;
+    QMetaObject::invokeMethod(worker_, [&error, w = worker_, path] { error = w->saveAgentNow(path); },
+                              Qt::BlockingQueuedConnection);
+    if (!error.isEmpty()) {
+        questions_->showError(tr("Agent not saved"), tr("%1 was not saved: %2\nThe run is kept.").arg(path, error));
+        return keep();
+    }
+    return true;
+}
+
 bool MainWindow::openFile(const QString& path, bool interactive, quint64 seed)
 {
     bool agent = false;
@@ -350,8 +377,8 @@ bool MainWindow::openFile(const QString& path, bool interactive, quint64 seed)
         showStatus(tr("%1 not opened: %2").arg(name, why), 10000);
         logEvent(tr("%1 not opened: %2 (%3)").arg(path, why, detail));
         emit presetRejected(detail);
-        if (interactive && showError)
-            showError(tr("Cannot open %1").arg(name),
+        if (interactive && questions_)
+            questions_->showError(tr("Cannot open %1").arg(name),
                       tr("%1 cannot be opened: %2.\n\nThe current run goes on unchanged.\n\nDetail: %3")
                           .arg(name, why, detail));
         return false;
@@ -365,7 +392,7 @@ bool MainWindow::openFile(const QString& path, bool interactive, quint64 seed)
 
 void MainWindow::openAgent(const QString& path, bool interactive)
 {
-    if (interactive && hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Open another agent")))
+    if (interactive && hasUnsavedTraining() && !confirmDiscard(tr("Open another agent")))
         return;
     // The window takes the agent's name only once it has loaded (onLoaded).
     pendingAgent_ = path;
@@ -425,7 +452,7 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
         hbac::Config c = hbac::loadPreset(path.toStdString());
         for (const QString& o : overrides)
             hbac::applyAssignment(c, o.toStdString());
-        if (interactive && hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Open a preset")))
+        if (interactive && hasUnsavedTraining() && !confirmDiscard(tr("Open a preset")))
             return false;
         if (seed == 0)
             seed = static_cast<quint64>(c.experiment.seed);
@@ -446,8 +473,8 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
         showStatus(tr("Preset not loaded: %1").arg(msg), 10000);
         logEvent(tr("preset %1 not loaded: %2").arg(path, msg));
         emit presetRejected(msg);
-        if (interactive && showError)
-            showError(tr("Cannot open preset"), tr("%1\n\nThe current run goes on unchanged.").arg(msg));
+        if (interactive && questions_)
+            questions_->showError(tr("Cannot open preset"), tr("%1\n\nThe current run goes on unchanged.").arg(msg));
         return false;
     }
 }

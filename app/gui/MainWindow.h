@@ -15,6 +15,7 @@
 #include <QThread>
 
 #include <functional>
+#include <memory>
 
 class CartPoleView;
 class ExperimentsPanel;
@@ -59,19 +60,26 @@ public:
     /// The same for print: every plot at a size on paper, with text of a size in points
     /// (TrainingPlots::PrintSize), its data, the metrics and a frame of the view at that dpi.
     QStringList exportForPrint(const QString& folder, const TrainingPlots::PrintSize& size);
-    /// Asked before unsaved training is discarded; returns whether to go on. Replaceable for
-    /// tests and scripted runs.
-    std::function<bool(const QString& what)> confirmDiscard;
-    /// Asked on quitting a session that ran sweeps (they are not kept): whether to quit.
-    /// Asked only while confirmDiscard is set (an interactive window). Replaceable for tests.
-    std::function<bool(int sweeps)> confirmLoseSweeps;
-    /// confirmDiscard's question and, after Save, where to save (tests replace them).
+    /// What the window asks its user: whether to save unsaved training before it is discarded
+    /// (and where), whether to quit a session whose sweeps are not kept, and why a file opened
+    /// by hand (menu, drop, command line) did not load. The window asks with dialogs; without
+    /// Questions (setQuestions(nullptr): scripted runs, measurements) it asks nothing and goes
+    /// on as if told to. Tests answer through Questions of their own.
     enum class UnsavedAnswer { Save, Discard, Cancel };
-    std::function<UnsavedAnswer(const QString& what)> askUnsaved;
-    std::function<QString()> askSavePath;
-    /// Shows a file that did not load (interactive opens: menu, drop, command line): a dialog
-    /// naming the problem. Replaceable for tests.
-    std::function<void(const QString& title, const QString& message)> showError;
+    class Questions {
+    public:
+        virtual ~Questions() = default;
+        virtual UnsavedAnswer askUnsaved(const QString& what) = 0;
+        virtual QString askSavePath() = 0; ///< after Save: where (empty: cancelled)
+        virtual bool confirmLoseSweeps(int sweeps) = 0;
+        virtual void showError(const QString& title, const QString& message) = 0;
+    };
+    void setQuestions(std::unique_ptr<Questions> questions);
+    Questions* questions() const { return questions_.get(); }
+    /// Asked before unsaved training is discarded: pauses the run, asks (and after Save saves
+    /// where it is told, a failed save keeping the training), and resumes it unless the answer
+    /// is to go on. Whether to go on; always without Questions.
+    bool confirmDiscard(const QString& what);
     bool hasUnsavedTraining() const;
     /// A message in the status bar for `ms` milliseconds (0: until the next): cut short with
     /// "…" where it would not fit beside the run's figures, whole in the bar's tooltip.
@@ -169,6 +177,8 @@ protected:
     void dropEvent(QDropEvent* e) override;
 
 private:
+    class DialogQuestions;
+    std::unique_ptr<Questions> questions_;
     void buildActions();
     void buildDocks();
     void fillPresetsMenu();

@@ -181,7 +181,7 @@ void MainWindow::buildActions()
     reset_->setToolTip(tr("Start the run again with the current parameters (Ctrl+R)"));
     reset_->setObjectName("reset");
     connect(reset_, &QAction::triggered, this, [this] {
-        if (hasUnsavedTraining() && confirmDiscard && !confirmDiscard(tr("Reset")))
+        if (hasUnsavedTraining() && !confirmDiscard(tr("Reset")))
             return;
         emit resetRequested();
     });
@@ -211,8 +211,8 @@ void MainWindow::buildActions()
             d->setAttribute(Qt::WA_DeleteOnClose);
             d->show();
         } catch (const std::exception& e) {
-            if (showError)
-                showError(tr("Roles"), QString::fromUtf8(e.what()));
+            if (questions_)
+                questions_->showError(tr("Roles"), QString::fromUtf8(e.what()));
         }
     });
     roles->setObjectName("showRoles");

@@ -163,7 +163,7 @@ int main(int argc, char** argv)
     if (cli.isSet(presetOpt))
         preset = resolvePreset(cli.value(presetOpt), MainWindow::presetsDirectory());
     if (scripted)
-        w.confirmDiscard = nullptr; // scripted runs never ask
+        w.setQuestions(nullptr); // scripted runs never ask
     // What does not load is said on stderr too (and, run by hand, in a dialog).
     QObject::connect(&w, &MainWindow::presetRejected, [](const QString& m) {
         std::cerr << "hbac: preset not loaded: " << m.toStdString() << "\n";

@@ -75,7 +75,7 @@ bool settled(MainWindow& w)
 // A window on this screen with `name` open (a path under presets/), its layout settled.
 [[nodiscard]] bool showWith(MainWindow& w, const QString& name)
 {
-    w.confirmDiscard = nullptr;
+    w.setQuestions(nullptr);
     w.show();
     return QTest::qWaitForWindowExposed(&w) && w.openPreset(preset(name.toLatin1().constData()), 1) && settled(w);
 }

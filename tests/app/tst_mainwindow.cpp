@@ -24,6 +24,8 @@
 #include <QContextMenuEvent>
 #include <QWheelEvent>
 #include <QTimer>
+#include <QMessageBox>
+#include <QPushButton>
 
 #include <QDoubleSpinBox>
 #include <QDockWidget>
@@ -76,6 +78,33 @@ QToolButton* buttonFor(MainWindow& w, const char* action)
     return a && bar ? qobject_cast<QToolButton*>(bar->widgetForAction(a)) : nullptr;
 }
 
+/// The window's questions answered by the test: each answer replaceable, by default to go on
+/// (discard, quit) without a path and without showing the error.
+struct Answers final : MainWindow::Questions {
+    std::function<MainWindow::UnsavedAnswer(const QString&)> unsaved = [](const QString&) {
+        return MainWindow::UnsavedAnswer::Discard;
+    };
+    std::function<QString()> savePath = [] { return QString(); };
+    std::function<bool(int)> loseSweeps = [](int) { return true; };
+    std::function<void(const QString&, const QString&)> error = [](const QString&, const QString&) {};
+    MainWindow::UnsavedAnswer askUnsaved(const QString& what) override { return unsaved(what); }
+    QString askSavePath() override { return savePath(); }
+    bool confirmLoseSweeps(int sweeps) override { return loseSweeps(sweeps); }
+    void showError(const QString& title, const QString& message) override { error(title, message); }
+};
+
+/// The test's answers of `w`, installed on first use in place of the window's dialogs.
+Answers& answers(MainWindow& w)
+{
+    auto* a = dynamic_cast<Answers*>(w.questions());
+    if (!a) {
+        auto owned = std::make_unique<Answers>();
+        a = owned.get();
+        w.setQuestions(std::move(owned));
+    }
+    return *a;
+}
+
 /// Waits until the window has shown a snapshot satisfying `pred`.
 bool waitFor(MainWindow& w, const std::function<bool(const Snapshot&)>& pred, int ms = 10000)
 {
@@ -121,7 +150,7 @@ private slots:
     void runControlsDriveTheWorker()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         // Spies listen on the window, whose signals come on this thread (the worker's signals
         // arrive on its own thread).
         QSignalSpy snapshots(&w, &MainWindow::snapshotShown);
@@ -161,7 +190,7 @@ private slots:
         // The single level's model pretraining (1,000 samples, 30 passes) is not plant time of
         // the run: at 1× it still takes a moment, and the view says what is happening meanwhile.
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
         w.setSpeedText("1");
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
@@ -182,7 +211,7 @@ private slots:
     void realTimePlaybackFollowsThePlantClock()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
         w.setSpeedText("1");
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
@@ -202,7 +231,7 @@ private slots:
     void parameterEditReachesTheRunningEngine()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("ri-indirect.json"), 2));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         w.setSpeedText("max");
@@ -232,7 +261,7 @@ private slots:
     void parameterFormAppliesExactlyOrRefuses()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("ri-indirect.json"), 2));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("ri.k1") != nullptr, 5000);
@@ -337,7 +366,7 @@ private slots:
     void sweepAfterADockEditEqualsTheCommandLine()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case6-direct-17hz.json"), 1));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("bac.noise") != nullptr, 5000);
@@ -388,7 +417,7 @@ private slots:
         // The three-level cascade's lesson: six phases in the Phases dock, each described for its
         // level, the lesson following the run to phase VI, and level 3's networks in the inspector.
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("lessons/6-three-level-cascade.json"), 1));
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -428,7 +457,7 @@ private slots:
         // A plan of two components: each trial's response diversity is drawn on the δ_i plot
         // against its right axis, [0, 1], as the engine recorded it; one component draws none.
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("ri-two-plans.json"), 7));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.plans == 2 && !s.phases.empty(); }));
         QVERIFY(w.plots()->diversityGraph());
@@ -508,7 +537,7 @@ private slots:
     void closingWhileTrainingStopsTheWorker()
     {
         auto* w = new MainWindow;
-        w->confirmDiscard = nullptr;
+        w->setQuestions(nullptr);
         QVERIFY(w->openPreset(preset("table1-case4-direct-50hz.json"), 1));
         w->setSpeedText("max");
         w->show();
@@ -520,13 +549,45 @@ private slots:
         QTRY_VERIFY(worker.isNull()); // deleted with its thread
     }
 
+    // Without a test's answers the window asks with its own dialog: Reset over unsaved training
+    // shows the question (naming the trial), and Cancel keeps the run.
+    void theWindowAsksWithADialog()
+    {
+        MainWindow w;
+        QVERIFY(w.questions() != nullptr);
+        QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
+        QMetaObject::invokeMethod(w.worker(), "stepTrial");
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials == 1; }));
+        QVERIFY(w.hasUnsavedTraining());
+        QString asked;
+        QTimer answer; // runs inside the dialog's own event loop
+        answer.setInterval(20);
+        connect(&answer, &QTimer::timeout, [&] {
+            for (QWidget* top : QApplication::topLevelWidgets()) {
+                auto* box = qobject_cast<QMessageBox*>(top);
+                if (box && box->isVisible() && box->button(QMessageBox::Cancel)) {
+                    asked = box->text();
+                    box->button(QMessageBox::Cancel)->click();
+                    answer.stop();
+                }
+            }
+        });
+        answer.start();
+        w.findChild<QAction*>("reset")->trigger();
+        QVERIFY2(asked.contains("unsaved training") && asked.contains("trial"), qPrintable(asked));
+        drain(w);
+        QCOMPARE(w.lastSnapshot().trials, 1); // not reset
+        w.setQuestions(nullptr);
+    }
+
     void unsavedTrainingAsksBeforeReset()
     {
         MainWindow w;
         int asked = 0;
-        w.confirmDiscard = [&asked](const QString&) {
+        answers(w).unsaved = [&asked](const QString&) {
             ++asked;
-            return false; // the user says no
+            return MainWindow::UnsavedAnswer::Cancel; // the user says no
         };
         QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
@@ -561,7 +622,7 @@ private slots:
     {
         QFETCH(QString, criterion);
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 1, false, {"experiment.success=" + criterion}));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         const QString said = "experiment.success = " + criterion;
@@ -596,7 +657,7 @@ private slots:
         qint64 steps = 0;
         {
             MainWindow w;
-            w.confirmDiscard = nullptr;
+            w.setQuestions(nullptr);
             QVERIFY(w.openPreset(preset("ri-indirect.json"), 7));
             QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
             w.setSpeedText("max");
@@ -610,7 +671,7 @@ private slots:
             QTRY_VERIFY_WITH_TIMEOUT(saved.count() == 1, 5000);
         }
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         w.openFile(path);
@@ -638,7 +699,7 @@ private slots:
     void exportForPrintHasThePrintSize()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         QMetaObject::invokeMethod(w.worker(), "stepTrial");
@@ -706,7 +767,7 @@ private slots:
     void runStateSaysWhatTheRunDoes()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         auto* state = w.findChild<QLabel*>("runState");
         QVERIFY(state);
         QAction* start = w.findChild<QAction*>("start");
@@ -748,7 +809,7 @@ private slots:
         const QByteArray original = f.readAll();
         f.close();
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(p, 1));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         QSignalSpy saved(&w, &MainWindow::agentSaved);
@@ -783,7 +844,7 @@ private slots:
     void divergedRunStopsAndSaysSo()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         auto* state = w.findChild<QLabel*>("runState");
         QVERIFY(state);
         QVERIFY(w.openPreset(preset("table1-case4-direct-50hz.json"), 1, false, {"bac.action.learning_rate=0.3"}));
@@ -817,7 +878,7 @@ private slots:
     void plotsWithoutDataAreHidden()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         w.show();
         QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty() && s.plans == 0; }));
@@ -857,7 +918,7 @@ private slots:
     void copiedCommandLineReproducesTheRun()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 4));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("bac.noise") != nullptr, 5000);
@@ -900,7 +961,7 @@ private slots:
         QTemporaryDir dir;
         QSettings().setValue("files/last", dir.path());
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 4));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         QMetaObject::invokeMethod(w.worker(), "stepTrial");
@@ -920,7 +981,7 @@ private slots:
     void heatmapFillsInAsCellsFinish()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case1-indirect-50hz.json"), 1));
         ExperimentsPanel* e = w.experiments();
         QSignalSpy done(e, &ExperimentsPanel::finished);
@@ -955,7 +1016,7 @@ private slots:
     {
         QTemporaryDir dir;
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case6-direct-17hz.json"), 1));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         const auto pushed = [&w] {
@@ -991,7 +1052,7 @@ private slots:
     void parametersShowWhatThePresetUses()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("lessons/3-two-level-phases.json"), 1));
         QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("hierarchy.period") != nullptr, 5000);
         for (const char* key : {"ri.k1", "ri.k2", "ri.gain"})
@@ -1005,7 +1066,7 @@ private slots:
     void aLessonStartsAtOneTimes()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         auto* speed = w.findChild<QComboBox*>("speed");
         QVERIFY(speed);
         const QString oneTimes = speed->currentText();
@@ -1043,7 +1104,7 @@ private slots:
     void sweepsCompareAndCopyAsACommandLine()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case6-direct-17hz.json"), 1));
         ExperimentsPanel* e = w.experiments();
         QSignalSpy done(e, &ExperimentsPanel::finished);
@@ -1106,7 +1167,7 @@ private slots:
     void refusedEditNamesTheParameter()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 1));
         QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("bac.noise"), 5000);
         const QString before = w.parameters()->editor("bac.noise")->text();
@@ -1126,10 +1187,10 @@ private slots:
     void quittingSaysTheSweepsAreNotKept()
     {
         MainWindow w;
-        w.confirmDiscard = [](const QString&) { return true; }; // an interactive window
+        answers(w); // an interactive window
         QList<int> asked;
         bool quit = false;
-        w.confirmLoseSweeps = [&](int sweeps) {
+        answers(w).loseSweeps = [&](int sweeps) {
             asked << sweeps;
             return quit;
         };
@@ -1149,8 +1210,7 @@ private slots:
         QCOMPARE(asked, (QList<int>{1, 1}));
         // A window that ran no sweep closes without the question.
         MainWindow plain;
-        plain.confirmDiscard = [](const QString&) { return true; };
-        plain.confirmLoseSweeps = w.confirmLoseSweeps;
+        answers(plain).loseSweeps = answers(w).loseSweeps;
         plain.show();
         QVERIFY(QTest::qWaitForWindowExposed(&plain));
         QVERIFY(plain.close());
@@ -1162,7 +1222,7 @@ private slots:
     void statusMessagesAreElidedNotCut()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         w.resize(800, 600);
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -1184,7 +1244,7 @@ private slots:
     void zoomScalesEveryText()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         w.setPersistView(false);
         QVERIFY(w.openPreset(preset("lessons/3-two-level-phases.json"), 1));
         auto* dock = w.findChild<QDockWidget*>("plotsDock");
@@ -1207,7 +1267,7 @@ private slots:
     void rolesDialogShowsTheEstimate()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 1));
         QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("bac.noise"), 5000); // loaded
         w.findChild<QAction*>("showRoles")->trigger();
@@ -1245,7 +1305,7 @@ private slots:
         QTemporaryDir dir;
         MainWindow w;
         QString shownError;
-        w.showError = [&shownError](const QString& title, const QString& message) { shownError = title + ": " + message; };
+        answers(w).error = [&shownError](const QString& title, const QString& message) { shownError = title + ": " + message; };
         // Short phases, and the whole run bounded (a slow machine reaches its end too).
         const QStringList quick{"bac.model.train_steps=2000", "phases.control_budget_trials=60",
                                 "bac2.model.train_steps=5000", "phases.top_max_trials=2000",
@@ -1257,14 +1317,14 @@ private slots:
         QVERIFY(status);
         int promptTrial = -1, saves = 0;
         MainWindow::UnsavedAnswer answer = MainWindow::UnsavedAnswer::Save;
-        w.askUnsaved = [&](const QString&) {
+        answers(w).unsaved = [&](const QString&) {
             promptTrial = w.lastSnapshot().trialShown();
             // The run is paused while the prompt is up.
             [&] { QVERIFY(!w.lastSnapshot().running); }();
             return answer;
         };
         QString suggested;
-        w.askSavePath = [&] {
+        answers(w).savePath = [&] {
             suggested = QFileInfo(w.suggestedAgentPath()).fileName();
             return dir.filePath(QString("agent%1.json").arg(++saves));
         };
@@ -1329,7 +1389,7 @@ private slots:
         QTemporaryDir dir;
         MainWindow w;
         QStringList shown;
-        w.showError = [&shown](const QString& title, const QString& message) { shown << title << message; };
+        answers(w).error = [&shown](const QString& title, const QString& message) { shown << title << message; };
         QVERIFY(w.openPreset(preset("table1-case3-indirect-17hz.json"), 2));
         QAction* reset = w.findChild<QAction*>("reset");
         auto train = [&w] {
@@ -1342,12 +1402,12 @@ private slots:
         QVERIFY(steps > 0 && w.hasUnsavedTraining());
         QStringList asked;
         MainWindow::UnsavedAnswer answer = MainWindow::UnsavedAnswer::Cancel;
-        w.askUnsaved = [&](const QString& what) {
+        answers(w).unsaved = [&](const QString& what) {
             asked << what;
             return answer;
         };
         QString target;
-        w.askSavePath = [&target] { return target; };
+        answers(w).savePath = [&target] { return target; };
 
         reset->trigger(); // Cancel
         drain(w);
@@ -1394,7 +1454,7 @@ private slots:
     void plotsFollowTheRunUnlessHeld()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         w.resize(1280, 800);
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -1479,7 +1539,7 @@ private slots:
         QVERIFY(cli.waitForFinished(300000));
         QCOMPARE(cli.exitCode(), 0);
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         ExperimentsPanel* e = w.experiments();
         QVERIFY(!e->studyWindow()->isVisible());
         QString error;
@@ -1512,7 +1572,7 @@ private slots:
     void sweepsAccumulateInAHistory()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case6-direct-17hz.json"), 1));
         ExperimentsPanel* e = w.experiments();
         QSignalSpy done(e, &ExperimentsPanel::finished);
@@ -1548,8 +1608,7 @@ private slots:
     void eventLogRecordsWhatHappened()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
-        w.showError = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table2-indirect-erl.json"), 2));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.phases.size() == 4; }));
         QTRY_VERIFY_WITH_TIMEOUT(!w.events().isEmpty(), 5000);
@@ -1589,9 +1648,9 @@ private slots:
     void failedAgentLoadShowsADialogAndKeepsTheRun()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QStringList shown;
-        w.showError = [&shown](const QString& title, const QString& message) { shown << title << message; };
+        answers(w).error = [&shown](const QString& title, const QString& message) { shown << title << message; };
         QVERIFY(w.openPreset(preset("table1-case2-indirect-25hz.json"), 1));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         QMetaObject::invokeMethod(w.worker(), "stepTrial");
@@ -1664,7 +1723,7 @@ private slots:
             MainWindow w;
             QCOMPARE(w.zoom(), 1.0); // not NaN
             QVERIFY(MainWindow::recentFiles().isEmpty()); // none of them is an existing absolute path
-            w.confirmDiscard = nullptr;
+            w.setQuestions(nullptr);
             // Opening a preset, then an agent: the agent is a recent file, never the last preset.
             const QString p = preset("table1-case2-indirect-25hz.json");
             QVERIFY(w.openPreset(p, 1));
@@ -1708,7 +1767,7 @@ private slots:
             hbac::saveAgent(t, path.toStdString());
             for (bool drop : {false, true}) {
                 MainWindow w;
-                w.confirmDiscard = nullptr;
+                w.setQuestions(nullptr);
                 QSignalSpy rejected(&w, &MainWindow::agentRejected);
                 if (drop) {
                     QMimeData mime;
@@ -1739,7 +1798,7 @@ private slots:
     void exportsWriteEveryFormat()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table2-indirect-erl.json"), 1));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return !s.phases.empty(); }));
         w.setSpeedText("max");
@@ -1796,7 +1855,7 @@ private slots:
     void reproduceRunsThePaperSettingBelowEachCase()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case1-indirect-50hz.json"), 1));
         ExperimentsPanel* e = w.experiments();
         QSignalSpy done(e, &ExperimentsPanel::finished);
@@ -1827,7 +1886,7 @@ private slots:
     void experimentsPanelRunsASweep()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case6-direct-17hz.json"), 1));
         ExperimentsPanel* e = w.experiments();
         QSignalSpy done(e, &ExperimentsPanel::finished);
@@ -1903,7 +1962,7 @@ private slots:
     void experimentsPanelDrawsCurvesAndAHeatmapThatOpensCells()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table1-case6-direct-17hz.json"), 1));
         w.resize(1400, 900);
         w.show();
@@ -2065,7 +2124,7 @@ private slots:
     void lessonsShowTheTextOfTheRunningPhase()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         // The Lessons menu lists the lessons by title.
         QMenu* lessons = nullptr;
         for (QAction* a : w.menuBar()->actions())
@@ -2120,7 +2179,7 @@ private slots:
     void presenterModeZoomAndThemeScaleAndRecolourEverything()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         w.setZoom(1.0);
         w.setPresenterMode(false);
         QVERIFY(w.setTheme("light"));
@@ -2190,7 +2249,7 @@ private slots:
     void everyParameterTooltipCitesThePaper()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         const QRegularExpression cite("(eqs?\\. ?[0-9c]|Sec\\. ?[0-9]|Table [12]|Fig)");
         for (const char* p : {"table1-case1-indirect-50hz.json", "ri-indirect.json"}) {
             QVERIFY(w.openPreset(preset(p), 1));
@@ -2204,7 +2263,7 @@ private slots:
     void inspectorDockFollowsTheRunningEngine()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("table2-indirect-erl.json"), 2));
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -2228,7 +2287,7 @@ private slots:
     void experimentsPanelCancelsPromptly()
     {
         MainWindow w;
-        w.confirmDiscard = nullptr;
+        w.setQuestions(nullptr);
         QVERIFY(w.openPreset(preset("ri-indirect.json"), 1));
         w.show();
         w.findChild<QDockWidget*>("experimentsDock")->raise();
