@@ -24,6 +24,32 @@
 #include <vector>
 
 namespace {
+/// A 10 ms timer on the GUI thread recording how late each firing is [ms].
+struct LatencyProbe {
+    std::vector<double> latencies;
+    QElapsedTimer tick;
+    QTimer timer;
+    LatencyProbe()
+    {
+        timer.setTimerType(Qt::PreciseTimer);
+        timer.setInterval(10);
+        QObject::connect(&timer, &QTimer::timeout, [this] {
+            if (tick.isValid())
+                latencies.push_back(std::max(0.0, static_cast<double>(tick.nsecsElapsed()) * 1e-6 - 10.0));
+            tick.restart();
+        });
+    }
+    void start() { timer.start(); }
+    void stop() { timer.stop(); }
+    /// Drops what was recorded and starts anew.
+    void restart()
+    {
+        latencies.clear();
+        tick.invalidate();
+        timer.start();
+    }
+};
+
 hbac::Config benchConfig()
 {
     hbac::Config c; // the configuration of `hbac-cli bench`: Direct BAC, 50 Hz
@@ -79,16 +105,8 @@ int runGuiBench(double seconds, bool markdown)
     w.setSpeedText("max");
     w.show();
 
-    std::vector<double> latencies;
-    QElapsedTimer tick;
-    QTimer probe;
-    probe.setTimerType(Qt::PreciseTimer);
-    probe.setInterval(10);
-    QObject::connect(&probe, &QTimer::timeout, [&] {
-        if (tick.isValid())
-            latencies.push_back(std::max(0.0, static_cast<double>(tick.nsecsElapsed()) * 1e-6 - 10.0));
-        tick.restart();
-    });
+    LatencyProbe probe;
+    std::vector<double>& latencies = probe.latencies;
     QEventLoop loop;
     QTimer warm, done, stretch;
     qint64 startSteps = 0, stretchSteps = 0;
@@ -110,9 +128,7 @@ int runGuiBench(double seconds, bool markdown)
         clock.start();
         stretchClock.start();
         stretch.start(static_cast<int>(seconds / 3 * 2 / kStretches * 1000));
-        latencies.clear();
-        tick.invalidate();
-        probe.start();
+        probe.restart();
         done.start(static_cast<int>(seconds / 3 * 2 * 1000));
     });
     // The last stretch counts too (the timers need not fire in the order they were due), unless
@@ -187,16 +203,8 @@ int runOpenBench(QString path, bool markdown)
     w.show();
     QApplication::processEvents();
 
-    std::vector<double> latencies;
-    QElapsedTimer tick;
-    QTimer probe;
-    probe.setTimerType(Qt::PreciseTimer);
-    probe.setInterval(10);
-    QObject::connect(&probe, &QTimer::timeout, [&] {
-        if (tick.isValid())
-            latencies.push_back(std::max(0.0, static_cast<double>(tick.nsecsElapsed()) * 1e-6 - 10.0));
-        tick.restart();
-    });
+    LatencyProbe probe;
+    std::vector<double>& latencies = probe.latencies;
     QEventLoop loop;
     QString refused;
     bool shown = false;
