@@ -212,19 +212,25 @@ int runOpenBench(QString path, bool markdown)
     QObject::connect(&w, &MainWindow::agentRejected, &loop, [&](const QString& m) { refused = m; loop.quit(); });
     QObject::connect(&w, &MainWindow::presetRejected, &loop, [&](const QString& m) { refused = m; loop.quit(); });
     QElapsedTimer clock;
-    clock.start();
     probe.start();
-    // Asked from the event loop, as a menu or a drop would: the latency covers the request too.
-    QTimer::singleShot(0, &w, [&] {
+    // Asked from the event loop, as a menu or a drop would, once the probe has ticked: the
+    // latency covers the request too (a first tick only starts the probe's clock).
+    QTimer::singleShot(100, &w, [&] {
+        clock.start();
         if (!w.openFile(path) && refused.isEmpty()) {
             refused = "not opened";
             loop.quit();
         }
     });
     loop.exec();
-    // The first snapshot of the loaded run reaches the window.
-    QApplication::processEvents();
+    // The first snapshot of the loaded run reaches the window, and what the window does with it
+    // is timed too: the probe goes on until a timer queued after it has fired.
+    QEventLoop settle;
+    QTimer::singleShot(0, &settle, &QEventLoop::quit);
+    settle.exec();
     const double seconds = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
+    QTimer::singleShot(30, &settle, &QEventLoop::quit);
+    settle.exec();
     probe.stop();
     w.close();
     std::sort(latencies.begin(), latencies.end());

@@ -363,7 +363,7 @@ bool MainWindow::openFile(const QString& path, bool interactive, quint64 seed)
         // The loaders read it again and say what is wrong; here only its kind matters, found
         // without building the document (a large agent is built once, on the worker's thread).
         const std::string file = QFile::encodeName(path).toStdString();
-        agent = hbac::topLevelString(hbac::readFile(file, "file"), "format", "file " + hbac::quoted(file))
+        agent = hbac::topLevelStringOfFile(file, "format", "file")
             == std::optional<std::string>("hbac-agent");
     } catch (const hbac::FileError& e) {
         // Not JSON at all (cut short, not text, missing): neither a preset nor an agent, and

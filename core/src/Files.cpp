@@ -13,6 +13,7 @@
 #include <thread>
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -268,8 +269,103 @@ void run(Scan& scan, const std::string& text, const std::string& what)
 }
 } // namespace
 
+namespace {
+/// The string value of `key` in the top-level object of `text`, found without building or
+/// lexing what lies under the other keys: nested values are skipped by matching brackets
+/// outside strings. Nothing when the key is absent, its value is not a plain string (escapes
+/// included) or the text is not an object this simple walk understands; the full scan decides then.
+std::optional<std::string> quickTopLevelString(std::string_view t, std::string_view key)
+{
+    std::size_t i = 0;
+    const auto ws = [&] {
+        while (i < t.size() && (t[i] == ' ' || t[i] == '\n' || t[i] == '\r' || t[i] == '\t'))
+            ++i;
+    };
+    // A string from its opening quote; [from, to) is its raw text; false when cut short.
+    const auto string = [&](std::size_t& from, std::size_t& to, bool& escaped) {
+        from = ++i;
+        escaped = false;
+        while (i < t.size() && t[i] != '"') {
+            if (t[i] == '\\') {
+                escaped = true;
+                ++i;
+            }
+            ++i;
+        }
+        if (i >= t.size())
+            return false;
+        to = i++;
+        return true;
+    };
+    ws();
+    if (i >= t.size() || t[i] != '{')
+        return std::nullopt;
+    ++i;
+    for (;;) {
+        ws();
+        if (i >= t.size() || t[i] != '"')
+            return std::nullopt;
+        std::size_t kf = 0, kt = 0;
+        bool kEscaped = false;
+        if (!string(kf, kt, kEscaped))
+            return std::nullopt;
+        ws();
+        if (i >= t.size() || t[i] != ':')
+            return std::nullopt;
+        ++i;
+        ws();
+        if (i >= t.size())
+            return std::nullopt;
+        const bool wanted = !kEscaped && t.substr(kf, kt - kf) == key;
+        if (t[i] == '"') {
+            std::size_t vf = 0, vt = 0;
+            bool vEscaped = false;
+            if (!string(vf, vt, vEscaped))
+                return std::nullopt;
+            if (wanted)
+                return vEscaped ? std::nullopt : std::optional<std::string>(std::string(t.substr(vf, vt - vf)));
+        } else if (wanted) {
+            return std::nullopt;
+        } else if (t[i] == '{' || t[i] == '[') {
+            int depth = 0;
+            while (i < t.size()) {
+                const char ch = t[i];
+                if (ch == '"') {
+                    std::size_t f = 0, e = 0;
+                    bool esc = false;
+                    if (!string(f, e, esc))
+                        return std::nullopt;
+                    continue;
+                }
+                ++i;
+                if (ch == '{' || ch == '[')
+                    ++depth;
+                else if ((ch == '}' || ch == ']') && --depth == 0)
+                    break;
+            }
+            if (depth != 0)
+                return std::nullopt;
+        } else {
+            while (i < t.size() && t[i] != ',' && t[i] != '}')
+                ++i;
+        }
+        ws();
+        if (i >= t.size())
+            return std::nullopt;
+        if (t[i] == '}')
+            return std::nullopt;
+        if (t[i] != ',')
+            return std::nullopt;
+        ++i;
+    }
+}
+} // namespace
+
 std::optional<std::string> topLevelString(const std::string& text, const std::string& key, const std::string& what)
 {
+    // An agent of 50 MB says what it is in a millisecond or so; anything else is scanned whole.
+    if (auto quick = quickTopLevelString(text, key))
+        return quick;
     const JsonShape any;
     Scan scan(any, key);
     run(scan, text, what);
@@ -287,7 +383,10 @@ json parseJson(const std::string& text, const std::string& what, const JsonShape
     }
 }
 
-std::string readFile(const std::string& path, const std::string& kind)
+namespace {
+/// Opens `path` for reading as readFile does: a regular file within kMaxJsonFileBytes, else a
+/// FileError saying why. Returns the descriptor and fills `opened`.
+int openRegular(const std::string& path, const std::string& kind, struct stat& opened)
 {
     const std::string what = kind + " " + quoted(path);
     struct stat st {};
@@ -307,12 +406,22 @@ std::string readFile(const std::string& path, const std::string& kind)
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0)
         throw FileError("cannot open " + what + ": " + reason(errno));
-    struct stat opened {};
     if (::fstat(fd, &opened) != 0 || !S_ISREG(opened.st_mode)) {
         ::close(fd);
         throw FileError(what + " is not a regular file: give a file");
     }
+    return fd;
+}
+} // namespace
+
+std::string readFile(const std::string& path, const std::string& kind)
+{
+    const std::string what = kind + " " + quoted(path);
+    struct stat opened {};
+    const int fd = openRegular(path, kind, opened);
+    // Read straight into a string of the file's size (it may still grow or shrink meanwhile).
     std::string text;
+    text.reserve(static_cast<std::size_t>(opened.st_size) + 1);
     char buf[65536];
     for (;;) {
         const ssize_t n = ::read(fd, buf, sizeof buf);
@@ -334,6 +443,26 @@ std::string readFile(const std::string& path, const std::string& kind)
     ::close(fd);
     return text;
 }
+
+std::optional<std::string> topLevelStringOfFile(const std::string& path, const std::string& key, const std::string& kind)
+{
+    // Mapped rather than read: a 50 MB agent is looked at in tens of milliseconds, not copied.
+    struct stat opened {};
+    const int fd = openRegular(path, kind, opened);
+    std::optional<std::string> quick;
+    if (opened.st_size > 0) {
+        void* p = ::mmap(nullptr, static_cast<std::size_t>(opened.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+        if (p != MAP_FAILED) {
+            quick = quickTopLevelString(std::string_view(static_cast<const char*>(p), static_cast<std::size_t>(opened.st_size)), key);
+            ::munmap(p, static_cast<std::size_t>(opened.st_size));
+        }
+    }
+    ::close(fd);
+    if (quick)
+        return quick;
+    return topLevelString(readFile(path, kind), key, kind + " " + quoted(path));
+}
+
 
 json readJsonFile(const std::string& path, const std::string& kind, const JsonShape& shape)
 {

@@ -59,6 +59,71 @@ class TestFiles : public QObject {
     std::string at(const std::string& name) const { return dir_.filePath(QString::fromStdString(name)).toStdString(); }
 
 private slots:
+    // What kind a file is, from one top-level string: found past nested values without lexing
+    // them (brackets and quotes inside strings skipped), and the same answer as a full scan in
+    // every case the quick walk leaves to it (escapes, absence, other types); not JSON refused.
+    void topLevelStringOfEveryShape_data()
+    {
+        QTest::addColumn<QString>("text");
+        QTest::addColumn<QString>("expected"); ///< "-" for none, "!" for refused
+        QTest::newRow("first") << "{\"format\": \"hbac-agent\", \"x\": 1}" << "hbac-agent";
+        QTest::newRow("after nested values")
+            << "{\"a\": {\"s\": \"x}]\\\"{\", \"t\": [1, \"]\", {\"c\": [2]}]}, \"b\": -1.5e3, \"c\": true, "
+               "\"d\": null, \"format\": \"hbac-agent\"}"
+            << "hbac-agent";
+        QTest::newRow("escaped value") << "{\"a\": [1], \"format\": \"hb\\\"ac\"}" << "hb\"ac";
+        QTest::newRow("escaped key") << "{\"form\\u0061t\": \"x\", \"z\": 1}" << "x";
+        QTest::newRow("nested only") << "{\"a\": {\"format\": \"no\"}}" << "-";
+        QTest::newRow("not a string") << "{\"format\": 4}" << "-";
+        QTest::newRow("absent") << "{\"a\": 1}" << "-";
+        QTest::newRow("empty object") << "{}" << "-";
+        QTest::newRow("cut short inside") << "{\"a\": [1, 2, {\"format\": \"x\"" << "!";
+        QTest::newRow("not JSON") << "hello" << "!";
+        QTest::newRow("array") << "[\"format\", \"x\"]" << "-";
+    }
+
+    void topLevelStringOfEveryShape()
+    {
+        QFETCH(QString, text);
+        QFETCH(QString, expected);
+        std::string got;
+        try {
+            const auto v = hbac::topLevelString(text.toStdString(), "format", "file 't'");
+            got = v ? *v : "-";
+        } catch (const hbac::FileError&) {
+            got = "!";
+        }
+        QCOMPARE(QString::fromStdString(got), expected);
+        // The same from a file, which the window looks at in place.
+        QTemporaryDir dir;
+        const std::string path = dir.filePath("f.json").toStdString();
+        {
+            std::ofstream f(path, std::ios::binary);
+            f << text.toStdString();
+        }
+        std::string fromFile;
+        try {
+            const auto v = hbac::topLevelStringOfFile(path, "format", "file");
+            fromFile = v ? *v : "-";
+        } catch (const hbac::FileError&) {
+            fromFile = "!";
+        }
+        QCOMPARE(QString::fromStdString(fromFile), expected);
+    }
+
+    void topLevelStringOfFileRefusesWhatIsNotAFile()
+    {
+        QTemporaryDir dir;
+        const std::string fifo = dir.filePath("fifo").toStdString();
+        QCOMPARE(::mkfifo(fifo.c_str(), 0600), 0);
+        QVERIFY_THROWS_EXCEPTION(hbac::FileError, hbac::topLevelStringOfFile(fifo, "format", "file"));
+        QVERIFY_THROWS_EXCEPTION(hbac::FileError, hbac::topLevelStringOfFile(dir.path().toStdString(), "format", "file"));
+        QVERIFY_THROWS_EXCEPTION(hbac::FileError, hbac::topLevelStringOfFile(dir.filePath("none").toStdString(), "format", "file"));
+        const std::string empty = dir.filePath("empty.json").toStdString();
+        std::ofstream(empty).close();
+        QVERIFY_THROWS_EXCEPTION(hbac::FileError, hbac::topLevelStringOfFile(empty, "format", "file"));
+    }
+
     void readsNameWhatIsWrong()
     {
         QVERIFY(errorOf([&] { readJsonFile(at("missing.json"), "preset"); }).find("No such file or directory") != std::string::npos);

@@ -53,8 +53,13 @@ nlohmann::json readJsonFile(const std::string& path, const std::string& kind, co
 /// The string value of a top-level key of a JSON document, found in a pass that builds nothing
 /// (what kind of file it is, for a caller that must not build a large document to know);
 /// nullopt when the document has no such key or it is not a string. Throws FileError when the
-/// text is not JSON.
+/// text is not JSON. A plain string value is found by a walk that skips the other keys' values
+/// without lexing them (a 50 MB agent in milliseconds), so a text whose top-level object names
+/// the key may be answered before a later part would be refused: the loader reads it in full.
 std::optional<std::string> topLevelString(const std::string& text, const std::string& key, const std::string& what);
+/// The same for a file, read as readFile reads it (`kind` names it in errors) but looked at in
+/// place first: the window asks it of every file it opens, on its own thread.
+std::optional<std::string> topLevelStringOfFile(const std::string& path, const std::string& key, const std::string& kind);
 
 /// Reads a whole file (at most kMaxJsonFileBytes). Throws FileError.
 std::string readFile(const std::string& path, const std::string& kind);
