@@ -270,10 +270,11 @@ void run(Scan& scan, const std::string& text, const std::string& what)
 } // namespace
 
 namespace {
-/// The string value of `key` in the top-level object of `text`, found without building or
-/// lexing what lies under the other keys: nested values are skipped by matching brackets
-/// outside strings. Nothing when the key is absent, its value is not a plain string (escapes
-/// included) or the text is not an object this simple walk understands; the full scan decides then.
+/// The string value of `key` in the top-level object of `text` (its last, as the parser keeps),
+/// found without building or lexing what lies under the other keys: nested values are skipped
+/// by matching brackets outside strings. Nothing when the key is absent, a key or that value is
+/// not a plain string (escapes), or the text is not an object this simple walk understands to its
+/// end; the full scan decides then.
 std::optional<std::string> quickTopLevelString(std::string_view t, std::string_view key)
 {
     std::size_t i = 0;
@@ -301,13 +302,14 @@ std::optional<std::string> quickTopLevelString(std::string_view t, std::string_v
     if (i >= t.size() || t[i] != '{')
         return std::nullopt;
     ++i;
+    std::optional<std::string> found;
     for (;;) {
         ws();
         if (i >= t.size() || t[i] != '"')
             return std::nullopt;
         std::size_t kf = 0, kt = 0;
         bool kEscaped = false;
-        if (!string(kf, kt, kEscaped))
+        if (!string(kf, kt, kEscaped) || kEscaped)
             return std::nullopt;
         ws();
         if (i >= t.size() || t[i] != ':')
@@ -316,14 +318,17 @@ std::optional<std::string> quickTopLevelString(std::string_view t, std::string_v
         ws();
         if (i >= t.size())
             return std::nullopt;
-        const bool wanted = !kEscaped && t.substr(kf, kt - kf) == key;
+        const bool wanted = t.substr(kf, kt - kf) == key;
         if (t[i] == '"') {
             std::size_t vf = 0, vt = 0;
             bool vEscaped = false;
             if (!string(vf, vt, vEscaped))
                 return std::nullopt;
-            if (wanted)
-                return vEscaped ? std::nullopt : std::optional<std::string>(std::string(t.substr(vf, vt - vf)));
+            if (wanted) {
+                if (vEscaped)
+                    return std::nullopt;
+                found = std::string(t.substr(vf, vt - vf));
+            }
         } else if (wanted) {
             return std::nullopt;
         } else if (t[i] == '{' || t[i] == '[') {
@@ -352,8 +357,11 @@ std::optional<std::string> quickTopLevelString(std::string_view t, std::string_v
         ws();
         if (i >= t.size())
             return std::nullopt;
-        if (t[i] == '}')
-            return std::nullopt;
+        if (t[i] == '}') {
+            ++i;
+            ws();
+            return i == t.size() ? found : std::nullopt;
+        }
         if (t[i] != ',')
             return std::nullopt;
         ++i;

@@ -80,6 +80,8 @@ private slots:
         QTest::newRow("cut short inside") << "{\"a\": [1, 2, {\"format\": \"x\"" << "!";
         QTest::newRow("not JSON") << "hello" << "!";
         QTest::newRow("array") << "[\"format\", \"x\"]" << "-";
+        QTest::newRow("given twice: the last") << "{\"format\": \"a\", \"b\": [], \"format\": \"b\"}" << "b";
+        QTest::newRow("trailing text") << "{\"format\": \"a\"} x" << "!";
     }
 
     void topLevelStringOfEveryShape()

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
@@ -21,11 +22,29 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         hbac::applyAssignment(c, text.substr(0, 400));
     } catch (const hbac::ConfigError&) {
     }
+    // What the window asks of every file it opens: its kind, by the quick walk or the full scan.
+    std::optional<std::string> kind;
+    bool kindRefused = false;
+    try {
+        kind = hbac::topLevelString(text, "format", "input");
+    } catch (const hbac::FileError&) {
+        kindRefused = true;
+    }
     nlohmann::json j;
     try {
         j = hbac::parseJson(text, "input"); // the loaders' parser, with its nesting limit
     } catch (const hbac::FileError&) {
         return 0;
+    }
+    // On a document the loaders parse, the walk answers as the document does.
+    if (kindRefused)
+        __builtin_trap();
+    if (j.is_object()) {
+        const auto f = j.find("format");
+        const std::optional<std::string> actual
+            = f != j.end() && f->is_string() ? std::optional<std::string>(f->get<std::string>()) : std::nullopt;
+        if (kind != actual && !(j.count("format") == 0 && !kind))
+            __builtin_trap();
     }
     try {
         (void)hbac::configFromJson(j);
