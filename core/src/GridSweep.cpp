@@ -734,12 +734,12 @@ json pairedTable(const std::vector<bool>& treatment, const std::vector<bool>& co
 json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>& names)
 {
     if (shards.empty())
-        throw std::runtime_error("merge: no files");
+        throw std::runtime_error("no files");
     auto nameOf = [&](std::size_t i) {
         return i < names.size() ? "shard " + quoted(names[i]) : "shard " + std::to_string(i + 1);
     };
     auto bad = [&](std::size_t i, const std::string& why) {
-        throw std::runtime_error("merge: " + nameOf(i) + ": " + why);
+        throw std::runtime_error(nameOf(i) + ": " + why);
     };
     // Every shard is of one sweep: the same preset, seeds and grid, its index of the same count.
     for (std::size_t i = 0; i < shards.size(); ++i) {
@@ -860,7 +860,7 @@ json mergeSweeps(const std::vector<json>& shards, const std::vector<std::string>
     }
     for (std::size_t k = 0; k < seen.size(); ++k)
         if (!seen[k])
-            throw std::runtime_error("merge: shard " + std::to_string(k + 1) + "/" + std::to_string(count) + " is missing");
+            throw std::runtime_error("shard " + std::to_string(k + 1) + "/" + std::to_string(count) + " is missing");
     // Every (cell, seed) exactly once, where its shard puts it, and every run well-formed.
     std::vector<json> runsPerCell(cells.size(), json::array());
     std::vector<const json*> placed(cells.size() * perCell, nullptr);

@@ -363,12 +363,12 @@ bool isStudyResult(const json& j)
 json mergeStudies(const std::vector<json>& shards, const std::vector<std::string>& names)
 {
     if (shards.empty())
-        throw std::runtime_error("merge: no files");
+        throw std::runtime_error("no files");
     auto nameOf = [&](std::size_t i) {
         return i < names.size() ? "shard " + hbac::quoted(names[i]) : "shard " + std::to_string(i + 1);
     };
     auto bad = [&](std::size_t i, const std::string& why) {
-        throw std::runtime_error("merge: " + nameOf(i) + ": " + why);
+        throw std::runtime_error(nameOf(i) + ": " + why);
     };
     const json& first = shards[0];
     for (std::size_t i = 0; i < shards.size(); ++i) {
