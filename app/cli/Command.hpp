@@ -1,7 +1,7 @@
 #pragma once
 // One hbac-cli subcommand: add<Name>(app) adds it to the CLI11 app with its options and help and
-// returns it with what runs it once the line is parsed (its exit status). Each is in
-// commands/<name>.cpp; main.cpp adds them in the order the help lists them.
+// returns it with what runs it once the line is parsed (its exit status), through makeCommand.
+// Each is in commands/<name>.cpp; main.cpp adds them in the order the help lists them.
 
 #include "Support.hpp"
 
@@ -14,6 +14,18 @@ struct Command {
     CLI::App* app = nullptr;   ///< the subcommand
     std::function<int()> run;  ///< runs it with the options as parsed
 };
+
+/// The subcommand `name` of `app`: `addOptions` adds its options and help, each bound to a field
+/// of an Options of its own, and `run` runs it with them as parsed.
+template <class Options>
+Command makeCommand(CLI::App& app, const std::string& name, const std::string& description,
+                    void (*addOptions)(CLI::App&, Options&), int (*run)(const Options&))
+{
+    auto options = std::make_shared<Options>();
+    CLI::App* sub = app.add_subcommand(name, description);
+    addOptions(*sub, *options);
+    return Command{sub, [options, run] { return run(*options); }};
+}
 
 Command addSimulate(CLI::App& app);
 Command addTrain(CLI::App& app);

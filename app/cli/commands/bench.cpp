@@ -149,23 +149,26 @@ int cmdBench(const BenchOptions& o)
     return 0;
 }
 
+/// The options of `hbac-cli bench` and their help.
+void benchOptions(CLI::App& s, BenchOptions& o)
+{
+    addNumber(s, "--seconds", o.seconds, numbersUpTo(0.0, true, 600.0, "seconds"),
+              "time measured in all, default 5")
+        ->type_name("S");
+    addFlag(s, "--markdown", o.markdown, "print a table (Markdown) instead of JSON");
+    s.footer("Prints the best and the median of 5 timed stretches, as JSON; the Direct BAC is timed in "
+                "turns with the same step hand-fused (direct_bac_over_fused: the engine's ratio to it).");
+}
 
 } // namespace
 
 Command addBench(CLI::App& app)
 {
-    auto opts = std::make_shared<BenchOptions>();
-    // bench
-    CLI::App* sub = app.add_subcommand("bench", "Learning steps per second on one core for the "
-                                                 "Direct and Indirect BAC");
-    addNumber(*sub, "--seconds", opts->seconds, numbersUpTo(0.0, true, 600.0, "seconds"),
-              "time measured in all, default 5")
-        ->type_name("S");
-    addFlag(*sub, "--markdown", opts->markdown, "print a table (Markdown) instead of JSON");
-    sub->footer("Prints the best and the median of 5 timed stretches, as JSON; the Direct BAC is timed in "
-                "turns with the same step hand-fused (direct_bac_over_fused: the engine's ratio to it).");
-
-    return Command{sub, [opts] { return cmdBench(*opts); }};
+    return makeCommand<BenchOptions>(
+        app, "bench",
+        "Learning steps per second on one core for the "
+        "Direct and Indirect BAC",
+        benchOptions, cmdBench);
 }
 
 } // namespace cli

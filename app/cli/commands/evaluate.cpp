@@ -45,35 +45,34 @@ int cmdEvaluate(const EvaluateOptions& o)
     return 0;
 }
 
+/// The options of `hbac-cli evaluate` and their help.
+void evaluateOptions(CLI::App& s, EvaluateOptions& o)
+{
+    s.add_option("--agent", o.agent, "an agent saved by train --save-agent")
+        ->type_name("FILE")
+        ->required();
+    addInteger(s, "--steps", o.steps, IntegerRange{1, 1000000000},
+               "steps to run; default: the preset's experiment.success_steps")
+        ->type_name("K");
+    addInteger(s, "--seed", o.seed, kSeeds, "random seed of the evaluation, default 1")
+        ->type_name("N");
+    addInteger(s, "--starts", o.starts, IntegerRange{1, 100000},
+               "run the frozen, noise-free policy from K random starts (the preset's start "
+               "distribution) and print starts, balanced (starts that lasted --steps), "
+               "mean_steps, mean_abs_x and mean_abs_theta_deg")
+        ->type_name("K");
+    addFile(s, "--out", o.out, "also write the result to FILE");
+}
 
 } // namespace
 
 Command addEvaluate(CLI::App& app)
 {
-    auto opts = std::make_shared<EvaluateOptions>();
-    // evaluate
-    CLI::App* sub = app.add_subcommand("evaluate", "Run a saved agent frozen and print "
-                                                       "steps_balanced and failed as JSON");
-    {
-        CLI::App& s = *sub;
-        EvaluateOptions& o = *opts;
-        s.add_option("--agent", o.agent, "an agent saved by train --save-agent")
-            ->type_name("FILE")
-            ->required();
-        addInteger(s, "--steps", o.steps, IntegerRange{1, 1000000000},
-                   "steps to run; default: the preset's experiment.success_steps")
-            ->type_name("K");
-        addInteger(s, "--seed", o.seed, kSeeds, "random seed of the evaluation, default 1")
-            ->type_name("N");
-        addInteger(s, "--starts", o.starts, IntegerRange{1, 100000},
-                   "run the frozen, noise-free policy from K random starts (the preset's start "
-                   "distribution) and print starts, balanced (starts that lasted --steps), "
-                   "mean_steps, mean_abs_x and mean_abs_theta_deg")
-            ->type_name("K");
-        addFile(s, "--out", o.out, "also write the result to FILE");
-    }
-
-    return Command{sub, [opts] { return cmdEvaluate(*opts); }};
+    return makeCommand<EvaluateOptions>(
+        app, "evaluate",
+        "Run a saved agent frozen and print "
+        "steps_balanced and failed as JSON",
+        evaluateOptions, cmdEvaluate);
 }
 
 } // namespace cli

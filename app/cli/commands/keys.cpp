@@ -22,18 +22,20 @@ int cmdKeys(const KeysOptions& o)
     return 0;
 }
 
-
+/// The options of `hbac-cli keys` and their help.
+void keysOptions(CLI::App& s, KeysOptions& o)
+{
+    addFlag(s, "--markdown", o.markdown, "print the reference table (Markdown)");
+}
 
 } // namespace
 
 Command addKeys(CLI::App& app)
 {
-    auto opts = std::make_shared<KeysOptions>();
-    // keys
-    CLI::App* sub = app.add_subcommand("keys", "List every preset key with its range, unit and default");
-    addFlag(*sub, "--markdown", opts->markdown, "print the reference table (Markdown)");
-
-    return Command{sub, [opts] { return cmdKeys(*opts); }};
+    return makeCommand<KeysOptions>(
+        app, "keys",
+        "List every preset key with its range, unit and default",
+        keysOptions, cmdKeys);
 }
 
 } // namespace cli

@@ -40,23 +40,23 @@ int cmdMerge(const MergeOptions& o)
     return 0;
 }
 
+/// The options of `hbac-cli merge` and their help.
+void mergeOptions(CLI::App& s, MergeOptions& o)
+{
+    s.add_option("SHARD.json", o.shards, "the outputs of sweep --shard I/N, in any order")
+        ->type_name("");
+    addFile(s, "--out", o.out, "also write the merged result to FILE");
+}
 
 } // namespace
 
 Command addMerge(CLI::App& app)
 {
-    auto opts = std::make_shared<MergeOptions>();
-    // merge
-    CLI::App* sub = app.add_subcommand("merge", "Combine the outputs of sweep --shard 1/N ... N/N "
-                                                 "into the unsharded result");
-    {
-        CLI::App& s = *sub;
-        s.add_option("SHARD.json", opts->shards, "the outputs of sweep --shard I/N, in any order")
-            ->type_name("");
-        addFile(s, "--out", opts->out, "also write the merged result to FILE");
-    }
-
-    return Command{sub, [opts] { return cmdMerge(*opts); }};
+    return makeCommand<MergeOptions>(
+        app, "merge",
+        "Combine the outputs of sweep --shard 1/N ... N/N "
+        "into the unsharded result",
+        mergeOptions, cmdMerge);
 }
 
 } // namespace cli

@@ -107,28 +107,29 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
     return 0;
 }
 
+/// The options of `hbac-cli reproduce` and their help.
+void reproduceOptions(CLI::App& s, ReproduceOptions& o)
+{
+    s.add_option("--table", o.table,
+                 "which: Table 1, Table 2, the RI experiment or all, default all")
+        ->type_name("1|2|ri|all")
+        ->check(kTable);
+    addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024},
+               "experiments run at once; default: one per core")
+        ->type_name("J");
+    addFlag(s, "--json", o.asJson,
+            "print every row as one JSON object (the paper's figures and our sweep) instead of Markdown");
+}
+
 } // namespace
 
 Command addReproduce(CLI::App& app)
 {
-    auto opts = std::make_shared<ReproduceOptions>();
-    // reproduce
-    CLI::App* sub = app.add_subcommand("reproduce", "Run the paper's experiments and print ours "
-                                                         "beside the paper's, as Markdown (or JSON)");
-    {
-        CLI::App& s = *sub;
-        s.add_option("--table", opts->table,
-                     "which: Table 1, Table 2, the RI experiment or all, default all")
-            ->type_name("1|2|ri|all")
-            ->check(kTable);
-        addInteger(s, "--jobs", opts->jobs, IntegerRange{1, 1024},
-                   "experiments run at once; default: one per core")
-            ->type_name("J");
-        addFlag(s, "--json", opts->asJson,
-                "print every row as one JSON object (the paper's figures and our sweep) instead of Markdown");
-    }
-
-    return Command{sub, [opts] { return cmdReproduce(*opts, g_argv0); }};
+    return makeCommand<ReproduceOptions>(
+        app, "reproduce",
+        "Run the paper's experiments and print ours "
+        "beside the paper's, as Markdown (or JSON)",
+        reproduceOptions, [](const ReproduceOptions& o) { return cmdReproduce(o, g_argv0); });
 }
 
 } // namespace cli

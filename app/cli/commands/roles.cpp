@@ -55,30 +55,29 @@ int cmdRoles(const RolesOptions& o)
     return 0;
 }
 
+/// The options of `hbac-cli roles` and their help.
+void rolesOptions(CLI::App& s, RolesOptions& o)
+{
+    s.add_option("--preset", o.preset, std::string("the preset: ") + kPresetHelp)->type_name("FILE")->required();
+    addRepeatable(s, "--set", o.set, "override a preset key by its dotted path (repeatable)")
+        ->type_name("KEY=VALUE")
+        ->check(kKeyValue);
+    addInteger(s, "--seed", o.seed, kSeeds, "random seed; default: the preset's experiment.seed")->type_name("N");
+    addInteger(s, "--samples", o.samples, IntegerRange{100, 10000000},
+               "random-action transitions to fit, default 5000")
+        ->type_name("K");
+    addFile(s, "--out", o.out, "also write the result to FILE");
+}
 
 } // namespace
 
 Command addRoles(CLI::App& app)
 {
-    auto opts = std::make_shared<RolesOptions>();
-    // roles
-    CLI::App* sub = app.add_subcommand("roles", "Find which state variables are fast and which slow, "
-                                                 "from random-action data (Sec. 6), as JSON");
-    {
-        CLI::App& s = *sub;
-        RolesOptions& o = *opts;
-        s.add_option("--preset", o.preset, std::string("the preset: ") + kPresetHelp)->type_name("FILE")->required();
-        addRepeatable(s, "--set", o.set, "override a preset key by its dotted path (repeatable)")
-            ->type_name("KEY=VALUE")
-            ->check(kKeyValue);
-        addInteger(s, "--seed", o.seed, kSeeds, "random seed; default: the preset's experiment.seed")->type_name("N");
-        addInteger(s, "--samples", o.samples, IntegerRange{100, 10000000},
-                   "random-action transitions to fit, default 5000")
-            ->type_name("K");
-        addFile(s, "--out", o.out, "also write the result to FILE");
-    }
-
-    return Command{sub, [opts] { return cmdRoles(*opts); }};
+    return makeCommand<RolesOptions>(
+        app, "roles",
+        "Find which state variables are fast and which slow, "
+        "from random-action data (Sec. 6), as JSON",
+        rolesOptions, cmdRoles);
 }
 
 } // namespace cli

@@ -32,72 +32,72 @@ int cmdSimulate(const SimulateOptions& o)
     return 0;
 }
 
+/// The options of `hbac-cli simulate` and their help.
+void simulateOptions(CLI::App& s, SimulateOptions& o)
+{
+    hbac::CartPoleParams& p = o.plant;
+    const hbac::CartPoleParams d;
+    // The parameter table's ranges, as a preset's plant takes them.
+    const auto table = [](const char* key) {
+        const hbac::ParamInfo* info = hbac::findParameter(key);
+        return numbersUpTo(info->min, false, info->max, info->unit);
+    };
+    addNumber(s, "--rate", p.servo_rate_hz, table("plant.servo_rate_hz"),
+              "control (servo) rate; the force is held for 1/HZ s")
+        ->type_name("HZ")
+        ->required();
+    addValue(s, "--state", o.state,
+             [](const std::string& option, const std::string& text) {
+                 return numberListValue(option, text, 4, "x,xdot,theta,thetadot",
+                                        numbersUpTo(-hbac::statejson::kMaxStateMagnitude, false, hbac::statejson::kMaxStateMagnitude,
+                                                    "(a plant state's bound, as agent files')"));
+             },
+             "initial state: cart position [m] and velocity [m/s], pole angle [rad] and rate "
+             "[rad/s]")
+        ->type_name("X,XDOT,THETA,THETADOT")
+        ->required();
+    addValue(s, "--forces", o.forces,
+             [](const std::string& option, const std::string& text) {
+                 const hbac::ParamInfo* force = hbac::findParameter("plant.force_max");
+                 return numberListValue(option, text, 0, "f1,f2,...",
+                                        numbersUpTo(-force->max, false, force->max, "N (plant.force_max's range)"));
+             },
+             "the force [N] of each control step, one output row each")
+        ->type_name("F1,F2,...")
+        ->required();
+    addValue(s, "--integrator", p.integrator,
+             [](const std::string& option, const std::string& text) {
+                 if (const auto i = hbac::fromString<hbac::Integrator>(text))
+                     return *i;
+                 throw CLI::ValidationError(option, "unknown integrator " + hbac::quoted(text) + " (valid: rk4, euler)");
+             },
+             "rk4 (fourth-order Runge-Kutta, the default) or euler")
+        ->type_name("rk4|euler");
+    addNumber(s, "--cart-mass", p.cart_mass, table("plant.cart_mass"),
+              "cart mass m_c [kg], default " + shortest(d.cart_mass))
+        ->type_name("M");
+    addNumber(s, "--pole-mass", p.pole_mass, table("plant.pole_mass"),
+              "pole mass m_p [kg], default " + shortest(d.pole_mass))
+        ->type_name("M");
+    addNumber(s, "--pole-length", p.pole_length, table("plant.pole_length"),
+              "pole length L of eqs. cp1-cp2 [m], default " + shortest(d.pole_length))
+        ->type_name("L");
+    addNumber(s, "--gravity", p.gravity, table("plant.gravity"),
+              "gravity g [m/s^2], default " + shortest(d.gravity))
+        ->type_name("G");
+    s.footer("Prints CSV t,x,x_dot,theta,theta_dot: the initial state, then one row per control "
+             "step.");
+}
 
 } // namespace
 
 Command addSimulate(CLI::App& app)
 {
-    auto opts = std::make_shared<SimulateOptions>();
-    // simulate
-    CLI::App* sub = app.add_subcommand("simulate", "Plant only: print the cart-pole's states "
-                                                       "under given forces as CSV");
-    {
-        CLI::App& s = *sub;
-        hbac::CartPoleParams& p = opts->plant;
-        const hbac::CartPoleParams d;
-        // The parameter table's ranges, as a preset's plant takes them.
-        const auto table = [](const char* key) {
-            const hbac::ParamInfo* info = hbac::findParameter(key);
-            return numbersUpTo(info->min, false, info->max, info->unit);
-        };
-        addNumber(s, "--rate", p.servo_rate_hz, table("plant.servo_rate_hz"),
-                  "control (servo) rate; the force is held for 1/HZ s")
-            ->type_name("HZ")
-            ->required();
-        addValue(s, "--state", opts->state,
-                 [](const std::string& option, const std::string& text) {
-                     return numberListValue(option, text, 4, "x,xdot,theta,thetadot",
-                                            numbersUpTo(-hbac::statejson::kMaxStateMagnitude, false, hbac::statejson::kMaxStateMagnitude,
-                                                        "(a plant state's bound, as agent files')"));
-                 },
-                 "initial state: cart position [m] and velocity [m/s], pole angle [rad] and rate "
-                 "[rad/s]")
-            ->type_name("X,XDOT,THETA,THETADOT")
-            ->required();
-        addValue(s, "--forces", opts->forces,
-                 [](const std::string& option, const std::string& text) {
-                     const hbac::ParamInfo* force = hbac::findParameter("plant.force_max");
-                     return numberListValue(option, text, 0, "f1,f2,...",
-                                            numbersUpTo(-force->max, false, force->max, "N (plant.force_max's range)"));
-                 },
-                 "the force [N] of each control step, one output row each")
-            ->type_name("F1,F2,...")
-            ->required();
-        addValue(s, "--integrator", p.integrator,
-                 [](const std::string& option, const std::string& text) {
-                     if (const auto i = hbac::fromString<hbac::Integrator>(text))
-                         return *i;
-                     throw CLI::ValidationError(option, "unknown integrator " + hbac::quoted(text) + " (valid: rk4, euler)");
-                 },
-                 "rk4 (fourth-order Runge-Kutta, the default) or euler")
-            ->type_name("rk4|euler");
-        addNumber(s, "--cart-mass", p.cart_mass, table("plant.cart_mass"),
-                  "cart mass m_c [kg], default " + shortest(d.cart_mass))
-            ->type_name("M");
-        addNumber(s, "--pole-mass", p.pole_mass, table("plant.pole_mass"),
-                  "pole mass m_p [kg], default " + shortest(d.pole_mass))
-            ->type_name("M");
-        addNumber(s, "--pole-length", p.pole_length, table("plant.pole_length"),
-                  "pole length L of eqs. cp1-cp2 [m], default " + shortest(d.pole_length))
-            ->type_name("L");
-        addNumber(s, "--gravity", p.gravity, table("plant.gravity"),
-                  "gravity g [m/s^2], default " + shortest(d.gravity))
-            ->type_name("G");
-        s.footer("Prints CSV t,x,x_dot,theta,theta_dot: the initial state, then one row per control "
-                 "step.");
-    }
-
-    return Command{sub, [opts] { return cmdSimulate(*opts); }};
+    return makeCommand<SimulateOptions>(
+        app, "simulate",
+        "Plant only: print the cart-pole's states "
+        "under given forces as CSV",
+        simulateOptions, cmdSimulate);
 }
 
 } // namespace cli

@@ -77,43 +77,42 @@ int cmdStudy(const StudyOptions& o)
     return 0;
 }
 
+/// The options of `hbac-cli study` and their help.
+void studyOptions(CLI::App& s, StudyOptions& o)
+{
+    addFile(s, "--spec", o.spec, "the study: learners (preset and edits), grid, seeds, success, budget "
+                                 "(presets/studies/time-scales.json, docs/results.md)");
+    addFile(s, "--result", o.result, "instead of running: a study's output (merged or not), for its CSV, "
+                                     "figure or table");
+    addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024},
+               "experiments run at once, default one per core; the results are the same for any J")
+        ->type_name("J");
+    addValue(s, "--shard", o.shard, shardValue,
+             "run only shard I of N of every learner's sweep, for merge (1 <= I <= N <= "
+                 + std::to_string(kMaxShards) + ")")
+        ->type_name("I/N");
+    addFlag(s, "--quick", o.quick,
+            "a check in seconds: the first two seeds, each axis's first and last value, at most 20,000 steps");
+    addFlag(s, "--markdown", o.markdown, "print the summary as a Markdown table (the JSON goes to --out)");
+    addFile(s, "--out", o.out, "write the JSON here");
+    addFile(s, "--csv", o.csv, "write a row per cell and learner here");
+    addFile(s, "--figure", o.figure, "write the figure to PREFIX.png and PREFIX.svg")->type_name("PREFIX");
+    addValue(s, "--plot-size", o.plotSize, plotSizeValue, "the figure's size in pixels, default 1500x800")
+        ->type_name("WxH");
+    s.footer("Each cell gives the plant's time scales (the pole's time constant, the track's crossing "
+             "time: hbac-cli roles) and per learner its successes with the 95 % Wilson interval and the "
+             "median plant steps to success. `merge` combines the shards.");
+}
 
 } // namespace
 
 Command addStudy(CLI::App& app)
 {
-    auto opts = std::make_shared<StudyOptions>();
-    // study
-    CLI::App* sub = app.add_subcommand("study", "Run several learners on a grid of plant settings and seeds, each "
-                                                 "with the same step budget, and print the result as JSON");
-    {
-        CLI::App& s = *sub;
-        StudyOptions& o = *opts;
-        addFile(s, "--spec", o.spec, "the study: learners (preset and edits), grid, seeds, success, budget "
-                                     "(presets/studies/time-scales.json, docs/results.md)");
-        addFile(s, "--result", o.result, "instead of running: a study's output (merged or not), for its CSV, "
-                                         "figure or table");
-        addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024},
-                   "experiments run at once, default one per core; the results are the same for any J")
-            ->type_name("J");
-        addValue(s, "--shard", o.shard, shardValue,
-                 "run only shard I of N of every learner's sweep, for merge (1 <= I <= N <= "
-                     + std::to_string(kMaxShards) + ")")
-            ->type_name("I/N");
-        addFlag(s, "--quick", o.quick,
-                "a check in seconds: the first two seeds, each axis's first and last value, at most 20,000 steps");
-        addFlag(s, "--markdown", o.markdown, "print the summary as a Markdown table (the JSON goes to --out)");
-        addFile(s, "--out", o.out, "write the JSON here");
-        addFile(s, "--csv", o.csv, "write a row per cell and learner here");
-        addFile(s, "--figure", o.figure, "write the figure to PREFIX.png and PREFIX.svg")->type_name("PREFIX");
-        addValue(s, "--plot-size", o.plotSize, plotSizeValue, "the figure's size in pixels, default 1500x800")
-            ->type_name("WxH");
-        s.footer("Each cell gives the plant's time scales (the pole's time constant, the track's crossing "
-                 "time: hbac-cli roles) and per learner its successes with the 95 % Wilson interval and the "
-                 "median plant steps to success. `merge` combines the shards.");
-    }
-
-    return Command{sub, [opts] { return cmdStudy(*opts); }};
+    return makeCommand<StudyOptions>(
+        app, "study",
+        "Run several learners on a grid of plant settings and seeds, each "
+        "with the same step budget, and print the result as JSON",
+        studyOptions, cmdStudy);
 }
 
 } // namespace cli

@@ -67,68 +67,67 @@ int cmdSweep(const SweepOptions& o)
     return 0;
 }
 
+/// The options of `hbac-cli sweep` and their help.
+void sweepOptions(CLI::App& s, SweepOptions& o)
+{
+    s.add_option("--preset", o.preset, std::string("the preset: ") + kPresetHelp)
+        ->type_name("FILE")
+        ->required();
+    addValue(s, "--seeds", o.seeds, seedsValue,
+             "seed A, or seeds A to B (at most " + std::to_string(kMaxSeeds) + "; each "
+                 + kSeeds.describe() + ")")
+        ->type_name("A-B")
+        ->required();
+    addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024},
+               "experiments run at once, default one per core; the results are the same for "
+               "any J")
+        ->type_name("J");
+    addRepeatable(s, "--set", o.set, "override a preset key by its dotted path (repeatable)")
+        ->type_name("KEY=VALUE")
+        ->check(kKeyValue);
+    addRepeatable(s, "--grid", o.grid,
+                  "run every combination of these values of KEY with the other --grid keys "
+                  "(repeatable, one key each)")
+        ->type_name("KEY=V1,V2,...");
+    addValue(s, "--shard", o.shard, shardValue,
+             "run only every Nth experiment, starting with the Ith, for merge (1 <= I <= N <= "
+                 + std::to_string(kMaxShards) + ")")
+        ->type_name("I/N");
+    addFlag(s, "--curves", o.curves,
+            "keep every run's trial lengths (trial_steps), for learning curves across seeds");
+    addFlag(s, "--controls", o.controls,
+            "run every seed also beside every control that applies to the preset: top; "
+            "induction under Response Induction; flat and explore for a hierarchy");
+    addRepeatable(s, "--control", o.control,
+                  "run every seed also beside this control (repeatable): top (the top level "
+                  "held at zero; one level: its untrained network, frozen), induction "
+                  "(ri.mode = off), flat (Table 1's single-level learner with the hierarchy's "
+                  "plant steps as its budget), explore (flat with its noise held for N steps), "
+                  "level=K (level K's plan held at zero), KEY=VALUE (the same run with that "
+                  "key changed, e.g. ri.diversity=0). Each run's controls, and per control "
+                  "the paired table, the exact McNemar p and the median paired difference of "
+                  "steps to success in the summary")
+        ->type_name("NAME");
+    addInteger(s, "--evaluate", o.evaluate, IntegerRange{1, 100000},
+               "run each finished run's frozen policy from K random starts for "
+               "experiment.success_steps steps: each run's frozen_balanced, and "
+               "runs_working_frozen (at least 9 in 10 starts) in the summary")
+        ->type_name("K");
+    addFlag(s, "--markdown", o.markdown,
+            "print the summary as a Markdown table (each control with its paired test) instead of "
+            "JSON; --out still writes the JSON");
+    addFile(s, "--out", o.out, "also write the summary to FILE");
+}
 
 } // namespace
 
 Command addSweep(CLI::App& app)
 {
-    auto opts = std::make_shared<SweepOptions>();
-    // sweep
-    CLI::App* sub = app.add_subcommand("sweep", "Run one experiment per seed (and grid cell) in "
-                                                 "parallel and print the summary as JSON");
-    {
-        CLI::App& s = *sub;
-        SweepOptions& o = *opts;
-        s.add_option("--preset", o.preset, std::string("the preset: ") + kPresetHelp)
-            ->type_name("FILE")
-            ->required();
-        addValue(s, "--seeds", o.seeds, seedsValue,
-                 "seed A, or seeds A to B (at most " + std::to_string(kMaxSeeds) + "; each "
-                     + kSeeds.describe() + ")")
-            ->type_name("A-B")
-            ->required();
-        addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024},
-                   "experiments run at once, default one per core; the results are the same for "
-                   "any J")
-            ->type_name("J");
-        addRepeatable(s, "--set", o.set, "override a preset key by its dotted path (repeatable)")
-            ->type_name("KEY=VALUE")
-            ->check(kKeyValue);
-        addRepeatable(s, "--grid", o.grid,
-                      "run every combination of these values of KEY with the other --grid keys "
-                      "(repeatable, one key each)")
-            ->type_name("KEY=V1,V2,...");
-        addValue(s, "--shard", o.shard, shardValue,
-                 "run only every Nth experiment, starting with the Ith, for merge (1 <= I <= N <= "
-                     + std::to_string(kMaxShards) + ")")
-            ->type_name("I/N");
-        addFlag(s, "--curves", o.curves,
-                "keep every run's trial lengths (trial_steps), for learning curves across seeds");
-        addFlag(s, "--controls", o.controls,
-                "run every seed also beside every control that applies to the preset: top; "
-                "induction under Response Induction; flat and explore for a hierarchy");
-        addRepeatable(s, "--control", o.control,
-                      "run every seed also beside this control (repeatable): top (the top level "
-                      "held at zero; one level: its untrained network, frozen), induction "
-                      "(ri.mode = off), flat (Table 1's single-level learner with the hierarchy's "
-                      "plant steps as its budget), explore (flat with its noise held for N steps), "
-                      "level=K (level K's plan held at zero), KEY=VALUE (the same run with that "
-                      "key changed, e.g. ri.diversity=0). Each run's controls, and per control "
-                      "the paired table, the exact McNemar p and the median paired difference of "
-                      "steps to success in the summary")
-            ->type_name("NAME");
-        addInteger(s, "--evaluate", o.evaluate, IntegerRange{1, 100000},
-                   "run each finished run's frozen policy from K random starts for "
-                   "experiment.success_steps steps: each run's frozen_balanced, and "
-                   "runs_working_frozen (at least 9 in 10 starts) in the summary")
-            ->type_name("K");
-        addFlag(s, "--markdown", o.markdown,
-                "print the summary as a Markdown table (each control with its paired test) instead of "
-                "JSON; --out still writes the JSON");
-        addFile(s, "--out", o.out, "also write the summary to FILE");
-    }
-
-    return Command{sub, [opts] { return cmdSweep(*opts); }};
+    return makeCommand<SweepOptions>(
+        app, "sweep",
+        "Run one experiment per seed (and grid cell) in "
+        "parallel and print the summary as JSON",
+        sweepOptions, cmdSweep);
 }
 
 } // namespace cli

@@ -18,27 +18,27 @@ int cmdTable(const TableOptions& o)
     return 0;
 }
 
+/// The options of `hbac-cli table` and their help.
+void tableOptions(CLI::App& s, TableOptions& o)
+{
+    addFile(s, "--spec", o.spec, "the table: header, rows of cells, each a text, a sweep (preset, edits, "
+                                      "seeds) or a time-scale estimate with its format (docs/tables/)");
+    addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024},
+               "experiments run at once, default one per core; the table is the same for any J")
+        ->type_name("J");
+    s.footer("The spec's format is in core/include/hbac/ResultTable.hpp; docs/generate.sh prints the "
+             "tables of docs/results.md with it.");
+}
 
 } // namespace
 
 Command addTable(CLI::App& app)
 {
-    auto opts = std::make_shared<TableOptions>();
-    // table
-    CLI::App* sub = app.add_subcommand("table", "Print a results table of the docs from the sweeps its spec "
-                                                 "names, as Markdown");
-    {
-        CLI::App& s = *sub;
-        addFile(s, "--spec", opts->spec, "the table: header, rows of cells, each a text, a sweep (preset, edits, "
-                                          "seeds) or a time-scale estimate with its format (docs/tables/)");
-        addInteger(s, "--jobs", opts->jobs, IntegerRange{1, 1024},
-                   "experiments run at once, default one per core; the table is the same for any J")
-            ->type_name("J");
-        s.footer("The spec's format is in core/include/hbac/ResultTable.hpp; docs/generate.sh prints the "
-                 "tables of docs/results.md with it.");
-    }
-
-    return Command{sub, [opts] { return cmdTable(*opts); }};
+    return makeCommand<TableOptions>(
+        app, "table",
+        "Print a results table of the docs from the sweeps its spec "
+        "names, as Markdown",
+        tableOptions, cmdTable);
 }
 
 } // namespace cli

@@ -160,60 +160,59 @@ int cmdTrain(const TrainOptions& o)
     return 0;
 }
 
+/// The options of `hbac-cli train` and their help.
+void trainOptions(CLI::App& s, TrainOptions& o)
+{
+    s.add_option("--preset", o.preset,
+                 std::string("the preset: ") + kPresetHelp + "; required unless --resume")
+        ->type_name("FILE");
+    addInteger(s, "--seed", o.seed, kSeeds, "random seed; default: the preset's experiment.seed")
+        ->type_name("N");
+    addRepeatable(s, "--set", o.set,
+                  "override a preset key by its dotted path (repeatable; `hbac-cli keys` lists them)")
+        ->type_name("KEY=VALUE")
+        ->check(kKeyValue);
+    addFile(s, "--resume", o.resume,
+            "continue a saved agent exactly where it stopped (to the end of its run, or --steps "
+            "more); takes no --preset, --set or --seed");
+    addInteger(s, "--steps", o.steps, IntegerRange{0, kMaxExactInteger},
+               "train at most K more steps, the single level's model pretraining steps included; default: to the end of the run")
+        ->type_name("K");
+    addFile(s, "--out", o.out, "also write the result to FILE");
+    addFile(s, "--trace", o.trace,
+            "write one row per control step: phase,trial,step,x,x_dot,theta,theta_dot,y,Y_1,...,r,p "
+            "(the state after the step, level 1's action, the plan, the reinforcement and level 1's "
+            "critic p; the first 2000000 steps)")
+        ->type_name("FILE.csv");
+    addFile(s, "--metrics", o.metrics, "write one row per trial: phase,trial,steps,delta_1,...")
+        ->type_name("FILE.csv");
+    addFile(s, "--binned", o.binned, "write the same in bins of --bin-size trials")
+        ->type_name("FILE.csv");
+    addInteger(s, "--bin-size", o.binSize, IntegerRange{1, 1000000},
+               "trials per row of --binned, default 50")
+        ->type_name("N");
+    addFile(s, "--save-agent", o.saveAgent,
+            "save the agent at the end of the run (train --resume and evaluate read it)");
+    CLI::Option* plot = addFile(s, "--plot", o.plot,
+                                "draw steps per trial (and delta_i, as FILE-delta.EXT) to .png, "
+                                ".pdf or .svg")
+                            ->check(kPlotFile);
+    addValue(s, "--plot-size", o.plotSize, plotSizeValue,
+             "size of --plot in pixels, default 1200x700 (each " + kPlotSide.describe() + ")")
+        ->type_name("WxH")
+        ->needs(plot);
+    s.footer("Every option and output file is checked before training starts.");
+}
 
 } // namespace
 
 Command addTrain(CLI::App& app)
 {
-    auto opts = std::make_shared<TrainOptions>();
-    // train
-    CLI::App* sub = app.add_subcommand("train", "Run one experiment, or continue a saved agent, and "
-                                                 "print its result as JSON");
-    {
-        CLI::App& s = *sub;
-        TrainOptions& o = *opts;
-        s.add_option("--preset", o.preset,
-                     std::string("the preset: ") + kPresetHelp + "; required unless --resume")
-            ->type_name("FILE");
-        addInteger(s, "--seed", o.seed, kSeeds, "random seed; default: the preset's experiment.seed")
-            ->type_name("N");
-        addRepeatable(s, "--set", o.set,
-                      "override a preset key by its dotted path (repeatable; `hbac-cli keys` lists them)")
-            ->type_name("KEY=VALUE")
-            ->check(kKeyValue);
-        addFile(s, "--resume", o.resume,
-                "continue a saved agent exactly where it stopped (to the end of its run, or --steps "
-                "more); takes no --preset, --set or --seed");
-        addInteger(s, "--steps", o.steps, IntegerRange{0, kMaxExactInteger},
-                   "train at most K more steps, the single level's model pretraining steps included; default: to the end of the run")
-            ->type_name("K");
-        addFile(s, "--out", o.out, "also write the result to FILE");
-        addFile(s, "--trace", o.trace,
-                "write one row per control step: phase,trial,step,x,x_dot,theta,theta_dot,y,Y_1,...,r,p "
-                "(the state after the step, level 1's action, the plan, the reinforcement and level 1's "
-                "critic p; the first 2000000 steps)")
-            ->type_name("FILE.csv");
-        addFile(s, "--metrics", o.metrics, "write one row per trial: phase,trial,steps,delta_1,...")
-            ->type_name("FILE.csv");
-        addFile(s, "--binned", o.binned, "write the same in bins of --bin-size trials")
-            ->type_name("FILE.csv");
-        addInteger(s, "--bin-size", o.binSize, IntegerRange{1, 1000000},
-                   "trials per row of --binned, default 50")
-            ->type_name("N");
-        addFile(s, "--save-agent", o.saveAgent,
-                "save the agent at the end of the run (train --resume and evaluate read it)");
-        CLI::Option* plot = addFile(s, "--plot", o.plot,
-                                    "draw steps per trial (and delta_i, as FILE-delta.EXT) to .png, "
-                                    ".pdf or .svg")
-                                ->check(kPlotFile);
-        addValue(s, "--plot-size", o.plotSize, plotSizeValue,
-                 "size of --plot in pixels, default 1200x700 (each " + kPlotSide.describe() + ")")
-            ->type_name("WxH")
-            ->needs(plot);
-        s.footer("Every option and output file is checked before training starts.");
-    }
-
-    return Command{sub, [opts] { return cmdTrain(*opts); }};
+    return makeCommand<TrainOptions>(
+        app, "train",
+        "Run one experiment, or continue a saved agent, and "
+        "print its result as JSON",
+        trainOptions, cmdTrain);
 }
 
 } // namespace cli
