@@ -48,6 +48,15 @@ struct LatencyProbe {
         tick.invalidate();
         timer.start();
     }
+    /// The q-quantile of the recorded latencies (q = 1: the largest), 0 with none recorded.
+    double quantile(double q) const
+    {
+        if (latencies.empty())
+            return 0.0;
+        std::vector<double> sorted = latencies;
+        std::sort(sorted.begin(), sorted.end());
+        return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * static_cast<double>(sorted.size())))];
+    }
 };
 
 hbac::Config benchConfig()
@@ -106,7 +115,6 @@ int runGuiBench(double seconds, bool markdown)
     w.show();
 
     LatencyProbe probe;
-    std::vector<double>& latencies = probe.latencies;
     QEventLoop loop;
     QTimer warm, done, stretch;
     qint64 startSteps = 0, stretchSteps = 0;
@@ -148,13 +156,7 @@ int runGuiBench(double seconds, bool markdown)
     const int plotted = w.plots()->trialPoints();
     w.close();
 
-    std::sort(latencies.begin(), latencies.end());
-    auto pct = [&](double q) {
-        if (latencies.empty())
-            return 0.0;
-        return latencies[std::min(latencies.size() - 1,
-                                  static_cast<std::size_t>(q * static_cast<double>(latencies.size())))];
-    };
+    auto pct = [&probe](double q) { return probe.quantile(q); };
     nlohmann::json j;
     j["headless_steps_per_s"] = headless;
     j["gui_steps_per_s"] = gui;
@@ -162,8 +164,8 @@ int runGuiBench(double seconds, bool markdown)
     j["gui_over_headless"] = headless > 0 ? gui / headless : 0.0;
     j["timer_latency_p50_ms"] = pct(0.5);
     j["timer_latency_p99_ms"] = pct(0.99);
-    j["timer_latency_max_ms"] = latencies.empty() ? 0.0 : latencies.back();
-    j["timer_samples"] = latencies.size();
+    j["timer_latency_max_ms"] = probe.quantile(1.0);
+    j["timer_samples"] = probe.latencies.size();
     j["trials_plotted"] = plotted;
     j["configuration"] = "Direct BAC, 50 Hz, maximum speed; 100,000 trials preloaded in the plot; "
                          "steps/s are the fastest of three stretches each";
@@ -204,7 +206,6 @@ int runOpenBench(QString path, bool markdown)
     QApplication::processEvents();
 
     LatencyProbe probe;
-    std::vector<double>& latencies = probe.latencies;
     QEventLoop loop;
     QString refused;
     bool shown = false;
@@ -233,7 +234,6 @@ int runOpenBench(QString path, bool markdown)
     settle.exec();
     probe.stop();
     w.close();
-    std::sort(latencies.begin(), latencies.end());
     nlohmann::json j;
     j["file"] = scratch.isValid() && path.startsWith(scratch.path()) ? std::string("(generated) large-agent.json")
                                                                      : path.toStdString();
@@ -242,10 +242,9 @@ int runOpenBench(QString path, bool markdown)
     if (!refused.isEmpty())
         j["error"] = refused.toStdString();
     j["seconds_to_shown"] = seconds;
-    j["timer_latency_p99_ms"] = latencies.empty() ? 0.0
-        : latencies[std::min(latencies.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(latencies.size())))];
-    j["timer_latency_max_ms"] = latencies.empty() ? 0.0 : latencies.back();
-    j["timer_samples"] = latencies.size();
+    j["timer_latency_p99_ms"] = probe.quantile(0.99);
+    j["timer_latency_max_ms"] = probe.quantile(1.0);
+    j["timer_samples"] = probe.latencies.size();
     if (markdown) {
         const auto n = [](double v, int digits = 0) { return hbac::groupedNumber(v, digits); };
         std::cout << "| agent file | opened | request to run shown | GUI timer latency p99 / max |\n"
