@@ -1,6 +1,6 @@
 #include "hbac/CartPole.hpp"
 
-#include <sstream>
+#include "hbac/Numbers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -131,17 +131,12 @@ bool CartPole::failed(const State& s) const
 
 std::string CartPole::beyondReach(const State& s) const
 {
-    auto text = [](double v) {
-        std::ostringstream o;
-        o << v;
-        return o.str();
-    };
     if (!(std::abs(s.x) <= kReachFactor * p_.x_limit))
-        return "x = " + text(s.x) + " is beyond " + text(kReachFactor) + " x plant.x_limit (" + text(p_.x_limit)
+        return "x = " + formatNumber(s.x) + " is beyond " + formatNumber(kReachFactor) + " x plant.x_limit (" + formatNumber(p_.x_limit)
             + "), where no trial reaches";
     if (!(std::abs(s.theta) <= kReachFactor * thetaLimit_))
-        return "theta = " + text(s.theta) + " rad is beyond " + text(kReachFactor) + " x plant.theta_limit_deg ("
-            + text(thetaLimit_) + " rad), where no trial reaches";
+        return "theta = " + formatNumber(s.theta) + " rad is beyond " + formatNumber(kReachFactor) + " x plant.theta_limit_deg ("
+            + formatNumber(thetaLimit_) + " rad), where no trial reaches";
     return {};
 }
 

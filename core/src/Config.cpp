@@ -458,14 +458,6 @@ std::string validKeysText()
     return s;
 }
 
-std::string formatNumber(double v)
-{
-    std::ostringstream os;
-    os.precision(15);
-    os << v;
-    return os.str();
-}
-
 std::string rangeText(const ParamInfo& p)
 {
     switch (p.type) {

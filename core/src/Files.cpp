@@ -367,6 +367,15 @@ std::optional<std::string> quickTopLevelString(std::string_view t, std::string_v
         ++i;
     }
 }
+
+/// The same by the full scan, which also says why a text that is not JSON is refused.
+std::optional<std::string> scannedTopLevelString(const std::string& text, const std::string& key, const std::string& what)
+{
+    const JsonShape any;
+    Scan scan(any, key);
+    run(scan, text, what);
+    return scan.kept;
+}
 } // namespace
 
 std::optional<std::string> topLevelString(const std::string& text, const std::string& key, const std::string& what)
@@ -374,10 +383,7 @@ std::optional<std::string> topLevelString(const std::string& text, const std::st
     // An agent of 50 MB says what it is in a millisecond or so; anything else is scanned whole.
     if (auto quick = quickTopLevelString(text, key))
         return quick;
-    const JsonShape any;
-    Scan scan(any, key);
-    run(scan, text, what);
-    return scan.kept;
+    return scannedTopLevelString(text, key, what);
 }
 
 json parseJson(const std::string& text, const std::string& what, const JsonShape& shape)
@@ -468,9 +474,8 @@ std::optional<std::string> topLevelStringOfFile(const std::string& path, const s
     ::close(fd);
     if (quick)
         return quick;
-    return topLevelString(readFile(path, kind), key, kind + " " + quoted(path));
+    return scannedTopLevelString(readFile(path, kind), key, kind + " " + quoted(path));
 }
-
 
 json readJsonFile(const std::string& path, const std::string& kind, const JsonShape& shape)
 {

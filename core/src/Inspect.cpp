@@ -237,11 +237,11 @@ std::optional<NetworkKind> networkKindFromString(const std::string& s)
 std::optional<SliceAxes> sliceAxesFromString(const std::string& s)
 {
     const std::string l = lower(s);
-    if (l == "theta-x" || l == "x")
+    if (l == "x")
         return SliceAxes::ThetaX;
-    if (l == "theta-theta_dot" || l == "theta_dot")
+    if (l == "theta_dot")
         return SliceAxes::ThetaThetaDot;
-    return std::nullopt;
+    return fromString<SliceAxes>(l);
 }
 
 NetworkView inspect(const Trainer& trainer, const InspectRequest& r)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 namespace hbac {
@@ -101,6 +102,14 @@ Reading<double> readDecimalNumber(std::string_view text)
     if (!std::isfinite(v))
         return {v, "is not a finite number"};
     return {v, ""};
+}
+
+std::string formatNumber(double v)
+{
+    std::ostringstream os;
+    os.precision(15);
+    os << v;
+    return os.str();
 }
 
 } // namespace hbac

@@ -139,6 +139,7 @@ LevelRole lowLevelRole(const RoleEstimate& e)
                       (x ? "yes" : "no") + ", x_dot " + (xDot ? "yes" : "no") +
                       "; no gap of tenfold); set hierarchy.roles = explicit and bac.role instead");
 }
+
 LevelRole roleFromTimeConstants(const Config& config)
 {
     return lowLevelRole(estimateRoles(config, kRoleDataSeed));

@@ -36,14 +36,15 @@ class Trainer;
 
 enum class NetworkKind { Action, Model, Critic };
 HBAC_NAMES(NetworkKind, {NetworkKind::Action, "action"}, {NetworkKind::Model, "model"}, {NetworkKind::Critic, "critic"});
-/// The inverse of toString (case-insensitive); nullopt for anything else.
+/// The inverse of nameOf (case-insensitive); nullopt for anything else.
 std::optional<NetworkKind> networkKindFromString(const std::string& s);
 
 /// The two state-space slices of the critic: theta on the horizontal axis, and x or theta_dot on
 /// the vertical one.
 enum class SliceAxes { ThetaX, ThetaThetaDot };
 HBAC_NAMES(SliceAxes, {SliceAxes::ThetaX, "theta-x"}, {SliceAxes::ThetaThetaDot, "theta-theta_dot"});
-/// The inverse of toString; also accepts "x" and "theta_dot" for the vertical variable alone.
+/// The inverse of nameOf (case-insensitive); also accepts "x" and "theta_dot" for the vertical
+/// variable alone.
 std::optional<SliceAxes> sliceAxesFromString(const std::string& s);
 
 /// One input or output of a network: what it is and how to read its value in plant units.

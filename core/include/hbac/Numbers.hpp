@@ -23,4 +23,7 @@ Reading<std::int64_t> readDecimalInteger(std::string_view text, std::int64_t low
 /// A finite number ("50", "-0.1", "+2", "1e-3"; not "nan", "inf", "0x10", " 1").
 Reading<double> readDecimalNumber(std::string_view text);
 
+/// A number as messages show it: up to 15 significant digits, no trailing zeros ("2.4", "1e+06").
+std::string formatNumber(double v);
+
 } // namespace hbac
