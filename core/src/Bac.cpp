@@ -1,5 +1,6 @@
 #include "hbac/Bac.hpp"
 
+#include "hbac/Fields.hpp"
 #include "hbac/StateJson.hpp"
 
 #include <algorithm>
@@ -90,46 +91,12 @@ void Bac::setState(const State& s)
 
 void to_json(nlohmann::json& j, const Bac::State& s)
 {
-    using statejson::vector;
-    j = nlohmann::json::object();
-    j["action_learning"] = s.actionLearning;
-    j["critic_learning"] = s.criticLearning;
-    j["action"] = s.action;
-    j["critic"] = s.critic;
-    if (s.model)
-        j["model"] = *s.model;
-    j["input"] = vector(s.input);
-    j["clean"] = vector(s.clean);
-    j["applied"] = vector(s.applied);
-    if (s.holdLeft > 0) {
-        j["hold_left"] = s.holdLeft;
-        j["held_noise"] = vector(s.held);
-    }
+    j = fields::toJson(s);
 }
 
 void from_json(const nlohmann::json& j, Bac::State& s)
 {
-    using namespace statejson;
-    auto net = [&](const char* key) {
-        return in(j, key, [](const json& v) { return v.get<GaussianNet::State>(); });
-    };
-    s.actionLearning = boolean(j, "action_learning");
-    s.criticLearning = boolean(j, "critic_learning");
-    s.action = net("action");
-    s.critic = net("critic");
-    s.model.reset();
-    if (j.contains("model"))
-        s.model = net("model");
-    auto vec = [&](const char* key) { return in(j, key, [](const json& v) { return vectorFrom(v); }); };
-    s.input = vec("input");
-    s.clean = j.contains("clean") && j["clean"].is_null() ? GaussianNet::Vector() : vec("clean");
-    s.applied = vec("applied");
-    s.holdLeft = 0;
-    s.held = GaussianNet::Vector();
-    if (j.contains("hold_left") || j.contains("held_noise")) {
-        s.holdLeft = static_cast<int>(integer(j, "hold_left", 1, 1e6));
-        s.held = vec("held_noise");
-    }
+    fields::fromJson(j, s);
 }
 
 } // namespace hbac

@@ -3,6 +3,7 @@
 #include "hbac/DirectBac.hpp"
 #include "hbac/IndirectBac.hpp"
 #include "hbac/Reinforcement.hpp"
+#include "hbac/Fields.hpp"
 #include "hbac/StateJson.hpp"
 
 #include <nlohmann/json.hpp>
@@ -22,13 +23,13 @@ Experiment::Experiment(const Config& config, std::uint64_t seed, bool pretrain)
     : config_(config)
     , seed_(seed)
     , plant_(config.plant)
-    , initRng_(Rng::mix(seed, 1))
-    , noiseRng_(Rng::mix(seed, 2))
-    , startRng_(Rng::mix(seed, 3))
     , input_(GaussianNet::Vector::Zero(kStates))
     , nextInput_(GaussianNet::Vector::Zero(kStates))
 {
     validate(config_);
+    s_.initRng = Rng(Rng::mix(seed, 1));
+    s_.noiseRng = Rng(Rng::mix(seed, 2));
+    s_.startRng = Rng(Rng::mix(seed, 3));
     if (config_.architecture == Architecture::Indirect)
         level_.bac = std::make_unique<IndirectBac>(kStates, 0, 1, config_.bac);
     else
@@ -37,12 +38,12 @@ Experiment::Experiment(const Config& config, std::uint64_t seed, bool pretrain)
     level_.input = GaussianNet::Vector::Zero(kStates);
     level_.nextInput = GaussianNet::Vector::Zero(kStates);
     level_.action = GaussianNet::Vector::Zero(1);
-    level_.bac->initialize(initRng_);
+    level_.bac->initialize(s_.initRng);
     if (config_.architecture == Architecture::Indirect && pretrain)
         startPretraining(0, true);
     // The history of up to 100,000 trials without reallocation (a step budget's run, sweep
     // --control flat, has a trial limit of 10,000,000 it never reaches).
-    trialSteps_.reserve(static_cast<std::size_t>(std::min(config_.experiment.max_trials, 100000)));
+    s_.trialSteps.reserve(static_cast<std::size_t>(std::min(config_.experiment.max_trials, 100000)));
     trialPhase_.reserve(static_cast<std::size_t>(std::min(config_.experiment.max_trials, 100000)));
     Phase learning;
     learning.name = "learning";
@@ -113,9 +114,9 @@ void Experiment::pretrainUnit(bool learn)
         double err = 0.0;
         for (int t = 0; t < n; ++t)
             err += level_.model()->error(pre_.inputs.col(t), pre_.actions.col(t), pre_.deltas.col(t));
-        modelError_ = err / n;
-        modelSteps_ = n;
-        if (learn && (level_.bac->nonFiniteNetwork() || !std::isfinite(modelError_)))
+        s_.modelError = err / n;
+        s_.modelSteps = n;
+        if (learn && (level_.bac->nonFiniteNetwork() || !std::isfinite(s_.modelError)))
             diverge("model network weights (pretraining)");
         // The samples are not needed any more: their memory goes back.
         pre_.inputs.resize(0, 0);
@@ -127,9 +128,9 @@ void Experiment::pretrainUnit(bool learn)
 
 void Experiment::startTrial()
 {
-    state_ = randomStart(config_.start, startRng_);
-    stepInTrial_ = 0;
-    stepsBeforeTrial_ = totalSteps_;
+    s_.state = randomStart(config_.start, s_.startRng);
+    s_.stepInTrial = 0;
+    s_.stepsBeforeTrial = s_.totalSteps;
     level_.bac->restartExploration();
 }
 
@@ -140,22 +141,22 @@ const StepInfo& Experiment::step()
         return info_;
     }
     Bac& bac = *level_.bac;
-    scale(state_, input_);
+    scale(s_.state, input_);
     // phases.top_policy: the level learns, or acts as a control for what its learning earns.
     const TopPolicy policy = config_.phases.top_policy;
     if (policy == TopPolicy::Zero)
         controlAction_(0) = 0.0;
     else if (policy == TopPolicy::Random)
-        controlAction_(0) = noiseRng_.uniform(-1.0, 1.0);
-    const GaussianNet::Vector& y = policy == TopPolicy::Learn ? bac.act(input_, noiseRng_)
-        : policy == TopPolicy::Frozen                        ? bac.act(input_, noiseRng_, false)
+        controlAction_(0) = s_.noiseRng.uniform(-1.0, 1.0);
+    const GaussianNet::Vector& y = policy == TopPolicy::Learn ? bac.act(input_, s_.noiseRng)
+        : policy == TopPolicy::Frozen                        ? bac.act(input_, s_.noiseRng, false)
                                                              : controlAction_;
     const double force = plant_.force(y(0));
-    const CartPoleState next = plant_.step(state_, force);
+    const CartPoleState next = plant_.step(s_.state, force);
     const bool failed = plant_.failed(next);
     const double r = reinforcement(config_.reinforcement, next, failed);
-    ++stepInTrial_;
-    ++totalSteps_;
+    ++s_.stepInTrial;
+    ++s_.totalSteps;
     ++phases_.front().steps;
     // The first non-finite number ends the run before anything learns from it.
     const char* state = nonFiniteState(next);
@@ -184,25 +185,25 @@ const StepInfo& Experiment::step()
     info_.failed = failed;
     // experiment.max_steps: the budget ends the run, inside a trial or at its end.
     const bool budgetSpent = stepBudgetSpent();
-    info_.trialEnded = failed || stepInTrial_ >= config_.experiment.success_steps || budgetSpent;
-    state_ = next;
+    info_.trialEnded = failed || s_.stepInTrial >= config_.experiment.success_steps || budgetSpent;
+    s_.state = next;
     if (info_.trialEnded) {
         if (const char* net = bac.nonFiniteNetwork(true)) {
             diverge(net);
             return info_;
         }
-        trialSteps_.push_back(stepInTrial_);
+        s_.trialSteps.push_back(s_.stepInTrial);
         trialPhase_.push_back(0);
-        ++trial_;
+        ++s_.trial;
         // experiment.success = policy: a long trial counts only if the frozen policy balances
         // from enough random starts (its own generator: the run's are left alone).
-        const bool succeeded = !failed && stepInTrial_ >= config_.experiment.success_steps
-            && longTrialSucceeds(*this, static_cast<std::uint64_t>(trial_));
+        const bool succeeded = !failed && s_.stepInTrial >= config_.experiment.success_steps
+            && longTrialSucceeds(*this, static_cast<std::uint64_t>(s_.trial));
         if (succeeded) {
-            success_ = true;
-            finished_ = true;
-        } else if (trial_ >= config_.experiment.max_trials || budgetSpent) {
-            finished_ = true;
+            s_.success = true;
+            s_.finished = true;
+        } else if (s_.trial >= config_.experiment.max_trials || budgetSpent) {
+            s_.finished = true;
         } else {
             startTrial();
         }
@@ -214,12 +215,12 @@ const StepInfo& Experiment::step()
 void Experiment::updatePhase()
 {
     Phase& ph = phases_.front();
-    ph.trials = trial_;
-    ph.steps = totalSteps_;
-    ph.finished = finished_;
-    ph.success = success_;
-    ph.endedBy = success_ ? "success"
-        : !finished_      ? ""
+    ph.trials = s_.trial;
+    ph.steps = s_.totalSteps;
+    ph.finished = s_.finished;
+    ph.success = s_.success;
+    ph.endedBy = s_.success ? "success"
+        : !s_.finished      ? ""
         : divergence_     ? "diverged"
         : stepBudgetSpent() ? "step limit"
                             : "trial limit";
@@ -227,15 +228,15 @@ void Experiment::updatePhase()
 
 void Experiment::diverge(const char* what)
 {
-    divergence_ = Divergence{what, totalSteps_};
+    divergence_ = Divergence{what, s_.totalSteps};
     // The trial under way is cut and recorded, as a step budget cuts it.
-    if (stepInTrial_ > 0) {
-        trialSteps_.push_back(stepInTrial_);
+    if (s_.stepInTrial > 0) {
+        s_.trialSteps.push_back(s_.stepInTrial);
         trialPhase_.push_back(0);
-        ++trial_;
+        ++s_.trial;
     }
-    success_ = false;
-    finished_ = true;
+    s_.success = false;
+    s_.finished = true;
     info_.trialEnded = true;
     updatePhase();
 }
@@ -243,7 +244,7 @@ void Experiment::diverge(const char* what)
 bool Experiment::stepBudgetSpent() const
 {
     return config_.experiment.max_steps > 0
-        && totalSteps_ + modelSteps_ >= static_cast<std::int64_t>(config_.experiment.max_steps);
+        && s_.totalSteps + s_.modelSteps >= static_cast<std::int64_t>(config_.experiment.max_steps);
 }
 
 double Experiment::currentDelta(int) const
@@ -271,15 +272,15 @@ ExperimentResult Experiment::result() const
 {
     ExperimentResult r;
     r.seed = seed_;
-    r.success = success_;
-    r.trials = trial_;
-    r.steps = totalSteps_;
-    if (success_) {
-        r.trialsToSuccess = trial_ - 1;
-        r.stepsToSuccess = stepsBeforeTrial_;
+    r.success = s_.success;
+    r.trials = s_.trial;
+    r.steps = s_.totalSteps;
+    if (s_.success) {
+        r.trialsToSuccess = s_.trial - 1;
+        r.stepsToSuccess = s_.stepsBeforeTrial;
     }
-    r.modelTrainingSteps = modelSteps_;
-    r.modelError = modelError_;
+    r.modelTrainingSteps = s_.modelSteps;
+    r.modelError = s_.modelError;
     PhaseResult learning;
     learning.name = "learning";
     learning.trials = r.trials;
@@ -287,28 +288,15 @@ ExperimentResult Experiment::result() const
     learning.success = r.success;
     learning.endedBy = phases_.front().endedBy;
     r.phases.push_back(learning);
-    r.trialSteps = trialSteps_;
-    r.trialPhase.assign(trialSteps_.size(), 0);
+    r.trialSteps = s_.trialSteps;
+    r.trialPhase.assign(s_.trialSteps.size(), 0);
     r.diverged = divergence_;
     return r;
 }
 
 Experiment::State Experiment::runState() const
 {
-    State s;
-    s.initRng = initRng_.state();
-    s.noiseRng = noiseRng_.state();
-    s.startRng = startRng_.state();
-    s.state = state_;
-    s.trial = trial_;
-    s.stepInTrial = stepInTrial_;
-    s.totalSteps = totalSteps_;
-    s.finished = finished_;
-    s.success = success_;
-    s.stepsBeforeTrial = stepsBeforeTrial_;
-    s.modelSteps = modelSteps_;
-    s.modelError = modelError_;
-    s.trialSteps = trialSteps_;
+    State s = s_;
     s.bac = level_.bac->state();
     s.pretrainingDone = pre_.done;
     return s;
@@ -365,21 +353,11 @@ void Experiment::setRunState(const State& s)
         e.prepend("bac");
         throw;
     }
-    initRng_.setState(s.initRng);
-    noiseRng_.setState(s.noiseRng);
-    startRng_.setState(s.startRng);
-    state_ = s.state;
-    trial_ = s.trial;
-    stepInTrial_ = s.stepInTrial;
-    totalSteps_ = s.totalSteps;
-    finished_ = s.finished;
-    success_ = s.success;
-    stepsBeforeTrial_ = s.stepsBeforeTrial;
-    modelSteps_ = s.modelSteps;
-    modelError_ = s.modelError;
-    trialSteps_ = s.trialSteps;
-    trialSteps_.reserve(static_cast<std::size_t>(std::min(config_.experiment.max_trials, 100000)));
-    trialPhase_.assign(trialSteps_.size(), 0);
+    s_ = s;
+    s_.bac = Bac::State{};
+    s_.pretrainingDone.reset();
+    s_.trialSteps.reserve(static_cast<std::size_t>(std::min(config_.experiment.max_trials, 100000)));
+    trialPhase_.assign(s_.trialSteps.size(), 0);
     trialPhase_.reserve(static_cast<std::size_t>(std::min(config_.experiment.max_trials, 100000)));
     if (done < units) {
         // The samples and shuffles so far are replayed (they do not depend on the model, whose
@@ -404,45 +382,12 @@ void Experiment::restoreState(const nlohmann::json& j)
 
 void to_json(nlohmann::json& j, const Experiment::State& s)
 {
-    j = nlohmann::json::object();
-    j["rng"] = {{"init", s.initRng}, {"noise", s.noiseRng}, {"start", s.startRng}};
-    j["state"] = statejson::state(s.state);
-    j["trial"] = s.trial;
-    j["step_in_trial"] = s.stepInTrial;
-    j["total_steps"] = s.totalSteps;
-    j["finished"] = s.finished;
-    j["success"] = s.success;
-    j["steps_before_trial"] = s.stepsBeforeTrial;
-    j["model_steps"] = s.modelSteps;
-    j["model_error"] = s.modelError;
-    j["trial_steps"] = s.trialSteps;
-    j["bac"] = s.bac;
-    if (s.pretrainingDone)
-        j["pretraining_done"] = *s.pretrainingDone;
+    j = fields::toJson(s);
 }
 
 void from_json(const nlohmann::json& j, Experiment::State& s)
 {
-    using namespace statejson;
-    in(j, "rng", [&](const json& r) {
-        s.initRng = in(r, "init", [](const json& v) { return v.get<Rng::State>(); });
-        s.noiseRng = in(r, "noise", [](const json& v) { return v.get<Rng::State>(); });
-        s.startRng = in(r, "start", [](const json& v) { return v.get<Rng::State>(); });
-        return 0;
-    });
-    s.state = in(j, "state", [](const json& v) { return stateFrom(v); });
-    s.trial = static_cast<int>(integer(j, "trial", 0, 2e9));
-    s.stepInTrial = static_cast<int>(integer(j, "step_in_trial", 0, 2e9));
-    s.totalSteps = integer(j, "total_steps", 0, 9e15);
-    s.finished = boolean(j, "finished");
-    s.success = boolean(j, "success");
-    s.stepsBeforeTrial = integer(j, "steps_before_trial", 0, 9e15);
-    s.modelSteps = integer(j, "model_steps", 0, 9e15);
-    s.modelError = number(j, "model_error");
-    s.trialSteps = in(j, "trial_steps", [](const json& v) { return ints(v, 0, 2000000000); });
-    s.bac = in(j, "bac", [](const json& v) { return v.get<Bac::State>(); });
-    if (j.contains("pretraining_done"))
-        s.pretrainingDone = integer(j, "pretraining_done", 0, 9e15);
+    fields::fromJson(j, s);
 }
 
 ExperimentResult runExperiment(const Config& config, std::uint64_t seed)

@@ -1,5 +1,6 @@
 #include "hbac/GaussianNet.hpp"
 
+#include "hbac/Fields.hpp"
 #include "hbac/StateJson.hpp"
 
 #include <algorithm>
@@ -201,30 +202,12 @@ void GaussianNet::setState(const State& s)
 
 void to_json(nlohmann::json& j, const GaussianNet::State& s)
 {
-    using statejson::matrix;
-    j = {{"W", matrix(s.weights.W)},  {"b", matrix(s.weights.b)},  {"V", matrix(s.weights.V)},
-         {"c", matrix(s.weights.c)},  {"dW", matrix(s.momentum.W)}, {"db", matrix(s.momentum.b)},
-         {"dV", matrix(s.momentum.V)}, {"dc", matrix(s.momentum.c)}};
+    j = fields::toJson(s);
 }
 
 void from_json(const nlohmann::json& j, GaussianNet::State& s)
 {
-    using namespace statejson;
-    auto m = [&](const char* key) { return in(j, key, [](const json& v) { return matrixFrom(v); }); };
-    auto v = [&](const char* key) {
-        const Eigen::MatrixXd x = m(key);
-        if (x.cols() != 1)
-            fail(key, "expected one column, found " + std::to_string(x.cols()));
-        return GaussianNet::Vector(x.col(0));
-    };
-    s.weights.W = m("W");
-    s.weights.b = v("b");
-    s.weights.V = m("V");
-    s.weights.c = v("c");
-    s.momentum.W = m("dW");
-    s.momentum.b = v("db");
-    s.momentum.V = m("dV");
-    s.momentum.c = v("dc");
+    fields::fromJson(j, s);
 }
 
 } // namespace hbac

@@ -4,6 +4,7 @@
 #include "hbac/DirectBac.hpp"
 #include "hbac/IndirectBac.hpp"
 #include "hbac/Reinforcement.hpp"
+#include "hbac/Fields.hpp"
 #include "hbac/StateJson.hpp"
 
 #include <algorithm>
@@ -32,13 +33,13 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
     : config_(config)
     , seed_(seed)
     , plant_(config.plant)
-    , initRng_(Rng::mix(seed, 1))
-    , noiseRng_(Rng::mix(seed, 2))
-    , startRng_(Rng::mix(seed, 3))
-    , planRng_(Rng::mix(seed, 5))
-    , modelRng_(Rng::mix(seed, 4))
 {
     validate(config_);
+    s_.initRng = Rng(Rng::mix(seed, 1));
+    s_.noiseRng = Rng(Rng::mix(seed, 2));
+    s_.startRng = Rng(Rng::mix(seed, 3));
+    s_.planRng = Rng(Rng::mix(seed, 5));
+    s_.modelRng = Rng(Rng::mix(seed, 4));
     const int n = config_.hierarchy.levels;
     if (n < 2)
         throw ConfigError("HierarchicalBac needs hierarchy.levels >= 2");
@@ -72,7 +73,7 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
         }
         if (i == 0)
             L.bac->actionNetwork().inductionParams = config_.ri.induction;
-        L.bac->initialize(initRng_);
+        L.bac->initialize(s_.initRng);
         // The plan inputs' initial weights, when they are to differ from the state inputs': the
         // same draws, rescaled, so that every other weight is what it would have been.
         const double a = p.action.init.input_weight, pw = p.action.init.plan_weight;
@@ -83,14 +84,14 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
                     W.col(k) *= pw / a;
                 else
                     for (Eigen::Index j = 0; j < W.rows(); ++j)
-                        W(j, k) = initRng_.uniform(-pw, pw);
+                        W(j, k) = s_.initRng.uniform(-pw, pw);
             }
         }
         L.input = GaussianNet::Vector::Zero(kStates + L.plans);
         L.nextInput = GaussianNet::Vector::Zero(kStates + L.plans);
         L.action = GaussianNet::Vector::Zero(L.actions);
     }
-    deltaSum_ = GaussianNet::Vector::Zero(levels_[0].plans);
+    s_.deltaSum = GaussianNet::Vector::Zero(levels_[0].plans);
     if (levels_[0].plans > 1) {
         probe_ = GaussianNet::Activity(levels_[0].bac->actionNetwork().net());
         probeState_ = GaussianNet::Vector::Zero(kStates);
@@ -98,7 +99,7 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
                           GaussianNet::Vector::Zero(kStates * levels_[1].period));
     }
     const int cells = config_.ri.exploration_cells;
-    visits_.assign(static_cast<std::size_t>(cells * cells), 0);
+    s_.visits.assign(static_cast<std::size_t>(cells * cells), 0);
     buildPhases();
     startPhase();
     startTrial();
@@ -115,7 +116,7 @@ void HierarchicalBac::buildPhases()
             ph.name = romanNumeral(k++);
             ph.level = i;
             ph.kind = kind;
-            phases_.push_back(ph);
+            s_.phases.push_back(ph);
         };
         if (config_.architecture == Architecture::Indirect)
             add(PhaseKind::Model);
@@ -139,7 +140,7 @@ void HierarchicalBac::scaleForLevel(int i, const CartPoleState& s, GaussianNet::
 
 void HierarchicalBac::startPhase()
 {
-    const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
+    const Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
     for (auto& L : levels_) {
         L.bac->actionLearning = false;
         L.bac->criticLearning = false;
@@ -148,40 +149,40 @@ void HierarchicalBac::startPhase()
         levels_[static_cast<std::size_t>(ph.level)].bac->actionLearning = true;
         levels_[static_cast<std::size_t>(ph.level)].bac->criticLearning = true;
     }
-    trackedInRow_ = 0;
-    std::fill(visits_.begin(), visits_.end(), 0);
+    s_.trackedInRow = 0;
+    std::fill(s_.visits.begin(), s_.visits.end(), 0);
     clearModelSamples();
     if (ph.kind == PhaseKind::Model) {
         const Level& L = levels_[static_cast<std::size_t>(ph.level)];
         const auto budget = levelParams(config_, ph.level).model.train_steps;
-        train_.reserve(static_cast<std::size_t>(std::min(budget / L.period + 1, 200000)));
-        validation_.reserve(static_cast<std::size_t>(config_.phases.model_validation_samples));
+        s_.train.reserve(static_cast<std::size_t>(std::min(budget / L.period + 1, 200000)));
+        s_.validation.reserve(static_cast<std::size_t>(config_.phases.model_validation_samples));
     }
 }
 
 void HierarchicalBac::clearModelSamples()
 {
-    train_.clear();
-    validation_.clear();
-    samplesSinceCheck_ = 0;
-    bestValidation_ = std::numeric_limits<double>::infinity();
-    stalledChecks_ = 0;
+    s_.train.clear();
+    s_.validation.clear();
+    s_.samplesSinceCheck = 0;
+    s_.bestValidation = std::numeric_limits<double>::infinity();
+    s_.stalledChecks = 0;
 }
 
 void HierarchicalBac::startTrial()
 {
-    state_ = randomStart(config_.start, startRng_);
-    stepInTrial_ = 0;
-    trackSq_ = 0.0;
-    deltaSum_.setZero();
-    deltaCount_ = 0;
+    s_.state = randomStart(config_.start, s_.startRng);
+    s_.stepInTrial = 0;
+    s_.trackSq = 0.0;
+    s_.deltaSum.setZero();
+    s_.deltaCount = 0;
     for (auto& L : levels_) {
         L.bac->restartExploration();
         L.deciding = false;
         L.costSum = 0.0;
         L.intervalSteps = 0;
     }
-    stepsBeforeTrial_ = totalSteps_;
+    s_.stepsBeforeTrial = s_.totalSteps;
 }
 
 double HierarchicalBac::planTarget(int i) const
@@ -197,9 +198,9 @@ double HierarchicalBac::planTarget(int i) const
 
 double HierarchicalBac::currentDelta(int component) const
 {
-    if (deltaCount_ == 0 || component >= deltaSum_.size())
+    if (s_.deltaCount == 0 || component >= s_.deltaSum.size())
         return std::numeric_limits<double>::quiet_NaN();
-    return deltaSum_(component) / deltaCount_;
+    return s_.deltaSum(component) / s_.deltaCount;
 }
 
 double HierarchicalBac::responseDiversity()
@@ -265,7 +266,7 @@ double HierarchicalBac::explorationBonus(const CartPoleState& s)
         return std::clamp(c, 0, cells - 1);
     };
     const int k = cell(s.x, config_.plant.x_limit) * cells + cell(s.x_dot, 2.0 * config_.inputs.x_dot);
-    const int n = visits_[static_cast<std::size_t>(k)]++;
+    const int n = s_.visits[static_cast<std::size_t>(k)]++;
     return config_.ri.exploration / std::sqrt(1.0 + n);
 }
 
@@ -297,8 +298,8 @@ double HierarchicalBac::roleCost(int i, const CartPoleState& s) const
 void HierarchicalBac::decide(int i)
 {
     Level& L = levels_[static_cast<std::size_t>(i)];
-    const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
-    scaleForLevel(i, state_, L.input);
+    const Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
+    scaleForLevel(i, s_.state, L.input);
     if (L.plans)
         L.input.tail(L.plans) = levels_[static_cast<std::size_t>(i + 1)].action;
     if (ph.kind == PhaseKind::Control && ph.level == levelCount() - 1 && i + 1 == config_.phases.zero_level) {
@@ -308,11 +309,11 @@ void HierarchicalBac::decide(int i)
         // Levels above the learning one are replaced by random plans.
         const double a = config_.phases.plan_range;
         for (Eigen::Index k = 0; k < L.action.size(); ++k)
-            L.action(k) = planRng_.uniform(-a, a);
+            L.action(k) = s_.planRng.uniform(-a, a);
     } else if (i == ph.level && ph.kind == PhaseKind::Model) {
         const double a = levelParams(config_, i).model.random_action;
         for (Eigen::Index k = 0; k < L.action.size(); ++k)
-            L.action(k) = modelRng_.uniform(-a, a);
+            L.action(k) = s_.modelRng.uniform(-a, a);
     } else if (i == ph.level && topControl(ph)) {
         // A control for the top level: it does not learn.
         switch (config_.phases.top_policy) {
@@ -320,12 +321,12 @@ void HierarchicalBac::decide(int i)
             L.action.setZero();
             break;
         case TopPolicy::Frozen:
-            L.action = L.bac->act(L.input, noiseRng_, false);
+            L.action = L.bac->act(L.input, s_.noiseRng, false);
             break;
         case TopPolicy::Random: {
             const double a = config_.phases.plan_range;
             for (Eigen::Index k = 0; k < L.action.size(); ++k)
-                L.action(k) = planRng_.uniform(-a, a);
+                L.action(k) = s_.planRng.uniform(-a, a);
             break;
         }
         case TopPolicy::Learn:
@@ -333,9 +334,9 @@ void HierarchicalBac::decide(int i)
         }
     } else {
         // The learning level explores; frozen levels below act noise-free.
-        L.action = L.bac->act(L.input, noiseRng_, i == ph.level);
+        L.action = L.bac->act(L.input, s_.noiseRng, i == ph.level);
     }
-    L.stateAtDecision = state_;
+    L.stateAtDecision = s_.state;
     L.costSum = 0.0;
     L.intervalSteps = 0;
     L.deciding = true;
@@ -348,20 +349,20 @@ void HierarchicalBac::closeInterval(int i, bool failedForLevel, bool truncated)
     if (!L.deciding)
         return;
     L.deciding = false;
-    const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
+    const Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
     if (i != ph.level || topControl(ph))
         return;
     if (ph.kind == PhaseKind::Control) {
         // The reinforcement of a level is the mean per-step cost over its interval; its next
         // input carries the plan that was in force.
         const double r = L.costSum / L.intervalSteps;
-        scaleForLevel(i, state_, L.nextInput);
+        scaleForLevel(i, s_.state, L.nextInput);
         if (L.plans)
             L.nextInput.tail(L.plans) = levels_[static_cast<std::size_t>(i + 1)].action;
         L.bac->learn(L.nextInput, r, failedForLevel);
         if (i == 0 && L.plans && L.bac->actionLearning) {
-            deltaSum_ += L.bac->actionNetwork().planDeltas().cwiseAbs();
-            ++deltaCount_;
+            s_.deltaSum += L.bac->actionNetwork().planDeltas().cwiseAbs();
+            ++s_.deltaCount;
         }
     } else if (L.intervalSteps == L.period && !failedForLevel) {
         addModelSample(i);
@@ -373,69 +374,69 @@ void HierarchicalBac::addModelSample(int i)
     Level& L = levels_[static_cast<std::size_t>(i)];
     ModelSample m{GaussianNet::Vector(kStates), L.action, GaussianNet::Vector(kStates)};
     scaleForLevel(i, L.stateAtDecision, m.s);
-    scaleForLevel(i, state_, m.delta);
+    scaleForLevel(i, s_.state, m.delta);
     m.delta -= m.s;
-    if (static_cast<int>(validation_.size()) < config_.phases.model_validation_samples) {
-        validation_.push_back(std::move(m));
-        if (static_cast<int>(validation_.size()) == config_.phases.model_validation_samples) {
+    if (static_cast<int>(s_.validation.size()) < config_.phases.model_validation_samples) {
+        s_.validation.push_back(std::move(m));
+        if (static_cast<int>(s_.validation.size()) == config_.phases.model_validation_samples) {
             GaussianNet::Vector mean = GaussianNet::Vector::Zero(kStates);
-            for (const auto& v : validation_)
+            for (const auto& v : s_.validation)
                 mean += v.delta;
-            mean /= static_cast<double>(validation_.size());
+            mean /= static_cast<double>(s_.validation.size());
             double var = 0.0;
-            for (const auto& v : validation_)
+            for (const auto& v : s_.validation)
                 var += (v.delta - mean).squaredNorm();
-            targetVariance_ = std::max(var / static_cast<double>(validation_.size()), 1e-300);
+            s_.targetVariance = std::max(var / static_cast<double>(s_.validation.size()), 1e-300);
         }
         return;
     }
     // The stored samples are bounded (kMaxModelSamples); past the bound a sample is learned from
     // once and not kept for replay.
-    if (train_.size() < kMaxModelSamples) {
-        train_.push_back(std::move(m));
-        const ModelSample& last = train_.back();
+    if (s_.train.size() < kMaxModelSamples) {
+        s_.train.push_back(std::move(m));
+        const ModelSample& last = s_.train.back();
         L.model()->learn(last.s, last.y, last.delta);
     } else {
         L.model()->learn(m.s, m.y, m.delta);
     }
     const int replay = levelParams(config_, i).model.replay_updates;
     for (int k = 1; k < replay; ++k) {
-        const auto j = static_cast<std::size_t>(modelRng_.uniform() * static_cast<double>(train_.size()));
-        const ModelSample& r = train_[std::min(j, train_.size() - 1)];
+        const auto j = static_cast<std::size_t>(s_.modelRng.uniform() * static_cast<double>(s_.train.size()));
+        const ModelSample& r = s_.train[std::min(j, s_.train.size() - 1)];
         L.model()->learn(r.s, r.y, r.delta);
     }
-    ++samplesSinceCheck_;
+    ++s_.samplesSinceCheck;
 }
 
 double HierarchicalBac::validationError(int i)
 {
     Level& L = levels_[static_cast<std::size_t>(i)];
-    if (validation_.empty() || !L.model())
+    if (s_.validation.empty() || !L.model())
         return 0.0;
     double err = 0.0;
-    for (const auto& v : validation_)
+    for (const auto& v : s_.validation)
         err += (L.model()->predict(v.s, v.y) - v.delta).squaredNorm();
-    return err / static_cast<double>(validation_.size()) / targetVariance_;
+    return err / static_cast<double>(s_.validation.size()) / s_.targetVariance;
 }
 
 bool HierarchicalBac::modelPhaseDone()
 {
-    const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
+    const Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
     if (ph.steps >= levelParams(config_, ph.level).model.train_steps) {
         endPhase("budget", true);
         return true;
     }
     if (config_.phases.switching != PhaseSwitching::Auto
-        || samplesSinceCheck_ < config_.phases.model_check_steps)
+        || s_.samplesSinceCheck < config_.phases.model_check_steps)
         return false;
-    samplesSinceCheck_ = 0;
+    s_.samplesSinceCheck = 0;
     const double e = validationError(ph.level);
-    if (e < bestValidation_ * (1.0 - config_.phases.model_min_improvement)) {
-        bestValidation_ = e;
-        stalledChecks_ = 0;
+    if (e < s_.bestValidation * (1.0 - config_.phases.model_min_improvement)) {
+        s_.bestValidation = e;
+        s_.stalledChecks = 0;
         return false;
     }
-    if (++stalledChecks_ >= config_.phases.model_patience) {
+    if (++s_.stalledChecks >= config_.phases.model_patience) {
         endPhase("criterion", true);
         return true;
     }
@@ -444,7 +445,7 @@ bool HierarchicalBac::modelPhaseDone()
 
 void HierarchicalBac::endPhase(const std::string& endedBy, bool success)
 {
-    Phase& ph = phases_[static_cast<std::size_t>(phase_)];
+    Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
     ph.finished = true;
     ph.success = success;
     ph.endedBy = endedBy;
@@ -453,11 +454,11 @@ void HierarchicalBac::endPhase(const std::string& endedBy, bool success)
     // Freeze what the phase trained.
     levels_[static_cast<std::size_t>(ph.level)].bac->actionLearning = false;
     levels_[static_cast<std::size_t>(ph.level)].bac->criticLearning = false;
-    ++phase_;
-    if (phase_ >= static_cast<int>(phases_.size())) {
-        phase_ = static_cast<int>(phases_.size()) - 1;
-        finished_ = true;
-        success_ = success;
+    ++s_.phase;
+    if (s_.phase >= static_cast<int>(s_.phases.size())) {
+        s_.phase = static_cast<int>(s_.phases.size()) - 1;
+        s_.finished = true;
+        s_.success = success;
         return;
     }
     startPhase();
@@ -472,7 +473,7 @@ void HierarchicalBac::stopAtStepBudget()
 
 void HierarchicalBac::diverge(std::string what)
 {
-    divergence_ = Divergence{std::move(what), totalSteps_};
+    divergence_ = Divergence{std::move(what), s_.totalSteps};
     info_.trialEnded = true;
     // The trial under way is cut and recorded without measuring what non-finite numbers would
     // make meaningless (its δ_i and diversity).
@@ -481,23 +482,23 @@ void HierarchicalBac::diverge(std::string what)
 
 void HierarchicalBac::stopRun(const char* endedBy, bool measure)
 {
-    if (stepInTrial_ > 0)
+    if (s_.stepInTrial > 0)
         recordTrial(measure);
-    for (std::size_t k = static_cast<std::size_t>(phase_); k < phases_.size(); ++k) {
-        Phase& ph = phases_[k];
+    for (std::size_t k = static_cast<std::size_t>(s_.phase); k < s_.phases.size(); ++k) {
+        Phase& ph = s_.phases[k];
         ph.finished = true;
         ph.success = false;
         ph.endedBy = endedBy;
-        if (measure && ph.kind == PhaseKind::Model && static_cast<int>(k) == phase_)
+        if (measure && ph.kind == PhaseKind::Model && static_cast<int>(k) == s_.phase)
             ph.modelError = validationError(ph.level);
     }
     for (auto& L : levels_) {
         L.bac->actionLearning = false;
         L.bac->criticLearning = false;
     }
-    phase_ = static_cast<int>(phases_.size()) - 1;
-    finished_ = true;
-    success_ = false;
+    s_.phase = static_cast<int>(s_.phases.size()) - 1;
+    s_.finished = true;
+    s_.success = false;
     // As a phase change would: a model phase's samples are kept only while it runs.
     clearModelSamples();
 }
@@ -505,7 +506,7 @@ void HierarchicalBac::stopRun(const char* endedBy, bool measure)
 bool HierarchicalBac::divergedNetworks()
 {
     // Only the level the phase trains changes its weights, and only its learning networks.
-    const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
+    const Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
     if (const char* net = levels_[static_cast<std::size_t>(ph.level)].bac->nonFiniteNetwork(true, ph.kind == PhaseKind::Model)) {
         diverge(std::string(net) + " of level " + std::to_string(ph.level + 1));
         return true;
@@ -536,29 +537,29 @@ bool HierarchicalBac::setParameter(const std::string& key, const std::string& va
 
 bool HierarchicalBac::advancePhase()
 {
-    if (finished_)
+    if (s_.finished)
         return false;
-    const Phase& ph = phases_[static_cast<std::size_t>(phase_)];
+    const Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
     const bool top = ph.level == levelCount() - 1;
     bool success = true;
     if (ph.kind == PhaseKind::Control)
-        success = top ? false : trackedInRow_ >= config_.phases.track_trials;
+        success = top ? false : s_.trackedInRow >= config_.phases.track_trials;
     endPhase("caller", success);
-    if (!finished_)
+    if (!s_.finished)
         startTrial();
     return true;
 }
 
 void HierarchicalBac::recordTrial(bool measure)
 {
-    ++phases_[static_cast<std::size_t>(phase_)].trials;
-    ++totalTrials_;
-    trialSteps_.push_back(stepInTrial_);
-    trialPhase_.push_back(phase_);
+    ++s_.phases[static_cast<std::size_t>(s_.phase)].trials;
+    ++s_.totalTrials;
+    s_.trialSteps.push_back(s_.stepInTrial);
+    s_.trialPhase.push_back(s_.phase);
     constexpr double unmeasured = std::numeric_limits<double>::quiet_NaN();
     for (int k = 0; k < levels_[0].plans; ++k)
-        trialDelta_.push_back(measure ? currentDelta(k) : unmeasured);
-    trialDiversity_.push_back(measure ? responseDiversity() : unmeasured);
+        s_.trialDelta.push_back(measure ? currentDelta(k) : unmeasured);
+    s_.trialDiversity.push_back(measure ? responseDiversity() : unmeasured);
 }
 
 void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
@@ -566,18 +567,18 @@ void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
     if (divergedNetworks())
         return;
     recordTrial();
-    Phase& ph = phases_[static_cast<std::size_t>(phase_)];
+    Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
     const bool top = ph.level == levelCount() - 1;
     if (ph.kind == PhaseKind::Control && top) {
-        if (!poleFailed && !cartFailed && stepInTrial_ >= config_.experiment.success_steps
-            && longTrialSucceeds(*this, static_cast<std::uint64_t>(totalTrials_)))
+        if (!poleFailed && !cartFailed && s_.stepInTrial >= config_.experiment.success_steps
+            && longTrialSucceeds(*this, static_cast<std::uint64_t>(s_.totalTrials)))
             endPhase("success", true);
         else if (ph.trials >= config_.phases.top_max_trials)
             endPhase("trial limit", false);
     } else if (ph.kind == PhaseKind::Control) {
         // An explicit role must be tracked; under response induction (external reinforcement)
         // the trial must be stable and the plan must have come to influence the critic.
-        bool tracked = !poleFailed && stepInTrial_ >= config_.phases.track_min_steps;
+        bool tracked = !poleFailed && s_.stepInTrial >= config_.phases.track_min_steps;
         const Level& L = levels_[static_cast<std::size_t>(ph.level)];
         if (L.role == LevelRole::External || L.role == LevelRole::Balance) {
             if (ph.level == 0 && config_.ri.induction.mode != InductionMode::Off)
@@ -585,17 +586,17 @@ void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
                     tracked = tracked && currentDelta(k) >= config_.ri.induced_delta;
         } else {
             tracked = tracked
-                && std::sqrt(trackSq_ / std::max(1, stepInTrial_)) <= config_.phases.track_tolerance;
+                && std::sqrt(s_.trackSq / std::max(1, s_.stepInTrial)) <= config_.phases.track_tolerance;
         }
-        trackedInRow_ = tracked ? trackedInRow_ + 1 : 0;
-        const bool met = trackedInRow_ >= config_.phases.track_trials;
+        s_.trackedInRow = tracked ? s_.trackedInRow + 1 : 0;
+        const bool met = s_.trackedInRow >= config_.phases.track_trials;
         if (config_.phases.switching == PhaseSwitching::Auto && met)
             endPhase("criterion", true);
         else if (ph.trials >= config_.phases.control_budget_trials
                  || ph.steps >= config_.phases.control_budget_steps)
             endPhase("budget", met);
     }
-    if (!finished_)
+    if (!s_.finished)
         startTrial();
 }
 
@@ -603,14 +604,14 @@ const StepInfo& HierarchicalBac::step()
 {
     const int n = levelCount();
     for (int i = n - 1; i >= 0; --i)
-        if (stepInTrial_ % levels_[static_cast<std::size_t>(i)].period == 0)
+        if (s_.stepInTrial % levels_[static_cast<std::size_t>(i)].period == 0)
             decide(i);
-    Phase& ph = phases_[static_cast<std::size_t>(phase_)];
+    Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
     const double y = levels_[0].action(0);
     const double force = plant_.force(y);
-    const CartPoleState next = plant_.step(state_, force);
-    ++stepInTrial_;
-    ++totalSteps_;
+    const CartPoleState next = plant_.step(s_.state, force);
+    ++s_.stepInTrial;
+    ++s_.totalSteps;
     ++ph.steps;
     // The first non-finite number ends the run before anything learns from it.
     for (int i = 0; i < n; ++i) {
@@ -642,14 +643,14 @@ const StepInfo& HierarchicalBac::step()
             : config_.hierarchy.plan_angle_deg * kDeg;
         const double value = L.role == LevelRole::TrackXDot ? next.x_dot : next.theta;
         const double e = (value - planTarget(ph.level)) / scaleOf;
-        trackSq_ += e * e;
+        s_.trackSq += e * e;
     }
-    state_ = next;
+    s_.state = next;
     const bool trialEnd =
-        poleFailed || cartFailed || stepInTrial_ >= config_.experiment.success_steps;
+        poleFailed || cartFailed || s_.stepInTrial >= config_.experiment.success_steps;
     for (int i = 0; i < n; ++i) {
         const Level& L = levels_[static_cast<std::size_t>(i)];
-        if (stepInTrial_ % L.period != 0 && !trialEnd)
+        if (s_.stepInTrial % L.period != 0 && !trialEnd)
             continue;
         const bool cartIsFailure = L.role == LevelRole::External
             || config_.hierarchy.cart_limit == CartLimit::Failure;
@@ -675,8 +676,8 @@ const StepInfo& HierarchicalBac::step()
         endTrial(poleFailed, cartFailed);
     else if (ph.kind == PhaseKind::Model && modelPhaseDone() && !divergedNetworks())
         startTrial();
-    if (!finished_ && config_.experiment.max_steps > 0
-        && totalSteps_ >= static_cast<std::int64_t>(config_.experiment.max_steps))
+    if (!s_.finished && config_.experiment.max_steps > 0
+        && s_.totalSteps >= static_cast<std::int64_t>(config_.experiment.max_steps))
         stopAtStepBudget();
     return info_;
 }
@@ -685,15 +686,15 @@ ExperimentResult HierarchicalBac::result() const
 {
     ExperimentResult r;
     r.seed = seed_;
-    r.success = success_;
-    r.trials = totalTrials_;
-    r.steps = totalSteps_;
-    const Phase& last = phases_.back();
-    if (success_) {
+    r.success = s_.success;
+    r.trials = s_.totalTrials;
+    r.steps = s_.totalSteps;
+    const Phase& last = s_.phases.back();
+    if (s_.success) {
         r.trialsToSuccess = last.trials - 1;
-        r.stepsToSuccess = stepsBeforeTrial_;
+        r.stepsToSuccess = s_.stepsBeforeTrial;
     }
-    for (const auto& ph : phases_) {
+    for (const auto& ph : s_.phases) {
         PhaseResult p;
         p.name = ph.name;
         p.trials = ph.trials;
@@ -708,55 +709,26 @@ ExperimentResult HierarchicalBac::result() const
         }
         r.phases.push_back(p);
     }
-    r.trialSteps = trialSteps_;
-    r.trialPhase = trialPhase_;
+    r.trialSteps = s_.trialSteps;
+    r.trialPhase = s_.trialPhase;
     r.plans = levels_[0].plans;
-    r.trialDelta = trialDelta_;
-    r.trialDiversity = trialDiversity_;
+    r.trialDelta = s_.trialDelta;
+    r.trialDiversity = s_.trialDiversity;
     r.diverged = divergence_;
     // Each phase's diversity is that at its last trial's end.
-    for (std::size_t t = 0; t < trialDiversity_.size(); ++t)
-        r.phases[static_cast<std::size_t>(trialPhase_[t])].diversity = trialDiversity_[t];
+    for (std::size_t t = 0; t < s_.trialDiversity.size(); ++t)
+        r.phases[static_cast<std::size_t>(s_.trialPhase[t])].diversity = s_.trialDiversity[t];
     return r;
 }
 
 HierarchicalBac::State HierarchicalBac::runState() const
 {
-    State s;
-    s.initRng = initRng_.state();
-    s.noiseRng = noiseRng_.state();
-    s.startRng = startRng_.state();
-    s.planRng = planRng_.state();
-    s.modelRng = modelRng_.state();
-    s.state = state_;
-    s.stepInTrial = stepInTrial_;
-    s.totalSteps = totalSteps_;
-    s.totalTrials = totalTrials_;
-    s.finished = finished_;
-    s.success = success_;
-    s.stepsBeforeTrial = stepsBeforeTrial_;
-    s.phase = phase_;
-    s.phases = phases_;
+    State s = s_;
     for (const auto& L : levels_) {
         s.levels.push_back(L.state());
         s.levels.back().number = static_cast<int>(s.levels.size());
         s.levels.back().role = nameOf(L.role);
     }
-    s.train = train_;
-    s.validation = validation_;
-    s.samplesSinceCheck = samplesSinceCheck_;
-    s.bestValidation = bestValidation_;
-    s.stalledChecks = stalledChecks_;
-    s.targetVariance = targetVariance_;
-    s.trackSq = trackSq_;
-    s.trackedInRow = trackedInRow_;
-    s.deltaSum = deltaSum_;
-    s.deltaCount = deltaCount_;
-    s.visits = visits_;
-    s.trialSteps = trialSteps_;
-    s.trialPhase = trialPhase_;
-    s.trialDelta = trialDelta_;
-    s.trialDiversity = trialDiversity_;
     return s;
 }
 
@@ -766,7 +738,7 @@ void HierarchicalBac::setRunState(const State& s)
     if (const std::string why = plant_.beyondReach(s.state); !why.empty())
         fail("state", why);
     using statejson::requireSize;
-    const auto nPhases = phases_.size();
+    const auto nPhases = s_.phases.size();
     // The invariants of every point a run can be saved at, from before its first step to after
     // its last trial. Budgets and limits can be edited while a run goes on, so a state is not
     // checked against them.
@@ -779,8 +751,8 @@ void HierarchicalBac::setRunState(const State& s)
     for (std::size_t k = 0; k < nPhases; ++k) {
         const std::string q = "phases[" + std::to_string(k) + "]";
         const Phase& ph = s.phases[k];
-        if (ph.name != phases_[k].name)
-            fail(q + ".name", "expected \"" + phases_[k].name + "\"");
+        if (ph.name != s_.phases[k].name)
+            fail(q + ".name", "expected \"" + s_.phases[k].name + "\"");
         if (ph.steps < 0 || ph.trials < 0)
             fail(q + ".steps", "must not be negative");
         const bool before = static_cast<int>(k) < s.phase;
@@ -844,13 +816,13 @@ void HierarchicalBac::setRunState(const State& s)
         fail("levels", "expected " + std::to_string(levels_.size()) + " entries, found "
                            + std::to_string(s.levels.size()));
     requireSize(s.deltaSum, levels_[0].plans, "tracking.delta_sum");
-    if (s.visits.size() != visits_.size())
-        fail("tracking.visits", "expected " + std::to_string(visits_.size()) + " entries, found "
+    if (s.visits.size() != s_.visits.size())
+        fail("tracking.visits", "expected " + std::to_string(s_.visits.size()) + " entries, found "
                                     + std::to_string(s.visits.size()));
     for (int v : s.visits)
         if (v < 0)
             fail("tracking.visits", "a visit count must not be negative");
-    const Phase& now = phases_[static_cast<std::size_t>(s.phase)];
+    const Phase& now = s_.phases[static_cast<std::size_t>(s.phase)];
     const int sampleActions = now.kind == PhaseKind::Model ? levels_[static_cast<std::size_t>(now.level)].actions : -1;
     for (const auto* set : {&s.train, &s.validation}) {
         const char* key = set == &s.train ? "model_phase.train" : "model_phase.validation";
@@ -891,48 +863,20 @@ void HierarchicalBac::setRunState(const State& s)
             throw;
         }
     }
-    initRng_.setState(s.initRng);
-    noiseRng_.setState(s.noiseRng);
-    startRng_.setState(s.startRng);
-    planRng_.setState(s.planRng);
-    modelRng_.setState(s.modelRng);
-    state_ = s.state;
-    stepInTrial_ = s.stepInTrial;
-    totalSteps_ = s.totalSteps;
-    totalTrials_ = s.totalTrials;
-    finished_ = s.finished;
-    success_ = s.success;
-    stepsBeforeTrial_ = s.stepsBeforeTrial;
-    phase_ = s.phase;
+    // Level and kind of a phase follow from the configuration; the rest is what the phase did.
+    const std::vector<Phase> built = std::move(s_.phases);
+    s_ = s;
+    s_.levels.clear();
     for (std::size_t k = 0; k < nPhases; ++k) {
-        // Level and kind follow from the configuration; the rest is what the phase did.
-        const int level = phases_[k].level;
-        const PhaseKind kind = phases_[k].kind;
-        phases_[k] = s.phases[k];
-        phases_[k].level = level;
-        phases_[k].kind = kind;
+        s_.phases[k].level = built[k].level;
+        s_.phases[k].kind = built[k].kind;
     }
-    train_ = s.train;
-    validation_ = s.validation;
     if (now.kind == PhaseKind::Model) {
         const auto budget = levelParams(config_, now.level).model.train_steps;
         const int period = levels_[static_cast<std::size_t>(now.level)].period;
-        train_.reserve(static_cast<std::size_t>(std::min(budget / period + 1, 200000)));
-        validation_.reserve(static_cast<std::size_t>(config_.phases.model_validation_samples));
+        s_.train.reserve(static_cast<std::size_t>(std::min(budget / period + 1, 200000)));
+        s_.validation.reserve(static_cast<std::size_t>(config_.phases.model_validation_samples));
     }
-    samplesSinceCheck_ = s.samplesSinceCheck;
-    bestValidation_ = s.bestValidation;
-    stalledChecks_ = s.stalledChecks;
-    targetVariance_ = s.targetVariance;
-    trackSq_ = s.trackSq;
-    trackedInRow_ = s.trackedInRow;
-    deltaSum_ = s.deltaSum;
-    deltaCount_ = s.deltaCount;
-    visits_ = s.visits;
-    trialSteps_ = s.trialSteps;
-    trialPhase_ = s.trialPhase;
-    trialDelta_ = s.trialDelta;
-    trialDiversity_ = s.trialDiversity;
 }
 
 nlohmann::json HierarchicalBac::saveState() const
@@ -945,125 +889,30 @@ void HierarchicalBac::restoreState(const nlohmann::json& j)
     setRunState(j.get<State>());
 }
 
-namespace {
-nlohmann::json samplesToJson(const std::vector<HierarchicalBac::ModelSample>& v)
+void to_json(nlohmann::json& j, const HierarchicalBac::ModelSample& m)
 {
     using statejson::vector;
-    nlohmann::json a = nlohmann::json::array();
-    for (const auto& m : v)
-        a.push_back({vector(m.s), vector(m.y), vector(m.delta)});
-    return a;
+    j = {vector(m.s), vector(m.y), vector(m.delta)};
 }
 
-std::vector<HierarchicalBac::ModelSample> samplesFromJson(const nlohmann::json& a)
+void from_json(const nlohmann::json& j, HierarchicalBac::ModelSample& m)
 {
     using namespace statejson;
-    array(a);
-    std::vector<HierarchicalBac::ModelSample> out;
-    out.reserve(a.size());
-    for (std::size_t i = 0; i < a.size(); ++i)
-        out.push_back(at(a, i, [](const json& m) {
-            array(m, 3);
-            return HierarchicalBac::ModelSample{at(m, 0, [](const json& v) { return vectorFrom(v); }),
-                                                at(m, 1, [](const json& v) { return vectorFrom(v); }),
-                                                at(m, 2, [](const json& v) { return vectorFrom(v); })};
-        }));
-    return out;
+    array(j, 3);
+    m.s = at(j, 0, [](const json& v) { return vectorFrom(v); });
+    m.y = at(j, 1, [](const json& v) { return vectorFrom(v); });
+    m.delta = at(j, 2, [](const json& v) { return vectorFrom(v); });
 }
-} // namespace
 
 void to_json(nlohmann::json& j, const HierarchicalBac::State& s)
 {
-    using namespace statejson;
-    j = json::object();
-    j["rng"] = {{"init", s.initRng}, {"noise", s.noiseRng}, {"start", s.startRng},
-                {"plan", s.planRng}, {"model", s.modelRng}};
-    j["state"] = state(s.state);
-    j["step_in_trial"] = s.stepInTrial;
-    j["total_steps"] = s.totalSteps;
-    j["total_trials"] = s.totalTrials;
-    j["finished"] = s.finished;
-    j["success"] = s.success;
-    j["steps_before_trial"] = s.stepsBeforeTrial;
-    j["phase"] = s.phase;
-    j["phases"] = s.phases;
-    j["levels"] = s.levels;
-    j["model_phase"] = {{"train", samplesToJson(s.train)},
-                        {"validation", samplesToJson(s.validation)},
-                        {"since_check", s.samplesSinceCheck},
-                        {"best", nullable(s.bestValidation)},
-                        {"stalled", s.stalledChecks},
-                        {"target_variance", s.targetVariance}};
-    j["tracking"] = {{"sq", s.trackSq},
-                     {"in_row", s.trackedInRow},
-                     {"delta_sum", vector(s.deltaSum)},
-                     {"delta_count", s.deltaCount},
-                     {"visits", s.visits}};
-    j["trial_steps"] = s.trialSteps;
-    j["trial_phase"] = s.trialPhase;
-    j["trial_delta"] = nullableNumbers(s.trialDelta);
-    j["trial_diversity"] = nullableNumbers(s.trialDiversity);
+    j = fields::toJson(s);
 }
 
 void from_json(const nlohmann::json& j, HierarchicalBac::State& s)
 {
-    using namespace statejson;
-    in(j, "rng", [&](const json& r) {
-        s.initRng = in(r, "init", [](const json& v) { return v.get<Rng::State>(); });
-        s.noiseRng = in(r, "noise", [](const json& v) { return v.get<Rng::State>(); });
-        s.startRng = in(r, "start", [](const json& v) { return v.get<Rng::State>(); });
-        s.planRng = in(r, "plan", [](const json& v) { return v.get<Rng::State>(); });
-        s.modelRng = in(r, "model", [](const json& v) { return v.get<Rng::State>(); });
-        return 0;
-    });
-    s.state = in(j, "state", [](const json& v) { return stateFrom(v); });
-    s.stepInTrial = static_cast<int>(integer(j, "step_in_trial", 0, 2e9));
-    s.totalSteps = integer(j, "total_steps", 0, 9e15);
-    s.totalTrials = static_cast<int>(integer(j, "total_trials", 0, static_cast<double>(kMaxEntries)));
-    s.finished = boolean(j, "finished");
-    s.success = boolean(j, "success");
-    s.stepsBeforeTrial = integer(j, "steps_before_trial", 0, 9e15);
-    s.phase = static_cast<int>(integer(j, "phase", 0, 64));
-    s.phases = in(j, "phases", [](const json& a) {
-        array(a);
-        std::vector<Phase> out;
-        for (std::size_t k = 0; k < a.size(); ++k)
-            out.push_back(at(a, k, [](const json& p) { return p.get<Phase>(); }));
-        return out;
-    });
-    s.levels = in(j, "levels", [](const json& a) {
-        array(a);
-        if (a.size() > 64)
-            fail("", "too many levels");
-        std::vector<Level::State> out;
-        for (std::size_t k = 0; k < a.size(); ++k)
-            out.push_back(at(a, k, [](const json& l) { return l.get<Level::State>(); }));
-        return out;
-    });
-    in(j, "model_phase", [&](const json& m) {
-        s.train = in(m, "train", [](const json& v) { return samplesFromJson(v); });
-        s.validation = in(m, "validation", [](const json& v) { return samplesFromJson(v); });
-        s.samplesSinceCheck = integer(m, "since_check", 0, static_cast<double>(kMaxEntries));
-        s.bestValidation = in(m, "best", [](const json& v) { return nullableNumber(v); });
-        s.stalledChecks = static_cast<int>(integer(m, "stalled", 0, 1e6));
-        s.targetVariance = number(m, "target_variance");
-        return 0;
-    });
-    in(j, "tracking", [&](const json& t) {
-        s.trackSq = number(t, "sq");
-        s.trackedInRow = static_cast<int>(integer(t, "in_row", 0, static_cast<double>(kMaxEntries)));
-        s.deltaSum = in(t, "delta_sum", [](const json& v) { return vectorFrom(v); });
-        s.deltaCount = static_cast<int>(integer(t, "delta_count", 0, 2e9));
-        s.visits = in(t, "visits", [](const json& v) { return ints(v, 0, std::numeric_limits<int>::max()); });
-        return 0;
-    });
-    s.trialSteps = in(j, "trial_steps", [](const json& v) { return ints(v, 0, 2000000000); });
-    s.trialPhase = in(j, "trial_phase", [](const json& v) { return ints(v, 0, 64); });
-    s.trialDelta = in(j, "trial_delta", [](const json& v) { return nullableNumbersFrom(v); });
-    // Earlier builds did not measure it: unmeasured in each trial.
-    if (j.contains("trial_diversity"))
-        s.trialDiversity = in(j, "trial_diversity", [](const json& v) { return nullableNumbersFrom(v); });
-    else
+    fields::fromJson(j, s);
+    if (!j.contains("trial_diversity"))
         s.trialDiversity.assign(static_cast<std::size_t>(s.totalTrials), std::numeric_limits<double>::quiet_NaN());
 }
 

@@ -2,6 +2,7 @@
 
 #include "hbac/Experiment.hpp"
 #include "hbac/HierarchicalBac.hpp"
+#include "hbac/Fields.hpp"
 #include "hbac/StateJson.hpp"
 
 #include <cmath>
@@ -19,33 +20,19 @@ std::string Phase::description() const
 
 void to_json(nlohmann::json& j, const Phase& p)
 {
-    j = {{"name", p.name},         {"trials", p.trials},     {"steps", p.steps},
-         {"success", p.success},   {"finished", p.finished}, {"ended_by", p.endedBy},
-         {"model_error", statejson::nullable(p.modelError)}};
+    j = fields::toJson(p);
 }
 
 void from_json(const nlohmann::json& j, Phase& p)
 {
-    using namespace statejson;
-    p.name = in(j, "name", [](const json& v) { return string(v); });
-    p.trials = static_cast<int>(integer(j, "trials", 0, static_cast<double>(kMaxEntries)));
-    p.steps = integer(j, "steps", 0, 9e15);
-    p.success = boolean(j, "success");
-    p.finished = boolean(j, "finished");
-    p.endedBy = in(j, "ended_by", [](const json& v) { return string(v); });
-    p.modelError = in(j, "model_error", [](const json& v) { return nullableNumber(v); });
+    fields::fromJson(j, p);
 }
 
 Level::State Level::state() const
 {
     State s;
+    static_cast<LevelProgress&>(s) = *this;
     s.bac = bac->state();
-    s.input = input;
-    s.action = action;
-    s.stateAtDecision = stateAtDecision;
-    s.costSum = costSum;
-    s.intervalSteps = intervalSteps;
-    s.deciding = deciding;
     return s;
 }
 
@@ -63,44 +50,17 @@ void Level::setState(const State& s)
         e.prepend("bac");
         throw;
     }
-    input = s.input;
-    action = s.action;
-    stateAtDecision = s.stateAtDecision;
-    costSum = s.costSum;
-    intervalSteps = s.intervalSteps;
-    deciding = s.deciding;
+    static_cast<LevelProgress&>(*this) = s;
 }
 
 void to_json(nlohmann::json& j, const Level::State& s)
 {
-    using statejson::vector;
-    j = {{"bac", s.bac},
-         {"input", vector(s.input)},
-         {"action", vector(s.action)},
-         {"state_at_decision", statejson::state(s.stateAtDecision)},
-         {"cost_sum", s.costSum},
-         {"interval_steps", s.intervalSteps},
-         {"deciding", s.deciding}};
-    if (s.number > 0) {
-        j["level"] = s.number;
-        j["role"] = s.role;
-    }
+    j = fields::toJson(s);
 }
 
 void from_json(const nlohmann::json& j, Level::State& s)
 {
-    using namespace statejson;
-    s.bac = in(j, "bac", [](const json& v) { return v.get<Bac::State>(); });
-    s.input = in(j, "input", [](const json& v) { return vectorFrom(v); });
-    s.action = in(j, "action", [](const json& v) { return vectorFrom(v); });
-    s.stateAtDecision = in(j, "state_at_decision", [](const json& v) { return stateFrom(v); });
-    s.costSum = number(j, "cost_sum");
-    s.intervalSteps = static_cast<int>(integer(j, "interval_steps", 0, 2e9));
-    s.deciding = boolean(j, "deciding");
-    if (j.contains("level") || j.contains("role")) {
-        s.number = static_cast<int>(integer(j, "level", 1, 64));
-        s.role = in(j, "role", [](const json& v) { return string(v); });
-    }
+    fields::fromJson(j, s);
 }
 
 void Run::run()

@@ -246,4 +246,14 @@ void from_json(const nlohmann::json& j, Rng::State& s)
     s.spare = number(j, "spare");
 }
 
+void to_json(nlohmann::json& j, const Rng& r)
+{
+    to_json(j, r.state());
+}
+
+void from_json(const nlohmann::json& j, Rng& r)
+{
+    r.setState(j.get<Rng::State>());
+}
+
 } // namespace hbac

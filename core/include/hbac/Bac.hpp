@@ -69,6 +69,20 @@ public:
         /// that noise. Absent from files written with nothing held.
         int holdLeft = 0;
         Vector held;
+        template <class S, class F>
+        static void fields(S& s, F&& f)
+        {
+            f("action_learning", s.actionLearning);
+            f("critic_learning", s.criticLearning);
+            f("action", s.action);
+            f("critic", s.critic);
+            f("model", s.model);
+            f("input", s.input);
+            f("clean", s.clean, fields::NullAsEmpty{});
+            f("applied", s.applied);
+            f("hold_left", s.holdLeft, fields::Range{1, 1e6}, fields::Optional{});
+            f("held_noise", s.held, fields::Optional{});
+        }
     };
     State state() const;
     /// Throws StateError naming the field that does not fit this BAC.
@@ -182,8 +196,7 @@ protected:
     double tdError_ = 0.0; ///< of the last critic update: a non-finite one means divergence
 };
 
-/// {"action_learning", "critic_learning", "action", "critic", ["model"], "input", "clean",
-/// "applied"}.
+/// By its field list.
 void to_json(nlohmann::json& j, const Bac::State& s);
 void from_json(const nlohmann::json& j, Bac::State& s);
 

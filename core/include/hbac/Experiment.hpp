@@ -42,7 +42,7 @@ public:
     const StepInfo& step() override;
     /// Steps of the model's pretraining still to run (0 for the Direct BAC and once trained).
     std::int64_t pretrainingLeft() const override { return pre_.units - pre_.done; }
-    bool finished() const override { return finished_; }
+    bool finished() const override { return s_.finished; }
     /// A single level has one phase: nothing to advance to.
     bool advancePhase() override { return false; }
 
@@ -56,18 +56,18 @@ public:
     const Config& configForReset() const override { return pendingReset_ ? *pendingReset_ : config_; }
     std::uint64_t seed() const override { return seed_; }
     const CartPole& plant() const override { return plant_; }
-    const CartPoleState& state() const override { return state_; }
+    const CartPoleState& state() const override { return s_.state; }
     int levelCount() const override { return 1; }
     Level& level(int) override { return level_; }
     const Level& level(int) const override { return level_; }
     bool modelPretrained(int) const override { return level_.model() != nullptr; }
     const std::vector<Phase>& phases() const override { return phases_; }
     int phaseIndex() const override { return 0; }
-    int trial() const { return trial_; }               ///< index of the current trial
-    int stepInTrial() const override { return stepInTrial_; }
-    std::int64_t totalSteps() const override { return totalSteps_; }
-    int totalTrials() const override { return trial_; }
-    const std::vector<int>& trialSteps() const override { return trialSteps_; }
+    int trial() const { return s_.trial; }               ///< index of the current trial
+    int stepInTrial() const override { return s_.stepInTrial; }
+    std::int64_t totalSteps() const override { return s_.totalSteps; }
+    int totalTrials() const override { return s_.trial; }
+    const std::vector<int>& trialSteps() const override { return s_.trialSteps; }
     const std::vector<int>& trialPhases() const override { return trialPhase_; }
     const std::vector<double>& trialDeltas() const override { return trialDelta_; }
     const std::vector<double>& trialDiversities() const override { return noDiversity_; }
@@ -79,9 +79,11 @@ public:
     /// Network input for a plant state: the scaled state (InputScaling).
     void scale(const CartPoleState& s, GaussianNet::Vector& out) const;
 
-    /// Everything that changes as the experiment runs.
+    /// Everything that changes as the experiment runs: the experiment keeps its state in one
+    /// such value (the BAC's apart, which it holds; runState() gathers it and the pretraining's
+    /// progress).
     struct State {
-        Rng::State initRng, noiseRng, startRng;
+        Rng initRng{0}, noiseRng{0}, startRng{0};
         CartPoleState state;
         int trial = 0;
         int stepInTrial = 0;
@@ -96,6 +98,27 @@ public:
         /// Pretraining steps run (of samples + epochs × samples); absent in older files, whose
         /// runs were saved after it.
         std::optional<std::int64_t> pretrainingDone;
+
+        template <class S, class F>
+        static void fields(S& s, F&& f)
+        {
+            using namespace hbac::fields;
+            f("rng.init", s.initRng);
+            f("rng.noise", s.noiseRng);
+            f("rng.start", s.startRng);
+            f("state", s.state);
+            f("trial", s.trial, Range{0, 2e9});
+            f("step_in_trial", s.stepInTrial, Range{0, 2e9});
+            f("total_steps", s.totalSteps, Range{0, 9e15});
+            f("finished", s.finished);
+            f("success", s.success);
+            f("steps_before_trial", s.stepsBeforeTrial, Range{0, 9e15});
+            f("model_steps", s.modelSteps, Range{0, 9e15});
+            f("model_error", s.modelError);
+            f("trial_steps", s.trialSteps, Range{0, 2e9});
+            f("bac", s.bac);
+            f("pretraining_done", s.pretrainingDone, Range{0, 9e15});
+        }
     };
     State runState() const;
     /// Checks the state against the configuration and its own invariants (at every point a run
@@ -132,23 +155,13 @@ private:
     std::uint64_t seed_;
     CartPole plant_;
     Level level_;
-    Rng initRng_;
-    Rng noiseRng_;
-    Rng startRng_;
-    CartPoleState state_;
+    /// Everything that changes (s_.bac and s_.pretrainingDone are not used: the BAC and pre_
+    /// hold them).
+    State s_;
     GaussianNet::Vector input_;
     GaussianNet::Vector nextInput_;
     GaussianNet::Vector controlAction_ = GaussianNet::Vector::Zero(1); ///< top_policy zero, random
     StepInfo info_;
-    int trial_ = 0;
-    int stepInTrial_ = 0;
-    std::int64_t totalSteps_ = 0;
-    bool finished_ = false;
-    bool success_ = false;
-    std::int64_t stepsBeforeTrial_ = 0;
-    std::int64_t modelSteps_ = 0;
-    double modelError_ = 0.0;
-    std::vector<int> trialSteps_;
     std::vector<int> trialPhase_;     ///< all 0
     std::vector<double> trialDelta_;  ///< empty: no plans
     std::vector<double> noDiversity_; ///< a single level has no plans
@@ -157,9 +170,7 @@ private:
     std::optional<Divergence> divergence_;
 };
 
-/// {"rng": {"init", "noise", "start"}, "state", "trial", "step_in_trial", "total_steps",
-/// "finished", "success", "steps_before_trial", "model_steps", "model_error", "trial_steps",
-/// "bac", "pretraining_done"}.
+/// By its field list.
 void to_json(nlohmann::json& j, const Experiment::State& s);
 void from_json(const nlohmann::json& j, Experiment::State& s);
 

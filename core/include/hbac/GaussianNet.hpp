@@ -12,6 +12,7 @@
 //
 // All buffers are allocated at construction; forward, backward and update do not allocate.
 
+#include "hbac/FieldTags.hpp"
 #include "hbac/Rng.hpp"
 
 #include <Eigen/Core>
@@ -84,6 +85,18 @@ public:
     struct State {
         Weights weights;
         Weights momentum;
+        template <class S, class F>
+        static void fields(S& s, F&& f)
+        {
+            f("W", s.weights.W);
+            f("b", s.weights.b, fields::AsMatrix{});
+            f("V", s.weights.V);
+            f("c", s.weights.c, fields::AsMatrix{});
+            f("dW", s.momentum.W);
+            f("db", s.momentum.b, fields::AsMatrix{});
+            f("dV", s.momentum.V);
+            f("dc", s.momentum.c, fields::AsMatrix{});
+        }
     };
     State state() const { return State{w_, dw_}; }
     /// Throws StateError naming the matrix whose size differs from this network's.

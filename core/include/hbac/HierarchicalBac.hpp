@@ -50,15 +50,15 @@ public:
 
     /// One plant step with whatever learning the current phase does.
     const StepInfo& step() override;
-    bool finished() const override { return finished_; }
+    bool finished() const override { return s_.finished; }
 
     /// Ends the current phase now (as the caller's decision) and starts the next one.
     bool advancePhase() override;
 
     bool setParameter(const std::string& key, const std::string& value) override;
 
-    int phaseIndex() const override { return phase_; }
-    const std::vector<Phase>& phases() const override { return phases_; }
+    int phaseIndex() const override { return s_.phase; }
+    const std::vector<Phase>& phases() const override { return s_.phases; }
 
     int levelCount() const override { return static_cast<int>(levels_.size()); }
     Level& level(int i) override { return levels_[static_cast<std::size_t>(i)]; }
@@ -66,16 +66,16 @@ public:
     bool modelPretrained(int) const override { return false; }
     std::uint64_t seed() const override { return seed_; }
     const CartPole& plant() const override { return plant_; }
-    const CartPoleState& state() const override { return state_; }
+    const CartPoleState& state() const override { return s_.state; }
     const Config& config() const override { return config_; }
     const Config& configForReset() const override { return pendingReset_ ? *pendingReset_ : config_; }
-    int stepInTrial() const override { return stepInTrial_; }
-    std::int64_t totalSteps() const override { return totalSteps_; }
-    int totalTrials() const override { return totalTrials_; }
-    const std::vector<int>& trialSteps() const override { return trialSteps_; }
-    const std::vector<int>& trialPhases() const override { return trialPhase_; }
-    const std::vector<double>& trialDeltas() const override { return trialDelta_; }
-    const std::vector<double>& trialDiversities() const override { return trialDiversity_; }
+    int stepInTrial() const override { return s_.stepInTrial; }
+    std::int64_t totalSteps() const override { return s_.totalSteps; }
+    int totalTrials() const override { return s_.totalTrials; }
+    const std::vector<int>& trialSteps() const override { return s_.trialSteps; }
+    const std::vector<int>& trialPhases() const override { return s_.trialPhase; }
+    const std::vector<double>& trialDeltas() const override { return s_.trialDelta; }
+    const std::vector<double>& trialDiversities() const override { return s_.trialDiversity; }
     void scaleForLevel(int i, const CartPoleState& s, GaussianNet::Vector& out) const override;
     /// Which state variables (x, x_dot, theta, theta_dot) the levels above the first see: all,
     /// or with hierarchy.roles = auto the slow ones of the time-constant estimate.
@@ -102,14 +102,16 @@ public:
     const std::optional<Divergence>& divergence() const override { return divergence_; }
     void scale(const CartPoleState& s, GaussianNet::Vector& out) const;
 
-    /// One sample of a model phase: scaled state, action, observed change of the scaled state.
+    /// One sample of a model phase: scaled state, action, observed change of the scaled state;
+    /// in a file [s, y, delta].
     struct ModelSample {
         GaussianNet::Vector s, y, delta;
     };
 
-    /// Everything that changes as the hierarchy runs.
+    /// Everything that changes as the hierarchy runs: the engine keeps its state in one such
+    /// value (the levels' states apart, which their BACs hold; runState() gathers them).
     struct State {
-        Rng::State initRng, noiseRng, startRng, planRng, modelRng;
+        Rng initRng{0}, noiseRng{0}, startRng{0}, planRng{0}, modelRng{0};
         CartPoleState state;
         int stepInTrial = 0;
         std::int64_t totalSteps = 0;
@@ -137,6 +139,43 @@ public:
         std::vector<int> trialPhase;
         std::vector<double> trialDelta;
         std::vector<double> trialDiversity;
+
+        template <class S, class F>
+        static void fields(S& s, F&& f)
+        {
+            using namespace hbac::fields;
+            f("rng.init", s.initRng);
+            f("rng.noise", s.noiseRng);
+            f("rng.start", s.startRng);
+            f("rng.plan", s.planRng);
+            f("rng.model", s.modelRng);
+            f("state", s.state);
+            f("step_in_trial", s.stepInTrial, Range{0, 2e9});
+            f("total_steps", s.totalSteps, Range{0, 9e15});
+            f("total_trials", s.totalTrials, Range{0, 1e8});
+            f("finished", s.finished);
+            f("success", s.success);
+            f("steps_before_trial", s.stepsBeforeTrial, Range{0, 9e15});
+            f("phase", s.phase, Range{0, 64});
+            f("phases", s.phases);
+            f("levels", s.levels);
+            f("model_phase.train", s.train);
+            f("model_phase.validation", s.validation);
+            f("model_phase.since_check", s.samplesSinceCheck, Range{0, 1e8});
+            f("model_phase.best", s.bestValidation, Nullable{});
+            f("model_phase.stalled", s.stalledChecks, Range{0, 1e6});
+            f("model_phase.target_variance", s.targetVariance);
+            f("tracking.sq", s.trackSq);
+            f("tracking.in_row", s.trackedInRow, Range{0, 1e8});
+            f("tracking.delta_sum", s.deltaSum);
+            f("tracking.delta_count", s.deltaCount, Range{0, 2e9});
+            f("tracking.visits", s.visits, Range{0, 2147483647.0});
+            f("trial_steps", s.trialSteps, Range{0, 2e9});
+            f("trial_phase", s.trialPhase, Range{0, 64});
+            f("trial_delta", s.trialDelta, Nullable{});
+            // Earlier builds did not measure it: each trial's is then unmeasured (from_json).
+            f("trial_diversity", s.trialDiversity, Nullable{}, MayBeAbsent{});
+        }
     };
     State runState() const;
     /// Checks the state against the configuration and its own invariants (at every point a run
@@ -182,36 +221,12 @@ private:
     std::uint64_t seed_;
     CartPole plant_;
     std::vector<Level> levels_;
-    std::vector<Phase> phases_;
-    int phase_ = 0;
-    Rng initRng_, noiseRng_, startRng_, planRng_, modelRng_;
-    CartPoleState state_;
+    /// Everything that changes (s_.levels is empty: the levels hold theirs). stepsBeforeTrial is
+    /// all phases' steps before the current trial; visits the exploration counts over the
+    /// (x, x_dot) grid; trialDiversity per trial responseDiversity() at its end.
+    State s_;
     StepInfo info_;
-    int stepInTrial_ = 0;
-    std::int64_t totalSteps_ = 0;
-    int totalTrials_ = 0;
-    bool finished_ = false;
-    bool success_ = false;
-    std::int64_t stepsBeforeTrial_ = 0;  ///< all phases' steps before the current trial
     std::optional<Divergence> divergence_;
-
-    // Model phases
-    std::vector<ModelSample> train_, validation_;
-    std::int64_t samplesSinceCheck_ = 0;
-    double bestValidation_ = 0.0;
-    int stalledChecks_ = 0;
-    double targetVariance_ = 1.0;
-
-    // Control phase of a lower level: tracking and induction statistics
-    double trackSq_ = 0.0;
-    GaussianNet::Vector deltaSum_;
-    int deltaCount_ = 0;
-    std::vector<int> visits_; ///< exploration counts over the (x, x_dot) grid
-    std::vector<int> trialPhase_;
-    std::vector<double> trialDelta_;
-    int trackedInRow_ = 0;
-    std::vector<int> trialSteps_;
-    std::vector<double> trialDiversity_; ///< per trial: responseDiversity() at its end
     std::array<bool, 4> upperSees_{true, true, true, true};
     // Buffers of responseDiversity()
     GaussianNet::Activity probe_;
@@ -219,13 +234,10 @@ private:
     std::vector<GaussianNet::Vector> responses_;
 };
 
-/// {"rng": {"init", "noise", "start", "plan", "model"}, "state", "step_in_trial",
-/// "total_steps", "total_trials", "finished", "success", "steps_before_trial", "phase",
-/// "phases", "levels", "model_phase": {"train", "validation", "since_check", "best", "stalled",
-/// "target_variance"}, "tracking": {"sq", "in_row", "delta_sum", "delta_count", "visits"},
-/// "trial_steps", "trial_phase", "trial_delta", "trial_diversity"}; a model sample is [s, y, delta].
-/// A file without "trial_diversity" (earlier builds) loads with it unmeasured (null) for each trial.
+/// By its field list.
 void to_json(nlohmann::json& j, const HierarchicalBac::State& s);
 void from_json(const nlohmann::json& j, HierarchicalBac::State& s);
+void to_json(nlohmann::json& j, const HierarchicalBac::ModelSample& m);
+void from_json(const nlohmann::json& j, HierarchicalBac::ModelSample& m);
 
 } // namespace hbac

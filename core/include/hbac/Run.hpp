@@ -11,6 +11,7 @@
 
 #include "hbac/Bac.hpp"
 #include "hbac/CartPole.hpp"
+#include "hbac/FieldTags.hpp"
 #include "hbac/Config.hpp"
 #include "hbac/GaussianNet.hpp"
 #include "hbac/Records.hpp"
@@ -42,52 +43,73 @@ struct Phase {
                             ///< "step limit", "diverged"
     double modelError = 0.0; ///< model phases: validation error relative to the targets' variance
     std::string description() const;
+
+    /// What of a phase changes as it runs; level and kind follow from the configuration.
+    template <class S, class F>
+    static void fields(S& s, F&& f)
+    {
+        f("name", s.name);
+        f("trials", s.trials, fields::Range{0, 1e8});
+        f("steps", s.steps, fields::Range{0, 9e15});
+        f("success", s.success);
+        f("finished", s.finished);
+        f("ended_by", s.endedBy);
+        f("model_error", s.modelError, fields::Nullable{});
+    }
 };
 
-/// What of a phase changes as it runs ({"name", "trials", "steps", "success", "finished",
-/// "ended_by", "model_error"}); level and kind follow from the configuration.
 void to_json(nlohmann::json& j, const Phase& p);
 void from_json(const nlohmann::json& j, Phase& p);
 
-/// One level of the stack.
-struct Level {
-    std::unique_ptr<Bac> bac;
-    LevelRole role = LevelRole::External;
-    int period = 1;            ///< plant steps per decision
-    int plans = 0;             ///< plan inputs (actions of the level above)
-    int actions = 1;           ///< 1 for level 1 (the force), n_p above
+/// What of a level changes as it runs, its BAC apart.
+struct LevelProgress {
     GaussianNet::Vector input;     ///< input at the last decision
-    GaussianNet::Vector nextInput; ///< scratch
     GaussianNet::Vector action;    ///< action in force (applied)
     CartPoleState stateAtDecision;
     double costSum = 0.0;      ///< reinforcement accumulated over the current interval
     int intervalSteps = 0;     ///< plant steps since the last decision
     bool deciding = false;     ///< an interval is open
+};
+
+/// One level of the stack.
+struct Level : LevelProgress {
+    std::unique_ptr<Bac> bac;
+    LevelRole role = LevelRole::External;
+    int period = 1;            ///< plant steps per decision
+    int plans = 0;             ///< plan inputs (actions of the level above)
+    int actions = 1;           ///< 1 for level 1 (the force), n_p above
+    GaussianNet::Vector nextInput; ///< scratch
 
     /// The Indirect form's model network (null for the Direct form).
     ModelNet* model() { return bac->modelNetwork(); }
     const ModelNet* model() const { return bac->modelNetwork(); }
 
-    struct State {
+    struct State : LevelProgress {
         Bac::State bac;
-        GaussianNet::Vector input;
-        GaussianNet::Vector action;
-        CartPoleState stateAtDecision;
-        double costSum = 0.0;
-        int intervalSteps = 0;
-        bool deciding = false;
         /// Where the state belongs: its level (1-based, from the plant up) and role ("external",
         /// "track_theta", ...); 0 and empty in files before format 4, which did not state them.
         int number = 0;
         std::string role;
+        template <class S, class F>
+        static void fields(S& s, F&& f)
+        {
+            f("bac", s.bac);
+            f("input", s.input);
+            f("action", s.action);
+            f("state_at_decision", s.stateAtDecision);
+            f("cost_sum", s.costSum);
+            f("interval_steps", s.intervalSteps, fields::Range{0, 2e9});
+            f("deciding", s.deciding);
+            f("level", s.number, fields::Range{1, 64}, fields::Optional{});
+            f("role", s.role, fields::Optional{});
+        }
     };
     State state() const;
     /// Throws StateError naming the field that does not fit the level.
     void setState(const State& s);
 };
 
-/// {"bac", "input", "action", "state_at_decision", "cost_sum", "interval_steps", "deciding",
-/// ["level", "role"]}.
+/// By its field list.
 void to_json(nlohmann::json& j, const Level::State& s);
 void from_json(const nlohmann::json& j, Level::State& s);
 

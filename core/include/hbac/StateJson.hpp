@@ -108,5 +108,8 @@ void requireSize(const Eigen::MatrixXd& m, Eigen::Index rows, Eigen::Index cols,
 
 void to_json(nlohmann::json& j, const Rng::State& s);
 void from_json(const nlohmann::json& j, Rng::State& s);
+/// A generator as its state.
+void to_json(nlohmann::json& j, const Rng& r);
+void from_json(const nlohmann::json& j, Rng& r);
 
 } // namespace hbac
