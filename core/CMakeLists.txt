@@ -12,6 +12,7 @@ add_library(hbac_core STATIC
   src/GaussianNet.cpp
   src/GridSweep.cpp
   src/HierarchicalBac.cpp
+  src/HierarchicalBacState.cpp
   src/IndirectBac.cpp
   src/Inspect.cpp
   src/LearningCurve.cpp

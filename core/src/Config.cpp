@@ -535,6 +535,11 @@ void checkAndSet(const ParamInfo& p, Config& c, const json& v)
 
 } // namespace
 
+const BacParams& levelParams(const Config& c, int i)
+{
+    return i == 0 ? c.bac : i == 1 ? c.bac2 : c.bac3;
+}
+
 const std::vector<ParamInfo>& parameterTable()
 {
     static const std::vector<ParamInfo> table = buildTable();

@@ -22,7 +22,7 @@ std::string criterionText(const Config& c, const Phase& ph, bool top)
 {
     const bool autoSwitch = c.phases.switching == PhaseSwitching::Auto;
     if (ph.kind == PhaseKind::Model) {
-        const BacParams& p = ph.level == 0 ? c.bac : ph.level == 1 ? c.bac2 : c.bac3;
+        const BacParams& p = levelParams(c, ph.level);
         std::string s = "budget " + std::to_string(p.model.train_steps) + " steps";
         if (autoSwitch)
             s = "validation error stops improving (" + std::to_string(c.phases.model_patience)

@@ -236,6 +236,9 @@ struct ParamInfo {
     bool live = true;
 };
 
+/// The BAC parameters of level i (0-based: bac, bac2, bac3).
+const BacParams& levelParams(const Config& c, int i);
+
 const std::vector<ParamInfo>& parameterTable();
 const ParamInfo* findParameter(const std::string& key);
 
