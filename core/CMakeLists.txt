@@ -11,6 +11,7 @@ add_library(hbac_core STATIC
   src/Experiment.cpp
   src/GaussianNet.cpp
   src/GridSweep.cpp
+  src/SweepMerge.cpp
   src/HierarchicalBac.cpp
   src/HierarchicalBacState.cpp
   src/IndirectBac.cpp
