@@ -11,7 +11,7 @@ install(TARGETS hbac-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The desktop workbench: its window and worker are a library so that tests drive the real thing.
 add_library(hbac_gui STATIC
-  gui/ExperimentsPanel.cpp gui/ExperimentsPanel.h
+  gui/ExperimentsPanel.cpp gui/ExperimentsPanelResults.cpp gui/ExperimentsPanel.h
   gui/GuiBench.cpp gui/GuiBench.h
   gui/RolesDialog.cpp gui/RolesDialog.h
   gui/ShellWord.h

@@ -6,6 +6,7 @@ add_library(hbac_core STATIC
   src/Bac.cpp
   src/CartPole.cpp
   src/Config.cpp
+  src/ParameterTable.cpp
   src/DirectBac.cpp
   src/Files.cpp
   src/Experiment.cpp

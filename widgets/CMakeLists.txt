@@ -2,13 +2,14 @@
 # documented parameters for units, ranges and tooltips).
 add_library(hbac_widgets STATIC
   CartPoleView.cpp CartPoleView.h
-  NetworkInspector.cpp NetworkInspector.h
+  NetworkDiagram.cpp NetworkInspector.cpp NetworkInspector.h
   ParameterPanel.cpp ParameterPanel.h
   PhaseStepper.cpp PhaseStepper.h
   PlotStyle.cpp PlotStyle.h
   StudyChart.cpp StudyChart.h
   SweepCharts.cpp SweepCharts.h
-  TrainingPlots.cpp TrainingPlots.h
+  TrainingPlots.cpp TrainingPlotsExport.cpp TrainingPlots.h
+  PlotLayout.cpp PlotLayout.h
 )
 set_target_properties(hbac_widgets PROPERTIES AUTOMOC ON)
 target_include_directories(hbac_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -2,6 +2,8 @@
 
 #include <qcustomplot.h>
 
+#include <QRegularExpression>
+
 #include <iterator>
 
 namespace {
@@ -67,6 +69,20 @@ QString subscriptDigits(const QString& digits)
     for (const QChar c : digits)
         out += QChar(0x2080 + (c.unicode() - '0'));
     return out;
+}
+
+QString screenText(const std::string& s)
+{
+    QString out = QString::fromStdString(s);
+    static const QRegularExpression index(QStringLiteral("(?<=\\w)_(\\d+)\\b"));
+    for (auto m = index.match(out); m.hasMatch(); m = index.match(out))
+        out.replace(m.capturedStart(), m.capturedLength(), subscriptDigits(m.captured(1)));
+    return out;
+}
+
+QString fourDigits(double v)
+{
+    return QString::number(v, 'g', 4);
 }
 
 QCPTextElement* addPlotTitle(QCustomPlot* plot, const QString& title, const QFont& base)

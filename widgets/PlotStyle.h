@@ -1,4 +1,6 @@
 #pragma once
+
+#include <string>
 // One look for every plot of the workbench, whatever its zoom and palette: fonts from a base font
 // (presenter mode and Ctrl +/- scale it), line widths scaled from each line's own width, and
 // colours from the palette (light or dark). Applies to plottables added later too.
@@ -13,6 +15,10 @@ class QCustomPlot;
 
 /// Decimal digits as subscript digits ("15" → "₁₅"), as the paper writes indices (δ₅, Y₁).
 QString subscriptDigits(const QString& digits);
+/// The engine's text for the screen: an index written "_1" (Y_1) in subscript digits (Y₁).
+QString screenText(const std::string& s);
+/// A weight or value as the network inspector shows it: four significant digits.
+QString fourDigits(double v);
 
 /// The colour of series i of a plot (a qualitative palette, repeating after ten).
 QColor seriesColor(int i);
