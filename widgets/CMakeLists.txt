@@ -5,6 +5,7 @@ add_library(hbac_widgets STATIC
   NetworkDiagram.cpp NetworkInspector.cpp NetworkInspector.h
   ParameterPanel.cpp ParameterPanel.h
   PhaseStepper.cpp PhaseStepper.h
+  PhaseWording.cpp PhaseWording.h
   PlotStyle.cpp PlotStyle.h
   StudyChart.cpp StudyChart.h
   SweepCharts.cpp SweepCharts.h

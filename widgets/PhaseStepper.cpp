@@ -44,9 +44,11 @@ PhaseStepper::PhaseStepper(QWidget* parent)
     connect(auto_, &QCheckBox::toggled, this, &PhaseStepper::automaticChanged);
 }
 
-void PhaseStepper::setPhases(const QVector<Row>& rows, int current, bool automatic, bool canAdvance)
+void PhaseStepper::setPhases(const std::vector<hbac::Phase>& rows, const QStringList& descriptions,
+                             const QStringList& criteria, int current, bool automatic, bool canAdvance)
 {
-    while (labels_.size() < rows.size()) {
+    const auto n = static_cast<qsizetype>(rows.size());
+    while (labels_.size() < n) {
         auto* l = new QLabel;
         l->setWordWrap(true);
         l->setTextFormat(Qt::RichText);
@@ -55,14 +57,15 @@ void PhaseStepper::setPhases(const QVector<Row>& rows, int current, bool automat
         list_->insertWidget(list_->count() - 1, l); // above the stretch
         labels_.push_back(l);
     }
-    while (labels_.size() > rows.size())
+    while (labels_.size() > n)
         delete labels_.takeLast();
-    for (int i = 0; i < rows.size(); ++i) {
-        const Row& r = rows[i];
+    for (int i = 0; i < n; ++i) {
+        const hbac::Phase& r = rows[static_cast<std::size_t>(i)];
+        const QString endedBy = QString::fromStdString(r.endedBy);
         QString status;
         if (r.finished)
             status = tr("done (%1): %2 trials, %3 steps%4")
-                         .arg(r.endedBy == "caller" ? tr("advanced by hand") : r.endedBy)
+                         .arg(endedBy == "caller" ? tr("advanced by hand") : endedBy)
                          .arg(r.trials)
                          .arg(r.steps)
                          .arg(r.success ? QString() : tr(", criterion not met"));
@@ -71,8 +74,8 @@ void PhaseStepper::setPhases(const QVector<Row>& rows, int current, bool automat
         else
             status = tr("waiting");
         labels_[i]->setText(QString("<b>Phase %1</b> — %2<br><small>ends: %3</small><br>%4")
-                                .arg(r.name.toHtmlEscaped(), r.description.toHtmlEscaped(),
-                                     r.criterion.toHtmlEscaped(), status));
+                                .arg(QString::fromStdString(r.name).toHtmlEscaped(),
+                                     descriptions.value(i).toHtmlEscaped(), criteria.value(i).toHtmlEscaped(), status));
         labels_[i]->setAutoFillBackground(true);
         // The running phase on a tint of the highlight colour, readable in light and dark palettes.
         QPalette pal = palette();

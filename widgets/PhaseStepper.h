@@ -3,6 +3,12 @@
 // its progress and how it ends; a button advances to the next phase now, a check box lets the
 // engine switch by itself. A finished phase shows its trials and steps.
 
+#include "hbac/Records.hpp"
+
+#include <QStringList>
+
+#include <vector>
+
 #include <QVector>
 #include <QWidget>
 
@@ -14,20 +20,11 @@ class QVBoxLayout;
 class PhaseStepper : public QWidget {
     Q_OBJECT
 public:
-    struct Row {
-        QString name;
-        QString description;
-        QString criterion;
-        int trials = 0;
-        qint64 steps = 0;
-        bool finished = false;
-        bool success = false;
-        QString endedBy;
-    };
-
     explicit PhaseStepper(QWidget* parent = nullptr);
 
-    void setPhases(const QVector<Row>& rows, int current, bool automatic, bool canAdvance);
+    /// The run's phases, each with what learns in it and what ends it (PhaseWording).
+    void setPhases(const std::vector<hbac::Phase>& phases, const QStringList& descriptions,
+                   const QStringList& criteria, int current, bool automatic, bool canAdvance);
     QPushButton* advanceButton() const { return advance_; }
     QCheckBox* automaticBox() const { return auto_; }
     int current() const { return current_; }

@@ -397,20 +397,8 @@ void MainWindow::showSnapshot(const Snapshot& s)
         f.note = tr("training the model on random actions first: %L1 steps left").arg(s.pretrainingLeft);
     view_->setFrame(f);
 
-    QVector<PhaseStepper::Row> rows;
-    for (const auto& p : s.phases) {
-        PhaseStepper::Row r;
-        r.name = QString::fromStdString(p.name);
-        r.description = QString::fromStdString(p.description);
-        r.criterion = QString::fromStdString(p.criterion);
-        r.trials = p.trials;
-        r.steps = p.steps;
-        r.finished = p.finished;
-        r.success = p.success;
-        r.endedBy = QString::fromStdString(p.endedBy);
-        rows.push_back(r);
-    }
-    phases_->setPhases(rows, s.phaseIndex, s.automatic, s.hierarchical && !s.finished);
+    phases_->setPhases(s.phases, s.phaseDescriptions, s.phaseCriteria, s.phaseIndex, s.automatic,
+                       s.hierarchical && !s.finished);
     advance_->setEnabled(s.hierarchical && !s.finished);
 
     statusPhase_->setText(tr("phase %1").arg(phaseName));

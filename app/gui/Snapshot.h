@@ -7,6 +7,7 @@
 
 #include <QMetaType>
 #include <QString>
+#include <QStringList>
 #include <QVector>
 
 #include <vector>
@@ -18,7 +19,9 @@ struct Snapshot {
     double planAngle = 0.0; ///< rad, NaN without an explicit role
     int plans = 0;
     int phaseIndex = 0;
-    std::vector<hbac::PhaseView> phases;
+    std::vector<hbac::Phase> phases;
+    QStringList phaseDescriptions; ///< per phase: what learns in it (PhaseWording)
+    QStringList phaseCriteria;     ///< per phase: what ends it
     bool automatic = true;
     bool hierarchical = false;
     int trials = 0;

@@ -1,3 +1,4 @@
+#include "PhaseWording.h"
 #include "TrainingWorker.h"
 
 #include "hbac/AgentFile.hpp"
@@ -320,6 +321,11 @@ void TrainingWorker::publish()
     s.plans = trainer_->plans();
     s.phaseIndex = trainer_->phaseIndex();
     s.phases = trainer_->phases();
+    const std::vector<hbac::LevelRole> roles = trainer_->roles();
+    for (const hbac::Phase& p : s.phases) {
+        s.phaseDescriptions << phaseDescription(trainer_->config(), roles, p);
+        s.phaseCriteria << phaseCriterion(trainer_->config(), static_cast<int>(roles.size()), p);
+    }
     s.automatic = trainer_->config().phases.switching == hbac::PhaseSwitching::Auto;
     s.hierarchical = trainer_->levels() > 1;
     s.trials = trainer_->trials();

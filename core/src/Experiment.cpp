@@ -281,13 +281,7 @@ ExperimentResult Experiment::result() const
     }
     r.modelTrainingSteps = s_.modelSteps;
     r.modelError = s_.modelError;
-    PhaseResult learning;
-    learning.name = "learning";
-    learning.trials = r.trials;
-    learning.steps = r.steps;
-    learning.success = r.success;
-    learning.endedBy = phases_.front().endedBy;
-    r.phases.push_back(learning);
+    r.phases = phases_;
     r.trialSteps = s_.trialSteps;
     r.trialPhase.assign(s_.trialSteps.size(), 0);
     r.diverged = divergence_;

@@ -28,21 +28,10 @@ ExperimentResult HierarchicalBac::result() const
         r.trialsToSuccess = last.trials - 1;
         r.stepsToSuccess = s_.stepsBeforeTrial;
     }
-    for (const auto& ph : s_.phases) {
-        PhaseResult p;
-        p.name = ph.name;
-        p.trials = ph.trials;
-        p.steps = ph.steps;
-        p.success = ph.success;
-        p.level = ph.level + 1;
-        p.kind = nameOf(ph.kind);
-        p.endedBy = ph.endedBy;
-        if (ph.kind == PhaseKind::Model) {
-            p.modelError = ph.modelError;
+    r.phases = s_.phases;
+    for (const auto& ph : s_.phases)
+        if (ph.kind == PhaseKind::Model)
             r.modelTrainingSteps += ph.steps;
-        }
-        r.phases.push_back(p);
-    }
     r.trialSteps = s_.trialSteps;
     r.trialPhase = s_.trialPhase;
     r.plans = levels_[0].plans;

@@ -1,5 +1,7 @@
 #include "hbac/Records.hpp"
 
+#include "hbac/Fields.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -165,9 +167,9 @@ nlohmann::json resultToJson(const ExperimentResult& r, const std::string& preset
     json phases = json::array();
     for (const auto& p : r.phases) {
         json pj = {{"name", p.name},   {"trials", p.trials}, {"steps", p.steps},
-                   {"success", p.success}, {"level", p.level}, {"kind", p.kind},
+                   {"success", p.success}, {"level", p.level + 1}, {"kind", nameOf(p.kind)},
                    {"ended_by", p.endedBy}};
-        if (p.modelError >= 0.0)
+        if (p.kind == PhaseKind::Model && p.modelError >= 0.0)
             pj["model_error"] = p.modelError;
         if (!std::isnan(p.diversity))
             pj["diversity"] = p.diversity;
@@ -176,6 +178,16 @@ nlohmann::json resultToJson(const ExperimentResult& r, const std::string& preset
     j["phases"] = phases;
     j["wall_seconds"] = wallSeconds;
     return j;
+}
+
+void to_json(nlohmann::json& j, const Phase& p)
+{
+    j = fields::toJson(p);
+}
+
+void from_json(const nlohmann::json& j, Phase& p)
+{
+    fields::fromJson(j, p);
 }
 
 } // namespace hbac

@@ -10,24 +10,6 @@
 
 namespace hbac {
 
-std::string Phase::description() const
-{
-    const std::string lv = "level " + std::to_string(level + 1);
-    if (kind == PhaseKind::Model)
-        return lv + " model learns the change of state for random actions";
-    return lv + " action and critic learn";
-}
-
-void to_json(nlohmann::json& j, const Phase& p)
-{
-    j = fields::toJson(p);
-}
-
-void from_json(const nlohmann::json& j, Phase& p)
-{
-    fields::fromJson(j, p);
-}
-
 Level::State Level::state() const
 {
     State s;

@@ -8,37 +8,6 @@
 
 namespace hbac {
 
-namespace {
-/// How experiment.success ends the run, after "a trial of N steps".
-std::string successBy(SuccessCriterion s)
-{
-    if (s == SuccessCriterion::Trial)
-        return " while it still learns (experiment.success = trial; frozen, the agent may fall)";
-    return " and then the frozen policy balancing from " + std::to_string(kPolicyBalanced) + " of "
-        + std::to_string(kPolicyStarts) + " random starts (experiment.success = policy)";
-}
-
-std::string criterionText(const Config& c, const Phase& ph, bool top)
-{
-    const bool autoSwitch = c.phases.switching == PhaseSwitching::Auto;
-    if (ph.kind == PhaseKind::Model) {
-        const BacParams& p = levelParams(c, ph.level);
-        std::string s = "budget " + std::to_string(p.model.train_steps) + " steps";
-        if (autoSwitch)
-            s = "validation error stops improving (" + std::to_string(c.phases.model_patience)
-                + " checks), or " + s;
-        return s;
-    }
-    if (top)
-        return "a trial of " + std::to_string(c.experiment.success_steps) + " steps"
-            + successBy(c.experiment.success)
-            + ", at most " + std::to_string(c.phases.top_max_trials) + " trials";
-    std::string s = "budget " + std::to_string(c.phases.control_budget_trials) + " trials";
-    if (autoSwitch)
-        s = std::to_string(c.phases.track_trials) + " good trials in a row, or " + s;
-    return s;
-}
-} // namespace
 
 Trainer::Trainer(const Config& config, std::uint64_t seed, bool restoring)
     : run_(makeRun(config, seed, restoring))
@@ -93,60 +62,16 @@ int Trainer::phaseIndex() const
     return run_->phaseIndex();
 }
 
-std::vector<PhaseView> Trainer::phases() const
+const std::vector<Phase>& Trainer::phases() const
 {
-    std::vector<PhaseView> out;
-    const Config& c = config();
-    const int top = run_->levelCount() - 1;
-    for (const auto& p : run_->phases()) {
-        PhaseView v;
-        v.name = p.name;
-        const std::string lv = "level " + std::to_string(p.level + 1);
-        if (top == 0) {
-            v.description = std::string("single-level ") + nameOf(c.architecture)
-                + (c.phases.top_policy == TopPolicy::Learn
-                       ? " BAC learns to balance the pole and centre the cart"
-                       : " BAC held as a control (phases.top_policy = " + nameOf(c.phases.top_policy)
-                             + "): it does not learn");
-            v.criterion = "a trial of " + std::to_string(c.experiment.success_steps) + " steps"
-                + successBy(c.experiment.success)
-                + ", at most " + std::to_string(c.experiment.max_trials) + " trials";
-        } else {
-            const std::string heldNote = c.phases.zero_level > 0
-                ? "; level " + std::to_string(c.phases.zero_level) + " sends a plan of 0 throughout, as a control (phases.zero_level)"
-                : std::string();
-            if (p.kind == PhaseKind::Model)
-                v.description = lv + (p.level == 0 ? " model learns the one-step change of state for random actions"
-                                                   : " model learns the change of state over its interval for random plans, the levels below frozen");
-            else if (p.level == top && c.phases.top_policy != TopPolicy::Learn)
-                v.description = lv + " held as a control (phases.top_policy = " + nameOf(c.phases.top_policy)
-                    + "): it does not learn, so what the levels below do alone is measured" + heldNote;
-            else if (p.level == top)
-                v.description = lv + " action and critic learn to keep the cart centred (eq. 22)" + heldNote;
-            else if (run_->level(p.level).role == LevelRole::Balance)
-                v.description = lv + " action and critic learn to balance the pole (cost (θ/θ_r)², no cart term) under random plans"
-                    + (p.level == 0 && c.ri.induction.mode != InductionMode::Off ? std::string(", induced to respond to them (eqs. 53-64)")
-                                                                                 : std::string());
-            else if (run_->level(p.level).role == LevelRole::External)
-                v.description = lv + " action and critic learn under random plans with the external "
-                                     "reinforcement" + (p.level == 0 && c.ri.induction.mode != InductionMode::Off
-                                                            ? std::string(", induced to respond to them (eqs. 53-64)")
-                                                            : std::string());
-            else if (run_->level(p.level).role == LevelRole::TrackXDot)
-                v.description = lv + " action and critic learn to give the cart the velocity random plans ask for"
-                    + (p.level > 0 ? ", through the pole angle level " + std::to_string(p.level) + " holds" : std::string())
-                    + " (role track_x_dot)";
-            else
-                v.description = lv + " action and critic learn to follow random plans (explicit role, eq. 40)";
-            v.criterion = criterionText(c, p, p.level == top);
-        }
-        v.trials = p.trials;
-        v.steps = p.steps;
-        v.finished = p.finished;
-        v.success = p.success;
-        v.endedBy = p.endedBy;
-        out.push_back(v);
-    }
+    return run_->phases();
+}
+
+std::vector<LevelRole> Trainer::roles() const
+{
+    std::vector<LevelRole> out;
+    for (int i = 0; i < run_->levelCount(); ++i)
+        out.push_back(run_->level(i).role);
     return out;
 }
 

@@ -422,11 +422,12 @@ private slots:
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.phases.size() == 6 && s.phaseIndex == 0; }));
-        const auto& phases = w.lastSnapshot().phases;
-        QCOMPARE(phases[5].name, std::string("VI"));
-        QVERIFY(QString::fromStdString(phases[3].description).contains("level 2"));
-        QVERIFY(QString::fromStdString(phases[3].description).contains("track_x_dot"));
-        QVERIFY(QString::fromStdString(phases[5].description).startsWith("level 3"));
+        const Snapshot s = w.lastSnapshot();
+        QCOMPARE(s.phases[5].name, std::string("VI"));
+        QCOMPARE(s.phaseDescriptions.size(), 6);
+        QVERIFY(s.phaseDescriptions[3].contains("level 2"));
+        QVERIFY(s.phaseDescriptions[3].contains("track_x_dot"));
+        QVERIFY(s.phaseDescriptions[5].startsWith("level 3"));
         QStringList shown;
         for (const QLabel* l : w.phaseStepper()->findChildren<QLabel*>())
             shown << l->text();

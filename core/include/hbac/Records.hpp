@@ -1,11 +1,12 @@
 #pragma once
 // The vocabulary a run speaks in, whatever its number of levels: one control step as seen from
-// outside (StepInfo), a phase's and a run's result (PhaseResult, ExperimentResult) with what ended
+// outside (StepInfo), a phase and a run's result (Phase, ExperimentResult) with what ended
 // it (Divergence), their JSON and CSV forms, and the two maps every level shares: a plant state to
 // a network input (scaleState) and a trial's random start (randomStart).
 
 #include "hbac/CartPole.hpp"
 #include "hbac/Config.hpp"
+#include "hbac/FieldTags.hpp"
 #include "hbac/GaussianNet.hpp"
 #include "hbac/Rng.hpp"
 
@@ -19,17 +20,44 @@
 
 namespace hbac {
 
-struct PhaseResult {
-    std::string name;
+enum class PhaseKind { Model, Control };
+HBAC_NAMES(PhaseKind, {PhaseKind::Model, "model"}, {PhaseKind::Control, "control"});
+
+/// One phase of learning, and what happened in it: the one phase record of the engines, their
+/// results, the window and the files. Levels are counted from 0 here, as everywhere in the code;
+/// files and the screen count them from 1.
+struct Phase {
+    std::string name;    ///< "I", "II", ...; "learning" for a single level
+    int level = 0;       ///< the level that learns in this phase, from 0
+    PhaseKind kind = PhaseKind::Control;
     int trials = 0;
-    std::int64_t steps = 0;
+    std::int64_t steps = 0; ///< plant steps
     bool success = false;
-    int level = 1;              ///< 1-based level that learned in the phase
-    std::string kind = "control"; ///< "model" or "control"
-    std::string endedBy;        ///< what ended it ("criterion", "budget", "success", ...)
-    double modelError = -1.0;   ///< model phases: relative validation error
-    double diversity = std::numeric_limits<double>::quiet_NaN(); ///< n_p > 1: response diversity at the phase's end
+    bool finished = false;
+    std::string endedBy;    ///< "criterion", "budget", "caller", "success", "trial limit",
+                            ///< "step limit", "diverged"
+    double modelError = 0.0; ///< model phases: validation error relative to the targets' variance
+    /// n_p > 1: level 1's response diversity at the phase's last trial (results only: it follows
+    /// from the per-trial record).
+    double diversity = std::numeric_limits<double>::quiet_NaN();
+
+    /// What of a phase a run's state keeps; level and kind follow from the configuration.
+    template <class S, class F>
+    static void fields(S& s, F&& f)
+    {
+        f("name", s.name);
+        f("trials", s.trials, fields::Range{0, 1e8});
+        f("steps", s.steps, fields::Range{0, 9e15});
+        f("success", s.success);
+        f("finished", s.finished);
+        f("ended_by", s.endedBy);
+        f("model_error", s.modelError, fields::Nullable{});
+    }
 };
+
+/// By its field list.
+void to_json(nlohmann::json& j, const Phase& p);
+void from_json(const nlohmann::json& j, Phase& p);
 
 /// What ended a run that went numerically wrong: the first non-finite value ("plant state x",
 /// "level 1 action", "critic network weights of level 2", ...) and the control step that gave it
@@ -51,7 +79,7 @@ struct ExperimentResult {
     std::optional<std::int64_t> stepsToSuccess; ///< steps before the successful trial (M_ave)
     std::int64_t modelTrainingSteps = 0;     ///< plant steps used to train the model
     double modelError = 0.0;                 ///< mean squared scaled error of the frozen model
-    std::vector<PhaseResult> phases;
+    std::vector<Phase> phases;
     std::vector<int> trialSteps;             ///< length of every trial
     std::vector<int> trialPhase;             ///< index into phases of every trial
     int plans = 0;                           ///< plan components measured per trial

@@ -27,40 +27,6 @@
 namespace hbac {
 
 
-enum class PhaseKind { Model, Control };
-HBAC_NAMES(PhaseKind, {PhaseKind::Model, "model"}, {PhaseKind::Control, "control"});
-
-/// One phase of learning, and what happened in it.
-struct Phase {
-    std::string name;    ///< "I", "II", ...; "learning" for a single level
-    int level = 0;       ///< 0-based level that learns in this phase
-    PhaseKind kind = PhaseKind::Control;
-    int trials = 0;
-    std::int64_t steps = 0; ///< plant steps
-    bool success = false;
-    bool finished = false;
-    std::string endedBy;    ///< "criterion", "budget", "caller", "success", "trial limit",
-                            ///< "step limit", "diverged"
-    double modelError = 0.0; ///< model phases: validation error relative to the targets' variance
-    std::string description() const;
-
-    /// What of a phase changes as it runs; level and kind follow from the configuration.
-    template <class S, class F>
-    static void fields(S& s, F&& f)
-    {
-        f("name", s.name);
-        f("trials", s.trials, fields::Range{0, 1e8});
-        f("steps", s.steps, fields::Range{0, 9e15});
-        f("success", s.success);
-        f("finished", s.finished);
-        f("ended_by", s.endedBy);
-        f("model_error", s.modelError, fields::Nullable{});
-    }
-};
-
-void to_json(nlohmann::json& j, const Phase& p);
-void from_json(const nlohmann::json& j, Phase& p);
-
 /// What of a level changes as it runs, its BAC apart.
 struct LevelProgress {
     GaussianNet::Vector input;     ///< input at the last decision

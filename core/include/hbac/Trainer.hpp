@@ -15,17 +15,6 @@
 
 namespace hbac {
 
-struct PhaseView {
-    std::string name;
-    std::string description;
-    std::string criterion; ///< how it ends
-    int trials = 0;
-    std::int64_t steps = 0;
-    bool finished = false;
-    bool success = false;
-    std::string endedBy;
-};
-
 /// A frozen agent's run: how long it balanced, and how well.
 struct Evaluation {
     int stepsBalanced = 0;
@@ -53,7 +42,9 @@ public:
     int levels() const;
     int plans() const; ///< plan components seen by level 1
     int phaseIndex() const;
-    std::vector<PhaseView> phases() const;
+    const std::vector<Phase>& phases() const;
+    /// The role of each level, from 0 (with hierarchy.roles = auto, as the estimate set it).
+    std::vector<LevelRole> roles() const;
     int trials() const;       ///< finished trials, all phases
     int stepInTrial() const;
     std::int64_t totalSteps() const;
