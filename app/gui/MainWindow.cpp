@@ -147,11 +147,11 @@ MainWindow::MainWindow(QWidget* parent)
     qRegisterMetaType<Snapshot>();
     qRegisterMetaType<hbac::Config>("hbac::Config");
     setWindowTitle(tr("HBAC Workbench"));
-    baseFont_ = QApplication::font();
-    systemPalette_ = QApplication::palette();
-    systemStyle_ = QApplication::style()->name();
-    view_ = new CartPoleView(this);
-    setCentralWidget(view_);
+    look_.baseFont = QApplication::font();
+    look_.systemPalette = QApplication::palette();
+    look_.systemStyle = QApplication::style()->name();
+    docks_.view = new CartPoleView(this);
+    setCentralWidget(docks_.view);
     buildDocks();
     buildActions();
 
@@ -171,18 +171,18 @@ MainWindow::MainWindow(QWidget* parent)
     connect(worker_, &TrainingWorker::parameterApplied, this, &MainWindow::onParameterApplied);
     connect(worker_, &TrainingWorker::configChanged, this,
             [this](const hbac::Config& c) {
-                config_ = c;
+                session_.config = c;
                 showInductionLevel();
             });
     connect(worker_, &TrainingWorker::runningChanged, this, [this](bool on) {
-        start_->setEnabled(!on && !last_.finished);
-        pause_->setEnabled(on);
+        controls_.start->setEnabled(!on && !last_.finished);
+        controls_.pause->setEnabled(on);
         emit runningChanged(on);
     });
     connect(worker_, &TrainingWorker::agentSaved, this, [this](const QString& path, const QString& err) {
         if (err.isEmpty()) {
-            savedAtStep_ = last_.totalSteps;
-            savedGeneration_ = last_.generation;
+            session_.savedAtStep = last_.totalSteps;
+            session_.savedGeneration = last_.generation;
             addRecent(path);
             logEvent(tr("saved agent to %1 (%2)").arg(path, successCriterionText()));
             showStatus(tr("Agent saved to %1 at trial %2, step %L3 — %4")
@@ -199,8 +199,8 @@ MainWindow::MainWindow(QWidget* parent)
     });
     connect(worker_, &TrainingWorker::agentRejected, this, [this](const QString& path, const QString& err) {
         // The run that was there goes on; the window still shows it and says why.
-        const bool interactive = pendingAgentInteractive_;
-        pendingAgent_.clear();
+        const bool interactive = session_.pendingAgentInteractive;
+        session_.pendingAgent.clear();
         showStatus(tr("Agent not loaded: %1").arg(err), 10000);
         logEvent(tr("agent %1 not loaded: %2").arg(path, err));
         emit agentRejected(err);
@@ -228,13 +228,13 @@ MainWindow::MainWindow(QWidget* parent)
     if (!restoreState(settings.value("window/state").toByteArray())) {
         if (auto* plots = findChild<QDockWidget*>("plotsDock"))
             plots->raise();
-        defaultLayout_ = true; // sized to the window once it is shown (showEvent)
+        look_.defaultLayout = true; // sized to the window once it is shown (showEvent)
     }
     // Settings are input like any other: a zoom that is not a number in range is the default.
     const double zoom = settings.value("view/zoom", 1.0).toDouble();
-    zoom_ = std::isfinite(zoom) ? std::clamp(zoom, 0.5, 3.0) : 1.0;
-    presenter_ = settings.value("view/presenter", false).toBool();
-    presenterAction_->setChecked(presenter_);
+    look_.zoom = std::isfinite(zoom) ? std::clamp(zoom, 0.5, 3.0) : 1.0;
+    look_.presenter = settings.value("view/presenter", false).toBool();
+    controls_.presenterAction->setChecked(look_.presenter);
     const QString theme = settings.value("view/theme", "system").toString();
     if (!setTheme(theme))
         setTheme("system");
@@ -243,7 +243,7 @@ MainWindow::MainWindow(QWidget* parent)
 
 bool MainWindow::hasUnsavedTraining() const
 {
-    return last_.generation != savedGeneration_ ? last_.totalSteps > 0 : last_.totalSteps != savedAtStep_;
+    return last_.generation != session_.savedGeneration ? last_.totalSteps > 0 : last_.totalSteps != session_.savedAtStep;
 }
 
 void MainWindow::stopWorker()
@@ -261,8 +261,8 @@ MainWindow::~MainWindow()
     stopWorker();
     // The application's font as it was before this window scaled it (zoom, presenter mode): a
     // window made after this one starts from the desktop's size, not from this one's.
-    applyingLook_ = true;
-    QApplication::setFont(baseFont_);
+    look_.applyingLook = true;
+    QApplication::setFont(look_.baseFont);
 }
 
 void MainWindow::showStatus(const QString& message, int ms)
@@ -287,7 +287,7 @@ void MainWindow::closeEvent(QCloseEvent* e)
     }
     // The session's sweeps live in the Experiments panel only: quitting says so first (an
     // interactive window; scripted runs and tests ask nothing).
-    const int sweeps = experiments_->historyCount();
+    const int sweeps = docks_.experiments->historyCount();
     if (sweeps > 0 && questions_ && !questions_->confirmLoseSweeps(sweeps)) {
         e->ignore();
         return;
@@ -395,15 +395,15 @@ void MainWindow::openAgent(const QString& path, bool interactive)
     if (interactive && hasUnsavedTraining() && !confirmDiscard(tr("Open another agent")))
         return;
     // The window takes the agent's name only once it has loaded (onLoaded).
-    pendingAgent_ = path;
-    pendingAgentInteractive_ = interactive;
+    session_.pendingAgent = path;
+    session_.pendingAgentInteractive = interactive;
     emit agentLoadRequested(path);
 }
 
 QString MainWindow::successCriterionText() const
 {
-    const int steps = config_.experiment.success_steps;
-    const QString criterion = config_.experiment.success == hbac::SuccessCriterion::Policy
+    const int steps = session_.config.experiment.success_steps;
+    const QString criterion = session_.config.experiment.success == hbac::SuccessCriterion::Policy
         ? tr("success = policy: a trial of %1 steps, then the frozen policy balancing from %2 of %3 random starts")
               .arg(steps)
               .arg(hbac::kPolicyBalanced)
@@ -427,12 +427,12 @@ bool MainWindow::pauseAndShow()
 QString MainWindow::overwritesInput(const QString& path, bool agent) const
 {
     // Saving an agent over the agent it was loaded from is the documented resume in place.
-    if (presetPath_.isEmpty() || (agent && loadedAgent_))
+    if (session_.presetPath.isEmpty() || (agent && session_.loadedAgent))
         return {};
-    if (!hbac::sameFile(QFile::encodeName(path).toStdString(), QFile::encodeName(presetPath_).toStdString()))
+    if (!hbac::sameFile(QFile::encodeName(path).toStdString(), QFile::encodeName(session_.presetPath).toStdString()))
         return {};
     return tr("%1 is the %2 this run was opened from: writing it would destroy it; choose another file")
-        .arg(QFileInfo(path).fileName(), loadedAgent_ ? tr("agent file") : tr("preset"));
+        .arg(QFileInfo(path).fileName(), session_.loadedAgent ? tr("agent file") : tr("preset"));
 }
 
 void MainWindow::saveAgent(const QString& path)
@@ -456,13 +456,13 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
             return false;
         if (seed == 0)
             seed = static_cast<quint64>(c.experiment.seed);
-        presetPath_ = path;
-        loadedAgent_ = false;
-        openPending_ = true;
-        overrides_ = overrides;
-        edits_.clear();
-        editStep_.clear();
-        experiments_->setPreset(path, overrides);
+        session_.presetPath = path;
+        session_.loadedAgent = false;
+        session_.openPending = true;
+        session_.overrides = overrides;
+        session_.edits.clear();
+        session_.editStep.clear();
+        docks_.experiments->setPreset(path, overrides);
         // A lesson is watched in real time: it starts at 1×, whatever the last run's speed was.
         if (!c.lesson.empty())
             setSpeedText(QStringLiteral("1"));
@@ -481,70 +481,70 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
 
 void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
 {
-    config_ = c;
-    seed_ = seed;
-    const bool agentLoadedNow = !pendingAgent_.isEmpty();
-    const bool opened = openPending_ || agentLoadedNow;
+    session_.config = c;
+    session_.seed = seed;
+    const bool agentLoadedNow = !session_.pendingAgent.isEmpty();
+    const bool opened = session_.openPending || agentLoadedNow;
     if (agentLoadedNow) {
-        presetPath_ = pendingAgent_;
-        loadedAgent_ = true;
-        openPending_ = true;
-        overrides_.clear();
-        pendingAgent_.clear();
+        session_.presetPath = session_.pendingAgent;
+        session_.loadedAgent = true;
+        session_.openPending = true;
+        session_.overrides.clear();
+        session_.pendingAgent.clear();
     }
     // A freshly loaded preset or agent has nothing unsaved.
-    savedGeneration_ = last_.generation + 1;
-    savedAtStep_ = -1;
+    session_.savedGeneration = last_.generation + 1;
+    session_.savedAtStep = -1;
     // The last preset is only ever a preset: an agent is remembered among the recent files.
-    if (!loadedAgent_ && !presetPath_.isEmpty())
-        QSettings().setValue("files/lastPreset", QFileInfo(presetPath_).absoluteFilePath());
-    addRecent(presetPath_);
+    if (!session_.loadedAgent && !session_.presetPath.isEmpty())
+        QSettings().setValue("files/lastPreset", QFileInfo(session_.presetPath).absoluteFilePath());
+    addRecent(session_.presetPath);
     const nlohmann::json j = hbac::configToJson(c);
-    if (openPending_ || openedConfig_.is_null()) {
-        openedConfig_ = j;
-        openPending_ = false;
+    if (session_.openPending || session_.openedConfig.is_null()) {
+        session_.openedConfig = j;
+        session_.openPending = false;
     }
-    params_->setKeys(panelKeys(c), j, openedConfig_);
-    lesson_->setLesson(c.lesson);
-    shownPhase_.clear();
+    docks_.params->setKeys(panelKeys(c), j, session_.openedConfig);
+    docks_.lesson->setLesson(c.lesson);
+    log_.shownPhase.clear();
     // The Lesson dock is there for lessons; View → Panels shows it for any preset.
-    lessonDock_->setVisible(!c.lesson.empty());
+    docks_.lessonDock->setVisible(!c.lesson.empty());
     if (!c.lesson.empty()) {
-        lessonDock_->raise();
+        docks_.lessonDock->raise();
         if (auto* desc = findChild<QDockWidget*>("presetDock");
-            desc && !lessonDock_->isFloating() && !tabifiedDockWidgets(lessonDock_).contains(desc))
-            resizeDocks({desc, lessonDock_}, {110, 460}, Qt::Vertical);
+            desc && !docks_.lessonDock->isFloating() && !tabifiedDockWidgets(docks_.lessonDock).contains(desc))
+            resizeDocks({desc, docks_.lessonDock}, {110, 460}, Qt::Vertical);
     }
-    view_->setLimits(c.plant.x_limit, c.plant.theta_limit_deg * M_PI / 180.0, c.plant.force_max,
+    docks_.view->setLimits(c.plant.x_limit, c.plant.theta_limit_deg * M_PI / 180.0, c.plant.force_max,
                      c.plant.pole_length);
-    description_->setText(QString("<b>%1</b> (seed %2)%3<br>%4")
-                              .arg(QFileInfo(presetPath_).fileName().toHtmlEscaped())
+    docks_.description->setText(QString("<b>%1</b> (seed %2)%3<br>%4")
+                              .arg(QFileInfo(session_.presetPath).fileName().toHtmlEscaped())
                               .arg(seed)
-                              .arg(overrides_.isEmpty()
+                              .arg(session_.overrides.isEmpty()
                                        ? QString()
-                                       : QString(" with <b>%1</b>").arg(overrides_.join(", ").toHtmlEscaped()))
+                                       : QString(" with <b>%1</b>").arg(session_.overrides.join(", ").toHtmlEscaped()))
                               // Notation as the lessons write it: δᵢ, θ_r, not delta_i.
                               .arg(LessonPanel::mathHtml(QString::fromStdString(c.description))));
-    setWindowTitle(tr("HBAC Workbench — %1").arg(QFileInfo(presetPath_).completeBaseName()));
-    loggedPhase_ = -1;
-    loggedFinish_ = false;
+    setWindowTitle(tr("HBAC Workbench — %1").arg(QFileInfo(session_.presetPath).completeBaseName()));
+    log_.loggedPhase = -1;
+    log_.loggedFinish = false;
     if (agentLoadedNow)
-        logEvent(tr("opened agent %1").arg(presetPath_));
+        logEvent(tr("opened agent %1").arg(session_.presetPath));
     else if (opened)
         logEvent(tr("opened preset %1, seed %2%3")
-                     .arg(presetPath_)
+                     .arg(session_.presetPath)
                      .arg(seed)
-                     .arg(overrides_.isEmpty() ? QString() : tr(" with %1").arg(overrides_.join(' '))));
+                     .arg(session_.overrides.isEmpty() ? QString() : tr(" with %1").arg(session_.overrides.join(' '))));
     else
         logEvent(tr("reset"));
     if (agentLoadedNow)
-        emit agentLoaded(presetPath_);
+        emit agentLoaded(session_.presetPath);
 }
 
 void MainWindow::logEvent(const QString& what)
 {
     const QString line = tr("[trial %1, step %2] %3").arg(last_.trialShown()).arg(last_.totalSteps).arg(what);
-    events_ << line;
-    if (eventLog_)
-        eventLog_->appendPlainText(line);
+    log_.events << line;
+    if (log_.eventLog)
+        log_.eventLog->appendPlainText(line);
 }

@@ -87,13 +87,13 @@ public:
     void setSpeedText(const QString& text); ///< "max" or a factor such as "1" or "0.5"
 
     TrainingWorker* worker() const { return worker_; }
-    CartPoleView* view() const { return view_; }
-    TrainingPlots* plots() const { return plots_; }
-    PhaseStepper* phaseStepper() const { return phases_; }
-    ParameterPanel* parameters() const { return params_; }
-    ExperimentsPanel* experiments() const { return experiments_; }
+    CartPoleView* view() const { return docks_.view; }
+    TrainingPlots* plots() const { return docks_.plots; }
+    PhaseStepper* phaseStepper() const { return docks_.phases; }
+    ParameterPanel* parameters() const { return docks_.params; }
+    ExperimentsPanel* experiments() const { return docks_.experiments; }
     const Snapshot& lastSnapshot() const { return last_; }
-    QString presetPath() const { return presetPath_; }
+    QString presetPath() const { return session_.presetPath; }
     /// Why writing `path` would destroy the file this run was opened from (the preset, or the
     /// agent file unless `agent`: an agent saved over its own file is the resume in place);
     /// empty when it would not.
@@ -113,18 +113,18 @@ public:
     void setPresenterMode(bool on);
     /// The least height of each live plot in presenter mode [px].
     static constexpr int kPresenterPlotHeight = 220;
-    bool presenterMode() const { return presenter_; }
+    bool presenterMode() const { return look_.presenter; }
     /// Zoom of the whole window's text and lines (Ctrl +/-), 1 = the system's size.
     void setZoom(double zoom);
-    double zoom() const { return zoom_; }
+    double zoom() const { return look_.zoom; }
     /// The effective scale: zoom times the presenter factor.
     double scale() const;
     /// "system" (follow the desktop's palette), "light" or "dark".
     bool setTheme(const QString& theme);
-    QString theme() const { return theme_; }
+    QString theme() const { return look_.theme; }
     /// Whether zoom, presenter mode and theme are remembered for the next session (scripted
     /// runs switch it off).
-    void setPersistView(bool on) { persistView_ = on; }
+    void setPersistView(bool on) { look_.persistView = on; }
     /// Every action that has a keyboard shortcut, as (menu path, shortcut) rows.
     QList<QPair<QString, QString>> shortcuts() const;
     /// Which success criterion the run uses (experiment.success), in words, and whether it has
@@ -138,11 +138,11 @@ public:
     QString suggestedAgentPath() const;
     /// The event log (its dock): opens, resets, phase changes, edits (old → new), saves, sweeps,
     /// errors, each with the trial and step.
-    QStringList events() const { return events_; }
+    QStringList events() const { return log_.events; }
     void logEvent(const QString& what);
     bool exportEvents(const QString& path, QString* error = nullptr) const;
-    LessonPanel* lesson() const { return lesson_; }
-    NetworkInspector* inspector() const { return inspector_; }
+    LessonPanel* lesson() const { return docks_.lesson; }
+    NetworkInspector* inspector() const { return docks_.inspector; }
     static QString paperReference();
     static QString aboutText();
 
@@ -171,7 +171,6 @@ protected:
     void closeEvent(QCloseEvent* e) override;
     void changeEvent(QEvent* e) override;
     void showEvent(QShowEvent* e) override;
-    bool defaultLayout_ = false; ///< no saved layout was restored: the docks have the default sizes
     void resizeEvent(QResizeEvent* e) override;
     void dragEnterEvent(QDragEnterEvent* e) override;
     void dropEvent(QDropEvent* e) override;
@@ -205,68 +204,88 @@ private:
 
     QThread thread_;
     TrainingWorker* worker_;
-    CartPoleView* view_;
-    TrainingPlots* plots_;
-    PhaseStepper* phases_;
-    ParameterPanel* params_;
-    ExperimentsPanel* experiments_;
-    QLabel* description_;
-    QLabel* statusState_ = nullptr; ///< Running, Paused or Finished, always
-    QLabel* statusPhase_;
-    QLabel* statusTrial_;
-    QLabel* statusStep_;
-    QLabel* statusRate_;
-    QComboBox* speed_;
-    QMenu* presetsMenu_;
-    QMenu* lessonsMenu_ = nullptr;
-    LessonPanel* lesson_ = nullptr;
-    NetworkInspector* inspector_ = nullptr;
-    QDockWidget* lessonDock_ = nullptr;
-    QAction* presenterAction_ = nullptr;
-    QFont baseFont_;
-    double zoom_ = 1.0;
-    bool presenter_ = false;
-    QString theme_ = "system";
-    QPalette systemPalette_;
-    QString systemStyle_;
-    bool applyingLook_ = false;
-    bool persistView_ = true;
-    bool presenterLayout_ = false;
-    QByteArray layoutBeforePresenter_;
-    QRect geometryBeforePresenter_;
-    int restoreChecks_ = 0, restoreSettled_ = 0;
-    bool shownOnce_ = false;
-    quint64 seed_ = 1;
-    class QPlainTextEdit* eventLog_ = nullptr;
-    QStringList events_;
-    QMap<QString, QString> editBefore_; ///< the value of a key before its edit in flight
-    int loggedPhase_ = -1;
-    bool loggedFinish_ = false;
-    QMap<QString, qint64> editStep_; ///< the plant step at which each key was last edited
-    QStringList edits_; ///< "key=value" of every parameter edited since the preset was opened
-    QString pendingAgent_; ///< an agent being loaded; the window shows it once it has loaded
-    bool pendingAgentInteractive_ = false;
-    QString shownPhase_;
-    QMenu* recentMenu_;
-    qint64 savedAtStep_ = 0; ///< steps of the run when it was last saved or loaded
-    quint64 savedGeneration_ = 0;
     bool workerStopped_ = false;
-    QAction* start_;
-    QAction* pause_;
-    QAction* step_;
-    QAction* stepTrial_;
-    QAction* reset_;
-    QAction* advance_ = nullptr; ///< Run → Advance phase, on the toolbar too
     Snapshot last_;
     quint64 shownGeneration_ = ~0ULL;
-    hbac::Config config_;
     /// k1 on the delta_i plot under Response Induction (Figure 5), nothing otherwise.
     void showInductionLevel();
-    QString presetPath_;
-    bool loadedAgent_ = false; ///< presetPath_ is an agent file
-    /// The parameters of the preset or agent as opened (what the Parameters dock's "modified"
-    /// and "revert" refer to); taken at the next load after an open, not at a reset.
-    nlohmann::json openedConfig_;
-    bool openPending_ = true;
-    QStringList overrides_; ///< applied on top of the preset of the run
+    /// How the window looks: its font and zoom, theme, presenter mode, and the layout it restores.
+    struct Look {
+        QFont baseFont;
+        double zoom = 1.0;
+        bool presenter = false;
+        QString theme = "system";
+        QPalette systemPalette;
+        QString systemStyle;
+        bool applyingLook = false;
+        bool persistView = true;
+        bool presenterLayout = false;
+        QByteArray layoutBeforePresenter;
+        QRect geometryBeforePresenter;
+        int restoreChecks = 0;
+        int restoreSettled = 0;
+        bool shownOnce = false;
+        bool defaultLayout = false; ///< no saved layout was restored: the docks have the default sizes
+    } look_;
+    /// The run the window shows: what was opened (preset or agent), its seed, the edits since, and when it was last saved.
+    struct Session {
+        quint64 seed = 1;
+        QString presetPath;
+        bool loadedAgent = false; ///< presetPath is an agent file
+        /// The parameters of the preset or agent as opened (what the Parameters dock's "modified"
+        /// and "revert" refer to); taken at the next load after an open, not at a reset.
+        nlohmann::json openedConfig;
+        bool openPending = true;
+        QStringList overrides; ///< applied on top of the preset of the run
+        hbac::Config config;
+        QStringList edits; ///< "key=value" of every parameter edited since the preset was opened
+        QMap<QString, QString> editBefore; ///< the value of a key before its edit in flight
+        QMap<QString, qint64> editStep; ///< the plant step at which each key was last edited
+        QString pendingAgent; ///< an agent being loaded; the window shows it once it has loaded
+        bool pendingAgentInteractive = false;
+        qint64 savedAtStep = 0; ///< steps of the run when it was last saved or loaded
+        quint64 savedGeneration = 0;
+    } session_;
+    /// The event log: its view, its lines, and what it has already said of the run.
+    struct EventLog {
+        class QPlainTextEdit* eventLog = nullptr;
+        QStringList events;
+        int loggedPhase = -1;
+        bool loggedFinish = false;
+        QString shownPhase;
+    } log_;
+    /// The status bar's fields.
+    struct StatusLabels {
+        QLabel* statusState = nullptr; ///< Running, Paused or Finished, always
+        QLabel* statusPhase = nullptr;
+        QLabel* statusTrial = nullptr;
+        QLabel* statusStep = nullptr;
+        QLabel* statusRate = nullptr;
+    } status_;
+    /// The run's actions, the menus filled as the window runs, and the speed box.
+    struct Controls {
+        QAction* start = nullptr;
+        QAction* pause = nullptr;
+        QAction* step = nullptr;
+        QAction* stepTrial = nullptr;
+        QAction* reset = nullptr;
+        QAction* advance = nullptr; ///< Run → Advance phase, on the toolbar too
+        QAction* presenterAction = nullptr;
+        QMenu* presetsMenu = nullptr;
+        QMenu* lessonsMenu = nullptr;
+        QMenu* recentMenu = nullptr;
+        QComboBox* speed = nullptr;
+    } controls_;
+    /// The view and the docks' widgets, each of which shows its part of a snapshot.
+    struct Docks {
+        CartPoleView* view = nullptr;
+        TrainingPlots* plots = nullptr;
+        PhaseStepper* phases = nullptr;
+        ParameterPanel* params = nullptr;
+        ExperimentsPanel* experiments = nullptr;
+        LessonPanel* lesson = nullptr;
+        NetworkInspector* inspector = nullptr;
+        QDockWidget* lessonDock = nullptr;
+        QLabel* description = nullptr;
+    } docks_;
 };

@@ -78,44 +78,44 @@ QScrollArea* scrolled(QWidget* content)
 
 void MainWindow::buildDocks()
 {
-    plots_ = new TrainingPlots(this);
+    docks_.plots = new TrainingPlots(this);
     auto* plotDock = new QDockWidget(tr("Plots"), this);
     plotDock->setObjectName("plotsDock");
-    plotDock->setWidget(scrolled(plots_)); // on a small screen the plots scroll, the window fits
+    plotDock->setWidget(scrolled(docks_.plots)); // on a small screen the plots scroll, the window fits
     addDockWidget(Qt::BottomDockWidgetArea, plotDock);
-    experiments_ = new ExperimentsPanel(this);
-    experiments_->setPresetsDirectory(presetsDirectory());
+    docks_.experiments = new ExperimentsPanel(this);
+    docks_.experiments->setPresetsDirectory(presetsDirectory());
     auto* expDock = new QDockWidget(tr("Experiments"), this);
     expDock->setObjectName("experimentsDock");
-    expDock->setWidget(scrolled(experiments_)); // no minimum of its own: small screens
+    expDock->setWidget(scrolled(docks_.experiments)); // no minimum of its own: small screens
     addDockWidget(Qt::BottomDockWidgetArea, expDock);
     tabifyDockWidget(plotDock, expDock);
-    inspector_ = new NetworkInspector(this);
+    docks_.inspector = new NetworkInspector(this);
     auto* inspectorDock = new QDockWidget(tr("Network inspector"), this);
     inspectorDock->setObjectName("inspectorDock");
-    inspectorDock->setWidget(scrolled(inspector_));
+    inspectorDock->setWidget(scrolled(docks_.inspector));
     addDockWidget(Qt::BottomDockWidgetArea, inspectorDock);
     tabifyDockWidget(expDock, inspectorDock);
-    eventLog_ = new QPlainTextEdit(this);
-    eventLog_->setObjectName("eventLog");
-    eventLog_->setReadOnly(true);
-    eventLog_->setMaximumBlockCount(10000);
+    log_.eventLog = new QPlainTextEdit(this);
+    log_.eventLog->setObjectName("eventLog");
+    log_.eventLog->setReadOnly(true);
+    log_.eventLog->setMaximumBlockCount(10000);
     auto* logDock = new QDockWidget(tr("Event log"), this);
     logDock->setObjectName("eventLogDock");
-    logDock->setWidget(eventLog_);
+    logDock->setWidget(log_.eventLog);
     addDockWidget(Qt::BottomDockWidgetArea, logDock);
     tabifyDockWidget(inspectorDock, logDock);
-    connect(inspector_, &NetworkInspector::inspectionRequested, worker_, &TrainingWorker::inspect);
-    connect(worker_, &TrainingWorker::networkInspected, inspector_, &NetworkInspector::setView);
+    connect(docks_.inspector, &NetworkInspector::inspectionRequested, worker_, &TrainingWorker::inspect);
+    connect(worker_, &TrainingWorker::networkInspected, docks_.inspector, &NetworkInspector::setView);
     plotDock->raise();
-    connect(experiments_, &ExperimentsPanel::finished, this, [this](bool cancelled) {
-        const int n = experiments_->historyCount();
+    connect(docks_.experiments, &ExperimentsPanel::finished, this, [this](bool cancelled) {
+        const int n = docks_.experiments->historyCount();
         logEvent(tr("sweep %1: %2").arg(cancelled ? tr("cancelled") : tr("done"),
-                                        n > 0 ? experiments_->historyTitle(n - 1) : QString()));
+                                        n > 0 ? docks_.experiments->historyTitle(n - 1) : QString()));
     });
-    connect(experiments_, &ExperimentsPanel::commandLineCopied, this,
+    connect(docks_.experiments, &ExperimentsPanel::commandLineCopied, this,
             [this](const QString& lines) { logEvent(tr("copied the sweep's command line: %1").arg(lines)); });
-    connect(experiments_, &ExperimentsPanel::configurationRequested, this,
+    connect(docks_.experiments, &ExperimentsPanel::configurationRequested, this,
             [this, plotDock](const QString& preset, const QStringList& overrides, quint64 seed) {
                 if (openPreset(preset, seed, true, overrides)) {
                     plotDock->raise();
@@ -125,78 +125,78 @@ void MainWindow::buildDocks()
                 }
             });
 
-    phases_ = new PhaseStepper(this);
+    docks_.phases = new PhaseStepper(this);
     auto* phaseDock = new QDockWidget(tr("Phases"), this);
     phaseDock->setObjectName("phasesDock");
     // The stepper scrolls its phases itself; its buttons stay in view.
-    phaseDock->setWidget(phases_);
+    phaseDock->setWidget(docks_.phases);
     addDockWidget(Qt::RightDockWidgetArea, phaseDock);
-    connect(phases_, &PhaseStepper::advanceRequested, worker_, &TrainingWorker::advancePhase);
-    connect(phases_, &PhaseStepper::automaticChanged, this, [this](bool on) {
+    connect(docks_.phases, &PhaseStepper::advanceRequested, worker_, &TrainingWorker::advancePhase);
+    connect(docks_.phases, &PhaseStepper::automaticChanged, this, [this](bool on) {
         emit parameterRequested(QStringLiteral("phases.switching"), on ? QStringLiteral("auto") : QStringLiteral("budget"));
     });
 
-    params_ = new ParameterPanel(this);
+    docks_.params = new ParameterPanel(this);
     auto* paramDock = new QDockWidget(tr("Parameters"), this);
     paramDock->setObjectName("parametersDock");
     auto* scroll = new QScrollArea;
-    scroll->setWidget(params_);
+    scroll->setWidget(docks_.params);
     scroll->setWidgetResizable(true);
     paramDock->setWidget(scroll);
     addDockWidget(Qt::RightDockWidgetArea, paramDock);
-    connect(params_, &ParameterPanel::edited, this, &MainWindow::parameterRequested);
+    connect(docks_.params, &ParameterPanel::edited, this, &MainWindow::parameterRequested);
     // Every edit, from any panel (a number field, the phase stepper's switch, a text key), is
     // logged with the value it replaces.
     connect(this, &MainWindow::parameterRequested, this, [this](const QString& k, const QString&) {
         if (const hbac::ParamInfo* info = hbac::findParameter(k.toStdString()))
-            editBefore_[k] = ParameterPanel::formatValue(info->get(config_));
+            session_.editBefore[k] = ParameterPanel::formatValue(info->get(session_.config));
     });
 
-    description_ = new QLabel(this);
-    description_->setWordWrap(true);
-    description_->setMargin(6);
-    description_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+    docks_.description = new QLabel(this);
+    docks_.description->setWordWrap(true);
+    docks_.description->setMargin(6);
+    docks_.description->setAlignment(Qt::AlignTop | Qt::AlignLeft);
     auto* descScroll = new QScrollArea;
-    descScroll->setWidget(description_);
+    descScroll->setWidget(docks_.description);
     descScroll->setWidgetResizable(true);
     auto* descDock = new QDockWidget(tr("Preset"), this);
     descDock->setObjectName("presetDock");
     descDock->setWidget(descScroll);
     addDockWidget(Qt::RightDockWidgetArea, descDock);
-    lesson_ = new LessonPanel(this);
-    lessonDock_ = new QDockWidget(tr("Lesson"), this);
-    lessonDock_->setObjectName("lessonDock");
-    lessonDock_->setWidget(lesson_);
-    addDockWidget(Qt::RightDockWidgetArea, lessonDock_);
+    docks_.lesson = new LessonPanel(this);
+    docks_.lessonDock = new QDockWidget(tr("Lesson"), this);
+    docks_.lessonDock->setObjectName("lessonDock");
+    docks_.lessonDock->setWidget(docks_.lesson);
+    addDockWidget(Qt::RightDockWidgetArea, docks_.lessonDock);
     // On a screen of 900 px or less (a 1024×768 projector, a 1280×720 laptop) the right column
     // has room for one panel to be read: Preset, Lesson, Phases and Parameters are tabs of it,
     // each the column's whole height. On a larger one the three are stacked.
     const QScreen* screen = this->screen();
     const bool small = screen && screen->availableGeometry().height() <= 900;
     if (small) {
-        tabifyDockWidget(descDock, lessonDock_);
-        tabifyDockWidget(lessonDock_, phaseDock);
+        tabifyDockWidget(descDock, docks_.lessonDock);
+        tabifyDockWidget(docks_.lessonDock, phaseDock);
     } else {
-        splitDockWidget(descDock, lessonDock_, Qt::Vertical);
-        splitDockWidget(lessonDock_, phaseDock, Qt::Vertical);
+        splitDockWidget(descDock, docks_.lessonDock, Qt::Vertical);
+        splitDockWidget(docks_.lessonDock, phaseDock, Qt::Vertical);
     }
     tabifyDockWidget(phaseDock, paramDock);
     phaseDock->raise();
-    resizeDocks({descDock, lessonDock_, phaseDock}, {120, 200, 420}, Qt::Vertical);
+    resizeDocks({descDock, docks_.lessonDock, phaseDock}, {120, 200, 420}, Qt::Vertical);
     resizeDocks({phaseDock}, {460}, Qt::Horizontal);
     // On a small screen the plots take half the height: the other half is the cart-pole and the
     // panel beside it, with room for eight lines of a lesson.
     resizeDocks({plotDock}, {small ? screen->availableGeometry().height() / 2 - 15 : 420}, Qt::Vertical);
 
-    statusState_ = new QLabel(this);
-    statusState_->setObjectName("runState");
-    statusBar()->addPermanentWidget(statusState_);
-    statusPhase_ = new QLabel(this);
-    statusTrial_ = new QLabel(this);
-    statusTrial_->setObjectName("statusTrial");
-    statusStep_ = new QLabel(this);
-    statusRate_ = new QLabel(this);
-    for (auto* l : {statusPhase_, statusTrial_, statusStep_, statusRate_})
+    status_.statusState = new QLabel(this);
+    status_.statusState->setObjectName("runState");
+    statusBar()->addPermanentWidget(status_.statusState);
+    status_.statusPhase = new QLabel(this);
+    status_.statusTrial = new QLabel(this);
+    status_.statusTrial->setObjectName("statusTrial");
+    status_.statusStep = new QLabel(this);
+    status_.statusRate = new QLabel(this);
+    for (auto* l : {status_.statusPhase, status_.statusTrial, status_.statusStep, status_.statusRate})
         statusBar()->addPermanentWidget(l);
 }
 
@@ -217,6 +217,6 @@ bool MainWindow::showPanel(const QString& name)
     d->show();
     d->raise();
     if (view >= 0)
-        experiments_->views()->setCurrentIndex(view);
+        docks_.experiments->views()->setCurrentIndex(view);
     return true;
 }

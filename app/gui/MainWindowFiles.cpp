@@ -95,17 +95,17 @@ void MainWindow::addRecent(const QString& path)
 
 void MainWindow::fillRecentMenu()
 {
-    recentMenu_->clear();
+    controls_.recentMenu->clear();
     const QStringList recent = recentFiles();
     for (const QString& f : recent)
-        recentMenu_->addAction(QFileInfo(f).fileName(), this, [this, f] { openFile(f, true); })
+        controls_.recentMenu->addAction(QFileInfo(f).fileName(), this, [this, f] { openFile(f, true); })
             ->setToolTip(f);
-    recentMenu_->setEnabled(!recent.isEmpty());
+    controls_.recentMenu->setEnabled(!recent.isEmpty());
 }
 
 void MainWindow::fillLessonsMenu()
 {
-    lessonsMenu_->clear();
+    controls_.lessonsMenu->clear();
     const QDir dir(presetsDirectory() + "/lessons");
     for (const QFileInfo& f : dir.entryInfoList({"*.json"}, QDir::Files, QDir::Name)) {
         const QString path = f.absoluteFilePath();
@@ -120,11 +120,11 @@ void MainWindow::fillLessonsMenu()
         const QString number = f.completeBaseName().section('-', 0, 0);
         if (!number.isEmpty() && number.at(0).isDigit())
             title = tr("Lesson %1: %2").arg(number, title);
-        QAction* a = lessonsMenu_->addAction(title, this, [this, path] { openPreset(path, 0, true); });
+        QAction* a = controls_.lessonsMenu->addAction(title, this, [this, path] { openPreset(path, 0, true); });
         a->setToolTip(path);
     }
-    if (lessonsMenu_->isEmpty())
-        lessonsMenu_->addAction(tr("No lessons found in %1").arg(dir.path()))->setEnabled(false);
+    if (controls_.lessonsMenu->isEmpty())
+        controls_.lessonsMenu->addAction(tr("No lessons found in %1").arg(dir.path()))->setEnabled(false);
 }
 
 QString MainWindow::presetsDirectory()
@@ -135,19 +135,19 @@ QString MainWindow::presetsDirectory()
 
 void MainWindow::fillPresetsMenu()
 {
-    presetsMenu_->clear();
+    controls_.presetsMenu->clear();
     const QDir dir(presetsDirectory());
     for (const QFileInfo& f : dir.entryInfoList({"*.json"}, QDir::Files, QDir::Name)) {
         const QString path = f.absoluteFilePath();
-        presetsMenu_->addAction(f.completeBaseName(), this, [this, path] { openPreset(path, 0, true); });
+        controls_.presetsMenu->addAction(f.completeBaseName(), this, [this, path] { openPreset(path, 0, true); });
     }
 }
 
 QString MainWindow::suggestedAgentPath() const
 {
-    const QString base = QFileInfo(presetPath_).completeBaseName();
-    const QString name = loadedAgent_ ? QString("%1-trial%2.json").arg(base).arg(last_.trialShown())
-                                      : QString("%1-seed%2-trial%3.json").arg(base).arg(seed_).arg(last_.trialShown());
+    const QString base = QFileInfo(session_.presetPath).completeBaseName();
+    const QString name = session_.loadedAgent ? QString("%1-trial%2.json").arg(base).arg(last_.trialShown())
+                                      : QString("%1-seed%2-trial%3.json").arg(base).arg(session_.seed).arg(last_.trialShown());
     const QString folder = QSettings().value("files/last").toString();
     return folder.isEmpty() || !QFileInfo(folder).isDir() ? name : QDir(folder).filePath(name);
 }
@@ -165,13 +165,13 @@ void MainWindow::exportMetricsInto(const QString& folder, QStringList& files)
 QStringList MainWindow::exportAll(const QString& folder, int width, int height)
 {
     QString error;
-    QStringList files = plots_->exportAll(folder, width, height, &error);
+    QStringList files = docks_.plots->exportAll(folder, width, height, &error);
     if (files.isEmpty()) {
         showStatus(tr("Export failed: %1").arg(error), 10000);
         return {};
     }
     const QString frame = QDir(folder).filePath("cart-pole.png");
-    if (view_->grab().save(frame, "PNG"))
+    if (docks_.view->grab().save(frame, "PNG"))
         files << frame;
     exportMetricsInto(folder, files);
     showStatus(tr("Exported %1 files to %2").arg(files.size()).arg(folder), 6000);
@@ -181,7 +181,7 @@ QStringList MainWindow::exportAll(const QString& folder, int width, int height)
 QStringList MainWindow::exportForPrint(const QString& folder, const TrainingPlots::PrintSize& size)
 {
     QString error;
-    QStringList files = plots_->exportAllForPrint(folder, size, &error);
+    QStringList files = docks_.plots->exportAllForPrint(folder, size, &error);
     if (files.isEmpty()) {
         showStatus(tr("Export failed: %1").arg(error), 10000);
         return {};
@@ -205,5 +205,5 @@ bool MainWindow::exportEvents(const QString& path, QString* error) const
             *error = why;
         return false;
     }
-    return TrainingPlots::writeBytes(path, (events_.join('\n') + '\n').toUtf8(), error);
+    return TrainingPlots::writeBytes(path, (log_.events.join('\n') + '\n').toUtf8(), error);
 }

@@ -67,20 +67,20 @@
 
 double MainWindow::scale() const
 {
-    return zoom_ * (presenter_ ? 1.6 : 1.0);
+    return look_.zoom * (look_.presenter ? 1.6 : 1.0);
 }
 
 void MainWindow::setPresenterMode(bool on)
 {
-    presenter_ = on;
-    if (presenterAction_ && presenterAction_->isChecked() != on)
-        presenterAction_->setChecked(on);
-    if (persistView_)
+    look_.presenter = on;
+    if (controls_.presenterAction && controls_.presenterAction->isChecked() != on)
+        controls_.presenterAction->setChecked(on);
+    if (look_.persistView)
         QSettings().setValue("view/presenter", on);
-    if (on && !presenterLayout_) {
-        layoutBeforePresenter_ = saveState();
-        geometryBeforePresenter_ = geometry();
-        presenterLayout_ = true;
+    if (on && !look_.presenterLayout) {
+        look_.layoutBeforePresenter = saveState();
+        look_.geometryBeforePresenter = geometry();
+        look_.presenterLayout = true;
         // The right column the window's whole height (the lesson gets room to be read) and the
         // plots under the cart-pole only.
         setCorner(Qt::TopRightCorner, Qt::RightDockWidgetArea);
@@ -90,8 +90,8 @@ void MainWindow::setPresenterMode(bool on)
         QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
         fitToScreen();
         QTimer::singleShot(0, this, &MainWindow::arrangeForPresenter); // once laid out and shown
-    } else if (!on && presenterLayout_) {
-        presenterLayout_ = false;
+    } else if (!on && look_.presenterLayout) {
+        look_.presenterLayout = false;
         setCorner(Qt::TopRightCorner, Qt::TopDockWidgetArea);
         setCorner(Qt::BottomRightCorner, Qt::BottomDockWidgetArea);
         shortDockTitles(false);
@@ -100,8 +100,8 @@ void MainWindow::setPresenterMode(bool on)
         // sizes would otherwise clamp the docks). On a slow machine some of the text's layout
         // requests arrive late and move a dock by a pixel, so the layout is checked again until it
         // has stayed as it was for a few checks in a row.
-        restoreChecks_ = 0;
-        restoreSettled_ = 0;
+        look_.restoreChecks = 0;
+        look_.restoreSettled = 0;
         restoreLayoutBeforePresenter();
     } else {
         applyLook();
@@ -126,33 +126,33 @@ void MainWindow::shortDockTitles(bool on)
 
 void MainWindow::restoreLayoutBeforePresenter()
 {
-    if (presenterLayout_)
+    if (look_.presenterLayout)
         return; // presenter mode again meanwhile
     QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
-    const bool same = geometry() == geometryBeforePresenter_ && saveState() == layoutBeforePresenter_;
+    const bool same = geometry() == look_.geometryBeforePresenter && saveState() == look_.layoutBeforePresenter;
     if (same) {
-        ++restoreSettled_;
+        ++look_.restoreSettled;
     } else {
-        restoreSettled_ = 0;
-        setGeometry(geometryBeforePresenter_);
-        restoreState(layoutBeforePresenter_);
+        look_.restoreSettled = 0;
+        setGeometry(look_.geometryBeforePresenter);
+        restoreState(look_.layoutBeforePresenter);
     }
     constexpr int settledChecks = 4, maxChecks = 60; // 50 ms apart: at most three seconds
-    if (restoreSettled_ < settledChecks && ++restoreChecks_ < maxChecks)
-        QTimer::singleShot(restoreChecks_ == 1 ? 0 : 50, this, &MainWindow::restoreLayoutBeforePresenter);
+    if (look_.restoreSettled < settledChecks && ++look_.restoreChecks < maxChecks)
+        QTimer::singleShot(look_.restoreChecks == 1 ? 0 : 50, this, &MainWindow::restoreLayoutBeforePresenter);
 }
 
 void MainWindow::showEvent(QShowEvent* e)
 {
     QMainWindow::showEvent(e);
-    if (!shownOnce_) {
-        shownOnce_ = true;
+    if (!look_.shownOnce) {
+        look_.shownOnce = true;
         fitToScreen(); // now with the window manager's frame
         // The default layout on a small screen: the plots half of the window's final height
         // (set here, once it has it: sized before, the split depends on when the window shrank).
         auto* plots = findChild<QDockWidget*>("plotsDock");
         auto* lesson = findChild<QDockWidget*>("lessonDock");
-        if (defaultLayout_ && plots && lesson && !tabifiedDockWidgets(lesson).isEmpty())
+        if (look_.defaultLayout && plots && lesson && !tabifiedDockWidgets(lesson).isEmpty())
             resizeDocks({plots}, {height() / 2 - 15}, Qt::Vertical);
     }
 }
@@ -196,7 +196,7 @@ void MainWindow::arrangeForPresenter()
     auto* params = findChild<QDockWidget*>("parametersDock");
     // On any screen the right column's panels are tabs of it, the lesson in front: stacked, each
     // would get a strip too small to read from the back of a room.
-    const QList<QDockWidget*> panels{desc, lessonDock_, phases, params};
+    const QList<QDockWidget*> panels{desc, docks_.lessonDock, phases, params};
     if (std::all_of(panels.begin(), panels.end(), [this](QDockWidget* d) {
             return d && !d->isFloating() && dockWidgetArea(d) == Qt::RightDockWidgetArea;
         })) {
@@ -204,22 +204,22 @@ void MainWindow::arrangeForPresenter()
             if (!tabifiedDockWidgets(panels[0]).contains(panels[i]))
                 tabifyDockWidget(panels[i - 1], panels[i]);
     }
-    lessonDock_->raise();
+    docks_.lessonDock->raise();
     QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
-    if (!lessonDock_->isFloating()) {
+    if (!docks_.lessonDock->isFloating()) {
         // About a third of the width, or what the column's tabs need whole (at most 45 %).
         int column = static_cast<int>(width() * 0.36);
         for (const QTabBar* bar : findChildren<QTabBar*>(Qt::FindDirectChildrenOnly))
             for (int i = 0; i < bar->count(); ++i)
-                if (bar->isVisible() && bar->tabText(i) == lessonDock_->windowTitle())
+                if (bar->isVisible() && bar->tabText(i) == docks_.lessonDock->windowTitle())
                     column = std::max(column, bar->sizeHint().width() + 8);
-        resizeDocks({lessonDock_}, {std::min(column, static_cast<int>(width() * 0.45))}, Qt::Horizontal);
+        resizeDocks({docks_.lessonDock}, {std::min(column, static_cast<int>(width() * 0.45))}, Qt::Horizontal);
     }
     if (plots && !plots->isFloating()) {
         // The plots whole (with the dock's title and frame), and at least 45 % of the height.
         const int title = plots->titleBarWidget() ? plots->titleBarWidget()->sizeHint().height()
                                                   : style()->pixelMetric(QStyle::PM_TitleBarHeight, nullptr, plots);
-        const int whole = plots_->minimumSizeHint().height() + title + 8;
+        const int whole = docks_.plots->minimumSizeHint().height() + title + 8;
         resizeDocks({plots}, {std::max(static_cast<int>(height() * 0.45), whole)}, Qt::Vertical);
     }
     fitToScreen();
@@ -227,9 +227,9 @@ void MainWindow::arrangeForPresenter()
 
 void MainWindow::setZoom(double zoom)
 {
-    zoom_ = std::clamp(zoom, 0.5, 3.0);
-    if (persistView_)
-        QSettings().setValue("view/zoom", zoom_);
+    look_.zoom = std::clamp(zoom, 0.5, 3.0);
+    if (look_.persistView)
+        QSettings().setValue("view/zoom", look_.zoom);
     applyLook();
 }
 
@@ -237,10 +237,10 @@ bool MainWindow::setTheme(const QString& theme)
 {
     QPalette pal;
     if (theme == "system") {
-        if (QApplication::style()->name() != systemStyle_)
-            if (QStyle* own = QStyleFactory::create(systemStyle_))
+        if (QApplication::style()->name() != look_.systemStyle)
+            if (QStyle* own = QStyleFactory::create(look_.systemStyle))
                 QApplication::setStyle(own);
-        pal = systemPalette_;
+        pal = look_.systemPalette;
     } else if (theme == "light" || theme == "dark") {
         if (QStyle* fusion = QStyleFactory::create("Fusion"))
             QApplication::setStyle(fusion);
@@ -270,15 +270,15 @@ bool MainWindow::setTheme(const QString& theme)
     } else {
         return false;
     }
-    theme_ = theme;
-    if (persistView_)
+    look_.theme = theme;
+    if (look_.persistView)
         QSettings().setValue("view/theme", theme);
     for (QAction* a : findChildren<QAction*>())
         if (a->property("theme").isValid())
             a->setChecked(a->property("theme").toString() == theme);
-    applyingLook_ = true;
+    look_.applyingLook = true;
     QApplication::setPalette(pal);
-    applyingLook_ = false;
+    look_.applyingLook = false;
     applyLook();
     return true;
 }
@@ -286,12 +286,12 @@ bool MainWindow::setTheme(const QString& theme)
 void MainWindow::applyLook()
 {
     const double s = scale();
-    QFont f = baseFont_;
+    QFont f = look_.baseFont;
     if (f.pointSizeF() > 0)
-        f.setPointSizeF(baseFont_.pointSizeF() * s);
+        f.setPointSizeF(look_.baseFont.pointSizeF() * s);
     else
-        f.setPixelSize(std::max(6, static_cast<int>(std::lround(baseFont_.pixelSize() * s))));
-    applyingLook_ = true;
+        f.setPixelSize(std::max(6, static_cast<int>(std::lround(look_.baseFont.pixelSize() * s))));
+    look_.applyingLook = true;
     QApplication::setFont(f);
     // A dock draws its title in the platform's dock-title font, read once when the dock is made,
     // unless the dock's own font differs from the application's: each dock is given the scaled
@@ -301,9 +301,9 @@ void MainWindow::applyLook()
     titled.setStyleStrategy(QFont::StyleStrategy(f.styleStrategy() | QFont::PreferQuality));
     for (QDockWidget* d : findChildren<QDockWidget*>())
         d->setFont(titled);
-    applyingLook_ = false;
-    const double lines = presenter_ ? 1.8 * zoom_ : zoom_; // presenter lines thicker than its text
-    view_->setScale(lines); // lines; its text follows the font
+    look_.applyingLook = false;
+    const double lines = look_.presenter ? 1.8 * look_.zoom : look_.zoom; // presenter lines thicker than its text
+    docks_.view->setScale(lines); // lines; its text follows the font
     const QPalette pal = QApplication::palette();
     for (QCustomPlot* p : findChildren<QCustomPlot*>())
         stylePlot(p, f, lines, pal);
@@ -311,14 +311,14 @@ void MainWindow::applyLook()
     // scrolls instead of squeezing them.
     // In presenter mode at least 220 px: a plot read from the back of a room.
     const int lineHeight = QFontMetrics(f).height();
-    for (QCustomPlot* p : plots_->findChildren<QCustomPlot*>())
-        p->setMinimumHeight(std::max(7 * lineHeight, presenter_ ? kPresenterPlotHeight : 0));
+    for (QCustomPlot* p : docks_.plots->findChildren<QCustomPlot*>())
+        p->setMinimumHeight(std::max(7 * lineHeight, look_.presenter ? kPresenterPlotHeight : 0));
     // For a projector, the plots of the whole run only (steps per trial, and δ_i): the recent
     // steps' plots are too small to read from the back of a room at that text size.
-    plots_->setCompact(presenter_);
-    if (lesson_) {
-        lesson_->setPresenting(presenter_);
-        lesson_->refresh(); // its highlight follows the palette
+    docks_.plots->setCompact(look_.presenter);
+    if (docks_.lesson) {
+        docks_.lesson->setPresenting(look_.presenter);
+        docks_.lesson->refresh(); // its highlight follows the palette
     }
 }
 
@@ -326,8 +326,8 @@ void MainWindow::changeEvent(QEvent* e)
 {
     QMainWindow::changeEvent(e);
     // A desktop switching between light and dark while "system" is chosen.
-    if (e->type() == QEvent::ApplicationPaletteChange && !applyingLook_ && theme_ == "system") {
-        systemPalette_ = QApplication::palette();
+    if (e->type() == QEvent::ApplicationPaletteChange && !look_.applyingLook && look_.theme == "system") {
+        look_.systemPalette = QApplication::palette();
         applyLook();
     }
 }
@@ -335,16 +335,16 @@ void MainWindow::changeEvent(QEvent* e)
 void MainWindow::buildViewMenu()
 {
     QMenu* view = menuBar()->addMenu(tr("&View"));
-    presenterAction_ = view->addAction(tr("&Presenter mode"));
-    presenterAction_->setObjectName("presenterMode");
-    presenterAction_->setCheckable(true);
-    presenterAction_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P));
-    presenterAction_->setToolTip(tr("Large text, thick lines and a large cart-pole, for a projector"));
-    connect(presenterAction_, &QAction::toggled, this, &MainWindow::setPresenterMode);
-    QAction* in = view->addAction(tr("Zoom &in"), this, [this] { setZoom(zoom_ * 1.15); });
+    controls_.presenterAction = view->addAction(tr("&Presenter mode"));
+    controls_.presenterAction->setObjectName("presenterMode");
+    controls_.presenterAction->setCheckable(true);
+    controls_.presenterAction->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P));
+    controls_.presenterAction->setToolTip(tr("Large text, thick lines and a large cart-pole, for a projector"));
+    connect(controls_.presenterAction, &QAction::toggled, this, &MainWindow::setPresenterMode);
+    QAction* in = view->addAction(tr("Zoom &in"), this, [this] { setZoom(look_.zoom * 1.15); });
     in->setObjectName("zoomIn");
     in->setShortcuts({QKeySequence::ZoomIn, QKeySequence(Qt::CTRL | Qt::Key_Equal)});
-    QAction* out = view->addAction(tr("Zoom &out"), this, [this] { setZoom(zoom_ / 1.15); });
+    QAction* out = view->addAction(tr("Zoom &out"), this, [this] { setZoom(look_.zoom / 1.15); });
     out->setObjectName("zoomOut");
     out->setShortcut(QKeySequence::ZoomOut);
     QAction* actual = view->addAction(tr("&Actual size"), this, [this] { setZoom(1.0); });
@@ -357,7 +357,7 @@ void MainWindow::buildViewMenu()
         a->setCheckable(true);
         a->setProperty("theme", QString(key));
         a->setObjectName(QString("theme-%1").arg(key));
-        a->setChecked(theme_ == key);
+        a->setChecked(look_.theme == key);
         group->addAction(a);
         const QString k = key;
         connect(a, &QAction::triggered, this, [this, k] { setTheme(k); });

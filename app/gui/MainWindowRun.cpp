@@ -79,9 +79,9 @@ void MainWindow::buildActions()
         }
     });
     open->setShortcut(QKeySequence::Open);
-    presetsMenu_ = file->addMenu(tr("&Presets"));
+    controls_.presetsMenu = file->addMenu(tr("&Presets"));
     fillPresetsMenu();
-    recentMenu_ = file->addMenu(tr("&Recent files"));
+    controls_.recentMenu = file->addMenu(tr("&Recent files"));
     fillRecentMenu();
     file->addSeparator();
     QAction* save = file->addAction(tr("&Save agent as…"), this, [this] {
@@ -106,7 +106,7 @@ void MainWindow::buildActions()
             exportAll(dir);
     });
     exportAllAction->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
-    connect(plots_, &TrainingPlots::exportAllRequested, exportAllAction, &QAction::trigger);
+    connect(docks_.plots, &TrainingPlots::exportAllRequested, exportAllAction, &QAction::trigger);
     QAction* printAction = file->addAction(tr("Export for &print…"), this, [this] {
         TrainingPlots::PrintSize size;
         if (!TrainingPlots::askPrintSize(this, size))
@@ -117,7 +117,7 @@ void MainWindow::buildActions()
             exportForPrint(dir, size);
     });
     printAction->setObjectName("exportForPrint");
-    connect(plots_, &TrainingPlots::exportForPrintRequested, printAction, &QAction::trigger);
+    connect(docks_.plots, &TrainingPlots::exportForPrintRequested, printAction, &QAction::trigger);
     file->addAction(tr("Export event &log…"), this, [this] {
         const QString path = QFileDialog::getSaveFileName(this, tr("Export event log"), "events.txt", "*.txt");
         QString error;
@@ -132,23 +132,23 @@ void MainWindow::buildActions()
         if (const QString why = overwritesInput(path, false); !why.isEmpty())
             showStatus(tr("Frame not written: %1").arg(why), 10000);
         else
-            view_->grab().save(path, "PNG");
+            docks_.view->grab().save(path, "PNG");
     });
     file->addSeparator();
     QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
     quit->setShortcut(QKeySequence::Quit);
 
     QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-    QAction* undo = params_->undoStack()->createUndoAction(this, tr("&Undo parameter edit"));
+    QAction* undo = docks_.params->undoStack()->createUndoAction(this, tr("&Undo parameter edit"));
     undo->setObjectName("undoParameter");
     undo->setShortcut(QKeySequence::Undo);
     edit->addAction(undo);
-    QAction* redo = params_->undoStack()->createRedoAction(this, tr("&Redo parameter edit"));
+    QAction* redo = docks_.params->undoStack()->createRedoAction(this, tr("&Redo parameter edit"));
     redo->setObjectName("redoParameter");
     redo->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence::Redo});
     edit->addAction(redo);
     edit->addSeparator();
-    QAction* revertAll = edit->addAction(tr("Revert all parameters to the preset"), params_, &ParameterPanel::revertAll);
+    QAction* revertAll = edit->addAction(tr("Revert all parameters to the preset"), docks_.params, &ParameterPanel::revertAll);
     revertAll->setObjectName("revertParameters");
 
     QMenu* run = menuBar()->addMenu(tr("&Run"));
@@ -164,39 +164,39 @@ void MainWindow::buildActions()
         bar->addAction(a);
         return a;
     };
-    start_ = add(tr("Start"), QKeySequence(Qt::Key_F5), tr("Start or resume training"),
+    controls_.start = add(tr("Start"), QKeySequence(Qt::Key_F5), tr("Start or resume training"),
                  &TrainingWorker::start);
-    start_->setObjectName("start");
-    pause_ = add(tr("Pause"), QKeySequence(Qt::Key_F6), tr("Pause training"), &TrainingWorker::pause);
-    pause_->setObjectName("pause");
-    pause_->setEnabled(false);
-    step_ = add(tr("Step"), QKeySequence(Qt::Key_F7), tr("Advance one control step"),
+    controls_.start->setObjectName("start");
+    controls_.pause = add(tr("Pause"), QKeySequence(Qt::Key_F6), tr("Pause training"), &TrainingWorker::pause);
+    controls_.pause->setObjectName("pause");
+    controls_.pause->setEnabled(false);
+    controls_.step = add(tr("Step"), QKeySequence(Qt::Key_F7), tr("Advance one control step"),
                 &TrainingWorker::stepOnce);
-    step_->setObjectName("step");
-    stepTrial_ = add(tr("Step trial"), QKeySequence(Qt::Key_F8), tr("Run to the end of the trial"),
+    controls_.step->setObjectName("step");
+    controls_.stepTrial = add(tr("Step trial"), QKeySequence(Qt::Key_F8), tr("Run to the end of the trial"),
                      &TrainingWorker::stepTrial);
-    stepTrial_->setObjectName("stepTrial");
-    reset_ = new QAction(tr("Reset"), this);
-    reset_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
-    reset_->setToolTip(tr("Start the run again with the current parameters (Ctrl+R)"));
-    reset_->setObjectName("reset");
-    connect(reset_, &QAction::triggered, this, [this] {
+    controls_.stepTrial->setObjectName("stepTrial");
+    controls_.reset = new QAction(tr("Reset"), this);
+    controls_.reset->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+    controls_.reset->setToolTip(tr("Start the run again with the current parameters (Ctrl+R)"));
+    controls_.reset->setObjectName("reset");
+    connect(controls_.reset, &QAction::triggered, this, [this] {
         if (hasUnsavedTraining() && !confirmDiscard(tr("Reset")))
             return;
         emit resetRequested();
     });
-    run->addAction(reset_);
-    bar->addAction(reset_);
+    run->addAction(controls_.reset);
+    bar->addAction(controls_.reset);
     // On the toolbar too: in presenter mode the Phases panel is a tab behind the lesson, and a
     // lecturer moves a hierarchy on to its next phase from here.
-    advance_ = new QAction(tr("Advance phase"), this);
-    advance_->setObjectName("advancePhaseAction");
-    advance_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_N));
-    advance_->setToolTip(tr("End this phase and start the next (Ctrl+N); a hierarchy's phases only"));
-    advance_->setEnabled(false);
-    connect(advance_, &QAction::triggered, worker_, &TrainingWorker::advancePhase);
-    run->addAction(advance_);
-    bar->addAction(advance_);
+    controls_.advance = new QAction(tr("Advance phase"), this);
+    controls_.advance->setObjectName("advancePhaseAction");
+    controls_.advance->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_N));
+    controls_.advance->setToolTip(tr("End this phase and start the next (Ctrl+N); a hierarchy's phases only"));
+    controls_.advance->setEnabled(false);
+    connect(controls_.advance, &QAction::triggered, worker_, &TrainingWorker::advancePhase);
+    run->addAction(controls_.advance);
+    bar->addAction(controls_.advance);
     run->addSeparator();
     QAction* copyLine = run->addAction(tr("&Copy as command line"), this, [this] {
         const QString line = commandLine();
@@ -207,7 +207,7 @@ void MainWindow::buildActions()
     copyLine->setObjectName("copyCommandLine");
     QAction* roles = run->addAction(tr("&Roles of the state variables…"), this, [this] {
         try {
-            auto* d = new RolesDialog(config_, seed_, this);
+            auto* d = new RolesDialog(session_.config, session_.seed, this);
             d->setAttribute(Qt::WA_DeleteOnClose);
             d->show();
         } catch (const std::exception& e) {
@@ -221,31 +221,31 @@ void MainWindow::buildActions()
 
     bar->addSeparator();
     bar->addWidget(new QLabel(tr(" Speed: "), this));
-    speed_ = new QComboBox(this);
-    speed_->setObjectName("speed");
-    speed_->setToolTip(tr("Real-time playback (the animation runs at the plant's own clock) or "
+    controls_.speed = new QComboBox(this);
+    controls_.speed->setObjectName("speed");
+    controls_.speed->setToolTip(tr("Real-time playback (the animation runs at the plant's own clock) or "
                           "maximum speed (training as fast as it goes). Ctrl+] / Ctrl+[ change it."));
     for (const char* s : {"0.1×", "0.25×", "0.5×", "1×", "2×", "4×", "maximum"})
-        speed_->addItem(QString::fromUtf8(s));
-    speed_->setCurrentIndex(3);
-    connect(speed_, &QComboBox::currentIndexChanged, this, &MainWindow::applySpeed);
-    bar->addWidget(speed_);
+        controls_.speed->addItem(QString::fromUtf8(s));
+    controls_.speed->setCurrentIndex(3);
+    connect(controls_.speed, &QComboBox::currentIndexChanged, this, &MainWindow::applySpeed);
+    bar->addWidget(controls_.speed);
     QAction* faster = new QAction(tr("Faster"), this);
     faster->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_BracketRight));
     connect(faster, &QAction::triggered, this, [this] {
-        speed_->setCurrentIndex(std::min(speed_->currentIndex() + 1, speed_->count() - 1));
+        controls_.speed->setCurrentIndex(std::min(controls_.speed->currentIndex() + 1, controls_.speed->count() - 1));
     });
     QAction* slower = new QAction(tr("Slower"), this);
     slower->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_BracketLeft));
     connect(slower, &QAction::triggered, this, [this] {
-        speed_->setCurrentIndex(std::max(speed_->currentIndex() - 1, 0));
+        controls_.speed->setCurrentIndex(std::max(controls_.speed->currentIndex() - 1, 0));
     });
     run->addAction(faster);
     run->addAction(slower);
     addAction(faster);
     addAction(slower);
 
-    lessonsMenu_ = menuBar()->addMenu(tr("&Lessons"));
+    controls_.lessonsMenu = menuBar()->addMenu(tr("&Lessons"));
     fillLessonsMenu();
     buildViewMenu();
     buildHelpMenu();
@@ -253,8 +253,8 @@ void MainWindow::buildActions()
 
 void MainWindow::applySpeed()
 {
-    const QString t = speed_->currentText();
-    const bool max = speed_->currentIndex() == speed_->count() - 1;
+    const QString t = controls_.speed->currentText();
+    const bool max = controls_.speed->currentIndex() == controls_.speed->count() - 1;
     double factor = 1.0;
     if (!max) {
         QString n = t;
@@ -267,13 +267,13 @@ void MainWindow::applySpeed()
 void MainWindow::setSpeedText(const QString& text)
 {
     if (text == "max" || text == "maximum") {
-        speed_->setCurrentIndex(speed_->count() - 1);
+        controls_.speed->setCurrentIndex(controls_.speed->count() - 1);
     } else {
         const double f = text.toDouble();
         int best = 3;
         double bestErr = 1e9;
-        for (int i = 0; i + 1 < speed_->count(); ++i) {
-            QString n = speed_->itemText(i);
+        for (int i = 0; i + 1 < controls_.speed->count(); ++i) {
+            QString n = controls_.speed->itemText(i);
             n.remove(QChar(0x00D7));
             const double err = std::abs(n.toDouble() - f);
             if (err < bestErr) {
@@ -281,7 +281,7 @@ void MainWindow::setSpeedText(const QString& text)
                 best = i;
             }
         }
-        speed_->setCurrentIndex(best);
+        controls_.speed->setCurrentIndex(best);
     }
     applySpeed();
 }
@@ -289,18 +289,18 @@ void MainWindow::setSpeedText(const QString& text)
 QString MainWindow::commandLine() const
 {
     QStringList words{"hbac-cli", "train"};
-    if (loadedAgent_) {
-        words << "--resume" << presetPath_;
+    if (session_.loadedAgent) {
+        words << "--resume" << session_.presetPath;
     } else {
-        words << "--preset" << presetPath_ << "--seed" << QString::number(seed_);
-        for (const QString& o : overrides_ + edits_)
+        words << "--preset" << session_.presetPath << "--seed" << QString::number(session_.seed);
+        for (const QString& o : session_.overrides + session_.edits)
             words << "--set" << o;
     }
     QString line = shellLine(words);
     // hbac-cli applies every --set from the start; edits made while the run went on are named.
     QStringList late;
-    for (const QString& e : edits_) {
-        const qint64 step = editStep_.value(e.section('=', 0, 0), 0);
+    for (const QString& e : session_.edits) {
+        const qint64 step = session_.editStep.value(e.section('=', 0, 0), 0);
         if (step > 0)
             late << tr("%1 at plant step %2").arg(e).arg(step);
     }
@@ -316,27 +316,27 @@ void MainWindow::onParameterApplied(const QString& key, bool live, const QString
         // Named as the form names it, the key beside it.
         const QString named = tr("%1 (%2) not applied: %3").arg(ParameterPanel::label(key), key, error);
         showStatus(named, 10000);
-        params_->setValues(hbac::configToJson(config_)); // show the values in force again
-        params_->setError(key, tr("Not applied: %1").arg(error));
+        docks_.params->setValues(hbac::configToJson(session_.config)); // show the values in force again
+        docks_.params->setError(key, tr("Not applied: %1").arg(error));
         logEvent(tr("edit of %1 refused: %2").arg(ParameterPanel::label(key), error));
         return;
     }
     QString value;
     if (const hbac::ParamInfo* info = hbac::findParameter(key.toStdString()))
-        value = ParameterPanel::formatValue(info->get(config_));
+        value = ParameterPanel::formatValue(info->get(session_.config));
     // Sweeps start from what the window runs: the preset as opened and every edit since, the
     // latest value of each key.
     const QString prefix = key + "=";
-    edits_.erase(std::remove_if(edits_.begin(), edits_.end(), [&prefix](const QString& e) { return e.startsWith(prefix); }),
-                 edits_.end());
-    if (!value.isEmpty() && params_->isModified(key)) {
-        edits_ << prefix + value;
-        editStep_[key] = last_.totalSteps;
+    session_.edits.erase(std::remove_if(session_.edits.begin(), session_.edits.end(), [&prefix](const QString& e) { return e.startsWith(prefix); }),
+                 session_.edits.end());
+    if (!value.isEmpty() && docks_.params->isModified(key)) {
+        session_.edits << prefix + value;
+        session_.editStep[key] = last_.totalSteps;
     }
-    if (!loadedAgent_)
-        experiments_->setPreset(presetPath_, overrides_ + edits_);
+    if (!session_.loadedAgent)
+        docks_.experiments->setPreset(session_.presetPath, session_.overrides + session_.edits);
     logEvent(tr("edited %1 (%2): %3 → %4%5")
-                 .arg(ParameterPanel::label(key), key, editBefore_.value(key), value,
+                 .arg(ParameterPanel::label(key), key, session_.editBefore.value(key), value,
                       live ? QString() : tr(", applies on reset")));
     showStatus(live ? tr("%1 = %2 applied at the next step").arg(ParameterPanel::label(key), value)
                                   : tr("%1 = %2 will apply when the run is reset (Ctrl+R)")
@@ -346,24 +346,24 @@ void MainWindow::onParameterApplied(const QString& key, bool live, const QString
 
 void MainWindow::showInductionLevel()
 {
-    const bool induced = config_.hierarchy.levels > 1 && config_.ri.induction.mode != hbac::InductionMode::Off;
-    plots_->setInductionLevel(induced ? config_.ri.induction.k1 : std::numeric_limits<double>::quiet_NaN());
+    const bool induced = session_.config.hierarchy.levels > 1 && session_.config.ri.induction.mode != hbac::InductionMode::Off;
+    docks_.plots->setInductionLevel(induced ? session_.config.ri.induction.k1 : std::numeric_limits<double>::quiet_NaN());
 }
 
 void MainWindow::showSnapshot(const Snapshot& s)
 {
     if (s.generation != shownGeneration_) {
         shownGeneration_ = s.generation;
-        plots_->reset(s.plans);
+        docks_.plots->reset(s.plans);
         showInductionLevel();
     }
     if (!s.trialSteps.isEmpty()) {
         QVector<double> trial(s.trialSteps.size());
         for (int i = 0; i < trial.size(); ++i)
             trial[i] = s.firstTrial + i + 1;
-        plots_->addTrials(trial, s.trialSteps, s.trialDeltas, s.trialDiversity);
+        docks_.plots->addTrials(trial, s.trialSteps, s.trialDeltas, s.trialDiversity);
     }
-    plots_->setTraces(s.t, s.p, s.r, s.theta, s.plan, s.hierarchical ? s.planY : QVector<double>());
+    docks_.plots->setTraces(s.t, s.p, s.r, s.theta, s.plan, s.hierarchical ? s.planY : QVector<double>());
     // Where each phase after the first began, on steps per trial.
     QVector<TrainingPlots::PhaseMark> marks;
     double before = 0.0;
@@ -371,20 +371,20 @@ void MainWindow::showSnapshot(const Snapshot& s)
         before += s.phases[static_cast<std::size_t>(i)].trials;
         marks.push_back({before + 0.5, tr("phase %1").arg(QString::fromStdString(s.phases[static_cast<std::size_t>(i) + 1].name))});
     }
-    plots_->setPhaseMarks(marks);
-    plots_->replot();
+    docks_.plots->setPhaseMarks(marks);
+    docks_.plots->replot();
 
     const QString phaseName = s.phases.empty() ? QString()
                                                : QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name);
-    if (phaseName != shownPhase_) {
-        shownPhase_ = phaseName;
-        lesson_->setPhase(phaseName);
+    if (phaseName != log_.shownPhase) {
+        log_.shownPhase = phaseName;
+        docks_.lesson->setPhase(phaseName);
         QStringList names;
         for (const auto& p : s.phases)
             names << QString::fromStdString(p.name);
-        lesson_->setRunPhases(names);
+        docks_.lesson->setRunPhases(names);
     }
-    lesson_->setFinished(s.finished);
+    docks_.lesson->setFinished(s.finished);
     CartPoleView::Frame f;
     f.x = s.state.x;
     f.theta = s.state.theta;
@@ -395,19 +395,19 @@ void MainWindow::showSnapshot(const Snapshot& s)
     f.phase = s.hierarchical ? phaseName : QString();
     if (s.pretrainingLeft > 0)
         f.note = tr("training the model on random actions first: %L1 steps left").arg(s.pretrainingLeft);
-    view_->setFrame(f);
+    docks_.view->setFrame(f);
 
-    phases_->setPhases(s.phases, s.phaseDescriptions, s.phaseCriteria, s.phaseIndex, s.automatic,
+    docks_.phases->setPhases(s.phases, s.phaseDescriptions, s.phaseCriteria, s.phaseIndex, s.automatic,
                        s.hierarchical && !s.finished);
-    advance_->setEnabled(s.hierarchical && !s.finished);
+    controls_.advance->setEnabled(s.hierarchical && !s.finished);
 
-    statusPhase_->setText(tr("phase %1").arg(phaseName));
-    statusTrial_->setText(tr("trial %1").arg(f.trial));
+    status_.statusPhase->setText(tr("phase %1").arg(phaseName));
+    status_.statusTrial->setText(tr("trial %1").arg(f.trial));
     if (s.pretrainingLeft > 0)
-        statusStep_->setText(tr("model pretraining: %L1 steps left").arg(s.pretrainingLeft));
+        status_.statusStep->setText(tr("model pretraining: %L1 steps left").arg(s.pretrainingLeft));
     else
-        statusStep_->setText(tr("step %1 (total %2)").arg(s.stepInTrial).arg(s.totalSteps));
-    statusRate_->setText(tr("%1 steps/s").arg(s.stepsPerSecond, 0, 'f', 0));
+        status_.statusStep->setText(tr("step %1 (total %2)").arg(s.stepInTrial).arg(s.totalSteps));
+    status_.statusRate->setText(tr("%1 steps/s").arg(s.stepsPerSecond, 0, 'f', 0));
     // What the run is doing, always in words; Start only where it can start.
     QString state;
     if (s.running)
@@ -420,21 +420,21 @@ void MainWindow::showSnapshot(const Snapshot& s)
         state = tr("Finished: no success, %1 reached (%2 trials)").arg(s.endedBy).arg(s.trials);
     else
         state = s.totalSteps == 0 && s.trials == 0 ? tr("Paused (not started)") : tr("Paused");
-    statusState_->setText("<b>" + state.toHtmlEscaped() + "</b>");
-    start_->setEnabled(!s.running && !s.finished);
-    start_->setToolTip(s.finished ? tr("The run has finished; Reset (Ctrl+R) starts it again")
+    status_.statusState->setText("<b>" + state.toHtmlEscaped() + "</b>");
+    controls_.start->setEnabled(!s.running && !s.finished);
+    controls_.start->setToolTip(s.finished ? tr("The run has finished; Reset (Ctrl+R) starts it again")
                                   : tr("Start or resume training"));
-    if (s.generation == savedGeneration_ && savedAtStep_ < 0)
-        savedAtStep_ = s.totalSteps; // the first snapshot of a loaded run
+    if (s.generation == session_.savedGeneration && session_.savedAtStep < 0)
+        session_.savedAtStep = s.totalSteps; // the first snapshot of a loaded run
     last_ = s;
-    if (s.phaseIndex != loggedPhase_ && s.phaseIndex >= 0 && static_cast<std::size_t>(s.phaseIndex) < s.phases.size()) {
-        if (loggedPhase_ >= 0 || s.phases.size() > 1)
+    if (s.phaseIndex != log_.loggedPhase && s.phaseIndex >= 0 && static_cast<std::size_t>(s.phaseIndex) < s.phases.size()) {
+        if (log_.loggedPhase >= 0 || s.phases.size() > 1)
             logEvent(tr("phase %1 started")
                          .arg(QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name)));
-        loggedPhase_ = s.phaseIndex;
+        log_.loggedPhase = s.phaseIndex;
     }
-    if (s.finished && !loggedFinish_) {
-        loggedFinish_ = true;
+    if (s.finished && !log_.loggedFinish) {
+        log_.loggedFinish = true;
         if (!s.divergence.isEmpty()) {
             logEvent(tr("diverged: %1").arg(s.divergence));
             showStatus(tr("Lower a learning rate and Reset (Ctrl+R): a diverged run's agent cannot be saved"), 0);

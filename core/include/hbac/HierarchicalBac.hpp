@@ -188,7 +188,7 @@ private:
     void buildPhases();
     void startPhase();
     void endPhase(const std::string& endedBy, bool success);
-    /// experiment.max_steps reached: the run ends in the phase it is in (see Config.cpp).
+    /// experiment.max_steps reached: the run ends in the phase it is in (see the key in ParameterTable.cpp).
     void stopAtStepBudget();
     /// Ends the run: `what` was the first non-finite value, at the current control step.
     void diverge(std::string what);
