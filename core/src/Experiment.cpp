@@ -144,13 +144,9 @@ const StepInfo& Experiment::step()
     scale(s_.state, input_);
     // phases.top_policy: the level learns, or acts as a control for what its learning earns.
     const TopPolicy policy = config_.phases.top_policy;
-    if (policy == TopPolicy::Zero)
-        controlAction_(0) = 0.0;
-    else if (policy == TopPolicy::Random)
-        controlAction_(0) = s_.noiseRng.uniform(-1.0, 1.0);
-    const GaussianNet::Vector& y = policy == TopPolicy::Learn ? bac.act(input_, s_.noiseRng)
-        : policy == TopPolicy::Frozen                        ? bac.act(input_, s_.noiseRng, false)
-                                                             : controlAction_;
+    if (policy != TopPolicy::Learn)
+        heldAction(policy, bac, input_, s_.noiseRng, s_.noiseRng, 1.0, controlAction_);
+    const GaussianNet::Vector& y = policy == TopPolicy::Learn ? bac.act(input_, s_.noiseRng) : controlAction_;
     const double force = plant_.force(y(0));
     const CartPoleState next = plant_.step(s_.state, force);
     const bool failed = plant_.failed(next);

@@ -310,22 +310,7 @@ void HierarchicalBac::decide(int i)
             L.action(k) = s_.modelRng.uniform(-a, a);
     } else if (i == ph.level && topControl(ph)) {
         // A control for the top level: it does not learn.
-        switch (config_.phases.top_policy) {
-        case TopPolicy::Zero:
-            L.action.setZero();
-            break;
-        case TopPolicy::Frozen:
-            L.action = L.bac->act(L.input, s_.noiseRng, false);
-            break;
-        case TopPolicy::Random: {
-            const double a = config_.phases.plan_range;
-            for (Eigen::Index k = 0; k < L.action.size(); ++k)
-                L.action(k) = s_.planRng.uniform(-a, a);
-            break;
-        }
-        case TopPolicy::Learn:
-            break;
-        }
+        heldAction(config_.phases.top_policy, *L.bac, L.input, s_.noiseRng, s_.planRng, config_.phases.plan_range, L.action);
     } else {
         // The learning level explores; frozen levels below act noise-free.
         L.action = L.bac->act(L.input, s_.noiseRng, i == ph.level);

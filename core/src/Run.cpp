@@ -56,6 +56,26 @@ void Run::scaleForLevel(int, const CartPoleState& s, GaussianNet::Vector& out) c
     scaleState(config().inputs, s, out);
 }
 
+void heldAction(TopPolicy policy, Bac& bac, const GaussianNet::Vector& input, Rng& noise, Rng& random,
+                double range, GaussianNet::Vector& out)
+{
+    switch (policy) {
+    case TopPolicy::Zero:
+        out.setZero();
+        break;
+    case TopPolicy::Frozen:
+        out = bac.act(input, noise, false);
+        break;
+    case TopPolicy::Random:
+        for (Eigen::Index k = 0; k < out.size(); ++k)
+            out(k) = random.uniform(-range, range);
+        break;
+    case TopPolicy::Learn:
+        out = bac.act(input, noise);
+        break;
+    }
+}
+
 PolicyRollout rollOutPolicy(Run& run, CartPoleState s, int steps, Rng& rng)
 {
     const Config& c = run.config();
@@ -81,15 +101,12 @@ PolicyRollout rollOutPolicy(Run& run, CartPoleState s, int steps, Rng& rng)
             auto& y = actions[static_cast<std::size_t>(i)];
             // A run held as a control is judged as it runs: the held level gives 0, a random top
             // level random plans (or forces).
-            if (i + 1 == c.phases.zero_level || (i == n - 1 && c.phases.top_policy == TopPolicy::Zero)) {
+            if (i + 1 == c.phases.zero_level)
                 y.setZero();
-            } else if (i == n - 1 && c.phases.top_policy == TopPolicy::Random) {
-                const double a = n > 1 ? c.phases.plan_range : 1.0;
-                for (Eigen::Index k = 0; k < y.size(); ++k)
-                    y(k) = rng.uniform(-a, a);
-            } else {
+            else if (i == n - 1 && c.phases.top_policy != TopPolicy::Learn)
+                heldAction(c.phases.top_policy, *L.bac, in, rng, rng, n > 1 ? c.phases.plan_range : 1.0, y);
+            else
                 y = L.bac->act(in, rng, false);
-            }
         }
         s = plant.step(s, plant.force(actions[0](0)));
         if (plant.failed(s)) {

@@ -155,6 +155,12 @@ public:
     virtual void restoreState(const nlohmann::json& j) = 0;
 };
 
+/// What a level held as a control acts instead of learning (phases.top_policy other than learn;
+/// the one place the policies are decided): 0 (zero), its noise-free policy at `input` (frozen,
+/// `noise` given to act()), or each component uniform in [-range, range] from `random` (random).
+void heldAction(TopPolicy policy, Bac& bac, const GaussianNet::Vector& input, Rng& noise, Rng& random,
+                double range, GaussianNet::Vector& out);
+
 /// The frozen, noise-free policy of a run's levels from several random starts.
 struct PolicyEvaluation {
     int starts = 0;
