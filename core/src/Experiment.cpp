@@ -1,6 +1,7 @@
 #include "hbac/Experiment.hpp"
 
 #include "hbac/DirectBac.hpp"
+#include "hbac/Edits.hpp"
 #include "hbac/IndirectBac.hpp"
 #include "hbac/Reinforcement.hpp"
 #include "hbac/Fields.hpp"
@@ -250,15 +251,8 @@ double Experiment::currentDelta(int) const
 
 bool Experiment::setParameter(const std::string& key, const std::string& value)
 {
-    Config edited = config_;
-    hbac::setParameter(edited, key, value);
-    if (!appliesLive(key)) {
-        pendingReset_ = edited;
+    if (!applyEdit(config_, pendingReset_, key, value))
         return false;
-    }
-    config_ = edited;
-    if (pendingReset_)
-        hbac::setParameter(*pendingReset_, key, value);
     plant_ = CartPole(config_.plant);
     level_.bac->applyParams(config_.bac);
     return true;

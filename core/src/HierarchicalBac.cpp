@@ -2,6 +2,7 @@
 #include "hbac/Roles.hpp"
 
 #include "hbac/DirectBac.hpp"
+#include "hbac/Edits.hpp"
 #include "hbac/IndirectBac.hpp"
 #include "hbac/Reinforcement.hpp"
 #include "hbac/StateJson.hpp"
@@ -495,15 +496,8 @@ bool HierarchicalBac::divergedNetworks()
 
 bool HierarchicalBac::setParameter(const std::string& key, const std::string& value)
 {
-    Config edited = config_;
-    hbac::setParameter(edited, key, value);
-    if (!appliesLive(key)) {
-        pendingReset_ = edited;
+    if (!applyEdit(config_, pendingReset_, key, value))
         return false;
-    }
-    config_ = edited;
-    if (pendingReset_)
-        hbac::setParameter(*pendingReset_, key, value);
     plant_ = CartPole(config_.plant);
     for (int i = 0; i < levelCount(); ++i) {
         Level& L = levels_[static_cast<std::size_t>(i)];

@@ -1,5 +1,7 @@
 #include "hbac/Run.hpp"
 
+#include "hbac/Edits.hpp"
+
 #include "hbac/Experiment.hpp"
 #include "hbac/HierarchicalBac.hpp"
 #include "hbac/Fields.hpp"
@@ -54,6 +56,22 @@ void Run::run()
 void Run::scaleForLevel(int, const CartPoleState& s, GaussianNet::Vector& out) const
 {
     scaleState(config().inputs, s, out);
+}
+
+bool applyEdit(Config& config, std::optional<Config>& pendingReset, const std::string& key, const std::string& value)
+{
+    if (!appliesLive(key)) {
+        Config edited = pendingReset ? *pendingReset : config;
+        hbac::setParameter(edited, key, value);
+        pendingReset = std::move(edited);
+        return false;
+    }
+    Config edited = config;
+    hbac::setParameter(edited, key, value);
+    if (pendingReset)
+        hbac::setParameter(*pendingReset, key, value);
+    config = std::move(edited);
+    return true;
 }
 
 void heldAction(TopPolicy policy, Bac& bac, const GaussianNet::Vector& input, Rng& noise, Rng& random,

@@ -279,6 +279,13 @@ private slots:
         QVERIFY(!h.setParameter("bac.action.hidden", "9"));
         QCOMPARE(h.level(0).bac->actionNetwork().net().hidden(), 7);
         QCOMPARE(h.configForReset().bac.action.hidden, 9);
+        // A second edit that applies on reset keeps the first; a live one after them joins both.
+        QVERIFY(!h.setParameter("bac.critic.hidden", "5"));
+        QVERIFY(h.setParameter("bac.noise", "0.2"));
+        QCOMPARE(h.configForReset().bac.action.hidden, 9);
+        QCOMPARE(h.configForReset().bac.critic.hidden, 5);
+        QCOMPARE(h.configForReset().bac.noise, 0.2);
+        QCOMPARE(h.config().bac.action.hidden, 7);
         QVERIFY_THROWS_EXCEPTION(ConfigError, h.setParameter("ri.k1", "-1"));
         QCOMPARE(h.level(0).bac->actionNetwork().inductionParams.k1, 0.7);
         for (int i = 0; i < 3000 && !h.finished(); ++i)
