@@ -91,10 +91,14 @@ json write(const T& v, const Tags&...)
     else if constexpr (HasFields<T>)
         return toJson(v);
     else if constexpr (IsVector<T>::value) {
-        json a = json::array();
-        for (const auto& e : v)
-            a.push_back(write(e));
-        return a;
+        if constexpr (HasFields<typename T::value_type>) {
+            json a = json::array();
+            for (const auto& e : v)
+                a.push_back(toJson(e));
+            return a;
+        } else {
+            return json(v);
+        }
     } else
         return json(v);
 }
