@@ -70,16 +70,30 @@ private slots:
     // caller's thread, after every worker has stopped.
     void workerFailureIsAnError()
     {
-        std::atomic<int> ran{0};
+        // Two threads: the error reaches the caller once every task that started has ended. (How
+        // many the other thread starts before it sees the failure depends on scheduling.)
+        std::atomic<int> started{0}, ended{0};
         const std::string e = errorOf([&] {
             parallelFor(1000, 2, [&](std::size_t i) {
+                ++started;
+                if (i == 3)
+                    throw std::bad_alloc();
+                ++ended;
+            });
+        });
+        QVERIFY2(e.find("out of memory while running experiments") != std::string::npos, e.c_str());
+        QCOMPARE(ended.load(), started.load() - 1);
+        // One thread: no task starts after the one that failed.
+        std::atomic<int> ran{0};
+        const std::string one = errorOf([&] {
+            parallelFor(1000, 1, [&](std::size_t i) {
                 ++ran;
                 if (i == 3)
                     throw std::bad_alloc();
             });
         });
-        QVERIFY2(e.find("out of memory while running experiments") != std::string::npos, e.c_str());
-        QVERIFY(ran.load() < 1000);
+        QVERIFY2(one.find("out of memory while running experiments") != std::string::npos, one.c_str());
+        QCOMPARE(ran.load(), 4);
         const std::string other = errorOf([] { parallelFor(4, 2, [](std::size_t) { throw std::runtime_error("named"); }); });
         QCOMPARE(other, std::string("named"));
     }
