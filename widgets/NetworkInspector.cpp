@@ -1,4 +1,6 @@
 #include "NetworkInspector.h"
+
+#include "hbac/Config.hpp"
 #include "PlotStyle.h"
 
 #include <qcustomplot.h>
@@ -57,7 +59,7 @@ NetworkInspector::NetworkInspector(QWidget* parent)
 {
     level_ = new QComboBox(this);
     level_->setObjectName("inspectorLevel");
-    for (int L = 1; L <= 3; ++L)
+    for (int L = 1; L <= hbac::kMaxLevels; ++L)
         level_->addItem(tr("Level %1").arg(L), L);
     level_->setToolTip(tr("Level of the hierarchy: 1 drives the plant; a single-level run has "
                           "only level 1"));

@@ -8,6 +8,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QToolButton>
 #include <QUndoStack>
 #include <QVBoxLayout>
@@ -17,18 +18,14 @@
 namespace {
 const nlohmann::json* lookup(const nlohmann::json& j, const std::string& key)
 {
-    const nlohmann::json* node = &j;
-    std::size_t start = 0;
-    while (true) {
-        const auto dot = key.find('.', start);
-        const std::string part = key.substr(start, dot == std::string::npos ? dot : dot - start);
-        if (!node->is_object() || !node->contains(part))
-            return nullptr;
-        node = &(*node)[part];
-        if (dot == std::string::npos)
-            return node;
-        start = dot + 1;
-    }
+    const nlohmann::json::json_pointer ptr(hbac::parameterPointer(hbac::canonicalKey(key)));
+    return j.contains(ptr) ? &j.at(ptr) : nullptr;
+}
+
+/// The table's spelling of a key (an alias such as bac.noise is levels[0].noise).
+QString canonical(const QString& key)
+{
+    return QString::fromStdString(hbac::canonicalKey(key.toStdString()));
 }
 
 int levelsOf(const nlohmann::json& config)
@@ -37,17 +34,28 @@ int levelsOf(const nlohmann::json& config)
     return v && v->is_number_integer() ? v->get<int>() : 1;
 }
 
+/// The level (0-based) of a key levels[i].*, or -1.
+int levelOf(const QString& key)
+{
+    static const QRegularExpression re(QStringLiteral("^levels\\[(\\d+)\\]\\."));
+    const auto m = re.match(key);
+    return m.hasMatch() ? m.captured(1).toInt() : -1;
+}
+
 /// The group a key is shown in, and the order of the groups.
 QString groupOf(const QString& key, int levels)
 {
     if (key.startsWith("plant."))
         return ParameterPanel::tr("Plant");
-    if (key.startsWith("bac."))
-        return levels > 1 ? ParameterPanel::tr("Low level (level 1)") : ParameterPanel::tr("BAC");
-    if (key.startsWith("bac2."))
-        return levels > 2 ? ParameterPanel::tr("Level 2") : ParameterPanel::tr("High level (level 2)");
-    if (key.startsWith("bac3."))
-        return ParameterPanel::tr("Top level (level 3)");
+    if (const int i = levelOf(key); i >= 0) {
+        if (levels <= 1)
+            return ParameterPanel::tr("BAC");
+        if (i == 0)
+            return ParameterPanel::tr("Low level (level 1)");
+        if (i == levels - 1)
+            return levels == 2 ? ParameterPanel::tr("High level (level 2)") : ParameterPanel::tr("Top level (level %1)").arg(i + 1);
+        return ParameterPanel::tr("Level %1").arg(i + 1);
+    }
     if (key.startsWith("ri."))
         return ParameterPanel::tr("Response Induction");
     if (key.startsWith("phases.") || key.startsWith("hierarchy."))
@@ -55,13 +63,18 @@ QString groupOf(const QString& key, int levels)
     return ParameterPanel::tr("Experiment");
 }
 
+/// Plant, the levels from the bottom up, Response Induction, phases and hierarchy, the rest.
 int groupRank(const QString& key)
 {
-    static const char* order[] = {"plant.", "bac.", "bac2.", "bac3.", "ri.", "hierarchy.", "phases."};
-    for (int i = 0; i < 7; ++i)
-        if (key.startsWith(order[i]))
-            return i == 6 ? 5 : i;
-    return 7;
+    if (key.startsWith("plant."))
+        return 0;
+    if (const int i = levelOf(key); i >= 0)
+        return 1 + i;
+    if (key.startsWith("ri."))
+        return 1 + hbac::kMaxLevels;
+    if (key.startsWith("hierarchy.") || key.startsWith("phases."))
+        return 2 + hbac::kMaxLevels;
+    return 3 + hbac::kMaxLevels;
 }
 
 double numberOf(const QString& text, bool* ok)
@@ -126,33 +139,11 @@ ParameterPanel::ParameterPanel(QWidget* parent)
 
 QString ParameterPanel::label(const QString& key)
 {
-    static const QMap<QString, QString> names{
-        {"action.learning_rate", tr("Action learning rate η")},
-        {"critic.learning_rate", tr("Critic learning rate η")},
-        {"model.learning_rate", tr("Model learning rate")},
-        {"action.momentum", tr("Action momentum α")},
-        {"critic.momentum", tr("Critic momentum α")},
-        {"model.momentum", tr("Model momentum α")},
-        {"gamma", tr("Discount γ")},
-        {"noise", tr("Exploration noise σ")},
-        {"model.random_action", tr("Random actions of the model phase, ±")},
-        {"k1", tr("k₁, the plan's maximal influence")},
-        {"k2", tr("k₂, the rate of induction")},
-        {"period", tr("Period N")},
-        {"period3", tr("Period N₂ of level 3")},
-        {"diversity", tr("Weight of diverse responses")},
-        {"plan_range", tr("Random plans of phase II, ±")},
-        {"servo_rate_hz", tr("Servo rate")},
-        {"force_max", tr("Force gain")},
-        {"success_steps", tr("Steps of a successful trial")},
-        {"max_trials", tr("Trial limit")},
-        {"top_max_trials", tr("Trial limit of the last phase")},
-    };
+    // The table's label (hbac/ParameterTable.cpp), else words made from the key.
+    if (const hbac::ParamInfo* info = hbac::findParameter(key.toStdString()); info && !info->label.empty())
+        return QString::fromStdString(info->label);
     const qsizetype dot = key.indexOf(QLatin1Char('.'));
-    const QString rest = dot < 0 ? key : key.mid(dot + 1);
-    if (names.contains(rest))
-        return names.value(rest);
-    QString words = rest;
+    QString words = dot < 0 ? key : key.mid(dot + 1);
     words.replace('.', ' ').replace('_', ' ');
     if (!words.isEmpty())
         words[0] = words[0].toUpper();
@@ -187,7 +178,9 @@ void ParameterPanel::setKeys(const QStringList& keys, const nlohmann::json& conf
     rows_.clear();
     config_ = config;
     const int levels = levelsOf(config);
-    QStringList ordered = keys;
+    QStringList ordered;
+    for (const QString& k : keys)
+        ordered << canonical(k);
     std::stable_sort(ordered.begin(), ordered.end(),
                      [](const QString& a, const QString& b) { return groupRank(a) < groupRank(b); });
     QGroupBox* box = nullptr;
@@ -215,7 +208,9 @@ void ParameterPanel::setKeys(const QStringList& keys, const nlohmann::json& conf
                                   .arg(info->type == hbac::ParamInfo::Type::Integer ? tr("an integer") : tr("a number"))
                                   .arg(formatValue(info->min), formatValue(info->max))
                                   .arg(unit.isEmpty() ? QString() : " " + unit);
-        QString tip = QString::fromStdString(info->doc) + "\n\n" + tr("key: %1 · %2").arg(key, range);
+        const QString alias = QString::fromStdString(hbac::legacyKey(key.toStdString()));
+        const QString named = alias == key ? key : tr("%1 (formerly %2)").arg(key, alias);
+        QString tip = QString::fromStdString(info->doc) + "\n\n" + tr("key: %1 · %2").arg(named, range);
         tip += info->live ? tr("\nAn edit applies at the next step of the running experiment.")
                           : tr("\nAn edit applies when the run is reset (Ctrl+R).");
         Row row;
@@ -277,8 +272,9 @@ void ParameterPanel::setValues(const nlohmann::json& config)
     }
 }
 
-void ParameterPanel::setError(const QString& key, const QString& message)
+void ParameterPanel::setError(const QString& given, const QString& message)
 {
+    const QString key = canonical(given);
     auto it = rows_.find(key);
     if (it == rows_.end())
         return;
@@ -322,8 +318,9 @@ void ParameterPanel::commit(const QString& key)
     undo_->push(new ParameterEdit(this, key, it->shown, text));
 }
 
-bool ParameterPanel::enter(const QString& key, const QString& text)
+bool ParameterPanel::enter(const QString& given, const QString& text)
 {
+    const QString key = canonical(given);
     auto it = rows_.find(key);
     if (it == rows_.end())
         return false;
@@ -346,8 +343,9 @@ void ParameterPanel::apply(const QString& key, const QString& value)
     emit edited(key, value);
 }
 
-void ParameterPanel::revert(const QString& key)
+void ParameterPanel::revert(const QString& given)
 {
+    const QString key = canonical(given);
     auto it = rows_.find(key);
     if (it == rows_.end() || !isModified(key))
         return;
@@ -369,20 +367,23 @@ void ParameterPanel::revertAll()
     undo_->endMacro();
 }
 
-QLineEdit* ParameterPanel::editor(const QString& key) const
+QLineEdit* ParameterPanel::editor(const QString& given) const
 {
+    const QString key = canonical(given);
     const auto it = rows_.find(key);
     return it == rows_.end() ? nullptr : it->edit;
 }
 
-QString ParameterPanel::error(const QString& key) const
+QString ParameterPanel::error(const QString& given) const
 {
+    const QString key = canonical(given);
     const auto it = rows_.find(key);
     return it == rows_.end() ? QString() : it->error->text();
 }
 
-bool ParameterPanel::isModified(const QString& key) const
+bool ParameterPanel::isModified(const QString& given) const
 {
+    const QString key = canonical(given);
     const auto it = rows_.find(key);
     if (it == rows_.end() || it->preset.isEmpty())
         return false;

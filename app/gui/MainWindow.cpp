@@ -64,30 +64,14 @@
 #include <cmath>
 
 namespace {
-/// The parameters the Parameters dock shows (whether each applies live or on reset is the
-/// parameter table's ParamInfo::live).
+/// The parameters the Parameters dock shows: those the parameter table puts there for this
+/// configuration (ParamInfo::inPanel; whether each applies live or on reset is ParamInfo::live).
 QStringList panelKeys(const hbac::Config& c)
 {
-    QStringList keys{"bac.action.learning_rate", "bac.critic.learning_rate",
-                     "bac.model.learning_rate",  "bac.action.momentum",
-                     "bac.critic.momentum",      "bac.model.momentum", "bac.gamma",
-                     "bac.noise"};
-    // Response Induction's keys only where it induces (Lesson 3's explicit role has none).
-    if (c.hierarchy.levels > 1 && c.ri.induction.mode != hbac::InductionMode::Off)
-        keys += {"ri.k1", "ri.k2", "ri.gain"};
-    if (c.hierarchy.levels > 1) {
-        keys += {"hierarchy.period", "phases.plan_range",
-                 "bac2.action.learning_rate", "bac2.critic.learning_rate",
-                 "bac2.model.learning_rate", "bac2.action.momentum", "bac2.critic.momentum",
-                 "bac2.model.momentum",
-                 "bac2.gamma", "bac2.noise", "bac2.model.random_action"};
-    }
-    if (c.hierarchy.plans > 1)
-        keys << QStringLiteral("ri.diversity");
-    if (c.hierarchy.levels > 2)
-        keys += {"hierarchy.period3", "bac3.action.learning_rate", "bac3.critic.learning_rate",
-                 "bac3.model.learning_rate", "bac3.gamma", "bac3.noise"};
-    keys += {"plant.servo_rate_hz", "plant.force_max", "experiment.success_steps"};
+    QStringList keys;
+    for (const hbac::ParamInfo& p : hbac::parameterTable())
+        if (p.inPanel && p.inPanel(c))
+            keys << QString::fromStdString(p.key);
     return keys;
 }
 } // namespace

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <set>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -122,14 +123,19 @@ std::unique_ptr<Trainer> agentFromJsonUnchecked(const json& j)
     // From format 4 an agent states its whole configuration (earlier ones took the defaults of
     // keys added since, which are what those files ran with) and where each level belongs.
     if (version >= 4) {
-        const json given = j["config"].flatten(), known = configToJson(c).flatten();
-        for (auto it = known.begin(); it != known.end(); ++it)
-            if (!given.contains(it.key())) {
-                std::string dotted = it.key().substr(1);
-                std::replace(dotted.begin(), dotted.end(), '/', '.');
-                throw AgentError("agent field 'config." + dotted + "': missing (an agent of format " + std::to_string(version)
+        std::set<std::string> given;
+        for (const auto& leaf : configLeaves(j["config"]))
+            given.insert(leaf.first);
+        for (const auto& p : parameterTable()) {
+            // Format 4 had three levels and two periods, under the names it is read by.
+            if (version == 4 && (p.key.compare(0, 7, "levels[") == 0 || p.key.compare(0, 18, "hierarchy.periods[") == 0)
+                && legacyKey(p.key) == p.key)
+                continue;
+            if (!given.count(p.key))
+                throw AgentError("agent field 'config." + (version == 4 ? legacyKey(p.key) : p.key)
+                                 + "': missing (an agent of format " + std::to_string(version)
                                  + " states every key of its configuration)");
-            }
+        }
     }
     if (!j.contains("engine"))
         throw AgentError("agent field 'engine': missing");

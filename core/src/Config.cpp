@@ -21,26 +21,48 @@ namespace {
 
 using Type = ParamInfo::Type;
 
+/// Objects add ".key"; the two lists of the configuration, levels and hierarchy.periods, add
+/// "[i]". Leaves keep the key's spelling (aliases are read later).
 void flatten(const json& j, const std::string& prefix, std::vector<std::pair<std::string, json>>& out)
 {
+    if (j.is_array()) {
+        for (std::size_t i = 0; i < j.size(); ++i) {
+            const std::string key = prefix + "[" + std::to_string(i) + "]";
+            if (j[i].is_structured())
+                flatten(j[i], key, out);
+            else
+                out.emplace_back(key, j[i]);
+        }
+        return;
+    }
     for (auto it = j.begin(); it != j.end(); ++it) {
         const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
-        if (it->is_object())
+        if (it->is_object() || (it->is_array() && (key == "levels" || key == "hierarchy.periods")))
             flatten(*it, key, out);
         else
             out.emplace_back(key, *it);
     }
 }
 
+/// Whether a key is one of a level above the first (levels[1].* to levels[5].*): the lists of
+/// keys name a level's keys once, as levels[i].*.
+bool upperLevelKey(const std::string& key)
+{
+    return key.compare(0, 7, "levels[") == 0 && key.compare(0, 10, "levels[0].") != 0;
+}
+
 std::string validKeysText()
 {
     std::string s;
     for (const auto& p : parameterTable()) {
+        if (upperLevelKey(p.key))
+            continue;
         if (!s.empty())
             s += ", ";
-        s += p.key;
+        s += p.key.compare(0, 10, "levels[0].") == 0 ? "levels[i]." + p.key.substr(10) : p.key;
     }
-    return s;
+    return s + " (levels[i] for level i + 1, i from 0 to " + std::to_string(kMaxLevels - 1)
+        + "; bac, bac2 and bac3 stand for levels[0], levels[1] and levels[2])";
 }
 
 std::string rangeText(const ParamInfo& p)
@@ -69,10 +91,12 @@ std::string shown(const json& v)
     return d.size() <= kMaxQuoted ? d : d.substr(0, kMaxQuoted) + "... (" + std::to_string(d.size()) + " characters)";
 }
 
-void checkAndSet(const ParamInfo& p, Config& c, const json& v)
+/// Checks a value of the key `given` (as the user spelt it, perhaps an alias of p.key) and sets it.
+void checkAndSet(const ParamInfo& p, Config& c, const json& v, const std::string& given)
 {
+    const std::string named = given == p.key ? quoted(p.key) : quoted(given) + " (" + p.key + ")";
     auto fail = [&](const std::string& why) {
-        throw ConfigError("parameter '" + p.key + "': " + why + "; expected " + rangeText(p));
+        throw ConfigError("parameter " + named + ": " + why + "; expected " + rangeText(p));
     };
     switch (p.type) {
     case Type::Real:
@@ -193,6 +217,17 @@ json lessonToJson(const Lesson& l)
 
 } // namespace
 
+std::vector<std::pair<std::string, json>> configLeaves(const json& j)
+{
+    if (!j.is_object())
+        throw ConfigError("a preset must be a JSON object, not " + std::string(j.type_name()));
+    std::vector<std::pair<std::string, json>> leaves;
+    flatten(j, "", leaves);
+    for (auto& leaf : leaves)
+        leaf.first = canonicalKey(leaf.first);
+    return leaves;
+}
+
 Config configFromJson(const json& input, Config base)
 {
     if (!input.is_object())
@@ -202,20 +237,22 @@ Config configFromJson(const json& input, Config base)
         base.lesson = lessonFromJson(j["lesson"]);
         j.erase("lesson");
     }
-    std::vector<std::pair<std::string, json>> leaves;
+    std::vector<std::pair<std::string, json>> leaves; // as spelt
     flatten(j, "", leaves);
-    // One key, one value: "plant.servo_rate_hz" beside "plant": {"servo_rate_hz"} is refused.
+    // One key, one value: "plant.servo_rate_hz" beside "plant": {"servo_rate_hz"}, or "bac.gamma"
+    // beside "levels[0].gamma", is refused.
     std::vector<std::string> keys;
     for (const auto& leaf : leaves)
-        keys.push_back(leaf.first);
+        keys.push_back(canonicalKey(leaf.first));
     std::sort(keys.begin(), keys.end());
     if (const auto twice = std::adjacent_find(keys.begin(), keys.end()); twice != keys.end())
-        throw ConfigError("key " + hbac::quoted(*twice) + " is given twice (once dotted, once nested); give it once");
+        throw ConfigError("key " + hbac::quoted(*twice) + " is given twice (dotted and nested, or by its alias "
+                          + hbac::quoted(legacyKey(*twice)) + "); give it once");
     for (const auto& [key, value] : leaves) {
         const ParamInfo* p = findParameter(key);
         if (!p)
             throw ConfigError("unknown key " + quoted(key) + "; valid keys: " + validKeysText());
-        checkAndSet(*p, base, value);
+        checkAndSet(*p, base, value, key);
     }
     validate(base);
     return base;
@@ -292,24 +329,17 @@ void setParameter(Config& c, const std::string& key, const std::string& value)
         v = value;
     }
     Config edited = c; // a rejected edit leaves c unchanged
-    checkAndSet(*p, edited, v);
+    checkAndSet(*p, edited, v, key);
     validate(edited);
     c = std::move(edited);
 }
 
 json configToJson(const Config& c)
 {
-    json out = json::object();
-    for (const auto& p : parameterTable()) {
-        json* node = &out;
-        std::string key = p.key;
-        std::size_t dot;
-        while ((dot = key.find('.')) != std::string::npos) {
-            node = &(*node)[key.substr(0, dot)];
-            key = key.substr(dot + 1);
-        }
-        (*node)[key] = p.get(c);
-    }
+    json flat = json::object();
+    for (const auto& p : parameterTable())
+        flat[parameterPointer(p.key)] = p.get(c);
+    json out = flat.unflatten();
     if (!c.lesson.empty())
         out["lesson"] = lessonToJson(c.lesson);
     return out;
@@ -328,24 +358,25 @@ void validate(const Config& c)
     // The single level's pretraining keeps every sample: bounded in memory.
     constexpr int kMaxPretrainSamples = 2'000'000;
     if (c.hierarchy.levels <= 1 && c.architecture == Architecture::Indirect
-        && c.bac.model.train_steps > kMaxPretrainSamples)
-        throw ConfigError("bac.model.train_steps (" + std::to_string(c.bac.model.train_steps)
-                          + ") would keep about " + std::to_string(c.bac.model.train_steps * 72LL / 1000000)
+        && c.levels[0].model.train_steps > kMaxPretrainSamples)
+        throw ConfigError("levels[0].model.train_steps (" + std::to_string(c.levels[0].model.train_steps)
+                          + ") would keep about " + std::to_string(c.levels[0].model.train_steps * 72LL / 1000000)
                           + " MB of pretraining samples; a single level takes at most 2000000 (144 MB)");
     // Its steps are bounded too: loading a run saved during them replays their samples and
     // shuffles, which takes time in proportion.
     constexpr long long kMaxPretrainSteps = 100'000'000;
-    const long long steps = static_cast<long long>(c.bac.model.train_steps) * (1LL + c.bac.model.epochs);
+    const long long steps = static_cast<long long>(c.levels[0].model.train_steps) * (1LL + c.levels[0].model.epochs);
     if (c.hierarchy.levels <= 1 && c.architecture == Architecture::Indirect && steps > kMaxPretrainSteps)
-        throw ConfigError("bac.model.train_steps × (1 + bac.model.epochs) = " + std::to_string(steps)
+        throw ConfigError("levels[0].model.train_steps × (1 + levels[0].model.epochs) = " + std::to_string(steps)
                           + " pretraining steps; a single level takes at most 100000000");
     if (c.phases.zero_level != 0 && (c.phases.zero_level < 2 || c.phases.zero_level >= c.hierarchy.levels))
         throw ConfigError(c.hierarchy.levels < 3
             ? "phases.zero_level = " + std::to_string(c.phases.zero_level) + " holds a level between the lowest "
-              "and the top, which needs hierarchy.levels = 3 (it is " + std::to_string(c.hierarchy.levels)
+              "and the top, which needs hierarchy.levels = 3 or more (it is " + std::to_string(c.hierarchy.levels)
               + "); the top level's control is phases.top_policy = zero"
-            : "phases.zero_level (" + std::to_string(c.phases.zero_level) + ") must be 0 or 2 (the level "
-              "between the lowest and the top); the top level's control is phases.top_policy = zero");
+            : "phases.zero_level (" + std::to_string(c.phases.zero_level) + ") must be 0 or "
+              + (c.hierarchy.levels == 3 ? std::string("2 (the level") : "from 2 to " + std::to_string(c.hierarchy.levels - 1) + " (a level")
+              + " between the lowest and the top); the top level's control is phases.top_policy = zero");
     // A role to be found from the time constants must be found: refused here (on opening the
     // preset, on the edit) rather than when the run is built.
     if (c.hierarchy.levels > 1 && c.hierarchy.roles == RoleChoice::Auto)
@@ -388,8 +419,12 @@ std::string presetReferenceMarkdown()
           "predicted next state for the noise-free action, chained through the model's "
           "input gradient with respect to the action.\n"
           "- **Hierarchy.** `hierarchy.levels` = 2 is the two-level BAC of Sec. 4; level 1 uses "
-          "the `bac.*` keys, level 2 the `bac2.*` keys (level 3, `bac3.*`). A level steps once "
-          "every `hierarchy.period` (N) steps of the level below; its action, the plan Y in "
+          "the `levels[0].*` keys, level 2 the `levels[1].*` keys, and so on up to 6 levels; a "
+          "preset may give them as a list, `\"levels\": [{...}, {...}]`. The keys of earlier "
+          "files are aliases that still load: `bac.*`, `bac2.*` and `bac3.*` for the first three "
+          "levels, `hierarchy.period` and `hierarchy.period3` for `hierarchy.periods[0]` and "
+          "`hierarchy.periods[1]`. Level 2 steps once every `hierarchy.periods[0]` (N) steps of "
+          "level 1, level 3 once every `hierarchy.periods[1]` steps of level 2, ...; its action, the plan Y in "
           "[-1, 1], is an input of the action and critic networks of the level below, not of its "
           "model. A level's reinforcement is the mean of its per-step cost over its own interval "
           "(for level 1 that is the cost of one step). The explicit role of eq. 40 is "
@@ -400,7 +435,7 @@ std::string presetReferenceMarkdown()
           "state.\n"
           "- **Phases.** Indirect: I level-1 model, II level-1 action and critic under random "
           "plans (uniform in [-`phases.plan_range`, `phases.plan_range`]), III level-2 model under "
-          "random plans (uniform in [-`bac2.model.random_action`, ...]) with level 1 frozen, IV "
+          "random plans (uniform in [-`levels[1].model.random_action`, ...]) with level 1 frozen, IV "
           "level-2 action and critic. Direct: I and II as II and IV. A phase freezes what it "
           "trained when it ends. Model phases train on each new sample and "
           "`model.replay_updates` - 1 stored ones; their first `phases.model_validation_samples` "
@@ -410,14 +445,35 @@ std::string presetReferenceMarkdown()
           "boundary, without a reset; keys marked *(applies on reset)* change the shape of what "
           "was built and take effect when the experiment is reset.\n\n"
           "## Keys\n\n"
+          "A level's keys are listed once, as `levels[i].*`: `levels[0]` is level 1, up to "
+          "`levels[5]`.\n\n"
           "| key | type and range | unit | default | meaning |\n"
           "|---|---|---|---|---|\n";
     const Config defaults;
-    for (const auto& p : parameterTable()) {
-        std::string def = p.get(defaults).dump();
+    auto row = [&](const ParamInfo& p, const std::string& def) {
         os << "| `" << p.key << "` | " << rangeText(p) << " | " << (p.unit.empty() ? "-" : p.unit)
-           << " | `" << def << "` | " << p.doc << (p.live ? "" : " *(applies on reset)*")
-           << " |\n";
+           << " | " << def << " | " << p.doc << (p.live ? "" : " *(applies on reset)*") << " |\n";
+    };
+    auto code = [](const std::string& v) {
+        std::string s(1, '`');
+        s.append(v).push_back('`');
+        return s;
+    };
+    for (const auto& p : parameterTable()) {
+        if (upperLevelKey(p.key))
+            continue;
+        if (p.key.compare(0, 10, "levels[0].") != 0) {
+            row(p, code(p.get(defaults).dump()));
+            continue;
+        }
+        // A level's keys once, as levels[i].*: level 1's default, then the one above it.
+        const std::string rest = p.key.substr(10);
+        const ParamInfo* generic = nullptr;
+        for (const auto& g : levelReferenceRows())
+            if (g.key == "levels[i]." + rest)
+                generic = &g;
+        const std::string low = p.get(defaults).dump(), high = findParameter("levels[1]." + rest)->get(defaults).dump();
+        row(generic ? *generic : p, low == high ? code(low) : code(low) + " (level 1), " + code(high) + " (above)");
     }
     return os.str();
 }

@@ -32,9 +32,9 @@ Experiment::Experiment(const Config& config, std::uint64_t seed, bool pretrain)
     s_.noiseRng = Rng(Rng::mix(seed, 2));
     s_.startRng = Rng(Rng::mix(seed, 3));
     if (config_.architecture == Architecture::Indirect)
-        level_.bac = std::make_unique<IndirectBac>(kStates, 0, 1, config_.bac);
+        level_.bac = std::make_unique<IndirectBac>(kStates, 0, 1, config_.levels[0]);
     else
-        level_.bac = std::make_unique<DirectBac>(kStates, 0, 1, config_.bac);
+        level_.bac = std::make_unique<DirectBac>(kStates, 0, 1, config_.levels[0]);
     level_.role = LevelRole::External;
     level_.input = GaussianNet::Vector::Zero(kStates);
     level_.nextInput = GaussianNet::Vector::Zero(kStates);
@@ -61,7 +61,7 @@ void Experiment::scale(const CartPoleState& s, GaussianNet::Vector& out) const
 
 void Experiment::startPretraining(std::int64_t done, bool learn)
 {
-    const ModelParams& mp = config_.bac.model;
+    const ModelParams& mp = config_.levels[0].model;
     pre_ = Pretraining{};
     pre_.samples = mp.train_steps;
     pre_.units = static_cast<std::int64_t>(mp.train_steps) * (1 + mp.epochs);
@@ -84,7 +84,7 @@ void Experiment::pretrainUnit(bool learn)
     const std::int64_t u = pre_.done++;
     if (u < n) {
         const int t = static_cast<int>(u);
-        const double y = pre_.rng.uniform(-config_.bac.model.random_action, config_.bac.model.random_action);
+        const double y = pre_.rng.uniform(-config_.levels[0].model.random_action, config_.levels[0].model.random_action);
         const CartPoleState next = plant_.step(pre_.x, plant_.force(y));
         scale(pre_.x, input_);
         scale(next, nextInput_);
@@ -254,7 +254,7 @@ bool Experiment::setParameter(const std::string& key, const std::string& value)
     if (!applyEdit(config_, pendingReset_, key, value))
         return false;
     plant_ = CartPole(config_.plant);
-    level_.bac->applyParams(config_.bac);
+    level_.bac->applyParams(config_.levels[0]);
     return true;
 }
 
@@ -323,8 +323,8 @@ void Experiment::setRunState(const State& s)
     // Pretraining comes before the first control step; a file without the field was saved
     // after it.
     const bool indirect = config_.architecture == Architecture::Indirect;
-    const std::int64_t units = indirect ? static_cast<std::int64_t>(config_.bac.model.train_steps)
-            * (1 + config_.bac.model.epochs) : 0;
+    const std::int64_t units = indirect ? static_cast<std::int64_t>(config_.levels[0].model.train_steps)
+            * (1 + config_.levels[0].model.epochs) : 0;
     const std::int64_t done = s.pretrainingDone.value_or(units);
     if (done < 0 || done > units)
         fail("pretraining_done", "expected an integer in [0, " + std::to_string(units)

@@ -158,7 +158,7 @@ Config controlConfig(const Config& config, const std::string& name, std::int64_t
         f.experiment.max_trials = 10'000'000;
         f.experiment.max_steps = static_cast<int>(std::clamp<std::int64_t>(budget, 1, 2'000'000'000));
         if (name == "explore")
-            f.bac.noise_hold = config.hierarchy.period;
+            f.levels[0].noise_hold = config.hierarchy.periods[0];
         c = f;
     } else if (name.rfind("level=", 0) == 0) { // level=K below the top
         c.phases.zero_level = std::stoi(name.substr(6));

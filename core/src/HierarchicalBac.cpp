@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <iterator>
 
 namespace hbac {
 
@@ -19,7 +20,8 @@ constexpr int kStates = 4;
 
 const char* romanNumeral(int i)
 {
-    static const char* names[] = {"I", "II", "III", "IV", "V", "VI", "VII", "VIII"};
+    static const char* names[] = {"I", "II", "III", "IV", "V", "VI", "VII", "VIII", "IX", "X", "XI", "XII"};
+    static_assert(std::size(names) >= 2 * kMaxLevels, "two phases a level");
     return names[i];
 }
 } // namespace
@@ -47,7 +49,8 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
         L.plans = i < n - 1 ? np : 0;
         L.actions = i == 0 ? 1 : np;
         L.period = period;
-        period *= i >= 1 && config_.hierarchy.period3 > 0 ? config_.hierarchy.period3 : config_.hierarchy.period;
+        if (i + 1 < n)
+            period *= levelPeriod(config_.hierarchy, i + 1);
         L.role = p.role;
         if (L.role == LevelRole::Auto)
             L.role = i == n - 1 ? LevelRole::External

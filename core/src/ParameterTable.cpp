@@ -80,25 +80,68 @@ ParamInfo onReset(ParamInfo p)
     return p;
 }
 
+/// A parameter the Parameters dock shows, under `label`, for the configurations `when` accepts.
+ParamInfo panel(ParamInfo p, std::string label, std::function<bool(const Config&)> when = [](const Config&) { return true; })
+{
+    p.label = std::move(label);
+    p.inPanel = std::move(when);
+    return p;
+}
+
+/// A parameter with a label, not shown in the Parameters dock.
+ParamInfo labelled(ParamInfo p, std::string label)
+{
+    p.label = std::move(label);
+    return p;
+}
+
+bool hierarchical(const Config& c)
+{
+    return c.hierarchy.levels > 1;
+}
+
 #define FIELD(expr) [](Config & c) -> auto& { return c.expr; }
 
 using BacAccess = std::function<BacParams&(Config&)>;
 
+/// Which of a level's keys the Parameters dock shows: the learning rates, discount and noise of
+/// every level the run has; the momenta of the lowest two; the random actions of level 2's model.
+struct LevelPanel {
+    int level;
+    std::function<bool(const Config&)> exists() const
+    {
+        return [i = level](const Config& c) { return c.hierarchy.levels > i; };
+    }
+    std::function<bool(const Config&)> lowest(int below) const
+    {
+        return [i = level, below](const Config& c) { return i < below && c.hierarchy.levels > i; };
+    }
+};
+
+/// "Action", "Critic", "Model".
+std::string capitalised(std::string s)
+{
+    if (!s.empty())
+        s[0] = static_cast<char>(s[0] - 'a' + 'A');
+    return s;
+}
+
 void addNet(std::vector<ParamInfo>& t, const std::string& prefix,
             std::function<NetParams&(Config&)> acc, const std::string& what,
-            const std::string& lrDoc)
+            const std::string& lrDoc, const LevelPanel& shown)
 {
     t.push_back(onReset(integer(prefix + ".hidden", [acc](Config& c) -> int& { return acc(c).hidden; }, "",
                         1, 64,
                         "Gaussian hidden units of the " + what
                             + " network (seven in the paper, Sec. 2.2). Applies on reset.")));
-    t.push_back(real(prefix + ".learning_rate",
-                     [acc](Config& c) -> double& { return acc(c).learning_rate; }, "", 0.0, 10.0,
-                     lrDoc));
-    t.push_back(real(prefix + ".momentum", [acc](Config& c) -> double& { return acc(c).momentum; },
-                     "", 0.0, 0.99,
-                     "Momentum alpha of the " + what
-                         + " network: Delta_w(t) = -eta dE/dw + alpha Delta_w(t-1) (eq. 30)."));
+    t.push_back(panel(real(prefix + ".learning_rate", [acc](Config& c) -> double& { return acc(c).learning_rate; }, "",
+                           0.0, 10.0, lrDoc),
+                      capitalised(what) + " learning rate" + (what == "model" ? "" : " η"), shown.exists()));
+    t.push_back(panel(real(prefix + ".momentum", [acc](Config& c) -> double& { return acc(c).momentum; }, "", 0.0,
+                           0.99,
+                           "Momentum alpha of the " + what
+                               + " network: Delta_w(t) = -eta dE/dw + alpha Delta_w(t-1) (eq. 30)."),
+                      capitalised(what) + " momentum α", shown.lowest(2)));
     t.push_back(onReset(real(prefix + ".init.input_weight",
                      [acc](Config& c) -> double& { return acc(c).init.input_weight; }, "", 0.0,
                      100.0, "Initial input-to-hidden weights of the " + what
@@ -112,9 +155,15 @@ void addNet(std::vector<ParamInfo>& t, const std::string& prefix,
                                 + " network are uniform in [-a, a]; output biases start at 0.")));
 }
 
-/// Every key of one level's BAC, under `prefix` ("bac" for level 1, "bac2", "bac3" above it).
+/// "levels[i]", the prefix of level i's keys (0-based).
+std::string levelPrefix(int i)
+{
+    return "levels[" + std::to_string(i) + "]";
+}
+
+/// Every key of one level's BAC, under `prefix` ("levels[0]" for level 1, ...).
 void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
-            const std::string& level)
+            const std::string& level, const LevelPanel& shown)
 {
     auto R = [bac](double BacParams::*m) {
         return [bac, m](Config& c) -> double& { return bac(c).*m; };
@@ -127,19 +176,21 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                        "`balance` only balances the pole, r = (theta / theta_r)^2 with no cart "
                        "term, so that keeping the cart centred must come from the plans (for "
                        "Response Induction); `auto` is external for the top level, track_theta for level 1 and "
-                       "track_x_dot for level 2 below a third.")));
-    t.push_back(real(prefix + ".gamma", R(&BacParams::gamma), "", 0.0, 0.9999,
-                     "Discount factor gamma of eqs. 10 and 20 for " + level + " (per step of its own)."));
-    t.push_back(real(prefix + ".noise", R(&BacParams::noise), "", 0.0, 10.0,
-                     "Standard deviation of the Gaussian noise added to the action of " + level
-                         + "; learning feedback uses the noise-free activities (Sec. 2.2)."));
+                       "track_x_dot for the levels between.")));
+    t.push_back(panel(real(prefix + ".gamma", R(&BacParams::gamma), "", 0.0, 0.9999,
+                           "Discount factor gamma of eqs. 10 and 20 for " + level + " (per step of its own)."),
+                      "Discount γ", shown.exists()));
+    t.push_back(panel(real(prefix + ".noise", R(&BacParams::noise), "", 0.0, 10.0,
+                           "Standard deviation of the Gaussian noise added to the action of " + level
+                               + "; learning feedback uses the noise-free activities (Sec. 2.2)."),
+                      "Exploration noise σ", shown.exists()));
     t.push_back(onReset(integer(prefix + ".noise_hold", [bac](Config& c) -> int& { return bac(c).noise_hold; }, "steps", 1, 1e6,
                         "Exploration of " + level + " held: one draw of its action noise is added for "
                         "this many steps (a trial's start draws anew); 1 draws every step. The "
                         "temporally extended exploration that Nachum et al. (2019, \"Why does "
                         "hierarchy (sometimes) work so well in reinforcement learning?\") found to "
                         "carry much of hierarchy's gains; `sweep --control explore` is the flat "
-                        "learner with it held for N = hierarchy.period steps.")));
+                        "learner with it held for N = hierarchy.periods[0] steps.")));
     t.push_back(choice(prefix + ".failure_target",
                        [bac](Config& c) -> FailureTarget& { return bac(c).failure_target; },
                        "Critic target of " + level + " when a trial fails: `forever`, r + gamma * "
@@ -158,7 +209,7 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                      "cost, which keeps the noise-free action inside [-1, 1]; learning feedback is "
                      "taken at the clipped action."));
     addNet(t, prefix + ".action", [bac](Config& c) -> NetParams& { return bac(c).action; },
-           "action", "Learning rate eta of the action network, which descends the critic's p fed back through the model (Sec. 2.2; .01 for Table 1, Sec. 3.2).");
+           "action", "Learning rate eta of the action network, which descends the critic's p fed back through the model (Sec. 2.2; .01 for Table 1, Sec. 3.2).", shown);
     t.push_back(onReset(real(prefix + ".action.init.plan_weight",
                      [bac](Config& c) -> double& { return bac(c).action.init.plan_weight; }, "",
                      -1.0, 100.0,
@@ -167,9 +218,9 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                            "influence at first; -1 (the default) takes init.input_weight, as for "
                            "the state inputs.")));
     addNet(t, prefix + ".critic", [bac](Config& c) -> NetParams& { return bac(c).critic; },
-           "critic", "Learning rate eta of the critic network, eq. 30 (.02 for Table 1, Sec. 3.2).");
+           "critic", "Learning rate eta of the critic network, eq. 30 (.02 for Table 1, Sec. 3.2).", shown);
     addNet(t, prefix + ".model", [bac](Config& c) -> NetParams& { return bac(c).model.net; },
-           "model", "Learning rate of the model network, which minimises eq. 19.");
+           "model", "Learning rate of the model network, which minimises eq. 19.", shown);
     auto M = [bac](auto ModelParams::*m) {
         return [bac, m](Config& c) -> auto& { return bac(c).model.*m; };
     };
@@ -190,9 +241,11 @@ void addBac(std::vector<ParamInfo>& t, const std::string& prefix, BacAccess bac,
                         "docs/agent-files.md)."));
     t.push_back(integer(prefix + ".model.epochs", M(&ModelParams::epochs), "", 1, 10000,
                         "Single level: passes of model training over the recorded samples."));
-    t.push_back(real(prefix + ".model.random_action", M(&ModelParams::random_action), "", 0.0, 1.0,
-                     "Random actions for model training are uniform in [-a, a] (for a high level: "
-                     "the random plans of its model phase, e.g. [-.7, .7] in Sec. 5.1)."));
+    t.push_back(panel(real(prefix + ".model.random_action", M(&ModelParams::random_action), "", 0.0, 1.0,
+                           "Random actions for model training are uniform in [-a, a] (for a high level: "
+                           "the random plans of its model phase, e.g. [-.7, .7] in Sec. 5.1)."),
+                      "Random actions of the model phase, ±",
+                      [i = shown.level](const Config& c) { return i == 1 && c.hierarchy.levels > 1; }));
     t.push_back(integer(prefix + ".model.replay_updates", M(&ModelParams::replay_updates), "", 1,
                         1000, "Hierarchy model phases: training updates on stored samples per new "
                               "sample."));
@@ -219,16 +272,16 @@ std::vector<ParamInfo> buildTable()
                      "read it as the half-length 0.5 m)."));
     t.push_back(real("plant.gravity", FIELD(plant.gravity), "m/s^2", 0.0, 100.0,
                      "g, acceleration of gravity (eq. cp2)."));
-    t.push_back(real("plant.servo_rate_hz", FIELD(plant.servo_rate_hz), "Hz", 1.0, 1000.0,
+    t.push_back(panel(real("plant.servo_rate_hz", FIELD(plant.servo_rate_hz), "Hz", 1.0, 1000.0,
                      "Control (servo) rate; the force is held for tau = 1/rate (50, 25 and 17 Hz in "
-                     "Table 1)."));
+                     "Table 1)."), "Servo rate"));
     t.push_back(real("plant.theta_limit_deg", FIELD(plant.theta_limit_deg), "deg", 0.1, 90.0,
                      "A trial fails when |theta| exceeds this (12 deg, Sec. 3.1)."));
     t.push_back(real("plant.x_limit", FIELD(plant.x_limit), "m", 0.01, 100.0,
                      "A trial fails when |x| exceeds this (2.4 m, Sec. 3.1)."));
-    t.push_back(real("plant.force_max", FIELD(plant.force_max), "N", 1e-3, 1e4,
+    t.push_back(panel(real("plant.force_max", FIELD(plant.force_max), "N", 1e-3, 1e4,
                      "Force gain: the force on the cart is force_max * clip(y, -1, 1) for action y "
-                     "(\"force proportional to y\", Sec. 3.1)."));
+                     "(\"force proportional to y\", Sec. 3.1)."), "Force gain"));
     t.push_back(choice("plant.integrator", FIELD(plant.integrator),
                        "`rk4`: classic Runge-Kutta with sub-steps of at most rk4_max_substep; "
                        "`euler`: the one-step explicit Euler of pole.c / Gymnasium."));
@@ -257,22 +310,27 @@ std::vector<ParamInfo> buildTable()
                      "Network input for the pole rate is theta_dot / inputs.theta_dot."));
 
     // BAC of each level
-    addBac(t, "bac", [](Config& c) -> BacParams& { return c.bac; }, "level 1 (the only level of a "
-           "single-level BAC, the low level of a hierarchy)");
-    addBac(t, "bac2", [](Config& c) -> BacParams& { return c.bac2; }, "level 2 (the high level of "
-           "a two-level BAC)");
-    addBac(t, "bac3", [](Config& c) -> BacParams& { return c.bac3; }, "level 3");
+    for (int i = 0; i < kMaxLevels; ++i)
+        addBac(t, levelPrefix(i), [i](Config& c) -> BacParams& { return c.levels[static_cast<std::size_t>(i)]; },
+               "level " + std::to_string(i + 1), LevelPanel{i});
 
     // Hierarchy (Sec. 4)
-    t.push_back(onReset(integer("hierarchy.levels", FIELD(hierarchy.levels), "", 1, 3,
+    t.push_back(onReset(integer("hierarchy.levels", FIELD(hierarchy.levels), "", 1, kMaxLevels,
                         "Levels of BAC: 1 is the single-level BAC of Table 1; 2 the two-level BAC of "
-                        "Sec. 4; 3 stacks one more level on top. Applies on reset.")));
-    t.push_back(onReset(integer("hierarchy.period", FIELD(hierarchy.period), "steps", 1, 1000,
-                        "N: a level updates once every N steps of the level below (N = 40 in "
-                        "Sec. 4; 10-50 work).")));
-    t.push_back(onReset(integer("hierarchy.period3", FIELD(hierarchy.period3), "steps", 0, 1000,
-                        "N_2 of a three-level stack: level 3 updates once every N_2 steps of level 2 "
-                        "(so every N * N_2 plant steps); 0 takes hierarchy.period. Applies on reset.")));
+                        "Sec. 4; each level above stacks one more on top (at most 6). Level k's BAC "
+                        "is levels[k-1].*. Applies on reset.")));
+    t.push_back(panel(onReset(integer("hierarchy.periods[0]", FIELD(hierarchy.periods[0]), "steps", 1, 1000,
+                        "N: level 2 updates once every N steps of level 1 (N = 40 in Sec. 4; 10-50 "
+                        "work); alias hierarchy.period.")), "Period N", hierarchical));
+    for (int k = 1; k < kMaxLevels - 1; ++k)
+        t.push_back(panel(onReset(integer("hierarchy.periods[" + std::to_string(k) + "]",
+                            [k](Config& c) -> int& { return c.hierarchy.periods[static_cast<std::size_t>(k)]; }, "steps", 0, 1000,
+                            "Level " + std::to_string(k + 2) + " updates once every this many steps of level "
+                            + std::to_string(k + 1) + "; 0 takes hierarchy.periods[0]"
+                            + (k == 1 ? " (N_2 of a three-level stack; alias hierarchy.period3)" : "")
+                            + ". Applies on reset.")),
+                          k == 1 ? std::string("Period N₂ of level 3") : "Period of level " + std::to_string(k + 2),
+                          [k](const Config& c) { return c.hierarchy.levels > k + 1; }));
     t.push_back(onReset(integer("hierarchy.plans", FIELD(hierarchy.plans), "", 1, 8,
                         "n_p: components of a plan Y (one in the paper). Role track_theta follows "
                         "the first; response induction acts on all. Applies on reset.")));
@@ -287,7 +345,7 @@ std::vector<ParamInfo> buildTable()
                        "target for that level; `failure` treats it as a failure."));
 
     t.push_back(onReset(choice("hierarchy.roles", FIELD(hierarchy.roles),
-                       "How the low level's role is chosen (Sec. 6): `explicit` as bac.role says; "
+                       "How the low level's role is chosen (Sec. 6): `explicit` as levels[0].role says; "
                        "`auto` from the time constants of the state variables, estimated from "
                        "random-action data as `hbac-cli roles` does (docs/roles.md): the low level "
                        "tracks a set-point of its fastest position variable (track_theta for theta, "
@@ -327,12 +385,12 @@ std::vector<ParamInfo> buildTable()
                         "the pole failing."));
     t.push_back(integer("phases.track_trials", FIELD(phases.track_trials), "trials", 1, 10000,
                         "Auto: phase II ends after this many consecutive tracking trials (K)."));
-    t.push_back(real("phases.plan_range", FIELD(phases.plan_range), "", 0.0, 1.0,
+    t.push_back(panel(real("phases.plan_range", FIELD(phases.plan_range), "", 0.0, 1.0,
                      "Random plans for a lower level's control phase are uniform in [-a, a] "
-                     "(Sec. 5.1: [-.3, .3] for RI learning)."));
-    t.push_back(integer("phases.top_max_trials", FIELD(phases.top_max_trials), "trials", 1, 1e7,
+                     "(Sec. 5.1: [-.3, .3] for RI learning)."), "Random plans of phase II, ±", hierarchical));
+    t.push_back(labelled(integer("phases.top_max_trials", FIELD(phases.top_max_trials), "trials", 1, 1e7,
                         "Trial limit of the last phase (the top level learning to centre the cart; "
-                        "Sec. 5.1 halts at 700)."));
+                        "Sec. 5.1 halts at 700)."), "Trial limit of the last phase"));
     t.push_back(onReset(choice("phases.top_policy", FIELD(phases.top_policy),
                        "What the top level does in its control phase: `learn` (the experiment); or, as "
                        "a control for what it earns, `zero` (a plan of exactly 0 throughout), "
@@ -341,7 +399,7 @@ std::vector<ParamInfo> buildTable()
                        "level the top level is the level itself: `zero` applies no force, `frozen` "
                        "acts with the untrained action network, `random` uniformly in [-1, 1]. "
                        "Applies on reset.")));
-    t.push_back(onReset(integer("phases.zero_level", FIELD(phases.zero_level), "", 0, 3,
+    t.push_back(onReset(integer("phases.zero_level", FIELD(phases.zero_level), "", 0, kMaxLevels - 1,
                         "A control for a level between the lowest and the top: level k sends a plan "
                         "of exactly 0 throughout the top level's control phase, so what the levels "
                         "above it earn through it is measured (k = 2 in a three-level stack); 0: "
@@ -351,24 +409,24 @@ std::vector<ParamInfo> buildTable()
                        "Response induction on level 1's action network (eqs. 53-64): `critic` "
                        "induces on delta_i = dp/dY_i as the paper does, `action` on dy/dY_i (the "
                        "variant the paper found much less effective), `off` not at all. Use with "
-                       "bac.role = external (the low level then receives the external "
+                       "levels[0].role = external (the low level then receives the external "
                        "reinforcement)."));
-    t.push_back(real("ri.k1", FIELD(ri.induction.k1), "", 0.0, 10000.0,
+    t.push_back(panel(real("ri.k1", FIELD(ri.induction.k1), "", 0.0, 10000.0,
                      "k1 of eqs. 64 and 70: the maximal degree of the plan's influence (.35 in "
                      "Sec. 5.1). With k1 = 0 the induction term vanishes. With eq. 64 as printed "
                      "the term is 2/k2^3 times smaller than the gradient of eq. 70 (729 at k2 = "
                      ".14); the regime the paper describes needs the term about 100 times stronger "
-                     "than printed at k1 = .35, which ri.gain gives without changing what k1 means."));
+                     "than printed at k1 = .35, which ri.gain gives without changing what k1 means."), "k₁, the plan's maximal influence", [](const Config& c) { return hierarchical(c) && c.ri.induction.mode != InductionMode::Off; }));
     t.push_back(choice("ri.scale", FIELD(ri.induction.gradient), {"printed", "gradient"},
                        [](bool g) { return g ? "gradient" : "printed"; },
                        [](const std::string& v) { return v == "gradient"; },
                        "The induction term: `printed`, eq. 64 as the paper prints it, k1 k2 delta_i "
                        "delta_j exp(-delta_i^2/k2^2) / n_p; `gradient`, the exact gradient of eq. 70, "
                        "2 k1 / (n_p k2^2) delta_i delta_j exp(-delta_i^2/k2^2)."));
-    t.push_back(real("ri.k2", FIELD(ri.induction.k2), "", 1e-6, 100.0,
+    t.push_back(panel(real("ri.k2", FIELD(ri.induction.k2), "", 1e-6, 100.0,
                      "k2 of eqs. 64 and 70: the rate at which the influence is induced (.14 in "
-                     "Sec. 5.1; k2 = k1/2 also works)."));
-    t.push_back(real("ri.gain", FIELD(ri.induction.gain), "", 0.0, 1e6,
+                     "Sec. 5.1; k2 = k1/2 also works)."), "k₂, the rate of induction", [](const Config& c) { return hierarchical(c) && c.ri.induction.mode != InductionMode::Off; }));
+    t.push_back(panel(real("ri.gain", FIELD(ri.induction.gain), "", 0.0, 1e6,
                      "The induction term's rate relative to the action network's: eq. 64 gives "
                      "both the one eta; here the induction term is multiplied by ri.gain. 1 is eq. "
                      "64 as printed. Our critic predicts discounted cost (up to failure_value "
@@ -377,8 +435,8 @@ std::vector<ParamInfo> buildTable()
                      "induction: delta_i peaks near k2 and decays. At gain 100 (the RI presets, "
                      "chosen on seeds 101-120) delta_i rises to about k1 once the low level is "
                      "moderately stable, as in Figure 5, with k1 = .35 and k2 = .14 keeping their "
-                     "meaning (docs/results.md, Response Induction)."));
-    t.push_back(real("ri.diversity", FIELD(ri.induction.diversity), "", 0.0, 1000.0,
+                     "meaning (docs/results.md, Response Induction)."), "Gain of the induction term", [](const Config& c) { return hierarchical(c) && c.ri.induction.mode != InductionMode::Off; }));
+    t.push_back(panel(real("ri.diversity", FIELD(ri.induction.diversity), "", 0.0, 1000.0,
                      "Weight k_d of a term that rewards diverse responses to a plan of several "
                      "components (Sec. 5, n_p > 1) while response induction is on: level 1's "
                      "action network's cost gains k_d times the mean over pairs of plan "
@@ -386,7 +444,7 @@ std::vector<ParamInfo> buildTable()
                      "inputs (every corner of +-0.25 in each scaled state input). Sensitivities "
                      "that are multiples of each other make Y_k act as a multiple of Y_l, the same "
                      "response trajectory; eq. 64 alone pushes every plan input along the same "
-                     "hidden deltas. 0 turns it off. Applies live."));
+                     "hidden deltas. 0 turns it off. Applies live."), "Weight of diverse responses", [](const Config& c) { return c.hierarchy.plans > 1; }));
     t.push_back(real("ri.exploration", FIELD(ri.exploration), "", 0.0, 10.0,
                      "Weight of a state-space exploration term in level 1's cost while it learns "
                      "(Sec. 5.2): cost = r - w / sqrt(1 + n), n the visits so far to the cell of "
@@ -409,9 +467,9 @@ std::vector<ParamInfo> buildTable()
                      "Each trial starts with theta_dot uniform in [-a, a]."));
 
     // Experiment
-    t.push_back(integer("experiment.max_trials", FIELD(experiment.max_trials), "trials", 1, 1e7,
+    t.push_back(labelled(integer("experiment.max_trials", FIELD(experiment.max_trials), "trials", 1, 1e7,
                         "Trial limit: the experiment fails when it is reached (1,200 Indirect, "
-                        "3,000 Direct, Table 1)."));
+                        "3,000 Direct, Table 1)."), "Trial limit"));
     t.push_back(integer("experiment.max_steps", FIELD(experiment.max_steps), "steps", 0, 2e9,
                         "The run's step budget: the run ends without success once its plant "
                         "steps (a single level's model pretraining samples included; a hierarchy's "
@@ -419,8 +477,8 @@ std::vector<ParamInfo> buildTable()
                         "hierarchy then ends in the phase it was in, the later phases not run. 0 sets no "
                         "limit. `sweep --control flat` gives the flat learner the steps of the "
                         "hierarchy's run on the same seed."));
-    t.push_back(integer("experiment.success_steps", FIELD(experiment.success_steps), "steps", 1,
-                        1e9, "A trial that lasts this many control steps is a success (20,000 in Sec. 3.2 and Table 1)."));
+    t.push_back(panel(integer("experiment.success_steps", FIELD(experiment.success_steps), "steps", 1,
+                        1e9, "A trial that lasts this many control steps is a success (20,000 in Sec. 3.2 and Table 1)."), "Steps of a successful trial"));
     t.push_back(onReset(choice("experiment.success", FIELD(experiment.success),
                        "What ends a run with success: `trial`, one trial of success_steps (the "
                        "paper's criterion, reached while the controller still learns); `policy`, "
@@ -439,7 +497,73 @@ std::vector<ParamInfo> buildTable()
 
 const BacParams& levelParams(const Config& c, int i)
 {
-    return i == 0 ? c.bac : i == 1 ? c.bac2 : c.bac3;
+    return c.levels.at(static_cast<std::size_t>(i));
+}
+
+int levelPeriod(const HierarchyParams& h, int i)
+{
+    const int p = h.periods.at(static_cast<std::size_t>(i - 1));
+    return p > 0 ? p : h.periods[0];
+}
+
+namespace {
+/// The aliases of formats 1-4, each a prefix of a key, and what it stands for.
+struct Alias {
+    const char* legacy;
+    const char* canonical;
+    bool whole; ///< the whole key, not a prefix
+};
+constexpr Alias kAliases[] = {{"bac.", "levels[0].", false},
+                              {"bac2.", "levels[1].", false},
+                              {"bac3.", "levels[2].", false},
+                              {"hierarchy.period", "hierarchy.periods[0]", true},
+                              {"hierarchy.period3", "hierarchy.periods[1]", true}};
+
+std::string swapAlias(const std::string& key, bool toCanonical)
+{
+    for (const Alias& a : kAliases) {
+        const std::string from = toCanonical ? a.legacy : a.canonical, to = toCanonical ? a.canonical : a.legacy;
+        if (a.whole ? key == from : key.compare(0, from.size(), from) == 0)
+            return to + key.substr(from.size());
+    }
+    return key;
+}
+} // namespace
+
+std::string canonicalKey(const std::string& key)
+{
+    return swapAlias(key, true);
+}
+
+std::string legacyKey(const std::string& key)
+{
+    return swapAlias(key, false);
+}
+
+std::string parameterPointer(const std::string& key)
+{
+    std::string p = "/";
+    for (char ch : key) {
+        if (ch == '.' || ch == '[')
+            p += '/';
+        else if (ch == '~')
+            p += "~0";
+        else if (ch == '/')
+            p += "~1";
+        else if (ch != ']')
+            p += ch;
+    }
+    return p;
+}
+
+const std::vector<ParamInfo>& levelReferenceRows()
+{
+    static const std::vector<ParamInfo> rows = [] {
+        std::vector<ParamInfo> t;
+        addBac(t, "levels[i]", [](Config& c) -> BacParams& { return c.levels[0]; }, "level i + 1", LevelPanel{0});
+        return t;
+    }();
+    return rows;
 }
 
 const std::vector<ParamInfo>& parameterTable()
@@ -450,8 +574,9 @@ const std::vector<ParamInfo>& parameterTable()
 
 const ParamInfo* findParameter(const std::string& key)
 {
+    const std::string canonical = canonicalKey(key);
     for (const auto& p : parameterTable())
-        if (p.key == key)
+        if (p.key == canonical)
             return &p;
     return nullptr;
 }

@@ -183,7 +183,7 @@ void checkRun(const json& r, std::uint64_t seed, std::size_t phases, const std::
                             fail("budget", "expected the run's plant steps (" + std::to_string(plant) + ")");
                         // The budget ends the run at the step that reaches it; the flat learner's
                         // model samples come first, so a budget below them still runs one step.
-                        const std::int64_t floor = Config{}.bac.model.train_steps + 1;
+                        const std::int64_t floor = Config{}.levels[0].model.train_steps + 1;
                         if (used > std::max<std::int64_t>(budget, floor))
                             fail("plant_steps", "exceeds the budget of " + std::to_string(budget) + " steps");
                     }

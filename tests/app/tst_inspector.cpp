@@ -48,8 +48,8 @@ hbac::Config single(bool direct)
 hbac::Config twoLevel()
 {
     hbac::Config c = preset("table2-indirect-erl.json");
-    c.bac.model.train_steps = 400;
-    c.bac2.model.train_steps = 400;
+    c.levels[0].model.train_steps = 400;
+    c.levels[1].model.train_steps = 400;
     return c;
 }
 

@@ -26,6 +26,8 @@
 #include <QTimer>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QGroupBox>
+#include <QComboBox>
 
 #include <QDoubleSpinBox>
 #include <QDockWidget>
@@ -49,6 +51,8 @@
 #include <QProgressBar>
 #include <QStatusBar>
 #include <QPushButton>
+#include <QGroupBox>
+#include <QComboBox>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QToolBar>
@@ -66,6 +70,39 @@
 #include <functional>
 
 namespace {
+/// The words of a command line as a POSIX shell splits it: spaces between words, single quotes
+/// taken literally, a backslash escaping the next character (QProcess::splitCommand knows only
+/// double quotes).
+QStringList shellWords(const QString& line)
+{
+    QStringList words;
+    QString word;
+    bool inWord = false;
+    for (qsizetype i = 0; i < line.size(); ++i) {
+        const QChar ch = line[i];
+        if (ch == '\'' ) {
+            const qsizetype end = line.indexOf('\'', i + 1);
+            word += line.mid(i + 1, end - i - 1);
+            i = end;
+            inWord = true;
+        } else if (ch == '\\' && i + 1 < line.size()) {
+            word += line[++i];
+            inWord = true;
+        } else if (ch == ' ') {
+            if (inWord)
+                words << word;
+            word.clear();
+            inWord = false;
+        } else {
+            word += ch;
+            inWord = true;
+        }
+    }
+    if (inWord)
+        words << word;
+    return words;
+}
+
 QString preset(const char* name)
 {
     return QStringLiteral(HBAC_SOURCE_DIR "/presets/") + QString::fromLatin1(name);
@@ -272,14 +309,14 @@ private slots:
                                       Q_RETURN_ARG(QString, value), Q_ARG(QString, QString(key)));
             return value;
         };
-        const QString rate0 = engine("bac.action.learning_rate");
+        const QString rate0 = engine("levels[0].action.learning_rate");
         QCOMPARE(rate0.toDouble(), 0.01);
         // Refused, each with a message naming the key and what it takes; nothing changes.
         const QList<QPair<const char*, const char*>> bad{
-            {"bac.action.learning_rate", "1000000"}, {"bac.action.learning_rate", "99"},
-            {"bac.action.learning_rate", "abc"},     {"bac.action.learning_rate", ""},
-            {"bac.action.learning_rate", "nan"},     {"bac.noise", "-1"},
-            {"bac.gamma", "1"},                      {"hierarchy.period", "1.5"},
+            {"levels[0].action.learning_rate", "1000000"}, {"levels[0].action.learning_rate", "99"},
+            {"levels[0].action.learning_rate", "abc"},     {"levels[0].action.learning_rate", ""},
+            {"levels[0].action.learning_rate", "nan"},     {"levels[0].noise", "-1"},
+            {"levels[0].gamma", "1"},                      {"hierarchy.periods[0]", "1.5"},
             {"ri.k1", "1e400"},                      {"ri.k2", "0"}};
         for (const auto& [key, text] : bad) {
             const QString before = p->editor(key)->text();
@@ -290,16 +327,16 @@ private slots:
             QVERIFY(!p->isModified(key));
             QVERIFY(w.findChild<QLabel*>(QString("error:") + key)->isVisibleTo(p));
         }
-        QVERIFY(p->error("bac.action.learning_rate").contains("[0, 10]") || p->error("bac.action.learning_rate").contains("number"));
-        QCOMPARE(engine("bac.action.learning_rate"), rate0);
+        QVERIFY(p->error("levels[0].action.learning_rate").contains("[0, 10]") || p->error("levels[0].action.learning_rate").contains("number"));
+        QCOMPARE(engine("levels[0].action.learning_rate"), rate0);
         QCOMPARE(p->undoStack()->count(), 0);
         // Applied exactly: no rounding to a few decimals, no clamping.
-        QVERIFY(p->enter("bac.action.learning_rate", "0.0005"));
-        QVERIFY(p->error("bac.action.learning_rate").isEmpty());
-        QCOMPARE(engine("bac.action.learning_rate").toDouble(), 0.0005);
-        QCOMPARE(p->editor("bac.action.learning_rate")->text(), QString("0.0005"));
-        QVERIFY(p->isModified("bac.action.learning_rate"));
-        QVERIFY(w.findChild<QToolButton*>("revert:bac.action.learning_rate")->isEnabled());
+        QVERIFY(p->enter("levels[0].action.learning_rate", "0.0005"));
+        QVERIFY(p->error("levels[0].action.learning_rate").isEmpty());
+        QCOMPARE(engine("levels[0].action.learning_rate").toDouble(), 0.0005);
+        QCOMPARE(p->editor("levels[0].action.learning_rate")->text(), QString("0.0005"));
+        QVERIFY(p->isModified("bac.action.learning_rate")); // by its alias too
+        QVERIFY(w.findChild<QToolButton*>("revert:levels[0].action.learning_rate")->isEnabled());
         QVERIFY(p->enter("ri.k2", "1e-6"));
         QCOMPARE(engine("ri.k2").toDouble(), 1e-6);
         QVERIFY(p->enter("ri.k1", "150"));
@@ -337,7 +374,7 @@ private slots:
         QVERIFY2(groups.contains("Low level (level 1)") && groups.contains("High level (level 2)")
                      && groups.contains("Response Induction"),
                  qPrintable(groups.join(", ")));
-        QVERIFY(p->editor("bac2.gamma")->toolTip().contains("key: bac2.gamma"));
+        QVERIFY(p->editor("bac2.gamma")->toolTip().contains("key: levels[1].gamma (formerly bac2.gamma)"));
         QCOMPARE(ParameterPanel::label("bac2.gamma"), QString::fromUtf8("Discount γ"));
         QVERIFY(p->editor("hierarchy.period")->toolTip().contains("when the run is reset"));
         QVERIFY(!p->editor("ri.k1")->toolTip().contains("when the run is reset"));
@@ -378,14 +415,14 @@ private slots:
         ExperimentsPanel* e = w.experiments();
         auto* overrides = e->findChild<QLineEdit*>("overrides");
         QVERIFY(overrides);
-        QCOMPARE(overrides->text(), QString("bac.gamma=0.9 bac.noise=0.15"));
+        QCOMPARE(overrides->text(), QString("levels[0].gamma=0.9 levels[0].noise=0.15"));
         QSignalSpy done(e, &ExperimentsPanel::finished);
         QVERIFY(e->runSweep(1, 6));
         QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
-        QVERIFY(e->tableModel()->text(0, 0).contains("bac.gamma=0.9 bac.noise=0.15"));
+        QVERIFY(e->tableModel()->text(0, 0).contains("levels[0].gamma=0.9 levels[0].noise=0.15"));
         QProcess cli;
         cli.start(QStringLiteral(HBAC_CLI), {"sweep", "--preset", preset("table1-case6-direct-17hz.json"), "--seeds", "1-6",
-                                             "--set", "bac.gamma=0.9", "--set", "bac.noise=0.15", "--curves"});
+                                             "--set", "levels[0].gamma=0.9", "--set", "levels[0].noise=0.15", "--curves"});
         QVERIFY(cli.waitForFinished(120000));
         QCOMPARE(cli.exitCode(), 0);
         const nlohmann::json expected = nlohmann::json::parse(cli.readAllStandardOutput().toStdString());
@@ -441,7 +478,7 @@ private slots:
         QVERIFY(w.lesson()->currentStepText().contains("eq. 22"));
         QVERIFY(w.phaseStepper()->current() == 5);
         // Level 3's parameters are in the Parameters dock, the level-2 ones as before.
-        for (const char* key : {"hierarchy.period3", "bac3.gamma", "bac3.action.learning_rate", "bac2.gamma"})
+        for (const char* key : {"hierarchy.periods[1]", "levels[2].gamma", "levels[2].action.learning_rate", "levels[1].gamma"})
             QVERIFY2(w.parameters()->keys().contains(key), key);
         QVERIFY(!w.parameters()->keys().contains("ri.diversity"));
         QVERIFY(w.showPanel("inspector"));
@@ -450,6 +487,51 @@ private slots:
         QMetaObject::invokeMethod(w.worker(), "start");
         QTRY_VERIFY_WITH_TIMEOUT(n->currentView().available && n->currentView().level == 3, 5000);
         QCOMPARE(n->currentView().levels, 3);
+        QMetaObject::invokeMethod(w.worker(), "pause");
+    }
+
+    void fourLevelsInEveryDock()
+    {
+        // Built from the list of levels: eight phases, each described for its level; level 4's
+        // keys in a group of their own; level 4's networks in the inspector, level 5 not in it.
+        MainWindow w;
+        w.setQuestions(nullptr);
+        QVERIFY(w.openPreset(preset("four-level-cascade.json"), 1));
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(waitFor(w, [](const Snapshot& s) { return s.phases.size() == 8 && s.phaseIndex == 0; }));
+        const Snapshot s = w.lastSnapshot();
+        QCOMPARE(s.phases[7].name, std::string("VIII"));
+        QCOMPARE(s.phaseDescriptions.size(), 8);
+        QVERIFY2(s.phaseDescriptions[6].startsWith("level 4 model"), qPrintable(s.phaseDescriptions[6]));
+        QVERIFY2(s.phaseDescriptions[7].startsWith("level 4"), qPrintable(s.phaseDescriptions[7]));
+        QVERIFY2(s.phaseDescriptions[5].startsWith("level 3"), qPrintable(s.phaseDescriptions[5]));
+        QStringList shown;
+        for (const QLabel* l : w.phaseStepper()->findChildren<QLabel*>())
+            shown << l->text();
+        QVERIFY2(shown.join(" ").contains("Phase VIII"), qPrintable(shown.join(" | ")));
+        for (const char* key : {"hierarchy.periods[2]", "levels[3].gamma", "levels[3].noise", "levels[2].gamma"})
+            QVERIFY2(w.parameters()->keys().contains(key), key);
+        QStringList groups;
+        for (const QGroupBox* g : w.parameters()->findChildren<QGroupBox*>())
+            groups << g->title();
+        QVERIFY2(groups.contains("Top level (level 4)") && groups.contains("Level 3") && groups.contains("Level 2")
+                     && groups.contains("Low level (level 1)"),
+                 qPrintable(groups.join(" | ")));
+        QCOMPARE(w.parameters()->editor("levels[3].gamma")->text(), QString("0.8"));
+        QSignalSpy applied(&w, &MainWindow::parameterApplied);
+        QVERIFY(w.parameters()->enter("levels[3].gamma", "0.7"));
+        QTRY_VERIFY_WITH_TIMEOUT(applied.count() == 1, 5000);
+        QVERIFY(w.commandLine().contains("--set 'levels[3].gamma=0.7'"));
+        QVERIFY(w.showPanel("inspector"));
+        NetworkInspector* n = w.inspector();
+        n->setSelection(4, "critic");
+        QMetaObject::invokeMethod(w.worker(), "start");
+        QTRY_VERIFY_WITH_TIMEOUT(n->currentView().available && n->currentView().level == 4, 5000);
+        QCOMPARE(n->currentView().levels, 4);
+        auto* level = n->findChild<QComboBox*>("inspectorLevel");
+        QVERIFY(level && level->count() == hbac::kMaxLevels);
+        QVERIFY(level->itemText(3) == "Level 4" && level->itemText(4).contains("not in this run"));
         QMetaObject::invokeMethod(w.worker(), "pause");
     }
 
@@ -929,12 +1011,12 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(applied.count() == 2, 5000);
         w.findChild<QAction*>("copyCommandLine")->trigger();
         const QString line = QGuiApplication::clipboard()->text();
-        QCOMPARE(line, QString("hbac-cli train --preset %1 --seed 4 --set bac.noise=0.15 --set bac.critic.learning_rate=0.025")
+        QCOMPARE(line, QString("hbac-cli train --preset %1 --seed 4 --set 'levels[0].noise=0.15' --set 'levels[0].critic.learning_rate=0.025'")
                            .arg(preset("table1-case3-indirect-17hz.json")));
         w.setSpeedText("max");
         QMetaObject::invokeMethod(w.worker(), "start");
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.finished; }, 120000));
-        QStringList args = QProcess::splitCommand(line);
+        QStringList args = shellWords(line);
         QCOMPARE(args.takeFirst(), QString("hbac-cli"));
         QProcess cli;
         cli.start(QStringLiteral(HBAC_CLI), args);
@@ -951,8 +1033,8 @@ private slots:
         QVERIFY(waitFor(w, [](const Snapshot& s) { return s.trials >= 1; }));
         QVERIFY(w.parameters()->enter("bac.gamma", "0.9"));
         QTRY_VERIFY_WITH_TIMEOUT(applied.count() == 3, 5000);
-        QVERIFY2(w.commandLine().contains("--set bac.gamma=0.9  # edited during the run"), qPrintable(w.commandLine()));
-        QVERIFY(w.commandLine().contains(QRegularExpression("bac.gamma=0.9 at plant step [1-9]")));
+        QVERIFY2(w.commandLine().contains("--set 'levels[0].gamma=0.9'  # edited during the run"), qPrintable(w.commandLine()));
+        QVERIFY(w.commandLine().contains(QRegularExpression("levels\\[0\\]\\.gamma=0.9 at plant step [1-9]")));
     }
 
     // Save agent suggests <preset>-seed<N>-trial<T>.json in the folder last used, T the trial the
@@ -1111,18 +1193,18 @@ private slots:
         QSignalSpy done(e, &ExperimentsPanel::finished);
         QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("bac.critic.learning_rate"), 5000);
         QVERIFY(w.parameters()->enter("bac.critic.learning_rate", "0.025"));
-        QTRY_COMPARE_WITH_TIMEOUT(e->findChild<QLineEdit*>("overrides")->text(), QString("bac.critic.learning_rate=0.025"), 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(e->findChild<QLineEdit*>("overrides")->text(), QString("levels[0].critic.learning_rate=0.025"), 5000);
         e->controlsBox()->setChecked(true);
-        QVERIFY(e->runSweep(1, 3, "bac.noise=0.1,0.2"));
+        QVERIFY(e->runSweep(1, 3, "levels[0].noise=0.1,0.2"));
         QTRY_VERIFY_WITH_TIMEOUT(done.count() == 1, 60000);
         const QString first = e->tableCsv();
         e->copyCommandLine();
         const QString line = QGuiApplication::clipboard()->text();
         QVERIFY(w.events().last().contains(line)); // and in the event log
-        QCOMPARE(line, QString("hbac-cli sweep --preset %1 --seeds 1-3 --set bac.critic.learning_rate=0.025 "
-                               "--grid bac.noise=0.1,0.2 --control top --curves")
+        QCOMPARE(line, QString("hbac-cli sweep --preset %1 --seeds 1-3 --set 'levels[0].critic.learning_rate=0.025' "
+                               "--grid 'levels[0].noise=0.1,0.2' --control top --curves")
                            .arg(preset("table1-case6-direct-17hz.json")));
-        QStringList args = QProcess::splitCommand(line);
+        QStringList args = shellWords(line);
         QCOMPARE(args.takeFirst(), QString("hbac-cli"));
         QProcess cli;
         cli.start(QStringLiteral(HBAC_CLI), args << "--jobs" << "2");
@@ -1157,7 +1239,7 @@ private slots:
         QCOMPARE(right->rowCount(), 1);
         for (const QString& row : csvOf(left))
             QVERIFY2(first.contains(row.section('|', 2, 2)), qPrintable(row));
-        QVERIFY(csvOf(right).value(0).contains("table1-case6-direct-17hz bac.critic.learning_rate=0.025|"));
+        QVERIFY(csvOf(right).value(0).contains("table1-case6-direct-17hz levels[0].critic.learning_rate=0.025|"));
         QCOMPARE(e->tableCsv(), second); // the panel's own table is untouched
         QVERIFY(!e->compareHistory(0, 5));
         side->close();
@@ -1618,7 +1700,7 @@ private slots:
         QSignalSpy applied(&w, &MainWindow::parameterApplied);
         QVERIFY(w.parameters()->enter("bac.noise", "0.1"));
         QTRY_VERIFY_WITH_TIMEOUT(applied.count() == 1, 5000);
-        QVERIFY(w.events().last().contains("edited Exploration noise σ (bac.noise): 0.2 → 0.1"));
+        QVERIFY(w.events().last().contains("edited Exploration noise σ (levels[0].noise): 0.2 → 0.1"));
         QVERIFY(w.events().last().startsWith("[trial 1, step 0]"));
         // A text key edited from the phase stepper names its old value too.
         auto* automatic = w.findChild<QCheckBox*>("autoSwitch");

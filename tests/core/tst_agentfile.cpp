@@ -78,7 +78,7 @@ private slots:
         Config c = ::preset(preset.toLatin1().constData());
         c.hierarchy.levels = levels;
         if (levels == 3)
-            c.hierarchy.period = 5;
+            c.hierarchy.periods[0] = 5;
         Trainer t(c, 11);
         for (int i = 0; i < steps && !t.finished(); ++i)
             t.step();
@@ -310,6 +310,58 @@ private slots:
         QCOMPARE(agentToJson(*resumed)["engine"]["trial_steps"], agentToJson(straight)["engine"]["trial_steps"]);
         // Saved again, it is a format 2 file.
         QCOMPARE(agentToJson(*resumed)["format_version"].get<int>(), kAgentFormatVersion);
+    }
+
+    void formatFourFilesLoadAndResumeExactly_data()
+    {
+        QTest::addColumn<QString>("file");
+        QTest::addColumn<QString>("preset");
+        QTest::addColumn<int>("seed");
+        QTest::addColumn<int>("saved"); // the steps run when it was saved
+        // Written by the version before format 5 (hbac-cli train --preset P --seed 3 --steps K
+        // --save-agent), whose configuration names the levels bac, bac2, bac3.
+        QTest::newRow("one level, inside the model's pretraining") << "format4-table1-case1-seed3-500.json"
+                                                                  << "table1-case1-indirect-50hz.json" << 3 << 500;
+        QTest::newRow("three levels, phase I") << "format4-three-level-cascade-seed3-20000.json"
+                                               << "three-level-cascade.json" << 3 << 20000;
+    }
+
+    void formatFourFilesLoadAndResumeExactly()
+    {
+        QFETCH(QString, file);
+        QFETCH(QString, preset);
+        QFETCH(int, seed);
+        QFETCH(int, saved);
+        const std::string path = std::string(HBAC_SOURCE_DIR) + "/tests/data/" + file.toStdString();
+        const json old = json::parse(readAll(path));
+        QCOMPARE(old["format_version"].get<int>(), 4);
+        QVERIFY(old["config"].contains("bac2") && old["config"]["hierarchy"].contains("period"));
+        auto resumed = loadAgent(path);
+        const Config c = ::preset(preset.toLatin1().constData());
+        QCOMPARE(configToJson(resumed->config()), configToJson(c)); // the aliases read as the levels they name
+        Trainer straight(c, static_cast<std::uint64_t>(seed));
+        const std::int64_t more = 30000;
+        for (std::int64_t k = 0; k < more && !resumed->finished(); ++k)
+            resumed->step();
+        for (std::int64_t k = 0; k < saved + more && !straight.finished(); ++k)
+            straight.step();
+        QCOMPARE(agentToJson(*resumed)["engine"], agentToJson(straight)["engine"]);
+        // Saved again, it is of the current format, its levels a list.
+        const json again = agentToJson(*resumed);
+        QCOMPARE(again["format_version"].get<int>(), kAgentFormatVersion);
+        QVERIFY(again["config"]["levels"].is_array() && again["config"]["levels"].size() == std::size_t(kMaxLevels));
+        QVERIFY(!again["config"].contains("bac2"));
+        // A key a format 4 file lacks is named as that format spells it.
+        json missing = old;
+        missing["config"]["bac2"].erase("gamma");
+        const std::string cut = tempPath("format4-missing.json");
+        std::ofstream(cut, std::ios::binary) << missing.dump();
+        try {
+            loadAgent(cut);
+            QFAIL("a format 4 file without bac2.gamma loaded");
+        } catch (const AgentError& e) {
+            QVERIFY2(std::string(e.what()).find("agent field 'config.bac2.gamma': missing") != std::string::npos, e.what());
+        }
     }
 
     void unreadableFilesAreErrors()

@@ -50,10 +50,10 @@ private slots:
         QCOMPARE(c.plant.gravity, 9.8);
         QCOMPARE(c.plant.theta_limit_deg, 12.0);
         QCOMPARE(c.plant.x_limit, 2.4);
-        QCOMPARE(c.bac.action.learning_rate, 0.01);
-        QCOMPARE(c.bac.critic.learning_rate, 0.02);
-        QCOMPARE(c.bac.action.hidden, 7);
-        QCOMPARE(c.bac.model.train_steps, 1000);
+        QCOMPARE(c.levels[0].action.learning_rate, 0.01);
+        QCOMPARE(c.levels[0].critic.learning_rate, 0.02);
+        QCOMPARE(c.levels[0].action.hidden, 7);
+        QCOMPARE(c.levels[0].model.train_steps, 1000);
         QCOMPARE(c.experiment.success_steps, 20000);
     }
 
@@ -66,8 +66,109 @@ private slots:
         const Config d = configFromJson(json::parse(R"({"architecture": "direct",
             "bac": {"critic": {"hidden": 9}}, "plant": {"integrator": "euler"}})"));
         QVERIFY(d.architecture == Architecture::Direct);
-        QCOMPARE(d.bac.critic.hidden, 9);
+        QCOMPARE(d.levels[0].critic.hidden, 9);
         QVERIFY(d.plant.integrator == Integrator::Euler);
+    }
+
+    void levelsAreAListWithTheOldKeysAsAliases()
+    {
+        // One setting, five spellings: nested under the alias, dotted alias, dotted canonical,
+        // the list, and --set.
+        const json spellings[] = {
+            json::parse(R"({"bac2": {"gamma": 0.7}, "bac3": {"noise": 0.3}, "hierarchy": {"period": 20, "period3": 4}})"),
+            json::parse(R"({"bac2.gamma": 0.7, "bac3.noise": 0.3, "hierarchy.period": 20, "hierarchy.period3": 4})"),
+            json::parse(R"({"levels[1].gamma": 0.7, "levels[2].noise": 0.3, "hierarchy.periods[0]": 20, "hierarchy.periods[1]": 4})"),
+            json::parse(R"({"levels": [{}, {"gamma": 0.7}, {"noise": 0.3}], "hierarchy": {"periods": [20, 4]}})"),
+        };
+        Config set;
+        setParameter(set, "levels[1].gamma", "0.7");
+        setParameter(set, "bac3.noise", "0.3");
+        setParameter(set, "hierarchy.period", "20");
+        setParameter(set, "hierarchy.periods[1]", "4");
+        for (const json& j : spellings) {
+            const Config c = configFromJson(j);
+            QCOMPARE(c.levels[1].gamma, 0.7);
+            QCOMPARE(c.levels[2].noise, 0.3);
+            QCOMPARE(c.hierarchy.periods[0], 20);
+            QCOMPARE(c.hierarchy.periods[1], 4);
+            QCOMPARE(configToJson(c), configToJson(set));
+        }
+        // Written as lists, one entry a level, and read back the same.
+        const json out = configToJson(set);
+        QVERIFY(out["levels"].is_array() && out["levels"].size() == std::size_t(kMaxLevels));
+        QVERIFY(out["hierarchy"]["periods"].is_array() && out["hierarchy"]["periods"].size() == std::size_t(kMaxLevels - 1));
+        QCOMPARE(out["levels"][1]["gamma"].get<double>(), 0.7);
+        QVERIFY(!out.contains("bac") && !out["hierarchy"].contains("period"));
+        QCOMPARE(configToJson(configFromJson(out)), out);
+        // Level 1's defaults, then the upper levels' up to the sixth.
+        const Config d;
+        QCOMPARE(d.levels[0].gamma, 0.95);
+        for (int i = 1; i < kMaxLevels; ++i)
+            QCOMPARE(d.levels[static_cast<std::size_t>(i)].gamma, 0.9);
+        // The alias and the key it stands for are one key: given both, it is given twice.
+        const auto twice = errorOf([] { configFromJson(json::parse(R"({"bac": {"gamma": 0.9}, "levels": [{"gamma": 0.8}]})")); });
+        QVERIFY2(twice.find("'levels[0].gamma' is given twice") != std::string::npos && twice.find("'bac.gamma'") != std::string::npos,
+                 twice.c_str());
+        // A seventh level, a list where none is, or an entry that is not an object: named.
+        const auto seventh = errorOf([] { Config c; setParameter(c, "levels[6].gamma", "0.9"); });
+        QVERIFY2(seventh.find("unknown key 'levels[6].gamma'") != std::string::npos, seventh.c_str());
+        QVERIFY2(seventh.find("levels[i].gamma") != std::string::npos, seventh.c_str());
+        const auto listed = errorOf([] { configFromJson(json::parse(R"({"levels": [{}, {}, {}, {}, {}, {}, {"gamma": 0.9}]})")); });
+        QVERIFY2(listed.find("unknown key 'levels[6].gamma'") != std::string::npos, listed.c_str());
+        const auto scalar = errorOf([] { configFromJson(json::parse(R"({"levels": [0.9]})")); });
+        QVERIFY2(scalar.find("unknown key 'levels[0]'") != std::string::npos, scalar.c_str());
+        const auto notList = errorOf([] { configFromJson(json::parse(R"({"plant": {"mass": [2]}})")); });
+        QVERIFY2(notList.find("unknown key 'plant.mass'") != std::string::npos, notList.c_str());
+        const auto badPeriod = errorOf([] { configFromJson(json::parse(R"({"hierarchy": {"periods": [0]}})")); });
+        QVERIFY2(badPeriod.find("'hierarchy.periods[0]'") != std::string::npos && badPeriod.find("[1, 1000]") != std::string::npos,
+                 badPeriod.c_str());
+        // Up to six levels; a level between the lowest and the top may be held at zero.
+        Config six;
+        setParameter(six, "hierarchy.levels", "6");
+        setParameter(six, "phases.zero_level", "5");
+        QVERIFY(!errorOf([&] { setParameter(six, "hierarchy.levels", "7"); }).empty());
+        const auto top = errorOf([&] { setParameter(six, "phases.zero_level", "6"); });
+        QVERIFY2(top.find("from 2 to 5") != std::string::npos || top.find("[0, 5]") != std::string::npos, top.c_str());
+        QCOMPARE(levelPeriod(set.hierarchy, 1), 20);
+        QCOMPARE(levelPeriod(set.hierarchy, 2), 4);
+        QCOMPARE(levelPeriod(set.hierarchy, 3), 20); // 0 takes periods[0]
+        QCOMPARE(canonicalKey("bac.action.learning_rate"), std::string("levels[0].action.learning_rate"));
+        QCOMPARE(legacyKey("levels[2].gamma"), std::string("bac3.gamma"));
+        QCOMPARE(legacyKey("levels[3].gamma"), std::string("levels[3].gamma"));
+        QCOMPARE(legacyKey("hierarchy.periods[1]"), std::string("hierarchy.period3"));
+        QCOMPARE(canonicalKey("hierarchy.periods"), std::string("hierarchy.periods"));
+        QCOMPARE(parameterPointer("levels[1].model.train_steps"), std::string("/levels/1/model/train_steps"));
+    }
+
+    void theDockShowsWhatTheTableSays()
+    {
+        // Which keys the Parameters dock shows, and under which label, is the parameter table's.
+        auto shown = [](const Config& c) {
+            std::set<std::string> keys;
+            for (const auto& p : parameterTable())
+                if (p.inPanel && p.inPanel(c)) {
+                    keys.insert(p.key);
+                    if (p.label.empty())
+                        keys.insert("no label: " + p.key);
+                }
+            return keys;
+        };
+        const std::set<std::string> one = shown(Config{});
+        QVERIFY(one.count("levels[0].gamma") && one.count("levels[0].action.momentum") && one.count("plant.servo_rate_hz"));
+        QVERIFY(!one.count("levels[1].gamma") && !one.count("ri.k1") && !one.count("hierarchy.periods[0]"));
+        Config four = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/four-level-cascade.json");
+        setParameter(four, "ri.mode", "critic");
+        const std::set<std::string> many = shown(four);
+        for (const char* key : {"levels[3].gamma", "levels[3].noise", "levels[3].critic.learning_rate", "levels[1].model.random_action",
+                                "hierarchy.periods[2]", "ri.k1", "ri.gain"})
+            QVERIFY2(many.count(key), key);
+        for (const char* key : {"levels[4].gamma", "hierarchy.periods[3]", "levels[3].action.momentum", "levels[3].model.random_action",
+                                "ri.diversity", "levels[0].role"})
+            QVERIFY2(!many.count(key), key);
+        for (const auto& k : many)
+            QVERIFY2(k.rfind("no label: ", 0) != 0, k.c_str());
+        QCOMPARE(findParameter("bac2.gamma")->label, std::string("Discount γ"));
+        QCOMPARE(findParameter("hierarchy.periods[3]")->label, std::string("Period of level 5"));
     }
 
     void unknownKeyListsValidKeys()
@@ -107,7 +208,7 @@ private slots:
     {
         Config c;
         setParameter(c, "bac.gamma", "0.9");
-        QCOMPARE(c.bac.gamma, 0.9);
+        QCOMPARE(c.levels[0].gamma, 0.9);
         setParameter(c, "architecture", "direct");
         QVERIFY(c.architecture == Architecture::Direct);
         auto msg = errorOf([&] { setParameter(c, "bac.gamma", "0.9x"); });
@@ -116,7 +217,7 @@ private slots:
         QVERIFY2(msg.find("[0, 0.9999]") != std::string::npos, msg.c_str());
         msg = errorOf([&] { setParameter(c, "nope", "1"); });
         QVERIFY2(msg.find("unknown key 'nope'") != std::string::npos, msg.c_str());
-        QCOMPARE(c.bac.gamma, 0.9); // failed edits leave the value alone
+        QCOMPARE(c.levels[0].gamma, 0.9); // failed edits leave the value alone
     }
 
     void roundTripThroughJson()
@@ -125,7 +226,7 @@ private slots:
         c.description = "round trip";
         c.architecture = Architecture::Direct;
         c.plant.servo_rate_hz = 17.0;
-        c.bac.model.epochs = 3;
+        c.levels[0].model.epochs = 3;
         c.experiment.seed = 123456789;
         const Config d = configFromJson(configToJson(c));
         QCOMPARE(configToJson(d).dump(), configToJson(c).dump());
@@ -156,16 +257,6 @@ private slots:
     void paperPresetsChangeOnlyTheStatedChoices()
     {
         const std::filesystem::path dir = std::filesystem::path(HBAC_SOURCE_DIR) / "presets";
-        // Every leaf of a config as "a.b.c" -> value.
-        std::function<void(const nlohmann::json&, const std::string&, std::map<std::string, nlohmann::json>&)> flat
-            = [&flat](const nlohmann::json& j, const std::string& prefix, std::map<std::string, nlohmann::json>& out) {
-                  if (!j.is_object()) {
-                      out[prefix] = j;
-                      return;
-                  }
-                  for (auto it = j.begin(); it != j.end(); ++it)
-                      flat(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
-              };
         int n = 0;
         for (const auto& e : std::filesystem::directory_iterator(dir / "paper")) {
             const std::string file = e.path().filename().string();
@@ -178,34 +269,36 @@ private slots:
             QCOMPARE(paper.plant.servo_rate_hz, ours.plant.servo_rate_hz);
             QCOMPARE(paper.experiment.max_trials, paper.architecture == Architecture::Direct ? 3000 : 1200);
             QCOMPARE(paper.experiment.success_steps, 20000);
-            QCOMPARE(paper.bac.action.learning_rate, 0.01);
-            QCOMPARE(paper.bac.critic.learning_rate, 0.02);
-            QCOMPARE(paper.bac.model.train_steps, 1000);
-            QCOMPARE(paper.bac.action.hidden, 7);
-            QCOMPARE(paper.bac.critic.hidden, 7);
-            QCOMPARE(paper.bac.model.net.hidden, 7);
+            QCOMPARE(paper.levels[0].action.learning_rate, 0.01);
+            QCOMPARE(paper.levels[0].critic.learning_rate, 0.02);
+            QCOMPARE(paper.levels[0].model.train_steps, 1000);
+            QCOMPARE(paper.levels[0].action.hidden, 7);
+            QCOMPARE(paper.levels[0].critic.hidden, 7);
+            QCOMPARE(paper.levels[0].model.net.hidden, 7);
             QCOMPARE(paper.hierarchy.levels, 1);
             // What differs: the plainest choice where the paper is silent, and nothing else.
             std::map<std::string, nlohmann::json> a, b;
-            flat(configToJson(paper), "", a);
-            flat(configToJson(ours), "", b);
+            for (const auto& [key, value] : configLeaves(configToJson(paper)))
+                a[key] = value;
+            for (const auto& [key, value] : configLeaves(configToJson(ours)))
+                b[key] = value;
             std::set<std::string> changed;
             for (const auto& [key, value] : a)
                 if (b.at(key) != value)
                     changed.insert(key);
-            std::set<std::string> stated{"description", "bac.critic.init.input_weight", "bac.saturation_penalty",
+            std::set<std::string> stated{"description", "levels[0].critic.init.input_weight", "levels[0].saturation_penalty",
                                          "start.x", "start.x_dot", "start.theta_deg", "start.theta_dot"};
             if (paper.architecture == Architecture::Indirect) {
-                stated.insert("bac.model.epochs");
-                stated.insert("bac.model.output_scale");
+                stated.insert("levels[0].model.epochs");
+                stated.insert("levels[0].model.output_scale");
             }
             QCOMPARE(changed, stated);
-            QCOMPARE(paper.bac.critic.init.input_weight, paper.bac.action.init.input_weight);
-            QCOMPARE(paper.bac.saturation_penalty, 0.0);
+            QCOMPARE(paper.levels[0].critic.init.input_weight, paper.levels[0].action.init.input_weight);
+            QCOMPARE(paper.levels[0].saturation_penalty, 0.0);
             QCOMPARE(paper.start.x + paper.start.x_dot + paper.start.theta_deg + paper.start.theta_dot, 0.0);
             if (paper.architecture == Architecture::Indirect) {
-                QCOMPARE(paper.bac.model.epochs, 1);
-                QCOMPARE(paper.bac.model.output_scale, 1.0);
+                QCOMPARE(paper.levels[0].model.epochs, 1);
+                QCOMPARE(paper.levels[0].model.output_scale, 1.0);
             }
             ++n;
         }
@@ -326,11 +419,11 @@ private slots:
         } catch (const ConfigError& e) {
             QVERIFY2(std::string(e.what()).find("102000000 pretraining steps") != std::string::npos, e.what());
         }
-        QCOMPARE(c.bac.model.epochs, 49);
+        QCOMPARE(c.levels[0].model.epochs, 49);
         Config h = configFromJson(nlohmann::json{{"hierarchy", {{"levels", 2}}}});
         setParameter(h, "bac.model.train_steps", "10000000");
         setParameter(h, "bac.model.epochs", "10000");
-        QCOMPARE(h.bac.model.train_steps, 10000000);
+        QCOMPARE(h.levels[0].model.train_steps, 10000000);
         // A hierarchy's model phase keeps at most kMaxModelSamples for replay, however long it
         // runs: past the bound the saved state holds no more.
         setParameter(h, "phases.switching", "budget");
@@ -355,7 +448,9 @@ private slots:
                  "`hbac-cli keys --markdown > docs/preset-reference.md`");
         for (const auto& p : parameterTable()) {
             QVERIFY2(!p.doc.empty(), p.key.c_str());
-            QVERIFY(ss.str().find("`" + p.key + "`") != std::string::npos);
+            // A level's keys are documented once, as levels[i].*.
+            const std::string shown = p.key.compare(0, 7, "levels[") == 0 ? "levels[i]" + p.key.substr(p.key.find(']') + 1) : p.key;
+            QVERIFY2(ss.str().find("`" + shown + "`") != std::string::npos, shown.c_str());
         }
     }
 };

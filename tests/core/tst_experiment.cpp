@@ -176,7 +176,7 @@ private slots:
         QVERIFY(std::abs(e.plant().tau() - 1.0 / 17.0) < 1e-15);
         QVERIFY(!e.setParameter("bac.critic.hidden", "3"));
         QVERIFY(!e.setParameter("architecture", "indirect"));
-        QCOMPARE(e.config().bac.critic.hidden, 7);
+        QCOMPARE(e.config().levels[0].critic.hidden, 7);
         for (int i = 0; i < 500 && !e.finished(); ++i)
             e.step();
     }

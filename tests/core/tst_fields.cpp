@@ -102,7 +102,7 @@ private slots:
                 a.step();
         QCOMPARE(a.phaseIndex(), 0);
         Config ri = preset("ri-two-plans.json");
-        ri.bac.noise_hold = 5;
+        ri.levels[0].noise_hold = 5;
         HierarchicalBac b(ri, 2);
         while (!b.finished() && (b.phaseIndex() < 1 || b.totalTrials() < 3 || b.level(0).bac->state().holdLeft == 0))
             b.step();
@@ -120,7 +120,7 @@ private slots:
     void everyKeyOfASingleLevelsStateIsWrittenReadAndNamed()
     {
         Config c = preset("table1-case1-indirect-50hz.json");
-        c.bac.model.train_steps = 400;
+        c.levels[0].model.train_steps = 400;
         Experiment e(c, 5);
         for (int i = 0; i < 2000; ++i)
             e.step();

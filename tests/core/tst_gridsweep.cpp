@@ -196,7 +196,7 @@ private slots:
                 QCOMPARE(o["plant_steps_to_success"].is_null(), !res.success);
                 if (name != "top") {
                     QCOMPARE(cc.hierarchy.levels, 1);
-                    QCOMPARE(cc.bac.noise_hold, name == "explore" ? s.base.hierarchy.period : 1);
+                    QCOMPARE(cc.levels[0].noise_hold, name == "explore" ? s.base.hierarchy.periods[0] : 1);
                     QCOMPARE(o["budget"].get<std::int64_t>(), r["steps"].get<std::int64_t>()); // a hierarchy's plant steps
                     QVERIFY(o["plant_steps"].get<std::int64_t>() <= o["budget"].get<std::int64_t>());
                     // A failed flat run used its whole budget, or its trial limit.
@@ -259,7 +259,7 @@ private slots:
     {
         GridSweepSpec s = spec("ri-balance.json", 2);
         s.base.phases.control_budget_steps = 30000;
-        s.base.bac2.model.train_steps = 20000;
+        s.base.levels[1].model.train_steps = 20000;
         s.base.phases.top_max_trials = 60;
         s.controls = {"induction", "top"};
         const json out = runGridSweep(s, 2);
@@ -323,9 +323,9 @@ private slots:
         QCOMPARE(flat.hierarchy.levels, 1);
         QCOMPARE(flat.experiment.max_steps, 123456);
         QCOMPARE(flat.plant.servo_rate_hz, cascade.plant.servo_rate_hz);
-        QCOMPARE(flat.bac.gamma, Config{}.bac.gamma); // Table 1's learner, not the tracking level's
-        QVERIFY(flat.bac.role == Config{}.bac.role);
-        QCOMPARE(controlConfig(cascade, "explore", 10).bac.noise_hold, cascade.hierarchy.period);
+        QCOMPARE(flat.levels[0].gamma, Config{}.levels[0].gamma); // Table 1's learner, not the tracking level's
+        QVERIFY(flat.levels[0].role == Config{}.levels[0].role);
+        QCOMPARE(controlConfig(cascade, "explore", 10).levels[0].noise_hold, cascade.hierarchy.periods[0]);
         const Config ri = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/ri-indirect.json");
         QVERIFY(controlConfig(ri, "induction", 0).ri.induction.mode == InductionMode::Off);
         QCOMPARE(applicableControls(ri), (std::vector<std::string>{"top", "induction", "flat", "explore"}));

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <set>
 
 using namespace hbac;
@@ -45,7 +46,7 @@ private slots:
     {
         const Config automatic = preset("roles-auto.json");
         QVERIFY(automatic.hierarchy.roles == RoleChoice::Auto);
-        QVERIFY(automatic.bac.role == LevelRole::Auto);
+        QVERIFY(automatic.levels[0].role == LevelRole::Auto);
         QVERIFY(roleFromTimeConstants(automatic) == LevelRole::TrackTheta);
         HierarchicalBac a(automatic, 3), b(preset("table2-indirect-erl.json"), 3);
         QVERIFY(a.level(0).role == LevelRole::TrackTheta && a.level(1).role == LevelRole::External);
@@ -148,7 +149,7 @@ private slots:
     void periodNIsRespected()
     {
         Config c = preset("table2-indirect-erl.json");
-        c.hierarchy.period = 10;
+        c.hierarchy.periods[0] = 10;
         HierarchicalBac h(c, 3);
         QCOMPARE(h.level(1).period, 10);
         runToPhase(h, 1); // phase II: random plans from above, every N steps
@@ -461,7 +462,7 @@ private slots:
         // A plan weight of its own: the same draws, rescaled to [-pw, pw].
         setParameter(with, "bac.action.init.plan_weight", "2");
         HierarchicalBac d(with, 5);
-        const double a0 = without.bac.action.init.input_weight;
+        const double a0 = without.levels[0].action.init.input_weight;
         const auto& wd = d.level(0).bac->actionNetwork().net().weights();
         for (Eigen::Index j = 0; j < wd.W.rows(); ++j)
             QVERIFY(std::abs(wd.W(j, kStates) - wb.W(j, kStates) * 2.0 / a0) < 1e-15);
@@ -475,7 +476,7 @@ private slots:
         runToPhase(h, 2);
         const auto& p = h.phases();
         QCOMPARE(p[0].endedBy, std::string("criterion")); // validation error stopped improving
-        QVERIFY(p[0].steps < c.bac.model.train_steps);
+        QVERIFY(p[0].steps < c.levels[0].model.train_steps);
         QVERIFY(p[0].modelError < 0.05);
         QCOMPARE(p[1].endedBy, std::string("criterion")); // K tracking trials in a row
         QVERIFY(p[1].success);
@@ -486,7 +487,7 @@ private slots:
     {
         Config c = preset("table2-indirect-erl.json");
         c.phases.switching = PhaseSwitching::Budget;
-        c.bac.model.train_steps = 3000;
+        c.levels[0].model.train_steps = 3000;
         c.phases.control_budget_trials = 25;
         HierarchicalBac h(c, 5);
         runToPhase(h, 2);
@@ -586,12 +587,12 @@ private slots:
     {
         Config c = preset("table2-indirect-erl.json");
         c.hierarchy.levels = 3;
-        c.hierarchy.period = 5;
+        c.hierarchy.periods[0] = 5;
         HierarchicalBac h(c, 7);
         QCOMPARE(h.levelCount(), 3);
         QCOMPARE(h.phases().size(), std::size_t(6));
         QCOMPARE(h.phases()[5].name, std::string("VI"));
-        QCOMPARE(h.level(2).period, 25); // hierarchy.period3 = 0: N * N
+        QCOMPARE(h.level(2).period, 25); // hierarchy.periods[1] = 0: N * N
         QVERIFY(h.level(1).role == LevelRole::TrackXDot);
         QVERIFY(h.level(2).role == LevelRole::External);
         QCOMPARE(static_cast<IndirectBac&>(*h.level(1).bac).action().net().inputs(), 5);
@@ -605,6 +606,61 @@ private slots:
         for (int i = 0; i < 2000 && !h.finished(); ++i)
             h.step();
         QVERIFY(h.phases()[5].steps > 0);
+    }
+
+    void sixLevelsRunEveryPhaseAndResumeExactly()
+    {
+        // The most levels a configuration takes: each a phase for its model and one for its
+        // control, named I-XII, each level slower than the one below by its own period.
+        Config c = preset("table2-indirect-erl.json");
+        setParameter(c, "hierarchy.levels", "6");
+        const int periods[] = {4, 3, 2, 0, 2};
+        for (int k = 0; k < 5; ++k)
+            setParameter(c, "hierarchy.periods[" + std::to_string(k) + "]", std::to_string(periods[k]));
+        setParameter(c, "phases.zero_level", "4");
+        for (int i = 0; i < 6; ++i)
+            setParameter(c, "levels[" + std::to_string(i) + "].model.train_steps", "300");
+        setParameter(c, "phases.switching", "budget");
+        setParameter(c, "phases.control_budget_trials", "3");
+        setParameter(c, "phases.top_max_trials", "3");
+        HierarchicalBac h(c, 11);
+        QCOMPARE(h.levelCount(), 6);
+        QCOMPARE(h.phases().size(), std::size_t(12));
+        QCOMPARE(h.phases()[11].name, std::string("XII"));
+        QCOMPARE(h.phases()[11].level, 5);
+        const int want[] = {1, 4, 12, 24, 96, 192}; // the fourth period 0 takes the first, 4
+        for (int i = 0; i < 6; ++i)
+            QCOMPARE(h.level(i).period, want[i]);
+        QVERIFY(h.level(0).role == LevelRole::TrackTheta);
+        for (int i = 1; i < 5; ++i)
+            QVERIFY(h.level(i).role == LevelRole::TrackXDot);
+        QVERIFY(h.level(5).role == LevelRole::External);
+        QCOMPARE(static_cast<IndirectBac&>(*h.level(5).bac).action().net().inputs(), 4);
+        QCOMPARE(static_cast<IndirectBac&>(*h.level(4).bac).action().net().inputs(), 5);
+        // Run to the end, saving in the middle of phase X; the resumed run is the same run.
+        std::optional<nlohmann::json> saved;
+        std::int64_t savedAt = 0, k = 0;
+        std::vector<std::string> seen;
+        while (!h.finished() && k < 2000000) {
+            h.step();
+            ++k;
+            if (seen.empty() || seen.back() != h.currentPhase().name)
+                seen.push_back(h.currentPhase().name);
+            if (!saved && h.currentPhase().name == "X" && h.phases()[9].steps > 50) {
+                saved = h.saveState();
+                savedAt = k;
+            }
+        }
+        QVERIFY(h.finished());
+        QCOMPARE(seen.back(), std::string("XII"));
+        QCOMPARE(seen.size(), std::size_t(12));
+        QVERIFY(saved.has_value());
+        HierarchicalBac resumed(c, 11);
+        resumed.restoreState(*saved);
+        for (std::int64_t j = savedAt; j < k; ++j)
+            resumed.step();
+        QVERIFY(resumed.finished());
+        QCOMPARE(resumed.saveState(), h.saveState());
     }
 
     void sameSeedSameRun()

@@ -254,7 +254,7 @@ private slots:
         QCOMPARE(h.roleCost(0, s), withPlan); // the plan does not enter the reinforcement
         QCOMPARE(withPlan, reinforcement(c.reinforcement, s, false));
         QCOMPARE(c.phases.plan_range, 0.3);
-        QCOMPARE(c.bac2.model.random_action, 0.7);
+        QCOMPARE(c.levels[1].model.random_action, 0.7);
         QCOMPARE(c.phases.top_max_trials, 700);
     }
 
@@ -278,14 +278,14 @@ private slots:
         // Sizes apply on reset: the running networks keep theirs.
         QVERIFY(!h.setParameter("bac.action.hidden", "9"));
         QCOMPARE(h.level(0).bac->actionNetwork().net().hidden(), 7);
-        QCOMPARE(h.configForReset().bac.action.hidden, 9);
+        QCOMPARE(h.configForReset().levels[0].action.hidden, 9);
         // A second edit that applies on reset keeps the first; a live one after them joins both.
         QVERIFY(!h.setParameter("bac.critic.hidden", "5"));
         QVERIFY(h.setParameter("bac.noise", "0.2"));
-        QCOMPARE(h.configForReset().bac.action.hidden, 9);
-        QCOMPARE(h.configForReset().bac.critic.hidden, 5);
-        QCOMPARE(h.configForReset().bac.noise, 0.2);
-        QCOMPARE(h.config().bac.action.hidden, 7);
+        QCOMPARE(h.configForReset().levels[0].action.hidden, 9);
+        QCOMPARE(h.configForReset().levels[0].critic.hidden, 5);
+        QCOMPARE(h.configForReset().levels[0].noise, 0.2);
+        QCOMPARE(h.config().levels[0].action.hidden, 7);
         QVERIFY_THROWS_EXCEPTION(ConfigError, h.setParameter("ri.k1", "-1"));
         QCOMPARE(h.level(0).bac->actionNetwork().inductionParams.k1, 0.7);
         for (int i = 0; i < 3000 && !h.finished(); ++i)
@@ -297,9 +297,9 @@ private slots:
     {
         Config c = riPreset();
         c.hierarchy.plans = 2;
-        c.bac.model.train_steps = 2000;
+        c.levels[0].model.train_steps = 2000;
         c.phases.control_budget_trials = 60;
-        c.bac2.model.train_steps = 4000;
+        c.levels[1].model.train_steps = 4000;
         c.phases.top_max_trials = 5;
         HierarchicalBac h(c, 2);
         QCOMPARE(h.level(0).plans, 2);

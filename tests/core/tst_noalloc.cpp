@@ -148,8 +148,8 @@ private slots:
         c.phases.control_budget_steps = 1000000000;
         c.phases.switching = hbac::PhaseSwitching::Budget;
         if (levels > 1) { // model phases end when the test advances them
-            c.bac.model.train_steps = 100000000;
-            c.bac2.model.train_steps = 100000000;
+            c.levels[0].model.train_steps = 100000000;
+            c.levels[1].model.train_steps = 100000000;
         }
         auto run = hbac::makeRun(c, 1);
         run->finishPretraining(); // its own check below
@@ -177,7 +177,7 @@ private slots:
         hbac::Config c;
         auto run = hbac::makeRun(c, 1);
         const std::int64_t left = run->pretrainingLeft();
-        QCOMPARE(left, std::int64_t(c.bac.model.train_steps) * (1 + c.bac.model.epochs));
+        QCOMPARE(left, std::int64_t(c.levels[0].model.train_steps) * (1 + c.levels[0].model.epochs));
         const double perStep = allocationsPerStep(*run, 20000); // samples, then updates
         QCOMPARE(run->pretrainingLeft(), left - 20000);
         QCOMPARE(run->totalSteps(), std::int64_t(0));

@@ -111,7 +111,7 @@ private slots:
         const Config table2 = loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/table2-indirect-erl.json");
         // A budget the learner spends before it succeeds: the run ends inside a trial.
         const Config c = controlConfig(table2, control.toStdString(), 9000 + 777 * seed);
-        QCOMPARE(c.bac.noise_hold, control == "explore" ? 40 : 1);
+        QCOMPARE(c.levels[0].noise_hold, control == "explore" ? 40 : 1);
         Trainer t(c, static_cast<std::uint64_t>(seed));
         runOn(t);
         QVERIFY(!t.result().success);
@@ -150,7 +150,7 @@ private:
         // The Indirect single level's pretraining comes first, one step per sample and update.
         const std::int64_t pretraining = straight.run().pretrainingLeft();
         QCOMPARE(pretraining, c.hierarchy.levels == 1 && c.architecture == Architecture::Indirect
-                     ? std::int64_t(c.bac.model.train_steps) * (1 + c.bac.model.epochs) : 0);
+                     ? std::int64_t(c.levels[0].model.train_steps) * (1 + c.levels[0].model.epochs) : 0);
         std::vector<std::int64_t> inside, insideLast, phaseStarts;
         const int lastPhase = static_cast<int>(straight.run().phases().size()) - 1;
         while (!straight.finished()) {
@@ -185,8 +185,8 @@ private:
                     points.insert(k);
         }
         if (pretraining > 0) { // inside the pretraining (its samples, its passes), and just after
-            points.insert(pick(1, c.bac.model.train_steps));
-            points.insert(pick(c.bac.model.train_steps + 1, pretraining - 1));
+            points.insert(pick(1, c.levels[0].model.train_steps));
+            points.insert(pick(c.levels[0].model.train_steps + 1, pretraining - 1));
             points.insert(pretraining);
         }
         if (c.hierarchy.levels > 1) {

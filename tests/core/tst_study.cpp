@@ -70,7 +70,7 @@ private slots:
             QCOMPARE(l.config.experiment.max_trials, 10'000'000);
             QCOMPARE(l.config.phases.top_max_trials, 10'000'000);
         }
-        QCOMPARE(s.learners[1].config.hierarchy.period, 20);
+        QCOMPARE(s.learners[1].config.hierarchy.periods[0], 20);
         QCOMPARE(s.learners[0].config.hierarchy.levels, 1);
         const StudySpec q = quickStudy(parse(smallSpec()));
         QCOMPARE(q.lastSeed, std::uint64_t(2));

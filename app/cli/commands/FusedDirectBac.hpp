@@ -31,17 +31,17 @@ public:
         : c_(c), plant_(c.plant), init_(hbac::Rng::mix(seed, 1)), noise_(hbac::Rng::mix(seed, 2)),
           start_(hbac::Rng::mix(seed, 3))
     {
-        if (c.architecture != hbac::Architecture::Direct || c.hierarchy.levels != 1 || c.bac.action.hidden != kHidden
-            || c.bac.critic.hidden != kHidden || c.bac.noise_hold != 1 || c.phases.top_policy != hbac::TopPolicy::Learn)
+        if (c.architecture != hbac::Architecture::Direct || c.hierarchy.levels != 1 || c.levels[0].action.hidden != kHidden
+            || c.levels[0].critic.hidden != kHidden || c.levels[0].noise_hold != 1 || c.phases.top_policy != hbac::TopPolicy::Learn)
             throw std::invalid_argument("FusedDirectBac: only the bench's configuration");
-        action_.init(init_, c.bac.action.init);
-        critic_.init(init_, c.bac.critic.init);
+        action_.init(init_, c.levels[0].action.init);
+        critic_.init(init_, c.levels[0].critic.init);
         startTrial();
     }
 
     void step()
     {
-        const hbac::BacParams& p = c_.bac;
+        const hbac::BacParams& p = c_.levels[0];
         if (!cached_) { // the engine's act(): the action at this input unless learn() left it
             scale(state_, in_);
             action_.forward(in_);

@@ -19,12 +19,14 @@
 
 namespace hbac {
 
-/// Format 4: the configuration, every key of it, and the run's State (Run::saveState), with each
+/// Format 5: the configuration, every key of it, with the levels as a list (levels[i].*,
+/// hierarchy.periods), and the run's State (Run::saveState), with each
 /// BAC's last input and actions, each level's place and role, the preset's name and (one level)
 /// how far the model's pretraining has run. Read strictly: an unknown key anywhere, a missing
-/// configuration key or a seed above 2^53 is refused. Format 1, 2 and 3 files still load (format
-/// 2's runs were saved after pretraining; keys added since take their defaults).
-inline constexpr int kAgentFormatVersion = 4;
+/// configuration key or a seed above 2^53 is refused. Format 1 to 4 files still load (format
+/// 2's runs were saved after pretraining; keys added since take their defaults; format 4 names
+/// the first three levels bac, bac2 and bac3, and must state every key it had).
+inline constexpr int kAgentFormatVersion = 5;
 
 class AgentError : public std::runtime_error {
 public:

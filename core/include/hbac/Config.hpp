@@ -17,6 +17,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -125,11 +126,15 @@ struct StartParams {
     double theta_dot = 0.1;
 };
 
+/// The most levels a hierarchy may have.
+inline constexpr int kMaxLevels = 6;
+
 /// The hierarchy of Sec. 4.
 struct HierarchyParams {
     int levels = 1;              ///< 1: single-level BAC (Table 1); 2: two-level BAC (Table 2)
-    int period = 40;             ///< N: steps of the level below per step of a level
-    int period3 = 0;             ///< N_2: steps of level 2 per step of level 3 (0: period)
+    /// periods[k]: steps of level k+1 per step of level k+2 (1-based levels); periods[0] is the
+    /// paper's N, and an entry of 0 above it takes periods[0].
+    std::array<int, kMaxLevels - 1> periods{40, 0, 0, 0, 0};
     int plans = 1;               ///< n_p: components of a plan
     double plan_angle_deg = 4.0; ///< theta_plan for Y = 1 (role track_theta)
     double plan_speed = 0.5;     ///< cart velocity for Y = 1 (role track_x_dot)
@@ -194,6 +199,15 @@ struct Lesson {
     const LessonStep* forPhase(const std::string& phase) const;
 };
 
+/// Each level's BAC parameters: level 1's defaults, then upperLevelDefaults() above it.
+inline std::array<BacParams, kMaxLevels> defaultLevels()
+{
+    std::array<BacParams, kMaxLevels> l;
+    for (std::size_t i = 1; i < l.size(); ++i)
+        l[i] = upperLevelDefaults();
+    return l;
+}
+
 struct Config {
     std::string description;
     Lesson lesson;
@@ -201,9 +215,9 @@ struct Config {
     CartPoleParams plant{};
     ReinforcementParams reinforcement{};
     InputScaling inputs{};
-    BacParams bac{};  ///< level 1 (the only level of a single-level BAC)
-    BacParams bac2 = upperLevelDefaults(); ///< level 2
-    BacParams bac3 = upperLevelDefaults(); ///< level 3
+    /// levels[0] is level 1 (the only level of a single-level BAC); keys levels[i].*, with the
+    /// aliases bac.*, bac2.* and bac3.* for the first three (canonicalKey).
+    std::array<BacParams, kMaxLevels> levels = defaultLevels();
     HierarchyParams hierarchy{};
     PhaseParams phases{};
     RiParams ri{};
@@ -234,12 +248,36 @@ struct ParamInfo {
     /// roles, seeds), which applies on reset. The one place that says so: appliesLive, the engines,
     /// the preset reference and the workbench all read it.
     bool live = true;
+    /// What the workbench calls it ("Discount γ"); empty: words made from the key.
+    std::string label{};
+    /// Whether the workbench's Parameters dock shows it for a configuration (empty: never). The
+    /// dock groups it by its key's prefix (the plant, each level, Response Induction, ...).
+    std::function<bool(const Config&)> inPanel{};
 };
 
-/// The BAC parameters of level i (0-based: bac, bac2, bac3).
+/// The BAC parameters of level i (0-based).
 const BacParams& levelParams(const Config& c, int i);
+/// Steps of level i-1 per step of level i (0-based, i >= 1): hierarchy.periods[i-1], an entry of
+/// 0 taking periods[0].
+int levelPeriod(const HierarchyParams& h, int i);
+
+/// The table's spelling of a key. The keys of formats 1-4 are aliases: bac.*, bac2.* and bac3.*
+/// are levels[0].*, levels[1].* and levels[2].*; hierarchy.period and hierarchy.period3 are
+/// hierarchy.periods[0] and hierarchy.periods[1]. Any other key is returned as it is.
+std::string canonicalKey(const std::string& key);
+/// The alias of formats 1-4 for a canonical key, or the key itself when it has none.
+std::string legacyKey(const std::string& key);
+/// The JSON pointer of a key: "levels[1].gamma" is "/levels/1/gamma".
+std::string parameterPointer(const std::string& key);
+/// The leaves of a preset or configuration object (nested objects, arrays for levels and
+/// periods, or dotted keys), each under its canonical key, in the order given. Throws
+/// ConfigError for a lesson-free value that is not an object.
+std::vector<std::pair<std::string, nlohmann::json>> configLeaves(const nlohmann::json& j);
 
 const std::vector<ParamInfo>& parameterTable();
+/// The keys of one level as the preset reference documents them, once for every level:
+/// levels[i].*, reading and writing level 1.
+const std::vector<ParamInfo>& levelReferenceRows();
 const ParamInfo* findParameter(const std::string& key);
 
 /// Applies a JSON object (nested objects or dotted keys) on top of `base`. Throws ConfigError.

@@ -57,7 +57,7 @@ std::vector<std::vector<std::pair<std::string, std::string>>> expandGrid(const s
 /// - `flat`: Table 1's single-level learner (the defaults of `bac`) on the preset's plant,
 ///   architecture, reinforcement, inputs, starts and success criterion, with the plant steps of
 ///   the hierarchy's run on that seed as its budget (experiment.max_steps);
-/// - `explore`: `flat` with its exploration noise held for N = hierarchy.period steps
+/// - `explore`: `flat` with its exploration noise held for N = hierarchy.periods[0] steps
 ///   (bac.noise_hold);
 /// - `level=K`: level K's plan held at zero (K = hierarchy.levels: the same as `top`);
 /// - `KEY=VALUE` (any other key): the same run with that one parameter changed.
