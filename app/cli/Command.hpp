@@ -15,14 +15,14 @@ struct Command {
     std::function<int()> run;  ///< runs it with the options as parsed
 };
 
-/// The subcommand `name` of `app`: `addOptions` adds its options and help, each bound to a field
-/// of an Options of its own, and `run` runs it with them as parsed.
+/// The subcommand `name` of `app`: `addOptions` adds its description, options and help, each
+/// option bound to a field of an Options of its own, and `run` runs it with them as parsed.
 template <class Options>
-Command makeCommand(CLI::App& app, const std::string& name, const std::string& description,
-                    void (*addOptions)(CLI::App&, Options&), int (*run)(const Options&))
+Command makeCommand(CLI::App& app, const std::string& name, void (*addOptions)(CLI::App&, Options&),
+                    int (*run)(const Options&))
 {
     auto options = std::make_shared<Options>();
-    CLI::App* sub = app.add_subcommand(name, description);
+    CLI::App* sub = app.add_subcommand(name);
     addOptions(*sub, *options);
     return Command{sub, [options, run] { return run(*options); }};
 }

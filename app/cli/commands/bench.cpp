@@ -152,6 +152,7 @@ int cmdBench(const BenchOptions& o)
 /// The options of `hbac-cli bench` and their help.
 void benchOptions(CLI::App& s, BenchOptions& o)
 {
+    s.description("Learning steps per second on one core for the Direct and Indirect BAC");
     addNumber(s, "--seconds", o.seconds, numbersUpTo(0.0, true, 600.0, "seconds"),
               "time measured in all, default 5")
         ->type_name("S");
@@ -162,13 +163,6 @@ void benchOptions(CLI::App& s, BenchOptions& o)
 
 } // namespace
 
-Command addBench(CLI::App& app)
-{
-    return makeCommand<BenchOptions>(
-        app, "bench",
-        "Learning steps per second on one core for the "
-        "Direct and Indirect BAC",
-        benchOptions, cmdBench);
-}
+Command addBench(CLI::App& app) { return makeCommand(app, "bench", benchOptions, cmdBench); }
 
 } // namespace cli

@@ -48,6 +48,7 @@ int cmdEvaluate(const EvaluateOptions& o)
 /// The options of `hbac-cli evaluate` and their help.
 void evaluateOptions(CLI::App& s, EvaluateOptions& o)
 {
+    s.description("Run a saved agent frozen and print steps_balanced and failed as JSON");
     s.add_option("--agent", o.agent, "an agent saved by train --save-agent")
         ->type_name("FILE")
         ->required();
@@ -66,13 +67,6 @@ void evaluateOptions(CLI::App& s, EvaluateOptions& o)
 
 } // namespace
 
-Command addEvaluate(CLI::App& app)
-{
-    return makeCommand<EvaluateOptions>(
-        app, "evaluate",
-        "Run a saved agent frozen and print "
-        "steps_balanced and failed as JSON",
-        evaluateOptions, cmdEvaluate);
-}
+Command addEvaluate(CLI::App& app) { return makeCommand(app, "evaluate", evaluateOptions, cmdEvaluate); }
 
 } // namespace cli

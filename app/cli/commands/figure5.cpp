@@ -139,6 +139,8 @@ int cmdFigure5(const Figure5Options& o)
 /// The options of `hbac-cli figure5` and their help.
 void figure5Options(CLI::App& s, Figure5Options& o)
 {
+    s.description("Draw Figure 5: delta_i and steps per trial in phase II, in bins, for a few "
+                  "seeds, and print what it shows as JSON");
     s.add_option("--preset", o.preset, std::string("a Response Induction preset: ") + kPresetHelp)
         ->type_name("FILE")
         ->required();
@@ -161,13 +163,6 @@ void figure5Options(CLI::App& s, Figure5Options& o)
 
 } // namespace
 
-Command addFigure5(CLI::App& app)
-{
-    return makeCommand<Figure5Options>(
-        app, "figure5",
-        "Draw Figure 5: delta_i and steps per trial in phase II, "
-        "in bins, for a few seeds, and print what it shows as JSON",
-        figure5Options, cmdFigure5);
-}
+Command addFigure5(CLI::App& app) { return makeCommand(app, "figure5", figure5Options, cmdFigure5); }
 
 } // namespace cli

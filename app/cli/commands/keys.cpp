@@ -25,17 +25,12 @@ int cmdKeys(const KeysOptions& o)
 /// The options of `hbac-cli keys` and their help.
 void keysOptions(CLI::App& s, KeysOptions& o)
 {
+    s.description("List every preset key with its range, unit and default");
     addFlag(s, "--markdown", o.markdown, "print the reference table (Markdown)");
 }
 
 } // namespace
 
-Command addKeys(CLI::App& app)
-{
-    return makeCommand<KeysOptions>(
-        app, "keys",
-        "List every preset key with its range, unit and default",
-        keysOptions, cmdKeys);
-}
+Command addKeys(CLI::App& app) { return makeCommand(app, "keys", keysOptions, cmdKeys); }
 
 } // namespace cli

@@ -43,6 +43,7 @@ int cmdMerge(const MergeOptions& o)
 /// The options of `hbac-cli merge` and their help.
 void mergeOptions(CLI::App& s, MergeOptions& o)
 {
+    s.description("Combine the outputs of sweep --shard 1/N ... N/N into the unsharded result");
     s.add_option("SHARD.json", o.shards, "the outputs of sweep --shard I/N, in any order")
         ->type_name("");
     addFile(s, "--out", o.out, "also write the merged result to FILE");
@@ -50,13 +51,6 @@ void mergeOptions(CLI::App& s, MergeOptions& o)
 
 } // namespace
 
-Command addMerge(CLI::App& app)
-{
-    return makeCommand<MergeOptions>(
-        app, "merge",
-        "Combine the outputs of sweep --shard 1/N ... N/N "
-        "into the unsharded result",
-        mergeOptions, cmdMerge);
-}
+Command addMerge(CLI::App& app) { return makeCommand(app, "merge", mergeOptions, cmdMerge); }
 
 } // namespace cli

@@ -110,6 +110,8 @@ int cmdReproduce(const ReproduceOptions& o, const char* argv0)
 /// The options of `hbac-cli reproduce` and their help.
 void reproduceOptions(CLI::App& s, ReproduceOptions& o)
 {
+    s.description("Run the paper's experiments and print ours beside the paper's, as Markdown (or "
+                  "JSON)");
     s.add_option("--table", o.table,
                  "which: Table 1, Table 2, the RI experiment or all, default all")
         ->type_name("1|2|ri|all")
@@ -123,13 +125,11 @@ void reproduceOptions(CLI::App& s, ReproduceOptions& o)
 
 } // namespace
 
-Command addReproduce(CLI::App& app)
+int runReproduce(const ReproduceOptions& o)
 {
-    return makeCommand<ReproduceOptions>(
-        app, "reproduce",
-        "Run the paper's experiments and print ours "
-        "beside the paper's, as Markdown (or JSON)",
-        reproduceOptions, [](const ReproduceOptions& o) { return cmdReproduce(o, g_argv0); });
+    return cmdReproduce(o, g_argv0);
 }
+
+Command addReproduce(CLI::App& app) { return makeCommand(app, "reproduce", reproduceOptions, runReproduce); }
 
 } // namespace cli

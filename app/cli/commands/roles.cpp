@@ -58,6 +58,8 @@ int cmdRoles(const RolesOptions& o)
 /// The options of `hbac-cli roles` and their help.
 void rolesOptions(CLI::App& s, RolesOptions& o)
 {
+    s.description("Find which state variables are fast and which slow, from random-action data "
+                  "(Sec. 6), as JSON");
     s.add_option("--preset", o.preset, std::string("the preset: ") + kPresetHelp)->type_name("FILE")->required();
     addRepeatable(s, "--set", o.set, "override a preset key by its dotted path (repeatable)")
         ->type_name("KEY=VALUE")
@@ -71,13 +73,6 @@ void rolesOptions(CLI::App& s, RolesOptions& o)
 
 } // namespace
 
-Command addRoles(CLI::App& app)
-{
-    return makeCommand<RolesOptions>(
-        app, "roles",
-        "Find which state variables are fast and which slow, "
-        "from random-action data (Sec. 6), as JSON",
-        rolesOptions, cmdRoles);
-}
+Command addRoles(CLI::App& app) { return makeCommand(app, "roles", rolesOptions, cmdRoles); }
 
 } // namespace cli

@@ -35,6 +35,7 @@ int cmdSimulate(const SimulateOptions& o)
 /// The options of `hbac-cli simulate` and their help.
 void simulateOptions(CLI::App& s, SimulateOptions& o)
 {
+    s.description("Plant only: print the cart-pole's states under given forces as CSV");
     hbac::CartPoleParams& p = o.plant;
     const hbac::CartPoleParams d;
     // The parameter table's ranges, as a preset's plant takes them.
@@ -91,13 +92,6 @@ void simulateOptions(CLI::App& s, SimulateOptions& o)
 
 } // namespace
 
-Command addSimulate(CLI::App& app)
-{
-    return makeCommand<SimulateOptions>(
-        app, "simulate",
-        "Plant only: print the cart-pole's states "
-        "under given forces as CSV",
-        simulateOptions, cmdSimulate);
-}
+Command addSimulate(CLI::App& app) { return makeCommand(app, "simulate", simulateOptions, cmdSimulate); }
 
 } // namespace cli

@@ -80,6 +80,8 @@ int cmdStudy(const StudyOptions& o)
 /// The options of `hbac-cli study` and their help.
 void studyOptions(CLI::App& s, StudyOptions& o)
 {
+    s.description("Run several learners on a grid of plant settings and seeds, each with the same "
+                  "step budget, and print the result as JSON");
     addFile(s, "--spec", o.spec, "the study: learners (preset and edits), grid, seeds, success, budget "
                                  "(presets/studies/time-scales.json, docs/results.md)");
     addFile(s, "--result", o.result, "instead of running: a study's output (merged or not), for its CSV, "
@@ -106,13 +108,6 @@ void studyOptions(CLI::App& s, StudyOptions& o)
 
 } // namespace
 
-Command addStudy(CLI::App& app)
-{
-    return makeCommand<StudyOptions>(
-        app, "study",
-        "Run several learners on a grid of plant settings and seeds, each "
-        "with the same step budget, and print the result as JSON",
-        studyOptions, cmdStudy);
-}
+Command addStudy(CLI::App& app) { return makeCommand(app, "study", studyOptions, cmdStudy); }
 
 } // namespace cli

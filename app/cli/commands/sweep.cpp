@@ -70,6 +70,8 @@ int cmdSweep(const SweepOptions& o)
 /// The options of `hbac-cli sweep` and their help.
 void sweepOptions(CLI::App& s, SweepOptions& o)
 {
+    s.description("Run one experiment per seed (and grid cell) in parallel and print the summary "
+                  "as JSON");
     s.add_option("--preset", o.preset, std::string("the preset: ") + kPresetHelp)
         ->type_name("FILE")
         ->required();
@@ -121,13 +123,6 @@ void sweepOptions(CLI::App& s, SweepOptions& o)
 
 } // namespace
 
-Command addSweep(CLI::App& app)
-{
-    return makeCommand<SweepOptions>(
-        app, "sweep",
-        "Run one experiment per seed (and grid cell) in "
-        "parallel and print the summary as JSON",
-        sweepOptions, cmdSweep);
-}
+Command addSweep(CLI::App& app) { return makeCommand(app, "sweep", sweepOptions, cmdSweep); }
 
 } // namespace cli

@@ -21,6 +21,7 @@ int cmdTable(const TableOptions& o)
 /// The options of `hbac-cli table` and their help.
 void tableOptions(CLI::App& s, TableOptions& o)
 {
+    s.description("Print a results table of the docs from the sweeps its spec names, as Markdown");
     addFile(s, "--spec", o.spec, "the table: header, rows of cells, each a text, a sweep (preset, edits, "
                                       "seeds) or a time-scale estimate with its format (docs/tables/)");
     addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024},
@@ -32,13 +33,6 @@ void tableOptions(CLI::App& s, TableOptions& o)
 
 } // namespace
 
-Command addTable(CLI::App& app)
-{
-    return makeCommand<TableOptions>(
-        app, "table",
-        "Print a results table of the docs from the sweeps its spec "
-        "names, as Markdown",
-        tableOptions, cmdTable);
-}
+Command addTable(CLI::App& app) { return makeCommand(app, "table", tableOptions, cmdTable); }
 
 } // namespace cli

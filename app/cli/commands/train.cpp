@@ -163,6 +163,7 @@ int cmdTrain(const TrainOptions& o)
 /// The options of `hbac-cli train` and their help.
 void trainOptions(CLI::App& s, TrainOptions& o)
 {
+    s.description("Run one experiment, or continue a saved agent, and print its result as JSON");
     s.add_option("--preset", o.preset,
                  std::string("the preset: ") + kPresetHelp + "; required unless --resume")
         ->type_name("FILE");
@@ -206,13 +207,6 @@ void trainOptions(CLI::App& s, TrainOptions& o)
 
 } // namespace
 
-Command addTrain(CLI::App& app)
-{
-    return makeCommand<TrainOptions>(
-        app, "train",
-        "Run one experiment, or continue a saved agent, and "
-        "print its result as JSON",
-        trainOptions, cmdTrain);
-}
+Command addTrain(CLI::App& app) { return makeCommand(app, "train", trainOptions, cmdTrain); }
 
 } // namespace cli
