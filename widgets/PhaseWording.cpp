@@ -59,7 +59,10 @@ QString phaseDescription(const Config& c, const std::vector<LevelRole>& roles, c
         d = lv + " action and critic learn under random plans with the external reinforcement" + induced(c, p);
     else if (role == LevelRole::TrackXDot)
         d = lv + " action and critic learn to give the cart the velocity random plans ask for"
-            + (p.level > 0 ? ", through the pole angle level " + std::to_string(p.level) + " holds" : std::string())
+            + (p.level > 0 ? (roles[static_cast<std::size_t>(p.level - 1)] == LevelRole::TrackXDot
+                                  ? ", through the velocity level " + std::to_string(p.level) + " gives it"
+                                  : ", through the pole angle level " + std::to_string(p.level) + " holds")
+                           : std::string())
             + " (role track_x_dot)";
     else
         d = lv + " action and critic learn to follow random plans (explicit role, eq. 40)";

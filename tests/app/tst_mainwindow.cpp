@@ -505,7 +505,9 @@ private slots:
         QCOMPARE(s.phaseDescriptions.size(), 8);
         QVERIFY2(s.phaseDescriptions[6].startsWith("level 4 model"), qPrintable(s.phaseDescriptions[6]));
         QVERIFY2(s.phaseDescriptions[7].startsWith("level 4"), qPrintable(s.phaseDescriptions[7]));
-        QVERIFY2(s.phaseDescriptions[5].startsWith("level 3"), qPrintable(s.phaseDescriptions[5]));
+        QVERIFY2(s.phaseDescriptions[5].startsWith("level 3") && s.phaseDescriptions[5].contains("through the velocity level 2 gives it"),
+                 qPrintable(s.phaseDescriptions[5]));
+        QVERIFY2(s.phaseDescriptions[3].contains("through the pole angle level 1 holds"), qPrintable(s.phaseDescriptions[3]));
         QStringList shown;
         for (const QLabel* l : w.phaseStepper()->findChildren<QLabel*>())
             shown << l->text();
