@@ -19,7 +19,6 @@ add_library(hbac_gui STATIC
   gui/LessonPanel.cpp gui/LessonPanel.h
   gui/MainWindow.cpp gui/MainWindow.h
   gui/MainWindowDocks.cpp gui/MainWindowFiles.cpp gui/MainWindowHelp.cpp gui/MainWindowLook.cpp gui/MainWindowRun.cpp
-  gui/Snapshot.h
   gui/TrainingWorker.cpp gui/TrainingWorker.h
 )
 set_target_properties(hbac_gui PROPERTIES AUTOMOC ON)

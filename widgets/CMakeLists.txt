@@ -11,6 +11,7 @@ add_library(hbac_widgets STATIC
   SweepCharts.cpp SweepCharts.h
   TrainingPlots.cpp TrainingPlotsExport.cpp TrainingPlots.h
   PlotLayout.cpp PlotLayout.h
+  Snapshot.h
 )
 set_target_properties(hbac_widgets PROPERTIES AUTOMOC ON)
 target_include_directories(hbac_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

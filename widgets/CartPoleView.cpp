@@ -1,4 +1,5 @@
 #include "CartPoleView.h"
+#include "Snapshot.h"
 
 #include <QFontMetricsF>
 #include <QPainter>
@@ -213,4 +214,20 @@ QString CartPoleView::heading() const
         return frame_.note;
     const QString text = tr("trial %1   step %2").arg(frame_.trial).arg(frame_.step);
     return frame_.phase.isEmpty() ? text : tr("phase %1   ").arg(frame_.phase) + text;
+}
+
+void CartPoleView::showSnapshot(const Snapshot& s)
+{
+    Frame f;
+    f.x = s.state.x;
+    f.theta = s.state.theta;
+    f.force = s.force;
+    f.planAngle = s.planAngle;
+    f.trial = s.trialShown();
+    f.step = s.stepInTrial;
+    f.phase = s.hierarchical && !s.phases.empty() ? QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name)
+                                                  : QString();
+    if (s.pretrainingLeft > 0)
+        f.note = tr("training the model on random actions first: %L1 steps left").arg(s.pretrainingLeft);
+    setFrame(f);
 }

@@ -7,6 +7,8 @@
 
 #include <cmath>
 
+struct Snapshot;
+
 class CartPoleView : public QWidget {
     Q_OBJECT
 public:
@@ -24,6 +26,9 @@ public:
     explicit CartPoleView(QWidget* parent = nullptr);
 
     void setFrame(const Frame& f);
+    /// The frame of a snapshot: the plant, the force, the plan's angle, the trial and step (or
+    /// the model's pretraining still to run), and the phase of a hierarchy.
+    void showSnapshot(const Snapshot& s);
     const Frame& frame() const { return frame_; }
     /// The heading over the cart-pole: its note, or the phase, trial and step.
     QString heading() const;

@@ -1,4 +1,5 @@
 #include "PhaseStepper.h"
+#include "Snapshot.h"
 
 #include <QCheckBox>
 #include <QLabel>
@@ -97,4 +98,9 @@ void PhaseStepper::setPhases(const std::vector<hbac::Phase>& rows, const QString
     advance_->setEnabled(canAdvance);
     const QSignalBlocker block(auto_);
     auto_->setChecked(automatic);
+}
+
+void PhaseStepper::showSnapshot(const Snapshot& s)
+{
+    setPhases(s.phases, s.phaseDescriptions, s.phaseCriteria, s.phaseIndex, s.automatic, s.hierarchical && !s.finished);
 }

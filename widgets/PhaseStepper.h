@@ -12,6 +12,7 @@
 #include <QVector>
 #include <QWidget>
 
+struct Snapshot;
 class QCheckBox;
 class QLabel;
 class QPushButton;
@@ -25,6 +26,8 @@ public:
     /// The run's phases, each with what learns in it and what ends it (PhaseWording).
     void setPhases(const std::vector<hbac::Phase>& phases, const QStringList& descriptions,
                    const QStringList& criteria, int current, bool automatic, bool canAdvance);
+    /// The phases of a snapshot; advancing is offered while a hierarchy runs.
+    void showSnapshot(const Snapshot& s);
     QPushButton* advanceButton() const { return advance_; }
     QCheckBox* automaticBox() const { return auto_; }
     int current() const { return current_; }

@@ -4,6 +4,7 @@
 
 #include "PlotLayout.h"
 #include "PlotStyle.h"
+#include "Snapshot.h"
 
 #include <qcustomplot.h>
 
@@ -597,3 +598,27 @@ QString TrainingPlots::plotName(QCustomPlot* plot)
     return n.isEmpty() ? QStringLiteral("plot") : n;
 }
 
+
+void TrainingPlots::showSnapshot(const Snapshot& s)
+{
+    if (s.generation != shownGeneration_) {
+        shownGeneration_ = s.generation;
+        reset(s.plans);
+    }
+    if (!s.trialSteps.isEmpty()) {
+        QVector<double> trial(s.trialSteps.size());
+        for (int i = 0; i < trial.size(); ++i)
+            trial[i] = s.firstTrial + i + 1;
+        addTrials(trial, s.trialSteps, s.trialDeltas, s.trialDiversity);
+    }
+    setTraces(s.t, s.p, s.r, s.theta, s.plan, s.hierarchical ? s.planY : QVector<double>());
+    // Where each phase after the first began, on steps per trial.
+    QVector<PhaseMark> marks;
+    double before = 0.0;
+    for (int i = 0; i < s.phaseIndex && static_cast<std::size_t>(i) < s.phases.size(); ++i) {
+        before += s.phases[static_cast<std::size_t>(i)].trials;
+        marks.push_back({before + 0.5, tr("phase %1").arg(QString::fromStdString(s.phases[static_cast<std::size_t>(i) + 1].name))});
+    }
+    setPhaseMarks(marks);
+    replot();
+}

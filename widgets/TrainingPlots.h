@@ -18,6 +18,7 @@ class QCustomPlot;
 class QCPItemStraightLine;
 class QCPItemText;
 class QCPGraph;
+struct Snapshot;
 
 class TrainingPlots : public QWidget {
     Q_OBJECT
@@ -26,6 +27,9 @@ public:
 
     /// Forgets every point; `plans` delta curves follow.
     void reset(int plans);
+    /// Shows a snapshot of the run: its trials since the last one, the recent steps and where
+    /// each phase began; a new run (another generation) first resets the plots.
+    void showSnapshot(const Snapshot& s);
     /// Marks k1, the maximal induction of eq. 70 that delta_i approaches (Figure 5), on the
     /// delta_i plot; NaN or 0 removes the mark, and the delta_i plot with it (it is shown only
     /// for a run with a plan and induction).
@@ -121,6 +125,7 @@ signals:
     void exportForPrintRequested();
 
 private:
+    quint64 shownGeneration_ = ~0ULL;
     /// Every plot as PNG, PDF and SVG through `image`, and its data as CSV, into `folder`.
     QStringList exportEvery(const QString& folder, QString* error,
                             const std::function<bool(QCustomPlot*, const QString&, QString*)>& image);

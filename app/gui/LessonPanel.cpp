@@ -1,4 +1,5 @@
 #include "LessonPanel.h"
+#include "Snapshot.h"
 
 #include <QLabel>
 #include <QEvent>
@@ -81,7 +82,22 @@ LessonPanel::LessonPanel(QWidget* parent)
 void LessonPanel::setLesson(const hbac::Lesson& lesson)
 {
     lesson_ = lesson;
+    shownPhase_.clear(); // the next snapshot names the phase and the run's phases again
     render();
+}
+
+void LessonPanel::showSnapshot(const Snapshot& s)
+{
+    const QString name = s.phases.empty() ? QString() : QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name);
+    if (name != shownPhase_) {
+        shownPhase_ = name;
+        setPhase(name);
+        QStringList names;
+        for (const auto& p : s.phases)
+            names << QString::fromStdString(p.name);
+        setRunPhases(names);
+    }
+    setFinished(s.finished);
 }
 
 void LessonPanel::setPhase(const QString& phase)

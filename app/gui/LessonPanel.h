@@ -8,6 +8,7 @@
 
 class QLabel;
 class QTextBrowser;
+struct Snapshot;
 
 class LessonPanel : public QWidget {
     Q_OBJECT
@@ -25,6 +26,8 @@ public:
     /// The phases the run has, to point out steps for phases it does not have (and phases
     /// without a step).
     void setRunPhases(const QStringList& phases);
+    /// The running phase, the run's phases and whether it has ended, from a snapshot.
+    void showSnapshot(const Snapshot& s);
     /// What the lesson says about itself not fitting the run (empty when it fits).
     QString mismatch() const;
     bool hasLesson() const { return !lesson_.empty(); }
@@ -54,6 +57,7 @@ private:
     bool fitting_ = false;
     hbac::Lesson lesson_;
     QString phase_;
+    QString shownPhase_; ///< the phase the last snapshot ran (setLesson forgets it)
     bool finished_ = false;
     QStringList runPhases_;
     QLabel* title_;

@@ -150,6 +150,11 @@ MainWindow::MainWindow(QWidget* parent)
     connect(this, &MainWindow::agentLoadRequested, worker_, &TrainingWorker::loadAgent);
     connect(this, &MainWindow::agentSaveRequested, worker_, &TrainingWorker::saveAgent);
     // Worker -> window.
+    // Each dock that shows the run takes the snapshot itself, before the window's own part.
+    connect(worker_, &TrainingWorker::snapshotReady, docks_.plots, &TrainingPlots::showSnapshot);
+    connect(worker_, &TrainingWorker::snapshotReady, docks_.view, &CartPoleView::showSnapshot);
+    connect(worker_, &TrainingWorker::snapshotReady, docks_.phases, &PhaseStepper::showSnapshot);
+    connect(worker_, &TrainingWorker::snapshotReady, docks_.lesson, &LessonPanel::showSnapshot);
     connect(worker_, &TrainingWorker::snapshotReady, this, &MainWindow::showSnapshot);
     connect(worker_, &TrainingWorker::loaded, this, &MainWindow::onLoaded);
     connect(worker_, &TrainingWorker::parameterApplied, this, &MainWindow::onParameterApplied);
@@ -490,7 +495,6 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
     }
     docks_.params->setKeys(panelKeys(c), j, session_.openedConfig);
     docks_.lesson->setLesson(c.lesson);
-    log_.shownPhase.clear();
     // The Lesson dock is there for lessons; View → Panels shows it for any preset.
     docks_.lessonDock->setVisible(!c.lesson.empty());
     if (!c.lesson.empty()) {

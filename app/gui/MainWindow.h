@@ -252,7 +252,6 @@ private:
         QStringList events;
         int loggedPhase = -1;
         bool loggedFinish = false;
-        QString shownPhase;
     } log_;
     /// The status bar's fields.
     struct StatusLabels {

@@ -352,57 +352,18 @@ void MainWindow::showInductionLevel()
 
 void MainWindow::showSnapshot(const Snapshot& s)
 {
+    // The plots, the cart-pole view, the Phases and the Lesson docks have taken the snapshot
+    // themselves (connected before this); the window shows the rest.
     if (s.generation != shownGeneration_) {
         shownGeneration_ = s.generation;
-        docks_.plots->reset(s.plans);
-        showInductionLevel();
+        showInductionLevel(); // the plots start afresh with a new run
     }
-    if (!s.trialSteps.isEmpty()) {
-        QVector<double> trial(s.trialSteps.size());
-        for (int i = 0; i < trial.size(); ++i)
-            trial[i] = s.firstTrial + i + 1;
-        docks_.plots->addTrials(trial, s.trialSteps, s.trialDeltas, s.trialDiversity);
-    }
-    docks_.plots->setTraces(s.t, s.p, s.r, s.theta, s.plan, s.hierarchical ? s.planY : QVector<double>());
-    // Where each phase after the first began, on steps per trial.
-    QVector<TrainingPlots::PhaseMark> marks;
-    double before = 0.0;
-    for (int i = 0; i < s.phaseIndex && static_cast<std::size_t>(i) < s.phases.size(); ++i) {
-        before += s.phases[static_cast<std::size_t>(i)].trials;
-        marks.push_back({before + 0.5, tr("phase %1").arg(QString::fromStdString(s.phases[static_cast<std::size_t>(i) + 1].name))});
-    }
-    docks_.plots->setPhaseMarks(marks);
-    docks_.plots->replot();
-
     const QString phaseName = s.phases.empty() ? QString()
                                                : QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name);
-    if (phaseName != log_.shownPhase) {
-        log_.shownPhase = phaseName;
-        docks_.lesson->setPhase(phaseName);
-        QStringList names;
-        for (const auto& p : s.phases)
-            names << QString::fromStdString(p.name);
-        docks_.lesson->setRunPhases(names);
-    }
-    docks_.lesson->setFinished(s.finished);
-    CartPoleView::Frame f;
-    f.x = s.state.x;
-    f.theta = s.state.theta;
-    f.force = s.force;
-    f.planAngle = s.planAngle;
-    f.trial = s.trialShown();
-    f.step = s.stepInTrial;
-    f.phase = s.hierarchical ? phaseName : QString();
-    if (s.pretrainingLeft > 0)
-        f.note = tr("training the model on random actions first: %L1 steps left").arg(s.pretrainingLeft);
-    docks_.view->setFrame(f);
-
-    docks_.phases->setPhases(s.phases, s.phaseDescriptions, s.phaseCriteria, s.phaseIndex, s.automatic,
-                       s.hierarchical && !s.finished);
     controls_.advance->setEnabled(s.hierarchical && !s.finished);
 
     status_.statusPhase->setText(tr("phase %1").arg(phaseName));
-    status_.statusTrial->setText(tr("trial %1").arg(f.trial));
+    status_.statusTrial->setText(tr("trial %1").arg(s.trialShown()));
     if (s.pretrainingLeft > 0)
         status_.statusStep->setText(tr("model pretraining: %L1 steps left").arg(s.pretrainingLeft));
     else

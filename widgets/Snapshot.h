@@ -1,6 +1,7 @@
 #pragma once
 // What the training worker publishes to the GUI, at a bounded rate: the latest plant state, the
-// trials finished since the last snapshot, and the recent per-step traces.
+// trials finished since the last snapshot, and the recent per-step traces. Each dock that shows
+// the run takes it itself (showSnapshot), connected to the worker's snapshotReady.
 
 #include "hbac/CartPole.hpp"
 #include "hbac/Trainer.hpp"
