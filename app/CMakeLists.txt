@@ -17,6 +17,7 @@ add_library(hbac_gui STATIC
   gui/ShellWord.h
   gui/SweepTableModel.cpp gui/SweepTableModel.h
   gui/LessonPanel.cpp gui/LessonPanel.h
+  gui/Session.cpp gui/Session.h
   gui/MainWindow.cpp gui/MainWindow.h
   gui/MainWindowDocks.cpp gui/MainWindowFiles.cpp gui/MainWindowHelp.cpp gui/MainWindowLook.cpp gui/MainWindowRun.cpp
   gui/TrainingWorker.cpp gui/TrainingWorker.h

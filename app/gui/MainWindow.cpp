@@ -445,12 +445,7 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
             return false;
         if (seed == 0)
             seed = static_cast<quint64>(c.experiment.seed);
-        session_.presetPath = path;
-        session_.loadedAgent = false;
-        session_.openPending = true;
-        session_.overrides = overrides;
-        session_.edits.clear();
-        session_.editStep.clear();
+        session_.openPreset(path, overrides);
         docks_.experiments->setPreset(path, overrides);
         // A lesson is watched in real time: it starts at 1×, whatever the last run's speed was.
         if (!c.lesson.empty())
@@ -474,13 +469,8 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
     session_.seed = seed;
     const bool agentLoadedNow = !session_.pendingAgent.isEmpty();
     const bool opened = session_.openPending || agentLoadedNow;
-    if (agentLoadedNow) {
-        session_.presetPath = session_.pendingAgent;
-        session_.loadedAgent = true;
-        session_.openPending = true;
-        session_.overrides.clear();
-        session_.pendingAgent.clear();
-    }
+    if (agentLoadedNow)
+        session_.agentLoaded();
     // A freshly loaded preset or agent has nothing unsaved.
     session_.savedGeneration = last_.generation + 1;
     session_.savedAtStep = -1;

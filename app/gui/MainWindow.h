@@ -3,6 +3,7 @@
 // stepper and the parameters, a toolbar of run controls, and a status bar. Training runs in a
 // TrainingWorker on its own thread; this window only sends it commands and shows its snapshots.
 
+#include "Session.h"
 #include "Snapshot.h"
 #include "TrainingPlots.h"
 
@@ -228,24 +229,7 @@ private:
         bool defaultLayout = false; ///< no saved layout was restored: the docks have the default sizes
     } look_;
     /// The run the window shows: what was opened (preset or agent), its seed, the edits since, and when it was last saved.
-    struct Session {
-        quint64 seed = 1;
-        QString presetPath;
-        bool loadedAgent = false; ///< presetPath is an agent file
-        /// The parameters of the preset or agent as opened (what the Parameters dock's "modified"
-        /// and "revert" refer to); taken at the next load after an open, not at a reset.
-        nlohmann::json openedConfig;
-        bool openPending = true;
-        QStringList overrides; ///< applied on top of the preset of the run
-        hbac::Config config;
-        QStringList edits; ///< "key=value" of every parameter edited since the preset was opened
-        QMap<QString, QString> editBefore; ///< the value of a key before its edit in flight
-        QMap<QString, qint64> editStep; ///< the plant step at which each key was last edited
-        QString pendingAgent; ///< an agent being loaded; the window shows it once it has loaded
-        bool pendingAgentInteractive = false;
-        qint64 savedAtStep = 0; ///< steps of the run when it was last saved or loaded
-        quint64 savedGeneration = 0;
-    } session_;
+    Session session_;
     /// The event log: its view, its lines, and what it has already said of the run.
     struct EventLog {
         class QPlainTextEdit* eventLog = nullptr;

@@ -2,7 +2,6 @@
 // each snapshot of the worker.
 #include "MainWindow.h"
 #include "RolesDialog.h"
-#include "ShellWord.h"
 
 #include "CartPoleView.h"
 #include "ExperimentsPanel.h"
@@ -288,25 +287,7 @@ void MainWindow::setSpeedText(const QString& text)
 
 QString MainWindow::commandLine() const
 {
-    QStringList words{"hbac-cli", "train"};
-    if (session_.loadedAgent) {
-        words << "--resume" << session_.presetPath;
-    } else {
-        words << "--preset" << session_.presetPath << "--seed" << QString::number(session_.seed);
-        for (const QString& o : session_.overrides + session_.edits)
-            words << "--set" << o;
-    }
-    QString line = shellLine(words);
-    // hbac-cli applies every --set from the start; edits made while the run went on are named.
-    QStringList late;
-    for (const QString& e : session_.edits) {
-        const qint64 step = session_.editStep.value(e.section('=', 0, 0), 0);
-        if (step > 0)
-            late << tr("%1 at plant step %2").arg(e).arg(step);
-    }
-    if (!late.isEmpty())
-        line += tr("  # edited during the run (the line applies them from the start): %1").arg(late.join(", "));
-    return line;
+    return session_.commandLine();
 }
 
 void MainWindow::onParameterApplied(const QString& key, bool live, const QString& error)
@@ -326,15 +307,9 @@ void MainWindow::onParameterApplied(const QString& key, bool live, const QString
         value = ParameterPanel::formatValue(info->get(session_.config));
     // Sweeps start from what the window runs: the preset as opened and every edit since, the
     // latest value of each key.
-    const QString prefix = key + "=";
-    session_.edits.erase(std::remove_if(session_.edits.begin(), session_.edits.end(), [&prefix](const QString& e) { return e.startsWith(prefix); }),
-                 session_.edits.end());
-    if (!value.isEmpty() && docks_.params->isModified(key)) {
-        session_.edits << prefix + value;
-        session_.editStep[key] = last_.totalSteps;
-    }
+    session_.recordEdit(key, value, docks_.params->isModified(key), last_.totalSteps);
     if (!session_.loadedAgent)
-        docks_.experiments->setPreset(session_.presetPath, session_.overrides + session_.edits);
+        docks_.experiments->setPreset(session_.presetPath, session_.settings());
     logEvent(tr("edited %1 (%2): %3 → %4%5")
                  .arg(ParameterPanel::label(key), key, session_.editBefore.value(key), value,
                       live ? QString() : tr(", applies on reset")));
