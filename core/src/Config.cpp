@@ -451,8 +451,11 @@ std::string presetReferenceMarkdown()
           "|---|---|---|---|---|\n";
     const Config defaults;
     auto row = [&](const ParamInfo& p, const std::string& def) {
+        // The mark, unless the text says so already.
+        const std::string says = "Applies on reset.";
+        const bool said = p.doc.size() >= says.size() && p.doc.compare(p.doc.size() - says.size(), says.size(), says) == 0;
         os << "| `" << p.key << "` | " << rangeText(p) << " | " << (p.unit.empty() ? "-" : p.unit)
-           << " | " << def << " | " << p.doc << (p.live ? "" : " *(applies on reset)*") << " |\n";
+           << " | " << def << " | " << p.doc << (p.live || said ? "" : " *(applies on reset)*") << " |\n";
     };
     auto code = [](const std::string& v) {
         std::string s(1, '`');
