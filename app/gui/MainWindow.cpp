@@ -408,8 +408,10 @@ bool MainWindow::pauseAndShow()
 {
     const bool wasRunning = last_.running;
     QMetaObject::invokeMethod(worker_, &TrainingWorker::pause, Qt::BlockingQueuedConnection);
-    // The worker's snapshot of the paused state is queued to this thread: show it now.
-    QCoreApplication::sendPostedEvents(this, QEvent::MetaCall);
+    // The worker's snapshot of the paused state is queued to this thread, to each dock that
+    // takes it and then to the window: show it now, everywhere, in that order.
+    for (QObject* receiver : std::initializer_list<QObject*>{docks_.plots, docks_.view, docks_.phases, docks_.lesson, this})
+        QCoreApplication::sendPostedEvents(receiver, QEvent::MetaCall);
     return wasRunning;
 }
 
