@@ -8,7 +8,6 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
-#include <QRegularExpression>
 #include <QToolButton>
 #include <QUndoStack>
 #include <QVBoxLayout>
@@ -37,9 +36,7 @@ int levelsOf(const nlohmann::json& config)
 /// The level (0-based) of a key levels[i].*, or -1.
 int levelOf(const QString& key)
 {
-    static const QRegularExpression re(QStringLiteral("^levels\\[(\\d+)\\]\\."));
-    const auto m = re.match(key);
-    return m.hasMatch() ? m.captured(1).toInt() : -1;
+    return hbac::levelOfKey(key.toStdString());
 }
 
 /// The group a key is shown in, and the order of the groups.

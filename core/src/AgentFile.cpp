@@ -128,7 +128,7 @@ std::unique_ptr<Trainer> agentFromJsonUnchecked(const json& j)
             given.insert(leaf.first);
         for (const auto& p : parameterTable()) {
             // Format 4 had three levels and two periods, under the names it is read by.
-            if (version == 4 && (p.key.compare(0, 7, "levels[") == 0 || p.key.compare(0, 18, "hierarchy.periods[") == 0)
+            if (version == 4 && (levelOfKey(p.key) >= 0 || p.key.compare(0, 18, "hierarchy.periods[") == 0)
                 && legacyKey(p.key) == p.key)
                 continue;
             if (!given.count(p.key))

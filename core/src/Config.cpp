@@ -48,7 +48,7 @@ void flatten(const json& j, const std::string& prefix, std::vector<std::pair<std
 /// keys name a level's keys once, as levels[i].*.
 bool upperLevelKey(const std::string& key)
 {
-    return key.compare(0, 7, "levels[") == 0 && key.compare(0, 10, "levels[0].") != 0;
+    return levelOfKey(key) > 0;
 }
 
 std::string validKeysText()
@@ -59,7 +59,7 @@ std::string validKeysText()
             continue;
         if (!s.empty())
             s += ", ";
-        s += p.key.compare(0, 10, "levels[0].") == 0 ? "levels[i]." + p.key.substr(10) : p.key;
+        s += everyLevelKey(p.key);
     }
     return s + " (levels[i] for level i + 1, i from 0 to " + std::to_string(kMaxLevels - 1)
         + "; bac, bac2 and bac3 stand for levels[0], levels[1] and levels[2])";
@@ -465,17 +465,18 @@ std::string presetReferenceMarkdown()
     for (const auto& p : parameterTable()) {
         if (upperLevelKey(p.key))
             continue;
-        if (p.key.compare(0, 10, "levels[0].") != 0) {
+        if (levelOfKey(p.key) != 0) {
             row(p, code(p.get(defaults).dump()));
             continue;
         }
         // A level's keys once, as levels[i].*: level 1's default, then the one above it.
-        const std::string rest = p.key.substr(10);
+        const std::string genericKey = everyLevelKey(p.key);
         const ParamInfo* generic = nullptr;
         for (const auto& g : levelReferenceRows())
-            if (g.key == "levels[i]." + rest)
+            if (g.key == genericKey)
                 generic = &g;
-        const std::string low = p.get(defaults).dump(), high = findParameter("levels[1]." + rest)->get(defaults).dump();
+        const std::string low = p.get(defaults).dump();
+        const std::string high = findParameter("levels[1]" + p.key.substr(p.key.find(']') + 1))->get(defaults).dump();
         row(generic ? *generic : p, low == high ? code(low) : code(low) + " (level 1), " + code(high) + " (above)");
     }
     return os.str();

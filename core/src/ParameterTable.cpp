@@ -100,6 +100,12 @@ bool hierarchical(const Config& c)
     return c.hierarchy.levels > 1;
 }
 
+/// Response Induction's keys only where it induces (an explicit role has none).
+bool induces(const Config& c)
+{
+    return hierarchical(c) && c.ri.induction.mode != InductionMode::Off;
+}
+
 #define FIELD(expr) [](Config & c) -> auto& { return c.expr; }
 
 using BacAccess = std::function<BacParams&(Config&)>;
@@ -416,7 +422,7 @@ std::vector<ParamInfo> buildTable()
                      "Sec. 5.1). With k1 = 0 the induction term vanishes. With eq. 64 as printed "
                      "the term is 2/k2^3 times smaller than the gradient of eq. 70 (729 at k2 = "
                      ".14); the regime the paper describes needs the term about 100 times stronger "
-                     "than printed at k1 = .35, which ri.gain gives without changing what k1 means."), "k₁, the plan's maximal influence", [](const Config& c) { return hierarchical(c) && c.ri.induction.mode != InductionMode::Off; }));
+                     "than printed at k1 = .35, which ri.gain gives without changing what k1 means."), "k₁, the plan's maximal influence", induces));
     t.push_back(choice("ri.scale", FIELD(ri.induction.gradient), {"printed", "gradient"},
                        [](bool g) { return g ? "gradient" : "printed"; },
                        [](const std::string& v) { return v == "gradient"; },
@@ -425,7 +431,7 @@ std::vector<ParamInfo> buildTable()
                        "2 k1 / (n_p k2^2) delta_i delta_j exp(-delta_i^2/k2^2)."));
     t.push_back(panel(real("ri.k2", FIELD(ri.induction.k2), "", 1e-6, 100.0,
                      "k2 of eqs. 64 and 70: the rate at which the influence is induced (.14 in "
-                     "Sec. 5.1; k2 = k1/2 also works)."), "k₂, the rate of induction", [](const Config& c) { return hierarchical(c) && c.ri.induction.mode != InductionMode::Off; }));
+                     "Sec. 5.1; k2 = k1/2 also works)."), "k₂, the rate of induction", induces));
     t.push_back(panel(real("ri.gain", FIELD(ri.induction.gain), "", 0.0, 1e6,
                      "The induction term's rate relative to the action network's: eq. 64 gives "
                      "both the one eta; here the induction term is multiplied by ri.gain. 1 is eq. "
@@ -435,7 +441,7 @@ std::vector<ParamInfo> buildTable()
                      "induction: delta_i peaks near k2 and decays. At gain 100 (the RI presets, "
                      "chosen on seeds 101-120) delta_i rises to about k1 once the low level is "
                      "moderately stable, as in Figure 5, with k1 = .35 and k2 = .14 keeping their "
-                     "meaning (docs/results.md, Response Induction)."), "Gain of the induction term", [](const Config& c) { return hierarchical(c) && c.ri.induction.mode != InductionMode::Off; }));
+                     "meaning (docs/results.md, Response Induction)."), "Gain of the induction term", induces));
     t.push_back(panel(real("ri.diversity", FIELD(ri.induction.diversity), "", 0.0, 1000.0,
                      "Weight k_d of a term that rewards diverse responses to a plan of several "
                      "components (Sec. 5, n_p > 1) while response induction is on: level 1's "
@@ -538,6 +544,28 @@ std::string canonicalKey(const std::string& key)
 std::string legacyKey(const std::string& key)
 {
     return swapAlias(key, false);
+}
+
+int levelOfKey(const std::string& key)
+{
+    const std::string head = "levels[";
+    if (key.compare(0, head.size(), head) != 0)
+        return -1;
+    const std::size_t close = key.find("].", head.size());
+    if (close == std::string::npos || close == head.size() || close - head.size() > 2)
+        return -1;
+    int i = 0;
+    for (std::size_t k = head.size(); k < close; ++k) {
+        if (key[k] < '0' || key[k] > '9')
+            return -1;
+        i = 10 * i + (key[k] - '0');
+    }
+    return i;
+}
+
+std::string everyLevelKey(const std::string& key)
+{
+    return levelOfKey(key) < 0 ? key : "levels[i]" + key.substr(key.find(']') + 1);
 }
 
 std::string parameterPointer(const std::string& key)

@@ -138,6 +138,12 @@ private slots:
         QCOMPARE(legacyKey("hierarchy.periods[1]"), std::string("hierarchy.period3"));
         QCOMPARE(canonicalKey("hierarchy.periods"), std::string("hierarchy.periods"));
         QCOMPARE(parameterPointer("levels[1].model.train_steps"), std::string("/levels/1/model/train_steps"));
+        QCOMPARE(levelOfKey("levels[3].gamma"), 3);
+        QCOMPARE(levelOfKey("levels[0].action.hidden"), 0);
+        for (const char* none : {"plant.x_limit", "levels.3.gamma", "levels[x].gamma", "levels[].gamma", "levels[3]", "hierarchy.periods[1]"})
+            QVERIFY2(levelOfKey(none) == -1, none);
+        QCOMPARE(everyLevelKey("levels[2].action.hidden"), std::string("levels[i].action.hidden"));
+        QCOMPARE(everyLevelKey("ri.k1"), std::string("ri.k1"));
     }
 
     void theDockShowsWhatTheTableSays()
@@ -449,7 +455,7 @@ private slots:
         for (const auto& p : parameterTable()) {
             QVERIFY2(!p.doc.empty(), p.key.c_str());
             // A level's keys are documented once, as levels[i].*.
-            const std::string shown = p.key.compare(0, 7, "levels[") == 0 ? "levels[i]" + p.key.substr(p.key.find(']') + 1) : p.key;
+            const std::string shown = everyLevelKey(p.key);
             QVERIFY2(ss.str().find("`" + shown + "`") != std::string::npos, shown.c_str());
         }
     }

@@ -267,6 +267,11 @@ int levelPeriod(const HierarchyParams& h, int i);
 std::string canonicalKey(const std::string& key);
 /// The alias of formats 1-4 for a canonical key, or the key itself when it has none.
 std::string legacyKey(const std::string& key);
+/// The level (0-based) of a key levels[i].*, or -1 for a key that belongs to no level.
+int levelOfKey(const std::string& key);
+/// A level's key as the lists of keys name it once for every level, "levels[i].gamma" for
+/// "levels[2].gamma"; any other key as it is.
+std::string everyLevelKey(const std::string& key);
 /// The JSON pointer of a key: "levels[1].gamma" is "/levels/1/gamma".
 std::string parameterPointer(const std::string& key);
 /// The leaves of a preset or configuration object (nested objects, arrays for levels and
