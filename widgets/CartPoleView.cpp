@@ -225,8 +225,7 @@ void CartPoleView::showSnapshot(const Snapshot& s)
     f.planAngle = s.planAngle;
     f.trial = s.trialShown();
     f.step = s.stepInTrial;
-    f.phase = s.hierarchical && !s.phases.empty() ? QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name)
-                                                  : QString();
+    f.phase = s.hierarchical ? s.phaseName() : QString();
     if (s.pretrainingLeft > 0)
         f.note = tr("training the model on random actions first: %L1 steps left").arg(s.pretrainingLeft);
     setFrame(f);

@@ -1,7 +1,7 @@
 #pragma once
 // What the training worker publishes to the GUI, at a bounded rate: the latest plant state, the
 // trials finished since the last snapshot, and the recent per-step traces. Each dock that shows
-// the run takes it itself (showSnapshot), connected to the worker's snapshotReady.
+// the run takes it itself (showSnapshot), from the window's snapshotArrived.
 
 #include "hbac/CartPole.hpp"
 #include "hbac/Trainer.hpp"
@@ -47,6 +47,11 @@ struct Snapshot {
     /// The one trial figure every part of the window shows (view, status bar, event log,
     /// prompts, suggested file names): the trial under way, 1-based; a finished run's last trial.
     int trialShown() const { return trials + (finished ? 0 : 1); }
+    /// The name of the phase under way ("learning", "I", ...); empty before the first snapshot.
+    QString phaseName() const
+    {
+        return phases.empty() ? QString() : QString::fromStdString(phases[static_cast<std::size_t>(phaseIndex)].name);
+    }
 };
 
 Q_DECLARE_METATYPE(Snapshot)

@@ -88,7 +88,7 @@ void LessonPanel::setLesson(const hbac::Lesson& lesson)
 
 void LessonPanel::showSnapshot(const Snapshot& s)
 {
-    const QString name = s.phases.empty() ? QString() : QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name);
+    const QString name = s.phaseName();
     if (name != shownPhase_) {
         shownPhase_ = name;
         setPhase(name);

@@ -150,12 +150,12 @@ MainWindow::MainWindow(QWidget* parent)
     connect(this, &MainWindow::agentLoadRequested, worker_, &TrainingWorker::loadAgent);
     connect(this, &MainWindow::agentSaveRequested, worker_, &TrainingWorker::saveAgent);
     // Worker -> window.
-    // Each dock that shows the run takes the snapshot itself, before the window's own part.
-    connect(worker_, &TrainingWorker::snapshotReady, docks_.plots, &TrainingPlots::showSnapshot);
-    connect(worker_, &TrainingWorker::snapshotReady, docks_.view, &CartPoleView::showSnapshot);
-    connect(worker_, &TrainingWorker::snapshotReady, docks_.phases, &PhaseStepper::showSnapshot);
-    connect(worker_, &TrainingWorker::snapshotReady, docks_.lesson, &LessonPanel::showSnapshot);
+    // One queued snapshot to the window; each dock that shows the run takes it from there.
     connect(worker_, &TrainingWorker::snapshotReady, this, &MainWindow::showSnapshot);
+    connect(this, &MainWindow::snapshotArrived, docks_.plots, &TrainingPlots::showSnapshot);
+    connect(this, &MainWindow::snapshotArrived, docks_.view, &CartPoleView::showSnapshot);
+    connect(this, &MainWindow::snapshotArrived, docks_.phases, &PhaseStepper::showSnapshot);
+    connect(this, &MainWindow::snapshotArrived, docks_.lesson, &LessonPanel::showSnapshot);
     connect(worker_, &TrainingWorker::loaded, this, &MainWindow::onLoaded);
     connect(worker_, &TrainingWorker::parameterApplied, this, &MainWindow::onParameterApplied);
     connect(worker_, &TrainingWorker::configChanged, this,
@@ -408,10 +408,8 @@ bool MainWindow::pauseAndShow()
 {
     const bool wasRunning = last_.running;
     QMetaObject::invokeMethod(worker_, &TrainingWorker::pause, Qt::BlockingQueuedConnection);
-    // The worker's snapshot of the paused state is queued to this thread, to each dock that
-    // takes it and then to the window: show it now, everywhere, in that order.
-    for (QObject* receiver : std::initializer_list<QObject*>{docks_.plots, docks_.view, docks_.phases, docks_.lesson, this})
-        QCoreApplication::sendPostedEvents(receiver, QEvent::MetaCall);
+    // The worker's snapshot of the paused state is queued to this thread: show it now.
+    QCoreApplication::sendPostedEvents(this, QEvent::MetaCall);
     return wasRunning;
 }
 

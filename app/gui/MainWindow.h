@@ -151,6 +151,11 @@ public:
     static QString presetsDirectory();
 
 signals:
+    /// A snapshot of the run has reached the window: each dock that shows the run takes it from
+    /// here (the plots, the cart-pole view, the Phases and the Lesson docks), before the window
+    /// shows the rest.
+    void snapshotArrived(const Snapshot& s);
+    /// ... and the window has shown it too.
     void snapshotShown(const Snapshot& s);
     void presetRejected(const QString& message);
     void agentLoaded(const QString& path);

@@ -327,14 +327,12 @@ void MainWindow::showInductionLevel()
 
 void MainWindow::showSnapshot(const Snapshot& s)
 {
-    // The plots, the cart-pole view, the Phases and the Lesson docks have taken the snapshot
-    // themselves (connected before this); the window shows the rest.
+    emit snapshotArrived(s); // the docks that show the run take it first
     if (s.generation != shownGeneration_) {
         shownGeneration_ = s.generation;
         showInductionLevel(); // the plots start afresh with a new run
     }
-    const QString phaseName = s.phases.empty() ? QString()
-                                               : QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name);
+    const QString phaseName = s.phaseName();
     controls_.advance->setEnabled(s.hierarchical && !s.finished);
 
     status_.statusPhase->setText(tr("phase %1").arg(phaseName));
@@ -365,8 +363,7 @@ void MainWindow::showSnapshot(const Snapshot& s)
     last_ = s;
     if (s.phaseIndex != log_.loggedPhase && s.phaseIndex >= 0 && static_cast<std::size_t>(s.phaseIndex) < s.phases.size()) {
         if (log_.loggedPhase >= 0 || s.phases.size() > 1)
-            logEvent(tr("phase %1 started")
-                         .arg(QString::fromStdString(s.phases[static_cast<std::size_t>(s.phaseIndex)].name)));
+            logEvent(tr("phase %1 started").arg(phaseName));
         log_.loggedPhase = s.phaseIndex;
     }
     if (s.finished && !log_.loggedFinish) {
