@@ -9,7 +9,7 @@ add_library(hbac_core STATIC
   src/ParameterTable.cpp
   src/DirectBac.cpp
   src/Files.cpp
-  src/Experiment.cpp
+  src/Pretraining.cpp
   src/GaussianNet.cpp
   src/GridSweep.cpp
   src/SweepMerge.cpp

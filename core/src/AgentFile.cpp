@@ -51,6 +51,78 @@ json upgradeFormat1(json engine, const Config& c)
     return engine;
 }
 
+/// Files of format 1 to 5 hold a single level's state in a layout of its own (the engine Table 1
+/// had then): the counters at the top, "trial" for the trials run, the BAC under "bac", no levels
+/// or phases. It reads into the one engine's layout: `fresh` (the state of the run just built,
+/// which gives what that layout did not keep: the generators a single level does not draw from,
+/// its level's record of the last decision, which its next step rewrites) with the file's fields
+/// in their places and its one phase, "learning", worked out from them as that engine did.
+json upgradeSingleLevel(const json& engine, json out, const Config& c)
+{
+    if (!engine.is_object())
+        return engine;
+    static const std::vector<std::string> keys{"rng", "state", "trial", "step_in_trial", "total_steps", "finished",
+                                               "success", "steps_before_trial", "model_steps", "model_error",
+                                               "trial_steps", "bac"};
+    for (const auto& key : keys)
+        if (!engine.contains(key))
+            throw AgentError("agent field 'engine." + key + "': missing");
+    const json fresh = out;
+    out.erase("pretraining_done");
+    for (auto it = engine.begin(); it != engine.end(); ++it) {
+        if (it.key() != "pretraining_done" && std::find(keys.begin(), keys.end(), it.key()) == keys.end())
+            throw AgentError("agent field 'engine." + it.key() + "': unknown key");
+        if (it.key() == "pretraining_done" && c.architecture != Architecture::Indirect)
+            continue; // 0 for the Direct form, which has no pretraining: the engine writes none
+        if (it.key() == "trial")
+            out["total_trials"] = it.value();
+        else if (it.key() == "bac")
+            out["levels"][0]["bac"] = it.value();
+        else
+            out[it.key()] = it.value();
+    }
+    if (engine["rng"].is_object())
+        for (const char* unused : {"plan", "model"})
+            if (!engine["rng"].contains(unused))
+                out["rng"][unused] = fresh["rng"][unused];
+    const json& trials = engine["trial"];
+    const json& steps = engine["total_steps"];
+    if (!trials.is_number_integer() || !steps.is_number_integer() || !engine["finished"].is_boolean()
+        || !engine["success"].is_boolean() || !engine["trial_steps"].is_array()
+        || !engine["model_steps"].is_number_integer())
+        return out; // the field that is wrong is named when the state is read
+    json& phase = out["phases"][0];
+    const bool finished = engine["finished"].get<bool>(), success = engine["success"].get<bool>();
+    const bool budget = c.experiment.max_steps > 0
+        && steps.get<std::int64_t>() + engine["model_steps"].get<std::int64_t>()
+            >= static_cast<std::int64_t>(c.experiment.max_steps);
+    phase["trials"] = trials;
+    phase["steps"] = steps;
+    phase["finished"] = finished;
+    phase["success"] = success;
+    phase["ended_by"] = success ? "success" : !finished ? "" : budget ? "step limit" : "trial limit";
+    // The engine freezes what a phase trained when it ends; that engine left a finished run's
+    // networks marked as learning, though nothing learnt after.
+    if (finished && out["levels"][0]["bac"].is_object())
+        for (const char* key : {"action_learning", "critic_learning"})
+            if (out["levels"][0]["bac"].contains(key))
+                out["levels"][0]["bac"][key] = false;
+    out["trial_phase"] = json::array();
+    for (std::size_t k = 0; k < engine["trial_steps"].size(); ++k)
+        out["trial_phase"].push_back(0);
+    return out;
+}
+
+/// A path of the one engine's layout as a format 1 to 5 file of a single level spells it.
+std::string singleLevelPath(std::string path)
+{
+    for (const auto& [now, then] : {std::pair<std::string, std::string>{"levels[0].bac", "bac"}, {"total_trials", "trial"}})
+        for (const std::string& head : {std::string(), std::string("engine.")})
+            if (path.compare(0, head.size() + now.size(), head + now) == 0)
+                return head + then + path.substr(head.size() + now.size());
+    return path;
+}
+
 /// The keys an agent file has at its top level (read twice: by the pass that builds nothing and
 /// by the loader).
 const std::vector<std::string>& agentKeys()
@@ -139,7 +211,7 @@ std::unique_ptr<Trainer> agentFromJsonUnchecked(const json& j)
     }
     if (!j.contains("engine"))
         throw AgentError("agent field 'engine': missing");
-    const json engine = version == 1 ? upgradeFormat1(j["engine"], c) : j["engine"];
+    json engine = version == 1 ? upgradeFormat1(j["engine"], c) : j["engine"];
     if (version >= 4 && c.hierarchy.levels > 1 && engine.is_object() && engine.contains("levels") && engine["levels"].is_array())
         for (std::size_t k = 0; k < engine["levels"].size(); ++k)
             for (const char* key : {"level", "role"})
@@ -147,15 +219,21 @@ std::unique_ptr<Trainer> agentFromJsonUnchecked(const json& j)
                     throw AgentError("agent field 'engine.levels[" + std::to_string(k) + "]." + key
                                      + "': missing (an agent of format 4 states each level's place and role)");
     auto t = std::make_unique<Trainer>(c, seed, true);
+    const bool singleLevelLayout = version <= 5 && c.hierarchy.levels == 1;
+    auto spelt = [singleLevelLayout](const std::string& path) {
+        return singleLevelLayout ? singleLevelPath(path) : path;
+    };
+    if (singleLevelLayout)
+        engine = upgradeSingleLevel(engine, t->saveState(), c);
     try {
         t->restoreState(engine);
     } catch (StateError& e) {
         e.prepend("engine");
-        throw AgentError("agent field '" + e.path() + "': " + e.why());
+        throw AgentError("agent field '" + spelt(e.path()) + "': " + e.why());
     }
     // Nothing is read loosely: a key the state does not have is refused, not ignored.
     if (const std::string w = firstUnknownKey(engine, t->saveState(), "engine"); !w.empty())
-        throw AgentError("agent field '" + w + "': unknown key");
+        throw AgentError("agent field '" + spelt(w) + "': unknown key");
     t->setPreset(preset);
     return t;
 }

@@ -26,7 +26,7 @@ const char* romanNumeral(int i)
 }
 } // namespace
 
-HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
+HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed, bool pretrain)
     : config_(config)
     , seed_(seed)
     , plant_(config.plant)
@@ -38,8 +38,6 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
     s_.planRng = Rng(Rng::mix(seed, 5));
     s_.modelRng = Rng(Rng::mix(seed, 4));
     const int n = config_.hierarchy.levels;
-    if (n < 2)
-        throw ConfigError("HierarchicalBac needs hierarchy.levels >= 2");
     levels_.resize(static_cast<std::size_t>(n));
     int period = 1;
     for (int i = 0; i < n; ++i) {
@@ -55,7 +53,7 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
         if (L.role == LevelRole::Auto)
             L.role = i == n - 1 ? LevelRole::External
                                 : (i == 0 ? LevelRole::TrackTheta : LevelRole::TrackXDot);
-        if (i == 0 && config_.hierarchy.roles == RoleChoice::Auto) {
+        if (i == 0 && n > 1 && config_.hierarchy.roles == RoleChoice::Auto) {
             // The low level gets the fast variables' set-point to hold; the levels above see
             // the slow variables only and set it from them.
             const RoleEstimate e = estimateRoles(config_, kRoleDataSeed);
@@ -69,7 +67,7 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
         } else {
             L.bac = std::make_unique<DirectBac>(kStates, L.plans, L.actions, p);
         }
-        if (i == 0)
+        if (L.plans > 0 && i == 0)
             L.bac->actionNetwork().inductionParams = config_.ri.induction;
         L.bac->initialize(s_.initRng);
         // The plan inputs' initial weights, when they are to differ from the state inputs': the
@@ -98,7 +96,14 @@ HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed)
     }
     const int cells = config_.ri.exploration_cells;
     s_.visits.assign(static_cast<std::size_t>(cells * cells), 0);
+    // The history of up to 100,000 trials without reallocation (a step budget's run, sweep
+    // --control flat, has a trial limit of 10,000,000 it never reaches).
+    const auto history = static_cast<std::size_t>(std::min(config_.experiment.max_trials, 100000));
+    s_.trialSteps.reserve(history);
+    s_.trialPhase.reserve(history);
     buildPhases();
+    if (pretrain && pretrainingUnits() > 0)
+        startPretraining(0, true);
     startPhase();
     startTrial();
 }
@@ -107,6 +112,12 @@ HierarchicalBac::~HierarchicalBac() = default;
 
 void HierarchicalBac::buildPhases()
 {
+    if (levelCount() == 1) {
+        Phase learning;
+        learning.name = "learning";
+        s_.phases.push_back(learning);
+        return;
+    }
     int k = 0;
     for (int i = 0; i < levelCount(); ++i) {
         auto add = [&](PhaseKind kind) {
@@ -314,7 +325,12 @@ void HierarchicalBac::decide(int i)
             L.action(k) = s_.modelRng.uniform(-a, a);
     } else if (i == ph.level && topControl(ph)) {
         // A control for the top level: it does not learn.
-        heldAction(config_.phases.top_policy, *L.bac, L.input, s_.noiseRng, s_.planRng, config_.phases.plan_range, L.action);
+        // A single level's random forces are uniform in [-1, 1] from its noise generator (as
+        // Table 1's controls have always drawn them); a top level's random plans come from the
+        // plan generator, within phases.plan_range.
+        const bool one = levelCount() == 1;
+        heldAction(config_.phases.top_policy, *L.bac, L.input, s_.noiseRng, one ? s_.noiseRng : s_.planRng,
+                   one ? 1.0 : config_.phases.plan_range, L.action);
     } else {
         // The learning level explores; frozen levels below act noise-free.
         L.action = L.bac->act(L.input, s_.noiseRng, i == ph.level);
@@ -449,9 +465,10 @@ void HierarchicalBac::endPhase(const std::string& endedBy, bool success)
 
 void HierarchicalBac::stopAtStepBudget()
 {
-    // experiment.max_steps: the trial under way is cut and recorded as a single level's is; the
-    // phase ends unsuccessful and the phases after it end without having run.
-    stopRun("step limit", true);
+    // experiment.max_steps: the trial under way is cut and recorded; the phase ends unsuccessful
+    // and the phases after it end without having run.
+    if (!divergedNetworks())
+        stopRun("step limit", true);
 }
 
 void HierarchicalBac::diverge(std::string what)
@@ -463,9 +480,10 @@ void HierarchicalBac::diverge(std::string what)
     stopRun("diverged", false);
 }
 
-void HierarchicalBac::stopRun(const char* endedBy, bool measure)
+void HierarchicalBac::stopRun(const char* endedBy, bool measure, bool recorded)
 {
-    if (s_.stepInTrial > 0)
+    info_.trialEnded = true;
+    if (!recorded && s_.stepInTrial > 0)
         recordTrial(measure);
     for (std::size_t k = static_cast<std::size_t>(s_.phase); k < s_.phases.size(); ++k) {
         Phase& ph = s_.phases[k];
@@ -491,7 +509,7 @@ bool HierarchicalBac::divergedNetworks()
     // Only the level the phase trains changes its weights, and only its learning networks.
     const Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
     if (const char* net = levels_[static_cast<std::size_t>(ph.level)].bac->nonFiniteNetwork(true, ph.kind == PhaseKind::Model)) {
-        diverge(std::string(net) + " of level " + std::to_string(ph.level + 1));
+        diverge(net + ofLevel(ph.level));
         return true;
     }
     return false;
@@ -505,7 +523,7 @@ bool HierarchicalBac::setParameter(const std::string& key, const std::string& va
     for (int i = 0; i < levelCount(); ++i) {
         Level& L = levels_[static_cast<std::size_t>(i)];
         L.bac->applyParams(levelParams(config_, i));
-        if (i == 0)
+        if (L.plans > 0 && i == 0)
             L.bac->actionNetwork().inductionParams = config_.ri.induction;
     }
     return true;
@@ -535,7 +553,9 @@ void HierarchicalBac::recordTrial(bool measure)
     constexpr double unmeasured = std::numeric_limits<double>::quiet_NaN();
     for (int k = 0; k < levels_[0].plans; ++k)
         s_.trialDelta.push_back(measure ? currentDelta(k) : unmeasured);
-    s_.trialDiversity.push_back(measure ? responseDiversity() : unmeasured);
+    // A single level has no plans, and so no diversity to record.
+    if (levelCount() > 1)
+        s_.trialDiversity.push_back(measure ? responseDiversity() : unmeasured);
 }
 
 void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
@@ -549,7 +569,9 @@ void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
         if (!poleFailed && !cartFailed && s_.stepInTrial >= config_.experiment.success_steps
             && longTrialSucceeds(*this, static_cast<std::uint64_t>(s_.totalTrials)))
             endPhase("success", true);
-        else if (ph.trials >= config_.phases.top_max_trials)
+        else if (stepBudgetSpent())
+            stopRun("step limit", true, true); // before the trial limit: the budget is the run's
+        else if (ph.trials >= topTrialLimit())
             endPhase("trial limit", false);
     } else if (ph.kind == PhaseKind::Control) {
         // An explicit role must be tracked; under response induction (external reinforcement)
@@ -578,6 +600,10 @@ void HierarchicalBac::endTrial(bool poleFailed, bool cartFailed)
 
 const StepInfo& HierarchicalBac::step()
 {
+    if (pre_.done < pre_.units) {
+        pretrainUnit(true);
+        return info_;
+    }
     const int n = levelCount();
     for (int i = n - 1; i >= 0; --i)
         if (s_.stepInTrial % levels_[static_cast<std::size_t>(i)].period == 0)
@@ -603,12 +629,18 @@ const StepInfo& HierarchicalBac::step()
     }
     const bool poleFailed = !(std::abs(next.theta) <= plant_.thetaLimit());
     const bool cartFailed = !(std::abs(next.x) <= config_.plant.x_limit);
+    // Nothing learns from a reinforcement that is not finite.
+    info_.reinforcement = roleCost(0, next);
+    if (!std::isfinite(info_.reinforcement)) {
+        diverge("reinforcement");
+        return info_;
+    }
     for (int i = 0; i < n; ++i) {
         Level& L = levels_[static_cast<std::size_t>(i)];
         L.costSum += roleCost(i, next);
         ++L.intervalSteps;
     }
-    if (config_.ri.exploration > 0.0 && ph.kind == PhaseKind::Control && ph.level == 0)
+    if (config_.ri.exploration > 0.0 && ph.kind == PhaseKind::Control && ph.level == 0 && n > 1)
         levels_[0].costSum -= explorationBonus(next);
     const LevelRole learningRole = levels_[static_cast<std::size_t>(ph.level)].role;
     if (ph.kind == PhaseKind::Control && ph.level < n - 1 && learningRole != LevelRole::External
@@ -636,24 +668,18 @@ const StepInfo& HierarchicalBac::step()
     info_.state = next;
     info_.action = y;
     info_.force = force;
-    info_.reinforcement = roleCost(0, next);
     info_.failed = poleFailed || cartFailed;
     info_.trialEnded = trialEnd;
-    if (!std::isfinite(info_.reinforcement)) {
-        diverge("reinforcement");
-        return info_;
-    }
     for (int i = 0; i < n; ++i)
         if (!std::isfinite(levels_[static_cast<std::size_t>(i)].bac->lastTdError())) {
-            diverge("critic output of level " + std::to_string(i + 1));
+            diverge("critic output" + ofLevel(i));
             return info_;
         }
     if (trialEnd)
         endTrial(poleFailed, cartFailed);
     else if (ph.kind == PhaseKind::Model && modelPhaseDone() && !divergedNetworks())
         startTrial();
-    if (!s_.finished && config_.experiment.max_steps > 0
-        && s_.totalSteps >= static_cast<std::int64_t>(config_.experiment.max_steps))
+    if (!s_.finished && stepBudgetSpent())
         stopAtStepBudget();
     return info_;
 }

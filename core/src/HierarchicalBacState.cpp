@@ -29,6 +29,9 @@ ExperimentResult HierarchicalBac::result() const
         r.stepsToSuccess = s_.stepsBeforeTrial;
     }
     r.phases = s_.phases;
+    // A single level's pretraining samples, or the steps of a hierarchy's model phases.
+    r.modelTrainingSteps = s_.modelSteps;
+    r.modelError = s_.modelError;
     for (const auto& ph : s_.phases)
         if (ph.kind == PhaseKind::Model)
             r.modelTrainingSteps += ph.steps;
@@ -47,6 +50,8 @@ ExperimentResult HierarchicalBac::result() const
 HierarchicalBac::State HierarchicalBac::runState() const
 {
     State s = s_;
+    if (pre_.units > 0)
+        s.pretrainingDone = pre_.done;
     for (const auto& L : levels_) {
         s.levels.push_back(L.state());
         s.levels.back().number = static_cast<int>(s.levels.size());
@@ -105,10 +110,13 @@ void HierarchicalBac::setRunState(const State& s)
     if (s.trialDelta.size() != trials * plans)
         fail("trial_delta", "expected " + std::to_string(trials * plans) + " entries (" + std::to_string(plans)
                                 + " per trial), found " + std::to_string(s.trialDelta.size()));
-    if (s.trialDiversity.size() != trials)
-        fail("trial_diversity", "expected " + std::to_string(trials) + " entries (one per trial), found "
+    // A single level has no plans, and records no diversity.
+    const std::size_t diversities = levels_.size() > 1 ? trials : 0;
+    if (s.trialDiversity.size() != diversities)
+        fail("trial_diversity", "expected " + std::to_string(diversities) + " entries ("
+                                    + (diversities ? "one per trial" : "a single level has no plans") + "), found "
                                     + std::to_string(s.trialDiversity.size()));
-    for (std::size_t t = 0; t < trials; ++t) {
+    for (std::size_t t = 0; t < diversities; ++t) {
         const double d = s.trialDiversity[t];
         if (plans > 1 ? !(std::isnan(d) || (d >= 0.0 && d <= 1.0)) : !std::isnan(d))
             fail("trial_diversity[" + std::to_string(t) + "]",
@@ -135,6 +143,27 @@ void HierarchicalBac::setRunState(const State& s)
         fail("total_steps", "is less than the steps of the recorded trials");
     if (s.stepsBeforeTrial < 0 || s.stepsBeforeTrial > s.totalSteps)
         fail("steps_before_trial", "expected an integer in [0, total_steps]");
+    if (nPhases == 1) {
+        // With one phase no trial is cut by a phase change: every step is in a recorded trial or
+        // in the one under way, and a finished run's last trial is the one it ended in.
+        if (sum + (s.finished ? 0 : s.stepInTrial) != s.totalSteps)
+            fail("total_steps", "does not equal the steps of the recorded trials");
+        if (s.finished && trials > 0 && s.stepInTrial != s.trialSteps.back())
+            fail("step_in_trial", "does not equal the length of the last trial");
+        const std::int64_t before = s.finished && trials > 0 ? sum - s.trialSteps.back() : sum;
+        if (s.stepsBeforeTrial != before)
+            fail("steps_before_trial", "does not equal the steps of the trials before the current one");
+    }
+    // A single level's pretraining comes before its first control step; a state without the
+    // field was saved after it.
+    const std::int64_t units = pretrainingUnits();
+    const std::int64_t done = s.pretrainingDone.value_or(units);
+    if (done < 0 || done > units)
+        fail("pretraining_done", "expected an integer in [0, " + std::to_string(units)
+                                     + "] (levels[0].model.train_steps × (1 + levels[0].model.epochs) for a single "
+                                       "Indirect level, else 0)");
+    if (done < units && (s.totalSteps != 0 || s.totalTrials != 0 || s.finished || s.modelSteps != 0))
+        fail("pretraining_done", "the model is still pretraining, but control steps have run");
     if (s.levels.size() != levels_.size())
         fail("levels", "expected " + std::to_string(levels_.size()) + " entries, found "
                            + std::to_string(s.levels.size()));
@@ -190,6 +219,18 @@ void HierarchicalBac::setRunState(const State& s)
     const std::vector<Phase> built = std::move(s_.phases);
     s_ = s;
     s_.levels.clear();
+    s_.pretrainingDone.reset();
+    const auto history = static_cast<std::size_t>(std::min(config_.experiment.max_trials, 100000));
+    s_.trialSteps.reserve(history);
+    s_.trialPhase.reserve(history);
+    if (done < units) {
+        // The samples and shuffles so far are replayed (they do not depend on the model, whose
+        // state the file holds); the model's updates are not.
+        startPretraining(done, false);
+    } else {
+        pre_ = Pretraining{};
+        pre_.units = pre_.done = units;
+    }
     for (std::size_t k = 0; k < nPhases; ++k) {
         s_.phases[k].level = built[k].level;
         s_.phases[k].kind = built[k].kind;

@@ -2,7 +2,6 @@
 
 #include "hbac/Edits.hpp"
 
-#include "hbac/Experiment.hpp"
 #include "hbac/HierarchicalBac.hpp"
 #include "hbac/Fields.hpp"
 #include "hbac/StateJson.hpp"
@@ -184,9 +183,7 @@ void Run::finishPretraining()
 
 std::unique_ptr<Run> makeRun(const Config& config, std::uint64_t seed, bool restoring)
 {
-    if (config.hierarchy.levels > 1)
-        return std::make_unique<HierarchicalBac>(config, seed);
-    return std::make_unique<Experiment>(config, seed, !restoring);
+    return std::make_unique<HierarchicalBac>(config, seed, !restoring);
 }
 
 ExperimentResult runAnyExperiment(const Config& config, std::uint64_t seed)

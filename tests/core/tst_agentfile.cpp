@@ -5,6 +5,8 @@
 
 #include <QtTest>
 
+#include <functional>
+
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -361,6 +363,68 @@ private slots:
             QFAIL("a format 4 file without bac2.gamma loaded");
         } catch (const AgentError& e) {
             QVERIFY2(std::string(e.what()).find("agent field 'config.bac2.gamma': missing") != std::string::npos, e.what());
+        }
+    }
+
+    void formatFiveSingleLevelFilesLoadAndResumeExactly_data()
+    {
+        QTest::addColumn<QString>("file");
+        QTest::addColumn<QString>("preset");
+        QTest::addColumn<int>("seed");
+        QTest::addColumn<int>("saved"); // the steps run when it was saved (pretraining included)
+        // Written by the version before format 6 (hbac-cli train --preset P --seed S [--steps K]
+        // --save-agent), whose single level had a state layout of its own.
+        QTest::newRow("within a trial, after the pretraining") << "format5-table1-case2-seed1-45000.json"
+                                                               << "table1-case2-indirect-25hz.json" << 1 << 45000;
+        QTest::newRow("finished: success") << "format5-table1-case2-seed2-finished.json"
+                                           << "table1-case2-indirect-25hz.json" << 2 << -1;
+        QTest::newRow("finished: trial limit") << "format5-table1-case5-seed2-finished.json"
+                                               << "table1-case5-direct-25hz.json" << 2 << -1;
+    }
+
+    void formatFiveSingleLevelFilesLoadAndResumeExactly()
+    {
+        QFETCH(QString, file);
+        QFETCH(QString, preset);
+        QFETCH(int, seed);
+        QFETCH(int, saved);
+        const std::string path = std::string(HBAC_SOURCE_DIR) + "/tests/data/" + file.toStdString();
+        const json old = json::parse(readAll(path));
+        QCOMPARE(old["format_version"].get<int>(), 5);
+        QVERIFY(old["engine"].contains("trial") && old["engine"].contains("bac") && !old["engine"].contains("levels"));
+        auto resumed = loadAgent(path);
+        Trainer straight(::preset(preset.toLatin1().constData()), static_cast<std::uint64_t>(seed));
+        const std::int64_t more = 30000;
+        for (std::int64_t k = 0; k < more && !resumed->finished(); ++k)
+            resumed->step();
+        for (std::int64_t k = 0; (saved < 0 || k < saved + more) && !straight.finished(); ++k)
+            straight.step();
+        QCOMPARE(resumed->finished(), straight.finished());
+        QCOMPARE(resultToJson(resumed->result(), "p", 0).dump(), resultToJson(straight.result(), "p", 0).dump());
+        json a = agentToJson(*resumed)["engine"], b = agentToJson(straight)["engine"];
+        QCOMPARE(a["levels"][0]["bac"], b["levels"][0]["bac"]);
+        if (saved < 0) {
+            // The old layout did not keep the level's record of its last decision, which the next
+            // step rewrites: a run that has finished takes none.
+            for (const char* key : {"input", "action", "state_at_decision", "cost_sum", "interval_steps", "deciding"})
+                a["levels"][0].erase(key), b["levels"][0].erase(key);
+        }
+        QCOMPARE(a, b);
+        QCOMPARE(agentToJson(*resumed)["format_version"].get<int>(), kAgentFormatVersion);
+        // An error in such a file names the field as that layout spells it.
+        const std::vector<std::pair<std::function<void(json&)>, std::string>> broken{
+            {[](json& e) { e["bac"]["action"]["W"]["cols"] = 7; }, "agent field 'engine.bac.action.W"},
+            {[](json& e) { e["trial"] = "many"; }, "agent field 'engine.trial'"},
+            {[](json& e) { e["trial"] = e["trial"].get<int>() + 1; }, "agent field 'engine.trial_steps'"},
+            {[](json& e) { e.erase("model_steps"); }, "agent field 'engine.model_steps': missing"},
+            {[](json& e) { e["levels"] = json::array(); }, "agent field 'engine.levels': unknown key"},
+            {[](json& e) { e["bac"]["junk"] = 1; }, "agent field 'engine.bac.junk': unknown key"},
+        };
+        for (const auto& [spoil, message] : broken) {
+            json j = old;
+            spoil(j["engine"]);
+            const std::string msg = errorOf(j);
+            QVERIFY2(msg.find(message) != std::string::npos, (message + " not in: " + msg).c_str());
         }
     }
 

@@ -1,5 +1,5 @@
 // Experiments and sweeps: determinism, counting, model training, and learning on fixed seeds.
-#include "hbac/Experiment.hpp"
+#include "hbac/HierarchicalBac.hpp"
 #include "hbac/IndirectBac.hpp"
 #include "hbac/Run.hpp"
 
@@ -13,6 +13,12 @@
 using namespace hbac;
 
 namespace {
+/// A single level's BAC.
+Bac& bacOf(Run& run)
+{
+    return *run.level(0).bac;
+}
+
 Config preset(const char* name)
 {
     return loadPreset(std::string(HBAC_SOURCE_DIR) + "/presets/" + name);
@@ -39,11 +45,11 @@ private slots:
     {
         Config c = preset("table1-case2-indirect-25hz.json");
         c.experiment.max_trials = 200;
-        const auto a = runExperiment(c, 5);
-        const auto b = runExperiment(c, 5);
+        const auto a = runAnyExperiment(c, 5);
+        const auto b = runAnyExperiment(c, 5);
         QCOMPARE(resultToJson(a, "p", 0).dump(), resultToJson(b, "p", 0).dump());
         QVERIFY(a.trialSteps == b.trialSteps);
-        const auto d = runExperiment(c, 6);
+        const auto d = runAnyExperiment(c, 6);
         QVERIFY(d.trialSteps != a.trialSteps);
     }
 
@@ -91,7 +97,7 @@ private slots:
         Config c = preset("table1-case3-indirect-17hz.json");
         c.experiment.max_trials = 50;
         c.experiment.success_steps = 300;
-        const auto r = runExperiment(c, 2);
+        const auto r = runAnyExperiment(c, 2);
         QCOMPARE(static_cast<int>(r.trialSteps.size()), r.trials);
         std::int64_t sum = 0;
         for (int s : r.trialSteps)
@@ -112,14 +118,14 @@ private slots:
     void modelLearnsTheOneStepChange()
     {
         Config c = preset("table1-case1-indirect-50hz.json");
-        Experiment e(c, 3);
+        HierarchicalBac e(c, 3);
         // Pretraining runs step by step before the first trial: 1,000 samples, 30 passes.
         QCOMPARE(e.pretrainingLeft(), std::int64_t(1000 * 31));
         e.finishPretraining();
         QCOMPARE(e.pretrainingLeft(), std::int64_t(0));
         QCOMPARE(e.totalSteps(), std::int64_t(0));
-        QCOMPARE(e.trial(), 0);
-        auto& model = static_cast<IndirectBac&>(e.bac()).model();
+        QCOMPARE(e.totalTrials(), 0);
+        auto& model = static_cast<IndirectBac&>(bacOf(e)).model();
         // Compare the frozen model with the plant on fresh states: a push must change the cart
         // and pole rates in the right directions, and the error must be small.
         Rng rng(99);
@@ -166,13 +172,13 @@ private slots:
 
     void liveEditsReachTheRunningBac()
     {
-        Experiment e(preset("table1-case5-direct-25hz.json"), 2);
+        HierarchicalBac e(preset("table1-case5-direct-25hz.json"), 2);
         for (int i = 0; i < 500; ++i)
             e.step();
         QVERIFY(e.setParameter("bac.critic.learning_rate", "0.04"));
         QVERIFY(e.setParameter("bac.noise", "0.05"));
         QVERIFY(e.setParameter("plant.servo_rate_hz", "17"));
-        QCOMPARE(e.bac().params().noise, 0.05);
+        QCOMPARE(bacOf(e).params().noise, 0.05);
         QVERIFY(std::abs(e.plant().tau() - 1.0 / 17.0) < 1e-15);
         QVERIFY(!e.setParameter("bac.critic.hidden", "3"));
         QVERIFY(!e.setParameter("architecture", "indirect"));
@@ -187,7 +193,7 @@ private slots:
         // does after each long trial) changes nothing the run does afterwards.
         for (const char* name : {"table1-case3-indirect-17hz.json", "table1-case6-direct-17hz.json"}) {
             const Config c = preset(name);
-            Experiment a(c, 4), b(c, 4);
+            HierarchicalBac a(c, 4), b(c, 4);
             a.finishPretraining();
             b.finishPretraining();
             for (int k = 0; k < 20000 && !a.finished(); ++k) {
@@ -217,8 +223,8 @@ private slots:
         setParameter(policy, "experiment.success", "policy");
         int longer = 0;
         for (std::uint64_t seed : {1, 2, 3}) {
-            const ExperimentResult t = runExperiment(c, seed);
-            Experiment e(policy, seed);
+            const ExperimentResult t = runAnyExperiment(c, seed);
+            HierarchicalBac e(policy, seed);
             e.run();
             const ExperimentResult p = e.result();
             QVERIFY(t.success && p.success);
@@ -235,10 +241,10 @@ private slots:
     void frozenNetworksDoNotLearn()
     {
         Config c = preset("table1-case2-indirect-25hz.json");
-        Experiment e(c, 4);
-        e.bac().actionLearning = false;
-        e.bac().criticLearning = false;
-        auto& bac = static_cast<IndirectBac&>(e.bac());
+        HierarchicalBac e(c, 4);
+        bacOf(e).actionLearning = false;
+        bacOf(e).criticLearning = false;
+        auto& bac = static_cast<IndirectBac&>(bacOf(e));
         const auto w = bac.action().net().weights().W;
         const auto v = bac.critic().net().weights().V;
         for (int i = 0; i < 500; ++i)

@@ -1,7 +1,6 @@
 // Field lists (hbac/Fields.hpp): every state type's JSON form, its reading with the path of every
 // error, and its comparison come from the one list each type declares. Checked on the states of
 // real runs, key by key from the lists themselves, so a field added to a list is covered here.
-#include "hbac/Experiment.hpp"
 #include "hbac/Fields.hpp"
 #include "hbac/HierarchicalBac.hpp"
 
@@ -121,12 +120,12 @@ private slots:
     {
         Config c = preset("table1-case1-indirect-50hz.json");
         c.levels[0].model.train_steps = 400;
-        Experiment e(c, 5);
+        HierarchicalBac e(c, 5);
         for (int i = 0; i < 2000; ++i)
             e.step();
         checkEveryKey(e.runState(), "single level");
-        checkEveryKey(e.runState().bac, "single level's BAC");
-        checkEveryKey(*e.runState().bac.model, "single level's model network");
+        checkEveryKey(e.runState().levels[0].bac, "single level's BAC");
+        checkEveryKey(*e.runState().levels[0].bac.model, "single level's model network");
     }
 
     void aDifferenceIsNamedWhereItIs()

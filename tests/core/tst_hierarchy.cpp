@@ -1,7 +1,6 @@
 // The two-level BAC (Sec. 4): plan wiring, the explicit role (eq. 40), phases and their freezing,
 // automatic switching, the period N, and a three-level stack.
 #include "hbac/DirectBac.hpp"
-#include "hbac/Experiment.hpp"
 #include "hbac/HierarchicalBac.hpp"
 #include "hbac/Roles.hpp"
 #include "hbac/StateJson.hpp"
@@ -405,15 +404,15 @@ private slots:
         for (const char* policy : {"zero", "frozen"}) {
             Config c = preset("table1-case4-direct-50hz.json");
             setParameter(c, "phases.top_policy", policy);
-            Experiment e(c, 2);
-            const auto w0 = e.bac().actionNetwork().net().weights().W;
+            HierarchicalBac e(c, 2);
+            const auto w0 = e.level(0).bac->actionNetwork().net().weights().W;
             for (int i = 0; i < 3000 && !e.finished(); ++i) {
                 const StepInfo& s = e.step();
                 if (std::string(policy) == "zero")
                     QCOMPARE(s.force, 0.0);
             }
-            QVERIFY(e.bac().actionNetwork().net().weights().W == w0);
-            QVERIFY(e.trial() > 10);
+            QVERIFY(e.level(0).bac->actionNetwork().net().weights().W == w0);
+            QVERIFY(e.totalTrials() > 10);
         }
     }
 

@@ -1,6 +1,6 @@
 #pragma once
-// The single-level Direct BAC step of the engine (Experiment, DirectBac, ActionNet, Critic,
-// GaussianNet) written as one loop: fixed-size Eigen storage, no virtual calls, no allocation,
+// The single-level Direct BAC step of the engine (HierarchicalBac with one level, DirectBac,
+// ActionNet, Critic, GaussianNet) written as one loop: fixed-size Eigen storage, no virtual calls, no allocation,
 // no caches to keep valid. `hbac-cli bench` times it beside the engine and prints the engine's
 // ratio to it: how far the engine's structure is from what the same arithmetic costs. The
 // arithmetic is the engine's, in the engine's order, so the two produce the same trajectory bit

@@ -19,14 +19,16 @@
 
 namespace hbac {
 
-/// Format 5: the configuration, every key of it, with the levels as a list (levels[i].*,
-/// hierarchy.periods), and the run's State (Run::saveState), with each
-/// BAC's last input and actions, each level's place and role, the preset's name and (one level)
-/// how far the model's pretraining has run. Read strictly: an unknown key anywhere, a missing
-/// configuration key or a seed above 2^53 is refused. Format 1 to 4 files still load (format
-/// 2's runs were saved after pretraining; keys added since take their defaults; format 4 names
-/// the first three levels bac, bac2 and bac3, and must state every key it had).
-inline constexpr int kAgentFormatVersion = 5;
+/// Format 6: the configuration, every key of it, with the levels as a list (levels[i].*,
+/// hierarchy.periods), and the run's State (Run::saveState) in the one engine's layout whatever
+/// the number of levels, with each BAC's last input and actions, each level's place and role,
+/// the preset's name and (one Indirect level) how far the model's pretraining has run. Read
+/// strictly: an unknown key anywhere, a missing configuration key or a seed above 2^53 is
+/// refused. Format 1 to 5 files still load (format 2's runs were saved after pretraining; keys
+/// added since take their defaults; format 4 names the first three levels bac, bac2 and bac3, and
+/// must state every key it had; up to format 5 a single level's state has a layout of its own,
+/// read into the engine's, and its errors are named as that layout spells them).
+inline constexpr int kAgentFormatVersion = 6;
 
 class AgentError : public std::runtime_error {
 public:

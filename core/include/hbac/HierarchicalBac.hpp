@@ -1,5 +1,14 @@
 #pragma once
-// The hierarchical BAC of Sec. 4: a stack of BACs in which each level updates once every N steps
+// The engine of every run: a stack of one to six BACs. One level is Table 1's experiment: it
+// learns in one phase, "learning", until one trial lasts experiment.success_steps control steps
+// or experiment.max_trials trials have been run; for the Indirect form the model network is first
+// trained on random actions from random starts (level 1's model.train_steps samples, then
+// model.epochs shuffled passes over them, eq. 19) and frozen. That pretraining is made of steps
+// too, before the first trial, one per sample and one per model update: they are not control
+// steps (totalSteps() counts none of them), a caller that runs K steps runs at most K of them,
+// and a run saved during it resumes it exactly (its samples and shuffles are replayed on loading).
+//
+// Two levels or more are the hierarchical BAC of Sec. 4: a stack of BACs in which each level updates once every N steps
 // of the level below and its action, the plan Y, is a plan input of the action and critic
 // networks of the level below (not of its model). Level 1 drives the plant; the top level
 // receives the external reinforcement (eq. 22, averaged over its own interval) and sees the plant
@@ -17,7 +26,7 @@
 // stopped improving; the low level tracks random plans for K consecutive trials) — the
 // "mechanisms for automatically detecting when to switch these phases" of the Conclusion.
 //
-// Two levels are what the paper studies; three are a change of hierarchy.levels.
+// Two levels are what the paper studies; more are a change of hierarchy.levels.
 
 #include "hbac/Bac.hpp"
 #include "hbac/CartPole.hpp"
@@ -43,13 +52,19 @@ public:
     /// learned from once.
     static constexpr std::size_t kMaxModelSamples = 200'000;
 
-    HierarchicalBac(const Config& config, std::uint64_t seed);
+    /// With `pretrain` false a single level's model is not pretrained at construction (for a run
+    /// about to be restored from an agent file, which holds the trained model).
+    HierarchicalBac(const Config& config, std::uint64_t seed, bool pretrain = true);
     ~HierarchicalBac() override;
     HierarchicalBac(const HierarchicalBac&) = delete;
     HierarchicalBac& operator=(const HierarchicalBac&) = delete;
 
-    /// One plant step with whatever learning the current phase does.
+    /// One plant step with whatever learning the current phase does, or during a single level's
+    /// model pretraining one of its steps (the state is then the random-action sample's).
     const StepInfo& step() override;
+    /// Steps of a single level's model pretraining still to run (0 for the Direct form, for a
+    /// hierarchy, whose models learn in phases of their own, and once trained).
+    std::int64_t pretrainingLeft() const override { return pre_.units - pre_.done; }
     bool finished() const override { return s_.finished; }
 
     /// Ends the current phase now (as the caller's decision) and starts the next one.
@@ -63,7 +78,7 @@ public:
     int levelCount() const override { return static_cast<int>(levels_.size()); }
     Level& level(int i) override { return levels_[static_cast<std::size_t>(i)]; }
     const Level& level(int i) const override { return levels_[static_cast<std::size_t>(i)]; }
-    bool modelPretrained(int) const override { return false; }
+    bool modelPretrained(int) const override { return levelCount() == 1 && levels_[0].model() != nullptr; }
     std::uint64_t seed() const override { return seed_; }
     const CartPole& plant() const override { return plant_; }
     const CartPoleState& state() const override { return s_.state; }
@@ -139,6 +154,12 @@ public:
         std::vector<int> trialPhase;
         std::vector<double> trialDelta;
         std::vector<double> trialDiversity;
+        // A single level's model pretraining: its samples, the model's mean error after it (0
+        // until then, and for a hierarchy), and the steps of it run (of samples + epochs ×
+        // samples; absent when there is none).
+        std::int64_t modelSteps = 0;
+        double modelError = 0.0;
+        std::optional<std::int64_t> pretrainingDone;
 
         template <class S, class F>
         static void fields(S& s, F&& f)
@@ -175,6 +196,9 @@ public:
             f("trial_delta", s.trialDelta, Nullable{});
             // Earlier builds did not measure it: each trial's is then unmeasured (from_json).
             f("trial_diversity", s.trialDiversity, Nullable{}, MayBeAbsent{});
+            f("model_steps", s.modelSteps, Range{0, 1e9}, MayBeAbsent{});
+            f("model_error", s.modelError, MayBeAbsent{});
+            f("pretraining_done", s.pretrainingDone, Range{0, 9e15});
         }
     };
     State runState() const;
@@ -185,6 +209,33 @@ public:
     void restoreState(const nlohmann::json& j) override;
 
 private:
+    /// A single level's model pretraining (eq. 19), one unit per step: first model.train_steps
+    /// samples of random actions from random starts, then model.epochs passes over them, each
+    /// shuffled. Its generator is drawn from the seed (stream 4), so that the samples and shuffles
+    /// can be replayed.
+    struct Pretraining {
+        std::int64_t units = 0; ///< samples + epochs × samples
+        std::int64_t done = 0;
+        int samples = 0;
+        Eigen::MatrixXd inputs, actions, deltas;
+        std::vector<int> order;
+        CartPoleState x;
+        Rng rng{0};
+        GaussianNet::Vector in, next; ///< scratch: a sample's scaled states
+    };
+    /// Sets up the pretraining, run to `done` units; `learn` false skips the model updates (a
+    /// restored model already has them) while replaying the samples and shuffles.
+    void startPretraining(std::int64_t done, bool learn);
+    void pretrainUnit(bool learn);
+    /// The steps a single level's pretraining has when it runs (0 for a hierarchy).
+    std::int64_t pretrainingUnits() const;
+    /// experiment.max_steps reached: plant steps, a single level's pretraining samples included.
+    bool stepBudgetSpent() const;
+    /// The trials the top level's control phase may run: experiment.max_trials for a single
+    /// level, phases.top_max_trials above one below.
+    int topTrialLimit() const;
+    /// " of level i+1", or nothing for a single level (its messages name no level).
+    std::string ofLevel(int i) const;
     void buildPhases();
     void startPhase();
     void endPhase(const std::string& endedBy, bool success);
@@ -193,8 +244,9 @@ private:
     /// Ends the run: `what` was the first non-finite value, at the current control step.
     void diverge(std::string what);
     /// Ends the phase under way and those after it unsuccessful, `endedBy`, cutting the trial
-    /// under way (its δ_i and diversity measured when `measure`).
-    void stopRun(const char* endedBy, bool measure);
+    /// under way (its δ_i and diversity measured when `measure`) unless it is recorded already
+    /// (`recorded`: it has just ended).
+    void stopRun(const char* endedBy, bool measure, bool recorded = false);
     /// Ends the run "diverged" when a weight of a network the phase trains is not finite.
     bool divergedNetworks();
     /// Forgets a model phase's samples and its stopping checks (a phase ends, or the run).
@@ -232,6 +284,7 @@ private:
     GaussianNet::Activity probe_;
     GaussianNet::Vector probeState_;
     std::vector<GaussianNet::Vector> responses_;
+    Pretraining pre_;
 };
 
 /// By its field list.

@@ -1,7 +1,7 @@
 #pragma once
 // One run of any experiment, whatever its number of levels: the interface through which the
 // trainer, agent files, the network inspector, sweeps and the window drive and read a run.
-// Experiment (one level, Table 1) and HierarchicalBac (two or more levels, Sec. 4) implement it.
+// HierarchicalBac, the one engine, implements it for one level (Table 1) and for more (Sec. 4).
 //
 // A run is a sequence of phases (a single level has one, "learning"); each level is a BAC that
 // decides every `period` plant steps. Its whole state is a value: saveState() gives it as JSON
@@ -196,9 +196,9 @@ PolicyEvaluation evaluatePolicy(Run& run, int starts, int steps, std::uint64_t s
 /// kPolicyBalanced of kPolicyStarts starts (drawn from the run's seed and `trial`).
 bool longTrialSucceeds(Run& run, std::uint64_t trial);
 
-/// A run of `config` (one level: Experiment; more: HierarchicalBac). With `restoring` the work
-/// that only a fresh start needs is skipped (the single level's model pretraining), for a run
-/// whose state is about to be restored.
+/// A run of `config`, of any number of levels. With `restoring` the work that only a fresh start
+/// needs is skipped (a single level's model pretraining), for a run whose state is about to be
+/// restored.
 std::unique_ptr<Run> makeRun(const Config& config, std::uint64_t seed, bool restoring = false);
 
 /// Runs an experiment of any number of levels to the end.
