@@ -11,6 +11,7 @@ add_library(hbac_widgets STATIC
   SweepCharts.cpp SweepCharts.h
   TrainingPlots.cpp TrainingPlotsExport.cpp TrainingPlots.h
   PlotLayout.cpp PlotLayout.h
+  RunStatus.cpp RunStatus.h
   Snapshot.h
 )
 set_target_properties(hbac_widgets PROPERTIES AUTOMOC ON)

@@ -242,14 +242,6 @@ private:
         int loggedPhase = -1;
         bool loggedFinish = false;
     } log_;
-    /// The status bar's fields.
-    struct StatusLabels {
-        QLabel* statusState = nullptr; ///< Running, Paused or Finished, always
-        QLabel* statusPhase = nullptr;
-        QLabel* statusTrial = nullptr;
-        QLabel* statusStep = nullptr;
-        QLabel* statusRate = nullptr;
-    } status_;
     /// The run's actions, the menus filled as the window runs, and the speed box.
     struct Controls {
         QAction* start = nullptr;

@@ -10,6 +10,7 @@
 #include "ParameterPanel.h"
 #include "PlotStyle.h"
 #include "PhaseStepper.h"
+#include "RunStatus.h"
 #include "TrainingPlots.h"
 #include "TrainingWorker.h"
 
@@ -188,16 +189,7 @@ void MainWindow::buildDocks()
     // panel beside it, with room for eight lines of a lesson.
     resizeDocks({plotDock}, {small ? screen->availableGeometry().height() / 2 - 15 : 420}, Qt::Vertical);
 
-    status_.statusState = new QLabel(this);
-    status_.statusState->setObjectName("runState");
-    statusBar()->addPermanentWidget(status_.statusState);
-    status_.statusPhase = new QLabel(this);
-    status_.statusTrial = new QLabel(this);
-    status_.statusTrial->setObjectName("statusTrial");
-    status_.statusStep = new QLabel(this);
-    status_.statusRate = new QLabel(this);
-    for (auto* l : {status_.statusPhase, status_.statusTrial, status_.statusStep, status_.statusRate})
-        statusBar()->addPermanentWidget(l);
+    connect(this, &MainWindow::snapshotArrived, new RunStatus(statusBar()), &RunStatus::showSnapshot);
 }
 
 QStringList MainWindow::panelNames()

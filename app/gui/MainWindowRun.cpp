@@ -334,27 +334,7 @@ void MainWindow::showSnapshot(const Snapshot& s)
     }
     const QString phaseName = s.phaseName();
     controls_.advance->setEnabled(s.hierarchical && !s.finished);
-
-    status_.statusPhase->setText(tr("phase %1").arg(phaseName));
-    status_.statusTrial->setText(tr("trial %1").arg(s.trialShown()));
-    if (s.pretrainingLeft > 0)
-        status_.statusStep->setText(tr("model pretraining: %L1 steps left").arg(s.pretrainingLeft));
-    else
-        status_.statusStep->setText(tr("step %1 (total %2)").arg(s.stepInTrial).arg(s.totalSteps));
-    status_.statusRate->setText(tr("%1 steps/s").arg(s.stepsPerSecond, 0, 'f', 0));
-    // What the run is doing, always in words; Start only where it can start.
-    QString state;
-    if (s.running)
-        state = tr("Running");
-    else if (s.finished && s.success)
-        state = tr("Finished: success in trial %1").arg(s.trials);
-    else if (s.finished && !s.divergence.isEmpty())
-        state = tr("Diverged: %1").arg(s.divergence);
-    else if (s.finished)
-        state = tr("Finished: no success, %1 reached (%2 trials)").arg(s.endedBy).arg(s.trials);
-    else
-        state = s.totalSteps == 0 && s.trials == 0 ? tr("Paused (not started)") : tr("Paused");
-    status_.statusState->setText("<b>" + state.toHtmlEscaped() + "</b>");
+    // Start only where it can start.
     controls_.start->setEnabled(!s.running && !s.finished);
     controls_.start->setToolTip(s.finished ? tr("The run has finished; Reset (Ctrl+R) starts it again")
                                   : tr("Start or resume training"));

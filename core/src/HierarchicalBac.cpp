@@ -281,6 +281,11 @@ double HierarchicalBac::explorationBonus(const CartPoleState& s)
 
 double HierarchicalBac::roleCost(int i, const CartPoleState& s) const
 {
+    return roleCost(i, s, plant_.failed(s));
+}
+
+double HierarchicalBac::roleCost(int i, const CartPoleState& s, bool failed) const
+{
     const Level& L = levels_[static_cast<std::size_t>(i)];
     switch (L.role) {
     case LevelRole::TrackTheta: {
@@ -301,7 +306,7 @@ double HierarchicalBac::roleCost(int i, const CartPoleState& s) const
     case LevelRole::Auto:
         break;
     }
-    return reinforcement(config_.reinforcement, s, plant_.failed(s));
+    return reinforcement(config_.reinforcement, s, failed);
 }
 
 void HierarchicalBac::decide(int i)
@@ -341,9 +346,8 @@ void HierarchicalBac::decide(int i)
     L.deciding = true;
 }
 
-void HierarchicalBac::closeInterval(int i, bool failedForLevel, bool truncated)
+void HierarchicalBac::closeInterval(int i, bool failedForLevel)
 {
-    (void)truncated;
     Level& L = levels_[static_cast<std::size_t>(i)];
     if (!L.deciding)
         return;
@@ -354,7 +358,7 @@ void HierarchicalBac::closeInterval(int i, bool failedForLevel, bool truncated)
     if (ph.kind == PhaseKind::Control) {
         // The reinforcement of a level is the mean per-step cost over its interval; its next
         // input carries the plan that was in force.
-        const double r = L.costSum / L.intervalSteps;
+        const double r = L.intervalSteps == 1 ? L.costSum : L.costSum / L.intervalSteps; // x / 1 is x
         scaleForLevel(i, s_.state, L.nextInput);
         if (L.plans)
             L.nextInput.tail(L.plans) = levels_[static_cast<std::size_t>(i + 1)].action;
@@ -606,7 +610,7 @@ const StepInfo& HierarchicalBac::step()
     }
     const int n = levelCount();
     for (int i = n - 1; i >= 0; --i)
-        if (s_.stepInTrial % levels_[static_cast<std::size_t>(i)].period == 0)
+        if (onBeat(levels_[static_cast<std::size_t>(i)]))
             decide(i);
     Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
     const double y = levels_[0].action(0);
@@ -630,14 +634,14 @@ const StepInfo& HierarchicalBac::step()
     const bool poleFailed = !(std::abs(next.theta) <= plant_.thetaLimit());
     const bool cartFailed = !(std::abs(next.x) <= config_.plant.x_limit);
     // Nothing learns from a reinforcement that is not finite.
-    info_.reinforcement = roleCost(0, next);
+    info_.reinforcement = roleCost(0, next, poleFailed || cartFailed);
     if (!std::isfinite(info_.reinforcement)) {
         diverge("reinforcement");
         return info_;
     }
     for (int i = 0; i < n; ++i) {
         Level& L = levels_[static_cast<std::size_t>(i)];
-        L.costSum += roleCost(i, next);
+        L.costSum += i == 0 ? info_.reinforcement : roleCost(i, next, poleFailed || cartFailed);
         ++L.intervalSteps;
     }
     if (config_.ri.exploration > 0.0 && ph.kind == PhaseKind::Control && ph.level == 0 && n > 1)
@@ -658,12 +662,12 @@ const StepInfo& HierarchicalBac::step()
         poleFailed || cartFailed || s_.stepInTrial >= config_.experiment.success_steps;
     for (int i = 0; i < n; ++i) {
         const Level& L = levels_[static_cast<std::size_t>(i)];
-        if (s_.stepInTrial % L.period != 0 && !trialEnd)
+        if (!onBeat(L) && !trialEnd)
             continue;
         const bool cartIsFailure = L.role == LevelRole::External
             || config_.hierarchy.cart_limit == CartLimit::Failure;
         const bool failed = poleFailed || (cartFailed && cartIsFailure);
-        closeInterval(i, failed, trialEnd && !failed);
+        closeInterval(i, failed);
     }
     info_.state = next;
     info_.action = y;

@@ -260,7 +260,11 @@ private:
         return ph.kind == PhaseKind::Control && ph.level == levelCount() - 1
             && config_.phases.top_policy != TopPolicy::Learn;
     }
-    void closeInterval(int i, bool failedForLevel, bool truncated);
+    void closeInterval(int i, bool failedForLevel);
+    /// roleCost at a state whose failure is known (the external reinforcement depends on it).
+    double roleCost(int i, const CartPoleState& s, bool failed) const;
+    /// Whether level i decides (and closes an interval) at this step of the trial.
+    bool onBeat(const Level& L) const { return L.period == 1 || s_.stepInTrial % L.period == 0; }
     void endTrial(bool poleFailed, bool cartFailed);
     /// The trial just ended (or cut) joins the record: its length, phase, δ_i and diversity.
     void recordTrial(bool measure = true);
