@@ -31,6 +31,14 @@ BenchFigure timeStretches(Step step, double seconds, int repeats)
     return BenchFigure{rates.back(), rates[rates.size() / 2]};
 }
 
+/// A run that finished (diverged, or ended its last phase) while it was timed was not stepping:
+/// the figure would be of step() returning at once.
+void requireRunning(const hbac::Run& run, const char* what)
+{
+    if (run.finished())
+        throw std::runtime_error(std::string("bench: the ") + what + " run finished while it was timed");
+}
+
 /// The bench's single-level configuration: learning never stops during the measurement (no
 /// trial limit and no success criterion), so the time is spent in learning steps.
 hbac::Config benchConfig(hbac::Architecture arch)
@@ -52,7 +60,9 @@ BenchFigure benchOne(hbac::Architecture arch, double seconds, int repeats)
     run->finishPretraining(); // the Indirect BAC's model first: not learning control steps
     for (int i = 0; i < 20000; ++i)
         run->step();
-    return timeStretches([&run] { run->step(); }, seconds, repeats);
+    const BenchFigure f = timeStretches([&run] { run->step(); }, seconds, repeats);
+    requireRunning(*run, hbac::nameOf(arch).c_str());
+    return f;
 }
 
 /// The Direct BAC's engine beside the same step hand-fused (FusedDirectBac.hpp), in turns:
@@ -80,26 +90,38 @@ BesideFused benchDirectBesideFused(double seconds, int repeats)
         std::sort(v.begin(), v.end());
         return BenchFigure{v.back(), v[v.size() / 2]};
     };
+    requireRunning(*run, "direct");
     std::sort(ratios.begin(), ratios.end());
     return BesideFused{figure(engine), figure(loop), ratios[ratios.size() / 2]};
 }
 
 /// Plant (low-level) steps per second of the two-level Indirect BAC in phase IV: the earlier
-/// phases are run briefly and advanced past, then the high level learns while it is timed.
+/// phases are run briefly and advanced past (a model phase may end by its criterion on its own,
+/// so the phase reached decides, not a count of advances), then the high level learns while it
+/// is timed. The run must not finish while it is timed: a finished run's step() is not a step.
 BenchFigure benchTwoLevel(double seconds, int repeats)
 {
     hbac::Config c = hbac::configFromJson(json{{"hierarchy", {{"levels", 2}}}});
     c.experiment.success_steps = 1000000000;
     c.phases.top_max_trials = 1000000000;
     const auto run = hbac::makeRun(c, 1);
-    for (int p = 0; p < 3; ++p) {
-        for (int i = 0; i < 5000; ++i)
+    auto inTopPhase = [&run] {
+        const hbac::Phase& ph = run->currentPhase();
+        return ph.kind == hbac::PhaseKind::Control && ph.level == run->levelCount() - 1;
+    };
+    while (!inTopPhase()) {
+        for (int i = 0; i < 5000 && !inTopPhase(); ++i)
             run->step();
-        run->advancePhase();
+        if (!inTopPhase())
+            run->advancePhase();
     }
     for (int i = 0; i < 20000; ++i)
         run->step();
-    return timeStretches([&run] { run->step(); }, seconds, repeats);
+    const BenchFigure f = timeStretches([&run] { run->step(); }, seconds, repeats);
+    requireRunning(*run, "two-level");
+    if (!inTopPhase())
+        throw std::runtime_error("bench: the two-level run left phase IV while it was timed");
+    return f;
 }
 
 struct BenchOptions {
