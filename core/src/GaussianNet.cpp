@@ -127,7 +127,40 @@ void GaussianNet::forward(Activity& a) const
     }
 }
 
-void GaussianNet::backward(Activity& a, const Vector& dOut, Weights* grad, Vector* dIn) const
+namespace {
+
+/// dE/dw of one backward pass into `grad`: with `Set`, 0.0 + term (the sum a zeroed buffer
+/// would hold, signed zeros included) without the zeroing.
+template <bool Set>
+void gradientInto(GaussianNet::Weights& grad, const double* dOut, const double* h, const double* delta,
+                  const double* x, Eigen::Index nh, Eigen::Index ni, Eigen::Index no)
+{
+    auto put = [](double& g, double term) {
+        if constexpr (Set)
+            g = 0.0 + term;
+        else
+            g += term;
+    };
+    double* gV = grad.V.data();
+    for (Eigen::Index j = 0; j < nh; ++j)
+        for (Eigen::Index k = 0; k < no; ++k)
+            put(gV[k + j * no], dOut[k] * h[j]);
+    for (Eigen::Index k = 0; k < no; ++k)
+        put(grad.c(k), dOut[k]);
+    double* gW = grad.W.data();
+    for (Eigen::Index i = 0; i < ni; ++i) {
+        const double xi = x[i];
+        double* col = gW + i * nh;
+        for (Eigen::Index j = 0; j < nh; ++j)
+            put(col[j], delta[j] * xi);
+    }
+    for (Eigen::Index j = 0; j < nh; ++j)
+        put(grad.b(j), delta[j]);
+}
+
+} // namespace
+
+void GaussianNet::backward(Activity& a, const Vector& dOut, Weights* grad, Vector* dIn, Gradient mode) const
 {
     const Eigen::Index nh = w_.W.rows(), ni = w_.W.cols(), no = w_.V.rows();
     const double* V = w_.V.data();
@@ -142,22 +175,10 @@ void GaussianNet::backward(Activity& a, const Vector& dOut, Weights* grad, Vecto
         delta[j] = dh * (-2.0 * net[j] * h[j]);
     }
     if (grad) {
-        double* gV = grad->V.data();
-        for (Eigen::Index j = 0; j < nh; ++j)
-            for (Eigen::Index k = 0; k < no; ++k)
-                gV[k + j * no] += dOut(k) * h[j];
-        for (Eigen::Index k = 0; k < no; ++k)
-            grad->c(k) += dOut(k);
-        double* gW = grad->W.data();
-        const double* x = a.input.data();
-        for (Eigen::Index i = 0; i < ni; ++i) {
-            const double xi = x[i];
-            double* col = gW + i * nh;
-            for (Eigen::Index j = 0; j < nh; ++j)
-                col[j] += delta[j] * xi;
-        }
-        for (Eigen::Index j = 0; j < nh; ++j)
-            grad->b(j) += delta[j];
+        if (mode == Gradient::Set)
+            gradientInto<true>(*grad, dOut.data(), h, delta, a.input.data(), nh, ni, no);
+        else
+            gradientInto<false>(*grad, dOut.data(), h, delta, a.input.data(), nh, ni, no);
     }
     if (dIn) {
         const double* W = w_.W.data();

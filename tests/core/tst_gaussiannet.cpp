@@ -3,7 +3,10 @@
 
 #include <QtTest>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 #include <functional>
 
 using hbac::GaussianNet;
@@ -151,6 +154,42 @@ private slots:
         n.backward(a, d, &twice, nullptr);
         QVERIFY((twice.W - 2 * once.W).norm() < 1e-15);
         QVERIFY((twice.c - 2 * once.c).norm() < 1e-15);
+    }
+
+    /// Gradient::Set writes, over whatever the buffer held, what zeroing it and adding gives, bit
+    /// for bit: signed zeros too (an input of 0 or -0, a zero dOut).
+    void backwardSetEqualsZeroingThenAdding()
+    {
+        GaussianNet n = makeNet(3, 4, 2, 5);
+        GaussianNet::Activity a(n);
+        const double inputs[][3] = {{0.2, -0.4, 0.7}, {0.0, -0.0, 0.3}, {-0.0, 0.0, -0.0}};
+        const double douts[][2] = {{1.0, -0.5}, {0.0, -0.0}, {-0.0, 2.0}};
+        auto bits = [](const Eigen::MatrixXd& m) {
+            std::vector<std::uint64_t> out;
+            for (Eigen::Index i = 0; i < m.size(); ++i)
+                out.push_back(std::bit_cast<std::uint64_t>(m.data()[i]));
+            return out;
+        };
+        int signedZeros = 0;
+        for (const auto& in : inputs)
+            for (const auto& d : douts) {
+                a.input << in[0], in[1], in[2];
+                n.forward(a);
+                Vector dOut(2);
+                dOut << d[0], d[1];
+                GaussianNet::Weights added(3, 4, 2), set(3, 4, 2);
+                added.setZero();
+                set.W.setConstant(7.0), set.b.setConstant(-3.0), set.V.setConstant(1e300), set.c.setConstant(-0.0);
+                n.backward(a, dOut, &added, nullptr);
+                n.backward(a, dOut, &set, nullptr, GaussianNet::Gradient::Set);
+                QCOMPARE(bits(set.W), bits(added.W));
+                QCOMPARE(bits(set.b), bits(added.b));
+                QCOMPARE(bits(set.V), bits(added.V));
+                QCOMPARE(bits(set.c), bits(added.c));
+                for (Eigen::Index i = 0; i < added.W.size(); ++i)
+                    signedZeros += added.W.data()[i] == 0.0;
+            }
+        QVERIFY(signedZeros > 0); // the zeros were exercised
     }
 
     void updateIsMomentumDescent()

@@ -36,13 +36,12 @@ public:
     /// Descends the cost: one momentum step along -dCost/dy (at the input of the last compute()).
     void learn(const Vector& dCostDy)
     {
-        grad_.setZero();
         if (plans_ == 0) {
-            net_.backward(act_, dCostDy, &grad_, nullptr);
+            net_.backward(act_, dCostDy, &grad_, nullptr, GaussianNet::Gradient::Set);
         } else {
             // With plan inputs, also measure delta_i = dp/dY_i and apply response induction
             // (eq. 64) when it is on.
-            net_.backward(act_, dCostDy, &grad_, &dIn_);
+            net_.backward(act_, dCostDy, &grad_, &dIn_, GaussianNet::Gradient::Set);
             induction_.apply(net_, act_, dIn_, inductionParams, grad_, delta_);
         }
         net_.update(grad_, params_.learning_rate, params_.momentum);

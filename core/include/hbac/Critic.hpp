@@ -41,9 +41,8 @@ public:
         act_.input = input;
         net_.forward(act_);
         const double tdError = target - act_.output(0);
-        grad_.setZero();
         tdErrorOut_(0) = -tdError; // dE/dp for E = r_hat^2 / 2
-        net_.backward(act_, tdErrorOut_, &grad_, nullptr);
+        net_.backward(act_, tdErrorOut_, &grad_, nullptr, GaussianNet::Gradient::Set);
         net_.update(grad_, params_.learning_rate, params_.momentum);
         return tdError;
     }

@@ -73,9 +73,14 @@ public:
     /// Forward pass on a.input (which the caller fills); fills net, hidden and output.
     void forward(Activity& a) const;
 
-    /// Backward pass for dE/do = dOut. Stores dE/dnet in a.hiddenDelta; adds dE/dw to *grad
-    /// when grad is not null; writes dE/dx to *dIn when dIn is not null.
-    void backward(Activity& a, const Vector& dOut, Weights* grad, Vector* dIn) const;
+    /// How backward() gives dE/dw: added to *grad, or written over it (exactly as if *grad were
+    /// zeroed first and then added to: 0.0 + term, which keeps a zero's sign as the sum had it).
+    enum class Gradient { Add, Set };
+    /// Backward pass for dE/do = dOut. Stores dE/dnet in a.hiddenDelta; adds dE/dw to *grad (or,
+    /// with Gradient::Set, writes it there) when grad is not null; writes dE/dx to *dIn when dIn is
+    /// not null.
+    void backward(Activity& a, const Vector& dOut, Weights* grad, Vector* dIn,
+                  Gradient mode = Gradient::Add) const;
 
     /// Gradient descent with momentum on a gradient dE/dw.
     void update(const Weights& grad, double learningRate, double momentum);

@@ -49,8 +49,7 @@ public:
         net_.forward(act_);
         dOut_ = act_.output - params_.output_scale * delta;
         const double err = dOut_.squaredNorm();
-        grad_.setZero();
-        net_.backward(act_, dOut_, &grad_, nullptr);
+        net_.backward(act_, dOut_, &grad_, nullptr, GaussianNet::Gradient::Set);
         net_.update(grad_, params_.net.learning_rate, params_.net.momentum);
         return err;
     }
