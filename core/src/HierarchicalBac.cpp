@@ -150,13 +150,10 @@ void HierarchicalBac::scaleForLevel(int i, const CartPoleState& s, GaussianNet::
 void HierarchicalBac::startPhase()
 {
     const Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
+    assignConducts();
     for (auto& L : levels_) {
-        L.bac->actionLearning = false;
-        L.bac->criticLearning = false;
-    }
-    if (ph.kind == PhaseKind::Control && !topControl(ph)) {
-        levels_[static_cast<std::size_t>(ph.level)].bac->actionLearning = true;
-        levels_[static_cast<std::size_t>(ph.level)].bac->criticLearning = true;
+        L.bac->actionLearning = L.conduct == Conduct::Learn;
+        L.bac->criticLearning = L.conduct == Conduct::Learn;
     }
     s_.trackedInRow = 0;
     std::fill(s_.visits.begin(), s_.visits.end(), 0);
@@ -167,6 +164,13 @@ void HierarchicalBac::startPhase()
         s_.train.reserve(static_cast<std::size_t>(std::min(budget / L.period + 1, 200000)));
         s_.validation.reserve(static_cast<std::size_t>(config_.phases.model_validation_samples));
     }
+}
+
+void HierarchicalBac::assignConducts()
+{
+    const Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
+    for (int i = 0; i < levelCount(); ++i)
+        levels_[static_cast<std::size_t>(i)].conduct = conductOf(config_, levelCount(), &ph, i);
 }
 
 void HierarchicalBac::clearModelSamples()
@@ -312,33 +316,29 @@ double HierarchicalBac::roleCost(int i, const CartPoleState& s, bool failed) con
 void HierarchicalBac::decide(int i)
 {
     Level& L = levels_[static_cast<std::size_t>(i)];
-    const Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
     scaleForLevel(i, s_.state, L.input);
     if (L.plans)
         L.input.tail(L.plans) = levels_[static_cast<std::size_t>(i + 1)].action;
-    if (ph.kind == PhaseKind::Control && ph.level == levelCount() - 1 && i + 1 == config_.phases.zero_level) {
-        // A control for a middle level: its plan is held at zero.
+    switch (L.conduct) {
+    case Conduct::Learn:
+        L.action = L.bac->act(L.input, s_.noiseRng, true);
+        break;
+    case Conduct::Act:
+        L.action = L.bac->act(L.input, s_.noiseRng, false);
+        break;
+    case Conduct::Zero:
         L.action.setZero();
-    } else if (i > ph.level) {
-        // Levels above the learning one are replaced by random plans.
-        const double a = config_.phases.plan_range;
-        for (Eigen::Index k = 0; k < L.action.size(); ++k)
-            L.action(k) = s_.planRng.uniform(-a, a);
-    } else if (i == ph.level && ph.kind == PhaseKind::Model) {
-        const double a = levelParams(config_, i).model.random_action;
-        for (Eigen::Index k = 0; k < L.action.size(); ++k)
-            L.action(k) = s_.modelRng.uniform(-a, a);
-    } else if (i == ph.level && topControl(ph)) {
-        // A control for the top level: it does not learn.
-        // A single level's random forces are uniform in [-1, 1] from its noise generator (as
-        // Table 1's controls have always drawn them); a top level's random plans come from the
-        // plan generator, within phases.plan_range.
-        const bool one = levelCount() == 1;
-        heldAction(config_.phases.top_policy, *L.bac, L.input, s_.noiseRng, one ? s_.noiseRng : s_.planRng,
-                   one ? 1.0 : config_.phases.plan_range, L.action);
-    } else {
-        // The learning level explores; frozen levels below act noise-free.
-        L.action = L.bac->act(L.input, s_.noiseRng, i == ph.level);
+        break;
+    case Conduct::RandomPlan:
+        drawUniform(s_.planRng, config_.phases.plan_range, L.action);
+        break;
+    case Conduct::RandomForce:
+        // As Table 1's controls have always drawn them: from the noise generator.
+        drawUniform(s_.noiseRng, 1.0, L.action);
+        break;
+    case Conduct::ModelProbe:
+        drawUniform(s_.modelRng, levelParams(config_, i).model.random_action, L.action);
+        break;
     }
     L.stateAtDecision = s_.state;
     L.costSum = 0.0;
@@ -352,10 +352,7 @@ void HierarchicalBac::closeInterval(int i, bool failedForLevel)
     if (!L.deciding)
         return;
     L.deciding = false;
-    const Phase& ph = s_.phases[static_cast<std::size_t>(s_.phase)];
-    if (i != ph.level || topControl(ph))
-        return;
-    if (ph.kind == PhaseKind::Control) {
+    if (L.conduct == Conduct::Learn) {
         // The reinforcement of a level is the mean per-step cost over its interval; its next
         // input carries the plan that was in force.
         const double r = L.intervalSteps == 1 ? L.costSum : L.costSum / L.intervalSteps; // x / 1 is x
@@ -367,7 +364,7 @@ void HierarchicalBac::closeInterval(int i, bool failedForLevel)
             s_.deltaSum += L.bac->actionNetwork().planDeltas().cwiseAbs();
             ++s_.deltaCount;
         }
-    } else if (L.intervalSteps == L.period && !failedForLevel) {
+    } else if (L.conduct == Conduct::ModelProbe && L.intervalSteps == L.period && !failedForLevel) {
         addModelSample(i);
     }
 }

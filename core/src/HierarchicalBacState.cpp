@@ -235,6 +235,7 @@ void HierarchicalBac::setRunState(const State& s)
         s_.phases[k].level = built[k].level;
         s_.phases[k].kind = built[k].kind;
     }
+    assignConducts();
     if (now.kind == PhaseKind::Model) {
         const auto budget = levelParams(config_, now.level).model.train_steps;
         const int period = levels_[static_cast<std::size_t>(now.level)].period;

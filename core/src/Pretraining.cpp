@@ -92,12 +92,6 @@ void HierarchicalBac::pretrainUnit(bool learn)
     }
 }
 
-bool HierarchicalBac::stepBudgetSpent() const
-{
-    return config_.experiment.max_steps > 0
-        && s_.totalSteps + s_.modelSteps >= static_cast<std::int64_t>(config_.experiment.max_steps);
-}
-
 int HierarchicalBac::topTrialLimit() const
 {
     return levelCount() == 1 ? config_.experiment.max_trials : config_.phases.top_max_trials;

@@ -73,24 +73,44 @@ bool applyEdit(Config& config, std::optional<Config>& pendingReset, const std::s
     return true;
 }
 
-void heldAction(TopPolicy policy, Bac& bac, const GaussianNet::Vector& input, Rng& noise, Rng& random,
-                double range, GaussianNet::Vector& out)
+Conduct conductOf(const Config& c, int n, const Phase* ph, int i)
 {
-    switch (policy) {
-    case TopPolicy::Zero:
-        out.setZero();
-        break;
-    case TopPolicy::Frozen:
-        out = bac.act(input, noise, false);
-        break;
-    case TopPolicy::Random:
-        for (Eigen::Index k = 0; k < out.size(); ++k)
-            out(k) = random.uniform(-range, range);
-        break;
-    case TopPolicy::Learn:
-        out = bac.act(input, noise);
-        break;
+    const bool top = i == n - 1;
+    const bool held = c.phases.top_policy != TopPolicy::Learn;
+    // A level held as a control (the top one) acts by phases.top_policy.
+    auto heldConduct = [&] {
+        switch (c.phases.top_policy) {
+        case TopPolicy::Zero:
+            return Conduct::Zero;
+        case TopPolicy::Frozen:
+            return Conduct::Act;
+        case TopPolicy::Random:
+            return n > 1 ? Conduct::RandomPlan : Conduct::RandomForce;
+        case TopPolicy::Learn:
+            break;
+        }
+        return Conduct::Learn;
+    };
+    if (!ph) {
+        if (i + 1 == c.phases.zero_level)
+            return Conduct::Zero;
+        return top && held ? heldConduct() : Conduct::Act;
     }
+    if (ph->kind == PhaseKind::Control && ph->level == n - 1 && i + 1 == c.phases.zero_level)
+        return Conduct::Zero; // a control for a middle level: its plan is held at zero
+    if (i > ph->level)
+        return Conduct::RandomPlan; // the levels above the learning one
+    if (i < ph->level)
+        return Conduct::Act; // the frozen levels below it
+    if (ph->kind == PhaseKind::Model)
+        return Conduct::ModelProbe;
+    return top && held ? heldConduct() : Conduct::Learn;
+}
+
+void drawUniform(Rng& rng, double range, GaussianNet::Vector& out)
+{
+    for (Eigen::Index k = 0; k < out.size(); ++k)
+        out(k) = rng.uniform(-range, range);
 }
 
 PolicyRollout rollOutPolicy(Run& run, CartPoleState s, int steps, Rng& rng)
@@ -118,12 +138,20 @@ PolicyRollout rollOutPolicy(Run& run, CartPoleState s, int steps, Rng& rng)
             auto& y = actions[static_cast<std::size_t>(i)];
             // A run held as a control is judged as it runs: the held level gives 0, a random top
             // level random plans (or forces).
-            if (i + 1 == c.phases.zero_level)
+            switch (conductOf(c, n, nullptr, i)) {
+            case Conduct::Zero:
                 y.setZero();
-            else if (i == n - 1 && c.phases.top_policy != TopPolicy::Learn)
-                heldAction(c.phases.top_policy, *L.bac, in, rng, rng, n > 1 ? c.phases.plan_range : 1.0, y);
-            else
+                break;
+            case Conduct::RandomPlan:
+                drawUniform(rng, c.phases.plan_range, y);
+                break;
+            case Conduct::RandomForce:
+                drawUniform(rng, 1.0, y);
+                break;
+            default:
                 y = L.bac->act(in, rng, false);
+                break;
+            }
         }
         s = plant.step(s, plant.force(actions[0](0)));
         if (plant.failed(s)) {

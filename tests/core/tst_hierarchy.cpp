@@ -261,6 +261,62 @@ private slots:
         }
     }
 
+    /// What each level does, phase by phase, of a three-level run (Table 2's phases, one level
+    /// higher) and of a single level, for every phases.top_policy and phases.zero_level = 2; the
+    /// run's levels take it from conductOf as each phase starts, and the judged policy too.
+    void conductOfEachLevelInEachPhase()
+    {
+        using C = Conduct;
+        Config c = preset("three-level-cascade.json");
+        auto row = [&](const Phase& ph) {
+            std::vector<C> r;
+            for (int i = 0; i < 3; ++i)
+                r.push_back(conductOf(c, 3, &ph, i));
+            return r;
+        };
+        auto phase = [](int level, PhaseKind kind) {
+            Phase ph;
+            ph.level = level;
+            ph.kind = kind;
+            return ph;
+        };
+        const Phase model1 = phase(0, PhaseKind::Model), control1 = phase(0, PhaseKind::Control),
+                    model2 = phase(1, PhaseKind::Model), control2 = phase(1, PhaseKind::Control),
+                    control3 = phase(2, PhaseKind::Control);
+        QVERIFY((row(model1) == std::vector<C>{C::ModelProbe, C::RandomPlan, C::RandomPlan}));
+        QVERIFY((row(control1) == std::vector<C>{C::Learn, C::RandomPlan, C::RandomPlan}));
+        QVERIFY((row(model2) == std::vector<C>{C::Act, C::ModelProbe, C::RandomPlan}));
+        QVERIFY((row(control2) == std::vector<C>{C::Act, C::Learn, C::RandomPlan}));
+        const std::pair<const char*, C> held[] = {
+            {"learn", C::Learn}, {"zero", C::Zero}, {"frozen", C::Act}, {"random", C::RandomPlan}};
+        for (const auto& [policy, top] : held) {
+            setParameter(c, "phases.top_policy", policy);
+            QVERIFY((row(control3) == std::vector<C>{C::Act, C::Act, top}));
+            QVERIFY((row(control2) == std::vector<C>{C::Act, C::Learn, C::RandomPlan}));
+            // Judged, nothing learns; a held top level acts as it ran.
+            QVERIFY(conductOf(c, 3, nullptr, 0) == C::Act && conductOf(c, 3, nullptr, 1) == C::Act);
+            QVERIFY(conductOf(c, 3, nullptr, 2) == (top == C::Learn ? C::Act : top));
+            // A single level held as a control draws forces, not plans.
+            QVERIFY(conductOf(c, 1, &control1, 0) == (top == C::RandomPlan ? C::RandomForce : top));
+        }
+        setParameter(c, "phases.top_policy", "learn");
+        setParameter(c, "phases.zero_level", "2");
+        QVERIFY((row(control3) == std::vector<C>{C::Act, C::Zero, C::Learn}));
+        QVERIFY((row(control2) == std::vector<C>{C::Act, C::Learn, C::RandomPlan}));
+        QVERIFY(conductOf(c, 3, nullptr, 1) == C::Zero);
+        // The engine's levels hold the conduct of the phase under way, also after a state is put back.
+        HierarchicalBac h(c, 3);
+        for (int p = 0; p < 5; ++p)
+            h.advancePhase();
+        QCOMPARE(h.currentPhase().name, std::string("VI"));
+        HierarchicalBac back(c, 3);
+        back.restoreState(h.saveState());
+        for (int i = 0; i < 3; ++i) {
+            QVERIFY(h.level(i).conduct == conductOf(c, 3, &h.currentPhase(), i));
+            QVERIFY(back.level(i).conduct == h.level(i).conduct);
+        }
+    }
+
     void zeroLevelHoldsAMiddleLevel()
     {
         // phases.zero_level = 2 in the three-level cascade: in phase VI level 2's plan to level 1

@@ -230,7 +230,11 @@ private:
     /// The steps a single level's pretraining has when it runs (0 for a hierarchy).
     std::int64_t pretrainingUnits() const;
     /// experiment.max_steps reached: plant steps, a single level's pretraining samples included.
-    bool stepBudgetSpent() const;
+    bool stepBudgetSpent() const
+    {
+        return config_.experiment.max_steps > 0
+            && s_.totalSteps + s_.modelSteps >= static_cast<std::int64_t>(config_.experiment.max_steps);
+    }
     /// The trials the top level's control phase may run: experiment.max_trials for a single
     /// level, phases.top_max_trials above one below.
     int topTrialLimit() const;
@@ -253,13 +257,9 @@ private:
     void clearModelSamples();
     void startTrial();
     void decide(int i);
-    /// `ph` is the top level's control phase, run as a control (phases.top_policy other than
-    /// learn): the top level acts by the policy and does not learn.
-    bool topControl(const Phase& ph) const
-    {
-        return ph.kind == PhaseKind::Control && ph.level == levelCount() - 1
-            && config_.phases.top_policy != TopPolicy::Learn;
-    }
+    /// Each level's conduct in the phase under way (conductOf): at a phase's start, and when a
+    /// state is put back.
+    void assignConducts();
     void closeInterval(int i, bool failedForLevel);
     /// roleCost at a state whose failure is known (the external reinforcement depends on it).
     double roleCost(int i, const CartPoleState& s, bool failed) const;

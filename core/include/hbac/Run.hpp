@@ -26,6 +26,17 @@
 
 namespace hbac {
 
+/// What a level does while a phase runs, decided in one place (conductOf):
+/// - Learn: acts exploring and learns at the end of each of its intervals;
+/// - Act: its noise-free policy, not learning (a frozen level, or phases.top_policy = frozen);
+/// - Zero: its action held at 0 (phases.zero_level, or phases.top_policy = zero);
+/// - RandomPlan: each plan component uniform in [-phases.plan_range, phases.plan_range] (the
+///   levels above the learning one, or phases.top_policy = random above a single level);
+/// - RandomForce: a single level's random forces, uniform in [-1, 1] (top_policy = random);
+/// - ModelProbe: a model phase's random actions in [-model.random_action, model.random_action],
+///   whose outcomes are the model's samples.
+enum class Conduct { Learn, Act, Zero, RandomPlan, RandomForce, ModelProbe };
+
 
 /// What of a level changes as it runs, its BAC apart.
 struct LevelProgress {
@@ -44,6 +55,7 @@ struct Level : LevelProgress {
     int period = 1;            ///< plant steps per decision
     int plans = 0;             ///< plan inputs (actions of the level above)
     int actions = 1;           ///< 1 for level 1 (the force), n_p above
+    Conduct conduct = Conduct::Learn; ///< in the phase under way (conductOf), not state: the phase decides it
     GaussianNet::Vector nextInput; ///< scratch
 
     /// The Indirect form's model network (null for the Direct form).
@@ -155,11 +167,12 @@ public:
     virtual void restoreState(const nlohmann::json& j) = 0;
 };
 
-/// What a level held as a control acts instead of learning (phases.top_policy other than learn;
-/// the one place the policies are decided): 0 (zero), its noise-free policy at `input` (frozen,
-/// `noise` given to act()), or each component uniform in [-range, range] from `random` (random).
-void heldAction(TopPolicy policy, Bac& bac, const GaussianNet::Vector& input, Rng& noise, Rng& random,
-                double range, GaussianNet::Vector& out);
+/// Level i's conduct among n levels while `phase` runs; with no phase, when the trained policy
+/// is judged: nothing explores or learns, and a level held as a control acts as it ran.
+Conduct conductOf(const Config& c, int n, const Phase* phase, int i);
+
+/// Each component of `out` uniform in [-range, range], drawn in order from `rng`.
+void drawUniform(Rng& rng, double range, GaussianNet::Vector& out);
 
 /// The frozen, noise-free policy of a run's levels from several random starts.
 struct PolicyEvaluation {
