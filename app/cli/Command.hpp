@@ -27,17 +27,13 @@ Command makeCommand(CLI::App& app, const std::string& name, void (*addOptions)(C
     return Command{sub, [options, run] { return run(*options); }};
 }
 
-Command addSimulate(CLI::App& app);
-Command addTrain(CLI::App& app);
-Command addEvaluate(CLI::App& app);
-Command addSweep(CLI::App& app);
-Command addMerge(CLI::App& app);
-Command addReproduce(CLI::App& app);
-Command addBench(CLI::App& app);
-Command addKeys(CLI::App& app);
-Command addRoles(CLI::App& app);
-Command addFigure5(CLI::App& app);
-Command addStudy(CLI::App& app);
-Command addTable(CLI::App& app);
+/// The subcommands, in the order `hbac-cli --help` lists them; each NAME's add<NAME> is in
+/// commands/<name>.cpp.
+#define HBAC_CLI_COMMANDS(X) \
+    X(Simulate) X(Train) X(Evaluate) X(Sweep) X(Merge) X(Reproduce) X(Bench) X(Keys) X(Roles) X(Figure5) X(Study) X(Table)
+
+#define HBAC_CLI_DECLARE(Name) Command add##Name(CLI::App& app);
+HBAC_CLI_COMMANDS(HBAC_CLI_DECLARE)
+#undef HBAC_CLI_DECLARE
 
 } // namespace cli

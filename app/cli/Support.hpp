@@ -358,6 +358,34 @@ const CLI::Validator kPlotFile(
 inline const char* kPresetHelp = "a FILE, or the name of a bundled preset such as "
                           "table1-case3-indirect-17hz or lessons/1-single-level-50hz";
 
+/// The options several commands share, spelled and explained alike.
+/// --preset FILE, required: `what` says what it must be ("the preset: ", ...).
+inline CLI::Option* addPreset(CLI::App& app, std::string& preset, const std::string& what)
+{
+    return app.add_option("--preset", preset, what + kPresetHelp)->type_name("FILE")->required();
+}
+
+/// --set KEY=VALUE, repeatable; `help` as the command explains it.
+inline CLI::Option* addOverrides(CLI::App& app, std::vector<std::string>& set,
+                                 const std::string& help = "override a preset key by its dotted path (repeatable)")
+{
+    return addRepeatable(app, "--set", set, help)->type_name("KEY=VALUE")->check(kKeyValue);
+}
+
+/// --jobs J, 1 to 1024: `help` says what runs at once and what is the same for any J.
+inline CLI::Option* addJobs(CLI::App& app, int& jobs, const std::string& help)
+{
+    return addInteger(app, "--jobs", jobs, IntegerRange{1, 1024}, help)->type_name("J");
+}
+
+/// --shard I/N: `what` says what of the work shard I of N is.
+inline CLI::Option* addShard(CLI::App& app, std::optional<Shard>& shard, const std::string& what)
+{
+    return addValue(app, "--shard", shard, shardValue,
+                    what + ", for merge (1 <= I <= N <= " + std::to_string(kMaxShards) + ")")
+        ->type_name("I/N");
+}
+
 // ---------------------------------------------------------------------------------------------
 // The commands.
 // ---------------------------------------------------------------------------------------------

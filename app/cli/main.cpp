@@ -47,9 +47,10 @@ CommandLine::CommandLine()
     app_.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     app_.get_formatter()->column_width(34);
 
-    for (auto add : {addSimulate, addTrain, addEvaluate, addSweep, addMerge, addReproduce, addBench, addKeys,
-                     addRoles, addFigure5, addStudy, addTable})
+#define HBAC_CLI_ADD(Name) add##Name,
+    for (auto add : {HBAC_CLI_COMMANDS(HBAC_CLI_ADD)})
         commands_.push_back(add(app_));
+#undef HBAC_CLI_ADD
 
     // Set last: a subcommand takes over its parent's footer when it is made.
     app_.footer(std::string("A preset is ") + kPresetHelp + ".\n"

@@ -26,21 +26,19 @@ int cmdEvaluate(const EvaluateOptions& o)
     j["agent"] = o.agent;
     j["seed"] = o.seed;
     j["steps"] = steps;
-    if (o.starts) { // the frozen policy from several random starts
+    // What the evaluation gives: from several random starts, or from the run's own state.
+    double meanAbsX = 0.0, meanAbsThetaDeg = 0.0;
+    if (o.starts) {
         const hbac::PolicyEvaluation p = hbac::evaluatePolicy(t->run(), *o.starts, steps, o.seed);
-        j["starts"] = p.starts;
-        j["balanced"] = p.balanced;
-        j["mean_steps"] = p.meanSteps;
-        j["mean_abs_x"] = p.meanAbsX;
-        j["mean_abs_theta_deg"] = p.meanAbsThetaDeg;
-        emit(j, o.out);
-        return 0;
+        j.update({{"starts", p.starts}, {"balanced", p.balanced}, {"mean_steps", p.meanSteps}});
+        meanAbsX = p.meanAbsX, meanAbsThetaDeg = p.meanAbsThetaDeg;
+    } else {
+        const hbac::Evaluation ev = t->evaluate(steps, o.seed);
+        j.update({{"steps_balanced", ev.stepsBalanced}, {"failed", ev.failed}});
+        meanAbsX = ev.meanAbsX, meanAbsThetaDeg = ev.meanAbsThetaDeg;
     }
-    const hbac::Evaluation ev = t->evaluate(steps, o.seed);
-    j["steps_balanced"] = ev.stepsBalanced;
-    j["failed"] = ev.failed;
-    j["mean_abs_x"] = ev.meanAbsX;
-    j["mean_abs_theta_deg"] = ev.meanAbsThetaDeg;
+    j["mean_abs_x"] = meanAbsX;
+    j["mean_abs_theta_deg"] = meanAbsThetaDeg;
     emit(j, o.out);
     return 0;
 }

@@ -141,20 +141,16 @@ void figure5Options(CLI::App& s, Figure5Options& o)
 {
     s.description("Draw Figure 5: delta_i and steps per trial in phase II, in bins, for a few "
                   "seeds, and print what it shows as JSON");
-    s.add_option("--preset", o.preset, std::string("a Response Induction preset: ") + kPresetHelp)
-        ->type_name("FILE")
-        ->required();
+    addPreset(s, o.preset, "a Response Induction preset: ");
     addValue(s, "--seeds", o.seeds, seedsValue, "seed A, or seeds A to B (at most 20), default 1-3")->type_name("A-B");
-    addRepeatable(s, "--set", o.set, "override a preset key by its dotted path (repeatable)")
-        ->type_name("KEY=VALUE")
-        ->check(kKeyValue);
+    addOverrides(s, o.set);
     addInteger(s, "--bin-size", o.bin, IntegerRange{1, 1000000}, "trials per bin, default 50 (the paper's)")
         ->type_name("N");
     addFile(s, "--out", o.out, "the figure: .png, .pdf or .svg (none without it)")->check(kPlotFile);
     addFile(s, "--csv", o.csv, "also write each seed's binned metrics to PREFIX<seed>.csv (train --binned)")
         ->type_name("PREFIX");
     addValue(s, "--plot-size", o.plotSize, plotSizeValue, "size in pixels, default 1000x700")->type_name("WxH");
-    addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024}, "runs at once, default one per core")->type_name("J");
+    addJobs(s, o.jobs, "runs at once, default one per core");
     addFlag(s, "--markdown", o.markdown, "print the seeds' figures as a Markdown table instead of JSON");
     s.footer("The JSON gives per seed the mean |delta_i| over phase II's last bin-size trials against k1 "
              "(within_band: in [k1/2, 3 k1/2]), the trial at which steps per trial first reach four "

@@ -116,9 +116,7 @@ void reproduceOptions(CLI::App& s, ReproduceOptions& o)
                  "which: Table 1, Table 2, the RI experiment or all, default all")
         ->type_name("1|2|ri|all")
         ->check(kTable);
-    addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024},
-               "experiments run at once; default: one per core")
-        ->type_name("J");
+    addJobs(s, o.jobs, "experiments run at once; default: one per core");
     addFlag(s, "--json", o.asJson,
             "print every row as one JSON object (the paper's figures and our sweep) instead of Markdown");
 }

@@ -60,10 +60,8 @@ void rolesOptions(CLI::App& s, RolesOptions& o)
 {
     s.description("Find which state variables are fast and which slow, from random-action data "
                   "(Sec. 6), as JSON");
-    s.add_option("--preset", o.preset, std::string("the preset: ") + kPresetHelp)->type_name("FILE")->required();
-    addRepeatable(s, "--set", o.set, "override a preset key by its dotted path (repeatable)")
-        ->type_name("KEY=VALUE")
-        ->check(kKeyValue);
+    addPreset(s, o.preset, "the preset: ");
+    addOverrides(s, o.set);
     addInteger(s, "--seed", o.seed, kSeeds, "random seed; default: the preset's experiment.seed")->type_name("N");
     addInteger(s, "--samples", o.samples, IntegerRange{100, 10000000},
                "random-action transitions to fit, default 5000")

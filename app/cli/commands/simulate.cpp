@@ -74,18 +74,21 @@ void simulateOptions(CLI::App& s, SimulateOptions& o)
              },
              "rk4 (fourth-order Runge-Kutta, the default) or euler")
         ->type_name("rk4|euler");
-    addNumber(s, "--cart-mass", p.cart_mass, table("plant.cart_mass"),
-              "cart mass m_c [kg], default " + shortest(d.cart_mass))
-        ->type_name("M");
-    addNumber(s, "--pole-mass", p.pole_mass, table("plant.pole_mass"),
-              "pole mass m_p [kg], default " + shortest(d.pole_mass))
-        ->type_name("M");
-    addNumber(s, "--pole-length", p.pole_length, table("plant.pole_length"),
-              "pole length L of eqs. cp1-cp2 [m], default " + shortest(d.pole_length))
-        ->type_name("L");
-    addNumber(s, "--gravity", p.gravity, table("plant.gravity"),
-              "gravity g [m/s^2], default " + shortest(d.gravity))
-        ->type_name("G");
+    // The plant's constants: option, field, its key in the parameter table, help, value name.
+    struct Constant {
+        const char* option;
+        double hbac::CartPoleParams::*field;
+        const char* key;
+        const char* help;
+        const char* value;
+    };
+    for (const Constant& k : {Constant{"--cart-mass", &hbac::CartPoleParams::cart_mass, "plant.cart_mass", "cart mass m_c [kg]", "M"},
+                              Constant{"--pole-mass", &hbac::CartPoleParams::pole_mass, "plant.pole_mass", "pole mass m_p [kg]", "M"},
+                              Constant{"--pole-length", &hbac::CartPoleParams::pole_length, "plant.pole_length",
+                                       "pole length L of eqs. cp1-cp2 [m]", "L"},
+                              Constant{"--gravity", &hbac::CartPoleParams::gravity, "plant.gravity", "gravity g [m/s^2]", "G"}})
+        addNumber(s, k.option, p.*k.field, table(k.key), std::string(k.help) + ", default " + shortest(d.*k.field))
+            ->type_name(k.value);
     s.footer("Prints CSV t,x,x_dot,theta,theta_dot: the initial state, then one row per control "
              "step.");
 }

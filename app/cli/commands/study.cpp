@@ -86,13 +86,8 @@ void studyOptions(CLI::App& s, StudyOptions& o)
                                  "(presets/studies/time-scales.json, docs/results.md)");
     addFile(s, "--result", o.result, "instead of running: a study's output (merged or not), for its CSV, "
                                      "figure or table");
-    addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024},
-               "experiments run at once, default one per core; the results are the same for any J")
-        ->type_name("J");
-    addValue(s, "--shard", o.shard, shardValue,
-             "run only shard I of N of every learner's sweep, for merge (1 <= I <= N <= "
-                 + std::to_string(kMaxShards) + ")")
-        ->type_name("I/N");
+    addJobs(s, o.jobs, "experiments run at once, default one per core; the results are the same for any J");
+    addShard(s, o.shard, "run only shard I of N of every learner's sweep");
     addFlag(s, "--quick", o.quick,
             "a check in seconds: the first two seeds, each axis's first and last value, at most 20,000 steps");
     addFlag(s, "--markdown", o.markdown, "print the summary as a Markdown table (the JSON goes to --out)");

@@ -72,29 +72,19 @@ void sweepOptions(CLI::App& s, SweepOptions& o)
 {
     s.description("Run one experiment per seed (and grid cell) in parallel and print the summary "
                   "as JSON");
-    s.add_option("--preset", o.preset, std::string("the preset: ") + kPresetHelp)
-        ->type_name("FILE")
-        ->required();
+    addPreset(s, o.preset, "the preset: ");
     addValue(s, "--seeds", o.seeds, seedsValue,
              "seed A, or seeds A to B (at most " + std::to_string(kMaxSeeds) + "; each "
                  + kSeeds.describe() + ")")
         ->type_name("A-B")
         ->required();
-    addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024},
-               "experiments run at once, default one per core; the results are the same for "
-               "any J")
-        ->type_name("J");
-    addRepeatable(s, "--set", o.set, "override a preset key by its dotted path (repeatable)")
-        ->type_name("KEY=VALUE")
-        ->check(kKeyValue);
+    addJobs(s, o.jobs, "experiments run at once, default one per core; the results are the same for any J");
+    addOverrides(s, o.set);
     addRepeatable(s, "--grid", o.grid,
                   "run every combination of these values of KEY with the other --grid keys "
                   "(repeatable, one key each)")
         ->type_name("KEY=V1,V2,...");
-    addValue(s, "--shard", o.shard, shardValue,
-             "run only every Nth experiment, starting with the Ith, for merge (1 <= I <= N <= "
-                 + std::to_string(kMaxShards) + ")")
-        ->type_name("I/N");
+    addShard(s, o.shard, "run only every Nth experiment, starting with the Ith");
     addFlag(s, "--curves", o.curves,
             "keep every run's trial lengths (trial_steps), for learning curves across seeds");
     addFlag(s, "--controls", o.controls,

@@ -24,9 +24,7 @@ void tableOptions(CLI::App& s, TableOptions& o)
     s.description("Print a results table of the docs from the sweeps its spec names, as Markdown");
     addFile(s, "--spec", o.spec, "the table: header, rows of cells, each a text, a sweep (preset, edits, "
                                       "seeds) or a time-scale estimate with its format (docs/tables/)");
-    addInteger(s, "--jobs", o.jobs, IntegerRange{1, 1024},
-               "experiments run at once, default one per core; the table is the same for any J")
-        ->type_name("J");
+    addJobs(s, o.jobs, "experiments run at once, default one per core; the table is the same for any J");
     s.footer("The spec's format is in core/include/hbac/ResultTable.hpp; docs/generate.sh prints the "
              "tables of docs/results.md with it.");
 }

@@ -169,10 +169,7 @@ void trainOptions(CLI::App& s, TrainOptions& o)
         ->type_name("FILE");
     addInteger(s, "--seed", o.seed, kSeeds, "random seed; default: the preset's experiment.seed")
         ->type_name("N");
-    addRepeatable(s, "--set", o.set,
-                  "override a preset key by its dotted path (repeatable; `hbac-cli keys` lists them)")
-        ->type_name("KEY=VALUE")
-        ->check(kKeyValue);
+    addOverrides(s, o.set, "override a preset key by its dotted path (repeatable; `hbac-cli keys` lists them)");
     addFile(s, "--resume", o.resume,
             "continue a saved agent exactly where it stopped (to the end of its run, or --steps "
             "more); takes no --preset, --set or --seed");
