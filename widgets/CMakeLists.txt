@@ -12,6 +12,7 @@ add_library(hbac_widgets STATIC
   TrainingPlots.cpp TrainingPlotsExport.cpp TrainingPlots.h
   PlotLayout.cpp PlotLayout.h
   RunStatus.cpp RunStatus.h
+  EventLog.cpp EventLog.h
   Snapshot.h
 )
 set_target_properties(hbac_widgets PROPERTIES AUTOMOC ON)

@@ -2,6 +2,7 @@
 #include "ShellWord.h"
 
 #include "CartPoleView.h"
+#include "EventLog.h"
 #include "ExperimentsPanel.h"
 #include "LessonPanel.h"
 #include "NetworkInspector.h"
@@ -504,8 +505,7 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
                               // Notation as the lessons write it: δᵢ, θ_r, not delta_i.
                               .arg(LessonPanel::mathHtml(QString::fromStdString(c.description))));
     setWindowTitle(tr("HBAC Workbench — %1").arg(QFileInfo(session_.presetPath).completeBaseName()));
-    log_.loggedPhase = -1;
-    log_.loggedFinish = false;
+    docks_.eventLog->startRun();
     if (agentLoadedNow)
         logEvent(tr("opened agent %1").arg(session_.presetPath));
     else if (opened)
@@ -521,8 +521,10 @@ void MainWindow::onLoaded(const hbac::Config& c, quint64 seed)
 
 void MainWindow::logEvent(const QString& what)
 {
-    const QString line = tr("[trial %1, step %2] %3").arg(last_.trialShown()).arg(last_.totalSteps).arg(what);
-    log_.events << line;
-    if (log_.eventLog)
-        log_.eventLog->appendPlainText(line);
+    docks_.eventLog->log(what);
+}
+
+QStringList MainWindow::events() const
+{
+    return docks_.eventLog->events();
 }

@@ -19,6 +19,7 @@
 #include <memory>
 
 class CartPoleView;
+class EventLog;
 class ExperimentsPanel;
 class LessonPanel;
 class NetworkInspector;
@@ -139,7 +140,7 @@ public:
     QString suggestedAgentPath() const;
     /// The event log (its dock): opens, resets, phase changes, edits (old → new), saves, sweeps,
     /// errors, each with the trial and step.
-    QStringList events() const { return log_.events; }
+    QStringList events() const;
     void logEvent(const QString& what);
     bool exportEvents(const QString& path, QString* error = nullptr) const;
     LessonPanel* lesson() const { return docks_.lesson; }
@@ -235,13 +236,6 @@ private:
     } look_;
     /// The run the window shows: what was opened (preset or agent), its seed, the edits since, and when it was last saved.
     Session session_;
-    /// The event log: its view, its lines, and what it has already said of the run.
-    struct EventLog {
-        class QPlainTextEdit* eventLog = nullptr;
-        QStringList events;
-        int loggedPhase = -1;
-        bool loggedFinish = false;
-    } log_;
     /// The run's actions, the menus filled as the window runs, and the speed box.
     struct Controls {
         QAction* start = nullptr;
@@ -266,6 +260,7 @@ private:
         LessonPanel* lesson = nullptr;
         NetworkInspector* inspector = nullptr;
         QDockWidget* lessonDock = nullptr;
+        EventLog* eventLog = nullptr;
         QLabel* description = nullptr;
     } docks_;
 };

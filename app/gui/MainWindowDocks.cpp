@@ -10,6 +10,7 @@
 #include "ParameterPanel.h"
 #include "PlotStyle.h"
 #include "PhaseStepper.h"
+#include "EventLog.h"
 #include "RunStatus.h"
 #include "TrainingPlots.h"
 #include "TrainingWorker.h"
@@ -97,13 +98,15 @@ void MainWindow::buildDocks()
     inspectorDock->setWidget(scrolled(docks_.inspector));
     addDockWidget(Qt::BottomDockWidgetArea, inspectorDock);
     tabifyDockWidget(expDock, inspectorDock);
-    log_.eventLog = new QPlainTextEdit(this);
-    log_.eventLog->setObjectName("eventLog");
-    log_.eventLog->setReadOnly(true);
-    log_.eventLog->setMaximumBlockCount(10000);
+    docks_.eventLog = new EventLog(this);
+    connect(this, &MainWindow::snapshotArrived, docks_.eventLog, &EventLog::showSnapshot);
+    connect(docks_.eventLog, &EventLog::runEnded, this, [this](const QString& divergence) {
+        if (!divergence.isEmpty())
+            showStatus(tr("Lower a learning rate and Reset (Ctrl+R): a diverged run's agent cannot be saved"), 0);
+    });
     auto* logDock = new QDockWidget(tr("Event log"), this);
     logDock->setObjectName("eventLogDock");
-    logDock->setWidget(log_.eventLog);
+    logDock->setWidget(docks_.eventLog);
     addDockWidget(Qt::BottomDockWidgetArea, logDock);
     tabifyDockWidget(inspectorDock, logDock);
     connect(docks_.inspector, &NetworkInspector::inspectionRequested, worker_, &TrainingWorker::inspect);

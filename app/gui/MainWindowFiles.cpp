@@ -205,5 +205,5 @@ bool MainWindow::exportEvents(const QString& path, QString* error) const
             *error = why;
         return false;
     }
-    return TrainingPlots::writeBytes(path, (log_.events.join('\n') + '\n').toUtf8(), error);
+    return TrainingPlots::writeBytes(path, (events().join('\n') + '\n').toUtf8(), error);
 }

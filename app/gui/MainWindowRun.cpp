@@ -332,7 +332,6 @@ void MainWindow::showSnapshot(const Snapshot& s)
         shownGeneration_ = s.generation;
         showInductionLevel(); // the plots start afresh with a new run
     }
-    const QString phaseName = s.phaseName();
     controls_.advance->setEnabled(s.hierarchical && !s.finished);
     // Start only where it can start.
     controls_.start->setEnabled(!s.running && !s.finished);
@@ -341,19 +340,5 @@ void MainWindow::showSnapshot(const Snapshot& s)
     if (s.generation == session_.savedGeneration && session_.savedAtStep < 0)
         session_.savedAtStep = s.totalSteps; // the first snapshot of a loaded run
     last_ = s;
-    if (s.phaseIndex != log_.loggedPhase && s.phaseIndex >= 0 && static_cast<std::size_t>(s.phaseIndex) < s.phases.size()) {
-        if (log_.loggedPhase >= 0 || s.phases.size() > 1)
-            logEvent(tr("phase %1 started").arg(phaseName));
-        log_.loggedPhase = s.phaseIndex;
-    }
-    if (s.finished && !log_.loggedFinish) {
-        log_.loggedFinish = true;
-        if (!s.divergence.isEmpty()) {
-            logEvent(tr("diverged: %1").arg(s.divergence));
-            showStatus(tr("Lower a learning rate and Reset (Ctrl+R): a diverged run's agent cannot be saved"), 0);
-        } else {
-            logEvent(s.success ? tr("finished: success") : tr("finished: no success (%1)").arg(s.endedBy));
-        }
-    }
     emit snapshotShown(s);
 }
