@@ -280,6 +280,10 @@ QString NetworkDiagram::describe(const Item& it) const
     auto inName = [&](int i) { return screenText(view_.inputs[static_cast<std::size_t>(i)].name); };
     auto outName = [&](int k) { return screenText(view_.outputs[static_cast<std::size_t>(k)].name); };
     const int a1 = it.a + 1, b1 = it.b + 1;
+    // A weight from unit b to unit a: its value and what it contributes at the activity shown.
+    auto weightText = [&](const QString& text, const QString& other, double value, double activity) {
+        return text.arg(a1).arg(b1).arg(other, fourDigits(value), fourDigits(value * activity));
+    };
     switch (it.type) {
     case Item::Input: {
         const auto& port = view_.inputs[static_cast<std::size_t>(it.a)];
@@ -310,17 +314,13 @@ QString NetworkDiagram::describe(const Item& it) const
     case Item::BiasHidden:
         return tr("Bias input 1: feeds the biases c_k of the outputs");
     case Item::WeightW:
-        return tr("Weight W_%1,%2 (%3 → hidden unit %1) = %4\ncontributes W·x = %5 to net_%1")
-            .arg(a1)
-            .arg(b1)
-            .arg(inName(it.b), fourDigits(w.W(it.a, it.b)), fourDigits(w.W(it.a, it.b) * view_.input(it.b)));
+        return weightText(tr("Weight W_%1,%2 (%3 → hidden unit %1) = %4\ncontributes W·x = %5 to net_%1"),
+                          inName(it.b), w.W(it.a, it.b), view_.input(it.b));
     case Item::WeightB:
         return tr("Bias b_%1 (into hidden unit %1) = %2").arg(a1).arg(fourDigits(w.b(it.a)));
     case Item::WeightV:
-        return tr("Weight V_%1,%2 (hidden unit %2 → %3) = %4\ncontributes V·h = %5 to %3")
-            .arg(a1)
-            .arg(b1)
-            .arg(outName(it.a), fourDigits(w.V(it.a, it.b)), fourDigits(w.V(it.a, it.b) * view_.hidden(it.b)));
+        return weightText(tr("Weight V_%1,%2 (hidden unit %2 → %3) = %4\ncontributes V·h = %5 to %3"),
+                          outName(it.a), w.V(it.a, it.b), view_.hidden(it.b));
     case Item::WeightC:
         return tr("Bias c_%1 (into %2) = %3").arg(a1).arg(outName(it.a), fourDigits(w.c(it.a)));
     case Item::None:

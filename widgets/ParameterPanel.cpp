@@ -109,20 +109,22 @@ ParameterPanel::ParameterPanel(QWidget* parent)
     revertAll_->setObjectName("revertAll");
     revertAll_->setToolTip(tr("Set every value back to the preset's"));
     connect(revertAll_, &QPushButton::clicked, this, &ParameterPanel::revertAll);
-    auto* undo = new QToolButton(this);
-    undo->setObjectName("undoEdit");
-    undo->setText(tr("Undo"));
-    undo->setToolTip(tr("Undo the last edit (Ctrl+Z)"));
-    connect(undo, &QToolButton::clicked, undo_, &QUndoStack::undo);
-    connect(undo_, &QUndoStack::canUndoChanged, undo, &QToolButton::setEnabled);
-    auto* redo = new QToolButton(this);
-    redo->setObjectName("redoEdit");
-    redo->setText(tr("Redo"));
-    redo->setToolTip(tr("Redo the last edit undone (Ctrl+Shift+Z)"));
-    connect(redo, &QToolButton::clicked, undo_, &QUndoStack::redo);
-    connect(undo_, &QUndoStack::canRedoChanged, redo, &QToolButton::setEnabled);
-    undo->setEnabled(false);
-    redo->setEnabled(false);
+    // Undo and redo: a button each, enabled while the stack has something to undo (redo).
+    auto stackButton = [this](const char* name, const QString& text, const QString& tip,
+                              void (QUndoStack::*act)(), void (QUndoStack::*can)(bool)) {
+        auto* b = new QToolButton(this);
+        b->setObjectName(name);
+        b->setText(text);
+        b->setToolTip(tip);
+        b->setEnabled(false);
+        connect(b, &QToolButton::clicked, undo_, act);
+        connect(undo_, can, b, &QToolButton::setEnabled);
+        return b;
+    };
+    auto* undo = stackButton("undoEdit", tr("Undo"), tr("Undo the last edit (Ctrl+Z)"), &QUndoStack::undo,
+                             &QUndoStack::canUndoChanged);
+    auto* redo = stackButton("redoEdit", tr("Redo"), tr("Redo the last edit undone (Ctrl+Shift+Z)"),
+                             &QUndoStack::redo, &QUndoStack::canRedoChanged);
     bar->addWidget(undo);
     bar->addWidget(redo);
     bar->addStretch(1);
