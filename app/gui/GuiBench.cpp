@@ -146,7 +146,7 @@ int runGuiBench(double seconds, bool markdown)
             endStretch();
         loop.quit();
     });
-    QMetaObject::invokeMethod(w.worker(), &TrainingWorker::start, Qt::QueuedConnection);
+    w.client().call(&TrainingWorker::start);
     warm.start(500);
     loop.exec();
     probe.stop();

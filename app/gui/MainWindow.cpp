@@ -127,7 +127,6 @@ private:
 
 MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent)
-    , worker_(new TrainingWorker)
 {
     qRegisterMetaType<Snapshot>();
     qRegisterMetaType<hbac::Config>("hbac::Config");
@@ -140,36 +139,27 @@ MainWindow::MainWindow(QWidget* parent)
     buildDocks();
     buildActions();
 
-    worker_->moveToThread(&thread_);
-    connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
-    // Window -> worker: typed signals, queued onto the worker's thread.
-    connect(this, &MainWindow::loadRequested, worker_, &TrainingWorker::load);
-    connect(this, &MainWindow::startRequested, worker_, &TrainingWorker::start);
-    connect(this, &MainWindow::resetRequested, worker_, &TrainingWorker::reset);
-    connect(this, &MainWindow::parameterRequested, worker_, &TrainingWorker::setParameter);
-    connect(this, &MainWindow::speedRequested, worker_, &TrainingWorker::setSpeed);
-    connect(this, &MainWindow::agentLoadRequested, worker_, &TrainingWorker::loadAgent);
-    connect(this, &MainWindow::agentSaveRequested, worker_, &TrainingWorker::saveAgent);
-    // Worker -> window.
+    TrainingWorker* training = client_.worker();
+    // Worker -> window: its signals, queued to this thread. (Window -> worker: client_'s calls.)
     // One queued snapshot to the window; each dock that shows the run takes it from there.
-    connect(worker_, &TrainingWorker::snapshotReady, this, &MainWindow::showSnapshot);
+    connect(training, &TrainingWorker::snapshotReady, this, &MainWindow::showSnapshot);
     connect(this, &MainWindow::snapshotArrived, docks_.plots, &TrainingPlots::showSnapshot);
     connect(this, &MainWindow::snapshotArrived, docks_.view, &CartPoleView::showSnapshot);
     connect(this, &MainWindow::snapshotArrived, docks_.phases, &PhaseStepper::showSnapshot);
     connect(this, &MainWindow::snapshotArrived, docks_.lesson, &LessonPanel::showSnapshot);
-    connect(worker_, &TrainingWorker::loaded, this, &MainWindow::onLoaded);
-    connect(worker_, &TrainingWorker::parameterApplied, this, &MainWindow::onParameterApplied);
-    connect(worker_, &TrainingWorker::configChanged, this,
+    connect(training, &TrainingWorker::loaded, this, &MainWindow::onLoaded);
+    connect(training, &TrainingWorker::parameterApplied, this, &MainWindow::onParameterApplied);
+    connect(training, &TrainingWorker::configChanged, this,
             [this](const hbac::Config& c) {
                 session_.config = c;
                 showInductionLevel();
             });
-    connect(worker_, &TrainingWorker::runningChanged, this, [this](bool on) {
+    connect(training, &TrainingWorker::runningChanged, this, [this](bool on) {
         controls_.start->setEnabled(!on && !last_.finished);
         controls_.pause->setEnabled(on);
         emit runningChanged(on);
     });
-    connect(worker_, &TrainingWorker::agentSaved, this, [this](const QString& path, const QString& err) {
+    connect(training, &TrainingWorker::agentSaved, this, [this](const QString& path, const QString& err) {
         if (err.isEmpty()) {
             session_.savedAtStep = last_.totalSteps;
             session_.savedGeneration = last_.generation;
@@ -187,7 +177,7 @@ MainWindow::MainWindow(QWidget* parent)
         }
         emit agentSaved(path, err);
     });
-    connect(worker_, &TrainingWorker::agentRejected, this, [this](const QString& path, const QString& err) {
+    connect(training, &TrainingWorker::agentRejected, this, [this](const QString& path, const QString& err) {
         // The run that was there goes on; the window still shows it and says why.
         const bool interactive = session_.pendingAgentInteractive;
         session_.pendingAgent.clear();
@@ -199,8 +189,6 @@ MainWindow::MainWindow(QWidget* parent)
                       tr("%1 was not loaded: %2\n\nThe current run goes on unchanged.")
                           .arg(QFileInfo(path).fileName(), err));
     });
-    thread_.setObjectName("training");
-    thread_.start();
     setAcceptDrops(true);
     questions_ = std::make_unique<DialogQuestions>(this);
     // The first launch fits the screen it opens on; a saved geometry is fitted too (the
@@ -236,19 +224,9 @@ bool MainWindow::hasUnsavedTraining() const
     return last_.generation != session_.savedGeneration ? last_.totalSteps > 0 : last_.totalSteps != session_.savedAtStep;
 }
 
-void MainWindow::stopWorker()
-{
-    if (workerStopped_ || !thread_.isRunning())
-        return;
-    workerStopped_ = true;
-    QMetaObject::invokeMethod(worker_, &TrainingWorker::shutdown, Qt::BlockingQueuedConnection);
-    thread_.quit();
-    thread_.wait();
-}
-
 MainWindow::~MainWindow()
 {
-    stopWorker();
+    client_.stop();
     // The application's font as it was before this window scaled it (zoom, presenter mode): a
     // window made after this one starts from the desktop's size, not from this one's.
     look_.applyingLook = true;
@@ -271,7 +249,7 @@ void MainWindow::showStatus(const QString& message, int ms)
 
 void MainWindow::closeEvent(QCloseEvent* e)
 {
-    if (!workerStopped_ && hasUnsavedTraining() && !confirmDiscard(tr("Quit"))) {
+    if (!client_.stopped() && hasUnsavedTraining() && !confirmDiscard(tr("Quit"))) {
         e->ignore();
         return;
     }
@@ -286,7 +264,7 @@ void MainWindow::closeEvent(QCloseEvent* e)
     settings.setValue("window/geometry", saveGeometry());
     settings.setValue("window/state", saveState());
     // Stop the worker cleanly before the window goes.
-    stopWorker();
+    client_.stop();
     e->accept();
 }
 
@@ -323,7 +301,7 @@ bool MainWindow::confirmDiscard(const QString& what)
     const bool wasRunning = pauseAndShow();
     const auto keep = [this, wasRunning] {
         if (wasRunning)
-            emit startRequested();
+            client_.call(&TrainingWorker::start);
         return false;
     };
     const UnsavedAnswer answer = questions_->askUnsaved(what);
@@ -336,9 +314,7 @@ bool MainWindow::confirmDiscard(const QString& what)
         return keep();
     // Saved before going on: the worker writes it now. A save that fails (a read-only file, a
     // full disk) goes no further: the training is not discarded.
-    QString error;
-    QMetaObject::invokeMethod(worker_, [&error, w = worker_, path] { error = w->saveAgentNow(path); },
-                              Qt::BlockingQueuedConnection);
+    const QString error = client_.callNow(&TrainingWorker::saveAgentNow, path);
     if (!error.isEmpty()) {
         questions_->showError(tr("Agent not saved"), tr("%1 was not saved: %2\nThe run is kept.").arg(path, error));
         return keep();
@@ -387,7 +363,7 @@ void MainWindow::openAgent(const QString& path, bool interactive)
     // The window takes the agent's name only once it has loaded (onLoaded).
     session_.pendingAgent = path;
     session_.pendingAgentInteractive = interactive;
-    emit agentLoadRequested(path);
+    client_.call(&TrainingWorker::loadAgent, path);
 }
 
 QString MainWindow::successCriterionText() const
@@ -408,7 +384,7 @@ QString MainWindow::successCriterionText() const
 bool MainWindow::pauseAndShow()
 {
     const bool wasRunning = last_.running;
-    QMetaObject::invokeMethod(worker_, &TrainingWorker::pause, Qt::BlockingQueuedConnection);
+    client_.callNow(&TrainingWorker::pause);
     // The worker's snapshot of the paused state is queued to this thread: show it now.
     QCoreApplication::sendPostedEvents(this, QEvent::MetaCall);
     return wasRunning;
@@ -432,7 +408,7 @@ void MainWindow::saveAgent(const QString& path)
         emit agentSaved(path, why);
         return;
     }
-    emit agentSaveRequested(path);
+    client_.call(&TrainingWorker::saveAgent, path);
 }
 
 bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
@@ -451,7 +427,7 @@ bool MainWindow::openPreset(const QString& path, quint64 seed, bool interactive,
         // A lesson is watched in real time: it starts at 1×, whatever the last run's speed was.
         if (!c.lesson.empty())
             setSpeedText(QStringLiteral("1"));
-        emit loadRequested(c, seed);
+        client_.call(&TrainingWorker::load, c, seed);
         return true;
     } catch (const std::exception& e) {
         const QString msg = QString::fromUtf8(e.what());

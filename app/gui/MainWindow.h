@@ -6,6 +6,7 @@
 #include "Session.h"
 #include "Snapshot.h"
 #include "TrainingPlots.h"
+#include "WorkerClient.h"
 
 #include "hbac/Config.hpp"
 
@@ -88,7 +89,12 @@ public:
     void showStatus(const QString& message, int ms = 0);
     void setSpeedText(const QString& text); ///< "max" or a factor such as "1" or "0.5"
 
-    TrainingWorker* worker() const { return worker_; }
+    TrainingWorker* worker() const { return client_.worker(); }
+    /// The worker, through typed calls queued onto its thread.
+    WorkerClient& client() { return client_; }
+    /// An edit of a parameter, from any panel or a script: logged with the value it replaces and
+    /// sent to the worker (parameterApplied answers).
+    void requestParameter(const QString& key, const QString& value);
     CartPoleView* view() const { return docks_.view; }
     TrainingPlots* plots() const { return docks_.plots; }
     PhaseStepper* phaseStepper() const { return docks_.phases; }
@@ -165,14 +171,6 @@ signals:
     /// The worker's answers, re-emitted on the GUI thread.
     void runningChanged(bool running);
     void parameterApplied(const QString& key, bool live, const QString& error);
-    /// Requests to the worker (connected to its slots, run on its thread).
-    void loadRequested(const hbac::Config& config, quint64 seed);
-    void startRequested();
-    void resetRequested();
-    void parameterRequested(const QString& key, const QString& value);
-    void speedRequested(double factor, bool maximum);
-    void agentLoadRequested(const QString& path);
-    void agentSaveRequested(const QString& path);
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -207,11 +205,8 @@ private:
     void addRecent(const QString& path);
 
     void fillRecentMenu();
-    void stopWorker();
 
-    QThread thread_;
-    TrainingWorker* worker_;
-    bool workerStopped_ = false;
+    WorkerClient client_;
     Snapshot last_;
     quint64 shownGeneration_ = ~0ULL;
     /// k1 on the delta_i plot under Response Induction (Figure 5), nothing otherwise.

@@ -109,8 +109,11 @@ void MainWindow::buildDocks()
     logDock->setWidget(docks_.eventLog);
     addDockWidget(Qt::BottomDockWidgetArea, logDock);
     tabifyDockWidget(inspectorDock, logDock);
-    connect(docks_.inspector, &NetworkInspector::inspectionRequested, worker_, &TrainingWorker::inspect);
-    connect(worker_, &TrainingWorker::networkInspected, docks_.inspector, &NetworkInspector::setView);
+    connect(docks_.inspector, &NetworkInspector::inspectionRequested, this,
+            [this](int level, const QString& kind, const QString& axes, int grid) {
+                client_.call(&TrainingWorker::inspect, level, kind, axes, grid);
+            });
+    connect(worker(), &TrainingWorker::networkInspected, docks_.inspector, &NetworkInspector::setView);
     plotDock->raise();
     connect(docks_.experiments, &ExperimentsPanel::finished, this, [this](bool cancelled) {
         const int n = docks_.experiments->historyCount();
@@ -135,9 +138,9 @@ void MainWindow::buildDocks()
     // The stepper scrolls its phases itself; its buttons stay in view.
     phaseDock->setWidget(docks_.phases);
     addDockWidget(Qt::RightDockWidgetArea, phaseDock);
-    connect(docks_.phases, &PhaseStepper::advanceRequested, worker_, &TrainingWorker::advancePhase);
+    connect(docks_.phases, &PhaseStepper::advanceRequested, this, [this] { client_.call(&TrainingWorker::advancePhase); });
     connect(docks_.phases, &PhaseStepper::automaticChanged, this, [this](bool on) {
-        emit parameterRequested(QStringLiteral("phases.switching"), on ? QStringLiteral("auto") : QStringLiteral("budget"));
+        requestParameter(QStringLiteral("phases.switching"), on ? QStringLiteral("auto") : QStringLiteral("budget"));
     });
 
     docks_.params = new ParameterPanel(this);
@@ -148,13 +151,7 @@ void MainWindow::buildDocks()
     scroll->setWidgetResizable(true);
     paramDock->setWidget(scroll);
     addDockWidget(Qt::RightDockWidgetArea, paramDock);
-    connect(docks_.params, &ParameterPanel::edited, this, &MainWindow::parameterRequested);
-    // Every edit, from any panel (a number field, the phase stepper's switch, a text key), is
-    // logged with the value it replaces.
-    connect(this, &MainWindow::parameterRequested, this, [this](const QString& k, const QString&) {
-        if (const hbac::ParamInfo* info = hbac::findParameter(k.toStdString()))
-            session_.editBefore[k] = ParameterPanel::formatValue(info->get(session_.config));
-    });
+    connect(docks_.params, &ParameterPanel::edited, this, &MainWindow::requestParameter);
 
     docks_.description = new QLabel(this);
     docks_.description->setWordWrap(true);
@@ -214,4 +211,13 @@ bool MainWindow::showPanel(const QString& name)
     if (view >= 0)
         docks_.experiments->views()->setCurrentIndex(view);
     return true;
+}
+
+void MainWindow::requestParameter(const QString& key, const QString& value)
+{
+    // Every edit, from any panel (a number field, the phase stepper's switch, a text key), is
+    // logged with the value it replaces.
+    if (const hbac::ParamInfo* info = hbac::findParameter(key.toStdString()))
+        session_.editBefore[key] = ParameterPanel::formatValue(info->get(session_.config));
+    client_.call(&TrainingWorker::setParameter, key, value);
 }

@@ -155,8 +155,7 @@ QString MainWindow::suggestedAgentPath() const
 void MainWindow::exportMetricsInto(const QString& folder, QStringList& files)
 {
     const QString metrics = QDir(folder).filePath("metrics.csv");
-    QMetaObject::invokeMethod(worker_, [w = worker_, metrics] { w->exportMetrics(metrics); },
-                              Qt::BlockingQueuedConnection);
+    client_.callNow(&TrainingWorker::exportMetrics, metrics);
     if (QFile::exists(metrics))
         files << metrics;
     QSettings().setValue("export/folder", folder);

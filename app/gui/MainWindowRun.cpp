@@ -94,7 +94,7 @@ void MainWindow::buildActions()
             saveAgent(path);
         }
         if (wasRunning)
-            emit startRequested();
+            client_.call(&TrainingWorker::start);
     });
     save->setShortcut(QKeySequence::Save);
     file->addSeparator();
@@ -158,7 +158,7 @@ void MainWindow::buildActions()
         QAction* a = new QAction(text, this);
         a->setShortcut(key);
         a->setToolTip(QString("%1 (%2)").arg(tip, key.toString(QKeySequence::NativeText)));
-        connect(a, &QAction::triggered, worker_, slot);
+        connect(a, &QAction::triggered, this, [this, slot] { client_.call(slot); });
         run->addAction(a);
         bar->addAction(a);
         return a;
@@ -182,7 +182,7 @@ void MainWindow::buildActions()
     connect(controls_.reset, &QAction::triggered, this, [this] {
         if (hasUnsavedTraining() && !confirmDiscard(tr("Reset")))
             return;
-        emit resetRequested();
+        client_.call(&TrainingWorker::reset);
     });
     run->addAction(controls_.reset);
     bar->addAction(controls_.reset);
@@ -193,7 +193,7 @@ void MainWindow::buildActions()
     controls_.advance->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_N));
     controls_.advance->setToolTip(tr("End this phase and start the next (Ctrl+N); a hierarchy's phases only"));
     controls_.advance->setEnabled(false);
-    connect(controls_.advance, &QAction::triggered, worker_, &TrainingWorker::advancePhase);
+    connect(controls_.advance, &QAction::triggered, this, [this] { client_.call(&TrainingWorker::advancePhase); });
     run->addAction(controls_.advance);
     bar->addAction(controls_.advance);
     run->addSeparator();
@@ -260,7 +260,7 @@ void MainWindow::applySpeed()
         n.remove(QChar(0x00D7));
         factor = n.toDouble();
     }
-    emit speedRequested(factor, max);
+    client_.call(&TrainingWorker::setSpeed, factor, max);
 }
 
 void MainWindow::setSpeedText(const QString& text)

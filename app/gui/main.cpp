@@ -262,7 +262,7 @@ int main(int argc, char** argv)
         }
     }
     if (cli.isSet(autostartOpt))
-        QMetaObject::invokeMethod(w.worker(), &TrainingWorker::start, Qt::QueuedConnection);
+        w.client().call(&TrainingWorker::start);
     if (cli.isSet(shotOpt)) {
         // With --sweep the wait starts when the sweep has finished.
         const QString png = cli.value(shotOpt);

@@ -14,6 +14,7 @@
 #include "PhaseStepper.h"
 #include "TrainingPlots.h"
 #include "TrainingWorker.h"
+#include "WorkerClient.h"
 
 #include <qcustomplot.h>
 
@@ -472,7 +473,7 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(w.lesson()->phase(), QString("I"), 5000);
         for (int k = 1; k <= 5; ++k) {
             QTest::mouseClick(w.phaseStepper()->advanceButton(), Qt::LeftButton);
-            QVERIFY(waitFor(w, [k](const Snapshot& s) { return s.phaseIndex == k; }));
+            QVERIFY(waitFor(w, [k](const Snapshot& snap) { return snap.phaseIndex == k; }));
         }
         QTRY_COMPARE_WITH_TIMEOUT(w.lesson()->phase(), QString("VI"), 5000);
         QVERIFY(w.lesson()->currentStepText().contains("eq. 22"));
@@ -1249,6 +1250,32 @@ private slots:
 
     // An edit the engine refuses is reported with the name the form gives it, the key beside it,
     // and the value in force is shown again.
+    /// The window's calls to the worker: call() queues them in order and returns at once,
+    /// callNow() returns with the slot's result, and after stop() nothing more runs.
+    void workerClientCallsInOrderThenStops()
+    {
+        QTemporaryDir dir;
+        const QString first = dir.filePath("first.json"), late = dir.filePath("late.json");
+        WorkerClient client;
+        QSignalSpy loaded(client.worker(), &TrainingWorker::loaded);
+        client.call(&TrainingWorker::load, hbac::loadPreset(preset("table1-case4-direct-50hz.json").toStdString()),
+                    quint64(3));
+        for (int i = 0; i < 25; ++i)
+            client.call(&TrainingWorker::stepOnce);
+        // Queued behind the load and the steps: the agent saved holds all 25.
+        QCOMPARE(client.callNow(&TrainingWorker::saveAgentNow, first), QString());
+        QCOMPARE(client.worker()->stepsDone(), qint64(25));
+        QVERIFY(QFile::exists(first));
+        QTRY_COMPARE_WITH_TIMEOUT(loaded.count(), 1, 5000);
+        QVERIFY(!client.stopped());
+        client.stop();
+        QVERIFY(client.stopped());
+        client.call(&TrainingWorker::saveAgent, late);
+        QCOMPARE(client.callNow(&TrainingWorker::saveAgentNow, late), QString());
+        QVERIFY(!QFile::exists(late));
+        client.stop(); // twice is once
+    }
+
     void refusedEditNamesTheParameter()
     {
         MainWindow w;
@@ -1257,7 +1284,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(w.parameters()->editor("bac.noise"), 5000);
         const QString before = w.parameters()->editor("bac.noise")->text();
         QSignalSpy applied(&w, &MainWindow::parameterApplied);
-        emit w.parameterRequested("bac.noise", "-3"); // past the form, as a script would
+        w.requestParameter("bac.noise", "-3"); // past the form, as a script would
         QTRY_COMPARE_WITH_TIMEOUT(applied.count(), 1, 5000);
         QVERIFY(!applied.first().at(2).toString().isEmpty());
         const QString message = w.statusBar()->currentMessage();
