@@ -22,6 +22,7 @@ add_library(hbac_gui STATIC
   gui/MainWindowDocks.cpp gui/MainWindowFiles.cpp gui/MainWindowHelp.cpp gui/MainWindowLook.cpp gui/MainWindowRun.cpp
   gui/TrainingWorker.cpp gui/TrainingWorker.h
   gui/WorkerClient.cpp gui/WorkerClient.h
+  gui/Appearance.cpp gui/Appearance.h
 )
 set_target_properties(hbac_gui PROPERTIES AUTOMOC ON)
 target_include_directories(hbac_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)

@@ -131,9 +131,6 @@ MainWindow::MainWindow(QWidget* parent)
     qRegisterMetaType<Snapshot>();
     qRegisterMetaType<hbac::Config>("hbac::Config");
     setWindowTitle(tr("HBAC Workbench"));
-    look_.baseFont = QApplication::font();
-    look_.systemPalette = QApplication::palette();
-    look_.systemStyle = QApplication::style()->name();
     docks_.view = new CartPoleView(this);
     setCentralWidget(docks_.view);
     buildDocks();
@@ -206,14 +203,10 @@ MainWindow::MainWindow(QWidget* parent)
     if (!restoreState(settings.value("window/state").toByteArray())) {
         if (auto* plots = findChild<QDockWidget*>("plotsDock"))
             plots->raise();
-        look_.defaultLayout = true; // sized to the window once it is shown (showEvent)
+        layout_.defaultLayout = true; // sized to the window once it is shown (showEvent)
     }
-    // Settings are input like any other: a zoom that is not a number in range is the default.
-    const double zoom = settings.value("view/zoom", 1.0).toDouble();
-    look_.zoom = std::isfinite(zoom) ? std::clamp(zoom, 0.5, 3.0) : 1.0;
-    look_.presenter = settings.value("view/presenter", false).toBool();
-    controls_.presenterAction->setChecked(look_.presenter);
-    const QString theme = settings.value("view/theme", "system").toString();
+    const QString theme = look_.restore();
+    controls_.presenterAction->setChecked(look_.presenter());
     if (!setTheme(theme))
         setTheme("system");
     applyLook();
@@ -227,10 +220,7 @@ bool MainWindow::hasUnsavedTraining() const
 MainWindow::~MainWindow()
 {
     client_.stop();
-    // The application's font as it was before this window scaled it (zoom, presenter mode): a
-    // window made after this one starts from the desktop's size, not from this one's.
-    look_.applyingLook = true;
-    QApplication::setFont(look_.baseFont);
+    // look_ puts the application's font back as it was before this window scaled it.
 }
 
 void MainWindow::showStatus(const QString& message, int ms)

@@ -3,6 +3,7 @@
 // stepper and the parameters, a toolbar of run controls, and a status bar. Training runs in a
 // TrainingWorker on its own thread; this window only sends it commands and shows its snapshots.
 
+#include "Appearance.h"
 #include "Session.h"
 #include "Snapshot.h"
 #include "TrainingPlots.h"
@@ -121,18 +122,18 @@ public:
     void setPresenterMode(bool on);
     /// The least height of each live plot in presenter mode [px].
     static constexpr int kPresenterPlotHeight = 220;
-    bool presenterMode() const { return look_.presenter; }
+    bool presenterMode() const { return look_.presenter(); }
     /// Zoom of the whole window's text and lines (Ctrl +/-), 1 = the system's size.
     void setZoom(double zoom);
-    double zoom() const { return look_.zoom; }
+    double zoom() const { return look_.zoom(); }
     /// The effective scale: zoom times the presenter factor.
     double scale() const;
     /// "system" (follow the desktop's palette), "light" or "dark".
     bool setTheme(const QString& theme);
-    QString theme() const { return look_.theme; }
+    QString theme() const { return look_.theme(); }
     /// Whether zoom, presenter mode and theme are remembered for the next session (scripted
     /// runs switch it off).
-    void setPersistView(bool on) { look_.persistView = on; }
+    void setPersistView(bool on) { look_.setPersist(on); }
     /// Every action that has a keyboard shortcut, as (menu path, shortcut) rows.
     QList<QPair<QString, QString>> shortcuts() const;
     /// Which success criterion the run uses (experiment.success), in words, and whether it has
@@ -211,24 +212,18 @@ private:
     quint64 shownGeneration_ = ~0ULL;
     /// k1 on the delta_i plot under Response Induction (Figure 5), nothing otherwise.
     void showInductionLevel();
-    /// How the window looks: its font and zoom, theme, presenter mode, and the layout it restores.
-    struct Look {
-        QFont baseFont;
-        double zoom = 1.0;
-        bool presenter = false;
-        QString theme = "system";
-        QPalette systemPalette;
-        QString systemStyle;
-        bool applyingLook = false;
-        bool persistView = true;
-        bool presenterLayout = false;
-        QByteArray layoutBeforePresenter;
+    /// How the window looks: zoom, presenter mode and theme (application-wide).
+    Appearance look_;
+    /// The window's layout: presenter mode's, what it puts back after it, and the first show's.
+    struct Layout {
+        bool presenter = false; ///< arranged for presenter mode
+        QByteArray beforePresenter;
         QRect geometryBeforePresenter;
         int restoreChecks = 0;
         int restoreSettled = 0;
         bool shownOnce = false;
         bool defaultLayout = false; ///< no saved layout was restored: the docks have the default sizes
-    } look_;
+    } layout_;
     /// The run the window shows: what was opened (preset or agent), its seed, the edits since, and when it was last saved.
     Session session_;
     /// The run's actions, the menus filled as the window runs, and the speed box.

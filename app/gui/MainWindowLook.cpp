@@ -67,20 +67,18 @@
 
 double MainWindow::scale() const
 {
-    return look_.zoom * (look_.presenter ? 1.6 : 1.0);
+    return look_.scale();
 }
 
 void MainWindow::setPresenterMode(bool on)
 {
-    look_.presenter = on;
+    look_.setPresenter(on);
     if (controls_.presenterAction && controls_.presenterAction->isChecked() != on)
         controls_.presenterAction->setChecked(on);
-    if (look_.persistView)
-        QSettings().setValue("view/presenter", on);
-    if (on && !look_.presenterLayout) {
-        look_.layoutBeforePresenter = saveState();
-        look_.geometryBeforePresenter = geometry();
-        look_.presenterLayout = true;
+    if (on && !layout_.presenter) {
+        layout_.beforePresenter = saveState();
+        layout_.geometryBeforePresenter = geometry();
+        layout_.presenter = true;
         // The right column the window's whole height (the lesson gets room to be read) and the
         // plots under the cart-pole only.
         setCorner(Qt::TopRightCorner, Qt::RightDockWidgetArea);
@@ -90,8 +88,8 @@ void MainWindow::setPresenterMode(bool on)
         QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
         fitToScreen();
         QTimer::singleShot(0, this, &MainWindow::arrangeForPresenter); // once laid out and shown
-    } else if (!on && look_.presenterLayout) {
-        look_.presenterLayout = false;
+    } else if (!on && layout_.presenter) {
+        layout_.presenter = false;
         setCorner(Qt::TopRightCorner, Qt::TopDockWidgetArea);
         setCorner(Qt::BottomRightCorner, Qt::BottomDockWidgetArea);
         shortDockTitles(false);
@@ -100,8 +98,8 @@ void MainWindow::setPresenterMode(bool on)
         // sizes would otherwise clamp the docks). On a slow machine some of the text's layout
         // requests arrive late and move a dock by a pixel, so the layout is checked again until it
         // has stayed as it was for a few checks in a row.
-        look_.restoreChecks = 0;
-        look_.restoreSettled = 0;
+        layout_.restoreChecks = 0;
+        layout_.restoreSettled = 0;
         restoreLayoutBeforePresenter();
     } else {
         applyLook();
@@ -126,33 +124,33 @@ void MainWindow::shortDockTitles(bool on)
 
 void MainWindow::restoreLayoutBeforePresenter()
 {
-    if (look_.presenterLayout)
+    if (layout_.presenter)
         return; // presenter mode again meanwhile
     QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
-    const bool same = geometry() == look_.geometryBeforePresenter && saveState() == look_.layoutBeforePresenter;
+    const bool same = geometry() == layout_.geometryBeforePresenter && saveState() == layout_.beforePresenter;
     if (same) {
-        ++look_.restoreSettled;
+        ++layout_.restoreSettled;
     } else {
-        look_.restoreSettled = 0;
-        setGeometry(look_.geometryBeforePresenter);
-        restoreState(look_.layoutBeforePresenter);
+        layout_.restoreSettled = 0;
+        setGeometry(layout_.geometryBeforePresenter);
+        restoreState(layout_.beforePresenter);
     }
     constexpr int settledChecks = 4, maxChecks = 60; // 50 ms apart: at most three seconds
-    if (look_.restoreSettled < settledChecks && ++look_.restoreChecks < maxChecks)
-        QTimer::singleShot(look_.restoreChecks == 1 ? 0 : 50, this, &MainWindow::restoreLayoutBeforePresenter);
+    if (layout_.restoreSettled < settledChecks && ++layout_.restoreChecks < maxChecks)
+        QTimer::singleShot(layout_.restoreChecks == 1 ? 0 : 50, this, &MainWindow::restoreLayoutBeforePresenter);
 }
 
 void MainWindow::showEvent(QShowEvent* e)
 {
     QMainWindow::showEvent(e);
-    if (!look_.shownOnce) {
-        look_.shownOnce = true;
+    if (!layout_.shownOnce) {
+        layout_.shownOnce = true;
         fitToScreen(); // now with the window manager's frame
         // The default layout on a small screen: the plots half of the window's final height
         // (set here, once it has it: sized before, the split depends on when the window shrank).
         auto* plots = findChild<QDockWidget*>("plotsDock");
         auto* lesson = findChild<QDockWidget*>("lessonDock");
-        if (look_.defaultLayout && plots && lesson && !tabifiedDockWidgets(lesson).isEmpty())
+        if (layout_.defaultLayout && plots && lesson && !tabifiedDockWidgets(lesson).isEmpty())
             resizeDocks({plots}, {height() / 2 - 15}, Qt::Vertical);
     }
 }
@@ -227,72 +225,24 @@ void MainWindow::arrangeForPresenter()
 
 void MainWindow::setZoom(double zoom)
 {
-    look_.zoom = std::clamp(zoom, 0.5, 3.0);
-    if (look_.persistView)
-        QSettings().setValue("view/zoom", look_.zoom);
+    look_.setZoom(zoom);
     applyLook();
 }
 
 bool MainWindow::setTheme(const QString& theme)
 {
-    QPalette pal;
-    if (theme == "system") {
-        if (QApplication::style()->name() != look_.systemStyle)
-            if (QStyle* own = QStyleFactory::create(look_.systemStyle))
-                QApplication::setStyle(own);
-        pal = look_.systemPalette;
-    } else if (theme == "light" || theme == "dark") {
-        if (QStyle* fusion = QStyleFactory::create("Fusion"))
-            QApplication::setStyle(fusion);
-        pal = QApplication::style()->standardPalette();
-        if (theme == "dark") {
-            const QColor window(45, 45, 48), base(30, 30, 32), text(225, 225, 225);
-            pal.setColor(QPalette::Window, window);
-            pal.setColor(QPalette::WindowText, text);
-            pal.setColor(QPalette::Base, base);
-            pal.setColor(QPalette::AlternateBase, window);
-            pal.setColor(QPalette::Text, text);
-            pal.setColor(QPalette::Button, window);
-            pal.setColor(QPalette::ButtonText, text);
-            pal.setColor(QPalette::ToolTipBase, window);
-            pal.setColor(QPalette::ToolTipText, text);
-            pal.setColor(QPalette::PlaceholderText, QColor(140, 140, 140));
-            pal.setColor(QPalette::Highlight, QColor(60, 120, 200));
-            pal.setColor(QPalette::HighlightedText, Qt::white);
-            pal.setColor(QPalette::Mid, QColor(90, 90, 95));
-            pal.setColor(QPalette::Light, QColor(70, 70, 75));
-            pal.setColor(QPalette::Dark, QColor(20, 20, 22));
-            pal.setColor(QPalette::Link, QColor(110, 170, 255));
-            pal.setColor(QPalette::Disabled, QPalette::Text, QColor(120, 120, 120));
-            pal.setColor(QPalette::Disabled, QPalette::ButtonText, QColor(120, 120, 120));
-            pal.setColor(QPalette::Disabled, QPalette::WindowText, QColor(120, 120, 120));
-        }
-    } else {
+    if (!look_.setTheme(theme))
         return false;
-    }
-    look_.theme = theme;
-    if (look_.persistView)
-        QSettings().setValue("view/theme", theme);
     for (QAction* a : findChildren<QAction*>())
         if (a->property("theme").isValid())
             a->setChecked(a->property("theme").toString() == theme);
-    look_.applyingLook = true;
-    QApplication::setPalette(pal);
-    look_.applyingLook = false;
     applyLook();
     return true;
 }
 
 void MainWindow::applyLook()
 {
-    const double s = scale();
-    QFont f = look_.baseFont;
-    if (f.pointSizeF() > 0)
-        f.setPointSizeF(look_.baseFont.pointSizeF() * s);
-    else
-        f.setPixelSize(std::max(6, static_cast<int>(std::lround(look_.baseFont.pixelSize() * s))));
-    look_.applyingLook = true;
-    QApplication::setFont(f);
+    const QFont f = look_.applyFont();
     // A dock draws its title in the platform's dock-title font, read once when the dock is made,
     // unless the dock's own font differs from the application's: each dock is given the scaled
     // font, marked (a style strategy that changes no glyph) so that it differs, and the title
@@ -301,8 +251,7 @@ void MainWindow::applyLook()
     titled.setStyleStrategy(QFont::StyleStrategy(f.styleStrategy() | QFont::PreferQuality));
     for (QDockWidget* d : findChildren<QDockWidget*>())
         d->setFont(titled);
-    look_.applyingLook = false;
-    const double lines = look_.presenter ? 1.8 * look_.zoom : look_.zoom; // presenter lines thicker than its text
+    const double lines = look_.lineScale(); // presenter lines thicker than its text
     docks_.view->setScale(lines); // lines; its text follows the font
     const QPalette pal = QApplication::palette();
     for (QCustomPlot* p : findChildren<QCustomPlot*>())
@@ -312,12 +261,12 @@ void MainWindow::applyLook()
     // In presenter mode at least 220 px: a plot read from the back of a room.
     const int lineHeight = QFontMetrics(f).height();
     for (QCustomPlot* p : docks_.plots->findChildren<QCustomPlot*>())
-        p->setMinimumHeight(std::max(7 * lineHeight, look_.presenter ? kPresenterPlotHeight : 0));
+        p->setMinimumHeight(std::max(7 * lineHeight, look_.presenter() ? kPresenterPlotHeight : 0));
     // For a projector, the plots of the whole run only (steps per trial, and δ_i): the recent
     // steps' plots are too small to read from the back of a room at that text size.
-    docks_.plots->setCompact(look_.presenter);
+    docks_.plots->setCompact(look_.presenter());
     if (docks_.lesson) {
-        docks_.lesson->setPresenting(look_.presenter);
+        docks_.lesson->setPresenting(look_.presenter());
         docks_.lesson->refresh(); // its highlight follows the palette
     }
 }
@@ -326,10 +275,8 @@ void MainWindow::changeEvent(QEvent* e)
 {
     QMainWindow::changeEvent(e);
     // A desktop switching between light and dark while "system" is chosen.
-    if (e->type() == QEvent::ApplicationPaletteChange && !look_.applyingLook && look_.theme == "system") {
-        look_.systemPalette = QApplication::palette();
+    if (e->type() == QEvent::ApplicationPaletteChange && look_.desktopPaletteChanged())
         applyLook();
-    }
 }
 
 void MainWindow::buildViewMenu()
@@ -341,10 +288,10 @@ void MainWindow::buildViewMenu()
     controls_.presenterAction->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P));
     controls_.presenterAction->setToolTip(tr("Large text, thick lines and a large cart-pole, for a projector"));
     connect(controls_.presenterAction, &QAction::toggled, this, &MainWindow::setPresenterMode);
-    QAction* in = view->addAction(tr("Zoom &in"), this, [this] { setZoom(look_.zoom * 1.15); });
+    QAction* in = view->addAction(tr("Zoom &in"), this, [this] { setZoom(look_.zoom() * 1.15); });
     in->setObjectName("zoomIn");
     in->setShortcuts({QKeySequence::ZoomIn, QKeySequence(Qt::CTRL | Qt::Key_Equal)});
-    QAction* out = view->addAction(tr("Zoom &out"), this, [this] { setZoom(look_.zoom / 1.15); });
+    QAction* out = view->addAction(tr("Zoom &out"), this, [this] { setZoom(look_.zoom() / 1.15); });
     out->setObjectName("zoomOut");
     out->setShortcut(QKeySequence::ZoomOut);
     QAction* actual = view->addAction(tr("&Actual size"), this, [this] { setZoom(1.0); });
@@ -357,7 +304,7 @@ void MainWindow::buildViewMenu()
         a->setCheckable(true);
         a->setProperty("theme", QString(key));
         a->setObjectName(QString("theme-%1").arg(key));
-        a->setChecked(look_.theme == key);
+        a->setChecked(look_.theme() == key);
         group->addAction(a);
         const QString k = key;
         connect(a, &QAction::triggered, this, [this, k] { setTheme(k); });
