@@ -44,10 +44,11 @@ Appearance::Appearance(QObject* parent)
 {
 }
 
-Appearance::~Appearance()
+void Appearance::restoreFont()
 {
     applying_ = true;
     QApplication::setFont(baseFont_);
+    applying_ = false;
 }
 
 QString Appearance::restore()

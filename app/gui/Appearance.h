@@ -14,9 +14,9 @@ class Appearance : public QObject {
 public:
     /// Takes the application's font, palette and style as the desktop's.
     explicit Appearance(QObject* parent = nullptr);
-    /// Puts the application's font back as it was: a window made later starts from the desktop's
-    /// size, not from this one's zoom.
-    ~Appearance() override;
+    /// Puts the application's font back as it was (the window does as it closes): a window made
+    /// later starts from the desktop's size, not from this one's zoom.
+    void restoreFont();
 
     /// Zoom and presenter mode as the settings remember them (a zoom that is not a number in
     /// range: 1); the theme they remember, for setTheme.
@@ -41,11 +41,10 @@ public:
 
     /// The application's font at scale(), set application-wide; returns it.
     QFont applyFont();
-    /// An ApplicationPaletteChange reached the window: true when it was the desktop's (with the
-    /// "system" theme, taken as its palette), false when it was this object's own.
+    /// An ApplicationPaletteChange reached the window: true when it was the desktop's while the
+    /// theme is "system" (its palette is then taken as the system's, to be applied); false when
+    /// it was this object's own, or the theme is light or dark (which do not follow the desktop).
     bool desktopPaletteChanged();
-    /// Whether this object is setting the application's font or palette just now.
-    bool applying() const { return applying_; }
 
     static constexpr double kPresenterText = 1.6;
     static constexpr double kPresenterLines = 1.8;

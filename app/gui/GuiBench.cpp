@@ -101,8 +101,7 @@ int runGuiBench(double seconds, bool markdown)
     MainWindow w;
     w.setQuestions(nullptr); // a measurement never asks
     w.setPersistView(false);
-    QMetaObject::invokeMethod(w.worker(), [worker = w.worker(), c] { worker->load(c, 1); },
-                              Qt::BlockingQueuedConnection);
+    w.client().callNow(&TrainingWorker::load, c, quint64(1));
     QApplication::processEvents(); // deliver the first snapshot before the synthetic trials
     constexpr int kTrials = 100000;
     QVector<double> trial(kTrials), steps(kTrials);

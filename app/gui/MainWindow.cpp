@@ -220,7 +220,9 @@ bool MainWindow::hasUnsavedTraining() const
 MainWindow::~MainWindow()
 {
     client_.stop();
-    // look_ puts the application's font back as it was before this window scaled it.
+    // The application's font as it was before this window scaled it (zoom, presenter mode): a
+    // window made after this one starts from the desktop's size, not from this one's.
+    look_.restoreFont();
 }
 
 void MainWindow::showStatus(const QString& message, int ms)
@@ -304,7 +306,7 @@ bool MainWindow::confirmDiscard(const QString& what)
         return keep();
     // Saved before going on: the worker writes it now. A save that fails (a read-only file, a
     // full disk) goes no further: the training is not discarded.
-    const QString error = client_.callNow(&TrainingWorker::saveAgentNow, path);
+    const QString error = client_.callNow(&TrainingWorker::saveAgentNow, path).value_or(tr("the training thread has stopped"));
     if (!error.isEmpty()) {
         questions_->showError(tr("Agent not saved"), tr("%1 was not saved: %2\nThe run is kept.").arg(path, error));
         return keep();

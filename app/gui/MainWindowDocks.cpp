@@ -99,7 +99,6 @@ void MainWindow::buildDocks()
     addDockWidget(Qt::BottomDockWidgetArea, inspectorDock);
     tabifyDockWidget(expDock, inspectorDock);
     docks_.eventLog = new EventLog(this);
-    connect(this, &MainWindow::snapshotArrived, docks_.eventLog, &EventLog::showSnapshot);
     connect(docks_.eventLog, &EventLog::runEnded, this, [this](const QString& divergence) {
         if (!divergence.isEmpty())
             showStatus(tr("Lower a learning rate and Reset (Ctrl+R): a diverged run's agent cannot be saved"), 0);
@@ -190,6 +189,9 @@ void MainWindow::buildDocks()
     resizeDocks({plotDock}, {small ? screen->availableGeometry().height() / 2 - 15 : 420}, Qt::Vertical);
 
     connect(this, &MainWindow::snapshotArrived, new RunStatus(statusBar()), &RunStatus::showSnapshot);
+    // After the status bar's fields: a message the log's news brings (a divergence) fits beside
+    // the figures of the same snapshot.
+    connect(this, &MainWindow::snapshotArrived, docks_.eventLog, &EventLog::showSnapshot);
 }
 
 QStringList MainWindow::panelNames()

@@ -15,10 +15,11 @@ WorkerClient::~WorkerClient()
 
 void WorkerClient::stop()
 {
-    if (stopped_ || !thread_.isRunning())
+    if (stopped_)
         return;
-    callNow(&TrainingWorker::shutdown);
-    stopped_ = true;
+    if (thread_.isRunning())
+        callNow(&TrainingWorker::shutdown);
+    stopped_ = true; // a thread that ended by itself is stopped too: nothing would run a call
     thread_.quit();
     thread_.wait();
 }

@@ -499,6 +499,7 @@ void HierarchicalBac::stopRun(const char* endedBy, bool measure, bool recorded)
         L.bac->criticLearning = false;
     }
     s_.phase = static_cast<int>(s_.phases.size()) - 1;
+    assignConducts(); // of the phase the run now rests in, as a restored copy of it has
     s_.finished = true;
     s_.success = false;
     // As a phase change would: a model phase's samples are kept only while it runs.

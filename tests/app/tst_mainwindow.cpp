@@ -1248,10 +1248,9 @@ private slots:
         side->close();
     }
 
-    // An edit the engine refuses is reported with the name the form gives it, the key beside it,
-    // and the value in force is shown again.
     /// The window's calls to the worker: call() queues them in order and returns at once,
-    /// callNow() returns with the slot's result, and after stop() nothing more runs.
+    /// callNow() returns with the slot's result, and after stop() nothing more runs (and callNow
+    /// says so).
     void workerClientCallsInOrderThenStops()
     {
         QTemporaryDir dir;
@@ -1263,7 +1262,7 @@ private slots:
         for (int i = 0; i < 25; ++i)
             client.call(&TrainingWorker::stepOnce);
         // Queued behind the load and the steps: the agent saved holds all 25.
-        QCOMPARE(client.callNow(&TrainingWorker::saveAgentNow, first), QString());
+        QCOMPARE(client.callNow(&TrainingWorker::saveAgentNow, first), std::optional<QString>(QString()));
         QCOMPARE(client.worker()->stepsDone(), qint64(25));
         QVERIFY(QFile::exists(first));
         QTRY_COMPARE_WITH_TIMEOUT(loaded.count(), 1, 5000);
@@ -1271,11 +1270,14 @@ private slots:
         client.stop();
         QVERIFY(client.stopped());
         client.call(&TrainingWorker::saveAgent, late);
-        QCOMPARE(client.callNow(&TrainingWorker::saveAgentNow, late), QString());
+        QVERIFY(!client.callNow(&TrainingWorker::saveAgentNow, late).has_value()); // not run: no result
+        QVERIFY(!client.callNow(&TrainingWorker::pause));
         QVERIFY(!QFile::exists(late));
         client.stop(); // twice is once
     }
 
+    // An edit the engine refuses is reported with the name the form gives it, the key beside it,
+    // and the value in force is shown again.
     void refusedEditNamesTheParameter()
     {
         MainWindow w;

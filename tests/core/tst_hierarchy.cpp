@@ -315,6 +315,20 @@ private slots:
             QVERIFY(h.level(i).conduct == conductOf(c, 3, &h.currentPhase(), i));
             QVERIFY(back.level(i).conduct == h.level(i).conduct);
         }
+        // A run stopped by its step budget in phase I rests in the last phase, with its conduct,
+        // as a copy restored from its state has.
+        setParameter(c, "experiment.max_steps", "500");
+        HierarchicalBac stopped(c, 3);
+        while (!stopped.finished())
+            stopped.step();
+        QCOMPARE(stopped.currentPhase().name, std::string("VI"));
+        QCOMPARE(stopped.phases().front().endedBy, std::string("step limit"));
+        HierarchicalBac copy(c, 3);
+        copy.restoreState(stopped.saveState());
+        for (int i = 0; i < 3; ++i) {
+            QVERIFY(stopped.level(i).conduct == conductOf(c, 3, &stopped.phases().back(), i));
+            QVERIFY(copy.level(i).conduct == stopped.level(i).conduct);
+        }
     }
 
     void zeroLevelHoldsAMiddleLevel()

@@ -115,6 +115,7 @@ BenchFigure benchTwoLevel(double seconds, int repeats)
         if (!inTopPhase())
             run->advancePhase();
     }
+    requireRunning(*run, "two-level"); // not ended before phase IV
     for (int i = 0; i < 20000; ++i)
         run->step();
     const BenchFigure f = timeStretches([&run] { run->step(); }, seconds, repeats);
