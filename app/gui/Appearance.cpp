@@ -38,9 +38,8 @@ QPalette darkPalette(QPalette pal)
 
 } // namespace
 
-Appearance::Appearance(QObject* parent)
-    : QObject(parent), baseFont_(QApplication::font()), systemPalette_(QApplication::palette()),
-      systemStyle_(QApplication::style()->name())
+Appearance::Appearance()
+    : baseFont_(QApplication::font()), systemPalette_(QApplication::palette()), systemStyle_(QApplication::style()->name())
 {
 }
 

@@ -5,15 +5,13 @@
 // palette; the window applies the rest to its docks and arranges them for presenter mode.
 
 #include <QFont>
-#include <QObject>
 #include <QPalette>
 #include <QString>
 
-class Appearance : public QObject {
-    Q_OBJECT
+class Appearance {
 public:
     /// Takes the application's font, palette and style as the desktop's.
-    explicit Appearance(QObject* parent = nullptr);
+    Appearance();
     /// Puts the application's font back as it was (the window does as it closes): a window made
     /// later starts from the desktop's size, not from this one's zoom.
     void restoreFont();

@@ -15,7 +15,6 @@
 
 #include <QMainWindow>
 #include <QMap>
-#include <QThread>
 
 #include <functional>
 #include <memory>

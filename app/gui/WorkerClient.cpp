@@ -1,9 +1,9 @@
 #include "WorkerClient.h"
 
-WorkerClient::WorkerClient(QObject* parent) : QObject(parent), worker_(new TrainingWorker)
+WorkerClient::WorkerClient() : worker_(new TrainingWorker)
 {
     worker_->moveToThread(&thread_);
-    connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
+    QObject::connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
     thread_.setObjectName("training");
     thread_.start();
 }

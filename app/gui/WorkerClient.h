@@ -9,20 +9,20 @@
 
 #include "TrainingWorker.h"
 
-#include <QObject>
 #include <QThread>
 
 #include <optional>
 #include <type_traits>
 #include <utility>
 
-class WorkerClient : public QObject {
-    Q_OBJECT
+class WorkerClient {
 public:
     /// Makes the worker and starts its thread ("training").
-    explicit WorkerClient(QObject* parent = nullptr);
+    WorkerClient();
+    WorkerClient(const WorkerClient&) = delete;
+    WorkerClient& operator=(const WorkerClient&) = delete;
     /// stop()s the worker.
-    ~WorkerClient() override;
+    ~WorkerClient();
 
     /// The worker, for connecting to its signals (and for tests to read it).
     TrainingWorker* worker() const { return worker_; }

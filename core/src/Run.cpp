@@ -125,6 +125,11 @@ PolicyRollout rollOutPolicy(Run& run, CartPoleState s, int steps, Rng& rng)
         inputs.push_back(GaussianNet::Vector::Zero(kStates + L.plans));
         actions.push_back(GaussianNet::Vector::Zero(L.actions));
     }
+    // A run held as a control is judged as it runs: the held level gives 0, a random top level
+    // random plans (or forces); the others act noise-free.
+    std::vector<Conduct> conduct;
+    for (int i = 0; i < n; ++i)
+        conduct.push_back(conductOf(c, n, nullptr, i));
     PolicyRollout out;
     for (; out.steps < steps; ++out.steps) {
         for (int i = n - 1; i >= 0; --i) {
@@ -136,9 +141,7 @@ PolicyRollout rollOutPolicy(Run& run, CartPoleState s, int steps, Rng& rng)
             if (i + 1 < n)
                 in.tail(L.plans) = actions[static_cast<std::size_t>(i + 1)];
             auto& y = actions[static_cast<std::size_t>(i)];
-            // A run held as a control is judged as it runs: the held level gives 0, a random top
-            // level random plans (or forces).
-            switch (conductOf(c, n, nullptr, i)) {
+            switch (conduct[static_cast<std::size_t>(i)]) {
             case Conduct::Zero:
                 y.setZero();
                 break;

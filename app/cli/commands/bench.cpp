@@ -98,7 +98,8 @@ BesideFused benchDirectBesideFused(double seconds, int repeats)
 /// Plant (low-level) steps per second of the two-level Indirect BAC in phase IV: the earlier
 /// phases are run briefly and advanced past (a model phase may end by its criterion on its own,
 /// so the phase reached decides, not a count of advances), then the high level learns while it
-/// is timed. The run must not finish while it is timed: a finished run's step() is not a step.
+/// is timed. The run must not finish before or while it is timed: a finished run's step() is not
+/// a step.
 BenchFigure benchTwoLevel(double seconds, int repeats)
 {
     hbac::Config c = hbac::configFromJson(json{{"hierarchy", {{"levels", 2}}}});
@@ -119,9 +120,7 @@ BenchFigure benchTwoLevel(double seconds, int repeats)
     for (int i = 0; i < 20000; ++i)
         run->step();
     const BenchFigure f = timeStretches([&run] { run->step(); }, seconds, repeats);
-    requireRunning(*run, "two-level");
-    if (!inTopPhase())
-        throw std::runtime_error("bench: the two-level run left phase IV while it was timed");
+    requireRunning(*run, "two-level"); // phase IV is the last: leaving it ends the run
     return f;
 }
 

@@ -31,12 +31,11 @@ namespace hbac {
 /// - Act: its noise-free policy, not learning (a frozen level, or phases.top_policy = frozen);
 /// - Zero: its action held at 0 (phases.zero_level, or phases.top_policy = zero);
 /// - RandomPlan: each plan component uniform in [-phases.plan_range, phases.plan_range] (the
-///   levels above the learning one, or phases.top_policy = random above a single level);
+///   levels above the learning one, or phases.top_policy = random for the top of several levels);
 /// - RandomForce: a single level's random forces, uniform in [-1, 1] (top_policy = random);
 /// - ModelProbe: a model phase's random actions in [-model.random_action, model.random_action],
 ///   whose outcomes are the model's samples.
 enum class Conduct { Learn, Act, Zero, RandomPlan, RandomForce, ModelProbe };
-
 
 /// What of a level changes as it runs, its BAC apart.
 struct LevelProgress {
