@@ -23,6 +23,14 @@ const char* Bac::nonFiniteNetwork(bool learning, bool modelLearns) const
     return nullptr;
 }
 
+const Bac::Vector& Bac::policy(const Vector& input, GaussianNet::Activity& scratch) const
+{
+    scratch.input = input;
+    actionNetwork().net().forward(scratch);
+    scratch.output = scratch.output.cwiseMax(-1.0).cwiseMin(1.0);
+    return scratch.output;
+}
+
 Bac::State Bac::state() const
 {
     State s;

@@ -113,17 +113,20 @@ void drawUniform(Rng& rng, double range, GaussianNet::Vector& out)
         out(k) = rng.uniform(-range, range);
 }
 
-PolicyRollout rollOutPolicy(Run& run, CartPoleState s, int steps, Rng& rng)
+PolicyRollout rollOutPolicy(const Run& run, CartPoleState s, int steps, Rng& rng)
 {
     const Config& c = run.config();
     const CartPole plant(c.plant);
     const int n = run.levelCount();
     constexpr int kStates = 4;
+    // The rollout's own buffers: the run is only read.
     std::vector<GaussianNet::Vector> inputs, actions;
+    std::vector<GaussianNet::Activity> scratch;
     for (int i = 0; i < n; ++i) {
         const Level& L = run.level(i);
         inputs.push_back(GaussianNet::Vector::Zero(kStates + L.plans));
         actions.push_back(GaussianNet::Vector::Zero(L.actions));
+        scratch.emplace_back(L.bac->actionNetwork().net());
     }
     // A run held as a control is judged as it runs: the held level gives 0, a random top level
     // random plans (or forces); the others act noise-free.
@@ -152,7 +155,7 @@ PolicyRollout rollOutPolicy(Run& run, CartPoleState s, int steps, Rng& rng)
                 drawUniform(rng, 1.0, y);
                 break;
             default:
-                y = L.bac->act(in, rng, false);
+                y = L.bac->policy(in, scratch[static_cast<std::size_t>(i)]);
                 break;
             }
         }
@@ -167,13 +170,8 @@ PolicyRollout rollOutPolicy(Run& run, CartPoleState s, int steps, Rng& rng)
     return out;
 }
 
-PolicyEvaluation evaluatePolicy(Run& run, int starts, int steps, std::uint64_t seed)
+PolicyEvaluation evaluatePolicy(const Run& run, int starts, int steps, std::uint64_t seed)
 {
-    // act() keeps its last input and actions in the BAC (what a level learns from at the end of
-    // its interval): they are put back afterwards, so the run goes on as if nothing had happened.
-    std::vector<Bac::State> kept;
-    for (int i = 0; i < run.levelCount(); ++i)
-        kept.push_back(run.level(i).bac->state());
     PolicyEvaluation ev;
     ev.starts = starts;
     double sumX = 0.0, sumTheta = 0.0;
@@ -187,8 +185,6 @@ PolicyEvaluation evaluatePolicy(Run& run, int starts, int steps, std::uint64_t s
         sumX += r.sumAbsX;
         sumTheta += r.sumAbsThetaDeg;
     }
-    for (int i = 0; i < run.levelCount(); ++i)
-        run.level(i).bac->setState(kept[static_cast<std::size_t>(i)]);
     if (starts > 0)
         ev.meanSteps = static_cast<double>(lasted) / starts;
     if (lasted > 0) {
@@ -198,7 +194,7 @@ PolicyEvaluation evaluatePolicy(Run& run, int starts, int steps, std::uint64_t s
     return ev;
 }
 
-bool longTrialSucceeds(Run& run, std::uint64_t trial)
+bool longTrialSucceeds(const Run& run, std::uint64_t trial)
 {
     const ExperimentParams& e = run.config().experiment;
     return e.success == SuccessCriterion::Trial

@@ -147,15 +147,7 @@ void Trainer::restoreState(const nlohmann::json& j)
     run_->restoreState(j);
 }
 
-Evaluation Trainer::evaluate(int steps, std::uint64_t seed)
-{
-    // On an exact copy, so that the BACs' state of the step in progress is left alone.
-    Trainer copy(config(), run_->seed(), true);
-    copy.restoreState(saveState());
-    return copy.evaluateInPlace(steps, seed);
-}
-
-Evaluation Trainer::evaluateInPlace(int steps, std::uint64_t seed)
+Evaluation Trainer::evaluate(int steps, std::uint64_t seed) const
 {
     Rng rng(Rng::mix(seed, 6));
     const CartPoleState start = randomStart(config().start, rng);

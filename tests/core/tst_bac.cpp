@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <functional>
+#include <memory>
 
 using namespace hbac;
 using Vector = GaussianNet::Vector;
@@ -312,6 +313,49 @@ private slots:
         noisy.learn(s, 0.1, false);
         clean.learn(s, 0.1, false);
         QVERIFY((noisy.action().net().weights().W - clean.action().net().weights().W).norm() == 0.0);
+    }
+
+    void policyIsActWithoutNoiseAndChangesNothing()
+    {
+        // Bac::policy gives act(input, rng, false) bit for bit, saturated outputs included, and
+        // leaves the BAC as it was: its state, and what the next learn() does.
+        BacParams bp = testParams();
+        bp.noise = 0.3;
+        bp.action.init.output_weight = 3.0; // actions well outside [-1, 1] at some inputs
+        for (int form = 0; form < 2; ++form) {
+            const int plans = form == 0 ? 0 : 2;
+            auto make = [&]() -> std::unique_ptr<Bac> {
+                if (form == 0)
+                    return std::make_unique<DirectBac>(4, plans, 1, bp);
+                return std::make_unique<IndirectBac>(4, plans, 2, bp);
+            };
+            // a is judged between its act() and learn(); b is not; ref acts noise-free.
+            std::unique_ptr<Bac> a = make(), b = make(), ref = make();
+            Rng r1(3), r2(3), noiseA(5), noiseB(5), inputs(11);
+            a->initialize(r1);
+            b->initialize(r2);
+            GaussianNet::Activity scratch(a->actionNetwork().net());
+            int saturated = 0;
+            for (int k = 0; k < 200; ++k) {
+                Vector in(4 + plans), next(4 + plans);
+                for (Eigen::Index i = 0; i < in.size(); ++i)
+                    in(i) = inputs.uniform(-1.5, 1.5), next(i) = inputs.uniform(-1.5, 1.5);
+                a->act(in, noiseA, true);
+                b->act(in, noiseB, true);
+                const Vector judged = a->policy(next, scratch);
+                ref->setState(a->state());
+                Rng unused(1);
+                const Vector reference = ref->act(next, unused, false);
+                QCOMPARE(judged, reference);
+                saturated += judged.cwiseAbs().maxCoeff() == 1.0;
+                a->learn(next, 0.1 * k, k % 17 == 0);
+                b->learn(next, 0.1 * k, k % 17 == 0);
+                QVERIFY(a->actionNetwork().net().weights().W == b->actionNetwork().net().weights().W);
+                QVERIFY(a->criticNetwork().net().weights().W == b->criticNetwork().net().weights().W);
+                QCOMPARE(a->lastTdError(), b->lastTdError());
+            }
+            QVERIFY(saturated > 0);
+        }
     }
 
     // bac.noise_hold = H: one noise draw for H exploring steps, then a new one; a trial's start

@@ -212,6 +212,37 @@ private slots:
         }
     }
 
+    void policyEvaluationLeavesAHierarchyAlone()
+    {
+        // The same for hierarchies, judged in every phase and inside the upper levels' intervals
+        // (997 steps is no multiple of any period): a level above the first learns at the end of
+        // its interval from what it did at its start, which judging the policy must not touch.
+        for (const char* name : {"table2-direct-erl.json", "three-level-cascade.json"}) {
+            const Config c = preset(name);
+            HierarchicalBac a(c, 6), b(c, 6);
+            int judged = 0, insideIntervals = 0;
+            for (int k = 1; k <= 24000 && !a.finished(); ++k) {
+                if (k % 997 == 0) {
+                    const PolicyEvaluation ev = evaluatePolicy(a, 2, 150, static_cast<std::uint64_t>(k));
+                    QCOMPARE(ev.starts, 2);
+                    ++judged;
+                    insideIntervals += a.level(a.levelCount() - 1).intervalSteps > 0;
+                }
+                if (k % 6000 == 0 && a.phaseIndex() + 1 < static_cast<int>(a.phases().size())) { // to the last phase
+                    QCOMPARE(a.advancePhase(), b.advancePhase());
+                    continue;
+                }
+                const StepInfo& x = a.step();
+                const StepInfo& y = b.step();
+                QCOMPARE(x.action, y.action);
+                QCOMPARE(x.state.theta, y.state.theta);
+            }
+            QVERIFY(a.phaseIndex() == static_cast<int>(a.phases().size()) - 1);
+            QVERIFY2(judged >= 20 && insideIntervals >= 10, qPrintable(QString("%1: %2 judged, %3 inside, finished %4").arg(name).arg(judged).arg(insideIntervals).arg(a.finished())));
+            QVERIFY(a.saveState() == b.saveState());
+        }
+    }
+
     void policySuccessEndsWithAPolicyThatBalances()
     {
         // experiment.success = policy: the run ends only when, after a long trial, the frozen

@@ -34,6 +34,11 @@ public:
     /// of the noise is held for H exploring steps (temporally extended exploration). The noise-free action stays available as cleanAction().
     virtual const Vector& act(const Vector& input, Rng& rng, bool explore = true) = 0;
 
+    /// The noise-free action at `input` clipped to [-1, 1], exactly as act(input, rng, false)
+    /// gives it, computed in `scratch` (an activity of the action network, owned by the caller):
+    /// nothing of the BAC changes, so a frozen policy is judged without disturbing the run.
+    const Vector& policy(const Vector& input, GaussianNet::Activity& scratch) const;
+
     /// Learning after the action of the last act() led to `nextInput` with reinforcement r.
     virtual void learn(const Vector& nextInput, double r, bool failed) = 0;
 

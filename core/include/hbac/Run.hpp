@@ -192,21 +192,21 @@ struct PolicyRollout {
 };
 
 /// Runs the policy of `run` (every level noise-free, not learning; a level above the first decides
-/// every its-period steps) from `start` for at most `steps` steps. `rng` is what act() is given.
-/// The BACs keep the last act()'s input and actions: a caller that goes on with the run puts
-/// their states back (evaluatePolicy does).
-PolicyRollout rollOutPolicy(Run& run, CartPoleState start, int steps, Rng& rng);
+/// every its-period steps) from `start` for at most `steps` steps. `rng` draws what a level held
+/// as a random control gives. The run is only read: its levels' policies are computed in the
+/// rollout's own buffers (Bac::policy), so the run goes on exactly as if it had not been judged.
+PolicyRollout rollOutPolicy(const Run& run, CartPoleState start, int steps, Rng& rng);
 
 /// Runs the policy of `run` (every level noise-free, not learning; a level above the first decides
 /// every its-period steps, as in training) from `starts` starts drawn from the run's start
-/// distribution, each for at most `steps` steps. Its own generator (from `seed`) draws the starts:
-/// the run's generators and learning state are left exactly as they were.
-PolicyEvaluation evaluatePolicy(Run& run, int starts, int steps, std::uint64_t seed);
+/// distribution, each for at most `steps` steps. Its own generator (from `seed`) draws the starts;
+/// the run is only read.
+PolicyEvaluation evaluatePolicy(const Run& run, int starts, int steps, std::uint64_t seed);
 
 /// Whether a trial of experiment.success_steps ends `run` with success: always for the paper's
 /// criterion; for experiment.success = policy, when the frozen policy then balances from
 /// kPolicyBalanced of kPolicyStarts starts (drawn from the run's seed and `trial`).
-bool longTrialSucceeds(Run& run, std::uint64_t trial);
+bool longTrialSucceeds(const Run& run, std::uint64_t trial);
 
 /// A run of `config`, of any number of levels. With `restoring` the work that only a fresh start
 /// needs is skipped (a single level's model pretraining), for a run whose state is about to be

@@ -84,11 +84,10 @@ public:
 
     /// Runs the agent as it is, frozen (no learning, no exploration noise, every level acting),
     /// from a start drawn with `seed`, for up to `steps` control steps. The training run itself
-    /// (its state, counters and generators) is left untouched.
-    Evaluation evaluate(int steps, std::uint64_t seed);
+    /// (its state, counters and generators) is only read.
+    Evaluation evaluate(int steps, std::uint64_t seed) const;
 
 private:
-    Evaluation evaluateInPlace(int steps, std::uint64_t seed);
     std::unique_ptr<Run> run_;
     std::string preset_;
     GaussianNet::Vector probe_;
