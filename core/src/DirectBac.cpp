@@ -7,7 +7,6 @@ DirectBac::DirectBac(int states, int plans, int actions, const BacParams& p)
     , action_(states + plans, actions, p.action, states, plans)
     , critic_(states + plans + actions, p.critic)
     , criticIn_(Vector::Zero(states + plans + actions))
-    , dInput_(Vector::Zero(states + plans + actions))
 {
 }
 
@@ -45,8 +44,7 @@ void DirectBac::learn(const Vector& nextInput, double r, bool failed)
         // dp/dy at the noise-free action, from the critic's action inputs (Sec. 2.3).
         criticIn_.head(n) = input_;
         criticIn_.tail(actions_) = cleanClipped_;
-        critic_.inputGradient(criticIn_, dInput_);
-        dy_ = dInput_.tail(actions_);
+        critic_.inputGradient(criticIn_, n, dy_);
         addSaturationPenalty();
         action_.learn(dy_);
     }

@@ -158,38 +158,59 @@ void gradientInto(GaussianNet::Weights& grad, const double* dOut, const double* 
         put(grad.b(j), delta[j]);
 }
 
+/// dE/dnet_j into a.hiddenDelta for dE/do = dOut: d exp(-n^2) / dn = -2 n exp(-n^2).
+void hiddenDeltas(const GaussianNet::Weights& w, GaussianNet::Activity& a, const double* dOut)
+{
+    const Eigen::Index nh = w.W.rows(), no = w.V.rows();
+    const double* V = w.V.data();
+    const double* net = a.net.data();
+    const double* h = a.hidden.data();
+    double* delta = a.hiddenDelta.data();
+    for (Eigen::Index j = 0; j < nh; ++j) {
+        double dh = 0.0;
+        for (Eigen::Index k = 0; k < no; ++k)
+            dh += V[k + j * no] * dOut[k];
+        delta[j] = dh * (-2.0 * net[j] * h[j]);
+    }
+}
+
+/// dE/dx_i = sum_j W_ji dE/dnet_j of the inputs first, ..., first + count - 1, into out.
+void inputsGradient(const GaussianNet::Weights& w, const double* delta, Eigen::Index first, Eigen::Index count,
+                    double* out)
+{
+    const Eigen::Index nh = w.W.rows();
+    const double* W = w.W.data();
+    for (Eigen::Index i = 0; i < count; ++i) {
+        const double* col = W + (first + i) * nh;
+        double s = 0.0;
+        for (Eigen::Index j = 0; j < nh; ++j)
+            s += col[j] * delta[j];
+        out[i] = s;
+    }
+}
+
 } // namespace
 
 void GaussianNet::backward(Activity& a, const Vector& dOut, Weights* grad, Vector* dIn, Gradient mode) const
 {
     const Eigen::Index nh = w_.W.rows(), ni = w_.W.cols(), no = w_.V.rows();
-    const double* V = w_.V.data();
-    const double* net = a.net.data();
+    hiddenDeltas(w_, a, dOut.data());
     const double* h = a.hidden.data();
-    double* delta = a.hiddenDelta.data();
-    // d exp(-n^2) / dn = -2 n exp(-n^2)
-    for (Eigen::Index j = 0; j < nh; ++j) {
-        double dh = 0.0;
-        for (Eigen::Index k = 0; k < no; ++k)
-            dh += V[k + j * no] * dOut(k);
-        delta[j] = dh * (-2.0 * net[j] * h[j]);
-    }
+    const double* delta = a.hiddenDelta.data();
     if (grad) {
         if (mode == Gradient::Set)
             gradientInto<true>(*grad, dOut.data(), h, delta, a.input.data(), nh, ni, no);
         else
             gradientInto<false>(*grad, dOut.data(), h, delta, a.input.data(), nh, ni, no);
     }
-    if (dIn) {
-        const double* W = w_.W.data();
-        for (Eigen::Index i = 0; i < ni; ++i) {
-            const double* col = W + i * nh;
-            double s = 0.0;
-            for (Eigen::Index j = 0; j < nh; ++j)
-                s += col[j] * delta[j];
-            (*dIn)(i) = s;
-        }
-    }
+    if (dIn)
+        inputsGradient(w_, delta, 0, ni, dIn->data());
+}
+
+void GaussianNet::inputGradient(Activity& a, const Vector& dOut, Eigen::Index first, Vector& dIn) const
+{
+    hiddenDeltas(w_, a, dOut.data());
+    inputsGradient(w_, a.hiddenDelta.data(), first, dIn.size(), dIn.data());
 }
 
 void GaussianNet::update(const Weights& g, double lr, double momentum)
@@ -204,6 +225,33 @@ void GaussianNet::update(const Weights& g, double lr, double momentum)
     step(w_.b.data(), dw_.b.data(), g.b.data(), w_.b.size());
     step(w_.V.data(), dw_.V.data(), g.V.data(), w_.V.size());
     step(w_.c.data(), dw_.c.data(), g.c.data(), w_.c.size());
+}
+
+void GaussianNet::descend(Activity& a, const Vector& dOut, double lr, double momentum)
+{
+    const Eigen::Index nh = w_.W.rows(), ni = w_.W.cols(), no = w_.V.rows();
+    hiddenDeltas(w_, a, dOut.data());
+    const double* __restrict h = a.hidden.data();
+    const double* __restrict delta = a.hiddenDelta.data();
+    const double* __restrict x = a.input.data();
+    const double* __restrict g = dOut.data();
+    // As update() does with the gradient backward() would have written: 0.0 + term.
+    auto step = [lr, momentum](double* __restrict w, double* __restrict dw, Eigen::Index n, auto term) {
+        for (Eigen::Index i = 0; i < n; ++i) {
+            dw[i] = momentum * dw[i] - lr * (0.0 + term(i));
+            w[i] += dw[i];
+        }
+    };
+    for (Eigen::Index i = 0; i < ni; ++i) {
+        const double xi = x[i];
+        step(w_.W.data() + i * nh, dw_.W.data() + i * nh, nh, [&](Eigen::Index j) { return delta[j] * xi; });
+    }
+    step(w_.b.data(), dw_.b.data(), nh, [&](Eigen::Index j) { return delta[j]; });
+    for (Eigen::Index j = 0; j < nh; ++j) {
+        const double hj = h[j];
+        step(w_.V.data() + j * no, dw_.V.data() + j * no, no, [&](Eigen::Index k) { return g[k] * hj; });
+    }
+    step(w_.c.data(), dw_.c.data(), no, [&](Eigen::Index k) { return g[k]; });
 }
 
 void GaussianNet::setState(const State& s)

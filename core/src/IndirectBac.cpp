@@ -8,7 +8,7 @@ IndirectBac::IndirectBac(int states, int plans, int actions, const BacParams& p)
     , critic_(states + plans, p.critic)
     , model_(states, actions, p.model)
     , predicted_(Vector::Zero(states + plans))
-    , dInput_(Vector::Zero(states + plans))
+    , dInput_(Vector::Zero(states))
 {
 }
 
@@ -34,8 +34,8 @@ void IndirectBac::learn(const Vector& nextInput, double r, bool failed)
         const Vector& delta = model_.predict(input_.head(states_), cleanClipped_);
         predicted_ = input_;
         predicted_.head(states_) += delta;
-        critic_.inputGradient(predicted_, dInput_);
-        model_.actionGradient(dInput_.head(states_), dy_);
+        critic_.inputGradient(predicted_, 0, dInput_);
+        model_.actionGradient(dInput_, dy_);
         addSaturationPenalty();
         action_.learn(dy_);
     }

@@ -192,6 +192,44 @@ private slots:
         QVERIFY(signedZeros > 0); // the zeros were exercised
     }
 
+    void descendAndInputGradientEqualBackwardAndUpdate()
+    {
+        // descend() is backward(Set) then update(), bit for bit, over many steps (momentum
+        // carried), with signed zeros among the inputs and output gradients; inputGradient() is
+        // the slice of backward()'s dE/dx it asks for.
+        GaussianNet one = makeNet(5, 7, 2, 3), two = makeNet(5, 7, 2, 3);
+        GaussianNet::Activity a(one), b(two);
+        GaussianNet::Weights grad(5, 7, 2);
+        hbac::Rng rng(21);
+        auto bits = [](const GaussianNet::Weights& w) {
+            std::vector<std::uint64_t> out;
+            for (const Eigen::MatrixXd* m : {&w.W, &w.V})
+                for (Eigen::Index i = 0; i < m->size(); ++i)
+                    out.push_back(std::bit_cast<std::uint64_t>(m->data()[i]));
+            for (const Eigen::VectorXd* v : {&w.b, &w.c})
+                for (Eigen::Index i = 0; i < v->size(); ++i)
+                    out.push_back(std::bit_cast<std::uint64_t>((*v)(i)));
+            return out;
+        };
+        for (int step = 0; step < 300; ++step) {
+            Vector x(5), dOut(2);
+            for (Eigen::Index i = 0; i < 5; ++i)
+                x(i) = step % 7 == 0 && i % 2 ? -0.0 : rng.uniform(-2.0, 2.0);
+            dOut << (step % 5 == 0 ? -0.0 : rng.uniform(-1.0, 1.0)), rng.uniform(-1.0, 1.0);
+            a.input = x, b.input = x;
+            one.forward(a), two.forward(b);
+            Vector full(5), slice(3);
+            one.backward(a, dOut, &grad, &full, GaussianNet::Gradient::Set);
+            two.inputGradient(b, dOut, 1, slice);
+            QCOMPARE(slice, Vector(full.segment(1, 3)));
+            one.update(grad, 0.05, 0.9);
+            two.descend(b, dOut, 0.05, 0.9);
+            QCOMPARE(bits(two.weights()), bits(one.weights()));
+            QCOMPARE(bits(two.momentumTerms()), bits(one.momentumTerms()));
+            QCOMPARE(b.hiddenDelta, a.hiddenDelta);
+        }
+    }
+
     void updateIsMomentumDescent()
     {
         GaussianNet n = makeNet(2, 3, 1, 9);

@@ -37,13 +37,13 @@ public:
     void learn(const Vector& dCostDy)
     {
         if (plans_ == 0) {
-            net_.backward(act_, dCostDy, &grad_, nullptr, GaussianNet::Gradient::Set);
-        } else {
-            // With plan inputs, also measure delta_i = dp/dY_i and apply response induction
-            // (eq. 64) when it is on.
-            net_.backward(act_, dCostDy, &grad_, &dIn_, GaussianNet::Gradient::Set);
-            induction_.apply(net_, act_, dIn_, inductionParams, grad_, delta_);
+            net_.descend(act_, dCostDy, params_.learning_rate, params_.momentum);
+            return;
         }
+        // With plan inputs, also measure delta_i = dp/dY_i and apply response induction (eq. 64)
+        // when it is on, between the gradient and the step.
+        net_.backward(act_, dCostDy, &grad_, &dIn_, GaussianNet::Gradient::Set);
+        induction_.apply(net_, act_, dIn_, inductionParams, grad_, delta_);
         net_.update(grad_, params_.learning_rate, params_.momentum);
     }
 

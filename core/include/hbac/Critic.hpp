@@ -17,7 +17,7 @@ public:
 
     Critic() = default;
     Critic(int inputs, const NetParams& p)
-        : net_(inputs, p.hidden, 1), act_(net_), probe_(net_), grad_(inputs, p.hidden, 1),
+        : net_(inputs, p.hidden, 1), act_(net_), probe_(net_),
           one_(Vector::Ones(1)), params_(p)
     {
     }
@@ -42,17 +42,17 @@ public:
         net_.forward(act_);
         const double tdError = target - act_.output(0);
         tdErrorOut_(0) = -tdError; // dE/dp for E = r_hat^2 / 2
-        net_.backward(act_, tdErrorOut_, &grad_, nullptr, GaussianNet::Gradient::Set);
-        net_.update(grad_, params_.learning_rate, params_.momentum);
+        net_.descend(act_, tdErrorOut_, params_.learning_rate, params_.momentum);
         return tdError;
     }
 
-    /// dp/d(input) at an input, written to dIn (size inputs). Returns p.
-    double inputGradient(const Vector& input, Vector& dIn)
+    /// dp/d(input) at an input, of the inputs first, ..., first + dIn.size() - 1 (written to
+    /// dIn). Returns p.
+    double inputGradient(const Vector& input, Eigen::Index first, Vector& dIn)
     {
         probe_.input = input;
         net_.forward(probe_);
-        net_.backward(probe_, one_, nullptr, &dIn);
+        net_.inputGradient(probe_, one_, first, dIn);
         return probe_.output(0);
     }
 
@@ -66,7 +66,6 @@ private:
     GaussianNet net_;
     GaussianNet::Activity act_;
     GaussianNet::Activity probe_;
-    GaussianNet::Weights grad_;
     Vector one_;
     Vector tdErrorOut_ = Vector::Zero(1);
     NetParams params_;

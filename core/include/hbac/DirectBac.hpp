@@ -44,7 +44,6 @@ private:
     ActionNet action_;
     Critic critic_;
     Vector criticIn_;     ///< (input, action)
-    Vector dInput_;       ///< dp/d(critic input)
     bool nextActionValid_ = false; ///< the action activity holds the next input's action
 };
 

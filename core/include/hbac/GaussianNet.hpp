@@ -82,8 +82,17 @@ public:
     void backward(Activity& a, const Vector& dOut, Weights* grad, Vector* dIn,
                   Gradient mode = Gradient::Add) const;
 
+    /// dE/dx_i for dE/do = dOut, of the inputs first, ..., first + dIn.size() - 1 only (written to
+    /// dIn(i - first)), as backward() writes them; stores dE/dnet in a.hiddenDelta.
+    void inputGradient(Activity& a, const Vector& dOut, Eigen::Index first, Vector& dIn) const;
+
     /// Gradient descent with momentum on a gradient dE/dw.
     void update(const Weights& grad, double learningRate, double momentum);
+
+    /// backward(a, dOut, &grad, nullptr, Gradient::Set) then update(grad, learningRate,
+    /// momentum), in one pass and without a gradient buffer: the same numbers, bit for bit (each
+    /// weight's term 0.0 + dE/dw, then its momentum step). Stores dE/dnet in a.hiddenDelta.
+    void descend(Activity& a, const Vector& dOut, double learningRate, double momentum);
 
     /// Everything that carries over from one step to the next: the weights and the momentum
     /// terms (the activities are recomputed by every pass).

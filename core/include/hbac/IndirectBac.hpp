@@ -48,7 +48,7 @@ private:
     Critic critic_;
     ModelNet model_;
     Vector predicted_; ///< s_hat_{t+1} with the plan inputs of s_t
-    Vector dInput_;    ///< dp/d(input) at s_hat_{t+1}
+    Vector dInput_;    ///< dp/d(state input) at s_hat_{t+1}
 };
 
 } // namespace hbac

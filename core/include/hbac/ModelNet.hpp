@@ -16,10 +16,9 @@ public:
 
     ModelNet() = default;
     ModelNet(int states, int actions, const ModelParams& p)
-        : net_(states + actions, p.net.hidden, states), act_(net_),
-          grad_(states + actions, p.net.hidden, states), pred_(Vector::Zero(states)),
+        : net_(states + actions, p.net.hidden, states), act_(net_), pred_(Vector::Zero(states)),
           dOut_(Vector::Zero(states)),
-          dIn_(Vector::Zero(states + actions)), states_(states), params_(p)
+          states_(states), params_(p)
     {
     }
 
@@ -49,8 +48,7 @@ public:
         net_.forward(act_);
         dOut_ = act_.output - params_.output_scale * delta;
         const double err = dOut_.squaredNorm();
-        net_.backward(act_, dOut_, &grad_, nullptr, GaussianNet::Gradient::Set);
-        net_.update(grad_, params_.net.learning_rate, params_.net.momentum);
+        net_.descend(act_, dOut_, params_.net.learning_rate, params_.net.momentum);
         return err;
     }
 
@@ -67,8 +65,7 @@ public:
     void actionGradient(const Eigen::Ref<const Vector>& dCostDDelta, Vector& dy)
     {
         dOut_ = dCostDDelta / params_.output_scale;
-        net_.backward(act_, dOut_, nullptr, &dIn_);
-        dy = dIn_.tail(actions());
+        net_.inputGradient(act_, dOut_, states_, dy);
     }
 
     GaussianNet& net() { return net_; }
@@ -79,10 +76,8 @@ public:
 private:
     GaussianNet net_;
     GaussianNet::Activity act_;
-    GaussianNet::Weights grad_;
     Vector pred_;
     Vector dOut_;
-    Vector dIn_;
     int states_ = 0;
     ModelParams params_;
 };
