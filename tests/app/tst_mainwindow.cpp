@@ -350,6 +350,26 @@ private slots:
         QVERIFY(!p->isModified("ri.k1"));
         w.findChild<QAction*>("redoParameter")->trigger();
         QCOMPARE(engine("ri.k1").toDouble(), 150.0);
+        // The dock's own Undo and Redo buttons do the same, and are enabled only when there is
+        // something to undo or redo.
+        auto* undoButton = p->findChild<QToolButton*>("undoEdit");
+        auto* redoButton = p->findChild<QToolButton*>("redoEdit");
+        QVERIFY(undoButton && redoButton);
+        QVERIFY(undoButton->isEnabled() && !redoButton->isEnabled());
+        QTest::mouseClick(undoButton, Qt::LeftButton);
+        QCOMPARE(engine("ri.k1").toDouble(), 0.35);
+        QVERIFY(redoButton->isEnabled());
+        QTest::mouseClick(undoButton, Qt::LeftButton);
+        QTest::mouseClick(undoButton, Qt::LeftButton);
+        QCOMPARE(engine("levels[0].action.learning_rate"), rate0);
+        QVERIFY(!undoButton->isEnabled() && redoButton->isEnabled());
+        for (int k = 0; k < 3; ++k)
+            QTest::mouseClick(redoButton, Qt::LeftButton);
+        QVERIFY(undoButton->isEnabled() && !redoButton->isEnabled());
+        QCOMPARE(engine("ri.k1").toDouble(), 150.0);
+        QCOMPARE(engine("ri.k2").toDouble(), 1e-6);
+        QCOMPARE(engine("levels[0].action.learning_rate").toDouble(), 0.0005);
+        QCOMPARE(p->editor("ri.k1")->text(), QString("150"));
         // Revert one, then all; both undoable.
         p->revert("ri.k2");
         QCOMPARE(engine("ri.k2").toDouble(), 0.2); // the preset's
