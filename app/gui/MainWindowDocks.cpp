@@ -196,15 +196,15 @@ void MainWindow::buildDocks()
 
 QStringList MainWindow::panelNames()
 {
-    return {"plots", "experiments", "table", "curves", "heatmap", "inspector", "phases", "parameters", "lesson"};
+    return {"plots", "experiments", "table", "curves", "heatmap", "inspector", "phases", "parameters", "lesson", "log"};
 }
 
 bool MainWindow::showPanel(const QString& name)
 {
     const auto view = static_cast<int>(QStringList{"table", "curves", "heatmap"}.indexOf(name));
-    const QString dock = view >= 0 ? QStringLiteral("experiments") : name;
     if (!panelNames().contains(name))
         return false;
+    const QString dock = view >= 0 ? QStringLiteral("experiments") : name == "log" ? QStringLiteral("eventLog") : name;
     auto* d = findChild<QDockWidget*>(dock + "Dock");
     if (!d)
         return false;

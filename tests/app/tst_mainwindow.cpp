@@ -296,6 +296,26 @@ private slots:
     // The Parameters dock applies a typed value exactly as typed, or refuses it under the field
     // with the reason and the range and keeps the value in force; edits are marked, undone,
     // redone and reverted, and every step reaches the engine.
+    void everyPanelNameBringsItsPanelForward()
+    {
+        // hbac --panel NAME: each name brings its dock to the front of its tabs (the experiments'
+        // views their tab of the Experiments panel); an unknown name is refused.
+        MainWindow w;
+        w.setQuestions(nullptr);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        const QMap<QString, QString> docks{{"table", "experimentsDock"}, {"curves", "experimentsDock"},
+                                           {"heatmap", "experimentsDock"}, {"log", "eventLogDock"}};
+        for (const QString& name : MainWindow::panelNames()) {
+            QVERIFY2(w.showPanel(name), qPrintable(name));
+            auto* d = w.findChild<QDockWidget*>(docks.value(name, name + "Dock"));
+            QVERIFY2(d, qPrintable(name));
+            QTRY_VERIFY2_WITH_TIMEOUT(d->widget()->isVisible(), qPrintable(name), 5000);
+        }
+        QVERIFY(!w.showPanel("logs"));
+        QVERIFY(!w.showPanel(""));
+    }
+
     void parameterFormAppliesExactlyOrRefuses()
     {
         MainWindow w;
