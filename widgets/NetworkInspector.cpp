@@ -113,7 +113,8 @@ NetworkInspector::NetworkInspector(QWidget* parent)
     scale_->setType(QCPAxis::atRight);
     map_->setColorScale(scale_); // the map takes the scale's gradient: set it afterwards
     map_->setGradient(costGradient());
-    scale_->axis()->setLabel(tr("critic p [discounted cost, eq. 10]"));
+    // Short enough to stand beside a small slice; the note and the tooltips say what p is.
+    scale_->axis()->setLabel(tr("critic p (eq. 10)"));
     auto* group = new QCPMarginGroup(plot_);
     plot_->axisRect()->setMarginGroup(QCP::msBottom | QCP::msTop, group);
     scale_->setMarginGroup(QCP::msBottom | QCP::msTop, group);
@@ -367,7 +368,7 @@ void NetworkInspector::showSlice(const hbac::CriticSlice& s)
     for (std::size_t i = 4; i < view_.inputs.size(); ++i)
         held << QStringLiteral("%1 = %2").arg(screenText(view_.inputs[i].name), fourDigits(view_.input(static_cast<Eigen::Index>(i))));
     sliceNote_->setText(tr("Held at the current state: %1. Circle: the current state (θ = %2 deg, "
-                           "%3 = %4 %5), p = %6. Hover for values.")
+                           "%3 = %4 %5), predicted discounted cost p = %6. Hover for values.")
                             .arg(held.join(QStringLiteral(", ")), fourDigits(s.hState), screenText(s.vName),
                                  fourDigits(s.vState), screenText(s.vUnit), fourDigits(s.pState)));
     plot_->replot(QCustomPlot::rpQueuedReplot);
