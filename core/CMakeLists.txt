@@ -23,6 +23,7 @@ add_library(hbac_core STATIC
   src/ResultTable.cpp
   src/Roles.cpp
   src/Run.cpp
+  src/RunSpec.cpp
   src/StateJson.cpp
   src/Statistics.cpp
   src/Study.cpp

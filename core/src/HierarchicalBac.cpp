@@ -1,5 +1,4 @@
 #include "hbac/HierarchicalBac.hpp"
-#include "hbac/Roles.hpp"
 
 #include "hbac/DirectBac.hpp"
 #include "hbac/Edits.hpp"
@@ -18,50 +17,31 @@ namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr int kStates = 4;
 
-const char* romanNumeral(int i)
+/// `c`, once validate() has found it valid (throws ConfigError otherwise).
+const Config& validated(const Config& c)
 {
-    static const char* names[] = {"I", "II", "III", "IV", "V", "VI", "VII", "VIII", "IX", "X", "XI", "XII"};
-    static_assert(std::size(names) >= 2 * kMaxLevels, "two phases a level");
-    return names[i];
+    validate(c);
+    return c;
 }
 } // namespace
 
 HierarchicalBac::HierarchicalBac(const Config& config, std::uint64_t seed, bool pretrain)
-    : config_(config)
+    : config_(validated(config))
+    , spec_(specOf(config_))
     , seed_(seed)
     , plant_(config.plant)
 {
-    validate(config_);
     s_.initRng = Rng(Rng::mix(seed, 1));
     s_.noiseRng = Rng(Rng::mix(seed, 2));
     s_.startRng = Rng(Rng::mix(seed, 3));
     s_.planRng = Rng(Rng::mix(seed, 5));
     s_.modelRng = Rng(Rng::mix(seed, 4));
-    const int n = config_.hierarchy.levels;
+    const int n = static_cast<int>(spec_.levels.size());
     levels_.resize(static_cast<std::size_t>(n));
-    int period = 1;
     for (int i = 0; i < n; ++i) {
         Level& L = levels_[static_cast<std::size_t>(i)];
         const BacParams& p = levelParams(config_, i);
-        const int np = config_.hierarchy.plans;
-        L.plans = i < n - 1 ? np : 0;
-        L.actions = i == 0 ? 1 : np;
-        L.period = period;
-        if (i + 1 < n)
-            period *= levelPeriod(config_.hierarchy, i + 1);
-        L.role = p.role;
-        if (L.role == LevelRole::Auto)
-            L.role = i == n - 1 ? LevelRole::External
-                                : (i == 0 ? LevelRole::TrackTheta : LevelRole::TrackXDot);
-        if (i == 0 && n > 1 && config_.hierarchy.roles == RoleChoice::Auto) {
-            // The low level gets the fast variables' set-point to hold; the levels above see
-            // the slow variables only and set it from them.
-            const RoleEstimate e = estimateRoles(config_, kRoleDataSeed);
-            L.role = lowLevelRole(e);
-            const char* names[kStates] = {"x", "x_dot", "theta", "theta_dot"};
-            for (int k = 0; k < kStates; ++k)
-                upperSees_[static_cast<std::size_t>(k)] = !isFast(e, names[k]);
-        }
+        static_cast<LevelSpec&>(L) = spec_.levels[static_cast<std::size_t>(i)];
         if (config_.architecture == Architecture::Indirect) {
             L.bac = std::make_unique<IndirectBac>(kStates, L.plans, L.actions, p);
         } else {
@@ -112,24 +92,12 @@ HierarchicalBac::~HierarchicalBac() = default;
 
 void HierarchicalBac::buildPhases()
 {
-    if (levelCount() == 1) {
-        Phase learning;
-        learning.name = "learning";
-        s_.phases.push_back(learning);
-        return;
-    }
-    int k = 0;
-    for (int i = 0; i < levelCount(); ++i) {
-        auto add = [&](PhaseKind kind) {
-            Phase ph;
-            ph.name = romanNumeral(k++);
-            ph.level = i;
-            ph.kind = kind;
-            s_.phases.push_back(ph);
-        };
-        if (config_.architecture == Architecture::Indirect)
-            add(PhaseKind::Model);
-        add(PhaseKind::Control);
+    for (const PhaseSpec& p : spec_.phases) {
+        Phase ph;
+        ph.name = p.name;
+        ph.level = p.level;
+        ph.kind = p.kind;
+        s_.phases.push_back(ph);
     }
 }
 
@@ -141,10 +109,10 @@ void HierarchicalBac::scale(const CartPoleState& s, GaussianNet::Vector& out) co
 void HierarchicalBac::scaleForLevel(int i, const CartPoleState& s, GaussianNet::Vector& out) const
 {
     scaleState(config_.inputs, s, out);
-    if (i > 0)
-        for (int k = 0; k < kStates; ++k)
-            if (!upperSees_[static_cast<std::size_t>(k)])
-                out(k) = 0.0;
+    const auto& sees = levels_[static_cast<std::size_t>(i)].sees;
+    for (int k = 0; k < kStates; ++k)
+        if (!sees[static_cast<std::size_t>(k)])
+            out(k) = 0.0;
 }
 
 void HierarchicalBac::startPhase()

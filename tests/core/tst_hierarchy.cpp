@@ -49,8 +49,8 @@ private slots:
         QVERIFY(roleFromTimeConstants(automatic) == LevelRole::TrackTheta);
         HierarchicalBac a(automatic, 3), b(preset("table2-indirect-erl.json"), 3);
         QVERIFY(a.level(0).role == LevelRole::TrackTheta && a.level(1).role == LevelRole::External);
-        QVERIFY((a.upperSees() == std::array<bool, 4>{true, true, false, false}));
-        QVERIFY((b.upperSees() == std::array<bool, 4>{true, true, true, true}));
+        QVERIFY((a.spec().levels[1].sees == std::array<bool, 4>{true, true, false, false}));
+        QVERIFY((b.spec().levels[1].sees == std::array<bool, 4>{true, true, true, true}));
         {
             // In phases III and IV the high level's inputs and model samples carry no theta.
             HierarchicalBac h(automatic, 3);
@@ -264,6 +264,63 @@ private slots:
     /// What each level does, phase by phase, of a three-level run (Table 2's phases, one level
     /// higher) and of a single level, for every phases.top_policy and phases.zero_level = 2; the
     /// run's levels take it from conductOf as each phase starts, and the judged policy too.
+    // The run's spec, for one to six levels of either form: two phases a level bottom-up for the
+    // Indirect form (model, control), one for the Direct form, one "learning" phase for a single
+    // level; each level decides every product-of-the-periods-below steps, takes the plans of the
+    // level above and gives hierarchy.plans of them (the force at level 1); the engine's levels
+    // and phase records are the spec's.
+    void specListsTheLevelsAndPhasesForAnyDepth()
+    {
+        for (const Architecture form : {Architecture::Indirect, Architecture::Direct})
+            for (int n = 1; n <= kMaxLevels; ++n) {
+                Config c;
+                c.architecture = form;
+                setParameter(c, "hierarchy.levels", std::to_string(n));
+                setParameter(c, "hierarchy.plans", n > 3 ? "2" : "1");
+                for (int i = 0; i + 1 < n; ++i)
+                    setParameter(c, "hierarchy.periods[" + std::to_string(i) + "]", std::to_string(2 + i));
+                const RunSpec spec = specOf(c);
+                const QString what = QString("%1 levels, %2").arg(n).arg(form == Architecture::Direct ? "direct" : "indirect");
+                QVERIFY2(static_cast<int>(spec.levels.size()) == n, qPrintable(what));
+                int period = 1;
+                for (int i = 0; i < n; ++i) {
+                    const LevelSpec& L = spec.levels[static_cast<std::size_t>(i)];
+                    QCOMPARE(L.period, period);
+                    period *= i + 1 < n ? 2 + i : 1;
+                    QCOMPARE(L.plans, i + 1 < n ? c.hierarchy.plans : 0);
+                    QCOMPARE(L.actions, i == 0 ? 1 : c.hierarchy.plans);
+                    QVERIFY(L.role != LevelRole::Auto);
+                    QVERIFY((L.sees == std::array<bool, 4>{true, true, true, true}));
+                }
+                QVERIFY(spec.levels.back().role == LevelRole::External);
+                const int perLevel = form == Architecture::Indirect ? 2 : 1;
+                QCOMPARE(static_cast<int>(spec.phases.size()), n == 1 ? 1 : perLevel * n);
+                if (n == 1) {
+                    QCOMPARE(spec.phases[0].name, std::string("learning"));
+                } else {
+                    const char* roman[] = {"I", "II", "III", "IV", "V", "VI", "VII", "VIII", "IX", "X", "XI", "XII"};
+                    for (std::size_t k = 0; k < spec.phases.size(); ++k) {
+                        QCOMPARE(spec.phases[k].name, std::string(roman[k]));
+                        QCOMPARE(spec.phases[k].level, static_cast<int>(k) / perLevel);
+                        QVERIFY(spec.phases[k].kind == (form == Architecture::Indirect && k % 2 == 0 ? PhaseKind::Model : PhaseKind::Control));
+                    }
+                }
+                const HierarchicalBac h(c, 1, false);
+                QCOMPARE(h.levelCount(), n);
+                QCOMPARE(h.phases().size(), spec.phases.size());
+                for (std::size_t k = 0; k < spec.phases.size(); ++k)
+                    QVERIFY(h.phases()[k].name == spec.phases[k].name && h.phases()[k].level == spec.phases[k].level
+                            && h.phases()[k].kind == spec.phases[k].kind);
+                for (int i = 0; i < n; ++i) {
+                    const Level& L = h.level(i);
+                    const LevelSpec& S = h.spec().levels[static_cast<std::size_t>(i)];
+                    QVERIFY(L.period == S.period && L.plans == S.plans && L.actions == S.actions && L.role == S.role);
+                    QCOMPARE(static_cast<int>(L.input.size()), 4 + S.plans);
+                    QCOMPARE(static_cast<int>(L.action.size()), S.actions);
+                }
+            }
+    }
+
     void conductOfEachLevelInEachPhase()
     {
         using C = Conduct;

@@ -75,6 +75,7 @@ public:
     int phaseIndex() const override { return s_.phase; }
     const std::vector<Phase>& phases() const override { return s_.phases; }
 
+    const RunSpec& spec() const override { return spec_; }
     int levelCount() const override { return static_cast<int>(levels_.size()); }
     Level& level(int i) override { return levels_[static_cast<std::size_t>(i)]; }
     const Level& level(int i) const override { return levels_[static_cast<std::size_t>(i)]; }
@@ -92,9 +93,6 @@ public:
     const std::vector<double>& trialDeltas() const override { return s_.trialDelta; }
     const std::vector<double>& trialDiversities() const override { return s_.trialDiversity; }
     void scaleForLevel(int i, const CartPoleState& s, GaussianNet::Vector& out) const override;
-    /// Which state variables (x, x_dot, theta, theta_dot) the levels above the first see: all,
-    /// or with hierarchy.roles = auto the slow ones of the time-constant estimate.
-    const std::array<bool, 4>& upperSees() const { return upperSees_; }
 
     /// Response diversity of level 1 for a plan of n_p > 1 components (the end of Sec. 5), in
     /// [0, 1]; NaN for one component. Level 1's response trajectory to component k from a probe
@@ -273,6 +271,7 @@ private:
     double validationError(int i);
 
     Config config_;
+    const RunSpec spec_;
     std::optional<Config> pendingReset_;
     std::uint64_t seed_;
     CartPole plant_;
@@ -283,7 +282,6 @@ private:
     State s_;
     StepInfo info_;
     std::optional<Divergence> divergence_;
-    std::array<bool, 4> upperSees_{true, true, true, true};
     // Buffers of responseDiversity()
     GaussianNet::Activity probe_;
     GaussianNet::Vector probeState_;

@@ -15,6 +15,7 @@
 #include "hbac/Config.hpp"
 #include "hbac/GaussianNet.hpp"
 #include "hbac/Records.hpp"
+#include "hbac/RunSpec.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -47,13 +48,10 @@ struct LevelProgress {
     bool deciding = false;     ///< an interval is open
 };
 
-/// One level of the stack.
-struct Level : LevelProgress {
+/// One level of the stack: what it is (its spec, as the run's RunSpec has it), its BAC and what
+/// changes as it runs.
+struct Level : LevelSpec, LevelProgress {
     std::unique_ptr<Bac> bac;
-    LevelRole role = LevelRole::External;
-    int period = 1;            ///< plant steps per decision
-    int plans = 0;             ///< plan inputs (actions of the level above)
-    int actions = 1;           ///< 1 for level 1 (the force), n_p above
     Conduct conduct = Conduct::Learn; ///< in the phase under way (conductOf), not state: the phase decides it
     GaussianNet::Vector nextInput; ///< scratch
 
@@ -119,6 +117,8 @@ public:
     /// The plant state after the last step.
     virtual const CartPoleState& state() const = 0;
 
+    /// What the run is: its levels and phases, decided when it was built.
+    virtual const RunSpec& spec() const = 0;
     virtual int levelCount() const = 0;
     virtual Level& level(int i) = 0;
     virtual const Level& level(int i) const = 0;
@@ -144,8 +144,7 @@ public:
     /// plan of one component); empty for a single level.
     virtual const std::vector<double>& trialDiversities() const = 0;
     /// The network input of level i (0-based) at a plant state, scaled: the state variables the
-    /// level sees, the others 0 (hierarchy.roles = auto: a level above the first sees the slow
-    /// variables only).
+    /// level sees (LevelSpec::sees), the others 0.
     virtual void scaleForLevel(int i, const CartPoleState& s, GaussianNet::Vector& out) const;
 
     /// The plan in force for level i as the quantity it asks for (rad for track_theta, m/s for
