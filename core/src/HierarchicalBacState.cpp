@@ -47,9 +47,9 @@ ExperimentResult HierarchicalBac::result() const
     return r;
 }
 
-HierarchicalBac::State HierarchicalBac::runState() const
+RunState HierarchicalBac::runState() const
 {
-    State s = s_;
+    RunState s = s_;
     if (pre_.units > 0)
         s.pretrainingDone = pre_.done;
     for (const auto& L : levels_) {
@@ -60,7 +60,7 @@ HierarchicalBac::State HierarchicalBac::runState() const
     return s;
 }
 
-void HierarchicalBac::setRunState(const State& s)
+void HierarchicalBac::setRunState(const RunState& s)
 {
     using statejson::fail;
     if (const std::string why = plant_.beyondReach(s.state); !why.empty())
@@ -251,16 +251,16 @@ nlohmann::json HierarchicalBac::saveState() const
 
 void HierarchicalBac::restoreState(const nlohmann::json& j)
 {
-    setRunState(j.get<State>());
+    setRunState(j.get<RunState>());
 }
 
-void to_json(nlohmann::json& j, const HierarchicalBac::ModelSample& m)
+void to_json(nlohmann::json& j, const ModelSample& m)
 {
     using statejson::vector;
     j = {vector(m.s), vector(m.y), vector(m.delta)};
 }
 
-void from_json(const nlohmann::json& j, HierarchicalBac::ModelSample& m)
+void from_json(const nlohmann::json& j, ModelSample& m)
 {
     using namespace statejson;
     array(j, 3);
@@ -269,12 +269,12 @@ void from_json(const nlohmann::json& j, HierarchicalBac::ModelSample& m)
     m.delta = at(j, 2, [](const json& v) { return vectorFrom(v); });
 }
 
-void to_json(nlohmann::json& j, const HierarchicalBac::State& s)
+void to_json(nlohmann::json& j, const RunState& s)
 {
     j = fields::toJson(s);
 }
 
-void from_json(const nlohmann::json& j, HierarchicalBac::State& s)
+void from_json(const nlohmann::json& j, RunState& s)
 {
     fields::fromJson(j, s);
     if (!j.contains("trial_diversity"))

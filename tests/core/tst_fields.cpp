@@ -105,7 +105,7 @@ private slots:
         HierarchicalBac b(ri, 2);
         while (!b.finished() && (b.phaseIndex() < 1 || b.totalTrials() < 3 || b.level(0).bac->state().holdLeft == 0))
             b.step();
-        HierarchicalBac::State s = b.runState();
+        RunState s = b.runState();
         QVERIFY(!b.finished());
         QVERIFY(s.levels[0].bac.holdLeft > 0);
         checkEveryKey(a.runState(), "phase I");
@@ -134,9 +134,9 @@ private slots:
         HierarchicalBac h(c, 7);
         for (int i = 0; i < 500; ++i)
             h.step();
-        const HierarchicalBac::State s = h.runState();
+        const RunState s = h.runState();
         QCOMPARE(fields::firstDifference(s, s), std::string());
-        HierarchicalBac::State t = s;
+        RunState t = s;
         t.levels[1].bac.critic.weights.V(0, 2) += 1e-15;
         QCOMPARE(fields::firstDifference(s, t), std::string("/levels/1/bac/critic/V/data/2"));
         t = s;
@@ -159,9 +159,9 @@ private slots:
         QVERIFY(j["tracking"].is_object());
         QVERIFY(j["tracking"].contains("visits"));
         j.erase("tracking");
-        QCOMPARE(errorPath<HierarchicalBac::State>(j), std::string("tracking"));
+        QCOMPARE(errorPath<RunState>(j), std::string("tracking"));
         j["tracking"] = 3;
-        QCOMPARE(errorPath<HierarchicalBac::State>(j), std::string("tracking"));
+        QCOMPARE(errorPath<RunState>(j), std::string("tracking"));
     }
 };
 

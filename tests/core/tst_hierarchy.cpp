@@ -686,7 +686,7 @@ private slots:
             QCOMPARE(r.trialSteps, expected);
             QCOMPARE(r.trials, static_cast<int>(expected.size()));
             HierarchicalBac loaded(c, 3);
-            loaded.setRunState(nlohmann::json(h.runState()).get<HierarchicalBac::State>());
+            loaded.setRunState(nlohmann::json(h.runState()).get<RunState>());
             QVERIFY(loaded.finished());
             QCOMPARE(nlohmann::json(loaded.runState()).dump(), nlohmann::json(h.runState()).dump());
         }
