@@ -213,13 +213,26 @@ void GaussianNet::inputGradient(Activity& a, const Vector& dOut, Eigen::Index fi
     inputsGradient(w_, a.hiddenDelta.data(), first, dIn.size(), dIn.data());
 }
 
+namespace {
+
+/// One momentum step of n weights, Delta_w = momentum * Delta_w - lr * dE/dw(i), then w += Delta_w:
+/// update() takes dE/dw from a gradient buffer, descend() as it computes it.
+template <class Gradient>
+void momentumStep(double* __restrict w, double* __restrict dw, Eigen::Index n, double lr, double momentum,
+                  Gradient gradient)
+{
+    for (Eigen::Index i = 0; i < n; ++i) {
+        dw[i] = momentum * dw[i] - lr * gradient(i);
+        w[i] += dw[i];
+    }
+}
+
+} // namespace
+
 void GaussianNet::update(const Weights& g, double lr, double momentum)
 {
     auto step = [lr, momentum](double* w, double* dw, const double* grad, Eigen::Index n) {
-        for (Eigen::Index i = 0; i < n; ++i) {
-            dw[i] = momentum * dw[i] - lr * grad[i];
-            w[i] += dw[i];
-        }
+        momentumStep(w, dw, n, lr, momentum, [grad](Eigen::Index i) { return grad[i]; });
     };
     step(w_.W.data(), dw_.W.data(), g.W.data(), w_.W.size());
     step(w_.b.data(), dw_.b.data(), g.b.data(), w_.b.size());
@@ -235,12 +248,9 @@ void GaussianNet::descend(Activity& a, const Vector& dOut, double lr, double mom
     const double* __restrict delta = a.hiddenDelta.data();
     const double* __restrict x = a.input.data();
     const double* __restrict g = dOut.data();
-    // As update() does with the gradient backward() would have written: 0.0 + term.
-    auto step = [lr, momentum](double* __restrict w, double* __restrict dw, Eigen::Index n, auto term) {
-        for (Eigen::Index i = 0; i < n; ++i) {
-            dw[i] = momentum * dw[i] - lr * (0.0 + term(i));
-            w[i] += dw[i];
-        }
+    // Each term as backward() would have written it to a zeroed buffer: 0.0 + term.
+    auto step = [lr, momentum](double* w, double* dw, Eigen::Index n, auto term) {
+        momentumStep(w, dw, n, lr, momentum, [&term](Eigen::Index i) { return 0.0 + term(i); });
     };
     for (Eigen::Index i = 0; i < ni; ++i) {
         const double xi = x[i];
