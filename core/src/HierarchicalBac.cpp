@@ -94,9 +94,7 @@ void HierarchicalBac::buildPhases()
 {
     for (const PhaseSpec& p : spec_.phases) {
         Phase ph;
-        ph.name = p.name;
-        ph.level = p.level;
-        ph.kind = p.kind;
+        static_cast<PhaseSpec&>(ph) = p; // the record of what happens in it starts empty
         s_.phases.push_back(ph);
     }
 }

@@ -23,13 +23,18 @@ namespace hbac {
 enum class PhaseKind { Model, Control };
 HBAC_NAMES(PhaseKind, {PhaseKind::Model, "model"}, {PhaseKind::Control, "control"});
 
-/// One phase of learning, and what happened in it: the one phase record of the engines, their
-/// results, the window and the files. Levels are counted from 0 here, as everywhere in the code;
-/// files and the screen count them from 1.
-struct Phase {
-    std::string name;    ///< "I", "II", ...; "learning" for a single level
-    int level = 0;       ///< the level that learns in this phase, from 0
+/// One phase of a run as its RunSpec lists it: which level learns, and what (its model, or its
+/// action and critic). Levels are counted from 0 here, as everywhere in the code; files and the
+/// screen count them from 1.
+struct PhaseSpec {
+    std::string name; ///< "I", "II", ...; "learning" for a single level
+    int level = 0;    ///< the level that learns in this phase
     PhaseKind kind = PhaseKind::Control;
+};
+
+/// One phase of learning, and what happened in it: the one phase record of the engines, their
+/// results, the window and the files.
+struct Phase : PhaseSpec {
     int trials = 0;
     std::int64_t steps = 0; ///< plant steps
     bool success = false;

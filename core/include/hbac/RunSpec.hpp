@@ -28,16 +28,9 @@ struct LevelSpec {
     std::array<bool, 4> sees{true, true, true, true};
 };
 
-/// One phase of the run: which level learns, and what (its model, or its action and critic).
-struct PhaseSpec {
-    std::string name; ///< "I", "II", ...; "learning" for a single level
-    int level = 0;
-    PhaseKind kind = PhaseKind::Control;
-};
-
 struct RunSpec {
     std::vector<LevelSpec> levels;
-    std::vector<PhaseSpec> phases;
+    std::vector<PhaseSpec> phases; ///< PhaseSpec is in Records.hpp, beside the phase record
 };
 
 /// The spec of a run of `c` (a valid configuration). One level has one phase, "learning"; more
